@@ -1,0 +1,224 @@
+//! The paper's cascaded extended high-gain observer.
+
+use nalgebra::{RealField, SVector};
+
+use crate::observer::InputMap;
+use crate::stage::AllFinite;
+use crate::{Advisories, Cascade, Discretization, Error, Estimate, HighGainStage, InputGain, Observer, Stage};
+
+/// Parameters of a [`CascadedEhgo`] over `N` channels, in `f64`.
+///
+/// Per channel `i`: stage gains `l1_i`, `l2_i` and `ε_i`. The continuous open-loop poles are
+/// `−l1/ε` and `−l2/ε`; in the unsaturated closed loop the stage-2 self-feedback cancels and
+/// the fast poles become the roots of `ε²s² + ε·l1·s + (1+Δ)·l1·l2` (`observer-math` §3.4),
+/// so `l1 = 4·l2` gives a critically damped pair at nominal mass, `l1 = l2` a 16 % overshoot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CascadedEhgoParams<const N: usize> {
+    /// Stage-1 gain `l1` per channel (velocity stage) \[-\].
+    pub l1: [f64; N],
+    /// Stage-2 gain `l2` per channel (disturbance stage) \[-\].
+    pub l2: [f64; N],
+    /// High-gain parameter `ε` per channel \[s\] (with `l` dimensionless).
+    pub epsilon: [f64; N],
+    /// Sampling period `h` \[s\].
+    pub sample_period: f64,
+    /// How each stage is discretised.
+    pub discretization: Discretization,
+    /// How the applied input becomes the known acceleration `ν`.
+    pub input_gain: InputGain<N>,
+    /// Optional design limit `r_max` on the ratio of the true input gain to the nominal one
+    /// (`m0/m` in the position loop). The sampled loop is stable only for `r·β2 < 2`
+    /// (`observer-math` §4.2), so construction fails when `r_max·β2 ≥ 2`.
+    pub max_gain_ratio: Option<f64>,
+}
+
+impl<const N: usize> CascadedEhgoParams<N> {
+    /// The same `l1`, `l2`, `ε` on every channel, matched-pole discretisation, `ν = u`.
+    #[must_use]
+    pub fn uniform(l1: f64, l2: f64, epsilon: f64, sample_period: f64) -> Self {
+        CascadedEhgoParams {
+            l1: [l1; N],
+            l2: [l2; N],
+            epsilon: [epsilon; N],
+            sample_period,
+            discretization: Discretization::MatchedPole,
+            input_gain: InputGain::Acceleration,
+            max_gain_ratio: None,
+        }
+    }
+
+    /// The same parameters with another input gain.
+    #[must_use]
+    pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
+        self.input_gain = input_gain;
+        self
+    }
+
+    /// The same parameters with another discretisation.
+    #[must_use]
+    pub fn with_discretization(mut self, discretization: Discretization) -> Self {
+        self.discretization = discretization;
+        self
+    }
+
+    /// The same parameters with a design limit on the input-gain ratio.
+    #[must_use]
+    pub fn with_max_gain_ratio(mut self, r_max: f64) -> Self {
+        self.max_gain_ratio = Some(r_max);
+        self
+    }
+}
+
+/// The cascaded extended high-gain observer of the perching-drone paper (its Section IV),
+/// over `N` channels of `x1' = x2`, `x2' = x3 + ν`, `y = x1`:
+///
+/// ```text
+/// stage 1:  ξ1' = (l1/ε)(y − ξ1),           x̂2 = (l1/ε)(y − ξ1)     velocity (a dirty derivative of y)
+/// stage 2:  ξ2' = (l2/ε)(x̂2 − ξ2) + ν,      x̂3 = (l2/ε)(x̂2 − ξ2)    lumped disturbance
+/// ν = b0·u + κ   (b0 = 1/m0, or M0⁻¹ for attitude; κ an optional known acceleration)
+/// ```
+///
+/// It is a [`Cascade`] of two [`HighGainStage`]s plus the input map. The estimation error is
+/// `O(ε)` in both `x̂2` (`= τ1 × acceleration` in steady state) and `x̂3`, for any nominal
+/// gain of the right sign in continuous time; see the crate docs for the exact sampled
+/// bounds the tests prove.
+///
+/// Sign convention: `y` is the measured output minus its reference (`s − s_d`), so that
+/// `b0 = +1/m0` (the paper's `x_p1 = s_d − s` contradicts its own model; `observer-math`
+/// §3.5 #5). Feed a known acceleration such as gravity through
+/// [`set_known_acceleration`](Self::set_known_acceleration) or let `x̂3` absorb it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
+    stages: Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
+    input: InputMap<T, N>,
+    known_acceleration: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
+    /// Builds the observer at rest on a zero measurement.
+    ///
+    /// # Errors
+    /// A typed [`Error`] naming the first invalid parameter: `l1`, `l2`, `epsilon`,
+    /// `sample_period` non-positive or non-finite; forward Euler with `h·l/ε ≥ 2`; an input
+    /// gain that is zero, non-finite or singular; `r_max·β2 ≥ 2`.
+    pub fn new(params: &CascadedEhgoParams<N>) -> Result<Self, Error> {
+        let d = params.discretization;
+        let h = params.sample_period;
+        let velocity = HighGainStage::with_gain_name(params.l1, params.epsilon, h, d, "l1")?;
+        let disturbance = HighGainStage::with_gain_name(params.l2, params.epsilon, h, d, "l2")?;
+        if let Some(r_max) = params.max_gain_ratio {
+            crate::discretization::positive(r_max, "max_gain_ratio")?;
+            for (&l2, &eps) in params.l2.iter().zip(params.epsilon.iter()) {
+                if r_max * d.beta(h * l2 / eps) >= 2.0 {
+                    return Err(Error::GainRatioTooLarge);
+                }
+            }
+        }
+        Ok(CascadedEhgo {
+            stages: Cascade::new(velocity, disturbance),
+            input: params.input_gain.converted()?,
+            known_acceleration: SVector::zeros(),
+        })
+    }
+
+    /// Sets a known acceleration `κ` added to `b0·u` in every propagation (for example
+    /// `−g` on a vertical channel, or `−a_d` for a reference acceleration), so that `x̂3`
+    /// does not start 9.81 m/s² wrong (`observer-math` §3.5 #12).
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`]; the previous value is kept.
+    pub fn set_known_acceleration(&mut self, kappa: SVector<T, N>) -> Result<(), Error> {
+        if !kappa.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        self.known_acceleration = kappa;
+        Ok(())
+    }
+
+    /// Advances one sample with the known acceleration `ν` given directly, bypassing the
+    /// input gain (for `ν = M0⁻¹u` computed outside, or a model that is not `b0·u`). The
+    /// known acceleration `κ` is not added.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`] or [`Error::Overflow`]; the state is unchanged.
+    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.stages.propagate(nu)
+    }
+
+    /// The known acceleration the observer's model predicts for the applied input `u`:
+    /// `b0·u + κ`.
+    #[must_use]
+    pub fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+        self.input.apply(applied) + self.known_acceleration
+    }
+
+    /// The two stages (velocity, then disturbance).
+    #[must_use]
+    pub fn stages(&self) -> &Cascade<HighGainStage<T, N>, HighGainStage<T, N>> {
+        &self.stages
+    }
+
+    /// What the design flags (see [`Advisories`]).
+    #[must_use]
+    pub fn advisories(&self) -> Advisories {
+        self.stages.advisories()
+    }
+
+    /// `true` when every number in the state is finite (always, by construction).
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.stages.head().is_finite() && self.stages.tail().is_finite()
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
+    type Measurement = SVector<T, N>;
+    type Input = SVector<T, N>;
+    type Estimate = Estimate<T, N>;
+    type Error = Error;
+
+    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        let (rate, disturbance) = self.stages.observe(measurement)?;
+        Ok(Estimate { rate, disturbance })
+    }
+
+    fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
+        if !applied.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let nu = self.known_acceleration_for(applied);
+        if !nu.all_finite() {
+            return Err(Error::Overflow);
+        }
+        self.stages.advance(&nu)
+    }
+
+    fn estimate(&self) -> Estimate<T, N> {
+        let (rate, disturbance) = self.stages.rates();
+        Estimate { rate, disturbance }
+    }
+
+    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
+        if !measurement.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        self.stages.restart_at_rest(measurement);
+        Ok(())
+    }
+
+    fn reset_to(&mut self, measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+        if !measurement.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        if !estimate.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let mut restarted = self.stages;
+        restarted.restart_to(measurement, &(estimate.rate, estimate.disturbance));
+        if !(restarted.head().is_finite() && restarted.tail().is_finite()) {
+            return Err(Error::Overflow);
+        }
+        self.stages = restarted;
+        Ok(())
+    }
+}

@@ -1,0 +1,172 @@
+//! The interface both extended high-gain observers implement.
+
+use nalgebra::{RealField, SMatrix, SVector, convert};
+
+use crate::Error;
+use crate::discretization::finite;
+
+/// A sampled-data state observer, driven the way a real control loop runs:
+///
+/// ```text
+/// every tick k:  estimate = observer.observe(y_k)?     // correct with the new measurement
+///                u_k      = control(y_k, estimate)     // compute and apply the command
+///                observer.propagate(applied u_k)?      // advance over [t_k, t_{k+1})
+/// ```
+///
+/// The two calls are robust to a loop's irregularities, so that getting them "wrong" still
+/// means something: observing twice before propagating replaces the first measurement of
+/// that instant; propagating without observing (a dropped or rejected sample) coasts on the
+/// model. A failed call changes nothing, so an observer keeps working with the next good
+/// sample. Always propagate with the input that was **actually applied** (after any
+/// saturation or clipping downstream), not the one requested.
+pub trait Observer {
+    /// What is measured at each sample.
+    type Measurement: Copy;
+    /// The applied input the observer is told about.
+    type Input: Copy;
+    /// What the observer estimates.
+    type Estimate: Copy;
+    /// What can go wrong in one call.
+    type Error;
+
+    /// Corrects with the measurement of the current sample and returns the estimate at
+    /// this sample.
+    ///
+    /// # Errors
+    /// A non-finite (or overflowing) measurement is refused and the state is unchanged.
+    fn observe(&mut self, measurement: &Self::Measurement) -> Result<Self::Estimate, Self::Error>;
+
+    /// Advances one sampling period with the input that was applied over it.
+    ///
+    /// # Errors
+    /// A non-finite (or overflowing) input is refused and the state is unchanged.
+    fn propagate(&mut self, applied: &Self::Input) -> Result<(), Self::Error>;
+
+    /// The estimate of the last observed (or coasted) sample, without changing anything.
+    fn estimate(&self) -> Self::Estimate;
+
+    /// Restarts at rest on `measurement`: zero rates, zero disturbance, no peaking.
+    ///
+    /// # Errors
+    /// A non-finite measurement is refused and the state is unchanged.
+    fn reset_at_rest(&mut self, measurement: &Self::Measurement) -> Result<(), Self::Error>;
+
+    /// Restarts so that observing `measurement` returns `estimate`.
+    ///
+    /// # Errors
+    /// Non-finite values are refused and the state is unchanged.
+    fn reset_to(
+        &mut self,
+        measurement: &Self::Measurement,
+        estimate: &Self::Estimate,
+    ) -> Result<(), Self::Error>;
+}
+
+/// The estimate of an extended high-gain observer of a relative-degree-two plant
+/// `x1' = x2`, `x2' = x3 + ν`, per channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate<T: RealField + Copy, const N: usize> {
+    /// `x̂2`: the rate of the measured output (a velocity, or an angular rate) \[unit/s\].
+    pub rate: SVector<T, N>,
+    /// `x̂3`: the lumped disturbance, everything in `x2'` that the known input `ν` does not
+    /// explain \[unit/s²\].
+    pub disturbance: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> Estimate<T, N> {
+    /// Zero rate, zero disturbance.
+    #[must_use]
+    pub fn zero() -> Self {
+        Estimate { rate: SVector::zeros(), disturbance: SVector::zeros() }
+    }
+
+    pub(crate) fn all_finite(&self) -> bool {
+        self.rate.iter().chain(self.disturbance.iter()).all(|v| v.is_finite())
+    }
+}
+
+/// How the applied input `u` becomes the known acceleration `ν = b0·u` the observer's
+/// model predicts (`observer-math` §3.6), given in `f64` and converted once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InputGain<const N: usize> {
+    /// The input already is an acceleration: `ν = u`.
+    Acceleration,
+    /// A nominal mass per channel: `ν_i = u_i/m0_i` (the position loop, `u` a force).
+    NominalMass([f64; N]),
+    /// A signed gain per channel: `ν_i = b0_i·u_i`, `b0_i ≠ 0`. Use a negative gain when the
+    /// measured output is defined with the opposite sign to the input.
+    PerChannel([f64; N]),
+    /// A nominal inertia matrix (row-major): `ν = M0⁻¹u` (the attitude loop, `u` a torque).
+    /// Inverted once, in `f64`, at construction.
+    InverseOf([[f64; N]; N]),
+    /// A matrix applied as given (row-major): `ν = G·u`, for `G = M0⁻¹` computed elsewhere.
+    Matrix([[f64; N]; N]),
+}
+
+/// [`InputGain`] converted to the observer's scalar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum InputMap<T: RealField + Copy, const N: usize> {
+    Identity,
+    Diagonal(SVector<T, N>),
+    Full(SMatrix<T, N, N>),
+}
+
+impl<const N: usize> InputGain<N> {
+    pub(crate) fn converted<T: RealField + Copy>(self) -> Result<InputMap<T, N>, Error> {
+        match self {
+            InputGain::Acceleration => Ok(InputMap::Identity),
+            InputGain::NominalMass(m0) => {
+                let mut gains = SVector::<T, N>::zeros();
+                for (g, &m) in gains.iter_mut().zip(m0.iter()) {
+                    *g = convert(1.0 / crate::discretization::positive(m, "m0")?);
+                }
+                Ok(InputMap::Diagonal(gains))
+            }
+            InputGain::PerChannel(b0) => {
+                let mut gains = SVector::<T, N>::zeros();
+                for (g, &b) in gains.iter_mut().zip(b0.iter()) {
+                    if finite(b, "b0")? == 0.0 {
+                        return Err(Error::Zero("b0"));
+                    }
+                    *g = convert(b);
+                }
+                Ok(InputMap::Diagonal(gains))
+            }
+            InputGain::InverseOf(rows) => {
+                let m0 = matrix_from_rows(&rows, "M0")?;
+                let inverse = m0.try_inverse().ok_or(Error::Singular("M0"))?;
+                // A nearly singular M0 inverts to huge or non-finite entries.
+                if inverse.iter().any(|v| !v.is_finite()) {
+                    return Err(Error::Singular("M0"));
+                }
+                Ok(InputMap::Full(inverse.map(|v| convert(v))))
+            }
+            InputGain::Matrix(rows) => {
+                Ok(InputMap::Full(matrix_from_rows(&rows, "input_gain")?.map(|v| convert(v))))
+            }
+        }
+    }
+}
+
+fn matrix_from_rows<const N: usize>(
+    rows: &[[f64; N]; N],
+    name: &'static str,
+) -> Result<SMatrix<f64, N, N>, Error> {
+    let mut m = SMatrix::<f64, N, N>::zeros();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            m[(i, j)] = finite(v, name)?;
+        }
+    }
+    Ok(m)
+}
+
+impl<T: RealField + Copy, const N: usize> InputMap<T, N> {
+    pub(crate) fn apply(&self, input: &SVector<T, N>) -> SVector<T, N> {
+        match self {
+            InputMap::Identity => *input,
+            InputMap::Diagonal(gains) => gains.component_mul(input),
+            InputMap::Full(matrix) => matrix * input,
+        }
+    }
+}

@@ -1,0 +1,341 @@
+//! Khalil's (standard) extended high-gain observer, the paper's baseline.
+
+use nalgebra::{Matrix3, RealField, SVector, convert};
+
+use crate::discretization::positive;
+use crate::observer::InputMap;
+use crate::stage::AllFinite;
+use crate::{Discretization, Error, Estimate, InputGain, Observer};
+
+/// Parameters of a [`StandardEhgo`] over `N` channels, in `f64`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StandardEhgoParams<const N: usize> {
+    /// `α = (α1, α2, α3)`: `s³ + α1 s² + α2 s + α3` must be Hurwitz. The binomial
+    /// `(3, 3, 1)` puts a triple pole at `−1/ε`.
+    pub alpha: [f64; 3],
+    /// High-gain parameter `ε` per channel \[s\].
+    pub epsilon: [f64; N],
+    /// Sampling period `h` \[s\].
+    pub sample_period: f64,
+    /// [`MatchedPole`](Discretization::MatchedPole): the discrete design of
+    /// `observer-math` §4.2, poles at `e^(hσ_i/ε)`. [`ForwardEuler`](Discretization::ForwardEuler):
+    /// the continuous observer stepped by Euler, refused when unstable.
+    pub discretization: Discretization,
+    /// How the applied input becomes the known acceleration `ν`.
+    pub input_gain: InputGain<N>,
+}
+
+impl<const N: usize> StandardEhgoParams<N> {
+    /// Binomial gains `α = (3, 3, 1)`, the same `ε` on every channel, matched poles, `ν = u`.
+    #[must_use]
+    pub fn binomial(epsilon: f64, sample_period: f64) -> Self {
+        StandardEhgoParams {
+            alpha: [3.0, 3.0, 1.0],
+            epsilon: [epsilon; N],
+            sample_period,
+            discretization: Discretization::MatchedPole,
+            input_gain: InputGain::Acceleration,
+        }
+    }
+
+    /// The same parameters with another input gain.
+    #[must_use]
+    pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
+        self.input_gain = input_gain;
+        self
+    }
+
+    /// The same parameters with another discretisation.
+    #[must_use]
+    pub fn with_discretization(mut self, discretization: Discretization) -> Self {
+        self.discretization = discretization;
+        self
+    }
+}
+
+/// The standard extended high-gain observer (Khalil and co-workers) over `N` channels:
+///
+/// ```text
+/// x̂1' = x̂2 + (α1/ε)(y − x̂1),   x̂2' = x̂3 + ν + (α2/ε²)(y − x̂1),   x̂3' = (α3/ε³)(y − x̂1)
+/// ```
+///
+/// Discretised as a one-step predictor on the exact sampled model of the extended chain
+/// (`x3` held over a sample):
+/// `x̂_{k+1} = A_d x̂_k + B_d ν_k + L(y_k − x̂1_k)`, `A_d = [[1,h,h²/2],[0,1,h],[0,0,1]]`,
+/// `B_d = [h²/2, h, 0]`. The estimation error obeys `e_{k+1} = (A_d − LC)e_k + [0,0,1]ᵀΔx3_k`
+/// **whatever the input** (the known input cancels exactly, unlike the cascaded observer's).
+/// With the default matched-pole design the poles of `A_d − LC` sit at `e^(hσ_i/ε)`, so the
+/// observer and the nominal sampled closed loop are stable for every `h/ε`; the usual zero-
+/// order hold of the continuous observer is not (it destabilises the closed loop from
+/// `h/ε ≥ 0.5`, `observer-math` §4.2).
+///
+/// Being a predictor, the estimate at sample `k` is formed from `y_0 … y_{k−1}`: `observe`
+/// records the innovation, `propagate` uses it. `x̂1` is stored relative to the last
+/// measurement so that `f32` keeps its digits at large `|y|`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
+    gains: [SVector<T, N>; 3],
+    sample_period: T,
+    /// `h²/2` for the exact sampled chain, zero for forward Euler.
+    half_h_squared: T,
+    input: InputMap<T, N>,
+    known_acceleration: SVector<T, N>,
+    /// The measurement `x̂1` is stored relative to.
+    reference: SVector<T, N>,
+    /// `x̂1 − reference`.
+    offset: SVector<T, N>,
+    rate: SVector<T, N>,
+    disturbance: SVector<T, N>,
+    /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
+    pending: Option<(SVector<T, N>, SVector<T, N>)>,
+}
+
+/// The discrete injection gains `L = [L1, L2, L3]` of one channel of the standard EHGO.
+///
+/// Matched poles: `A_d − LC` has the characteristic polynomial of `e^(hΛ/ε)`, `Λ` the
+/// companion matrix of `s³ + α1 s² + α2 s + α3`; for `(3,3,1)` this is the closed form
+/// `L = [3(1−ρ), (1−ρ)²(5+ρ)/(2h), (1−ρ)³/h²]`, `ρ = e^(−h/ε)`. Forward Euler:
+/// `L = h·[α1/ε, α2/ε², α3/ε³]` with the chain's `h²/2` term dropped.
+///
+/// # Errors
+/// [`Error::NotHurwitz`] for `alpha`, [`Error::NonPositive`]/[`Error::NonFinite`] for
+/// `epsilon` or `sample_period`, [`Error::UnstableDiscretization`] when Euler is unstable.
+pub fn discrete_gains(
+    alpha: [f64; 3],
+    epsilon: f64,
+    sample_period: f64,
+    discretization: Discretization,
+) -> Result<[f64; 3], Error> {
+    let [a1, a2, a3] = alpha;
+    if !alpha.iter().all(|a| a.is_finite()) {
+        return Err(Error::NonFinite("alpha"));
+    }
+    if !(a1 > 0.0 && a3 > 0.0 && a1 * a2 > a3) {
+        return Err(Error::NotHurwitz("alpha"));
+    }
+    let eps = positive(epsilon, "epsilon")?;
+    let h = positive(sample_period, "sample_period")?;
+    let x = h / eps;
+    if !x.is_finite() {
+        return Err(Error::NonFinite("h/epsilon"));
+    }
+    let gains = match discretization {
+        Discretization::ForwardEuler => {
+            let gains = [x * a1, x * x * a2 / h, x * x * x * a3 / (h * h)];
+            // z = 1 + w: the error polynomial in w is w³ + L1 w² + h L2 w + h² L3.
+            if !schur_stable_in_w(gains[0], h * gains[1], h * h * gains[2]) {
+                return Err(Error::UnstableDiscretization("epsilon"));
+            }
+            gains
+        }
+        Discretization::MatchedPole => {
+            let companion = Matrix3::new(-a1, -a2, -a3, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+            let e = expm1(&(companion * x));
+            // Characteristic polynomial of e^(xΛ) − I:  w³ + d2 w² + d1 w + d0.
+            let d2 = -e.trace();
+            let d1 = e[(0, 0)] * e[(1, 1)] - e[(0, 1)] * e[(1, 0)] + e[(0, 0)] * e[(2, 2)]
+                - e[(0, 2)] * e[(2, 0)]
+                + e[(1, 1)] * e[(2, 2)]
+                - e[(1, 2)] * e[(2, 1)];
+            let d0 = -e.determinant();
+            // A_d − LC has, in w = z − 1, the polynomial w³ + L1 w² + (hL2 + h²L3/2) w + h²L3.
+            [d2, (d1 - d0 / 2.0) / h, d0 / (h * h)]
+        }
+    };
+    if gains.iter().all(|g| g.is_finite()) {
+        Ok(gains)
+    } else {
+        Err(Error::NonFinite("discrete gains"))
+    }
+}
+
+/// Jury's test for `z³ + c2 z² + c1 z + c0` written in `w = z − 1` as
+/// `w³ + p2 w² + p1 w + p0`.
+fn schur_stable_in_w(p2: f64, p1: f64, p0: f64) -> bool {
+    // Expand (z − 1)³ + p2 (z − 1)² + p1 (z − 1) + p0.
+    let c2 = p2 - 3.0;
+    let c1 = 3.0 - 2.0 * p2 + p1;
+    let c0 = -1.0 + p2 - p1 + p0;
+    let at_one = 1.0 + c2 + c1 + c0;
+    let at_minus_one = -1.0 + c2 - c1 + c0;
+    at_one > 0.0 && at_minus_one < 0.0 && c0.abs() < 1.0 && (c0 * c0 - 1.0).abs() > (c0 * c2 - c1).abs()
+}
+
+/// `e^A − I` for a 3×3 matrix by scaling and squaring, without the cancellation of
+/// `e^A − I` at small `‖A‖`: `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`.
+fn expm1(a: &Matrix3<f64>) -> Matrix3<f64> {
+    let norm = a.abs().row_sum().max();
+    let mut squarings = 0u32;
+    let mut scale = 1.0;
+    while norm * scale > 0.25 && squarings < 64 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let scaled = a * scale;
+    // Taylor series to well below f64 rounding for ‖X‖ ≤ 1/4.
+    let mut term = scaled;
+    let mut sum = scaled;
+    for k in 2..=14u32 {
+        term = term * scaled / f64::from(k);
+        sum += term;
+    }
+    for _ in 0..squarings {
+        sum = sum * (sum + Matrix3::identity() * 2.0);
+    }
+    sum
+}
+
+impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
+    /// Builds the observer at rest on a zero measurement.
+    ///
+    /// # Errors
+    /// A typed [`Error`] naming the first invalid parameter (see [`discrete_gains`]) or an
+    /// input gain that is zero, non-finite or singular.
+    pub fn new(params: &StandardEhgoParams<N>) -> Result<Self, Error> {
+        let mut gains = [SVector::<T, N>::zeros(); 3];
+        for (i, &eps) in params.epsilon.iter().enumerate() {
+            let channel = discrete_gains(params.alpha, eps, params.sample_period, params.discretization)?;
+            for (gain, value) in gains.iter_mut().zip(channel) {
+                if let Some(g) = gain.get_mut(i) {
+                    *g = convert(value);
+                }
+            }
+        }
+        let h = params.sample_period;
+        let half_h_squared = match params.discretization {
+            Discretization::MatchedPole => 0.5 * h * h,
+            Discretization::ForwardEuler => 0.0,
+        };
+        Ok(StandardEhgo {
+            gains,
+            sample_period: convert(h),
+            half_h_squared: convert(half_h_squared),
+            input: params.input_gain.converted()?,
+            known_acceleration: SVector::zeros(),
+            reference: SVector::zeros(),
+            offset: SVector::zeros(),
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
+            pending: None,
+        })
+    }
+
+    /// The injection gains `[L1, L2, L3]` per channel.
+    #[must_use]
+    pub fn gains(&self) -> [SVector<T, N>; 3] {
+        self.gains
+    }
+
+    /// Sets a known acceleration `κ` added to `b0·u` in every propagation.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`]; the previous value is kept.
+    pub fn set_known_acceleration(&mut self, kappa: SVector<T, N>) -> Result<(), Error> {
+        if !kappa.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        self.known_acceleration = kappa;
+        Ok(())
+    }
+
+    /// `x̂1`, the estimate of the measured output at the current sample.
+    #[must_use]
+    pub fn output_estimate(&self) -> SVector<T, N> {
+        self.reference + self.offset
+    }
+
+    /// Advances one sample with `ν` given directly, bypassing the input gain and `κ`.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`] or [`Error::Overflow`]; the state is unchanged.
+    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        if !nu.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let h = self.sample_period;
+        let [l1, l2, l3] = &self.gains;
+        let (reference, innovation) = match self.pending {
+            Some(observed) => observed,
+            None => (self.reference, SVector::zeros()),
+        };
+        // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
+        let acceleration = self.disturbance + nu;
+        let offset = if self.pending.is_some() { -innovation } else { self.offset }
+            + self.rate * h
+            + acceleration * self.half_h_squared
+            + l1.component_mul(&innovation);
+        let rate = self.rate + acceleration * h + l2.component_mul(&innovation);
+        let disturbance = self.disturbance + l3.component_mul(&innovation);
+        if !(offset.all_finite() && rate.all_finite() && disturbance.all_finite()) {
+            return Err(Error::Overflow);
+        }
+        self.reference = reference;
+        self.offset = offset;
+        self.rate = rate;
+        self.disturbance = disturbance;
+        self.pending = None;
+        Ok(())
+    }
+
+    /// `true` when every number in the state is finite (always, by construction).
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.reference.all_finite()
+            && self.offset.all_finite()
+            && self.rate.all_finite()
+            && self.disturbance.all_finite()
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
+    type Measurement = SVector<T, N>;
+    type Input = SVector<T, N>;
+    type Estimate = Estimate<T, N>;
+    type Error = Error;
+
+    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        if !measurement.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        let innovation = (measurement - self.reference) - self.offset;
+        if !innovation.all_finite() {
+            return Err(Error::Overflow);
+        }
+        self.pending = Some((*measurement, innovation));
+        Ok(self.estimate())
+    }
+
+    fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
+        if !applied.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let nu = self.input.apply(applied) + self.known_acceleration;
+        if !nu.all_finite() {
+            return Err(Error::Overflow);
+        }
+        self.propagate_acceleration(&nu)
+    }
+
+    fn estimate(&self) -> Estimate<T, N> {
+        Estimate { rate: self.rate, disturbance: self.disturbance }
+    }
+
+    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
+        self.reset_to(measurement, &Estimate::zero())
+    }
+
+    fn reset_to(&mut self, measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+        if !measurement.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        if !estimate.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        self.reference = *measurement;
+        self.offset = SVector::zeros();
+        self.rate = estimate.rate;
+        self.disturbance = estimate.disturbance;
+        self.pending = None;
+        Ok(())
+    }
+}
