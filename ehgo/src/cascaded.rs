@@ -4,7 +4,9 @@ use nalgebra::{RealField, SVector};
 
 use crate::observer::InputMap;
 use crate::stage::AllFinite;
-use crate::{Advisories, Cascade, Discretization, Error, Estimate, HighGainStage, InputGain, Observer, Stage};
+use crate::{
+    Advisories, Cascade, Discretization, Error, Estimate, HighGainStage, InputGain, Observer, Stage,
+};
 
 /// Parameters of a [`CascadedEhgo`] over `N` channels, in `f64`.
 ///
@@ -206,7 +208,11 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         Ok(())
     }
 
-    fn reset_to(&mut self, measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+    fn reset_to(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
         if !measurement.all_finite() {
             return Err(Error::NonFiniteMeasurement);
         }

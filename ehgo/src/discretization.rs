@@ -115,5 +115,9 @@ pub(crate) fn positive(value: f64, name: &'static str) -> Result<f64, Error> {
 }
 
 pub(crate) fn finite(value: f64, name: &'static str) -> Result<f64, Error> {
-    if value.is_finite() { Ok(value) } else { Err(Error::NonFinite(name)) }
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite(name))
+    }
 }

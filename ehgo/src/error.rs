@@ -56,7 +56,10 @@ impl fmt::Display for Error {
             ),
             Error::NonFiniteMeasurement => write!(f, "measurement is not finite; sample ignored"),
             Error::NonFiniteInput => write!(f, "input is not finite; sample ignored"),
-            Error::Overflow => write!(f, "update would overflow the observer state; sample ignored"),
+            Error::Overflow => write!(
+                f,
+                "update would overflow the observer state; sample ignored"
+            ),
         }
     }
 }

@@ -4,13 +4,16 @@
 
 use nalgebra::SVector;
 
-use crate::{CascadedEhgo, CascadedEhgoParams, Error, Estimate, Observer, StandardEhgo, StandardEhgoParams};
+use crate::{
+    CascadedEhgo, CascadedEhgoParams, Error, Estimate, Observer, StandardEhgo, StandardEhgoParams,
+};
 
 macro_rules! instantiate {
     ($cascaded:ident, $standard:ident, $t:ty) => {
         /// One observe/propagate of a 3-channel cascaded EHGO.
         pub fn $cascaded(y: [$t; 3], u: [$t; 3]) -> Result<Estimate<$t, 3>, Error> {
-            let mut observer = CascadedEhgo::<$t, 3>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3))?;
+            let mut observer =
+                CascadedEhgo::<$t, 3>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3))?;
             let estimate = observer.observe(&SVector::from(y))?;
             observer.propagate(&SVector::from(u))?;
             Ok(estimate)
@@ -18,7 +21,8 @@ macro_rules! instantiate {
 
         /// One observe/propagate of a 3-channel standard EHGO.
         pub fn $standard(y: [$t; 3], u: [$t; 3]) -> Result<Estimate<$t, 3>, Error> {
-            let mut observer = StandardEhgo::<$t, 3>::new(&StandardEhgoParams::binomial(0.02, 1e-3))?;
+            let mut observer =
+                StandardEhgo::<$t, 3>::new(&StandardEhgoParams::binomial(0.02, 1e-3))?;
             let estimate = observer.observe(&SVector::from(y))?;
             observer.propagate(&SVector::from(u))?;
             Ok(estimate)

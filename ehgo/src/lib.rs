@@ -85,6 +85,7 @@
 //! was.
 #![no_std]
 #![forbid(unsafe_code)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod cascaded;
 mod discretization;

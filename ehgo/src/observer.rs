@@ -77,11 +77,17 @@ impl<T: RealField + Copy, const N: usize> Estimate<T, N> {
     /// Zero rate, zero disturbance.
     #[must_use]
     pub fn zero() -> Self {
-        Estimate { rate: SVector::zeros(), disturbance: SVector::zeros() }
+        Estimate {
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
+        }
     }
 
     pub(crate) fn all_finite(&self) -> bool {
-        self.rate.iter().chain(self.disturbance.iter()).all(|v| v.is_finite())
+        self.rate
+            .iter()
+            .chain(self.disturbance.iter())
+            .all(|v| v.is_finite())
     }
 }
 
@@ -141,9 +147,9 @@ impl<const N: usize> InputGain<N> {
                 }
                 Ok(InputMap::Full(inverse.map(|v| convert(v))))
             }
-            InputGain::Matrix(rows) => {
-                Ok(InputMap::Full(matrix_from_rows(&rows, "input_gain")?.map(|v| convert(v))))
-            }
+            InputGain::Matrix(rows) => Ok(InputMap::Full(
+                matrix_from_rows(&rows, "input_gain")?.map(|v| convert(v)),
+            )),
         }
     }
 }

@@ -248,7 +248,11 @@ impl<T: RealField + Copy, const N: usize> Stage for HighGainStage<T, N> {
     fn correct(&self, signal: &Self::Signal) -> Self::Correction {
         // w − ξ, formed from two small numbers instead of two large ones.
         let innovation = (signal - self.previous_signal) + self.residual;
-        StageCorrection { signal: *signal, innovation, rate: self.gain.component_mul(&innovation) }
+        StageCorrection {
+            signal: *signal,
+            innovation,
+            rate: self.gain.component_mul(&innovation),
+        }
     }
 
     fn rates_of(correction: &Self::Correction) -> Self::Rates {

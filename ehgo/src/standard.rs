@@ -158,7 +158,10 @@ fn schur_stable_in_w(p2: f64, p1: f64, p0: f64) -> bool {
     let c0 = -1.0 + p2 - p1 + p0;
     let at_one = 1.0 + c2 + c1 + c0;
     let at_minus_one = -1.0 + c2 - c1 + c0;
-    at_one > 0.0 && at_minus_one < 0.0 && c0.abs() < 1.0 && (c0 * c0 - 1.0).abs() > (c0 * c2 - c1).abs()
+    at_one > 0.0
+        && at_minus_one < 0.0
+        && c0.abs() < 1.0
+        && (c0 * c0 - 1.0).abs() > (c0 * c2 - c1).abs()
 }
 
 /// `e^A − I` for a 3×3 matrix by scaling and squaring, without the cancellation of
@@ -194,7 +197,12 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     pub fn new(params: &StandardEhgoParams<N>) -> Result<Self, Error> {
         let mut gains = [SVector::<T, N>::zeros(); 3];
         for (i, &eps) in params.epsilon.iter().enumerate() {
-            let channel = discrete_gains(params.alpha, eps, params.sample_period, params.discretization)?;
+            let channel = discrete_gains(
+                params.alpha,
+                eps,
+                params.sample_period,
+                params.discretization,
+            )?;
             for (gain, value) in gains.iter_mut().zip(channel) {
                 if let Some(g) = gain.get_mut(i) {
                     *g = convert(value);
@@ -260,8 +268,11 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         };
         // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
         let acceleration = self.disturbance + nu;
-        let offset = if self.pending.is_some() { -innovation } else { self.offset }
-            + self.rate * h
+        let offset = if self.pending.is_some() {
+            -innovation
+        } else {
+            self.offset
+        } + self.rate * h
             + acceleration * self.half_h_squared
             + l1.component_mul(&innovation);
         let rate = self.rate + acceleration * h + l2.component_mul(&innovation);
@@ -317,14 +328,21 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     }
 
     fn estimate(&self) -> Estimate<T, N> {
-        Estimate { rate: self.rate, disturbance: self.disturbance }
+        Estimate {
+            rate: self.rate,
+            disturbance: self.disturbance,
+        }
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.reset_to(measurement, &Estimate::zero())
     }
 
-    fn reset_to(&mut self, measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+    fn reset_to(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
         if !measurement.all_finite() {
             return Err(Error::NonFiniteMeasurement);
         }

@@ -1,0 +1,172 @@
+//! Shared test machinery: the exact sampled plant of `observer-math` §6.1, random
+//! piecewise-constant signals, the exact constants of §6.2 and the tolerances of §6.6.
+#![allow(dead_code, unreachable_pub)]
+
+use nalgebra::{RealField, SVector, convert};
+use proptest::prelude::*;
+
+/// The scalars under test, with what their rounding costs (`observer-math` §6.6).
+pub trait Scalar: RealField + Copy + Into<f64> {
+    /// Unit roundoff.
+    const UNIT: f64;
+    /// Multiplier of the measurement-rounding term (0 for f64, where §6.6 has none).
+    const KAPPA: f64;
+    /// Relative slack on tight bounds.
+    const RELATIVE: f64;
+}
+
+impl Scalar for f32 {
+    const UNIT: f64 = 5.960_464_477_539_063e-8; // 2^-24
+    const KAPPA: f64 = 8.0;
+    const RELATIVE: f64 = 1e-5;
+}
+
+impl Scalar for f64 {
+    const UNIT: f64 = 1.110_223_024_625_156_5e-16; // 2^-53
+    const KAPPA: f64 = 0.0;
+    const RELATIVE: f64 = 1e-9;
+}
+
+pub fn to<T: Scalar>(v: f64) -> T {
+    convert(v)
+}
+
+pub fn vec_to<T: Scalar, const N: usize>(v: &[f64; N]) -> SVector<T, N> {
+    SVector::from_fn(|i, _| convert(v[i]))
+}
+
+pub fn vec_from<T: Scalar, const N: usize>(v: &SVector<T, N>) -> [f64; N] {
+    core::array::from_fn(|i| v[i].into())
+}
+
+/// A piecewise-constant signal: `(length in samples, level)` segments, repeated to cover
+/// any horizon.
+#[derive(Debug, Clone)]
+pub struct Piecewise(pub Vec<(usize, f64)>);
+
+impl Piecewise {
+    pub fn sample(&self, n: usize) -> Vec<f64> {
+        let mut out = Vec::with_capacity(n);
+        'outer: loop {
+            for &(len, level) in &self.0 {
+                for _ in 0..len {
+                    if out.len() == n {
+                        break 'outer;
+                    }
+                    out.push(level);
+                }
+            }
+            if self.0.is_empty() {
+                out.resize(n, 0.0);
+                break;
+            }
+        }
+        out
+    }
+}
+
+pub fn piecewise(max_level: f64) -> impl Strategy<Value = Piecewise> {
+    prop::collection::vec((1usize..300, -max_level..max_level), 1..12).prop_map(Piecewise)
+}
+
+/// The double integrator whose acceleration `a_k = x3_k + ν_k` is held over each sample:
+/// exact in discrete time (`observer-math` §6.1).
+#[derive(Debug, Clone, Copy)]
+pub struct ExactPlant {
+    pub x1: f64,
+    pub x2: f64,
+}
+
+impl ExactPlant {
+    pub fn step(&mut self, a: f64, h: f64) {
+        self.x1 += h * self.x2 + 0.5 * h * h * a;
+        self.x2 += h * a;
+    }
+}
+
+/// The exact constants of one channel of the cascaded EHGO.
+#[derive(Debug, Clone, Copy)]
+pub struct Constants {
+    pub h: f64,
+    pub beta1: f64,
+    pub beta2: f64,
+}
+
+impl Constants {
+    pub fn new(h: f64, l1: f64, l2: f64, eps: f64, d: ehgo::Discretization) -> Self {
+        Constants {
+            h,
+            beta1: d.beta(h * l1 / eps),
+            beta2: d.beta(h * l2 / eps),
+        }
+    }
+    pub fn q1(&self) -> f64 {
+        1.0 - self.beta1
+    }
+    pub fn q2(&self) -> f64 {
+        1.0 - self.beta2
+    }
+    /// `C2 = h(1/β1 − 1/2)`.
+    pub fn c2(&self) -> f64 {
+        self.h * (1.0 / self.beta1 - 0.5)
+    }
+    /// `C3x = h/β2`.
+    pub fn c3x(&self) -> f64 {
+        self.h / self.beta2
+    }
+    /// Peak-to-peak gain of measurement noise into x̂2: `2β1/h`.
+    pub fn g2(&self) -> f64 {
+        2.0 * self.beta1 / self.h
+    }
+    /// Safe peak-to-peak gain of measurement noise into x̂3: `4β1β2/h²`.
+    pub fn g3(&self) -> f64 {
+        4.0 * self.beta1 * self.beta2 / (self.h * self.h)
+    }
+    /// `S_k` of P2.
+    pub fn s(&self, k: usize) -> f64 {
+        let (q1, q2) = (self.q1(), self.q2());
+        if (self.beta1 - self.beta2).abs() < 1e-12 {
+            if k == 0 {
+                0.0
+            } else {
+                k as f64 * q1.powi(k as i32 - 1)
+            }
+        } else {
+            (q1.powi(k as i32) - q2.powi(k as i32)) / (self.beta2 - self.beta1)
+        }
+    }
+}
+
+/// §6.6: what rounding may add to an exact bound.
+pub fn tolerance<T: Scalar>(
+    bound: f64,
+    max_y: f64,
+    gain: f64,
+    max_estimate: f64,
+    max_nu: f64,
+) -> f64 {
+    bound * T::RELATIVE
+        + 64.0 * 1.110_223_024_625_156_5e-16 * (max_y * gain + max_estimate)
+        + T::KAPPA * T::UNIT * (max_y * gain + max_estimate + max_nu)
+}
+
+/// Runs a test body once with `T = f32` and once with `T = f64`.
+#[macro_export]
+macro_rules! for_f32_and_f64 {
+    ($($body:tt)*) => {
+        mod with_f32 {
+            #[allow(unused_imports)]
+            use super::*;
+            #[allow(dead_code)]
+            type T = f32;
+            $($body)*
+        }
+        mod with_f64 {
+            #[allow(unused_imports)]
+            use super::*;
+            #[allow(dead_code)]
+            type T = f64;
+            $($body)*
+        }
+    };
+}
