@@ -1,0 +1,257 @@
+//! The paper's Euler-angle attitude model M(η) η̈ + C(η, η̇) η̇ = τ, with ZYX angles
+//! η = \[φ, θ, ψ\] (roll about body x, pitch about y, yaw about world z; R = R_z(ψ) R_y(θ) R_x(φ)).
+//!
+//! * W(η) maps Euler rates to body rates, ω = W η̇.
+//! * M(η) = Wᵀ J W is the kinetic-energy metric (T = ½ η̇ᵀ M η̇).
+//! * C(η, η̇) is built from the Christoffel symbols of M, so Ṁ − 2C is skew-symmetric.
+//! * τ is the generalised torque conjugate to η: τ = Wᵀ τ_body (see [`generalized_torque`]).
+//!
+//! The model is singular at θ = ±90° (det W = cos θ).
+
+use nalgebra::{Matrix3, RealField, UnitQuaternion, Vector3, convert};
+
+use crate::Error;
+
+/// ZYX Euler angles \[φ, θ, ψ\] \[rad\] → attitude (body → world).
+#[must_use]
+pub fn euler_to_quaternion<T: RealField + Copy>(eta: &Vector3<T>) -> UnitQuaternion<T> {
+    UnitQuaternion::from_euler_angles(eta.x, eta.y, eta.z)
+}
+
+/// Attitude → ZYX Euler angles \[φ, θ, ψ\] \[rad\], with θ ∈ \[−π/2, π/2\] and φ, ψ ∈ (−π, π].
+#[must_use]
+pub fn quaternion_to_euler<T: RealField + Copy>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    let (r, p, y) = q.euler_angles();
+    Vector3::new(r, p, y)
+}
+
+/// W(η): body rates ω = W(η) η̇.
+#[must_use]
+pub fn euler_rate_matrix<T: RealField + Copy>(eta: &Vector3<T>) -> Matrix3<T> {
+    let (sp, cp) = eta.x.sin_cos();
+    let (st, ct) = eta.y.sin_cos();
+    let z = T::zero();
+    let o = T::one();
+    Matrix3::new(o, z, -st, z, cp, sp * ct, z, -sp, cp * ct)
+}
+
+/// ∂W/∂φ and ∂W/∂θ (W does not depend on ψ).
+fn euler_rate_partials<T: RealField + Copy>(eta: &Vector3<T>) -> (Matrix3<T>, Matrix3<T>) {
+    let (sp, cp) = eta.x.sin_cos();
+    let (st, ct) = eta.y.sin_cos();
+    let z = T::zero();
+    let d_phi = Matrix3::new(z, z, z, z, -sp, cp * ct, z, -cp, -sp * ct);
+    let d_theta = Matrix3::new(z, z, -ct, z, z, -sp * st, z, z, -cp * st);
+    (d_phi, d_theta)
+}
+
+/// Ẇ = ∂W/∂φ φ̇ + ∂W/∂θ θ̇.
+#[must_use]
+pub fn euler_rate_matrix_derivative<T: RealField + Copy>(
+    eta: &Vector3<T>,
+    eta_dot: &Vector3<T>,
+) -> Matrix3<T> {
+    let (dp, dt) = euler_rate_partials(eta);
+    dp * eta_dot.x + dt * eta_dot.y
+}
+
+/// M(η) = Wᵀ J W for the body inertia tensor `j` \[kg·m²\].
+#[must_use]
+pub fn inertia_matrix<T: RealField + Copy>(eta: &Vector3<T>, j: &Matrix3<T>) -> Matrix3<T> {
+    let w = euler_rate_matrix(eta);
+    w.transpose() * j * w
+}
+
+/// ∂M/∂η_k for k = φ, θ, ψ.
+fn inertia_partials<T: RealField + Copy>(eta: &Vector3<T>, j: &Matrix3<T>) -> [Matrix3<T>; 3] {
+    let w = euler_rate_matrix(eta);
+    let (dp, dt) = euler_rate_partials(eta);
+    let sym = |d: Matrix3<T>| {
+        let a = d.transpose() * j * w;
+        a + a.transpose()
+    };
+    [sym(dp), sym(dt), Matrix3::zeros()]
+}
+
+/// Ṁ(η, η̇) = Σ_k ∂M/∂η_k η̇_k.
+#[must_use]
+pub fn inertia_matrix_derivative<T: RealField + Copy>(
+    eta: &Vector3<T>,
+    eta_dot: &Vector3<T>,
+    j: &Matrix3<T>,
+) -> Matrix3<T> {
+    let [d0, d1, _] = inertia_partials(eta, j);
+    d0 * eta_dot.x + d1 * eta_dot.y
+}
+
+/// C(η, η̇) from the Christoffel symbols of M:
+/// C_ij = Σ_k ½ (∂M_ij/∂η_k + ∂M_ik/∂η_j − ∂M_jk/∂η_i) η̇_k, i.e. C = ½ (Ṁ + G − Gᵀ) with
+/// G = \[∂M/∂φ η̇, ∂M/∂θ η̇, ∂M/∂ψ η̇\] (columns). Hence Ṁ − 2C = Gᵀ − G is skew-symmetric, and
+/// C η̇ = Wᵀ (J Ẇ η̇ + ω × J ω) with ω = W η̇.
+#[must_use]
+pub fn coriolis_matrix<T: RealField + Copy>(
+    eta: &Vector3<T>,
+    eta_dot: &Vector3<T>,
+    j: &Matrix3<T>,
+) -> Matrix3<T> {
+    let [d0, d1, d2] = inertia_partials(eta, j);
+    let m_dot = d0 * eta_dot.x + d1 * eta_dot.y + d2 * eta_dot.z;
+    let g = Matrix3::from_columns(&[d0 * eta_dot, d1 * eta_dot, d2 * eta_dot]);
+    (m_dot + g - g.transpose()) * convert::<f64, T>(0.5)
+}
+
+/// The generalised torque conjugate to η for a body torque τ_body \[N·m\]: τ = W(η)ᵀ τ_body.
+#[must_use]
+pub fn generalized_torque<T: RealField + Copy>(
+    eta: &Vector3<T>,
+    tau_body: &Vector3<T>,
+) -> Vector3<T> {
+    euler_rate_matrix(eta).transpose() * tau_body
+}
+
+/// Euler angles and their rates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerState<T: RealField + Copy> {
+    /// η = \[φ, θ, ψ\] \[rad\].
+    pub angles: Vector3<T>,
+    /// η̇ \[rad/s\].
+    pub rates: Vector3<T>,
+}
+
+/// The torque driving an [`EulerModel`] step, held constant over the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EulerTorque<T: RealField + Copy> {
+    /// A generalised torque τ (the paper's right-hand side).
+    Generalized(Vector3<T>),
+    /// A body-axes torque τ_body \[N·m\]; τ = W(η)ᵀ τ_body is re-evaluated at every stage (this is
+    /// what matches the quaternion model with a constant body torque).
+    Body(Vector3<T>),
+}
+
+/// Integrator for M(η) η̈ + C(η, η̇) η̇ = τ (classic RK4), the cross-check of the quaternion model's
+/// attitude and the attitude controller's nominal model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerModel<T: RealField + Copy> {
+    inertia: Matrix3<T>,
+}
+
+impl<T: RealField + Copy> EulerModel<T> {
+    /// A model with body inertia tensor `inertia` \[kg·m²\] (symmetric positive definite).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] (`"inertia"`: not symmetric or not positive
+    /// definite).
+    pub fn new(inertia: Matrix3<f64>) -> Result<Self, Error> {
+        if !inertia.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("inertia"));
+        }
+        if (inertia - inertia.transpose()).amax() > 1e-12 * inertia.amax() {
+            return Err(Error::OutOfRange("inertia"));
+        }
+        if inertia.cholesky().is_none() {
+            return Err(Error::OutOfRange("inertia"));
+        }
+        Ok(Self {
+            inertia: inertia.map(convert::<f64, T>),
+        })
+    }
+
+    /// A model with the diagonal inertia of `params`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn from_params(params: &crate::QuadParams) -> Result<Self, Error> {
+        let [a, b, c] = params.inertia;
+        Self::new(Matrix3::from_diagonal(&Vector3::new(a, b, c)))
+    }
+
+    /// The inertia tensor J.
+    #[must_use]
+    pub fn inertia(&self) -> &Matrix3<T> {
+        &self.inertia
+    }
+
+    /// η̈ = M⁻¹ (τ − C η̇).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] when M(η) is not positive definite (θ at or numerically near ±90°) or
+    /// a value is non-finite.
+    pub fn acceleration(
+        &self,
+        state: &EulerState<T>,
+        tau: &Vector3<T>,
+    ) -> Result<Vector3<T>, Error> {
+        let m = inertia_matrix(&state.angles, &self.inertia);
+        let c = coriolis_matrix(&state.angles, &state.rates, &self.inertia);
+        let rhs = tau - c * state.rates;
+        let acc = m.cholesky().ok_or(Error::Singular("M(eta)"))?.solve(&rhs);
+        if acc.iter().all(|x| x.is_finite()) {
+            Ok(acc)
+        } else {
+            Err(Error::Singular("M(eta)"))
+        }
+    }
+
+    fn deriv(&self, s: &EulerState<T>, torque: &EulerTorque<T>) -> Result<EulerState<T>, Error> {
+        let tau = match torque {
+            EulerTorque::Generalized(t) => *t,
+            EulerTorque::Body(tb) => generalized_torque(&s.angles, tb),
+        };
+        Ok(EulerState {
+            angles: s.rates,
+            rates: self.acceleration(s, &tau)?,
+        })
+    }
+
+    /// One RK4 step of length `dt` \[s\].
+    ///
+    /// # Errors
+    /// [`Error::Singular`] near θ = ±90° (the state is not advanced), [`Error::NonPositive`] /
+    /// [`Error::NonFinite`] (`"dt"`) for a bad step.
+    pub fn step(
+        &self,
+        state: &EulerState<T>,
+        torque: &EulerTorque<T>,
+        dt: T,
+    ) -> Result<EulerState<T>, Error> {
+        if !dt.is_finite() {
+            return Err(Error::NonFinite("dt"));
+        }
+        if dt <= T::zero() {
+            return Err(Error::NonPositive("dt"));
+        }
+        let half = convert::<f64, T>(0.5);
+        let add = |s: &EulerState<T>, h: T, k: &EulerState<T>| EulerState {
+            angles: s.angles + k.angles * h,
+            rates: s.rates + k.rates * h,
+        };
+        let k1 = self.deriv(state, torque)?;
+        let k2 = self.deriv(&add(state, dt * half, &k1), torque)?;
+        let k3 = self.deriv(&add(state, dt * half, &k2), torque)?;
+        let k4 = self.deriv(&add(state, dt, &k3), torque)?;
+        let h6 = dt / convert::<f64, T>(6.0);
+        let two = convert::<f64, T>(2.0);
+        Ok(EulerState {
+            angles: state.angles + (k1.angles + k2.angles * two + k3.angles * two + k4.angles) * h6,
+            rates: state.rates + (k1.rates + k2.rates * two + k3.rates * two + k4.rates) * h6,
+        })
+    }
+
+    /// Euler state of a quaternion-model attitude and body rate (η̇ = W⁻¹ ω).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] at θ = ±90°.
+    pub fn state_from_body(
+        q: &UnitQuaternion<T>,
+        body_rate: &Vector3<T>,
+    ) -> Result<EulerState<T>, Error> {
+        let angles = quaternion_to_euler(q);
+        let w = euler_rate_matrix(&angles);
+        let rates = w.lu().solve(body_rate).ok_or(Error::Singular("W(eta)"))?;
+        if rates.iter().all(|x| x.is_finite()) {
+            Ok(EulerState { angles, rates })
+        } else {
+            Err(Error::Singular("W(eta)"))
+        }
+    }
+}

@@ -1,0 +1,148 @@
+//! A `no_std` 6-DoF plant for an X-layout quadrotor: the paper's 2.7 kg perching drone as a
+//! quaternion rigid body with rotor lag, thrust and yaw moments, parasitic and rotor drag, wind
+//! fields, an external wrench and electrical power; plus the paper's Euler-angle model and an X
+//! mixer with prioritised saturation.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quad_dynamics::{QuadParams, Quadrotor, Calm};
+//!
+//! let quad = Quadrotor::<f64>::new(QuadParams::paper_drone())?;
+//! let mut state = quad.hover_state(Vector3::new(0.0, 0.0, 1.5), 0.0);
+//! let inputs = quad.hover_inputs(); // all rotors at √(m g / 4 k_T) ≈ 1066.7 rad/s
+//! let (dt, mut t, mut energy) = (1e-3, 0.0, 0.0);
+//! for _ in 0..1000 {
+//!     let (next, report) = quad.step(&state, &inputs, &Calm, t, dt);
+//!     assert!(report.is_clean());
+//!     energy += report.energy;
+//!     state = next;
+//!     t += dt;
+//! }
+//! // Hover is an equilibrium: one second later the drone is where it was, having drawn ≈ 500 J.
+//! assert!((state.position - Vector3::new(0.0, 0.0, 1.5)).norm() < 1e-9);
+//! assert!((energy - 500.0).abs() < 25.0);
+//! # Ok::<(), quad_dynamics::Error>(())
+//! ```
+//!
+//! **Model, frames, units, signs.** SI units throughout (m, s, kg, N, N·m, rad, W, J). The world
+//! frame has z **up**, gravity is −g e₃. The body frame has x forward, y left, z up along the
+//! thrust (FLU). The attitude `q` is a unit quaternion rotating body vectors into the world frame
+//! (v_w = q v_b, R = R_z(ψ) R_y(θ) R_x(φ) for ZYX angles); the body rate ω is in body axes, so
+//! q̇ = ½ q ⊗ (0, ω). Positive roll raises the left side; positive pitch (about y = left)
+//! lowers the nose; positive yaw turns the nose left (counter-clockwise seen from above). The
+//! truth model is
+//! ṗ = v, m v̇ = R (T e₃ + F_drag + F_ext,b) − m g e₃, J ω̇ = τ_rotors + τ_ext − ω × J ω,
+//! ω̇_i = (ω_cmd,i − ω_i)/τ_up|down, with rotor thrust k_T ω_i², yaw reaction ∓k_Q ω_i² (rotors 0
+//! and 1 spin counter-clockwise, 2 and 3 clockwise; numbering in [`mixer`]), parasitic drag
+//! −c ∘ |v_a| ∘ v_a and rotor drag −k_rd (Σ ω_i) v_a,⊥ on the body-axes airspeed
+//! v_a = Rᵀ (v − v_wind) (wind acts only through it), and an external [`Wrench`] whose force acts at
+//! a body point. [`Quadrotor::step`] holds the inputs over `dt`, splits it into equal RK4 sub-steps
+//! no longer than [`QuadParams::max_step`], renormalises the quaternion and clamps rotor speeds.
+//! Bad inputs are clamped or dropped and reported in a [`StepReport`], never integrated.
+//! The [`euler`] module has the paper's M(η) = WᵀJW, C(η, η̇) and an integrator for
+//! M η̈ + C η̇ = τ with τ = Wᵀ τ_body. Electrical power per motor is k_Q ω³/η + P_idle.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+pub mod euler;
+pub mod mixer;
+mod model;
+mod params;
+pub mod wind;
+
+pub use euler::{EulerModel, EulerState, EulerTorque, euler_to_quaternion, quaternion_to_euler};
+pub use mixer::{Allocation, Clipping, Mixer, Priority, ThrustTorque};
+pub use model::{Frame, Inputs, MAX_SUBSTEPS, Quadrotor, RigidBodyState, StepReport, Wrench};
+pub use params::QuadParams;
+pub use wind::{Calm, FanJet, GustWindow, SplitMix64, TimeGated, Turbulence, WindField};
+
+/// Errors of this crate; each names the offending field or argument.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Error {
+    /// The value must be positive.
+    NonPositive(&'static str),
+    /// The value must not be negative.
+    Negative(&'static str),
+    /// The value must be finite.
+    NonFinite(&'static str),
+    /// The value is outside its admissible range.
+    OutOfRange(&'static str),
+    /// A lower limit is not below its upper limit (names the lower one).
+    WrongOrder(&'static str),
+    /// A matrix could not be inverted (e.g. M(η) at θ = ±90°).
+    Singular(&'static str),
+}
+
+impl core::fmt::Display for Error {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::NonPositive(n) => write!(f, "`{n}` must be positive"),
+            Self::Negative(n) => write!(f, "`{n}` must not be negative"),
+            Self::NonFinite(n) => write!(f, "`{n}` must be finite"),
+            Self::OutOfRange(n) => write!(f, "`{n}` is out of range"),
+            Self::WrongOrder(n) => write!(f, "`{n}` must be below its upper limit"),
+            Self::Singular(n) => write!(f, "`{n}` is singular"),
+        }
+    }
+}
+
+impl core::error::Error for Error {}
+
+/// Instantiates the generic code for f32 and f64 so that the `no_std` target builds check both.
+#[allow(dead_code)]
+fn _instantiate() {
+    fn one<T: nalgebra::RealField + Copy>() {
+        let p = QuadParams::paper_drone();
+        if let Ok(q) = Quadrotor::<T>::new(p) {
+            let s = q.hover_state(nalgebra::Vector3::zeros(), T::zero());
+            let wind = (
+                Calm,
+                TimeGated {
+                    inner: nalgebra::Vector3::<T>::zeros(),
+                    window: GustWindow::paper_fan(),
+                },
+            );
+            let _ = q.step(
+                &s,
+                &q.hover_inputs(),
+                &wind,
+                T::zero(),
+                nalgebra::convert(1e-3),
+            );
+            let _ = q
+                .mixer()
+                .allocate(&ThrustTorque::new(T::one(), nalgebra::Vector3::zeros()));
+        }
+        if let Ok(mut t) = Turbulence::<T>::new(
+            nalgebra::Vector3::zeros(),
+            nalgebra::Vector3::repeat(1.0),
+            1.0,
+            1e-3,
+            7,
+        ) {
+            t.advance();
+        }
+        if let Ok(m) = EulerModel::<T>::from_params(&p) {
+            let st = EulerState {
+                angles: nalgebra::Vector3::zeros(),
+                rates: nalgebra::Vector3::zeros(),
+            };
+            let _ = m.step(
+                &st,
+                &EulerTorque::Body(nalgebra::Vector3::zeros()),
+                nalgebra::convert(1e-3),
+            );
+        }
+        let _ = FanJet::<T>::new(
+            nalgebra::Vector3::zeros(),
+            nalgebra::Vector3::x(),
+            nalgebra::convert(10.0),
+            nalgebra::convert(3.0),
+        );
+    }
+    one::<f32>();
+    one::<f64>();
+}

@@ -1,0 +1,657 @@
+//! The quaternion truth model: state, inputs, external wrench and the RK4 step.
+
+use nalgebra::{Quaternion, RealField, SVector, UnitQuaternion, Vector3, Vector4, convert};
+
+use crate::Error;
+use crate::mixer::Mixer;
+use crate::params::QuadParams;
+use crate::wind::WindField;
+
+/// Rigid-body and rotor state of the truth model.
+///
+/// Frames: world z up (gravity is −g e₃), body x forward, y left, z up (along the thrust).
+/// `attitude` rotates body vectors into the world frame (v_world = q · v_body).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBodyState<T: RealField + Copy> {
+    /// Centre-of-mass position in the world frame \[m\].
+    pub position: Vector3<T>,
+    /// Centre-of-mass velocity in the world frame (ground speed) \[m/s\].
+    pub velocity: Vector3<T>,
+    /// Attitude, body → world.
+    pub attitude: UnitQuaternion<T>,
+    /// Angular velocity of the body relative to the world, in body axes \[rad/s\].
+    pub body_rate: Vector3<T>,
+    /// Rotor speeds, numbered as in [`Mixer`] \[rad/s\], within the rotor speed limits.
+    pub rotor_speed: SVector<T, 4>,
+}
+
+impl<T: RealField + Copy> RigidBodyState<T> {
+    /// At rest at `position`, level, rotors stopped.
+    #[must_use]
+    pub fn at_rest(position: Vector3<T>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            body_rate: Vector3::zeros(),
+            rotor_speed: SVector::zeros(),
+        }
+    }
+
+    /// `true` when every component is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        finite3(&self.position)
+            && finite3(&self.velocity)
+            && self.attitude.coords.iter().all(|x| x.is_finite())
+            && finite3(&self.body_rate)
+            && self.rotor_speed.iter().all(|x| x.is_finite())
+    }
+}
+
+/// The frame in which a [`Wrench`]'s force and torque are expressed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Frame {
+    /// World axes (z up): a world-fixed direction, e.g. a perch reaction or a tether.
+    #[default]
+    World,
+    /// Body axes: rotates with the airframe.
+    Body,
+}
+
+/// An external force and couple acting on the airframe (the paper's d_f, d_τ; the perch contact).
+///
+/// The force acts at `point`, given in **body** axes relative to the centre of mass, so the body
+/// torque it adds is `point × F_body`; `torque` is a pure couple added on top. Both `force` and
+/// `torque` are expressed in `frame`. Held constant over a [`Quadrotor::step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wrench<T: RealField + Copy> {
+    /// Force \[N\], in `frame`.
+    pub force: Vector3<T>,
+    /// Pure couple \[N·m\], in `frame`.
+    pub torque: Vector3<T>,
+    /// Frame of `force` and `torque`.
+    pub frame: Frame,
+    /// Application point of `force`, body axes, relative to the centre of mass \[m\].
+    pub point: Vector3<T>,
+}
+
+impl<T: RealField + Copy> Wrench<T> {
+    /// No external load.
+    #[must_use]
+    pub fn zero() -> Self {
+        Self::world(Vector3::zeros(), Vector3::zeros())
+    }
+
+    /// Force and couple in world axes, force at the centre of mass.
+    #[must_use]
+    pub fn world(force: Vector3<T>, torque: Vector3<T>) -> Self {
+        Self {
+            force,
+            torque,
+            frame: Frame::World,
+            point: Vector3::zeros(),
+        }
+    }
+
+    /// Force and couple in body axes, force at the centre of mass.
+    #[must_use]
+    pub fn body(force: Vector3<T>, torque: Vector3<T>) -> Self {
+        Self {
+            force,
+            torque,
+            frame: Frame::Body,
+            point: Vector3::zeros(),
+        }
+    }
+
+    /// The same wrench with its force applied at `point` (body axes, from the centre of mass) \[m\].
+    #[must_use]
+    pub fn at_point(mut self, point: Vector3<T>) -> Self {
+        self.point = point;
+        self
+    }
+}
+
+impl<T: RealField + Copy> Default for Wrench<T> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+/// What the vehicle is given for one step: the rotor speed commands (what an ESC is asked for) and
+/// an external wrench. Both are held constant (zero-order hold) over the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs<T: RealField + Copy> {
+    /// Commanded rotor speeds \[rad/s\]; clamped to the speed limits, a non-finite entry stops
+    /// that motor (command = minimum speed). Both are reported in [`StepReport`].
+    pub rotor_command: SVector<T, 4>,
+    /// External wrench; dropped (and reported) when non-finite or above the configured limits.
+    pub external: Wrench<T>,
+}
+
+impl<T: RealField + Copy> Inputs<T> {
+    /// Rotor commands with no external wrench.
+    #[must_use]
+    pub fn rotors(rotor_command: SVector<T, 4>) -> Self {
+        Self {
+            rotor_command,
+            external: Wrench::zero(),
+        }
+    }
+}
+
+/// What happened during one [`Quadrotor::step`]: the energy drawn and every input that was
+/// clamped or rejected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport<T: RealField + Copy> {
+    /// Electrical energy drawn by the four motors over the step \[J\] (∫ Σ P_i dt, integrated by
+    /// the same RK4 as the state).
+    pub energy: T,
+    /// Number of equal RK4 sub-steps taken (0 when `dt` was rejected).
+    pub substeps: u32,
+    /// Rotor commands that were non-finite (replaced by the minimum speed: motor stopped).
+    pub command_nonfinite: [bool; 4],
+    /// Finite rotor commands outside \[min, max\] speed that were clamped.
+    pub command_clamped: [bool; 4],
+    /// The external wrench was non-finite or above the limits and was ignored.
+    pub wrench_rejected: bool,
+    /// The wind field returned a non-finite velocity at some stage; zero wind was used there.
+    pub wind_rejected: bool,
+    /// `dt` or `t` was non-finite, `dt` was not positive, or `dt` needed more than
+    /// [`MAX_SUBSTEPS`] sub-steps: the state was returned unchanged.
+    pub dt_rejected: bool,
+    /// The integration produced a non-finite state (e.g. from an absurd initial state); the input
+    /// state was returned unchanged.
+    pub state_rejected: bool,
+}
+
+impl<T: RealField + Copy> StepReport<T> {
+    fn new() -> Self {
+        Self {
+            energy: T::zero(),
+            substeps: 0,
+            command_nonfinite: [false; 4],
+            command_clamped: [false; 4],
+            wrench_rejected: false,
+            wind_rejected: false,
+            dt_rejected: false,
+            state_rejected: false,
+        }
+    }
+
+    /// `true` when nothing was clamped or rejected.
+    #[must_use]
+    pub fn is_clean(&self) -> bool {
+        !(self.command_nonfinite.iter().any(|&b| b)
+            || self.command_clamped.iter().any(|&b| b)
+            || self.wrench_rejected
+            || self.wind_rejected
+            || self.dt_rejected
+            || self.state_rejected)
+    }
+}
+
+/// Upper bound on the sub-steps of one [`Quadrotor::step`]; a longer `dt` is rejected.
+pub const MAX_SUBSTEPS: u32 = 100_000;
+
+/// The quaternion truth model of an X-layout quadrotor (see the crate docs for the equations).
+///
+/// Built once from validated [`QuadParams`]; every coefficient is converted to `T` at
+/// construction, so [`step`](Self::step) is allocation-free, infallible and panic-free.
+#[derive(Debug, Clone, Copy)]
+pub struct Quadrotor<T: RealField + Copy> {
+    params: QuadParams,
+    mixer: Mixer<T>,
+    mass: T,
+    inv_mass: T,
+    gravity: T,
+    inertia: Vector3<T>,
+    inv_inertia: Vector3<T>,
+    k_t: T,
+    k_q: T,
+    speed_min: T,
+    speed_max: T,
+    inv_tau_up: T,
+    inv_tau_down: T,
+    parasitic: Vector3<T>,
+    rotor_drag: T,
+    inv_efficiency: T,
+    idle_power: T,
+    max_step: T,
+    max_force: T,
+    max_torque: T,
+    hover: T,
+}
+
+/// Validated external load, split by where each part enters.
+#[derive(Clone, Copy)]
+struct Load<T: RealField + Copy> {
+    force_world: Vector3<T>,
+    force_body: Vector3<T>,
+    /// Couple in world axes (rotated per stage).
+    torque_world: Vector3<T>,
+    /// Couple in body axes.
+    torque_body: Vector3<T>,
+    point: Vector3<T>,
+}
+
+/// Integration vector: p, v, q (coords i, j, k, w), ω, rotor speeds, energy.
+#[derive(Clone, Copy)]
+struct X<T: RealField + Copy> {
+    p: Vector3<T>,
+    v: Vector3<T>,
+    q: Vector4<T>,
+    w: Vector3<T>,
+    r: SVector<T, 4>,
+    e: T,
+}
+
+impl<T: RealField + Copy> X<T> {
+    fn axpy(&self, h: T, k: &Self) -> Self {
+        Self {
+            p: self.p + k.p * h,
+            v: self.v + k.v * h,
+            q: self.q + k.q * h,
+            w: self.w + k.w * h,
+            r: self.r + k.r * h,
+            e: self.e + k.e * h,
+        }
+    }
+}
+
+impl<T: RealField + Copy> Quadrotor<T> {
+    /// Builds the model.
+    ///
+    /// # Errors
+    /// Whatever [`QuadParams::validate`] reports.
+    pub fn new(params: QuadParams) -> Result<Self, Error> {
+        params.validate()?;
+        let mixer = Mixer::new(&params)?;
+        let c = convert::<f64, T>;
+        let [ix, iy, iz] = params.inertia;
+        let [dx, dy, dz] = params.parasitic_drag;
+        Ok(Self {
+            params,
+            mixer,
+            mass: c(params.mass),
+            inv_mass: c(1.0 / params.mass),
+            gravity: c(params.gravity),
+            inertia: Vector3::new(c(ix), c(iy), c(iz)),
+            inv_inertia: Vector3::new(c(1.0 / ix), c(1.0 / iy), c(1.0 / iz)),
+            k_t: c(params.thrust_coefficient),
+            k_q: c(params.torque_coefficient),
+            speed_min: c(params.rotor_speed_min),
+            speed_max: c(params.rotor_speed_max),
+            inv_tau_up: c(1.0 / params.motor_time_constant_up),
+            inv_tau_down: c(1.0 / params.motor_time_constant_down),
+            parasitic: Vector3::new(c(dx), c(dy), c(dz)),
+            rotor_drag: c(params.rotor_drag),
+            inv_efficiency: c(1.0 / params.motor_efficiency),
+            idle_power: c(params.idle_power),
+            max_step: c(params.max_step),
+            max_force: c(params.max_external_force),
+            max_torque: c(params.max_external_torque),
+            hover: c(params.hover_rotor_speed()),
+        })
+    }
+
+    /// The parameters the model was built from.
+    #[must_use]
+    pub fn params(&self) -> &QuadParams {
+        &self.params
+    }
+
+    /// The mixer with this airframe's geometry, coefficients and speed limits.
+    #[must_use]
+    pub fn mixer(&self) -> &Mixer<T> {
+        &self.mixer
+    }
+
+    /// Mass \[kg\].
+    #[must_use]
+    pub fn mass(&self) -> T {
+        self.mass
+    }
+
+    /// Gravitational acceleration \[m/s²\].
+    #[must_use]
+    pub fn gravity(&self) -> T {
+        self.gravity
+    }
+
+    /// Principal inertia diagonal \[kg·m²\].
+    #[must_use]
+    pub fn inertia(&self) -> Vector3<T> {
+        self.inertia
+    }
+
+    /// Rotor speed at which 4 k_T ω² = m g \[rad/s\]: with all four rotors at this speed, level, at
+    /// zero airspeed and rest, the state is an equilibrium.
+    #[must_use]
+    pub fn hover_rotor_speed(&self) -> T {
+        self.hover
+    }
+
+    /// Hovering at `position` with heading `yaw` \[rad\] (about world z), rotors at hover speed.
+    #[must_use]
+    pub fn hover_state(&self, position: Vector3<T>, yaw: T) -> RigidBodyState<T> {
+        RigidBodyState {
+            position,
+            velocity: Vector3::zeros(),
+            attitude: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
+            body_rate: Vector3::zeros(),
+            rotor_speed: SVector::repeat(self.hover),
+        }
+    }
+
+    /// The inputs that keep [`hover_state`](Self::hover_state) in equilibrium.
+    #[must_use]
+    pub fn hover_inputs(&self) -> Inputs<T> {
+        Inputs::rotors(SVector::repeat(self.hover))
+    }
+
+    /// Electrical power drawn by each motor at the given rotor speeds \[W\]:
+    /// P_i = k_Q |ω_i|³ / η + P_idle (shaft power of the rotor's drag torque over the motor + ESC
+    /// efficiency, plus the idle draw). Paper drone at hover: ≈ 93 W shaft, ≈ 125 W electrical per
+    /// motor, ≈ 500 W in all (≈ 34 A from 14.8 V, ≈ 14 min from 8 Ah).
+    #[must_use]
+    pub fn electrical_power(&self, rotor_speed: &SVector<T, 4>) -> SVector<T, 4> {
+        rotor_speed.map(|w| {
+            let a = w.abs();
+            self.k_q * a * a * a * self.inv_efficiency + self.idle_power
+        })
+    }
+
+    /// Total electrical power at the given rotor speeds \[W\] (sum of
+    /// [`electrical_power`](Self::electrical_power)).
+    #[must_use]
+    pub fn total_power(&self, rotor_speed: &SVector<T, 4>) -> T {
+        self.electrical_power(rotor_speed).sum()
+    }
+
+    /// Instantaneous accelerations for `state` with the given external wrench and a uniform wind
+    /// velocity (world) \[m/s\]: (linear acceleration of the centre of mass, world \[m/s²\]; angular
+    /// acceleration, body \[rad/s²\]). The external wrench is used as given (not validated). An
+    /// accelerometer reads `attitude⁻¹ · (a + g e₃)`.
+    #[must_use]
+    pub fn accelerations(
+        &self,
+        state: &RigidBodyState<T>,
+        external: &Wrench<T>,
+        wind_velocity: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let load = split_load(external);
+        let x = to_x(state);
+        let d = self.derivative(&x, &state.rotor_speed, &load, wind_velocity);
+        (d.v, d.w)
+    }
+
+    /// Advances `state` by `dt` \[s\] from time `t` \[s\] with the inputs held constant.
+    ///
+    /// The interval is split into the fewest equal sub-steps no longer than `max_step`, each a
+    /// classic RK4 step of the full state (rigid body, rotor lag, energy); the wind field is
+    /// evaluated at every RK4 stage's position and time; the quaternion is renormalised after each
+    /// sub-step and rotor speeds are kept within their limits. Bad inputs are clamped or dropped as
+    /// documented on [`Inputs`] and [`StepReport`]; the returned state is always finite when the
+    /// input state is.
+    pub fn step<W: WindField<T> + ?Sized>(
+        &self,
+        state: &RigidBodyState<T>,
+        inputs: &Inputs<T>,
+        wind: &W,
+        t: T,
+        dt: T,
+    ) -> (RigidBodyState<T>, StepReport<T>) {
+        let mut report = StepReport::new();
+        let cmd = self.sanitize_command(&inputs.rotor_command, &mut report);
+        let load = match self.validate_wrench(&inputs.external) {
+            Some(l) => l,
+            None => {
+                report.wrench_rejected = true;
+                split_load(&Wrench::zero())
+            }
+        };
+        if !(dt.is_finite() && t.is_finite()) || dt <= T::zero() {
+            report.dt_rejected = true;
+            return (*state, report);
+        }
+        let Some(n) = self.substeps(dt) else {
+            report.dt_rejected = true;
+            return (*state, report);
+        };
+        let h = dt / convert::<f64, T>(f64::from(n));
+        let half = convert::<f64, T>(0.5);
+        let sixth = convert::<f64, T>(1.0 / 6.0);
+        let two = convert::<f64, T>(2.0);
+        let mut x = to_x(state);
+        let mut time = t;
+        for _ in 0..n {
+            let (k1, ok1) = self.stage(&x, &cmd, &load, wind, time);
+            let x2 = x.axpy(h * half, &k1);
+            let (k2, ok2) = self.stage(&x2, &cmd, &load, wind, time + h * half);
+            let x3 = x.axpy(h * half, &k2);
+            let (k3, ok3) = self.stage(&x3, &cmd, &load, wind, time + h * half);
+            let x4 = x.axpy(h, &k3);
+            let (k4, ok4) = self.stage(&x4, &cmd, &load, wind, time + h);
+            if !(ok1 && ok2 && ok3 && ok4) {
+                report.wind_rejected = true;
+            }
+            let hs = h * sixth;
+            x = x
+                .axpy(hs, &k1)
+                .axpy(hs * two, &k2)
+                .axpy(hs * two, &k3)
+                .axpy(hs, &k4);
+            // Renormalise (a unit quaternion cannot come back zero from a finite step of size
+            // h·|ω| ≪ 1; the finiteness check below catches the rest).
+            let norm = x.q.norm();
+            if norm > T::zero() {
+                x.q /= norm;
+            }
+            x.r = x.r.map(|w| clamp(w, self.speed_min, self.speed_max));
+            time += h;
+        }
+        let next = RigidBodyState {
+            position: x.p,
+            velocity: x.v,
+            attitude: UnitQuaternion::new_unchecked(Quaternion::from(x.q)),
+            body_rate: x.w,
+            rotor_speed: x.r,
+        };
+        report.substeps = n;
+        if next.is_finite() && x.e.is_finite() {
+            report.energy = x.e;
+            (next, report)
+        } else {
+            report.state_rejected = true;
+            (*state, report)
+        }
+    }
+
+    fn substeps(&self, dt: T) -> Option<u32> {
+        // Fewest n with dt / n ≤ max_step (with a relative slack of 1e-9 so that dt = k·max_step
+        // does not take an extra sub-step through rounding).
+        let limit = self.max_step * convert::<f64, T>(1.0 + 1e-9);
+        let mut n: u32 = 1;
+        let mut lo: u32 = 0;
+        // Exponential search, then bisection: O(log n) comparisons.
+        while dt > limit * convert::<f64, T>(f64::from(n)) {
+            if n >= MAX_SUBSTEPS {
+                return None;
+            }
+            lo = n;
+            n = n.saturating_mul(2).min(MAX_SUBSTEPS);
+        }
+        let mut hi = n;
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if dt > limit * convert::<f64, T>(f64::from(mid)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(hi)
+    }
+
+    fn sanitize_command(
+        &self,
+        command: &SVector<T, 4>,
+        report: &mut StepReport<T>,
+    ) -> SVector<T, 4> {
+        let mut out = SVector::<T, 4>::repeat(self.speed_min);
+        for (i, (o, &c)) in out.iter_mut().zip(command.iter()).enumerate() {
+            if !c.is_finite() {
+                if let Some(flag) = report.command_nonfinite.get_mut(i) {
+                    *flag = true;
+                }
+            } else {
+                let cl = clamp(c, self.speed_min, self.speed_max);
+                if cl != c
+                    && let Some(flag) = report.command_clamped.get_mut(i)
+                {
+                    *flag = true;
+                }
+                *o = cl;
+            }
+        }
+        out
+    }
+
+    fn validate_wrench(&self, w: &Wrench<T>) -> Option<Load<T>> {
+        if !(finite3(&w.force) && finite3(&w.torque) && finite3(&w.point)) {
+            return None;
+        }
+        // Compare squared norms (no overflow for the limits' range in f32: 1e4² = 1e8).
+        let f2 = w.force.norm_squared();
+        let t2 = w.torque.norm_squared();
+        let lever = w.point.norm();
+        let mf = self.max_force;
+        let mt = self.max_torque;
+        if !(f2.is_finite() && t2.is_finite()) || f2 > mf * mf || t2 > mt * mt {
+            return None;
+        }
+        let moment = lever * f2.sqrt();
+        if !moment.is_finite() || moment > mt {
+            return None;
+        }
+        Some(split_load(w))
+    }
+
+    fn stage<W: WindField<T> + ?Sized>(
+        &self,
+        x: &X<T>,
+        cmd: &SVector<T, 4>,
+        load: &Load<T>,
+        wind: &W,
+        t: T,
+    ) -> (X<T>, bool) {
+        let wv = wind.velocity(&x.p, t);
+        let ok = finite3(&wv);
+        let wv = if ok { wv } else { Vector3::zeros() };
+        (self.derivative(x, cmd, load, &wv), ok)
+    }
+
+    fn derivative(
+        &self,
+        x: &X<T>,
+        cmd: &SVector<T, 4>,
+        load: &Load<T>,
+        wind_velocity: &Vector3<T>,
+    ) -> X<T> {
+        let q = UnitQuaternion::new_normalize(Quaternion::from(x.q));
+        let rot = q.to_rotation_matrix();
+        let rm = rot.matrix();
+        let rt = rm.transpose();
+        // Airspeed in body axes.
+        let va = rt * (x.v - wind_velocity);
+        let speed_sq = x.r.component_mul(&x.r);
+        let sum_speed = x.r.abs().sum();
+        let thrust = self.k_t * speed_sq.sum();
+        let rotor_drag = self.rotor_drag * sum_speed;
+        let drag = Vector3::new(
+            -(self.parasitic.x * va.x.abs() + rotor_drag) * va.x,
+            -(self.parasitic.y * va.y.abs() + rotor_drag) * va.y,
+            -self.parasitic.z * va.z.abs() * va.z,
+        );
+        let ext_body = load.force_body + rt * load.force_world;
+        let f_body = Vector3::new(T::zero(), T::zero(), thrust) + drag + ext_body;
+        // The world part of the external force is carried in body axes (R Rᵀ F = F).
+        let acc = rm * f_body * self.inv_mass - Vector3::new(T::zero(), T::zero(), self.gravity);
+        // Body torque: rotors + external couple + lever arm of the external force.
+        let rotor_torque = self.mixer.torque_from_squares(&speed_sq);
+        let tau =
+            rotor_torque + load.torque_body + rt * load.torque_world + load.point.cross(&ext_body);
+        let w = x.w;
+        let jw = self.inertia.component_mul(&w);
+        let wdot = (tau - w.cross(&jw)).component_mul(&self.inv_inertia);
+        // q̇ = ½ q ⊗ (0, ω).
+        let qdot =
+            (Quaternion::from(x.q) * Quaternion::from_imag(w)).coords * convert::<f64, T>(0.5);
+        // Rotor lag: spin-up and spin-down time constants.
+        let mut rdot = SVector::<T, 4>::zeros();
+        for ((d, &wi), &ci) in rdot.iter_mut().zip(x.r.iter()).zip(cmd.iter()) {
+            let err = ci - wi;
+            let k = if err > T::zero() {
+                self.inv_tau_up
+            } else {
+                self.inv_tau_down
+            };
+            *d = err * k;
+        }
+        let power = self.total_power(&x.r);
+        X {
+            p: x.v,
+            v: acc,
+            q: qdot,
+            w: wdot,
+            r: rdot,
+            e: power,
+        }
+    }
+}
+
+fn split_load<T: RealField + Copy>(w: &Wrench<T>) -> Load<T> {
+    match w.frame {
+        Frame::World => Load {
+            force_world: w.force,
+            force_body: Vector3::zeros(),
+            torque_world: w.torque,
+            torque_body: Vector3::zeros(),
+            point: w.point,
+        },
+        Frame::Body => Load {
+            force_world: Vector3::zeros(),
+            force_body: w.force,
+            torque_world: Vector3::zeros(),
+            torque_body: w.torque,
+            point: w.point,
+        },
+    }
+}
+
+fn to_x<T: RealField + Copy>(s: &RigidBodyState<T>) -> X<T> {
+    X {
+        p: s.position,
+        v: s.velocity,
+        q: s.attitude.coords,
+        w: s.body_rate,
+        r: s.rotor_speed,
+        e: T::zero(),
+    }
+}
+
+pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+pub(crate) fn clamp<T: RealField + Copy>(x: T, lo: T, hi: T) -> T {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
