@@ -1,0 +1,284 @@
+//! Grip capacity F(d): the pull-out force the closed strips hold on a perch of diameter d.
+
+use nalgebra::RealField;
+use num_traits::Float;
+
+use crate::error::{Error, finite, positive};
+use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
+
+/// A pull-out capacity model: the largest load \[N\] the fully pinched strips hold on a perch of
+/// diameter `diameter` \[m\].
+///
+/// Implementations return 0 for diameters they cannot grip (at or below the natural coil
+/// diameter, non-positive or NaN). The mechanism evaluates the model once per contact, so an
+/// implementation may use transcendental functions freely. Bench data can be dropped in by
+/// implementing this trait (an interpolating table, say).
+pub trait GripCapacity<T> {
+    /// Pull-out capacity \[N\] at perch diameter `diameter` \[m\].
+    fn capacity(&self, diameter: T) -> T;
+}
+
+/// The lower edge of the paper's operating range, 35 mm \[paper\].
+pub const PAPER_D_MIN: f64 = 0.035;
+/// The upper edge of the paper's operating range, 85 mm \[paper\].
+pub const PAPER_D_MAX: f64 = 0.085;
+
+fn conv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert::<f64, T>(x)
+}
+
+/// The "pinch × capstan" capacity (the default model) \[est\]:
+///
+/// F(d) = F_s · max(0, 1 − d₀/d) · (e^{β d₀/d} − 1).
+///
+/// The first factor is the pinch (a strip whose natural coil diameter d₀ is bent open to d presses
+/// on the perch in proportion to 1 − d₀/d); the second is the capstan gain of a wrap of angle
+/// θ₀ d₀/d at friction μ (β = μ θ₀). It is zero at d ≤ d₀, rises steeply, peaks and decays slowly:
+/// monomodal and skewed toward large diameters, as the paper's bench data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PinchCapstan<T> {
+    stall_force: T,
+    coil_diameter: T,
+    beta: T,
+}
+
+/// g(x) = (1 − x)(e^{βx} − 1), the shape of the pinch × capstan model at x = d₀/d.
+fn pinch_capstan_shape(x: f64, beta: f64) -> f64 {
+    (1.0 - x) * (Float::exp(beta * x) - 1.0)
+}
+
+/// Solves g(d₀/d_lo) = g(d₀/d_hi) for d₀ in (0, d_lo) by bisection (f64, construction time).
+fn solve_coil_diameter(beta: f64, d_lo: f64, d_hi: f64) -> f64 {
+    let mut lo = 0.0;
+    let mut hi = d_lo;
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let h = pinch_capstan_shape(mid / d_lo, beta) - pinch_capstan_shape(mid / d_hi, beta);
+        if h > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+impl<T: RealField + Copy> PinchCapstan<T> {
+    /// The model with explicit coefficients.
+    ///
+    /// `stall_force` F_s \[N\], `coil_diameter` d₀ \[m\], `beta` β = μθ₀ \[-\].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument.
+    pub fn new(stall_force: f64, coil_diameter: f64, beta: f64) -> Result<Self, Error> {
+        positive("stall_force", stall_force)?;
+        positive("coil_diameter", coil_diameter)?;
+        positive("beta", beta)?;
+        Ok(Self::from_f64(stall_force, coil_diameter, beta))
+    }
+
+    fn from_f64(stall_force: f64, coil_diameter: f64, beta: f64) -> Self {
+        Self {
+            stall_force: conv(stall_force),
+            coil_diameter: conv(coil_diameter),
+            beta: conv(beta),
+        }
+    }
+
+    /// Calibrates d₀ and F_s so that F(d_lo) = F(d_hi) = `weight` for the given β: d₀ solves
+    /// g(d₀/d_lo) = g(d₀/d_hi) with g(x) = (1 − x)(e^{βx} − 1) (bisection, in f64, once), then
+    /// F_s = weight / g(d₀/d_lo). Between the two diameters F > weight, outside F < weight.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`]/[`Error::NonPositive`] for a bad argument,
+    /// [`Error::OutOfRange`]`("d_hi")` unless d_lo < d_hi,
+    /// [`Error::NoSolution`] if the solved shape is degenerate.
+    pub fn calibrated(beta: f64, d_lo: f64, d_hi: f64, weight: f64) -> Result<Self, Error> {
+        positive("beta", beta)?;
+        positive("d_lo", d_lo)?;
+        positive("d_hi", d_hi)?;
+        positive("weight", weight)?;
+        if d_hi <= d_lo {
+            return Err(Error::OutOfRange("d_hi"));
+        }
+        let d0 = solve_coil_diameter(beta, d_lo, d_hi);
+        let g = pinch_capstan_shape(d0 / d_lo, beta);
+        if !(d0 > 0.0 && d0 < d_lo && g > 0.0) {
+            return Err(Error::NoSolution("pinch_capstan"));
+        }
+        let stall = finite("stall_force", weight / g)?;
+        Ok(Self::from_f64(stall, d0, beta))
+    }
+
+    /// The paper's mechanism: β = 0.8π, calibrated to F = m g = 2.7 kg · 9.81 m/s² = 26.49 N at
+    /// 35 and 85 mm \[paper\] range and mass, \[est\] shape. Gives d₀ ≈ 30.95 mm, F_s ≈ 27.82 N,
+    /// peak ≈ 40.3 N at ≈ 45.8 mm (the spec rounds d₀ to 31.0 mm and F_s to 27.8 N).
+    pub fn paper() -> Self {
+        let beta = 0.8 * core::f64::consts::PI;
+        let weight = PAPER_DRONE_MASS * PAPER_GRAVITY;
+        let d0 = solve_coil_diameter(beta, PAPER_D_MIN, PAPER_D_MAX);
+        let g = pinch_capstan_shape(d0 / PAPER_D_MIN, beta);
+        Self::from_f64(weight / g, d0, beta)
+    }
+
+    /// Stall force F_s \[N\].
+    pub fn stall_force(&self) -> T {
+        self.stall_force
+    }
+
+    /// Natural coil diameter d₀ \[m\].
+    pub fn coil_diameter(&self) -> T {
+        self.coil_diameter
+    }
+
+    /// Capstan exponent β = μθ₀ \[-\].
+    pub fn beta(&self) -> T {
+        self.beta
+    }
+}
+
+impl<T: RealField + Copy> GripCapacity<T> for PinchCapstan<T> {
+    fn capacity(&self, diameter: T) -> T {
+        if diameter > self.coil_diameter {
+            let x = self.coil_diameter / diameter;
+            self.stall_force * (T::one() - x) * ((self.beta * x).exp() - T::one())
+        } else {
+            T::zero()
+        }
+    }
+}
+
+/// The split log-normal capacity, a phenomenological shape for fitting bench data \[est\]:
+///
+/// F(d) = F_p · exp(−ln²(d/d*) / (2σ²)), with σ = σ_L for d < d* and σ = σ_R for d ≥ d*.
+///
+/// Peak F_p at d*, steep on the left (small σ_L), long tail on the right (large σ_R).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplitLogNormal<T> {
+    peak_force: T,
+    peak_diameter: T,
+    sigma_left: T,
+    sigma_right: T,
+}
+
+impl<T: RealField + Copy> SplitLogNormal<T> {
+    /// The shape with explicit coefficients: `peak_force` F_p \[N\] at `peak_diameter` d* \[m\],
+    /// log-widths `sigma_left` σ_L and `sigma_right` σ_R \[-\].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument.
+    pub fn new(
+        peak_force: f64,
+        peak_diameter: f64,
+        sigma_left: f64,
+        sigma_right: f64,
+    ) -> Result<Self, Error> {
+        positive("peak_force", peak_force)?;
+        positive("peak_diameter", peak_diameter)?;
+        positive("sigma_left", sigma_left)?;
+        positive("sigma_right", sigma_right)?;
+        Ok(Self::from_f64(
+            peak_force,
+            peak_diameter,
+            sigma_left,
+            sigma_right,
+        ))
+    }
+
+    fn from_f64(peak_force: f64, peak_diameter: f64, sigma_left: f64, sigma_right: f64) -> Self {
+        Self {
+            peak_force: conv(peak_force),
+            peak_diameter: conv(peak_diameter),
+            sigma_left: conv(sigma_left),
+            sigma_right: conv(sigma_right),
+        }
+    }
+
+    fn widths_through(
+        d_lo: f64,
+        d_hi: f64,
+        weight: f64,
+        peak_diameter: f64,
+        peak_force: f64,
+    ) -> (f64, f64) {
+        let q = Float::sqrt(2.0 * Float::ln(peak_force / weight));
+        (
+            Float::ln(peak_diameter / d_lo) / q,
+            Float::ln(d_hi / peak_diameter) / q,
+        )
+    }
+
+    /// The shape through F(d_lo) = F(d_hi) = `weight` with the given peak: keeps F_p and d*, and
+    /// solves σ_L = ln(d*/d_lo)/√(2 ln(F_p/W)), σ_R = ln(d_hi/d*)/√(2 ln(F_p/W)) (closed form).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`]/[`Error::NonPositive`] for a bad argument;
+    /// [`Error::OutOfRange`]`("peak_diameter")` unless d_lo < d* < d_hi;
+    /// [`Error::OutOfRange`]`("peak_force")` unless F_p > weight.
+    pub fn through(
+        d_lo: f64,
+        d_hi: f64,
+        weight: f64,
+        peak_diameter: f64,
+        peak_force: f64,
+    ) -> Result<Self, Error> {
+        positive("d_lo", d_lo)?;
+        positive("d_hi", d_hi)?;
+        positive("weight", weight)?;
+        positive("peak_diameter", peak_diameter)?;
+        positive("peak_force", peak_force)?;
+        if !(d_lo < peak_diameter && peak_diameter < d_hi) {
+            return Err(Error::OutOfRange("peak_diameter"));
+        }
+        if peak_force <= weight {
+            return Err(Error::OutOfRange("peak_force"));
+        }
+        let (sl, sr) = Self::widths_through(d_lo, d_hi, weight, peak_diameter, peak_force);
+        Self::new(peak_force, peak_diameter, sl, sr)
+    }
+
+    /// The spec's fit, F_p = 40 N at d* = 47 mm \[est\], with σ_L, σ_R solved so that the curve
+    /// crosses m g = 26.49 N exactly at 35 and 85 mm ([`Self::through`]): σ_L ≈ 0.3247,
+    /// σ_R ≈ 0.6525 (the spec's rounded 0.325 and 0.653).
+    pub fn paper_fit() -> Self {
+        let weight = PAPER_DRONE_MASS * PAPER_GRAVITY;
+        let (sl, sr) = Self::widths_through(PAPER_D_MIN, PAPER_D_MAX, weight, 0.047, 40.0);
+        Self::from_f64(40.0, 0.047, sl, sr)
+    }
+
+    /// Peak force F_p \[N\].
+    pub fn peak_force(&self) -> T {
+        self.peak_force
+    }
+
+    /// Diameter of the peak d* \[m\].
+    pub fn peak_diameter(&self) -> T {
+        self.peak_diameter
+    }
+
+    /// Log-width below the peak σ_L \[-\].
+    pub fn sigma_left(&self) -> T {
+        self.sigma_left
+    }
+
+    /// Log-width above the peak σ_R \[-\].
+    pub fn sigma_right(&self) -> T {
+        self.sigma_right
+    }
+}
+
+impl<T: RealField + Copy> GripCapacity<T> for SplitLogNormal<T> {
+    fn capacity(&self, diameter: T) -> T {
+        if !diameter.is_finite() || diameter <= T::zero() {
+            return T::zero();
+        }
+        let l = (diameter / self.peak_diameter).ln();
+        let sigma = if diameter < self.peak_diameter {
+            self.sigma_left
+        } else {
+            self.sigma_right
+        };
+        let two: T = conv(2.0);
+        self.peak_force * (-(l * l) / (two * sigma * sigma)).exp()
+    }
+}

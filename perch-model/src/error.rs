@@ -1,0 +1,87 @@
+//! The crate's one error type.
+
+use core::fmt;
+
+use crate::mechanism::{Command, State};
+
+/// Everything that can go wrong in this crate.
+///
+/// Parameter errors name the offending field; [`Error::IllegalCommand`] names the refused command
+/// and the state that refused it (the mechanism is unchanged).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter or input is NaN or infinite.
+    NonFinite(&'static str),
+    /// A parameter or input must be strictly positive.
+    NonPositive(&'static str),
+    /// A parameter must not be negative.
+    Negative(&'static str),
+    /// A parameter or input lies outside its admissible range.
+    OutOfRange(&'static str),
+    /// A direction vector has (almost) zero length.
+    ZeroVector(&'static str),
+    /// A calibration has no solution for the given data.
+    NoSolution(&'static str),
+    /// The command is not allowed in the current state; nothing was changed.
+    IllegalCommand {
+        /// The refused command.
+        command: Command,
+        /// The state the mechanism was (and still is) in.
+        state: State,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite(name) => write!(f, "`{name}` is not finite"),
+            Self::NonPositive(name) => write!(f, "`{name}` must be strictly positive"),
+            Self::Negative(name) => write!(f, "`{name}` must not be negative"),
+            Self::OutOfRange(name) => write!(f, "`{name}` is outside its admissible range"),
+            Self::ZeroVector(name) => write!(f, "`{name}` has zero length"),
+            Self::NoSolution(name) => write!(f, "calibration `{name}` has no solution"),
+            Self::IllegalCommand { command, state } => {
+                write!(f, "command {command:?} is illegal in state {state:?}")
+            }
+        }
+    }
+}
+
+impl core::error::Error for Error {}
+
+/// `Ok(x)` when `x` is finite, else `NonFinite(name)`.
+pub(crate) fn finite(name: &'static str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::NonFinite(name))
+    }
+}
+
+/// Finite and strictly positive.
+pub(crate) fn positive(name: &'static str, x: f64) -> Result<f64, Error> {
+    if finite(name, x)? > 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::NonPositive(name))
+    }
+}
+
+/// Finite and not negative.
+pub(crate) fn non_negative(name: &'static str, x: f64) -> Result<f64, Error> {
+    if finite(name, x)? >= 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::Negative(name))
+    }
+}
+
+/// Finite and inside the open interval (lo, hi).
+pub(crate) fn open_range(name: &'static str, x: f64, lo: f64, hi: f64) -> Result<f64, Error> {
+    if finite(name, x)? > lo && x < hi {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}

@@ -1,0 +1,164 @@
+//! The perch, the airframe's kinematics relative to it, and the wrench the mechanism applies.
+
+use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
+
+use crate::error::Error;
+
+/// A cylindrical perch (a bar): its diameter and the direction of its axis, world frame.
+///
+/// Validated on construction; the perch is fixed in the world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perch<T: RealField + Copy> {
+    diameter: T,
+    axis: Unit<Vector3<T>>,
+}
+
+impl<T: RealField + Copy> Perch<T> {
+    /// A perch of `diameter` \[m\] whose axis points along `axis` (world frame, any length; it is
+    /// normalised, its sign does not matter).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`]`("diameter")`/`("perch_axis")`, [`Error::NonPositive`]`("diameter")`,
+    /// [`Error::ZeroVector`]`("perch_axis")`.
+    pub fn new(diameter: T, axis: Vector3<T>) -> Result<Self, Error> {
+        if !diameter.is_finite() {
+            return Err(Error::NonFinite("diameter"));
+        }
+        if diameter <= T::zero() {
+            return Err(Error::NonPositive("diameter"));
+        }
+        if !axis.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("perch_axis"));
+        }
+        let tiny = nalgebra::convert::<f64, T>(1e-6);
+        let axis = Unit::try_new(axis, tiny).ok_or(Error::ZeroVector("perch_axis"))?;
+        if !axis.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("perch_axis"));
+        }
+        Ok(Self { diameter, axis })
+    }
+
+    /// A horizontal bar along the world y axis (the mission's perch crossing a path along x).
+    ///
+    /// # Errors
+    /// As [`Perch::new`] for the diameter.
+    pub fn horizontal_y(diameter: T) -> Result<Self, Error> {
+        Self::new(diameter, Vector3::y())
+    }
+
+    /// Diameter \[m\].
+    pub fn diameter(&self) -> T {
+        self.diameter
+    }
+
+    /// Unit axis direction, world frame.
+    pub fn axis(&self) -> Unit<Vector3<T>> {
+        self.axis
+    }
+}
+
+/// Largest magnitude accepted for a component of a position \[m\], velocity \[m/s\] or angular
+/// velocity \[rad/s\] in [`RelativeKinematics`].
+pub const MAX_KINEMATIC: f64 = 1.0e6;
+
+fn bounded<T: RealField + Copy>(name: &'static str, v: &Vector3<T>) -> Result<(), Error> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(Error::NonFinite(name));
+    }
+    let limit = nalgebra::convert::<f64, T>(MAX_KINEMATIC);
+    if v.iter().any(|x| x.abs() > limit) {
+        return Err(Error::OutOfRange(name));
+    }
+    Ok(())
+}
+
+/// The airframe's state relative to the perch, as the mechanism needs it.
+///
+/// Frames: the world frame is any inertial frame in which the perch is at rest (z up for the
+/// mission, though nothing here depends on the direction of gravity). `position` is measured from
+/// one fixed point on the perch axis, the same point at every call. Build it from the centre-of-mass
+/// state with [`crate::Mechanism::kinematics`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeKinematics<T: RealField + Copy> {
+    /// The perch.
+    pub perch: Perch<T>,
+    /// Mount point (the strips' base) relative to a fixed point on the perch axis, world frame
+    /// \[m\].
+    pub position: Vector3<T>,
+    /// Mount-point velocity, world frame \[m/s\].
+    pub velocity: Vector3<T>,
+    /// Attitude: rotates body-frame vectors into the world frame.
+    pub attitude: UnitQuaternion<T>,
+    /// Angular velocity, body frame \[rad/s\].
+    pub angular_velocity: Vector3<T>,
+}
+
+impl<T: RealField + Copy> RelativeKinematics<T> {
+    /// Rejects non-finite entries and entries above [`MAX_KINEMATIC`] in magnitude (which would
+    /// overflow the forces in `f32`); the perch is valid by construction.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        bounded("position", &self.position)?;
+        bounded("velocity", &self.velocity)?;
+        if !self.attitude.coords.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("attitude"));
+        }
+        bounded("angular_velocity", &self.angular_velocity)
+    }
+}
+
+/// A force and a torque.
+///
+/// As returned by the mechanism: both in the world frame, the force applied at the mount point,
+/// the torque a pure couple (so the torque about the centre of mass is
+/// `torque + (R · mount_point) × force`, see [`Wrench::to_body_about_com`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wrench<T: RealField + Copy> {
+    /// Force on the airframe \[N\].
+    pub force: Vector3<T>,
+    /// Torque (couple) on the airframe \[N·m\].
+    pub torque: Vector3<T>,
+}
+
+impl<T: RealField + Copy> Wrench<T> {
+    /// No force, no torque.
+    pub fn zero() -> Self {
+        Self {
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+        }
+    }
+
+    /// The same wrench moved to the centre of mass and expressed in the body frame: force
+    /// Rᵀ F and torque Rᵀ τ + r × Rᵀ F, with `mount_body` r the mount point in the body frame
+    /// (what a rigid-body model with body-frame torques wants).
+    pub fn to_body_about_com(
+        &self,
+        attitude: &UnitQuaternion<T>,
+        mount_body: &Vector3<T>,
+    ) -> Wrench<T> {
+        let force = attitude.inverse_transform_vector(&self.force);
+        let torque = attitude.inverse_transform_vector(&self.torque) + mount_body.cross(&force);
+        Wrench { force, torque }
+    }
+
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.force
+            .iter()
+            .chain(self.torque.iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+impl<T: RealField + Copy> core::ops::Add for Wrench<T> {
+    type Output = Self;
+    fn add(self, rhs: Self) -> Self {
+        Self {
+            force: self.force + rhs.force,
+            torque: self.torque + rhs.torque,
+        }
+    }
+}

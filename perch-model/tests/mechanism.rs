@@ -1,0 +1,706 @@
+//! The mechanism: closure timing, state machine, impact, joint, escape, bad input.
+
+#[macro_use]
+mod common;
+
+use common::{MASS, PointMass, W, below, c, close_on, f, first_passage, step_response};
+use nalgebra::{RealField, UnitQuaternion, Vector3};
+use perch_model::{
+    Command, Error, GripCapacity, MAX_STEP, Mechanism, MechanismParams, Perch, PinchCapstan,
+    RelativeKinematics, SplitLogNormal, State, Wrench,
+};
+use proptest::prelude::*;
+
+/// A mechanism driven into `target` by legal commands and steps (`None` if not reachable this
+/// way, which does not happen for any state).
+fn reach<T: RealField + Copy>(target: State) -> Mechanism<T> {
+    let mut m = Mechanism::<T>::paper();
+    let grip = below::<T>(0.05, 0.005);
+    let far = below::<T>(0.05, 1.0);
+    let dt: T = c(1e-3);
+    let run = |m: &mut Mechanism<T>, k: &RelativeKinematics<T>, until: State| {
+        for _ in 0..5000 {
+            if m.state() == until {
+                return;
+            }
+            m.step(dt, k).unwrap();
+        }
+        panic!("did not reach {until:?}, stuck in {:?}", m.state());
+    };
+    match target {
+        State::Armed => {}
+        State::Triggered => m.trigger().unwrap(),
+        State::Closing => {
+            m.trigger().unwrap();
+            run(&mut m, &grip, State::Closing);
+        }
+        State::Gripped => {
+            m.trigger().unwrap();
+            run(&mut m, &grip, State::Gripped);
+        }
+        State::FreeClosed => {
+            m.trigger().unwrap();
+            run(&mut m, &far, State::FreeClosed);
+        }
+        State::Tensioning => {
+            m.trigger().unwrap();
+            run(&mut m, &far, State::FreeClosed);
+            m.tension().unwrap();
+        }
+        State::Slipped => {
+            m.trigger().unwrap();
+            run(&mut m, &grip, State::Gripped);
+            let mut yank = grip;
+            yank.position.z -= c::<T>(0.05); // 250 N of spring
+            run(&mut m, &yank, State::Slipped);
+        }
+        State::Opening => {
+            m.trigger().unwrap();
+            run(&mut m, &grip, State::Gripped);
+            m.escape().unwrap();
+        }
+        State::Released => {
+            m.trigger().unwrap();
+            run(&mut m, &grip, State::Gripped);
+            m.escape().unwrap();
+            run(&mut m, &grip, State::Released);
+        }
+    }
+    assert_eq!(m.state(), target);
+    m
+}
+
+/// Consistency of the observable state.
+fn invariants<T: RealField + Copy, C: GripCapacity<T>>(m: &Mechanism<T, C>) {
+    let s = f(m.closure_fraction());
+    assert!((0.0..=1.0).contains(&s), "closure fraction {s}");
+    let cap = f(m.capacity_now());
+    assert!(cap.is_finite() && cap >= 0.0);
+    assert!(f(m.load()).is_finite() && f(m.load()) >= 0.0);
+    assert!(f(m.time_in_state()).is_finite() && f(m.time_in_state()) >= 0.0);
+    match m.state() {
+        State::Armed | State::Released => assert_eq!(s, 0.0),
+        State::FreeClosed | State::Slipped => assert_eq!(s, 1.0),
+        State::Gripped => {
+            assert!(m.is_holding());
+            assert!(m.grip_diameter().is_some());
+            assert!(m.closure_time().is_some());
+        }
+        _ => {}
+    }
+    if m.is_holding() {
+        assert!(matches!(m.state(), State::Gripped | State::Opening));
+    } else {
+        assert_eq!(cap, 0.0);
+    }
+    if let Some(t) = m.closure_time() {
+        assert!(f(t) > 0.0 && f(t) < 0.5);
+    }
+}
+
+for_f32_f64! {
+    // ------------------------------------------------------------------ closure timing
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(96))]
+
+        /// Contact (trigger latency included) within 100 ms for every diameter in 35-85 mm and
+        /// every parameter in the spec's ranges; it matches the closed-form step response.
+        #[test]
+        fn closure_under_100_ms_across_ranges(
+            d_mm in 35.0f64..85.0,
+            latency in 0.010f64..0.040,
+            wn in 60.0f64..120.0,
+            zeta in 0.4f64..0.7,
+            d0 in 0.029f64..0.032,
+            gap in 0.0f64..0.03,
+            dt in prop::sample::select(vec![2.5e-4, 5e-4, 1e-3, 2e-3]),
+        ) {
+            let p = MechanismParams {
+                trigger_latency: latency,
+                closure_natural_frequency: wn,
+                closure_damping: zeta,
+                coil_diameter: d0,
+                ..MechanismParams::paper_mechanism()
+            };
+            let mut m = Mechanism::<T>::new(&p, PinchCapstan::paper()).unwrap();
+            let d = d_mm * 1e-3;
+            close_on(&mut m, &below::<T>(d, gap), dt);
+            prop_assert_eq!(m.state(), State::Gripped);
+            let tc = f(m.closure_time().unwrap());
+            prop_assert!(tc < 0.1, "closure {tc} s");
+            let expect = latency + first_passage(d0 / d, wn, zeta);
+            prop_assert!((tc - expect).abs() < 1e-4, "closure {tc} vs closed form {expect}");
+            prop_assert!((f(m.closure_fraction()) - d0 / d).abs() < 1e-5);
+        }
+
+        /// At the defaults the pinch has built (full capacity) within 100 ms of the trigger too.
+        #[test]
+        fn full_grip_under_100_ms_at_defaults(d_mm in 35.0f64..85.0) {
+            let mut m = Mechanism::<T>::paper();
+            let kin = below::<T>(d_mm * 1e-3, 0.01);
+            m.trigger().unwrap();
+            for _ in 0..100 {
+                m.step(c(1e-3), &kin).unwrap();
+            }
+            prop_assert_eq!(m.state(), State::Gripped);
+            let full = f(m.capacity(c(d_mm * 1e-3)));
+            prop_assert!((f(m.capacity_now()) - full).abs() <= 1e-6 * full);
+        }
+    }
+
+    #[test]
+    fn first_contact_in_the_spec_window() {
+        // Spec: first contact 38-51 ms after the command across 35-85 mm.
+        for d_mm in [35.0, 40.0, 50.0, 60.0, 70.0, 85.0] {
+            let mut m = Mechanism::<T>::paper();
+            close_on(&mut m, &below::<T>(d_mm * 1e-3, 0.01), 1e-3);
+            let tc = f(m.closure_time().unwrap());
+            assert!((0.0375..0.0515).contains(&tc), "{d_mm} mm: {tc} s");
+        }
+        // Golden value at 50 mm (closed form 43.98 ms).
+        let mut m = Mechanism::<T>::paper();
+        close_on(&mut m, &below::<T>(0.05, 0.01), 1e-3);
+        let expect = 0.025 + first_passage(0.030_951_842_935 / 0.05, 80.0, 0.5);
+        assert!((f(m.closure_time().unwrap()) - expect).abs() < 2e-5);
+        assert!((expect - 0.043_98).abs() < 1e-4);
+    }
+
+    #[test]
+    fn closure_does_not_depend_on_the_step_size() {
+        let kin = below::<T>(0.06, 0.01);
+        let mut times = Vec::new();
+        for dt in [1e-4, 1e-3, 7e-3, 0.2] {
+            let mut m = Mechanism::<T>::paper();
+            close_on(&mut m, &kin, dt);
+            times.push(f(m.closure_time().unwrap()));
+        }
+        for t in &times {
+            assert!((t - times[0]).abs() < 2e-5, "{times:?}");
+        }
+    }
+
+    #[test]
+    fn closure_fraction_follows_the_step_response() {
+        let mut m = Mechanism::<T>::paper();
+        let far = below::<T>(0.05, 1.0);
+        m.trigger().unwrap();
+        m.step(c(0.025), &far).unwrap();
+        assert_eq!(m.state(), State::Closing);
+        let mut t = 0.0;
+        for _ in 0..15 {
+            m.step(c(1e-3), &far).unwrap();
+            t += 1e-3;
+            let s = step_response(t, 80.0, 0.5);
+            assert!((f(m.closure_fraction()) - s).abs() < 1e-4, "t {t}");
+        }
+    }
+
+    // ------------------------------------------------------------------ misses
+
+    #[test]
+    fn nothing_to_grip_closes_free() {
+        // Out of reach below, above the mount, a thin perch, a misaligned bar.
+        let mut yawed = below::<T>(0.05, 0.01);
+        yawed.attitude = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), c(1.2));
+        let mut above = below::<T>(0.05, 0.01);
+        above.position = -above.position;
+        for kin in [below::<T>(0.05, 0.05), above, below::<T>(0.03, 0.0), yawed] {
+            let mut m = Mechanism::<T>::paper();
+            close_on(&mut m, &kin, 1e-3);
+            assert_eq!(m.state(), State::FreeClosed);
+            assert_eq!(m.closure_time(), None);
+            assert_eq!(f(m.closure_fraction()), 1.0);
+            assert!(!m.is_holding());
+            invariants(&m);
+        }
+        // Within the misalignment (yaw 0.5 rad < pi/4) it still grips.
+        let mut m = Mechanism::<T>::paper();
+        let mut kin = below::<T>(0.05, 0.01);
+        kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), c(0.5));
+        close_on(&mut m, &kin, 1e-3);
+        assert_eq!(m.state(), State::Gripped);
+    }
+
+    // ------------------------------------------------------------------ the state machine
+
+    #[test]
+    fn every_command_in_every_state() {
+        for state in State::ALL {
+            for command in Command::ALL {
+                let mut m = reach::<T>(state);
+                let before = m.clone();
+                let r = m.command(command);
+                if command.is_legal_in(state) {
+                    assert_eq!(r, Ok(()));
+                    let expect = match command {
+                        Command::Trigger => State::Triggered,
+                        Command::Escape => State::Opening,
+                        Command::Tension => State::Tensioning,
+                        Command::Arm => State::Armed,
+                    };
+                    assert_eq!(m.state(), expect);
+                } else {
+                    assert_eq!(r, Err(Error::IllegalCommand { command, state }));
+                    assert_eq!(m, before);
+                }
+                invariants(&m);
+            }
+        }
+        // The spec's table, spelled out.
+        let legal: Vec<(Command, State)> = Command::ALL
+            .iter()
+            .flat_map(|&cmd| State::ALL.iter().map(move |&s| (cmd, s)))
+            .filter(|(cmd, s)| cmd.is_legal_in(*s))
+            .collect();
+        assert_eq!(
+            legal,
+            vec![
+                (Command::Trigger, State::Armed),
+                (Command::Escape, State::Gripped),
+                (Command::Tension, State::FreeClosed),
+                (Command::Tension, State::Slipped),
+                (Command::Arm, State::Released),
+            ]
+        );
+    }
+
+    #[test]
+    fn full_cycle_tension_arm_trigger() {
+        let mut m = reach::<T>(State::FreeClosed);
+        m.tension().unwrap();
+        let far = below::<T>(0.05, 1.0);
+        let mut t = 0.0;
+        while m.state() == State::Tensioning {
+            m.step(c(1e-3), &far).unwrap();
+            t += 1e-3;
+            invariants(&m);
+        }
+        assert_eq!(m.state(), State::Armed);
+        assert!((t - 0.03 / (std::f64::consts::PI * 0.0045)).abs() < 1.5e-3, "{t}");
+        m.trigger().unwrap();
+        assert_eq!(m.state(), State::Triggered);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Random commands, steps, bad steps and random poses: never a panic, never an
+        /// inconsistent state; refused commands and failed steps change nothing.
+        #[test]
+        fn random_sequences_stay_defined(
+            ops in prop::collection::vec(
+                (0u8..10, 0usize..4, -0.06f64..0.06, -0.12f64..0.0, -1.0f64..1.0, 0usize..12, -0.6f64..0.6),
+                1..120,
+            ),
+            pick_model in any::<bool>(),
+        ) {
+            fn run<C: GripCapacity<T> + Clone + PartialEq + core::fmt::Debug>(
+                mut m: Mechanism<T, C>,
+                ops: &[(u8, usize, f64, f64, f64, usize, f64)],
+            ) -> Result<(), TestCaseError> {
+                for &(op, cmd, x, z, v, bad, yaw) in ops {
+                    let before = m.clone();
+                    if op < 3 {
+                        let command = Command::ALL[cmd];
+                        match m.command(command) {
+                            Ok(()) => prop_assert!(command.is_legal_in(before.state())),
+                            Err(e) => {
+                                prop_assert_eq!(e, Error::IllegalCommand { command, state: before.state() });
+                                prop_assert_eq!(&m, &before);
+                            }
+                        }
+                    } else {
+                        let mut kin = below::<T>(0.05, 0.0);
+                        kin.position = Vector3::new(c(x), c(0.01 * v), c(z));
+                        kin.velocity = Vector3::new(c(0.3 * v), T::zero(), c(-v));
+                        kin.attitude = UnitQuaternion::from_euler_angles(c(0.2 * v), T::zero(), c(yaw));
+                        kin.angular_velocity = Vector3::new(c(v), c(-v), T::zero());
+                        let mut dt: f64 = if op == 9 { 0.05 } else { 1e-3 * (1.0 + v.abs()) };
+                        let poison = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e30];
+                        match bad {
+                            0 => dt = 0.0,
+                            1 => dt = -1e-3,
+                            2 => dt = poison[cmd],
+                            3 => dt = 2.0 * MAX_STEP,
+                            4 => kin.position.x = c(poison[cmd]),
+                            5 => kin.velocity.z = c(poison[cmd]),
+                            6 => kin.angular_velocity.y = c(poison[cmd]),
+                            _ => {}
+                        }
+                        match m.step(c(dt), &kin) {
+                            Ok(w) => prop_assert!(w.is_finite()),
+                            Err(e) => {
+                                prop_assert!(matches!(e, Error::NonFinite(_) | Error::NonPositive(_) | Error::OutOfRange(_)));
+                                prop_assert_eq!(&m, &before);
+                            }
+                        }
+                    }
+                    invariants(&m);
+                }
+                Ok(())
+            }
+            if pick_model {
+                run(Mechanism::<T>::paper(), &ops)?;
+            } else {
+                let m = Mechanism::<T, SplitLogNormal<T>>::new(
+                    &MechanismParams::paper_mechanism(), SplitLogNormal::paper_fit()).unwrap();
+                run(m, &ops)?;
+            }
+        }
+    }
+
+    // ------------------------------------------------------------------ bad input
+
+    #[test]
+    fn bad_input_is_refused_and_changes_nothing() {
+        let mut m = reach::<T>(State::Closing);
+        let kin = below::<T>(0.05, 0.01);
+        let before = m.clone();
+        assert_eq!(m.step(T::zero(), &kin), Err(Error::NonPositive("dt")));
+        assert_eq!(m.step(c(-1e-3), &kin), Err(Error::NonPositive("dt")));
+        assert_eq!(m.step(c(f64::NAN), &kin), Err(Error::NonFinite("dt")));
+        assert_eq!(m.step(c(f64::INFINITY), &kin), Err(Error::NonFinite("dt")));
+        assert_eq!(m.step(c(1.5), &kin), Err(Error::OutOfRange("dt")));
+        let mut k = kin;
+        k.position.y = c(f64::NAN);
+        assert_eq!(m.step(c(1e-3), &k), Err(Error::NonFinite("position")));
+        let mut k = kin;
+        k.position.x = c(2.0 * perch_model::MAX_KINEMATIC);
+        assert_eq!(m.step(c(1e-3), &k), Err(Error::OutOfRange("position")));
+        let mut k = kin;
+        k.velocity.x = c(f64::NEG_INFINITY);
+        assert_eq!(m.step(c(1e-3), &k), Err(Error::NonFinite("velocity")));
+        let mut k = kin;
+        k.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c(f64::NAN), T::zero(), T::zero(), T::zero()));
+        assert_eq!(m.step(c(1e-3), &k), Err(Error::NonFinite("attitude")));
+        assert_eq!(m.wrench(&k), Err(Error::NonFinite("attitude")));
+        let mut k = kin;
+        k.angular_velocity.z = c(f64::INFINITY);
+        assert_eq!(m.step(c(1e-3), &k), Err(Error::NonFinite("angular_velocity")));
+        assert_eq!(m, before);
+
+        assert_eq!(Perch::<T>::new(T::zero(), Vector3::y()), Err(Error::NonPositive("diameter")));
+        assert_eq!(Perch::<T>::new(c(-0.05), Vector3::y()), Err(Error::NonPositive("diameter")));
+        assert_eq!(Perch::<T>::new(c(f64::NAN), Vector3::y()), Err(Error::NonFinite("diameter")));
+        assert_eq!(Perch::<T>::new(c(0.05), Vector3::zeros()), Err(Error::ZeroVector("perch_axis")));
+        assert_eq!(
+            Perch::<T>::new(c(0.05), Vector3::new(c(f64::NAN), T::one(), T::zero())),
+            Err(Error::NonFinite("perch_axis"))
+        );
+        let p = Perch::<T>::new(c(0.05), Vector3::new(T::zero(), c(3.0), T::zero())).unwrap();
+        assert!((f(p.axis().norm()) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_parameters_are_refused() {
+        let base = MechanismParams::paper_mechanism();
+        let cases: Vec<(MechanismParams, Error)> = vec![
+            (MechanismParams { drone_mass: 0.0, ..base }, Error::NonPositive("drone_mass")),
+            (MechanismParams { drone_mass: f64::NAN, ..base }, Error::NonFinite("drone_mass")),
+            (MechanismParams { trigger_latency: -0.01, ..base }, Error::Negative("trigger_latency")),
+            (MechanismParams { closure_damping: 1.0, ..base }, Error::OutOfRange("closure_damping")),
+            (MechanismParams { closure_natural_frequency: -80.0, ..base }, Error::NonPositive("closure_natural_frequency")),
+            (MechanismParams { coil_diameter: 0.0, ..base }, Error::NonPositive("coil_diameter")),
+            (MechanismParams { restitution: 1.2, ..base }, Error::OutOfRange("restitution")),
+            (MechanismParams { strip_asymmetry: 1.5, ..base }, Error::OutOfRange("strip_asymmetry")),
+            (MechanismParams { strip_hinge_axis: [0.0; 3], ..base }, Error::ZeroVector("strip_hinge_axis")),
+            (MechanismParams { mount_point: [0.0, f64::INFINITY, 0.0], ..base }, Error::NonFinite("mount_point")),
+            (MechanismParams { max_misalignment: 2.0, ..base }, Error::OutOfRange("max_misalignment")),
+            (MechanismParams { joint_damping: -1.0, ..base }, Error::Negative("joint_damping")),
+            (MechanismParams { reel_speed: 0.0, ..base }, Error::NonPositive("reel_speed")),
+            (MechanismParams { take_up: f64::INFINITY, ..base }, Error::NonFinite("take_up")),
+        ];
+        for (p, e) in cases {
+            assert_eq!(Mechanism::<T>::new(&p, PinchCapstan::paper()).err(), Some(e));
+        }
+        assert!(Mechanism::<T>::new(&base, PinchCapstan::paper()).is_ok());
+        assert_eq!(MechanismParams::default(), base);
+    }
+
+    // ------------------------------------------------------------------ impact
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        /// A free 2.7 kg mass rising into the bar at v0: the contact impulse is m (1 + e) v0 and
+        /// the rebound e v0 (restitution 0.25), the contact lasts the closed-form time.
+        #[test]
+        fn impact_impulse_matches_the_restitution_model(v0 in 0.1f64..1.0, e in 0.15f64..0.6) {
+            let p = MechanismParams { restitution: e, ..MechanismParams::paper_mechanism() };
+            let mut m = Mechanism::<T>::new(&p, PinchCapstan::paper()).unwrap();
+            let mut body = PointMass { kin: below::<T>(0.05, 1e-4), mass: c(MASS) };
+            body.kin.velocity.z = c(v0);
+            let dt = 2e-6 / v0.min(0.5);
+            let (mut impulse, mut peak, mut t_on, mut t_off) = (0.0f64, 0.0f64, None, None);
+            let mut t = 0.0;
+            while t < 0.2 {
+                let w = body.step(&mut m, c(dt), Vector3::zeros());
+                let fz = f(w.force.z);
+                prop_assert!(f(w.force.x).abs() < 1e-9 && fz <= 0.0);
+                impulse += fz * dt;
+                peak = peak.max(-fz);
+                if fz < 0.0 && t_on.is_none() { t_on = Some(t); }
+                if fz == 0.0 && t_on.is_some() && t_off.is_none() { t_off = Some(t); }
+                t += dt;
+            }
+            let rebound = -f(body.kin.velocity.z);
+            prop_assert!((rebound / (e * v0) - 1.0).abs() < 0.03, "rebound {rebound} vs {}", e * v0);
+            prop_assert!((-impulse / (MASS * (1.0 + e) * v0) - 1.0).abs() < 0.01, "impulse {impulse}");
+            prop_assert_eq!(m.state(), State::Armed);
+            // Contact duration: omega_d t_e = atan2(2 zeta sqrt(1 - zeta^2), 2 zeta^2 - 1).
+            let zeta = f(m.contact_damping()) / (2.0 * (2e4f64 * MASS).sqrt());
+            let wd = (2e4f64 / MASS).sqrt() * (1.0 - zeta * zeta).sqrt();
+            let te = (2.0 * zeta * (1.0 - zeta * zeta).sqrt()).atan2(2.0 * zeta * zeta - 1.0) / wd;
+            let dur = t_off.unwrap() - t_on.unwrap();
+            prop_assert!((dur - te).abs() < 2e-4, "duration {dur} vs {te}");
+            prop_assert!(peak > 0.0);
+        }
+    }
+
+    #[test]
+    fn impact_at_the_spec_approach_speed() {
+        // 0.3 m/s: spec 50-85 N peak, ~0.8-1.0 N s.
+        let mut m = Mechanism::<T>::paper();
+        let mut body = PointMass { kin: below::<T>(0.05, 1e-5), mass: c(MASS) };
+        body.kin.velocity.z = c(0.3);
+        let (mut impulse, mut peak) = (0.0f64, 0.0f64);
+        for _ in 0..20_000 {
+            let w = body.step(&mut m, c(5e-6), Vector3::zeros());
+            impulse -= f(w.force.z) * 5e-6;
+            peak = peak.max(-f(w.force.z));
+        }
+        assert!((50.0..=85.0).contains(&peak), "peak {peak}");
+        assert!((impulse - 2.7 * 1.25 * 0.3).abs() < 0.01, "impulse {impulse}");
+    }
+
+    // ------------------------------------------------------------------ joint
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(96))]
+
+        /// A static pull of k x on the built grip: held below the capacity, slips above it.
+        #[test]
+        fn joint_holds_below_capacity_and_slips_above(
+            d_mm in 36.0f64..84.0,
+            ratio in prop_oneof![0.2f64..0.97, 1.03f64..3.0],
+            axial in any::<bool>(),
+        ) {
+            let d = d_mm * 1e-3;
+            let kin = below::<T>(d, 0.01);
+            let mut m = Mechanism::<T>::paper();
+            close_on(&mut m, &kin, 1e-3);
+            for _ in 0..20 {
+                m.step(c(1e-3), &kin).unwrap();
+            }
+            let cap = f(m.capacity_now());
+            prop_assert!((cap - f(m.capacity(c(d)))).abs() < 1e-6 * cap);
+            let x = ratio * cap / 5e3;
+            let mut pulled = kin;
+            if axial { pulled.position.y += c::<T>(x) } else { pulled.position.z -= c::<T>(x) }
+            let w = m.step(c(1e-3), &pulled).unwrap();
+            if ratio < 1.0 {
+                prop_assert_eq!(m.state(), State::Gripped);
+                prop_assert!((f(m.load()) / (ratio * cap) - 1.0).abs() < 1e-3);
+                let restoring = if axial { -f(w.force.y) } else { f(w.force.z) };
+                prop_assert!((restoring / (ratio * cap) - 1.0).abs() < 1e-3);
+            } else {
+                prop_assert_eq!(m.state(), State::Slipped);
+                prop_assert!(!m.is_holding());
+                prop_assert_eq!(f(w.force.norm()), 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn joint_pushes_only_through_the_contact() {
+        let kin = below::<T>(0.05, 0.01);
+        let mut m = Mechanism::<T>::paper();
+        close_on(&mut m, &kin, 1e-3);
+        for _ in 0..20 {
+            m.step(c(1e-3), &kin).unwrap();
+        }
+        // Pushed 5 mm toward the bar (still 5 mm short of it): no force from the strips.
+        let mut pushed = kin;
+        pushed.position.z += c::<T>(0.005);
+        assert_eq!(f(m.wrench(&pushed).unwrap().force.norm()), 0.0);
+        // Pushed 2 mm into the bar: the Kelvin-Voigt contact pushes back, k * 2 mm.
+        pushed.position.z += c::<T>(0.007);
+        let w = m.wrench(&pushed).unwrap();
+        assert!((f(w.force.z) + 2e4 * 0.002).abs() < 0.05, "{}", f(w.force.z));
+        // Rolled about the perch axis by 0.02 rad: restoring torque -10 N m/rad * angle.
+        let mut rolled = kin;
+        rolled.attitude = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), c(0.02));
+        let w = m.wrench(&rolled).unwrap();
+        assert!((f(w.torque.y) + 10.0 * 0.02).abs() < 1e-4, "{}", f(w.torque.y));
+        let mut spinning = kin;
+        spinning.angular_velocity.y = c(1.0);
+        assert!((f(m.wrench(&spinning).unwrap().torque.y) + 0.2).abs() < 1e-5);
+    }
+
+    /// Hanging under its own weight (rotors spun down over 0.5 s): held on 37-83 mm perches,
+    /// never held outside 35-85 mm; for both capacity models.
+    fn hang<C: GripCapacity<T>>(mut m: Mechanism<T, C>, d: f64) -> State {
+        let mut body = PointMass { kin: below::<T>(d, 0.005), mass: c(MASS) };
+        close_on(&mut m, &body.kin, 1e-3);
+        if m.state() != State::Gripped {
+            return m.state();
+        }
+        for i in 0..1500 {
+            body.step(&mut m, c(1e-3), spin_down(f64::from(i) * 1e-3));
+            if m.state() != State::Gripped {
+                break;
+            }
+        }
+        m.state()
+    }
+
+    /// Thrust minus weight while the rotors spin down smoothly over 1 s (a cosine ramp, so the
+    /// lightly damped joint, zeta ~ 0.2, is loaded quasi-statically).
+    fn spin_down(t: f64) -> Vector3<T> {
+        let thrust = W * 0.5 * (1.0 + (std::f64::consts::PI * t.min(1.0)).cos());
+        Vector3::new(T::zero(), T::zero(), c(thrust - W))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        #[test]
+        fn perch_inside_the_range_holds_the_drone(d_mm in 37.0f64..83.0, lognormal in any::<bool>()) {
+            let state = if lognormal {
+                hang(Mechanism::new(&MechanismParams::paper_mechanism(), SplitLogNormal::<T>::paper_fit()).unwrap(), d_mm * 1e-3)
+            } else {
+                hang(Mechanism::<T>::paper(), d_mm * 1e-3)
+            };
+            prop_assert_eq!(state, State::Gripped);
+        }
+
+        #[test]
+        fn perch_outside_the_range_is_not_held(
+            d_mm in prop_oneof![20.0f64..34.8, 85.2f64..130.0],
+            lognormal in any::<bool>(),
+        ) {
+            let state = if lognormal {
+                hang(Mechanism::new(&MechanismParams::paper_mechanism(), SplitLogNormal::<T>::paper_fit()).unwrap(), d_mm * 1e-3)
+            } else {
+                hang(Mechanism::<T>::paper(), d_mm * 1e-3)
+            };
+            prop_assert!(matches!(state, State::Slipped | State::FreeClosed), "{:?}", state);
+        }
+    }
+
+    #[test]
+    fn hanging_equilibrium_sags_by_weight_over_stiffness() {
+        let mut m = Mechanism::<T>::paper();
+        let mut body = PointMass { kin: below::<T>(0.05, 0.005), mass: c(MASS) };
+        close_on(&mut m, &body.kin, 1e-3);
+        let z0 = f(body.kin.position.z);
+        for i in 0..4000 {
+            body.step(&mut m, c(1e-3), spin_down(f64::from(i) * 1e-3));
+        }
+        assert_eq!(m.state(), State::Gripped);
+        let sag = z0 - f(body.kin.position.z);
+        assert!((sag - W / 5e3).abs() < 2e-5, "sag {sag}");
+        assert!((f(m.load()) - W).abs() < 0.05);
+    }
+
+    // ------------------------------------------------------------------ escape
+
+    #[test]
+    fn escape_takes_the_reel_time() {
+        let kin = below::<T>(0.06, 0.01);
+        let mut m = Mechanism::<T>::paper();
+        close_on(&mut m, &kin, 1e-3);
+        m.step(c(0.05), &kin).unwrap();
+        let full = f(m.capacity_now());
+        m.escape().unwrap();
+        let reel = 0.03 / (std::f64::consts::PI * 0.0045);
+        assert!((f(m.reel_time()) - reel).abs() < 1e-5);
+        assert!((reel - 2.122).abs() < 1e-3);
+        let mut t = 0.0;
+        while m.state() == State::Opening {
+            m.step(c(1e-3), &kin).unwrap();
+            t += 1e-3;
+            if m.state() == State::Opening {
+                // Capacity ramps down linearly, the closure fraction with it.
+                let expect = full * (1.0 - t / reel);
+                assert!((f(m.capacity_now()) - expect).abs() < 1e-3 * full + 1e-4);
+                assert!(m.is_holding());
+            }
+        }
+        assert_eq!(m.state(), State::Released);
+        assert!((t - reel).abs() <= 1.01e-3, "opening took {t} s");
+        assert!(!m.is_holding());
+        assert_eq!(f(m.capacity_now()), 0.0);
+        m.arm().unwrap();
+        assert_eq!(m.state(), State::Armed);
+    }
+
+    #[test]
+    fn escape_under_load_lets_go_when_capacity_falls_below_the_load() {
+        let d = 0.05;
+        let mut m = Mechanism::<T>::paper();
+        let mut body = PointMass { kin: below::<T>(d, 0.005), mass: c(MASS) };
+        close_on(&mut m, &body.kin, 1e-3);
+        let weight = Vector3::new(T::zero(), T::zero(), c(-W));
+        for i in 0..3000 {
+            body.step(&mut m, c(1e-3), spin_down(f64::from(i) * 1e-3));
+        }
+        let full = f(m.capacity(c(d)));
+        m.escape().unwrap();
+        let mut t = 0.0;
+        while m.is_holding() {
+            body.step(&mut m, c(1e-3), weight);
+            t += 1e-3;
+        }
+        assert_eq!(m.state(), State::Opening);
+        let expect = f(m.reel_time()) * (1.0 - W / full);
+        assert!((t - expect).abs() < 0.01, "let go at {t} s, expected {expect} s");
+    }
+
+    // ------------------------------------------------------------------ reaction, helpers
+
+    #[test]
+    fn strip_reaction_is_a_short_pulse_about_the_hinge() {
+        let far = below::<T>(0.05, 1.0);
+        let mut m = Mechanism::<T>::paper();
+        m.trigger().unwrap();
+        assert_eq!(f(m.step(c(0.025), &far).unwrap().torque.norm()), 0.0);
+        let mut impulse = 0.0;
+        let mut peak = 0.0f64;
+        for _ in 0..100 {
+            let w = m.step(c(1e-4), &far).unwrap();
+            assert_eq!(f(w.torque.x), 0.0);
+            assert_eq!(f(w.torque.z), 0.0);
+            assert_eq!(f(w.force.norm()), 0.0);
+            impulse += f(w.torque.y) * 1e-4;
+            peak = peak.max(f(w.torque.y));
+        }
+        // 0.1 * 0.36 N m, shape 4u(1-u) over 5 ms: peak 0.036 N m, impulse (2/3) 0.036 * 5 ms.
+        assert!((peak - 0.036).abs() < 1e-4, "peak {peak}");
+        assert!((impulse - 2.0 / 3.0 * 0.036 * 0.005).abs() < 2e-6, "impulse {impulse}");
+    }
+
+    #[test]
+    fn kinematics_and_wrench_frames() {
+        let m = Mechanism::<T>::paper();
+        let perch = Perch::horizontal_y(c(0.05)).unwrap();
+        let q = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), c(0.3));
+        let w_b = Vector3::new(c(1.0), c(2.0), c(0.5));
+        let k = m.kinematics(perch, Vector3::new(c(0.1), T::zero(), c(-0.2)), Vector3::new(c(0.3), T::zero(), T::zero()), q, w_b);
+        let r = Vector3::new(T::zero(), T::zero(), c(0.09));
+        let p_expect = Vector3::new(c(0.1), T::zero(), c(-0.2)) + q * r;
+        let v_expect = Vector3::new(c(0.3), T::zero(), T::zero()) + q * w_b.cross(&r);
+        assert!(f((k.position - p_expect).norm()) < 1e-6);
+        assert!(f((k.velocity - v_expect).norm()) < 1e-6);
+        // A world +x force at the mount of a level drone: torque about the CoM r x F = +y * 0.09 F.
+        let w = Wrench { force: Vector3::new(c(10.0), T::zero(), T::zero()), torque: Vector3::zeros() };
+        let b = w.to_body_about_com(&UnitQuaternion::identity(), &m.mount_point());
+        assert!((f(b.torque.y) - 0.9).abs() < 1e-6);
+        assert!(f((b.force - w.force).norm()) < 1e-6);
+        // Rotated: body-frame force is R^T F.
+        let b = w.to_body_about_com(&q, &m.mount_point());
+        assert!(f((b.force - q.inverse() * w.force).norm()) < 1e-5);
+        assert!(f((w + Wrench::zero()).force.x) == 10.0);
+    }
+}
