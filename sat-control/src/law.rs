@@ -1,0 +1,287 @@
+//! The paper's saturated, feedback-linearising control law on observer estimates.
+
+use ehgo::Estimate;
+use nalgebra::{RealField, SMatrix, SVector, convert};
+
+use crate::controller::{Command, Reference, Status};
+use crate::error::{Error, finite, positive};
+use crate::saturation::{Saturation, SmoothSat};
+
+/// The nominal input gain of a loop: what turns a desired acceleration into an input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NominalGain<const N: usize> {
+    /// A nominal mass per channel, `m0_i` \[kg\] (position loop: `u_i = m0_i·a_i`).
+    Mass([f64; N]),
+    /// A nominal inertia matrix `M0`, row-major \[kg·m²\] (attitude loop: `u = M0·a`).
+    /// Must be non-singular; the observer of the same loop uses
+    /// `ehgo::InputGain::InverseOf` with the same rows.
+    Inertia([[f64; N]; N]),
+}
+
+/// Parameters of a [`SaturatedLaw`], in `f64`.
+///
+/// Gains follow the convention most users expect: **positive** `kp`, `kd`, the error is
+/// *measured − reference*, and the law pushes against it. The paper writes
+/// `u = B·sat(m0(K x̂ − x̂3)/B)` with `K = [k1, k2]` and requires `E = [[0, 1], [k1, k2]]`
+/// Hurwitz, i.e. `k1 < 0`, `k2 < 0` (`observer-math` §3.5 #8). The mapping is
+/// `k1 = −kp`, `k2 = −kd`, and `E` Hurwitz ⇔ `s² + kd·s + kp` Hurwitz ⇔ `kp > 0`, `kd > 0`,
+/// which the constructor checks ([`from_paper_gains`](Self::from_paper_gains) takes the
+/// paper's signs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawParams<const N: usize> {
+    /// Position gain `kp` per channel \[1/s²\] (`= −k1`), `> 0`.
+    pub kp: [f64; N],
+    /// Rate gain `kd` per channel \[1/s\] (`= −k2`), `> 0`.
+    pub kd: [f64; N],
+    /// Saturation level `B` per channel \[N\] or \[N·m\], `> 0`: `|u_i| ≤ B_i·(1 + h_s)`.
+    /// Must exceed `max|m0(kp e + kd ė + x3)|` over the operating set, hover thrust included
+    /// on a vertical channel (`observer-math` §3.5 #13); see [`tuning`](crate::tuning).
+    pub bound: [f64; N],
+    /// The nominal input gain.
+    pub nominal_gain: NominalGain<N>,
+    /// Add the reference acceleration as feed-forward (default `true`).
+    pub feed_forward: bool,
+    /// A known acceleration `κ` per channel \[m/s²\], cancelled by the law (for example
+    /// `−g` on a vertical channel). Give the observer the same `κ`
+    /// (`set_known_acceleration`) so that its `x̂3` excludes it; default zero.
+    pub known_acceleration: [f64; N],
+}
+
+impl<const N: usize> LawParams<N> {
+    /// The same gains, bound and nominal mass on every channel, feed-forward on, no known
+    /// acceleration.
+    #[must_use]
+    pub fn uniform(kp: f64, kd: f64, bound: f64, m0: f64) -> Self {
+        LawParams {
+            kp: [kp; N],
+            kd: [kd; N],
+            bound: [bound; N],
+            nominal_gain: NominalGain::Mass([m0; N]),
+            feed_forward: true,
+            known_acceleration: [0.0; N],
+        }
+    }
+
+    /// From the paper's gains `K = [k1, k2]` (`k1 < 0`, `k2 < 0`): `kp = −k1`, `kd = −k2`.
+    #[must_use]
+    pub fn from_paper_gains(k1: f64, k2: f64, bound: f64, m0: f64) -> Self {
+        Self::uniform(-k1, -k2, bound, m0)
+    }
+
+    /// The reference closed-loop test setup of `observer-math` §6.5 \[peer\]:
+    /// `K = (−6, −5)` (`kp = 6`, `kd = 5`), `B = 6`, `m0 = 1`. Use with
+    /// [`SmoothSat::reference`] (`h_s = 0.5`).
+    #[must_use]
+    pub fn reference_test() -> Self {
+        Self::uniform(6.0, 5.0, 6.0, 1.0)
+    }
+
+    /// The paper's `K = [k1, k2] = [−kp, −kd]` per channel.
+    #[must_use]
+    pub fn paper_gains(&self) -> ([f64; N], [f64; N]) {
+        (self.kp.map(|k| -k), self.kd.map(|k| -k))
+    }
+
+    /// The same parameters with another nominal gain.
+    #[must_use]
+    pub fn with_nominal_gain(mut self, nominal_gain: NominalGain<N>) -> Self {
+        self.nominal_gain = nominal_gain;
+        self
+    }
+
+    /// The same parameters with a known acceleration `κ`.
+    #[must_use]
+    pub fn with_known_acceleration(mut self, kappa: [f64; N]) -> Self {
+        self.known_acceleration = kappa;
+        self
+    }
+
+    /// The same parameters with feed-forward switched on or off.
+    #[must_use]
+    pub fn with_feed_forward(mut self, on: bool) -> Self {
+        self.feed_forward = on;
+        self
+    }
+}
+
+/// How a desired acceleration becomes the saturation's argument, `B` folded in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Scale<T: RealField + Copy, const N: usize> {
+    /// `m0_i/B_i`.
+    Diagonal(SVector<T, N>),
+    /// `diag(1/B)·M0`.
+    Full(SMatrix<T, N, N>),
+}
+
+/// The saturated law of the paper, per channel (`observer-math` §3.1, §3.6):
+///
+/// ```text
+/// a_c = −kp ⊙ (y − r) − kd ⊙ (x̂2 − ṙ) + r̈ − x̂3 − κ          desired acceleration
+/// u   = B ⊙ sat( M0·a_c ⊘ B )                                   (M0 = diag(m0) or the inertia)
+/// ```
+///
+/// The `kp` term uses the **measured** `y`, not the observer's `ξ1` (`observer-math` §3.5 #7:
+/// `ξ1` lags by `τ1·velocity` and would turn `kd` into `kd + kp·τ1`). `M0/B` is folded into
+/// one precomputed scale. With [`SmoothSat`] the command obeys `|u_i| ≤ B_i(1 + h_s)`
+/// whatever the estimate does (peaking included), and NaN in the argument gives 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SaturatedLaw<T: RealField + Copy, const N: usize, S = SmoothSat<T>> {
+    kp: SVector<T, N>,
+    kd: SVector<T, N>,
+    bound: SVector<T, N>,
+    scale: Scale<T, N>,
+    feed_forward: T,
+    known_acceleration: SVector<T, N>,
+    saturation: S,
+}
+
+fn vector<T: RealField + Copy, const N: usize>(
+    values: &[f64; N],
+    name: &'static str,
+    positive_only: bool,
+) -> Result<SVector<T, N>, Error> {
+    let mut out = SVector::<T, N>::zeros();
+    for (o, &v) in out.iter_mut().zip(values.iter()) {
+        let checked = if positive_only {
+            positive(v, name)?
+        } else {
+            finite(v, name)?
+        };
+        *o = convert(checked);
+    }
+    Ok(out)
+}
+
+impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N, S> {
+    /// Builds the law.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`]/[`Error::NonFinite`] naming `kp`, `kd` (wrong sign: the
+    /// closed loop would not be Hurwitz, §3.5 #8), `bound` or `m0`;
+    /// [`Error::NonFinite`]`("M0")` or [`Error::Singular`]`("M0")` for the inertia;
+    /// [`Error::NonFinite`]`("known_acceleration")`.
+    pub fn new(params: &LawParams<N>, saturation: S) -> Result<Self, Error> {
+        let kp = vector::<T, N>(&params.kp, "kp", true)?;
+        let kd = vector::<T, N>(&params.kd, "kd", true)?;
+        let bound64 = vector::<f64, N>(&params.bound, "bound", true)?;
+        let known_acceleration =
+            vector::<T, N>(&params.known_acceleration, "known_acceleration", false)?;
+        let scale = match params.nominal_gain {
+            NominalGain::Mass(m0) => {
+                let m0 = vector::<f64, N>(&m0, "m0", true)?;
+                let g = m0.component_div(&bound64);
+                if !g.iter().all(|v| v.is_finite() && *v > 0.0) {
+                    return Err(Error::NonFinite("m0/bound"));
+                }
+                Scale::Diagonal(g.map(convert))
+            }
+            NominalGain::Inertia(rows) => {
+                let m0 = inertia(&rows)?;
+                let w = SMatrix::<f64, N, N>::from_diagonal(&bound64.map(|b| 1.0 / b)) * m0;
+                if !w.iter().all(|v| v.is_finite()) {
+                    return Err(Error::NonFinite("M0/bound"));
+                }
+                Scale::Full(w.map(convert))
+            }
+        };
+        Ok(SaturatedLaw {
+            kp,
+            kd,
+            bound: bound64.map(convert),
+            scale,
+            feed_forward: if params.feed_forward {
+                T::one()
+            } else {
+                T::zero()
+            },
+            known_acceleration,
+            saturation,
+        })
+    }
+
+    /// The saturation level `B` per channel.
+    #[must_use]
+    pub fn bound(&self) -> SVector<T, N> {
+        self.bound
+    }
+
+    /// The gains `(kp, kd)` per channel.
+    #[must_use]
+    pub fn gains(&self) -> (SVector<T, N>, SVector<T, N>) {
+        (self.kp, self.kd)
+    }
+
+    /// The saturation.
+    #[must_use]
+    pub fn saturation(&self) -> &S {
+        &self.saturation
+    }
+
+    /// The desired acceleration `a_c` before the input gain and the saturation.
+    #[must_use]
+    pub fn desired_acceleration(
+        &self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+        reference: &Reference<T, N>,
+    ) -> SVector<T, N> {
+        let e = measurement - reference.position;
+        let e_rate = estimate.rate - reference.velocity;
+        reference.acceleration * self.feed_forward
+            - self.kp.component_mul(&e)
+            - self.kd.component_mul(&e_rate)
+            - estimate.disturbance
+            - self.known_acceleration
+    }
+
+    /// The command `u = B ⊙ sat(M0·a_c ⊘ B)`, with [`Status::Saturated`] when the
+    /// saturation changed its argument and [`Status::Ok`] otherwise. Finite and bounded for
+    /// every input.
+    #[must_use]
+    pub fn command(
+        &self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+        reference: &Reference<T, N>,
+    ) -> Command<T, N> {
+        let a_c = self.desired_acceleration(measurement, estimate, reference);
+        let v = match &self.scale {
+            Scale::Diagonal(g) => g.component_mul(&a_c),
+            Scale::Full(w) => w * a_c,
+        };
+        let s = self.saturation.saturate(&v);
+        let status = if s == v {
+            Status::Ok
+        } else {
+            Status::Saturated
+        };
+        Command {
+            u: self.bound.component_mul(&s),
+            status,
+        }
+    }
+}
+
+/// `M0` from rows, checked finite and safely invertible in `f64`.
+pub(crate) fn inertia<const N: usize>(rows: &[[f64; N]; N]) -> Result<SMatrix<f64, N, N>, Error> {
+    let mut m = SMatrix::<f64, N, N>::zeros();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            if let Some(slot) = m.get_mut((i, j)) {
+                *slot = finite(v, "M0")?;
+            }
+        }
+    }
+    let inverse = m.try_inverse().ok_or(Error::Singular("M0"))?;
+    if !inverse.iter().all(|v| v.is_finite()) {
+        return Err(Error::Singular("M0"));
+    }
+    // Reject numerically singular matrices: condition number (max row sums) above 1e12.
+    let norm = m.abs().row_sum().max();
+    let inverse_norm = inverse.abs().row_sum().max();
+    let condition = norm * inverse_norm;
+    if condition.is_nan() || condition >= 1e12 {
+        return Err(Error::Singular("M0"));
+    }
+    Ok(m)
+}
