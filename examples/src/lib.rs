@@ -1,1 +1,23 @@
-//! Mission (placeholder).
+//! The perching mission of the cascaded-EHGO paper, as a tested library: the truth model
+//! (`quad-dynamics`) and the mechanism (`perch-model`) stepped together at 1 kHz, sensors with
+//! seeded noise and latency, the position loop at 100 Hz and the attitude loop at 500 Hz, and
+//! three controller families (`sat-control` + `ehgo`) tuned by one procedure.
+//!
+//! ```no_run
+//! use perching_mission::{Family, Scenario, Tuning, mission};
+//! let result = mission::run(Family::CascadedEhgo, &Scenario::nominal(1), &Tuning::default())?;
+//! assert!(result.outcome.success);
+//! # Ok::<(), String>(())
+//! ```
+
+pub mod controllers;
+pub mod flight;
+pub mod metrics;
+pub mod mission;
+pub mod output;
+pub mod pid;
+pub mod scenario;
+pub mod sensors;
+
+pub use controllers::{Family, FlightController, Tuning};
+pub use scenario::Scenario;
