@@ -16,8 +16,11 @@ pub mod metrics;
 pub mod mission;
 pub mod output;
 pub mod pid;
+pub mod plots;
+pub mod report;
 pub mod scenario;
 pub mod sensors;
+pub mod sweep;
 
 pub use controllers::{Family, FlightController, Tuning};
 pub use scenario::Scenario;

@@ -1,0 +1,6 @@
+/* ARM MPS2 AN386 (Cortex-M4F) as QEMU emulates it: code SSRAM at 0, data SSRAM at 0x20000000. */
+MEMORY
+{
+  FLASH : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   : ORIGIN = 0x20000000, LENGTH = 4M
+}

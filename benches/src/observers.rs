@@ -1,0 +1,232 @@
+//! Observer updates: one first-order stage, the cascaded EHGO, the standard EHGO, and the
+//! `ladrc-no-std` controller (its ESO plus its PD law) per channel, on the same tables.
+
+use ehgo::{
+    CascadedEhgo, CascadedEhgoParams, Discretization, Estimate, HighGainStage, InputGain, Observer,
+    Stage, StandardEhgo, StandardEhgoParams,
+};
+use ladrc_no_std::{LadrcSecondOrder, LadrcSecondOrderConfig, OutputLimit};
+use nalgebra::{RealField, SVector};
+
+use crate::{SAMPLE_PERIOD, SAMPLES, Workload, advance, table};
+
+/// Nominal mass of every position channel here \[kg\] (the paper's drone).
+pub const MASS: f64 = 2.7;
+/// Stage gains and high-gain parameter of the cascaded EHGO: `l1`, `l2`, `ε` \[s\].
+pub const CASCADED: (f64, f64, f64) = (4.0, 1.0, 0.05);
+/// `ε` of the standard EHGO \[s\].
+pub const STANDARD_EPSILON: f64 = 0.05;
+/// Input bound `B` of the saturated laws and the output clamp of LADRC \[N\].
+pub const INPUT_BOUND: f64 = 20.0;
+
+/// Measurement table: positions around 0.5 m.
+pub(crate) fn measurements<T: RealField + Copy, const N: usize>(
+    seed: u64,
+) -> [SVector<T, N>; SAMPLES] {
+    table(seed, 0.5, 0.002, 0.0005)
+}
+
+/// Applied-input table: forces around the hover share.
+pub(crate) fn inputs<T: RealField + Copy, const N: usize>(seed: u64) -> [SVector<T, N>; SAMPLES] {
+    table(seed ^ 0x5555, 1.0, 0.5, 0.1)
+}
+
+/// The cascaded EHGO's parameters used everywhere here.
+pub fn cascaded_params<const N: usize>() -> CascadedEhgoParams<N> {
+    let (l1, l2, eps) = CASCADED;
+    CascadedEhgoParams::<N>::uniform(l1, l2, eps, SAMPLE_PERIOD)
+        .with_input_gain(InputGain::NominalMass([MASS; N]))
+}
+
+/// One [`HighGainStage`]: `observe(y)` then `propagate(ν)`.
+#[derive(Debug, Clone)]
+pub struct StageUpdate<T: RealField + Copy, const N: usize> {
+    stage: HighGainStage<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    last: SVector<T, N>,
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> StageUpdate<T, N> {
+    /// A stage `l = 4`, `ε = 0.05 s`, matched pole, at 1 kHz, on the tables of `seed`.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(seed: u64) -> Self {
+        let stage = HighGainStage::new(
+            [CASCADED.0; N],
+            [CASCADED.2; N],
+            SAMPLE_PERIOD,
+            Discretization::MatchedPole,
+        )
+        .unwrap_or_else(|_| unreachable!("fixed parameters"));
+        StageUpdate {
+            stage,
+            y: measurements(seed),
+            u: inputs(seed),
+            last: SVector::zeros(),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for StageUpdate<T, N> {
+    type Output = SVector<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> SVector<T, N> {
+        let k = advance(&mut self.k);
+        if let Ok(rate) = self.stage.observe(&self.y[k]) {
+            self.last = rate;
+        }
+        let _ = self.stage.propagate(&self.u[k]);
+        self.last
+    }
+}
+
+/// One update of the paper's cascaded EHGO, `N` channels, `ν = u/m0`: `observe(y)` then
+/// `propagate(u)` (observer-math §4.5: 10 flops per channel, 11 with the input gain).
+#[derive(Debug, Clone)]
+pub struct CascadedUpdate<T: RealField + Copy, const N: usize> {
+    observer: CascadedEhgo<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    last: Estimate<T, N>,
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> CascadedUpdate<T, N> {
+    /// The observer of [`cascaded_params`] on the tables of `seed`.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(seed: u64) -> Self {
+        let y = measurements(seed);
+        let mut observer = CascadedEhgo::new(&cascaded_params())
+            .unwrap_or_else(|_| unreachable!("fixed parameters"));
+        let _ = observer.reset_at_rest(&y[0]);
+        CascadedUpdate {
+            observer,
+            y,
+            u: inputs(seed),
+            last: Estimate::zero(),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for CascadedUpdate<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        let k = advance(&mut self.k);
+        if let Ok(estimate) = self.observer.observe(&self.y[k]) {
+            self.last = estimate;
+        }
+        let _ = self.observer.propagate(&self.u[k]);
+        self.last
+    }
+}
+
+/// One update of Khalil's standard EHGO (binomial gains, discrete matched-pole design),
+/// `N` channels, `ν = u/m0`: `observe(y)` then `propagate(u)`.
+#[derive(Debug, Clone)]
+pub struct StandardUpdate<T: RealField + Copy, const N: usize> {
+    observer: StandardEhgo<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    last: Estimate<T, N>,
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> StandardUpdate<T, N> {
+    /// `StandardEhgoParams::binomial(0.05, 1 ms)` with `ν = u/m0`, on the tables of `seed`.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(seed: u64) -> Self {
+        let y = measurements(seed);
+        let params = StandardEhgoParams::<N>::binomial(STANDARD_EPSILON, SAMPLE_PERIOD)
+            .with_input_gain(InputGain::NominalMass([MASS; N]));
+        let mut observer =
+            StandardEhgo::new(&params).unwrap_or_else(|_| unreachable!("fixed parameters"));
+        let _ = observer.reset_at_rest(&y[0]);
+        StandardUpdate {
+            observer,
+            y,
+            u: inputs(seed),
+            last: Estimate::zero(),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for StandardUpdate<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        let k = advance(&mut self.k);
+        if let Ok(estimate) = self.observer.observe(&self.y[k]) {
+            self.last = estimate;
+        }
+        let _ = self.observer.propagate(&self.u[k]);
+        self.last
+    }
+}
+
+/// `ladrc-no-std` 0.2's second-order LADRC, one controller per channel, `f32` (the crate's
+/// only scalar): `update(0.5, y)` (the reference of the other loops here) runs its ESO (a discrete current observer of the same
+/// triple-integrator chain), its PD law and its output clamp. Observer bandwidth `ω_o = l1/ε`
+/// and `b0 = 1/m0`, as for the EHGO; the plain (unchecked) `update`, the crate's fastest.
+#[derive(Debug, Clone)]
+pub struct LadrcUpdate<const N: usize> {
+    controllers: [LadrcSecondOrder; N],
+    y: [SVector<f32, N>; SAMPLES],
+    k: usize,
+}
+
+impl<const N: usize> LadrcUpdate<N> {
+    /// `N` controllers on the measurement table of `seed`.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(seed: u64) -> Self {
+        let y = measurements::<f32, N>(seed);
+        let bound = INPUT_BOUND as f32;
+        let config = LadrcSecondOrderConfig::from_bandwidth(
+            SAMPLE_PERIOD as f32,
+            (1.0 / MASS) as f32,
+            10.0,
+            (CASCADED.0 / CASCADED.2) as f32,
+        )
+        .with_output_limit(OutputLimit::new(-bound, bound));
+        let one = LadrcSecondOrder::new(config).unwrap_or_else(|_| unreachable!("fixed config"));
+        let mut controllers = [one; N];
+        for (i, c) in controllers.iter_mut().enumerate() {
+            c.reset(y[0][i]);
+        }
+        LadrcUpdate {
+            controllers,
+            y,
+            k: 0,
+        }
+    }
+}
+
+impl<const N: usize> Workload for LadrcUpdate<N> {
+    type Output = SVector<f32, N>;
+    #[inline(never)]
+    fn step(&mut self) -> SVector<f32, N> {
+        let k = advance(&mut self.k);
+        let y = &self.y[k];
+        let mut out = SVector::<f32, N>::zeros();
+        for ((o, c), &yi) in out
+            .iter_mut()
+            .zip(self.controllers.iter_mut())
+            .zip(y.iter())
+        {
+            *o = c.update(0.5, yi).control;
+        }
+        out
+    }
+}

@@ -1,0 +1,177 @@
+//! PNG figures with `plotters`: the attitude comparison around the impact (the paper's
+//! Fig. 7), position under the wind (Fig. 8) and the 3D trajectory (Fig. 9).
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::prelude::*;
+
+use crate::mission::MissionResult;
+use crate::scenario::layout;
+
+const COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 110, 200), RGBColor(30, 150, 60)];
+
+/// Registers a system TrueType font for the figures' text (DejaVu Sans on Debian).
+fn font() -> Result<(), String> {
+    static READY: OnceLock<Result<(), String>> = OnceLock::new();
+    READY
+        .get_or_init(|| {
+            let candidates = [
+                "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+                "/usr/share/fonts/TTF/DejaVuSans.ttf",
+                "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+            ];
+            let bytes = candidates
+                .iter()
+                .find_map(|p| std::fs::read(p).ok())
+                .ok_or_else(|| "no TrueType font found (install fonts-dejavu-core)".to_string())?;
+            let leaked: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            plotters::style::register_font("sans-serif", FontStyle::Normal, leaked)
+                .map_err(|_| "the font file could not be parsed".to_string())
+        })
+        .clone()
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// A figure of `rows` stacked panels: for each panel, one line per result over `window`.
+fn panels(
+    path: &Path,
+    title: &str,
+    results: &[MissionResult],
+    window: (f64, f64),
+    offsets: &[f64],
+    x_label: &str,
+    labels: &[&str],
+    value: &dyn Fn(&crate::metrics::TraceRow, usize) -> f64,
+) -> Result<(), String> {
+    font()?;
+    let root = BitMapBackend::new(path, (1000, 300 * labels.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+    let areas = root.split_evenly((labels.len(), 1));
+    for (panel, (area, label)) in areas.iter().zip(labels).enumerate() {
+        let series: Vec<Vec<(f64, f64)>> = results
+            .iter()
+            .zip(offsets)
+            .map(|(r, &offset)| {
+                r.trace
+                    .iter()
+                    .map(|row| (row.t - offset, row))
+                    .filter(|(t, _)| *t >= window.0 && *t <= window.1)
+                    .map(|(t, row)| (t, value(row, panel)))
+                    .collect()
+            })
+            .collect();
+        let (lo, hi) = series.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+        let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
+        let pad = 0.05 * (hi - lo);
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(60)
+            .build_cartesian_2d(window.0..window.1, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart.configure_mesh().x_desc(x_label).y_desc(*label).draw().map_err(err)?;
+        for (i, (r, points)) in results.iter().zip(series).enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(err)?
+                .label(r.family.to_string())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+    }
+    root.present().map_err(err)
+}
+
+/// Fig. 7: attitude error around the perch impact.
+///
+/// # Errors
+/// No font, or the file could not be written.
+pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+    // Each controller on its own contact time (a retry shifts it).
+    let offsets: Vec<f64> = results.iter().map(|r| r.metrics.contact_time.unwrap_or(layout::START_APPROACH + 2.0)).collect();
+    panels(
+        &dir.join("fig7_attitude_impact.png"),
+        "Attitude error around the perch impact (Fig. 7)",
+        results,
+        (-1.0, 1.5),
+        &offsets,
+        "t − t_contact [s]",
+        &["roll error [deg]", "pitch error [deg]", "yaw error [deg]"],
+        &|row, axis| row.euler_deg[axis] - row.euler_setpoint_deg[axis],
+    )
+}
+
+/// Fig. 8: position error under the fan's gust.
+///
+/// # Errors
+/// No font, or the file could not be written.
+pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+    panels(
+        &dir.join("fig8_position_wind.png"),
+        "Position error under the fan gust (Fig. 8)",
+        results,
+        (layout::AT_WIND_STATION, layout::LEAVE_WIND_STATION),
+        &vec![0.0; results.len()],
+        "t [s]",
+        &["x error [cm]", "y error [cm]", "z error [cm]"],
+        &|row, axis| 100.0 * (row.position[axis] - row.reference[axis]),
+    )
+}
+
+/// Fig. 9: the 3D trajectories.
+///
+/// # Errors
+/// No font, or the file could not be written.
+pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+    font()?;
+    let path = dir.join("fig9_trajectory.png");
+    let root = BitMapBackend::new(&path, (1000, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Perching mission trajectory (Fig. 9)", ("sans-serif", 22))
+        .margin(20)
+        .build_cartesian_3d(-0.5..8.0, 0.0..2.2, -1.5..1.0)
+        .map_err(err)?;
+    chart.with_projection(|mut p| {
+        p.pitch = 0.35;
+        p.yaw = 0.6;
+        p.scale = 0.9;
+        p.into_matrix()
+    });
+    chart.configure_axes().draw().map_err(err)?;
+    // The perch bar and the fan axis.
+    let bar = layout::PERCH;
+    chart
+        .draw_series(LineSeries::new(vec![(bar[0], bar[2], -0.4), (bar[0], bar[2], 0.4)], BLACK.stroke_width(4)))
+        .map_err(err)?
+        .label("perch")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(4)));
+    for (i, r) in results.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(r.trace.iter().map(|row| (row.position.x, row.position.z, row.position.y)), color.stroke_width(2)))
+            .map_err(err)?
+            .label(r.family.to_string())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// All three figures.
+///
+/// # Errors
+/// The first figure that failed.
+pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    attitude_around_impact(dir, results)?;
+    position_under_wind(dir, results)?;
+    trajectory(dir, results)
+}

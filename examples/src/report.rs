@@ -1,0 +1,140 @@
+//! The printed comparison: the paper's Table I from the simulation, next to the paper's own
+//! numbers, with the relative improvements; closure, saturation and energy.
+
+use std::fmt::Write as _;
+
+use crate::controllers::{Family, Tuning};
+use crate::metrics::Stat;
+use crate::mission::MissionResult;
+
+/// The paper's Table I: mean / std of |error| per axis for PID, standard EHGO, cascaded EHGO.
+/// Attitude in degrees (around the perch impact), position in centimetres (under the wind).
+pub const PAPER_TABLE: [(&str, [(f64, f64); 3]); 6] = [
+    ("X_b angle (deg)", [(4.84, 1.60), (3.31, 1.09), (2.36, 0.24)]),
+    ("Y_b angle (deg)", [(4.14, 1.10), (1.79, 0.87), (1.34, 0.18)]),
+    ("Z_b angle (deg)", [(2.19, 0.89), (1.37, 0.25), (1.11, 0.18)]),
+    ("X_w position (cm)", [(7.44, 10.22), (7.28, 8.74), (5.67, 6.38)]),
+    ("Y_w position (cm)", [(9.16, 12.22), (8.75, 10.49), (7.20, 8.15)]),
+    ("Z_w position (cm)", [(8.35, 9.64), (7.61, 8.31), (3.33, 3.99)]),
+];
+
+fn stat_for(result: &MissionResult, row: usize) -> Stat {
+    if row < 3 { result.metrics.attitude_error_deg[row] } else { result.metrics.position_error_cm[row - 3] }
+}
+
+fn improvement(baseline: f64, value: f64) -> String {
+    if baseline.is_finite() && value.is_finite() && baseline > 0.0 {
+        format!("{:+.0}%", 100.0 * (baseline - value) / baseline)
+    } else {
+        "—".into()
+    }
+}
+
+fn cell(s: &Stat) -> String {
+    if s.count == 0 { "     —      ".into() } else { format!("{:5.2} / {:5.2}", s.mean, s.std) }
+}
+
+/// The simulated Table I (mean / std) for the families present, the paper's numbers below,
+/// and the cascaded EHGO's improvement over the others (positive = smaller error).
+#[must_use]
+pub fn table_one(results: &[MissionResult]) -> String {
+    let mut out = String::new();
+    let find = |f: Family| results.iter().find(|r| r.family == f);
+    let _ = writeln!(out, "Table I — mean / std of |error| (simulation; paper in brackets)");
+    let _ = write!(out, "{:<18}", "");
+    for f in Family::ALL {
+        let _ = write!(out, " | {:^26}", f.to_string());
+    }
+    let _ = writeln!(out, " | casc. vs PID | casc. vs std");
+    for (row, (label, paper)) in PAPER_TABLE.iter().enumerate() {
+        let _ = write!(out, "{label:<18}");
+        for (i, f) in Family::ALL.iter().enumerate() {
+            let sim = find(*f).map(|r| cell(&stat_for(r, row))).unwrap_or_else(|| "     —      ".into());
+            let _ = write!(out, " | {sim} [{:4.2}/{:5.2}]", paper[i].0, paper[i].1);
+        }
+        let mean = |f: Family| find(f).map_or(f64::NAN, |r| stat_for(r, row).mean);
+        let c = mean(Family::CascadedEhgo);
+        let paper_pid = improvement(paper[0].0, paper[2].0);
+        let paper_std = improvement(paper[1].0, paper[2].0);
+        let _ = writeln!(
+            out,
+            " | {:>5} [{:>4}] | {:>5} [{:>4}]",
+            improvement(mean(Family::Pid), c),
+            paper_pid,
+            improvement(mean(Family::StandardEhgo), c),
+            paper_std
+        );
+    }
+    out
+}
+
+/// Closure, saturation, energy and outcome per family.
+#[must_use]
+pub fn mission_summary(results: &[MissionResult]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<14} | {:>7} | {:>8} | {:>7} | {:>9} | {:>9} | {:>9} | {:>8} | {:>8} | {:>9} | {}",
+        "controller", "success", "attempts", "contact", "closure", "pos. sat.", "att. sat.", "mixer", "energy", "saved", "outcome"
+    );
+    for r in results {
+        let m = &r.metrics;
+        let o = &r.outcome;
+        let _ = writeln!(
+            out,
+            "{:<14} | {:>7} | {:>8} | {:>7} | {:>9} | {:>8.2}s | {:>8.2}s | {:>7.2}s | {:>7.1}kJ | {:>8.1}kJ | {}",
+            r.family.to_string(),
+            if o.success { "yes" } else { "no" },
+            o.attempts,
+            m.contact_time.map_or("—".into(), |t| format!("{t:.2}s")),
+            m.closure_time_ms.map_or("—".into(), |c| format!("{c:.1}ms")),
+            m.position_saturated_s,
+            m.attitude_saturated_s,
+            m.mixer_clipped_s,
+            m.energy_j / 1e3,
+            m.energy_saved_j / 1e3,
+            match (o.abort, o.crashed) {
+                (_, true) => "crashed".to_string(),
+                (Some(reason), _) => format!("aborted ({reason:?}), landed: {}", o.landed),
+                (None, _) if o.success => "perched, escaped, landed".to_string(),
+                (None, _) => format!("incomplete, landed: {}", o.landed),
+            }
+        );
+    }
+    if let Some(r) = results.first() {
+        let m = &r.metrics;
+        let _ = writeln!(
+            out,
+            "hover draws {:.0} W; perched {:.1} s with the propellers off, drawing {:.0} J instead of {:.0} J",
+            m.hover_power_w,
+            m.perched_s,
+            m.perched_energy_j,
+            m.hover_power_w * m.perched_s
+        );
+    }
+    out
+}
+
+/// The gains every family got from the one procedure.
+#[must_use]
+pub fn gains(tuning: &Tuning) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω), ρ = {}; cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1); PID adds a pole at −{}ω, derivative filter ε/l1; smooth sat h_s = {}",
+        tuning.observer_ratio, tuning.l1, tuning.l2, tuning.integral_ratio, tuning.overshoot
+    );
+    for (name, omega, bound, unit) in [
+        ("position", tuning.position_bandwidth, tuning.force_bound, "N"),
+        ("attitude", tuning.attitude_bandwidth, tuning.torque_bound, "N·m"),
+    ] {
+        if let Ok(g) = tuning.gains(omega) {
+            let _ = writeln!(
+                out,
+                "  {name:<8} ω = {omega:5.2} rad/s: law kp = {:.2}, kd = {:.2}; PID (per unit mass/inertia) kp = {:.2}, ki = {:.2}, kd = {:.2}; ε = {:.4} s; B = [{:.2}, {:.2}, {:.2}] {unit}",
+                g.kp, g.kd, g.pid_kp, g.pid_ki, g.pid_kd, g.epsilon, bound[0], bound[1], bound[2]
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,273 @@
+//! Monte Carlo: N randomised missions per controller, in parallel, shardable over seed ranges
+//! so that a batch scheduler can spread a large sweep over machines; the shards merge into the
+//! same report as the unsharded run, byte for byte.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use quad_dynamics::SplitMix64;
+use rayon::prelude::*;
+
+use crate::controllers::{Family, Tuning};
+use crate::mission;
+use crate::scenario::Scenario;
+
+/// Which part of a sweep to run: shard `index` of `count` (0-based), as contiguous seed ranges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, `0 ≤ index < count`.
+    pub index: u64,
+    /// How many shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `i/n`.
+    ///
+    /// # Errors
+    /// A message saying what is wrong.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (i, n) = text.split_once('/').ok_or_else(|| format!("shard `{text}` is not of the form i/n"))?;
+        let index: u64 = i.trim().parse().map_err(|_| format!("shard index `{i}` is not a number"))?;
+        let count: u64 = n.trim().parse().map_err(|_| format!("shard count `{n}` is not a number"))?;
+        if count == 0 || index >= count {
+            return Err(format!("shard {index}/{count}: need 0 ≤ i < n"));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The mission indices of this shard out of `total`.
+    #[must_use]
+    pub fn range(&self, total: u64) -> std::ops::Range<u64> {
+        let start = total * self.index / self.count;
+        let end = total * (self.index + 1) / self.count;
+        start..end
+    }
+}
+
+/// The randomised scenario of one seed: fan 4–12 m/s, turbulence 0.2–1 m/s, perch 35–85 mm,
+/// approach offset ±3 cm, mass −10…+20 %, inertia −20…+30 %, sensor noise ×0.5–2.
+#[must_use]
+pub fn scenario_for(seed: u64) -> Scenario {
+    let mut rng = SplitMix64::new(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0x5eed);
+    let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * rng.uniform::<f64>();
+    let mut s = Scenario::nominal(seed);
+    s.fan_speed = uniform(4.0, 12.0);
+    s.turbulence = uniform(0.2, 1.0);
+    s.perch_diameter = uniform(0.035, 0.085);
+    s.approach_offset = uniform(-0.03, 0.03);
+    s.mass_error = uniform(-0.1, 0.2);
+    s.inertia_error = uniform(-0.2, 0.3);
+    s.noise_scale = uniform(0.5, 2.0);
+    s
+}
+
+/// One mission's result, as one CSV record (every float printed in Rust's shortest exact
+/// form, so records survive a file round trip bit for bit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// The seed.
+    pub seed: u64,
+    /// The family.
+    pub family: Family,
+    /// Perched, escaped and landed.
+    pub success: bool,
+    /// Landed under control.
+    pub landed: bool,
+    /// Crashed.
+    pub crashed: bool,
+    /// Mean |attitude error| around the impact per axis \[deg\] (NaN without contact).
+    pub attitude_deg: [f64; 3],
+    /// Mean |position error| under the wind per axis \[cm\].
+    pub position_cm: [f64; 3],
+    /// Closure time \[ms\] (NaN without contact).
+    pub closure_ms: f64,
+    /// Energy \[J\].
+    pub energy_j: f64,
+    /// Time the position law was saturated \[s\].
+    pub saturated_s: f64,
+}
+
+/// The record file's header line.
+pub const HEADER: &str = "seed,controller,success,landed,crashed,att_x_deg,att_y_deg,att_z_deg,pos_x_cm,pos_y_cm,pos_z_cm,closure_ms,energy_j,pos_saturated_s";
+
+impl Record {
+    fn from_result(r: &mission::MissionResult) -> Self {
+        let m = &r.metrics;
+        Record {
+            seed: r.scenario.seed,
+            family: r.family,
+            success: r.outcome.success,
+            landed: r.outcome.landed,
+            crashed: r.outcome.crashed,
+            attitude_deg: m.attitude_error_deg.map(|s| s.mean),
+            position_cm: m.position_error_cm.map(|s| s.mean),
+            closure_ms: m.closure_time_ms.unwrap_or(f64::NAN),
+            energy_j: m.energy_j,
+            saturated_s: m.position_saturated_s,
+        }
+    }
+
+    /// The CSV line.
+    #[must_use]
+    pub fn to_line(&self) -> String {
+        let a = self.attitude_deg;
+        let p = self.position_cm;
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.seed,
+            self.family.slug(),
+            u8::from(self.success),
+            u8::from(self.landed),
+            u8::from(self.crashed),
+            a[0], a[1], a[2], p[0], p[1], p[2],
+            self.closure_ms,
+            self.energy_j,
+            self.saturated_s
+        )
+    }
+
+    /// Parses a CSV line.
+    ///
+    /// # Errors
+    /// What is malformed.
+    pub fn parse(line: &str) -> Result<Self, String> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 14 {
+            return Err(format!("expected 14 fields, found {}: `{line}`", f.len()));
+        }
+        let num = |i: usize| f[i].parse::<f64>().map_err(|_| format!("field {} `{}` is not a number", i + 1, f[i]));
+        let flag = |i: usize| match f[i] {
+            "0" => Ok(false),
+            "1" => Ok(true),
+            other => Err(format!("field {} `{other}` is not 0 or 1", i + 1)),
+        };
+        let family = Family::ALL.into_iter().find(|fam| fam.slug() == f[1]).ok_or_else(|| format!("unknown controller `{}`", f[1]))?;
+        Ok(Record {
+            seed: f[0].parse().map_err(|_| format!("seed `{}` is not a number", f[0]))?,
+            family,
+            success: flag(2)?,
+            landed: flag(3)?,
+            crashed: flag(4)?,
+            attitude_deg: [num(5)?, num(6)?, num(7)?],
+            position_cm: [num(8)?, num(9)?, num(10)?],
+            closure_ms: num(11)?,
+            energy_j: num(12)?,
+            saturated_s: num(13)?,
+        })
+    }
+}
+
+/// Runs the missions `first_seed + i` for `i` in the shard's range, every family, in parallel.
+///
+/// # Errors
+/// A mission that could not be set up.
+pub fn run(total: u64, first_seed: u64, shard: Shard, families: &[Family], tuning: &Tuning, progress: bool) -> Result<Vec<Record>, String> {
+    let jobs: Vec<(u64, Family)> = shard
+        .range(total)
+        .flat_map(|i| families.iter().map(move |&f| (first_seed + i, f)))
+        .collect();
+    let bar = if progress { ProgressBar::new(jobs.len() as u64) } else { ProgressBar::hidden() };
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} missions, {per_sec}, eta {eta}") {
+        bar.set_style(style);
+    }
+    let results: Result<Vec<Record>, String> = jobs
+        .par_iter()
+        .map(|&(seed, family)| {
+            let result = mission::run(family, &scenario_for(seed), tuning).map(|r| Record::from_result(&r));
+            bar.inc(1);
+            result
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut records = results?;
+    records.sort_by_key(|r| (r.seed, r.family));
+    Ok(records)
+}
+
+/// The record file of a shard: header and sorted records.
+#[must_use]
+pub fn to_file(records: &[Record]) -> String {
+    let mut out = String::from(HEADER);
+    out.push('\n');
+    for r in records {
+        out.push_str(&r.to_line());
+        out.push('\n');
+    }
+    out
+}
+
+/// Reads and merges record files; refuses duplicates.
+///
+/// # Errors
+/// A malformed file or a mission present twice.
+pub fn merge(files: &[String]) -> Result<Vec<Record>, String> {
+    let mut all = Vec::new();
+    for (n, text) in files.iter().enumerate() {
+        let mut lines = text.lines();
+        if lines.next() != Some(HEADER) {
+            return Err(format!("file {} does not start with the record header", n + 1));
+        }
+        for line in lines.filter(|l| !l.is_empty()) {
+            all.push(Record::parse(line)?);
+        }
+    }
+    all.sort_by_key(|r| (r.seed, r.family));
+    if let Some(w) = all.windows(2).find(|w| (w[0].seed, w[0].family) == (w[1].seed, w[1].family)) {
+        return Err(format!("mission seed {} / {} appears twice (overlapping shards?)", w[0].seed, w[0].family));
+    }
+    Ok(all)
+}
+
+fn mean_std(values: impl Iterator<Item = f64>) -> (f64, f64, usize) {
+    let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN, 0);
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+    (mean, var.sqrt(), v.len())
+}
+
+/// The sweep report: per controller the success rate and the mean (± std across missions) of
+/// each per-mission statistic. A pure function of the records.
+#[must_use]
+pub fn report(records: &[Record]) -> String {
+    let mut by_family: BTreeMap<Family, Vec<&Record>> = BTreeMap::new();
+    for r in records {
+        by_family.entry(r.family).or_default().push(r);
+    }
+    let seeds: std::collections::BTreeSet<u64> = records.iter().map(|r| r.seed).collect();
+    let mut out = String::new();
+    let _ = writeln!(out, "Monte Carlo sweep: {} missions per controller (seeds {}–{})", seeds.len(), seeds.first().copied().unwrap_or(0), seeds.last().copied().unwrap_or(0));
+    let _ = writeln!(
+        out,
+        "{:<14} | {:>8} | {:>6} | {:>7} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>11} | {:>9}",
+        "controller", "success", "landed", "crashed", "att X [deg]", "att Y [deg]", "att Z [deg]", "pos X [cm]", "pos Y [cm]", "pos Z [cm]", "closure", "sat. [s]"
+    );
+    for (family, rs) in &by_family {
+        let n = rs.len() as f64;
+        let rate = |f: &dyn Fn(&Record) -> bool| 100.0 * rs.iter().filter(|r| f(r)).count() as f64 / n;
+        let _ = write!(
+            out,
+            "{:<14} | {:>7.1}% | {:>5.1}% | {:>6.1}%",
+            family.to_string(),
+            rate(&|r| r.success),
+            rate(&|r| r.landed),
+            rate(&|r| r.crashed)
+        );
+        for axis in 0..6 {
+            let (m, s, _) = mean_std(rs.iter().map(|r| if axis < 3 { r.attitude_deg[axis] } else { r.position_cm[axis - 3] }));
+            let _ = write!(out, " | {m:>7.2} ± {s:>7.2}");
+        }
+        let (closure, _, _) = mean_std(rs.iter().map(|r| r.closure_ms));
+        let (sat, _, _) = mean_std(rs.iter().map(|r| r.saturated_s));
+        let _ = writeln!(out, " | {closure:>8.1}ms | {sat:>9.2}");
+    }
+    out
+}
