@@ -185,14 +185,16 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     }
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if !applied.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
+        // A NaN, ∞ or overflowing input makes the disturbance stage's new residual
+        // non-finite, which the stage refuses before anything changes: one check per channel.
         let nu = self.known_acceleration_for(applied);
-        if !nu.all_finite() {
-            return Err(Error::Overflow);
-        }
-        self.stages.advance(&nu)
+        self.stages.advance(&nu).map_err(|e| {
+            if applied.all_finite() {
+                e
+            } else {
+                Error::NonFiniteInput
+            }
+        })
     }
 
     fn estimate(&self) -> Estimate<T, N> {

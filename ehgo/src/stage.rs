@@ -85,7 +85,9 @@ pub trait Stage {
     type Correction: Copy + AllFinite;
 
     /// Computes, without changing anything, what observing `signal` at the current sample
-    /// would give.
+    /// would give. A NaN or ∞ in the signal, or an overflow anywhere in the chain, must show
+    /// in the last stage's rate ([`rate_of`](Stage::rate_of)): that is the one value
+    /// [`observe`](Stage::observe) checks.
     fn correct(&self, signal: &Self::Signal) -> Self::Correction;
     /// The rate estimates a correction carries.
     fn rates_of(correction: &Self::Correction) -> Self::Rates;
@@ -121,12 +123,16 @@ pub trait Stage {
     /// [`Error::NonFiniteMeasurement`] for a NaN or infinite signal and [`Error::Overflow`]
     /// when a finite signal would overflow a stage; the state is unchanged in both cases.
     fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
-        if !signal.all_finite() {
-            return Err(Error::NonFiniteMeasurement);
-        }
         let correction = self.correct(signal);
-        if !correction.all_finite() {
-            return Err(Error::Overflow);
+        // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
+        // overflow in any stage) reaches the last stage's rate, because every stage multiplies
+        // its innovation by a positive finite gain and feeds the result on.
+        if !Self::rate_of(&correction).all_finite() {
+            return Err(if signal.all_finite() {
+                Error::Overflow
+            } else {
+                Error::NonFiniteMeasurement
+            });
         }
         self.commit(&correction);
         Ok(Self::rates_of(&correction))
@@ -137,10 +143,15 @@ pub trait Stage {
     /// # Errors
     /// [`Error::NonFiniteInput`] or [`Error::Overflow`]; the state is unchanged.
     fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
-        if !known.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
-        self.advance(known)
+        // A non-finite input makes the last stage's residual non-finite, which `advance`
+        // refuses; only then is it worth finding out which it was.
+        self.advance(known).map_err(|e| {
+            if known.all_finite() {
+                e
+            } else {
+                Error::NonFiniteInput
+            }
+        })
     }
 }
 

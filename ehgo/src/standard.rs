@@ -257,9 +257,18 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// # Errors
     /// [`Error::NonFiniteInput`] or [`Error::Overflow`]; the state is unchanged.
     pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        if !nu.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
+        self.advance(nu).map_err(|e| {
+            if nu.all_finite() {
+                e
+            } else {
+                Error::NonFiniteInput
+            }
+        })
+    }
+
+    /// The predictor step; a non-finite `nu` shows in the new offset and rate, which are
+    /// checked (with the disturbance) before anything changes.
+    fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let h = self.sample_period;
         let [l1, l2, l3] = &self.gains;
         let (reference, innovation) = match self.pending {
@@ -305,26 +314,28 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     type Error = Error;
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        if !measurement.all_finite() {
-            return Err(Error::NonFiniteMeasurement);
-        }
         let innovation = (measurement - self.reference) - self.offset;
+        // A NaN or ∞ measurement shows in the innovation: one check per channel.
         if !innovation.all_finite() {
-            return Err(Error::Overflow);
+            return Err(if measurement.all_finite() {
+                Error::Overflow
+            } else {
+                Error::NonFiniteMeasurement
+            });
         }
         self.pending = Some((*measurement, innovation));
         Ok(self.estimate())
     }
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if !applied.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
         let nu = self.input.apply(applied) + self.known_acceleration;
-        if !nu.all_finite() {
-            return Err(Error::Overflow);
-        }
-        self.propagate_acceleration(&nu)
+        self.advance(&nu).map_err(|e| {
+            if applied.all_finite() {
+                e
+            } else {
+                Error::NonFiniteInput
+            }
+        })
     }
 
     fn estimate(&self) -> Estimate<T, N> {

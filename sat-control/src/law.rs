@@ -245,6 +245,25 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         reference: &Reference<T, N>,
     ) -> Command<T, N> {
         let a_c = self.desired_acceleration(measurement, estimate, reference);
+        self.saturated(&a_c)
+    }
+
+    /// [`command`](Self::command), or `None` when the desired acceleration is not finite
+    /// (with a finite measurement and estimate: a NaN, ∞ or absurd reference). One check per
+    /// channel instead of checking the three reference vectors.
+    pub(crate) fn checked_command(
+        &self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+        reference: &Reference<T, N>,
+    ) -> Option<Command<T, N>> {
+        let a_c = self.desired_acceleration(measurement, estimate, reference);
+        a_c.iter()
+            .all(|v| v.is_finite())
+            .then(|| self.saturated(&a_c))
+    }
+
+    fn saturated(&self, a_c: &SVector<T, N>) -> Command<T, N> {
         let v = match &self.scale {
             Scale::Diagonal(g) => g.component_mul(&a_c),
             Scale::Full(w) => w * a_c,

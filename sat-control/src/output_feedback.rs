@@ -82,28 +82,27 @@ where
             let _ = self.observer.propagate(&self.applied);
             self.pending = false;
         }
-        let estimate = if measurement.iter().all(|v| v.is_finite()) {
-            let fresh = if self.started {
-                self.observer.observe(measurement)
-            } else {
-                self.observer
-                    .reset_at_rest(measurement)
-                    .and_then(|()| self.observer.observe(measurement))
-            };
-            fresh.ok()
+        // The observer refuses a NaN, ∞ or overflowing measurement itself (and coasts).
+        let estimate = if self.started {
+            self.observer.observe(measurement)
         } else {
-            None
-        };
+            self.observer
+                .reset_at_rest(measurement)
+                .and_then(|()| self.observer.observe(measurement))
+        }
+        .ok();
         let command = match estimate {
             None => Command {
                 u: self.last,
                 status: Status::HeldMeasurementRejected,
             },
-            Some(_) if !reference.is_finite() => Command {
-                u: self.last,
-                status: Status::HeldReferenceRejected,
-            },
-            Some(estimate) => self.law.command(measurement, &estimate, reference),
+            Some(estimate) => self
+                .law
+                .checked_command(measurement, &estimate, reference)
+                .unwrap_or(Command {
+                    u: self.last,
+                    status: Status::HeldReferenceRejected,
+                }),
         };
         if estimate.is_some() {
             self.started = true;
