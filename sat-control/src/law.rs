@@ -265,7 +265,7 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
 
     fn saturated(&self, a_c: &SVector<T, N>) -> Command<T, N> {
         let v = match &self.scale {
-            Scale::Diagonal(g) => g.component_mul(&a_c),
+            Scale::Diagonal(g) => g.component_mul(a_c),
             Scale::Full(w) => w * a_c,
         };
         let s = self.saturation.saturate(&v);
