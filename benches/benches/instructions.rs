@@ -55,28 +55,28 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 70, // measured 55
-        f32_3 = StageUpdate<f32, 3> => 160, // measured 128
-        f64_1 = StageUpdate<f64, 1> => 70, // measured 58
-        f64_3 = StageUpdate<f64, 3> => 150; // measured 124
+        f32_1 = StageUpdate<f32, 1> => 50, // measured 40
+        f32_3 = StageUpdate<f32, 3> => 120, // measured 93
+        f64_1 = StageUpdate<f64, 1> => 60, // measured 43
+        f64_3 = StageUpdate<f64, 3> => 120; // measured 94
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 99
-        f32_3 = CascadedUpdate<f32, 3> => 310, // measured 251
-        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 97
-        f64_3 = CascadedUpdate<f64, 3> => 330; // measured 273
+        f32_1 = CascadedUpdate<f32, 1> => 90, // measured 70
+        f32_3 = CascadedUpdate<f32, 3> => 230, // measured 191
+        f64_1 = CascadedUpdate<f64, 1> => 90, // measured 68
+        f64_3 = CascadedUpdate<f64, 3> => 240; // measured 197
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => 130, // measured 105
-        f32_3 = StandardUpdate<f32, 3> => 320, // measured 264
-        f64_1 = StandardUpdate<f64, 1> => 130, // measured 102
-        f64_3 = StandardUpdate<f64, 3> => 320; // measured 263
+        f32_1 = StandardUpdate<f32, 1> => 120, // measured 94
+        f32_3 = StandardUpdate<f32, 3> => 270, // measured 221
+        f64_1 = StandardUpdate<f64, 1> => 110, // measured 91
+        f64_3 = StandardUpdate<f64, 3> => 280; // measured 227
     ladrc_update:
         f32_1 = LadrcUpdate<1> => 120, // measured 96
         f32_3 = LadrcUpdate<3> => 330; // measured 274
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 170, // measured 139
-        f32_3 = CascadedLoop<f32, 3> => 510, // measured 425
-        f64_1 = CascadedLoop<f64, 1> => 190, // measured 156
-        f64_3 = CascadedLoop<f64, 3> => 490; // measured 407
+        f32_1 = CascadedLoop<f32, 1> => 130, // measured 108
+        f32_3 = CascadedLoop<f32, 3> => 410, // measured 341
+        f64_1 = CascadedLoop<f64, 1> => 140, // measured 113
+        f64_3 = CascadedLoop<f64, 3> => 410; // measured 336
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33
         f32_3 = Saturate<f32, 3> => 70, // measured 52
@@ -84,9 +84,9 @@ steps! {
         f64_3 = Saturate<f64, 3> => 70; // measured 51
     saturated_law:
         f32_1 = LawStep<f32, 1> => 50, // measured 41
-        f32_3 = LawStep<f32, 3> => 130, // measured 103
+        f32_3 = LawStep<f32, 3> => 130, // measured 102
         f64_1 = LawStep<f64, 1> => 50, // measured 39
-        f64_3 = LawStep<f64, 3> => 120; // measured 98
+        f64_3 = LawStep<f64, 3> => 120; // measured 96
     sat_control_pid:
         f32_1 = SatPidStep<f32, 1> => 170, // measured 138
         f32_3 = SatPidStep<f32, 3> => 500, // measured 413
@@ -98,8 +98,8 @@ steps! {
         f64_1 = PidCrateStep<f64, 1> => 120, // measured 95
         f64_3 = PidCrateStep<f64, 3> => 270; // measured 223
     tick6:
-        f32 = Tick6<f32> => 1_050, // measured 869
-        f64 = Tick6<f64> => 1_130; // measured 936
+        f32 = Tick6<f32> => 850, // measured 707
+        f64 = Tick6<f64> => 830; // measured 690
     rigid_body_step:
         f32 = RigidBodyStep<f32> => 3_070, // measured 2555
         f64 = RigidBodyStep<f64> => 3_240; // measured 2694

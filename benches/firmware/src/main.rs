@@ -191,50 +191,50 @@ impl Meter {
 #[cfg(not(cortex_m0))]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
-    pub(crate) const STAGE_1: u64 = 50;
-    pub(crate) const STAGE_3: u64 = 180;
-    pub(crate) const CASCADED_1: u64 = 110;
-    pub(crate) const CASCADED_3: u64 = 430;
-    pub(crate) const CASCADED_F64_3: u64 = 5_200;
-    pub(crate) const STANDARD_1: u64 = 120;
-    pub(crate) const STANDARD_3: u64 = 330;
-    pub(crate) const LADRC_1: u64 = 120;
-    pub(crate) const LADRC_3: u64 = 380;
-    pub(crate) const LOOP_1: u64 = 190;
-    pub(crate) const LOOP_3: u64 = 670;
-    pub(crate) const SATURATION_3: u64 = 50;
-    pub(crate) const LAW_3: u64 = 150;
-    pub(crate) const SAT_PID_3: u64 = 530;
-    pub(crate) const PID_CRATE_3: u64 = 470;
-    pub(crate) const TICK6: u64 = 1_400;
-    pub(crate) const TICK6_F64: u64 = 21_600;
-    pub(crate) const RIGID_BODY: u64 = 3_630;
-    pub(crate) const MECHANISM: u64 = 1_130;
+    pub(crate) const STAGE_1: u64 = 30; // measured 23.00
+    pub(crate) const STAGE_3: u64 = 120; // measured 97.02
+    pub(crate) const CASCADED_1: u64 = 70; // measured 52.02
+    pub(crate) const CASCADED_3: u64 = 260; // measured 209.02
+    pub(crate) const CASCADED_F64_3: u64 = 5_030; // measured 4183.90
+    pub(crate) const STANDARD_1: u64 = 100; // measured 79.02
+    pub(crate) const STANDARD_3: u64 = 280; // measured 229.02
+    pub(crate) const LADRC_1: u64 = 120; // measured 95.62
+    pub(crate) const LADRC_3: u64 = 380; // measured 312.02
+    pub(crate) const LOOP_1: u64 = 140; // measured 110.54
+    pub(crate) const LOOP_3: u64 = 470; // measured 389.78
+    pub(crate) const SATURATION_3: u64 = 50; // measured 38.82
+    pub(crate) const LAW_3: u64 = 150; // measured 123.02
+    pub(crate) const SAT_PID_3: u64 = 530; // measured 437.44
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02
+    pub(crate) const TICK6: u64 = 1_010; // measured 835.44
+    pub(crate) const TICK6_F64: u64 = 21_150; // measured 17623.28
+    pub(crate) const RIGID_BODY: u64 = 3_630; // measured 3017.20
+    pub(crate) const MECHANISM: u64 = 1_130; // measured 936.08
 }
 
 /// Committed budgets for the Cortex-M0 (every float operation a soft-float call).
 #[cfg(cortex_m0)]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M0 (QEMU microbit), soft float";
-    pub(crate) const STAGE_1: u64 = 900;
-    pub(crate) const STAGE_3: u64 = 2_780;
-    pub(crate) const CASCADED_1: u64 = 1_890;
-    pub(crate) const CASCADED_3: u64 = 5_640;
-    pub(crate) const CASCADED_F64_3: u64 = 12_550;
-    pub(crate) const STANDARD_1: u64 = 2_330;
-    pub(crate) const STANDARD_3: u64 = 7_110;
-    pub(crate) const LADRC_1: u64 = 3_320;
-    pub(crate) const LADRC_3: u64 = 10_040;
-    pub(crate) const LOOP_1: u64 = 3_990;
-    pub(crate) const LOOP_3: u64 = 10_160;
-    pub(crate) const SATURATION_3: u64 = 1_150;
-    pub(crate) const LAW_3: u64 = 4_110;
-    pub(crate) const SAT_PID_3: u64 = 7_470;
-    pub(crate) const PID_CRATE_3: u64 = 6_520;
-    pub(crate) const TICK6: u64 = 23_180;
-    pub(crate) const TICK6_F64: u64 = 51_620;
-    pub(crate) const RIGID_BODY: u64 = 164_260;
-    pub(crate) const MECHANISM: u64 = 23_760;
+    pub(crate) const STAGE_1: u64 = 880; // measured 728.56
+    pub(crate) const STAGE_3: u64 = 2_690; // measured 2234.65
+    pub(crate) const CASCADED_1: u64 = 1_810; // measured 1507.28
+    pub(crate) const CASCADED_3: u64 = 5_480; // measured 4560.34
+    pub(crate) const CASCADED_F64_3: u64 = 12_320; // measured 10265.31
+    pub(crate) const STANDARD_1: u64 = 2_320; // measured 1926.53
+    pub(crate) const STANDARD_3: u64 = 7_060; // measured 5875.31
+    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68
+    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.84
+    pub(crate) const LOOP_1: u64 = 3_880; // measured 3232.21
+    pub(crate) const LOOP_3: u64 = 10_020; // measured 8349.56
+    pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00
+    pub(crate) const LAW_3: u64 = 4_170; // measured 3467.37
+    pub(crate) const SAT_PID_3: u64 = 7_470; // measured 6224.59
+    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21
+    pub(crate) const TICK6: u64 = 22_920; // measured 19095.28
+    pub(crate) const TICK6_F64: u64 = 51_080; // measured 42558.50
+    pub(crate) const RIGID_BODY: u64 = 164_260; // measured 136881.25
+    pub(crate) const MECHANISM: u64 = 23_760; // measured 19796.59
 }
 
 #[entry]
