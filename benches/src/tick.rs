@@ -57,7 +57,7 @@ impl<T: RealField + Copy> Tick6<T> {
         )
         .unwrap_or_else(|_| unreachable!("fixed parameters"));
         let gravity = Vector3::new(T::zero(), T::zero(), convert(-GRAVITY));
-        let _ = pos_observer.set_known_acceleration(gravity);
+        let _ = ehgo::Observer::set_known_acceleration(&mut pos_observer, &gravity);
         let (kp, kd) = crate::control::LAW_GAINS;
         let pos_law = SaturatedLaw::new(
             &LawParams::uniform(kp, kd, INPUT_BOUND, MASS)

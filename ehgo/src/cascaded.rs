@@ -88,7 +88,7 @@ impl<const N: usize> CascadedEhgoParams<N> {
 /// Sign convention: `y` is the measured output minus its reference (`s − s_d`), so that
 /// `b0 = +1/m0` (the paper's `x_p1 = s_d − s` contradicts its own model; `observer-math`
 /// §3.5 #5). Feed a known acceleration such as gravity through
-/// [`set_known_acceleration`](Self::set_known_acceleration) or let `x̂3` absorb it.
+/// [`set_known_acceleration`](Observer::set_known_acceleration) or let `x̂3` absorb it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     stages: Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
@@ -121,20 +121,6 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input: params.input_gain.converted()?,
             known_acceleration: SVector::zeros(),
         })
-    }
-
-    /// Sets a known acceleration `κ` added to `b0·u` in every propagation (for example
-    /// `−g` on a vertical channel, or `−a_d` for a reference acceleration), so that `x̂3`
-    /// does not start 9.81 m/s² wrong (`observer-math` §3.5 #12).
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`]; the previous value is kept.
-    pub fn set_known_acceleration(&mut self, kappa: SVector<T, N>) -> Result<(), Error> {
-        if !kappa.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
-        self.known_acceleration = kappa;
-        Ok(())
     }
 
     /// Advances one sample with the known acceleration `ν` given directly, bypassing the
@@ -202,12 +188,16 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         Estimate { rate, disturbance }
     }
 
-    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        if !measurement.all_finite() {
-            return Err(Error::NonFiniteMeasurement);
+    fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
+        if !kappa.all_finite() {
+            return Err(Error::NonFiniteInput);
         }
-        self.stages.restart_at_rest(measurement);
+        self.known_acceleration = *kappa;
         Ok(())
+    }
+
+    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
+        self.stages.reset_at_rest(measurement)
     }
 
     fn reset_to(
@@ -215,18 +205,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        if !measurement.all_finite() {
-            return Err(Error::NonFiniteMeasurement);
-        }
-        if !estimate.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
-        let mut restarted = self.stages;
-        restarted.restart_to(measurement, &(estimate.rate, estimate.disturbance));
-        if !(restarted.head().is_finite() && restarted.tail().is_finite()) {
-            return Err(Error::Overflow);
-        }
-        self.stages = restarted;
-        Ok(())
+        self.stages
+            .reset_to(measurement, &(estimate.rate, estimate.disturbance))
     }
 }

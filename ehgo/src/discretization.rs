@@ -121,3 +121,20 @@ pub(crate) fn finite(value: f64, name: &'static str) -> Result<f64, Error> {
         Err(Error::NonFinite(name))
     }
 }
+
+/// `value` in the observer's scalar, refused when the conversion overflows (an `f64`
+/// coefficient that `f32` cannot hold) or, with `nonzero`, underflows to zero.
+pub(crate) fn to_scalar<T: nalgebra::RealField + Copy>(
+    value: f64,
+    name: &'static str,
+    nonzero: bool,
+) -> Result<T, Error> {
+    let converted: T = nalgebra::convert(value);
+    if !converted.is_finite() {
+        Err(Error::NonFinite(name))
+    } else if nonzero && converted == T::zero() {
+        Err(Error::Zero(name))
+    } else {
+        Ok(converted)
+    }
+}

@@ -47,7 +47,7 @@
 //!   would have to be `−1/m0`. [`InputGain::PerChannel`] accepts a negative `b0` if you keep
 //!   the paper's sign.
 //! - Gravity (the paper's `−g e3` inside `x_p3`) can be passed as a known acceleration
-//!   ([`CascadedEhgo::set_known_acceleration`]) instead of being estimated from `x̂3 = 0`,
+//!   ([`Observer::set_known_acceleration`]) instead of being estimated from `x̂3 = 0`,
 //!   which would start the vertical channel 9.81 m/s² wrong and peak hard.
 //! - The paper's `x̂3' = (l2/ε)(x̂2' − μ̇p2)` is a typo for `ξ̇p2`; implemented is the
 //!   observer of its equations (new EHGOp), which is unambiguous.

@@ -1,9 +1,9 @@
 //! The interface both extended high-gain observers implement.
 
-use nalgebra::{RealField, SMatrix, SVector, convert};
+use nalgebra::{RealField, SMatrix, SVector};
 
 use crate::Error;
-use crate::discretization::finite;
+use crate::discretization::{finite, positive, to_scalar};
 
 /// A sampled-data state observer, driven the way a real control loop runs:
 ///
@@ -29,8 +29,10 @@ pub trait Observer {
     /// What can go wrong in one call.
     type Error;
 
-    /// Corrects with the measurement of the current sample and returns the estimate at
-    /// this sample.
+    /// Takes the measurement of the current sample and returns the estimate at this sample.
+    /// A filter form (the cascaded EHGO) uses the measurement in that estimate; a one-step
+    /// predictor form (the standard EHGO's discrete design) returns the estimate predicted
+    /// from the earlier samples and uses this measurement in the next propagation.
     ///
     /// # Errors
     /// A non-finite (or overflowing) measurement is refused and the state is unchanged.
@@ -50,6 +52,15 @@ pub trait Observer {
     /// # Errors
     /// A non-finite measurement is refused and the state is unchanged.
     fn reset_at_rest(&mut self, measurement: &Self::Measurement) -> Result<(), Self::Error>;
+
+    /// Sets the known acceleration `κ` added to the model's input every propagation (gravity
+    /// on a vertical channel, `−a_d` for a reference acceleration). A controller that cancels
+    /// `κ` in its law should set the same value here, so that the disturbance estimate
+    /// excludes it.
+    ///
+    /// # Errors
+    /// A non-finite `kappa` is refused and the previous value kept.
+    fn set_known_acceleration(&mut self, kappa: &Self::Input) -> Result<(), Self::Error>;
 
     /// Restarts so that observing `measurement` returns `estimate`.
     ///
@@ -124,7 +135,7 @@ impl<const N: usize> InputGain<N> {
             InputGain::NominalMass(m0) => {
                 let mut gains = SVector::<T, N>::zeros();
                 for (g, &m) in gains.iter_mut().zip(m0.iter()) {
-                    *g = convert(1.0 / crate::discretization::positive(m, "m0")?);
+                    *g = to_scalar(1.0 / positive(m, "m0")?, "m0", true)?;
                 }
                 Ok(InputMap::Diagonal(gains))
             }
@@ -134,24 +145,38 @@ impl<const N: usize> InputGain<N> {
                     if finite(b, "b0")? == 0.0 {
                         return Err(Error::Zero("b0"));
                     }
-                    *g = convert(b);
+                    *g = to_scalar(b, "b0", true)?;
                 }
                 Ok(InputMap::Diagonal(gains))
             }
             InputGain::InverseOf(rows) => {
                 let m0 = matrix_from_rows(&rows, "M0")?;
                 let inverse = m0.try_inverse().ok_or(Error::Singular("M0"))?;
-                // A nearly singular M0 inverts to huge or non-finite entries.
-                if inverse.iter().any(|v| !v.is_finite()) {
+                // Refuse numerically singular matrices (condition number of 1e12 or more), as
+                // sat-control's law does for the same M0.
+                let condition = m0.abs().row_sum().max() * inverse.abs().row_sum().max();
+                if !(condition.is_finite() && condition < 1e12) {
                     return Err(Error::Singular("M0"));
                 }
-                Ok(InputMap::Full(inverse.map(|v| convert(v))))
+                Ok(InputMap::Full(matrix_to_scalar(&inverse, "M0")?))
             }
-            InputGain::Matrix(rows) => Ok(InputMap::Full(
-                matrix_from_rows(&rows, "input_gain")?.map(|v| convert(v)),
-            )),
+            InputGain::Matrix(rows) => Ok(InputMap::Full(matrix_to_scalar(
+                &matrix_from_rows(&rows, "input_gain")?,
+                "input_gain",
+            )?)),
         }
     }
+}
+
+fn matrix_to_scalar<T: RealField + Copy, const N: usize>(
+    m: &SMatrix<f64, N, N>,
+    name: &'static str,
+) -> Result<SMatrix<T, N, N>, Error> {
+    let mut out = SMatrix::<T, N, N>::zeros();
+    for (o, &v) in out.iter_mut().zip(m.iter()) {
+        *o = to_scalar(v, name, false)?;
+    }
+    Ok(out)
 }
 
 fn matrix_from_rows<const N: usize>(

@@ -44,8 +44,9 @@
 //! let _ = Cascade::new(single, double);
 //! ```
 
-use nalgebra::{RealField, SVector, convert};
+use nalgebra::{RealField, SVector};
 
+use crate::discretization::to_scalar;
 use crate::{Advisories, Discretization, Error};
 
 /// Values that can say whether every number in them is finite.
@@ -93,7 +94,8 @@ pub trait Stage {
     fn rates_of(correction: &Self::Correction) -> Self::Rates;
     /// The last stage's rate a correction carries.
     fn rate_of(correction: &Self::Correction) -> Self::Rate;
-    /// Makes a correction (from [`correct`](Stage::correct) on this state) the current sample.
+    /// Makes a correction (from [`correct`](Stage::correct) on this state) the current
+    /// sample, unchecked: for implementers; callers use [`observe`](Stage::observe).
     fn commit(&mut self, correction: &Self::Correction);
     /// Advances one sample period with `known` entering the last stage. Leaves the state
     /// unchanged and returns [`Error::Overflow`] if the result would not be finite.
@@ -109,10 +111,14 @@ pub trait Stage {
     fn rates(&self) -> Self::Rates;
     /// The last committed rate of the last stage.
     fn rate(&self) -> Self::Rate;
-    /// Restarts at rest on `signal`: every rate estimate zero, no peaking at the next sample.
+    /// Restarts at rest on `signal`, unchecked: for implementers; callers use
+    /// [`reset_at_rest`](Stage::reset_at_rest).
     fn restart_at_rest(&mut self, signal: &Self::Signal);
-    /// Restarts so that observing `signal` again returns exactly `rates`.
+    /// Restarts so that observing `signal` again returns exactly `rates`, unchecked: for
+    /// implementers; callers use [`reset_to`](Stage::reset_to).
     fn restart_to(&mut self, signal: &Self::Signal, rates: &Self::Rates);
+    /// `true` when every number in the state is finite.
+    fn state_is_finite(&self) -> bool;
     /// What the design flags (see [`Advisories`]).
     fn advisories(&self) -> Advisories;
 
@@ -136,6 +142,43 @@ pub trait Stage {
         }
         self.commit(&correction);
         Ok(Self::rates_of(&correction))
+    }
+
+    /// Restarts at rest on `signal`: every rate estimate zero, no peaking at the next sample.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`]; the state is unchanged.
+    fn reset_at_rest(&mut self, signal: &Self::Signal) -> Result<(), Error> {
+        if !signal.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        self.restart_at_rest(signal);
+        Ok(())
+    }
+
+    /// Restarts so that observing `signal` again returns `rates`.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`] for the signal, [`Error::NonFiniteInput`] for the
+    /// rates, [`Error::Overflow`] when the state they imply is not representable; the state
+    /// is unchanged in every case.
+    fn reset_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) -> Result<(), Error>
+    where
+        Self: Sized + Copy,
+    {
+        if !signal.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        if !rates.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let mut restarted = *self;
+        restarted.restart_to(signal, rates);
+        if !restarted.state_is_finite() {
+            return Err(Error::Overflow);
+        }
+        *self = restarted;
+        Ok(())
     }
 
     /// Advances to the next sample with the known input that was applied over it.
@@ -216,12 +259,12 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
         let mut advisories = Advisories::default();
         for ((g, &l_i), &eps_i) in gain.iter_mut().zip(l.iter()).zip(epsilon.iter()) {
             let (x, beta) = discretization.checked_beta(l_i, eps_i, sample_period, gain_name)?;
-            *g = convert(beta / sample_period);
+            *g = to_scalar(beta / sample_period, "h*l/epsilon", true)?;
             advisories = advisories.merge(Advisories::of(discretization, x));
         }
         Ok(HighGainStage {
             gain,
-            sample_period: convert(sample_period),
+            sample_period: to_scalar(sample_period, "sample_period", true)?,
             previous_signal: SVector::zeros(),
             residual: SVector::zeros(),
             rate: SVector::zeros(),
@@ -316,6 +359,10 @@ impl<T: RealField + Copy, const N: usize> Stage for HighGainStage<T, N> {
         // rate = (β/h)(w − ξ) ⇒ w − ξ = rate/(β/h); β > 0 is checked at construction.
         self.residual = rates.component_div(&self.gain);
         self.rate = *rates;
+    }
+
+    fn state_is_finite(&self) -> bool {
+        self.is_finite()
     }
 
     fn advisories(&self) -> Advisories {
@@ -417,6 +464,10 @@ where
     fn restart_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) {
         self.head.restart_to(signal, &rates.0);
         self.tail.restart_to(&self.head.rate(), &rates.1);
+    }
+
+    fn state_is_finite(&self) -> bool {
+        self.head.state_is_finite() && self.tail.state_is_finite()
     }
 
     fn advisories(&self) -> Advisories {

@@ -1,8 +1,8 @@
 //! Khalil's (standard) extended high-gain observer, the paper's baseline.
 
-use nalgebra::{Matrix3, RealField, SVector, convert};
+use nalgebra::{Matrix3, RealField, SVector};
 
-use crate::discretization::positive;
+use crate::discretization::{positive, to_scalar};
 use crate::observer::InputMap;
 use crate::stage::AllFinite;
 use crate::{Discretization, Error, Estimate, InputGain, Observer};
@@ -205,7 +205,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             )?;
             for (gain, value) in gains.iter_mut().zip(channel) {
                 if let Some(g) = gain.get_mut(i) {
-                    *g = convert(value);
+                    *g = to_scalar(value, "discrete gains", true)?;
                 }
             }
         }
@@ -216,8 +216,8 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         };
         Ok(StandardEhgo {
             gains,
-            sample_period: convert(h),
-            half_h_squared: convert(half_h_squared),
+            sample_period: to_scalar(h, "sample_period", true)?,
+            half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
             input: params.input_gain.converted()?,
             known_acceleration: SVector::zeros(),
             reference: SVector::zeros(),
@@ -232,18 +232,6 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 3] {
         self.gains
-    }
-
-    /// Sets a known acceleration `κ` added to `b0·u` in every propagation.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`]; the previous value is kept.
-    pub fn set_known_acceleration(&mut self, kappa: SVector<T, N>) -> Result<(), Error> {
-        if !kappa.all_finite() {
-            return Err(Error::NonFiniteInput);
-        }
-        self.known_acceleration = kappa;
-        Ok(())
     }
 
     /// `x̂1`, the estimate of the measured output at the current sample.
@@ -343,6 +331,14 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
             rate: self.rate,
             disturbance: self.disturbance,
         }
+    }
+
+    fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
+        if !kappa.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        self.known_acceleration = *kappa;
+        Ok(())
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {

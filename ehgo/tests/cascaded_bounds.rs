@@ -324,9 +324,12 @@ for_f32_and_f64! {
                 observer.propagate(&nalgebra::Vector1::new(to::<T>(0.0))).unwrap();
             }
             let y_max = (v * steps as f64 * h * 0.25).abs();
-            let slack = 64.0 * T::UNIT * (1.0 + y_max * c.g2());
-            prop_assert!((Into::<f64>::into(est.rate[0]) - 0.25 * v).abs() <= slack, "x̂2 {} vs {}", Into::<f64>::into(est.rate[0]), 0.25 * v);
-            prop_assert!(Into::<f64>::into(est.disturbance[0]).abs() <= slack * c.g2().max(1.0) * 4.0, "x̂3 {}", Into::<f64>::into(est.disturbance[0]));
+            // Rounding acts as measurement noise of size ulp(y_max) through the noise gains
+            // (§6.6); nothing else may remain.
+            let slack2 = 64.0 * T::UNIT * (1.0 + y_max * c.g2());
+            let slack3 = 64.0 * T::UNIT * (1.0 + y_max * c.g3());
+            prop_assert!((Into::<f64>::into(est.rate[0]) - 0.25 * v).abs() <= slack2, "x̂2 {} vs {}", Into::<f64>::into(est.rate[0]), 0.25 * v);
+            prop_assert!(Into::<f64>::into(est.disturbance[0]).abs() <= slack3, "x̂3 {} > {}", Into::<f64>::into(est.disturbance[0]), slack3);
         }
     }
 

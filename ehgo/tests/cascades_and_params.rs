@@ -56,16 +56,18 @@ mod depth_three {
                 ]
             };
             let x0 = truth(0.0);
-            chain.restart_to(
-                &Vector2::new(to::<T>(x0[0][0]), to(x0[1][0])),
-                &(
-                    Vector2::new(to::<T>(x0[0][1]), to(x0[1][1])),
-                    (
-                        Vector2::new(to::<T>(x0[0][2]), to(x0[1][2])),
-                        Vector2::new(to::<T>(x0[0][3]), to(x0[1][3])),
+            chain
+                .reset_to(
+                    &Vector2::new(to::<T>(x0[0][0]), to(x0[1][0])),
+                    &(
+                        Vector2::new(to::<T>(x0[0][1]), to(x0[1][1])),
+                        (
+                            Vector2::new(to::<T>(x0[0][2]), to(x0[1][2])),
+                            Vector2::new(to::<T>(x0[0][3]), to(x0[1][3])),
+                        ),
                     ),
-                ),
-            );
+                )
+                .unwrap();
             for k in 0..(3.0 / h) as usize {
                 let t = k as f64 * h;
                 let x = truth(t);
@@ -132,6 +134,44 @@ for_f32_and_f64! {
         assert_eq!(build(ok.with_max_gain_ratio(0.0)), Err(Error::NonPositive("max_gain_ratio")));
     }
 
+    /// Coefficients valid in f64 but not representable in the observer's scalar are refused
+    /// with the parameter's name (f32 cannot hold 1/1e-40, and 1e-50 is zero in f32).
+    #[test]
+    fn coefficients_are_checked_in_the_observer_scalar() {
+        let ok = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let tiny_mass = CascadedEhgo::<T, 1>::new(&ok.with_input_gain(InputGain::NominalMass([1e-40])));
+        let tiny_gain = CascadedEhgo::<T, 1>::new(&ok.with_input_gain(InputGain::PerChannel([1e-50])));
+        if T::UNIT > 1e-10 {
+            assert_eq!(tiny_mass.unwrap_err(), Error::NonFinite("m0"));
+            assert_eq!(tiny_gain.unwrap_err(), Error::Zero("b0"));
+        } else {
+            assert!(tiny_mass.is_ok() && tiny_gain.is_ok());
+        }
+        // A numerically singular M0 is refused in every scalar.
+        let nearly = [[1.0, 1.0, 0.0], [1.0, 1.0 + 1e-14, 0.0], [0.0, 0.0, 1.0]];
+        let p3 = CascadedEhgoParams::<3>::uniform(4.0, 1.0, 0.02, 1e-3).with_input_gain(InputGain::InverseOf(nearly));
+        assert_eq!(CascadedEhgo::<T, 3>::new(&p3).unwrap_err(), Error::Singular("M0"));
+    }
+
+    /// The public stage API is checked too: a NaN never enters a stage through a reset.
+    #[test]
+    fn stage_resets_refuse_non_finite_values() {
+        let stage = HighGainStage::<T, 2>::new([1.0; 2], [0.02; 2], 1e-3, Discretization::MatchedPole).unwrap();
+        let mut chain = Cascade::new(stage, stage);
+        let before = chain;
+        let nan = Vector2::new(to::<T>(f64::NAN), to(0.0));
+        let zero = Vector2::<T>::zeros();
+        assert_eq!(chain.reset_at_rest(&nan), Err(Error::NonFiniteMeasurement));
+        assert_eq!(chain.reset_to(&zero, &(nan, zero)), Err(Error::NonFiniteInput));
+        assert_eq!(chain.reset_to(&nan, &(zero, zero)), Err(Error::NonFiniteMeasurement));
+        assert_eq!(chain, before);
+        assert_eq!(chain.observe(&nan), Err(Error::NonFiniteMeasurement));
+        assert_eq!(chain, before);
+        let huge = Vector2::new(to::<T>(1e30), to(0.0));
+        assert!(chain.reset_to(&zero, &(huge, huge)).is_ok() || chain == before);
+        assert!(chain.state_is_finite());
+    }
+
     /// The attitude loop's input: ν = M0⁻¹u across channels, computed once from M0.
     #[test]
     fn inertia_input_gain_is_the_inverse_matrix() {
@@ -154,8 +194,8 @@ for_f32_and_f64! {
         let (m0, g, h) = (2.7, 9.81, 1e-3);
         let p = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, h).with_input_gain(InputGain::NominalMass([m0]));
         let mut obs = CascadedEhgo::<T, 1>::new(&p).unwrap();
-        obs.set_known_acceleration(Vector1::new(to::<T>(-g))).unwrap();
-        assert_eq!(obs.set_known_acceleration(Vector1::new(to::<T>(f64::NAN))), Err(Error::NonFiniteInput));
+        obs.set_known_acceleration(&Vector1::new(to::<T>(-g))).unwrap();
+        assert_eq!(obs.set_known_acceleration(&Vector1::new(to::<T>(f64::NAN))), Err(Error::NonFiniteInput));
         obs.reset_at_rest(&Vector1::new(to::<T>(1.0))).unwrap();
         for _ in 0..500 {
             let est = obs.observe(&Vector1::new(to::<T>(1.0))).unwrap();

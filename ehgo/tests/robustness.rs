@@ -106,6 +106,55 @@ for_f32_and_f64! {
             }
         }
 
+        /// §4.2: the standard EHGO's discrete matched-pole design is stable for any h/ε from
+        /// 1e-4 to 1e3: the poles of A_d − LC sit at e^(−h/ε), and bounded inputs give
+        /// estimates within the exact finite-horizon peak-to-peak gains at every sample.
+        #[test]
+        fn standard_matched_pole_is_stable_for_every_sampling_period(
+            log_ratio in -4.0f64..3.0, seed in any::<u64>(), amplitude in 0.1f64..5.0,
+        ) {
+            let h = 1e-3;
+            let eps = h / 10f64.powf(log_ratio);
+            let l = ehgo::discrete_gains([3.0, 3.0, 1.0], eps, h, Discretization::MatchedPole).unwrap();
+            let m = nalgebra::Matrix3::new(1.0 - l[0], h, h * h / 2.0, -l[1], 1.0, h, -l[2], 0.0, 1.0);
+            let rho = (-h / eps).exp();
+            // A triple pole: its computed copies scatter by ~(ulp·‖M‖)^(1/3) around ρ.
+            let scatter = 10.0 * (1e-16 * m.abs().row_sum().max()).cbrt() + 1e-6;
+            for z in m.complex_eigenvalues().iter() {
+                let modulus = (z.re * z.re + z.im * z.im).sqrt();
+                prop_assert!(modulus < 1.0, "pole {} outside the unit circle", z);
+                prop_assert!((modulus - rho).abs() <= scatter, "pole {} vs e^(-h/eps) = {}", modulus, rho);
+            }
+            // Finite-horizon gains from the deviation of y and from ν to (x̂2, x̂3).
+            let steps = 400;
+            let mut from_y = Vector3::new(l[0], l[1], l[2]);
+            let mut from_nu = Vector3::new(h * h / 2.0, h, 0.0);
+            let mut gains = Vec::with_capacity(steps);
+            let (mut gy, mut gn) = ([0.0f64; 3], [0.0f64; 3]);
+            for _ in 0..steps {
+                gains.push((gy, gn));
+                for i in 0..3 { gy[i] += from_y[i].abs(); gn[i] += from_nu[i].abs(); }
+                from_y = m * from_y;
+                from_nu = m * from_nu;
+            }
+            let mut observer = StandardEhgo::<T, 1>::new(&StandardEhgoParams::binomial(eps, h)).unwrap();
+            let mut next = lcg(seed);
+            let y0 = amplitude * next();
+            observer.reset_at_rest(&Vector1::new(to::<T>(y0))).unwrap();
+            for (k, (gy, gn)) in gains.iter().enumerate() {
+                let y = amplitude * next();
+                let nu = amplitude * next();
+                let est = observer.observe(&Vector1::new(to::<T>(y))).unwrap();
+                let swing = 2.0 * amplitude;
+                for (i, value) in [(1, est.rate[0]), (2, est.disturbance[0])] {
+                    let bound = gy[i] * swing + gn[i] * amplitude;
+                    let got = Into::<f64>::into(value).abs();
+                    prop_assert!(got <= bound * (1.0 + 1e-6) + 64.0 * T::UNIT * (1.0 + bound), "k {}: |x̂{}| {} > {}", k, i + 1, got, bound);
+                }
+                observer.propagate(&Vector1::new(to::<T>(nu))).unwrap();
+            }
+        }
+
         /// Garbage: NaN, ±∞ and 1e30 at random places of long random sequences, into both
         /// observers, as measurements and as inputs. Nothing panics, the state stays finite,
         /// and after the garbage stops the estimates converge to those of an observer that

@@ -34,7 +34,8 @@ fn impulse_sums(l: [f64; 3], h: f64, start: Vector3<f64>) -> (f64, f64) {
     (g2, g3)
 }
 
-fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> Vec<(f64, f64)> {
+/// Errors per sample, and the largest |y| the observer saw.
+fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> (Vec<(f64, f64)>, f64) {
     let params = StandardEhgoParams::<1>::binomial(eps, h);
     let mut observer = StandardEhgo::<T, 1>::new(&params).unwrap();
     let mut plant = ExactPlant { x1: 0.3, x2: 0.0 };
@@ -49,7 +50,9 @@ fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> Vec<(f64, f64)> {
         )
         .unwrap();
     let mut errors = Vec::with_capacity(x3.len());
+    let mut max_y = 0.0f64;
     for k in 0..x3.len() {
+        max_y = max_y.max(plant.x1.abs());
         let est = observer.observe(&Vector1::new(to::<T>(plant.x1))).unwrap();
         let nu_t = to::<T>(nu[k]);
         observer.propagate(&Vector1::new(nu_t)).unwrap();
@@ -59,7 +62,7 @@ fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> Vec<(f64, f64)> {
         ));
         plant.step(x3[k] + Into::<f64>::into(nu_t), h);
     }
-    errors
+    (errors, max_y)
 }
 
 #[test]
@@ -159,8 +162,9 @@ for_f32_and_f64! {
             let steps = (1.0 / h) as usize;
             let x3 = x3.sample(steps);
             let nu = nu.sample(steps);
-            let without_input = run::<T>(eps, h, &x3, &vec![0.0; steps]);
-            let with_input = run::<T>(eps, h, &x3, &nu);
+            let (without_input, max_y0) = run::<T>(eps, h, &x3, &vec![0.0; steps]);
+            let (with_input, max_y1) = run::<T>(eps, h, &x3, &nu);
+            let max_y = max_y0.max(max_y1);
             let l = discrete_gains([3.0, 3.0, 1.0], eps, h, Discretization::MatchedPole).unwrap();
             let (g2, g3) = error_gains(l, h);
             let d3 = x3.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max) / h;
@@ -170,14 +174,17 @@ for_f32_and_f64! {
             let max_nu = nu.iter().map(|v| v.abs()).fold(0.0, f64::max);
             // Rounding of y (and of the states formed from it) is measurement noise of size
             // ulp(|y|) through the y → x̂ gains.
+            // (max|y| measured from the run, each estimate with its own gain: §6.6).
             let (gy2, gy3) = impulse_sums(l, h, Vector3::new(l[0], l[1], l[2]));
-            let scale = 64.0 * T::UNIT * ((1.0 + 2.0) * 2.0 * gy2.max(gy3) + max_e + max_nu);
+            let rounding = 64.0 * T::UNIT;
+            let scale2 = rounding * (max_y * gy2 + max_e + max_nu);
+            let scale3 = rounding * (max_y * gy3 + max_e + max_nu);
             for k in 0..steps {
                 let (e2, e3) = with_input[k];
-                prop_assert!(e2.abs() <= g2 * h * d3 * (1.0 + T::RELATIVE) + scale, "k {}: |e2| {} > {}", k, e2.abs(), g2 * h * d3);
-                prop_assert!(e3.abs() <= g3 * h * d3 * (1.0 + T::RELATIVE) + scale, "k {}: |e3| {} > {}", k, e3.abs(), g3 * h * d3);
+                prop_assert!(e2.abs() <= g2 * h * d3 * (1.0 + T::RELATIVE) + scale2, "k {}: |e2| {} > {}", k, e2.abs(), g2 * h * d3);
+                prop_assert!(e3.abs() <= g3 * h * d3 * (1.0 + T::RELATIVE) + scale3, "k {}: |e3| {} > {}", k, e3.abs(), g3 * h * d3);
                 let (f2, f3) = without_input[k];
-                prop_assert!((e2 - f2).abs() <= scale && (e3 - f3).abs() <= scale,
+                prop_assert!((e2 - f2).abs() <= scale2 && (e3 - f3).abs() <= scale3,
                     "k {}: the input changed the error by {} / {}", k, (e2 - f2).abs(), (e3 - f3).abs());
             }
         }

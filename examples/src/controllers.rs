@@ -14,7 +14,9 @@
 
 use std::fmt;
 
-use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
+use ehgo::{
+    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
+};
 use nalgebra::SVector;
 use sat_control::{
     Command, Controller, LawParams, NominalGain, OutputFeedbackLoop, Reference, SaturatedLaw,
@@ -259,7 +261,7 @@ fn build_loop(
                         .with_input_gain(input_gain);
                 let mut observer = CascadedEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
                 observer
-                    .set_known_acceleration(kappa_v)
+                    .set_known_acceleration(&kappa_v)
                     .map_err(|e| err(&e))?;
                 Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
             } else {
@@ -267,7 +269,7 @@ fn build_loop(
                     .with_input_gain(input_gain);
                 let mut observer = StandardEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
                 observer
-                    .set_known_acceleration(kappa_v)
+                    .set_known_acceleration(&kappa_v)
                     .map_err(|e| err(&e))?;
                 Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
             }

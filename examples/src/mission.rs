@@ -364,10 +364,12 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
                     flying = false;
                     next = Phase::SpinDown;
                 }
-                Phase::SpinDown | Phase::Perched if mechanism.state() == Grip::Slipped => {
-                    // Fell off: catch it and land.
+                Phase::Settle | Phase::SpinDown | Phase::Perched
+                    if mechanism.state() == Grip::Slipped =>
+                {
+                    // Fell off: catch it and land (in `Settle` the loops are still flying).
                     outcome.abort.get_or_insert(AbortReason::Slipped);
-                    engage = true;
+                    engage = !flying;
                     next = begin_abort(&mut leg, here, t);
                 }
                 Phase::SpinDown if elapsed >= layout::SPIN_DOWN => {

@@ -9,7 +9,11 @@ use plotters::prelude::*;
 use crate::mission::MissionResult;
 use crate::scenario::layout;
 
-const COLORS: [RGBColor; 3] = [RGBColor(200, 60, 40), RGBColor(40, 110, 200), RGBColor(30, 150, 60)];
+const COLORS: [RGBColor; 3] = [
+    RGBColor(200, 60, 40),
+    RGBColor(40, 110, 200),
+    RGBColor(30, 150, 60),
+];
 
 /// Registers a system TrueType font for the figures' text (DejaVu Sans on Debian).
 fn font() -> Result<(), String> {
@@ -38,6 +42,7 @@ fn err(e: impl std::fmt::Display) -> String {
 }
 
 /// A figure of `rows` stacked panels: for each panel, one line per result over `window`.
+#[allow(clippy::too_many_arguments)]
 fn panels(
     path: &Path,
     title: &str,
@@ -66,8 +71,17 @@ fn panels(
                     .collect()
             })
             .collect();
-        let (lo, hi) = series.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
-        let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
+        let (lo, hi) = series
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.1), hi.max(p.1))
+            });
+        let (lo, hi) = if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else {
+            (-1.0, 1.0)
+        };
         let pad = 0.05 * (hi - lo);
         let mut chart = ChartBuilder::on(area)
             .margin(10)
@@ -75,16 +89,28 @@ fn panels(
             .y_label_area_size(60)
             .build_cartesian_2d(window.0..window.1, (lo - pad)..(hi + pad))
             .map_err(err)?;
-        chart.configure_mesh().x_desc(x_label).y_desc(*label).draw().map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(*label)
+            .draw()
+            .map_err(err)?;
         for (i, (r, points)) in results.iter().zip(series).enumerate() {
             let color = COLORS[i % COLORS.len()];
             chart
                 .draw_series(LineSeries::new(points, color.stroke_width(2)))
                 .map_err(err)?
                 .label(r.family.to_string())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
     }
     root.present().map_err(err)
 }
@@ -95,7 +121,14 @@ fn panels(
 /// No font, or the file could not be written.
 pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
     // Each controller on its own contact time (a retry shifts it).
-    let offsets: Vec<f64> = results.iter().map(|r| r.metrics.contact_time.unwrap_or(layout::START_APPROACH + 2.0)).collect();
+    let offsets: Vec<f64> = results
+        .iter()
+        .map(|r| {
+            r.metrics
+                .contact_time
+                .unwrap_or(layout::START_APPROACH + 2.0)
+        })
+        .collect();
     panels(
         &dir.join("fig7_attitude_impact.png"),
         "Attitude error around the perch impact (Fig. 7)",
@@ -135,7 +168,10 @@ pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
     let root = BitMapBackend::new(&path, (1000, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption("Perching mission trajectory (Fig. 9)", ("sans-serif", 22))
+        .caption(
+            "Perching mission trajectory (Fig. 9): x forward, z up, y across [m]",
+            ("sans-serif", 22),
+        )
         .margin(20)
         .build_cartesian_3d(-0.5..8.0, 0.0..2.2, -1.5..1.0)
         .map_err(err)?;
@@ -149,19 +185,34 @@ pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
     // The perch bar and the fan axis.
     let bar = layout::PERCH;
     chart
-        .draw_series(LineSeries::new(vec![(bar[0], bar[2], -0.4), (bar[0], bar[2], 0.4)], BLACK.stroke_width(4)))
+        .draw_series(LineSeries::new(
+            vec![(bar[0], bar[2], -0.4), (bar[0], bar[2], 0.4)],
+            BLACK.stroke_width(4),
+        ))
         .map_err(err)?
         .label("perch")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(4)));
     for (i, r) in results.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         chart
-            .draw_series(LineSeries::new(r.trace.iter().map(|row| (row.position.x, row.position.z, row.position.y)), color.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                r.trace
+                    .iter()
+                    .map(|row| (row.position.x, row.position.z, row.position.y)),
+                color.stroke_width(2),
+            ))
             .map_err(err)?
             .label(r.family.to_string())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)
 }
 

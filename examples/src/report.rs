@@ -10,16 +10,38 @@ use crate::mission::MissionResult;
 /// The paper's Table I: mean / std of |error| per axis for PID, standard EHGO, cascaded EHGO.
 /// Attitude in degrees (around the perch impact), position in centimetres (under the wind).
 pub const PAPER_TABLE: [(&str, [(f64, f64); 3]); 6] = [
-    ("X_b angle (deg)", [(4.84, 1.60), (3.31, 1.09), (2.36, 0.24)]),
-    ("Y_b angle (deg)", [(4.14, 1.10), (1.79, 0.87), (1.34, 0.18)]),
-    ("Z_b angle (deg)", [(2.19, 0.89), (1.37, 0.25), (1.11, 0.18)]),
-    ("X_w position (cm)", [(7.44, 10.22), (7.28, 8.74), (5.67, 6.38)]),
-    ("Y_w position (cm)", [(9.16, 12.22), (8.75, 10.49), (7.20, 8.15)]),
-    ("Z_w position (cm)", [(8.35, 9.64), (7.61, 8.31), (3.33, 3.99)]),
+    (
+        "X_b angle (deg)",
+        [(4.84, 1.60), (3.31, 1.09), (2.36, 0.24)],
+    ),
+    (
+        "Y_b angle (deg)",
+        [(4.14, 1.10), (1.79, 0.87), (1.34, 0.18)],
+    ),
+    (
+        "Z_b angle (deg)",
+        [(2.19, 0.89), (1.37, 0.25), (1.11, 0.18)],
+    ),
+    (
+        "X_w position (cm)",
+        [(7.44, 10.22), (7.28, 8.74), (5.67, 6.38)],
+    ),
+    (
+        "Y_w position (cm)",
+        [(9.16, 12.22), (8.75, 10.49), (7.20, 8.15)],
+    ),
+    (
+        "Z_w position (cm)",
+        [(8.35, 9.64), (7.61, 8.31), (3.33, 3.99)],
+    ),
 ];
 
 fn stat_for(result: &MissionResult, row: usize) -> Stat {
-    if row < 3 { result.metrics.attitude_error_deg[row] } else { result.metrics.position_error_cm[row - 3] }
+    if row < 3 {
+        result.metrics.attitude_error_deg[row]
+    } else {
+        result.metrics.position_error_cm[row - 3]
+    }
 }
 
 fn improvement(baseline: f64, value: f64) -> String {
@@ -31,7 +53,11 @@ fn improvement(baseline: f64, value: f64) -> String {
 }
 
 fn cell(s: &Stat) -> String {
-    if s.count == 0 { "     —      ".into() } else { format!("{:5.2} / {:5.2}", s.mean, s.std) }
+    if s.count == 0 {
+        "     —      ".into()
+    } else {
+        format!("{:5.2} / {:5.2}", s.mean, s.std)
+    }
 }
 
 /// The simulated Table I (mean / std) for the families present, the paper's numbers below,
@@ -40,7 +66,10 @@ fn cell(s: &Stat) -> String {
 pub fn table_one(results: &[MissionResult]) -> String {
     let mut out = String::new();
     let find = |f: Family| results.iter().find(|r| r.family == f);
-    let _ = writeln!(out, "Table I — mean / std of |error| (simulation; paper in brackets)");
+    let _ = writeln!(
+        out,
+        "Table I — mean / std of |error| (simulation; paper in brackets)"
+    );
     let _ = write!(out, "{:<18}", "");
     for f in Family::ALL {
         let _ = write!(out, " | {:^26}", f.to_string());
@@ -49,7 +78,9 @@ pub fn table_one(results: &[MissionResult]) -> String {
     for (row, (label, paper)) in PAPER_TABLE.iter().enumerate() {
         let _ = write!(out, "{label:<18}");
         for (i, f) in Family::ALL.iter().enumerate() {
-            let sim = find(*f).map(|r| cell(&stat_for(r, row))).unwrap_or_else(|| "     —      ".into());
+            let sim = find(*f)
+                .map(|r| cell(&stat_for(r, row)))
+                .unwrap_or_else(|| "     —      ".into());
             let _ = write!(out, " | {sim} [{:4.2}/{:5.2}]", paper[i].0, paper[i].1);
         }
         let mean = |f: Family| find(f).map_or(f64::NAN, |r| stat_for(r, row).mean);
@@ -70,12 +101,23 @@ pub fn table_one(results: &[MissionResult]) -> String {
 
 /// Closure, saturation, energy and outcome per family.
 #[must_use]
+#[allow(clippy::write_literal)] // the header's cells share the rows' widths
 pub fn mission_summary(results: &[MissionResult]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
         "{:<14} | {:>7} | {:>8} | {:>7} | {:>9} | {:>9} | {:>9} | {:>8} | {:>8} | {:>9} | {}",
-        "controller", "success", "attempts", "contact", "closure", "pos. sat.", "att. sat.", "mixer", "energy", "saved", "outcome"
+        "controller",
+        "success",
+        "attempts",
+        "contact",
+        "closure",
+        "pos. sat.",
+        "att. sat.",
+        "mixer",
+        "energy",
+        "saved",
+        "outcome"
     );
     for r in results {
         let m = &r.metrics;
@@ -87,7 +129,8 @@ pub fn mission_summary(results: &[MissionResult]) -> String {
             if o.success { "yes" } else { "no" },
             o.attempts,
             m.contact_time.map_or("—".into(), |t| format!("{t:.2}s")),
-            m.closure_time_ms.map_or("—".into(), |c| format!("{c:.1}ms")),
+            m.closure_time_ms
+                .map_or("—".into(), |c| format!("{c:.1}ms")),
             m.position_saturated_s,
             m.attitude_saturated_s,
             m.mixer_clipped_s,
@@ -125,8 +168,18 @@ pub fn gains(tuning: &Tuning) -> String {
         tuning.observer_ratio, tuning.l1, tuning.l2, tuning.integral_ratio, tuning.overshoot
     );
     for (name, omega, bound, unit) in [
-        ("position", tuning.position_bandwidth, tuning.force_bound, "N"),
-        ("attitude", tuning.attitude_bandwidth, tuning.torque_bound, "N·m"),
+        (
+            "position",
+            tuning.position_bandwidth,
+            tuning.force_bound,
+            "N",
+        ),
+        (
+            "attitude",
+            tuning.attitude_bandwidth,
+            tuning.torque_bound,
+            "N·m",
+        ),
     ] {
         if let Ok(g) = tuning.gains(omega) {
             let _ = writeln!(

@@ -95,7 +95,7 @@ impl Scenario {
         if r.physics == 0 || r.attitude == 0 || r.position == 0 {
             return Err("rates must be positive".into());
         }
-        if r.physics % r.attitude != 0 || r.physics % r.position != 0 {
+        if !r.physics.is_multiple_of(r.attitude) || !r.physics.is_multiple_of(r.position) {
             return Err(format!(
                 "the attitude ({}) and position ({}) rates must divide the physics rate ({})",
                 r.attitude, r.position, r.physics
@@ -148,8 +148,9 @@ pub mod layout {
     pub const SPIN_DOWN: f64 = 1.0;
     /// Spin-up before opening \[s\].
     pub const SPIN_UP: f64 = 0.5;
-    /// The mission ends at the latest here \[s\].
-    pub const END: f64 = 45.0;
+    /// The mission ends at the latest here \[s\] (room for three perch attempts, the hang,
+    /// the escape and the landing).
+    pub const END: f64 = 60.0;
 
     /// The window of the paper's position-under-wind statistics \[s\].
     pub const WIND_WINDOW: (f64, f64) = (6.0, 10.0);

@@ -31,9 +31,17 @@ impl Shard {
     /// # Errors
     /// A message saying what is wrong.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let (i, n) = text.split_once('/').ok_or_else(|| format!("shard `{text}` is not of the form i/n"))?;
-        let index: u64 = i.trim().parse().map_err(|_| format!("shard index `{i}` is not a number"))?;
-        let count: u64 = n.trim().parse().map_err(|_| format!("shard count `{n}` is not a number"))?;
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("shard `{text}` is not of the form i/n"))?;
+        let index: u64 = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard index `{i}` is not a number"))?;
+        let count: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard count `{n}` is not a number"))?;
         if count == 0 || index >= count {
             return Err(format!("shard {index}/{count}: need 0 ≤ i < n"));
         }
@@ -124,7 +132,12 @@ impl Record {
             u8::from(self.success),
             u8::from(self.landed),
             u8::from(self.crashed),
-            a[0], a[1], a[2], p[0], p[1], p[2],
+            a[0],
+            a[1],
+            a[2],
+            p[0],
+            p[1],
+            p[2],
             self.closure_ms,
             self.energy_j,
             self.saturated_s
@@ -140,15 +153,23 @@ impl Record {
         if f.len() != 14 {
             return Err(format!("expected 14 fields, found {}: `{line}`", f.len()));
         }
-        let num = |i: usize| f[i].parse::<f64>().map_err(|_| format!("field {} `{}` is not a number", i + 1, f[i]));
+        let num = |i: usize| {
+            f[i].parse::<f64>()
+                .map_err(|_| format!("field {} `{}` is not a number", i + 1, f[i]))
+        };
         let flag = |i: usize| match f[i] {
             "0" => Ok(false),
             "1" => Ok(true),
             other => Err(format!("field {} `{other}` is not 0 or 1", i + 1)),
         };
-        let family = Family::ALL.into_iter().find(|fam| fam.slug() == f[1]).ok_or_else(|| format!("unknown controller `{}`", f[1]))?;
+        let family = Family::ALL
+            .into_iter()
+            .find(|fam| fam.slug() == f[1])
+            .ok_or_else(|| format!("unknown controller `{}`", f[1]))?;
         Ok(Record {
-            seed: f[0].parse().map_err(|_| format!("seed `{}` is not a number", f[0]))?,
+            seed: f[0]
+                .parse()
+                .map_err(|_| format!("seed `{}` is not a number", f[0]))?,
             family,
             success: flag(2)?,
             landed: flag(3)?,
@@ -166,19 +187,33 @@ impl Record {
 ///
 /// # Errors
 /// A mission that could not be set up.
-pub fn run(total: u64, first_seed: u64, shard: Shard, families: &[Family], tuning: &Tuning, progress: bool) -> Result<Vec<Record>, String> {
+pub fn run(
+    total: u64,
+    first_seed: u64,
+    shard: Shard,
+    families: &[Family],
+    tuning: &Tuning,
+    progress: bool,
+) -> Result<Vec<Record>, String> {
     let jobs: Vec<(u64, Family)> = shard
         .range(total)
         .flat_map(|i| families.iter().map(move |&f| (first_seed + i, f)))
         .collect();
-    let bar = if progress { ProgressBar::new(jobs.len() as u64) } else { ProgressBar::hidden() };
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} missions, {per_sec}, eta {eta}") {
+    let bar = if progress {
+        ProgressBar::new(jobs.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} missions, {per_sec}, eta {eta}")
+    {
         bar.set_style(style);
     }
     let results: Result<Vec<Record>, String> = jobs
         .par_iter()
         .map(|&(seed, family)| {
-            let result = mission::run(family, &scenario_for(seed), tuning).map(|r| Record::from_result(&r));
+            let result =
+                mission::run(family, &scenario_for(seed), tuning).map(|r| Record::from_result(&r));
             bar.inc(1);
             result
         })
@@ -210,15 +245,24 @@ pub fn merge(files: &[String]) -> Result<Vec<Record>, String> {
     for (n, text) in files.iter().enumerate() {
         let mut lines = text.lines();
         if lines.next() != Some(HEADER) {
-            return Err(format!("file {} does not start with the record header", n + 1));
+            return Err(format!(
+                "file {} does not start with the record header",
+                n + 1
+            ));
         }
         for line in lines.filter(|l| !l.is_empty()) {
             all.push(Record::parse(line)?);
         }
     }
     all.sort_by_key(|r| (r.seed, r.family));
-    if let Some(w) = all.windows(2).find(|w| (w[0].seed, w[0].family) == (w[1].seed, w[1].family)) {
-        return Err(format!("mission seed {} / {} appears twice (overlapping shards?)", w[0].seed, w[0].family));
+    if let Some(w) = all
+        .windows(2)
+        .find(|w| (w[0].seed, w[0].family) == (w[1].seed, w[1].family))
+    {
+        return Err(format!(
+            "mission seed {} / {} appears twice (overlapping shards?)",
+            w[0].seed, w[0].family
+        ));
     }
     Ok(all)
 }
@@ -244,15 +288,33 @@ pub fn report(records: &[Record]) -> String {
     }
     let seeds: std::collections::BTreeSet<u64> = records.iter().map(|r| r.seed).collect();
     let mut out = String::new();
-    let _ = writeln!(out, "Monte Carlo sweep: {} missions per controller (seeds {}–{})", seeds.len(), seeds.first().copied().unwrap_or(0), seeds.last().copied().unwrap_or(0));
+    let _ = writeln!(
+        out,
+        "Monte Carlo sweep: {} missions per controller (seeds {}–{})",
+        seeds.len(),
+        seeds.first().copied().unwrap_or(0),
+        seeds.last().copied().unwrap_or(0)
+    );
     let _ = writeln!(
         out,
         "{:<14} | {:>8} | {:>6} | {:>7} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>11} | {:>9}",
-        "controller", "success", "landed", "crashed", "att X [deg]", "att Y [deg]", "att Z [deg]", "pos X [cm]", "pos Y [cm]", "pos Z [cm]", "closure", "sat. [s]"
+        "controller",
+        "success",
+        "landed",
+        "crashed",
+        "att X [deg]",
+        "att Y [deg]",
+        "att Z [deg]",
+        "pos X [cm]",
+        "pos Y [cm]",
+        "pos Z [cm]",
+        "closure",
+        "sat. [s]"
     );
     for (family, rs) in &by_family {
         let n = rs.len() as f64;
-        let rate = |f: &dyn Fn(&Record) -> bool| 100.0 * rs.iter().filter(|r| f(r)).count() as f64 / n;
+        let rate =
+            |f: &dyn Fn(&Record) -> bool| 100.0 * rs.iter().filter(|r| f(r)).count() as f64 / n;
         let _ = write!(
             out,
             "{:<14} | {:>7.1}% | {:>5.1}% | {:>6.1}%",
@@ -262,7 +324,13 @@ pub fn report(records: &[Record]) -> String {
             rate(&|r| r.crashed)
         );
         for axis in 0..6 {
-            let (m, s, _) = mean_std(rs.iter().map(|r| if axis < 3 { r.attitude_deg[axis] } else { r.position_cm[axis - 3] }));
+            let (m, s, _) = mean_std(rs.iter().map(|r| {
+                if axis < 3 {
+                    r.attitude_deg[axis]
+                } else {
+                    r.position_cm[axis - 3]
+                }
+            }));
             let _ = write!(out, " | {m:>7.2} ± {s:>7.2}");
         }
         let (closure, _, _) = mean_std(rs.iter().map(|r| r.closure_ms));

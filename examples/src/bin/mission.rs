@@ -13,7 +13,11 @@ use perching_mission::sweep::{self, Shard};
 use perching_mission::{Family, Scenario, Tuning, mission, output, plots, report};
 
 #[derive(Parser, Debug)]
-#[command(name = "mission", version, about = "The cascaded-EHGO perching mission: PID vs standard EHGO vs cascaded EHGO")]
+#[command(
+    name = "mission",
+    version,
+    about = "The cascaded-EHGO perching mission: PID vs standard EHGO vs cascaded EHGO"
+)]
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
@@ -38,16 +42,16 @@ struct RunArgs {
     #[arg(long, default_value = "pid,standard,cascaded", value_delimiter = ',', value_parser = parse_families)]
     controllers: Vec<Family>,
     /// Seed of the sensor noise and the turbulence.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
-    /// Fan speed at the fan exit [m/s].
-    #[arg(long, default_value_t = 10.0)]
+    /// Fan speed at the fan exit (m/s).
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     fan_speed: f64,
-    /// Turbulence standard deviation inside the gust [m/s].
-    #[arg(long, default_value_t = 0.6)]
+    /// Turbulence standard deviation inside the gust (m/s).
+    #[arg(long, default_value_t = 0.6, allow_negative_numbers = true)]
     turbulence: f64,
-    /// Perch diameter [mm] (the mechanism grips 35–85 mm).
-    #[arg(long, default_value_t = 50.0)]
+    /// Perch diameter in mm (the mechanism grips 35–85 mm).
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     perch_diameter: f64,
     /// True mass relative to the nominal 2.7 kg, as a fraction (0.1 = 10 % heavier).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -55,11 +59,11 @@ struct RunArgs {
     /// True inertia relative to the nominal, as a fraction.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     inertia_error: f64,
-    /// Error of the planned approach point along x [m] (the camera corrects it).
+    /// Error of the planned approach point along x, in m (the camera corrects it).
     #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
     approach_offset: f64,
     /// Multiplies every sensor noise.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     noise_scale: f64,
     /// Blank the position sensor: START:DURATION in seconds.
     #[arg(long, value_parser = parse_dropout)]
@@ -109,14 +113,22 @@ fn parse_families(text: &str) -> Result<Family, String> {
         "pid" => Ok(Family::Pid),
         "standard" | "standard-ehgo" | "std" => Ok(Family::StandardEhgo),
         "cascaded" | "cascaded-ehgo" | "casc" => Ok(Family::CascadedEhgo),
-        other => Err(format!("unknown controller `{other}` (use pid, standard, cascaded)")),
+        other => Err(format!(
+            "unknown controller `{other}` (use pid, standard, cascaded)"
+        )),
     }
 }
 
 fn parse_dropout(text: &str) -> Result<(f64, f64), String> {
-    let (a, b) = text.split_once(':').ok_or("dropout must be START:DURATION")?;
-    let start: f64 = a.parse().map_err(|_| format!("dropout start `{a}` is not a number"))?;
-    let duration: f64 = b.parse().map_err(|_| format!("dropout duration `{b}` is not a number"))?;
+    let (a, b) = text
+        .split_once(':')
+        .ok_or("dropout must be START:DURATION")?;
+    let start: f64 = a
+        .parse()
+        .map_err(|_| format!("dropout start `{a}` is not a number"))?;
+    let duration: f64 = b
+        .parse()
+        .map_err(|_| format!("dropout duration `{b}` is not a number"))?;
     Ok((start, duration))
 }
 
@@ -147,18 +159,28 @@ fn run_one(args: &RunArgs) -> Result<(), String> {
         scenario.approach_offset,
         scenario.noise_scale
     );
-    let results: Vec<_> = families.iter().map(|&f| mission::run(f, &scenario, &tuning)).collect::<Result<_, _>>()?;
+    let results: Vec<_> = families
+        .iter()
+        .map(|&f| mission::run(f, &scenario, &tuning))
+        .collect::<Result<_, _>>()?;
     println!();
     print!("{}", report::table_one(&results));
     println!();
     print!("{}", report::mission_summary(&results));
     for r in &results {
-        output::write(&args.out, &format!("trace-{}.csv", r.family.slug()), &output::trace_csv(&r.trace))?;
+        output::write(
+            &args.out,
+            &format!("trace-{}.csv", r.family.slug()),
+            &output::trace_csv(&r.trace),
+        )?;
     }
     println!("\nCSV traces: {}/trace-*.csv", args.out.display());
     if !args.no_plots {
         match plots::all(&args.out, &results) {
-            Ok(()) => println!("Figures: {0}/fig7_attitude_impact.png, {0}/fig8_position_wind.png, {0}/fig9_trajectory.png", args.out.display()),
+            Ok(()) => println!(
+                "Figures: {0}/fig7_attitude_impact.png, {0}/fig8_position_wind.png, {0}/fig9_trajectory.png",
+                args.out.display()
+            ),
             Err(e) => eprintln!("figures skipped: {e}"),
         }
     }
@@ -170,14 +192,24 @@ fn run_sweep(args: &SweepArgs) -> Result<(), String> {
         return Err("--missions must be at least 1".into());
     }
     if let Some(threads) = args.threads {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().map_err(|e| e.to_string())?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()
+            .map_err(|e| e.to_string())?;
     }
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let mut families = args.controllers.clone();
     families.sort();
     families.dedup();
     let started = std::time::Instant::now();
-    let records = sweep::run(args.missions, args.first_seed, shard, &families, &Tuning::default(), true)?;
+    let records = sweep::run(
+        args.missions,
+        args.first_seed,
+        shard,
+        &families,
+        &Tuning::default(),
+        true,
+    )?;
     let elapsed = started.elapsed().as_secs_f64();
     let name = format!("records-{}-of-{}.csv", shard.index, shard.count);
     output::write(&args.out, &name, &sweep::to_file(&records))?;

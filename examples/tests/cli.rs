@@ -1,0 +1,210 @@
+//! The `mission` command line: clear errors for bad values, `--help`, and real runs of the
+//! mission and of a sharded sweep into a temporary folder.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+fn mission(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mission"))
+        .args(args)
+        .output()
+        .expect("the mission binary runs")
+}
+
+/// A fresh, empty folder under the system temp dir, unique per process and call.
+fn temp_out(name: &str) -> PathBuf {
+    static COUNTER: AtomicU32 = AtomicU32::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "perching-mission-cli-{}-{name}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// Runs with `args` (plus a temp `--out`), expects a failure whose stderr names the problem.
+fn assert_refused(args: &[&str], expected: &[&str]) {
+    let out = temp_out("refused");
+    let mut all: Vec<&str> = args.to_vec();
+    let out_str = out.to_str().expect("utf-8 temp path");
+    all.extend(["--out", out_str]);
+    let result = mission(&all);
+    let stderr = text(&result.stderr);
+    assert!(
+        !result.status.success(),
+        "{args:?} was accepted:\n{}",
+        text(&result.stdout)
+    );
+    for needle in expected {
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: stderr does not mention `{needle}`:\n{stderr}"
+        );
+    }
+    assert!(!out.join("trace-pid.csv").exists(), "{args:?} wrote traces");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bad_values_are_refused_with_a_clear_message() {
+    assert_refused(&["--perch-diameter", "-5"], &["perch diameter"]);
+    assert_refused(&["--perch-diameter=-5"], &["perch diameter"]);
+    assert_refused(&["--perch-diameter", "0"], &["perch diameter"]);
+    assert_refused(&["--perch-diameter", "abc"], &["--perch-diameter", "abc"]);
+    assert_refused(&["--controllers", "foo"], &["unknown controller `foo`"]);
+    assert_refused(&["--controllers", "pid,foo"], &["foo"]);
+    assert_refused(&["--dropout", "x"], &["--dropout", "START:DURATION"]);
+    assert_refused(&["--dropout", "1:y"], &["dropout duration `y`"]);
+    assert_refused(&["--dropout", "1:-2"], &["dropout duration"]);
+    assert_refused(&["--fan-speed", "50"], &["fan speed"]);
+    assert_refused(&["--fan-speed", "-1"], &["fan speed"]);
+    assert_refused(&["--mass-error", "nan"], &["mass error"]);
+    assert_refused(&["--inertia-error", "2"], &["inertia error"]);
+    assert_refused(&["--noise-scale", "inf"], &["noise scale"]);
+    assert_refused(&["--seed", "-1"], &["--seed"]);
+    assert_refused(&["sweep", "--shard", "3/2"], &["--shard", "3/2"]);
+    assert_refused(&["sweep", "--shard", "x"], &["--shard", "i/n"]);
+    assert_refused(&["sweep", "--missions", "0"], &["--missions"]);
+    assert_refused(&["sweep", "--controllers", "foo"], &["unknown controller"]);
+    assert_refused(
+        &["merge", "/nonexistent/records-0-of-2.csv"],
+        &["/nonexistent/records-0-of-2.csv"],
+    );
+    assert_refused(&["--no-such-option"], &["--no-such-option"]);
+}
+
+#[test]
+fn help_lists_the_options_and_subcommands() {
+    let result = mission(&["--help"]);
+    assert!(result.status.success());
+    let help = text(&result.stdout);
+    for needle in [
+        "--controllers",
+        "--seed",
+        "--fan-speed",
+        "--perch-diameter",
+        "--mass-error",
+        "--inertia-error",
+        "--dropout",
+        "--out",
+        "--no-plots",
+        "sweep",
+        "merge",
+    ] {
+        assert!(
+            help.contains(needle),
+            "--help does not mention {needle}:\n{help}"
+        );
+    }
+    let sweep_help = text(&mission(&["sweep", "--help"]).stdout);
+    for needle in ["--missions", "--shard", "--first-seed", "--threads"] {
+        assert!(
+            sweep_help.contains(needle),
+            "sweep --help lacks {needle}:\n{sweep_help}"
+        );
+    }
+}
+
+#[test]
+fn a_run_prints_table_one_and_writes_the_traces() {
+    let out = temp_out("run");
+    let result = mission(&[
+        "--no-plots",
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--controllers",
+        "pid,cascaded",
+    ]);
+    let stdout = text(&result.stdout);
+    assert!(
+        result.status.success(),
+        "{}\n{}",
+        stdout,
+        text(&result.stderr)
+    );
+    for needle in [
+        "Tuning:",
+        "Table I",
+        "X_b angle (deg)",
+        "Z_w position (cm)",
+        "closure",
+        "perched, escaped, landed",
+    ] {
+        assert!(
+            stdout.contains(needle),
+            "output lacks `{needle}`:\n{stdout}"
+        );
+    }
+    for slug in ["pid", "cascaded-ehgo"] {
+        let csv = std::fs::read_to_string(out.join(format!("trace-{slug}.csv"))).expect("trace");
+        assert!(csv.lines().count() > 3000, "{slug}: short trace");
+    }
+    assert!(
+        !out.join("trace-standard-ehgo.csv").exists(),
+        "flew a family not asked for"
+    );
+    assert!(
+        !out.join("fig7_attitude_impact.png").exists(),
+        "--no-plots wrote figures"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn cli_shards_merge_to_the_unsharded_report() {
+    let out = temp_out("sweep");
+    let dir = out.to_str().expect("utf-8");
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--missions",
+            "3",
+            "--controllers",
+            "cascaded",
+            "--out",
+            dir,
+        ];
+        args.extend(extra);
+        let result = mission(&args);
+        assert!(
+            result.status.success(),
+            "{args:?}: {}",
+            text(&result.stderr)
+        );
+    };
+    sweep(&[]);
+    let whole = std::fs::read_to_string(out.join("report.txt")).expect("report");
+    std::fs::remove_file(out.join("report.txt")).expect("remove");
+    sweep(&["--shard", "0/2"]);
+    sweep(&["--shard", "1/2"]);
+    assert!(
+        !out.join("report.txt").exists(),
+        "a shard wrote the final report"
+    );
+    let shard_file = |i: u32| {
+        out.join(format!("records-{i}-of-2.csv"))
+            .to_str()
+            .expect("utf-8")
+            .to_owned()
+    };
+    let (a, b) = (shard_file(0), shard_file(1));
+    let result = mission(&["merge", &a, &b, "--out", dir]);
+    assert!(result.status.success(), "{}", text(&result.stderr));
+    let merged = std::fs::read_to_string(out.join("report.txt")).expect("merged report");
+    assert_eq!(merged, whole);
+    assert_eq!(text(&result.stdout), whole, "merge prints the report");
+    let refused = mission(&["merge", &a, &a, "--out", dir]);
+    assert!(!refused.status.success());
+    assert!(
+        text(&refused.stderr).contains("twice"),
+        "{}",
+        text(&refused.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,0 +1,123 @@
+//! The failure paths: a perch the mechanism cannot hold, a position-sensor dropout, a gust
+//! beyond the vehicle's authority. None of them may end in a crash or a NaN.
+
+use perching_mission::mission::{AbortReason, Phase};
+use perching_mission::scenario::layout;
+use perching_mission::{Family, Scenario};
+
+use crate::{assert_finite, assert_landed_safely, assert_never_hung, fly};
+
+/// 25 mm is below the strips' natural coil diameter (about 31 mm): the grip capacity is zero,
+/// the strips close free, every attempt misses, and after three the mission aborts and lands.
+#[test]
+fn thin_perch_is_missed_and_the_drone_lands() {
+    let mut scenario = Scenario::nominal(1);
+    scenario.perch_diameter = 0.025;
+    for family in Family::ALL {
+        let r = fly(family, &scenario);
+        assert_finite(&r, "25 mm");
+        assert_never_hung(&r, "25 mm");
+        assert_landed_safely(&r, "25 mm");
+        assert_eq!(
+            r.outcome.abort,
+            Some(AbortReason::PerchMissed),
+            "{family}: {:?}",
+            r.outcome
+        );
+        assert_eq!(r.outcome.attempts, 3, "{family}");
+        assert_eq!(r.metrics.contact_time, None, "{family}");
+    }
+}
+
+/// 120 mm: the strips close around it, but F(120 mm) ≈ 19 N is less than the 26.5 N weight, so
+/// the grip slips as the rotors wind down, and the drone is caught and lands.
+#[test]
+fn thick_perch_slips_and_the_drone_lands() {
+    let mut scenario = Scenario::nominal(1);
+    scenario.perch_diameter = 0.120;
+    for family in Family::ALL {
+        let r = fly(family, &scenario);
+        assert_finite(&r, "120 mm");
+        assert_never_hung(&r, "120 mm");
+        assert_landed_safely(&r, "120 mm");
+        assert_eq!(
+            r.outcome.abort,
+            Some(AbortReason::Slipped),
+            "{family}: {:?}",
+            r.outcome
+        );
+        // No row with the rotors off while the mechanism still gripped.
+        assert!(
+            !r.trace
+                .iter()
+                .any(|row| row.grip == perch_model::State::Gripped
+                    && row.rotor_command.iter().all(|w| *w == 0.0)),
+            "{family}: held the weight with the propellers off"
+        );
+    }
+}
+
+/// A 50 ms blank of the position sensor during the wind hold, the final rise, and right at
+/// the trigger: the loops hold their command through it (held for exactly the blank), the
+/// mission still succeeds and every trace value stays finite.
+#[test]
+fn position_dropout_does_not_crash_the_run() {
+    for start in [7.0, 16.5, 17.6] {
+        let mut scenario = Scenario::nominal(1);
+        scenario.position_dropout = Some((start, 0.05));
+        for family in Family::ALL {
+            let label = format!("dropout at {start} s");
+            let r = fly(family, &scenario);
+            assert_finite(&r, &label);
+            assert_landed_safely(&r, &label);
+            assert!(r.outcome.success, "{label} {family}: {:?}", r.outcome);
+            assert!(
+                (r.metrics.held_s - 0.05).abs() < 1e-9,
+                "{label} {family}: held {} s",
+                r.metrics.held_s
+            );
+        }
+    }
+}
+
+/// A 35 m/s fan (3.5× the paper's) pushes the drone off its wind station faster than the
+/// tilt-limited thrust can resist: the mission aborts for lost tracking during the wind hold
+/// and lands where it is, downwind, upright, with finite traces.
+#[test]
+fn gust_beyond_authority_aborts_to_a_safe_landing() {
+    let mut scenario = Scenario::nominal(1);
+    scenario.fan_speed = 35.0;
+    for family in Family::ALL {
+        let r = fly(family, &scenario);
+        assert_finite(&r, "35 m/s fan");
+        assert_never_hung(&r, "35 m/s fan");
+        assert_landed_safely(&r, "35 m/s fan");
+        assert_eq!(
+            r.outcome.abort,
+            Some(AbortReason::LostTracking),
+            "{family}: {:?}",
+            r.outcome
+        );
+        assert_eq!(r.outcome.attempts, 0, "{family}");
+        let abort_row = r
+            .trace
+            .iter()
+            .position(|row| row.phase == Phase::Abort)
+            .expect("an abort");
+        let before = r.trace[abort_row - 1];
+        assert_eq!(before.phase, Phase::WindHold, "{family}");
+        let (gust_start, gust_end) = layout::WIND_WINDOW;
+        assert!(
+            before.t > layout::AT_WIND_STATION && before.t < gust_end,
+            "{family}: aborted at {} s (gust {gust_start}–{gust_end} s)",
+            before.t
+        );
+        // Blown downwind (+y) before it got down.
+        let last = r.trace.last().expect("a trace");
+        assert!(
+            last.position.y > 0.3,
+            "{family}: landed at {:?}",
+            last.position
+        );
+    }
+}
