@@ -186,7 +186,8 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
     let perch = Perch::horizontal_y(scenario.perch_diameter).map_err(|e| format!("perch: {e}"))?;
     let bar = v(layout::PERCH);
     let mount = mechanism.mount_point();
-    let mut weather = Weather::new(scenario, dt)?;
+    // Turbulence (correlation time 0.3 s) is sampled at the position-loop rate and held.
+    let mut weather = Weather::new(scenario, position_period)?;
     let mut sensors = Sensors::new(
         SensorSpec::scaled(scenario.noise_scale),
         scenario.seed,
@@ -231,7 +232,6 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
 
     for k in 0..steps {
         t = k as f64 * dt;
-        weather.turbulence.advance();
         let attitude_tick = k % u64::from(attitude_every) == 0;
         let position_tick = k % u64::from(position_every) == 0;
 
@@ -239,9 +239,13 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
             measured_euler = sensors.attitude(t, &state.attitude);
         }
         if position_tick {
+            weather.turbulence.advance();
             measured_position = sensors.position(t, &state.position);
             let camera_at = state.position + state.attitude * mount;
-            if let Some(rel) = sensors.camera(t, &camera_at, &state.attitude, &bar) {
+            let detection = sensors.camera(t, &camera_at, &state.attitude, &bar);
+            // During a position dropout the bar's world position cannot be formed: keep the
+            // last estimate rather than a NaN.
+            if let (Some(rel), true) = (detection, measured_position.iter().all(|c| c.is_finite())) {
                 bar_estimate = Some(measured_position + state.attitude * mount + rel);
             }
 

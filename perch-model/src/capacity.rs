@@ -16,6 +16,16 @@ use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
 pub trait GripCapacity<T> {
     /// Pull-out capacity \[N\] at perch diameter `diameter` \[m\].
     fn capacity(&self, diameter: T) -> T;
+
+    /// The natural coil diameter d₀ \[m\] the model assumes, if it has one: the diameter at and
+    /// below which its capacity is zero. [`Mechanism::new`](crate::Mechanism::new) refuses a
+    /// model whose d₀ differs from [`MechanismParams::coil_diameter`](crate::MechanismParams::coil_diameter)
+    /// (the strips would close on a perch the model says they cannot hold, and grip it with
+    /// capacity 0). The default, `None`, is a model without such a zero (a fitted shape, a
+    /// bench table), which is not checked.
+    fn natural_diameter(&self) -> Option<T> {
+        None
+    }
 }
 
 /// The lower edge of the paper's operating range, 35 mm \[paper\].
@@ -110,6 +120,31 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         Ok(Self::from_f64(stall, d0, beta))
     }
 
+    /// The model for a given natural coil diameter d₀ (for example
+    /// [`MechanismParams::coil_diameter`](crate::MechanismParams::coil_diameter)), with F_s set
+    /// so that F(`d_lo`) = `weight` (say the drone's weight at the smallest perch).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`]/[`Error::NonPositive`] for a bad argument,
+    /// [`Error::OutOfRange`]`("d_lo")` unless d₀ < d_lo.
+    pub fn with_coil_diameter(
+        beta: f64,
+        coil_diameter: f64,
+        d_lo: f64,
+        weight: f64,
+    ) -> Result<Self, Error> {
+        positive("beta", beta)?;
+        positive("coil_diameter", coil_diameter)?;
+        positive("d_lo", d_lo)?;
+        positive("weight", weight)?;
+        if d_lo <= coil_diameter {
+            return Err(Error::OutOfRange("d_lo"));
+        }
+        let g = pinch_capstan_shape(coil_diameter / d_lo, beta);
+        let stall = positive("stall_force", weight / g)?;
+        Ok(Self::from_f64(stall, coil_diameter, beta))
+    }
+
     /// The paper's mechanism: β = 0.8π, calibrated to F = m g = 2.7 kg · 9.81 m/s² = 26.49 N at
     /// 35 and 85 mm \[paper\] range and mass, \[est\] shape. Gives d₀ ≈ 30.95 mm, F_s ≈ 27.82 N,
     /// peak ≈ 40.3 N at ≈ 45.8 mm (the spec rounds d₀ to 31.0 mm and F_s to 27.8 N).
@@ -145,6 +180,10 @@ impl<T: RealField + Copy> GripCapacity<T> for PinchCapstan<T> {
         } else {
             T::zero()
         }
+    }
+
+    fn natural_diameter(&self) -> Option<T> {
+        Some(self.coil_diameter)
     }
 }
 

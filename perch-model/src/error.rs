@@ -23,6 +23,9 @@ pub enum Error {
     ZeroVector(&'static str),
     /// A calibration has no solution for the given data.
     NoSolution(&'static str),
+    /// Two descriptions of the same quantity disagree (the capacity model's natural coil
+    /// diameter and the parameters' `coil_diameter`); names the parameter.
+    Mismatch(&'static str),
     /// The command is not allowed in the current state; nothing was changed.
     IllegalCommand {
         /// The refused command.
@@ -41,6 +44,9 @@ impl fmt::Display for Error {
             Self::OutOfRange(name) => write!(f, "`{name}` is outside its admissible range"),
             Self::ZeroVector(name) => write!(f, "`{name}` has zero length"),
             Self::NoSolution(name) => write!(f, "calibration `{name}` has no solution"),
+            Self::Mismatch(name) => {
+                write!(f, "`{name}` disagrees with the capacity model's value")
+            }
             Self::IllegalCommand { command, state } => {
                 write!(f, "command {command:?} is illegal in state {state:?}")
             }

@@ -114,6 +114,21 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
 /// As returned by the mechanism: both in the world frame, the force applied at the mount point,
 /// the torque a pure couple (so the torque about the centre of mass is
 /// `torque + (R · mount_point) × force`, see [`Wrench::to_body_about_com`]).
+///
+/// Not to be confused with `quad_dynamics::Wrench` (same name, a frame tag and an application
+/// point added); this crate does not depend on it. A harness that feeds the mechanism's wrench to
+/// the quadrotor model converts it as
+///
+/// ```text
+/// let w = mechanism.wrench(&kinematics)?;                     // perch_model::Wrench
+/// let external = quad_dynamics::Wrench::world(w.force, w.torque)
+///     .at_point(mechanism.mount_point());                     // the force acts at the mount
+/// ```
+///
+/// `world` because both vectors are in the world frame; `at_point(mount_point_body)` because the
+/// force acts at the mount point (given in the body frame), so the model adds its moment about
+/// the centre of mass itself; the torque passes unchanged, being a couple. (Equivalently, pass
+/// [`Wrench::to_body_about_com`]'s result as a body-frame wrench at the centre of mass.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wrench<T: RealField + Copy> {
     /// Force on the airframe \[N\].

@@ -72,7 +72,7 @@ pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLo
 pub use error::Error;
 pub use geometry::{MAX_KINEMATIC, Perch, RelativeKinematics, Wrench};
 pub use mechanism::{Command, MAX_STEP, Mechanism, State};
-pub use params::{MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY};
+pub use params::{MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY};
 
 /// Instantiates the generic code for both scalars so that the no_std builds check both.
 #[allow(dead_code)]

@@ -181,7 +181,8 @@ fn fallback_normal<T: RealField + Copy>(axis: &Unit<Vector3<T>>) -> Unit<Vector3
 
 impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
     /// The paper's mechanism ([`MechanismParams::paper_mechanism`]) with the calibrated
-    /// pinch × capstan capacity ([`PinchCapstan::paper`]), `Armed`.
+    /// pinch × capstan capacity ([`PinchCapstan::paper`]), `Armed`. The two agree: the
+    /// parameters' `coil_diameter` is the calibration's d₀ (a test checks it).
     pub fn paper() -> Self {
         Self::build(&MechanismParams::paper_mechanism(), PinchCapstan::paper())
     }
@@ -190,10 +191,27 @@ impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
 impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// A mechanism with the given parameters and capacity model, starting `Armed` (latched open).
     ///
+    /// The capacity model must agree with the parameters: when it has a natural coil diameter
+    /// ([`GripCapacity::natural_diameter`]) it must be `params.coil_diameter` (relative
+    /// tolerance 10⁻⁶), since the contact closes the strips down to `coil_diameter` and the model
+    /// gives zero capacity at and below its own d₀. For another `coil_diameter` than the paper's,
+    /// build the model from it, e.g.
+    /// `PinchCapstan::with_coil_diameter(0.8 * PI, params.coil_diameter, PAPER_D_MIN, params.weight())`.
+    ///
     /// # Errors
-    /// The first invalid field of `params` (see [`MechanismParams::validate`]).
+    /// The first invalid field of `params` (see [`MechanismParams::validate`]);
+    /// [`Error::Mismatch`]`("coil_diameter")` when the capacity model's natural diameter differs.
     pub fn new(params: &MechanismParams, capacity: C) -> Result<Self, Error> {
         params.validate()?;
+        if let Some(d0) = capacity.natural_diameter() {
+            let expected: T = conv(params.coil_diameter);
+            let tolerance: T = conv::<T>(1e-6) * expected;
+            // A NaN d₀ is refused too.
+            let agrees = (d0 - expected).abs() <= tolerance;
+            if !agrees {
+                return Err(Error::Mismatch("coil_diameter"));
+            }
+        }
         Ok(Self::build(params, capacity))
     }
 

@@ -58,8 +58,15 @@ pub struct MechanismParams {
     pub strip_reaction_time: f64,
     /// Kelvin–Voigt stiffness of the mount–perch impact \[N/m\]. 2e4, range 1e4–3e4 \[est\].
     pub contact_stiffness: f64,
-    /// Coefficient of restitution of the impact \[-\], in (0, 1); the contact damping is solved
-    /// from it. 0.25 \[est\].
+    /// Coefficient of restitution of the impact \[-\], in ([`MIN_RESTITUTION`], 1); the contact
+    /// damping is solved from it. 0.25 \[est\].
+    ///
+    /// The contact is an underdamped Kelvin–Voigt spring–damper without tension, and such a
+    /// contact cannot dissipate more: its restitution falls monotonically with the damping
+    /// ratio ζ and tends to e⁻² ≈ 0.1353 as ζ → 1 (past critical damping the force crosses zero
+    /// with the mass still moving in, and the model ends the contact there). Values at or below
+    /// [`MIN_RESTITUTION`] (e⁻² plus a small margin) are refused rather than silently delivered
+    /// as e⁻².
     pub restitution: f64,
     /// Post-capture joint stiffness (mount point to its grip point) \[N/m\]. 5e3 \[est\].
     pub joint_stiffness: f64,
@@ -153,7 +160,7 @@ impl MechanismParams {
         }
         positive("strip_reaction_time", self.strip_reaction_time)?;
         positive("contact_stiffness", self.contact_stiffness)?;
-        open_range("restitution", self.restitution, 0.0, 1.0)?;
+        open_range("restitution", self.restitution, MIN_RESTITUTION, 1.0)?;
         positive("joint_stiffness", self.joint_stiffness)?;
         non_negative("joint_damping", self.joint_damping)?;
         non_negative("joint_torsion_stiffness", self.joint_torsion_stiffness)?;
@@ -171,6 +178,12 @@ impl Default for MechanismParams {
         Self::paper_mechanism()
     }
 }
+
+/// The smallest coefficient of restitution (exclusive) the contact model delivers: e⁻² ≈ 0.13534
+/// (the limit at critical damping of an underdamped Kelvin–Voigt contact without tension), plus a
+/// margin of 6·10⁻⁵ so that the solved damping ratio stays below ≈ 0.9997 and the bisection is
+/// well conditioned. See [`MechanismParams::restitution`].
+pub const MIN_RESTITUTION: f64 = 0.1354;
 
 /// Damping ratio ζ of a linear Kelvin–Voigt contact without tension (the force is clipped at 0,
 /// so the contact ends when the force vanishes) whose coefficient of restitution is `e`.

@@ -6,10 +6,20 @@ mod common;
 use common::{MASS, PointMass, W, below, c, close_on, f, first_passage, step_response};
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 use perch_model::{
-    Command, Error, GripCapacity, MAX_STEP, Mechanism, MechanismParams, Perch, PinchCapstan,
-    RelativeKinematics, SplitLogNormal, State, Wrench,
+    Command, Error, GripCapacity, MAX_STEP, MIN_RESTITUTION, Mechanism, MechanismParams,
+    PAPER_D_MIN, Perch, PinchCapstan, RelativeKinematics, SplitLogNormal, State, Wrench,
 };
 use proptest::prelude::*;
+
+/// The pinch × capstan β of the paper's calibration.
+const BETA: f64 = 0.8 * core::f64::consts::PI;
+
+/// Restitution of the no-tension Kelvin–Voigt contact at damping ratio ζ < 1 (closed form).
+fn kelvin_voigt_restitution(zeta: f64) -> f64 {
+    let wd = (1.0 - zeta * zeta).sqrt();
+    let phi = (2.0 * zeta * wd).atan2(2.0 * zeta * zeta - 1.0);
+    -(-zeta * phi / wd).exp() * (phi.cos() - zeta / wd * phi.sin())
+}
 
 /// A mechanism driven into `target` by legal commands and steps (`None` if not reachable this
 /// way, which does not happen for any state).
@@ -123,15 +133,45 @@ for_f32_f64! {
                 coil_diameter: d0,
                 ..MechanismParams::paper_mechanism()
             };
-            let mut m = Mechanism::<T>::new(&p, PinchCapstan::paper()).unwrap();
+            // The paper's calibration has its own d₀: refused for another coil diameter.
+            if (d0 / p.coil_diameter - 1.0).abs() > 1e-6 {
+                prop_assert_eq!(
+                    Mechanism::<T>::new(&p, PinchCapstan::paper()).err(),
+                    Some(Error::Mismatch("coil_diameter"))
+                );
+            }
+            let model = PinchCapstan::with_coil_diameter(BETA, d0, PAPER_D_MIN, W).unwrap();
+            let mut m = Mechanism::<T>::new(&p, model).unwrap();
             let d = d_mm * 1e-3;
             close_on(&mut m, &below::<T>(d, gap), dt);
             prop_assert_eq!(m.state(), State::Gripped);
+            // Grip consistency: a perch the strips close on is one the model can hold.
+            prop_assert!(f(m.capacity(c(d))) > 0.0, "gripped {d} m with zero capacity");
             let tc = f(m.closure_time().unwrap());
             prop_assert!(tc < 0.1, "closure {tc} s");
             let expect = latency + first_passage(d0 / d, wn, zeta);
             prop_assert!((tc - expect).abs() < 1e-4, "closure {tc} vs closed form {expect}");
             prop_assert!((f(m.closure_fraction()) - d0 / d).abs() < 1e-5);
+        }
+
+        /// Just above the natural coil diameter (where a capacity model with another d₀ would give
+        /// zero), the strips grip and the pinch builds a positive capacity, for any d₀.
+        #[test]
+        fn grip_is_consistent_just_above_the_coil_diameter(
+            d0 in 0.029f64..0.032,
+            over in 0.0005f64..0.005,
+        ) {
+            let p = MechanismParams { coil_diameter: d0, ..MechanismParams::paper_mechanism() };
+            let model = PinchCapstan::with_coil_diameter(BETA, d0, PAPER_D_MIN, W).unwrap();
+            let mut m = Mechanism::<T>::new(&p, model).unwrap();
+            let d = d0 + over;
+            close_on(&mut m, &below::<T>(d, 0.005), 1e-3);
+            prop_assert_eq!(m.state(), State::Gripped);
+            for _ in 0..100 {
+                m.step(c(1e-3), &below::<T>(d, 0.005)).unwrap();
+            }
+            prop_assert_eq!(m.state(), State::Gripped);
+            prop_assert!(f(m.capacity_now()) > 0.0, "{d} m gripped with capacity {}", f(m.capacity_now()));
         }
 
         /// At the defaults the pinch has built (full capacity) within 100 ms of the trigger too.
@@ -416,6 +456,46 @@ for_f32_f64! {
         }
         assert!(Mechanism::<T>::new(&base, PinchCapstan::paper()).is_ok());
         assert_eq!(MechanismParams::default(), base);
+        // The capacity model's natural diameter must be the parameters' coil diameter.
+        let narrow = MechanismParams { coil_diameter: 0.029, ..base };
+        assert_eq!(
+            Mechanism::<T>::new(&narrow, PinchCapstan::paper()).err(),
+            Some(Error::Mismatch("coil_diameter"))
+        );
+        let model = PinchCapstan::with_coil_diameter(BETA, 0.029, PAPER_D_MIN, W).unwrap();
+        let mut m = Mechanism::<T>::new(&narrow, model).unwrap();
+        // The 30 mm perch of the review finding: gripped, and held.
+        close_on(&mut m, &below::<T>(0.030, 0.005), 1e-3);
+        assert_eq!(m.state(), State::Gripped);
+        assert!(f(m.capacity(c(0.030))) > 0.0);
+        // A model without a natural diameter (a fitted shape) is not checked.
+        assert!(Mechanism::<T, SplitLogNormal<T>>::new(&narrow, SplitLogNormal::paper_fit()).is_ok());
+        assert_eq!(
+            PinchCapstan::<T>::with_coil_diameter(BETA, 0.036, PAPER_D_MIN, W).err(),
+            Some(Error::OutOfRange("d_lo"))
+        );
+    }
+
+    /// The contact model delivers restitutions above e⁻² only; at and below the bound the
+    /// parameter is refused, just above it the solved damping gives the requested value.
+    #[test]
+    fn restitution_is_refused_where_the_contact_cannot_deliver_it() {
+        let base = MechanismParams::paper_mechanism();
+        assert!(MIN_RESTITUTION > (-2.0f64).exp() && MIN_RESTITUTION < (-2.0f64).exp() + 1e-4);
+        for e in [0.05, 0.1, (-2.0f64).exp(), 0.1353, MIN_RESTITUTION] {
+            let p = MechanismParams { restitution: e, ..base };
+            assert_eq!(p.validate(), Err(Error::OutOfRange("restitution")), "{e}");
+            assert_eq!(Mechanism::<T>::new(&p, PinchCapstan::paper()).err(), Some(Error::OutOfRange("restitution")));
+        }
+        for e in [MIN_RESTITUTION + 1e-4, 0.14, 0.25, 0.9] {
+            let p = MechanismParams { restitution: e, ..base };
+            let m = Mechanism::<T>::new(&p, PinchCapstan::paper()).unwrap();
+            let zeta = f(m.contact_damping()) / (2.0 * (p.contact_stiffness * p.drone_mass).sqrt());
+            assert!(zeta < 1.0);
+            let delivered = kelvin_voigt_restitution(zeta);
+            let tol = if core::mem::size_of::<T>() == 4 { 2e-5 } else { 1e-9 };
+            assert!((delivered - e).abs() < tol, "asked {e}, delivered {delivered} (ζ = {zeta})");
+        }
     }
 
     // ------------------------------------------------------------------ impact

@@ -107,6 +107,71 @@ for_f32_f64! {
         Mixer::new(&QuadParams::paper_drone()).unwrap()
     }
 
+    /// A random SPD inertia tensor `R·diag(d)·Rᵀ` \[kg·m²\]: a random rotation times a positive
+    /// diagonal (principal moments 0.005–0.05), in f64.
+    fn random_inertia(angles: [f64; 3], d: [f64; 3]) -> Matrix3<f64> {
+        let r = nalgebra::Rotation3::from_euler_angles(angles[0], angles[1], angles[2]);
+        let m = r.matrix() * Matrix3::from_diagonal(&Vector3::from(d)) * r.matrix().transpose();
+        // Exactly symmetric (the product is, up to rounding).
+        (m + m.transpose()) * 0.5
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// The independent check of C: the Newton–Euler identity
+        /// `C(η, η̇)·η̇ = Wᵀ(J·Ẇ·η̇ + ω × J·ω)`, `ω = W·η̇`, for random attitudes away from
+        /// θ = ±90°, random rates and random SPD inertia tensors (not only the fixture's).
+        /// ("Ṁ − 2C is skew" holds by construction of C; this does not.)
+        #[test]
+        fn coriolis_satisfies_newton_euler_everywhere(
+            phi in -3.1f64..3.1, theta in -1.3f64..1.3, psi in -3.1f64..3.1,
+            ed in proptest::array::uniform3(-5.0f64..5.0),
+            axes in proptest::array::uniform3(-3.1f64..3.1),
+            moments in proptest::array::uniform3(0.005f64..0.05),
+        ) {
+            let jj: Matrix3<T> = random_inertia(axes, moments).map(c);
+            let eta = Vector3::new(c(phi), c(theta), c(psi));
+            let edv: Vector3<T> = Vector3::new(c(ed[0]), c(ed[1]), c(ed[2]));
+            let w = euler_rate_matrix(&eta);
+            let wd = euler_rate_matrix_derivative(&eta, &edv);
+            let om = w * edv;
+            let rhs = w.transpose() * (jj * wd * edv + om.cross(&(jj * om)));
+            let lhs = coriolis_matrix(&eta, &edv, &jj) * edv;
+            // Every term is a product of J, two rates and bounded trigonometric factors.
+            let scale = 0.05 * (1.0 + Vector3::from(ed).norm()).powi(2);
+            let err = f((lhs - rhs).amax());
+            prop_assert!(err <= tol(1e-13, 2e-5) * scale, "{err} (scale {scale}): {lhs} vs {rhs}");
+        }
+
+        /// And C against the Lagrangian itself, in f64 by central differences (independent of
+        /// how `coriolis_matrix` is assembled): `C·η̇ = Ṁ·η̇ − ½·∂(η̇ᵀM(η)η̇)/∂η`.
+        #[test]
+        fn coriolis_matches_the_lagrangian(
+            phi in -3.1f64..3.1, theta in -1.3f64..1.3, psi in -3.1f64..3.1,
+            ed in proptest::array::uniform3(-5.0f64..5.0),
+            axes in proptest::array::uniform3(-3.1f64..3.1),
+            moments in proptest::array::uniform3(0.005f64..0.05),
+        ) {
+            let jj = random_inertia(axes, moments);
+            let eta = Vector3::new(phi, theta, psi);
+            let edv = Vector3::from(ed);
+            let h = 1e-6;
+            let kinetic = |e: &Vector3<f64>| (edv.transpose() * inertia_matrix(e, &jj) * edv)[0];
+            let grad = Vector3::from_fn(|i, _| {
+                let mut dp = eta;
+                let mut dm = eta;
+                dp[i] += h;
+                dm[i] -= h;
+                (kinetic(&dp) - kinetic(&dm)) / (2.0 * h)
+            });
+            let expected = inertia_matrix_derivative(&eta, &edv, &jj) * edv - grad * 0.5;
+            let got = coriolis_matrix(&eta, &edv, &jj) * edv;
+            let scale = 0.05 * (1.0 + edv.norm()).powi(2);
+            prop_assert!((got - expected).amax() <= 1e-7 * scale, "{got} vs {expected}");
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(128))]
 

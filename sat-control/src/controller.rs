@@ -79,14 +79,23 @@ pub enum Status {
     /// The time step was zero, negative or non-finite (PID): the previous output is held
     /// and the state is unchanged.
     HeldInvalidTimeStep,
+    /// A fresh command, but the observer refused to propagate over the last period with the
+    /// applied input (finite but so large that its state would overflow): the observer did
+    /// not advance, then observed the new measurement as usual. Whether the command is
+    /// also saturated is not reported in that tick.
+    ObserverRejectedInput,
 }
 
 impl Status {
-    /// `true` for a freshly computed command ([`Ok`](Self::Ok) or
-    /// [`Saturated`](Self::Saturated)), `false` when a previous command is held.
+    /// `true` for a freshly computed command ([`Ok`](Self::Ok),
+    /// [`Saturated`](Self::Saturated) or [`ObserverRejectedInput`](Self::ObserverRejectedInput)),
+    /// `false` when a previous command is held.
     #[must_use]
     pub fn is_fresh(self) -> bool {
-        matches!(self, Status::Ok | Status::Saturated)
+        matches!(
+            self,
+            Status::Ok | Status::Saturated | Status::ObserverRejectedInput
+        )
     }
 }
 

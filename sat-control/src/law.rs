@@ -42,8 +42,9 @@ pub struct LawParams<const N: usize> {
     /// Add the reference acceleration as feed-forward (default `true`).
     pub feed_forward: bool,
     /// A known acceleration `κ` per channel \[m/s²\], cancelled by the law (for example
-    /// `−g` on a vertical channel). Give the observer the same `κ`
-    /// (`set_known_acceleration`) so that its `x̂3` excludes it; default zero.
+    /// `−g` on a vertical channel); default zero. The observer must use the same `κ` so that
+    /// its `x̂3` excludes it (a mismatch `δκ` leaves a steady offset `δκ/kp`):
+    /// [`OutputFeedbackLoop::new`](crate::OutputFeedbackLoop::new) sets it for you.
     pub known_acceleration: [f64; N],
 }
 
@@ -147,9 +148,34 @@ fn vector<T: RealField + Copy, const N: usize>(
         } else {
             finite(v, name)?
         };
-        *o = convert(checked);
+        *o = if positive_only {
+            usable_divisor(convert(checked), name)?
+        } else {
+            in_range(convert(checked), name)?
+        };
     }
     Ok(out)
+}
+
+/// `value` (already converted to `T`) if it did not overflow `T`.
+fn in_range<T: RealField + Copy>(value: T, name: &'static str) -> Result<T, Error> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite(name))
+    }
+}
+
+/// `value` (already converted to `T`, positive in `f64`) if it neither overflowed `T` nor
+/// became so small that it, or its reciprocal, is useless: zero, or `1/value` overflows
+/// (for example `1e-40` in `f32`, a subnormal that would scale every command to nothing).
+fn usable_divisor<T: RealField + Copy>(value: T, name: &'static str) -> Result<T, Error> {
+    let value = in_range(value, name)?;
+    if value > T::zero() && (T::one() / value).is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
 }
 
 impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N, S> {
@@ -160,10 +186,20 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
     /// closed loop would not be Hurwitz, §3.5 #8), `bound` or `m0`;
     /// [`Error::NonFinite`]`("M0")` or [`Error::Singular`]`("M0")` for the inertia;
     /// [`Error::NonFinite`]`("known_acceleration")`.
+    ///
+    /// The parameters are validated in `f64`, then every coefficient is checked again in
+    /// `T`: one that overflows `T` is [`Error::NonFinite`] naming it (`"kp"`, `"kd"`,
+    /// `"bound"`, `"known_acceleration"`, `"m0/bound"`, `"M0/bound"`), and a gain, bound or
+    /// scale that underflows (zero, or a reciprocal that overflows, like `m0 = 1e-40` in
+    /// `f32`) is [`Error::OutOfRange`] naming it, instead of a loop that never pushes.
     pub fn new(params: &LawParams<N>, saturation: S) -> Result<Self, Error> {
         let kp = vector::<T, N>(&params.kp, "kp", true)?;
         let kd = vector::<T, N>(&params.kd, "kd", true)?;
         let bound64 = vector::<f64, N>(&params.bound, "bound", true)?;
+        let mut bound = SVector::<T, N>::zeros();
+        for (b, &v) in bound.iter_mut().zip(bound64.iter()) {
+            *b = usable_divisor(convert(v), "bound")?;
+        }
         let known_acceleration =
             vector::<T, N>(&params.known_acceleration, "known_acceleration", false)?;
         let scale = match params.nominal_gain {
@@ -173,7 +209,11 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
                 if !g.iter().all(|v| v.is_finite() && *v > 0.0) {
                     return Err(Error::NonFinite("m0/bound"));
                 }
-                Scale::Diagonal(g.map(convert))
+                let mut scale = SVector::<T, N>::zeros();
+                for (s, &v) in scale.iter_mut().zip(g.iter()) {
+                    *s = usable_divisor(convert(v), "m0/bound")?;
+                }
+                Scale::Diagonal(scale)
             }
             NominalGain::Inertia(rows) => {
                 let m0 = inertia(&rows)?;
@@ -181,13 +221,22 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
                 if !w.iter().all(|v| v.is_finite()) {
                     return Err(Error::NonFinite("M0/bound"));
                 }
-                Scale::Full(w.map(convert))
+                let w: SMatrix<T, N, N> = w.map(convert);
+                if !w.iter().all(|v| v.is_finite()) {
+                    return Err(Error::NonFinite("M0/bound"));
+                }
+                // `M0` is non-singular, so every row has a non-zero entry; in `T` its largest
+                // one must stay usable (not flushed to zero or subnormal).
+                for row in w.row_iter() {
+                    usable_divisor(row.amax(), "M0/bound")?;
+                }
+                Scale::Full(w)
             }
         };
         Ok(SaturatedLaw {
             kp,
             kd,
-            bound: bound64.map(convert),
+            bound,
             scale,
             feed_forward: if params.feed_forward {
                 T::one()
@@ -203,6 +252,14 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
     #[must_use]
     pub fn bound(&self) -> SVector<T, N> {
         self.bound
+    }
+
+    /// The known acceleration `κ` per channel that the law cancels (zero unless set with
+    /// [`LawParams::with_known_acceleration`]). [`OutputFeedbackLoop::new`](crate::OutputFeedbackLoop::new)
+    /// gives the same `κ` to its observer.
+    #[must_use]
+    pub fn known_acceleration(&self) -> SVector<T, N> {
+        self.known_acceleration
     }
 
     /// The gains `(kp, kd)` per channel.

@@ -50,6 +50,11 @@
 //! action). The observers come from the [`ehgo`] crate and are discretised there; this crate
 //! adds nothing transcendental per step. The const parameter `N` is the number of channels.
 //!
+//! A known acceleration `κ` (gravity on a vertical channel) is configured **once, on the
+//! law** ([`LawParams::with_known_acceleration`]): [`OutputFeedbackLoop::new`] gives the
+//! law's `κ` to the observer, so the observer's `x̂3` excludes exactly what the law cancels
+//! (two different values would leave a silent steady offset `(κ_obs − κ_law)/kp`).
+//!
 //! One intentional difference from the paper: the [`OutputFeedbackLoop`]'s observer
 //! observes the measurement `s`, not the tracking error `s − s_d`; the reference enters only
 //! the law (see the type's docs). For constant references the two are the same.
@@ -96,7 +101,7 @@
 //! - **`B` per axis** (§3.5 #13): `B` must exceed `max|m0(kp·e + kd·ė + r̈ − x3)|` over the
 //!   operating set, so that the saturation is inactive once the observer has converged, and
 //!   stay within the actuator's authority ([`tuning::min_bound`]). On `z`, `x3` includes
-//!   gravity unless it is passed as a known acceleration: add the hover thrust `m0·g`
+//!   gravity unless it is passed to the law as a known acceleration: add the hover thrust `m0·g`
 //!   (typically `B_z ≈ 1.3·m0·g + …`, much larger than `B_x`, `B_y`). Peaking of `x̂3`
 //!   (`∝ 1/ε²` after a velocity mismatch) is then clipped to `B(1 + h_s)`, and the plant
 //!   moves only `O(ε)` during it.

@@ -33,7 +33,13 @@ use crate::saturation::{Saturation, SmoothSat};
 /// reported as [`Status::HeldMeasurementRejected`]; a bad reference holds the command
 /// likewise ([`Status::HeldReferenceRejected`]). The first tick after construction or
 /// [`reset`](Self::reset) starts the observer at rest on the measurement (no peaking from the
-/// initial position).
+/// initial position). When the observer refuses to propagate the applied input (a finite
+/// but absurd reported input that would overflow its state), it stays where it was, the
+/// tick still observes and computes a fresh command, and reports
+/// [`Status::ObserverRejectedInput`] (unless the command is held for another reason).
+///
+/// The loop has a single known acceleration `κ`, the law's: [`new`](Self::new) gives it to
+/// the observer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputFeedbackLoop<O, T: RealField + Copy, const N: usize, S = SmoothSat<T>> {
     observer: O,
@@ -55,10 +61,40 @@ where
     O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
     Error: From<O::Error>,
 {
-    /// Wraps an observer (built with the nominal gain and the known acceleration `κ` matching
-    /// the law's) and a law. The observer is restarted at rest on the first measurement.
+    /// Wraps an observer (built with the nominal gain matching the law's) and a law. The
+    /// observer is restarted at rest on the first measurement.
+    ///
+    /// **The loop has one known acceleration `κ`, the law's** ([`SaturatedLaw::known_acceleration`]):
+    /// `new` gives it to the observer (`Observer::set_known_acceleration`), replacing whatever
+    /// the observer was built with, so that the observer's `x̂3` excludes exactly what the law
+    /// cancels. (Two different values would leave a silent steady offset `(κ_obs − κ_law)/kp`,
+    /// `g/kp` for a forgotten gravity.) Setting another `κ` later through
+    /// [`observer_mut`](Self::observer_mut) re-creates that mismatch.
+    ///
+    /// The observers of [`ehgo`] refuse only a non-finite `κ`, which the law has already
+    /// excluded (it is checked finite in `T`), so for them this cannot fail; for an observer
+    /// that may refuse, use [`try_new`](Self::try_new).
     #[must_use]
     pub fn new(observer: O, law: SaturatedLaw<T, N, S>) -> Self {
+        let mut observer = observer;
+        // Cannot fail for a finite κ (see above). An observer that refuses anyway keeps its
+        // own κ; `try_new` is the checked form for such observers.
+        let _ = observer.set_known_acceleration(&law.known_acceleration());
+        Self::assemble(observer, law)
+    }
+
+    /// [`new`](Self::new), reporting the observer's refusal of the law's `κ`.
+    ///
+    /// # Errors
+    /// The observer's error (converted), when it refuses `set_known_acceleration`; the
+    /// observer and the law are dropped.
+    pub fn try_new(observer: O, law: SaturatedLaw<T, N, S>) -> Result<Self, Error> {
+        let mut observer = observer;
+        observer.set_known_acceleration(&law.known_acceleration())?;
+        Ok(Self::assemble(observer, law))
+    }
+
+    fn assemble(observer: O, law: SaturatedLaw<T, N, S>) -> Self {
         OutputFeedbackLoop {
             observer,
             law,
@@ -76,12 +112,10 @@ where
         measurement: &SVector<T, N>,
         reference: &Reference<T, N>,
     ) -> Command<T, N> {
-        if self.pending {
-            // The applied input was checked finite when it was stored; an overflow inside the
-            // observer leaves it unchanged, which is all we can do.
-            let _ = self.observer.propagate(&self.applied);
-            self.pending = false;
-        }
+        // The applied input was checked finite when it was stored, but a finite, absurd one
+        // can still overflow the observer, which then refuses it and does not advance: say so.
+        let propagated = !self.pending || self.observer.propagate(&self.applied).is_ok();
+        self.pending = false;
         // The observer refuses a NaN, ∞ or overflowing measurement itself (and coasts).
         let estimate = if self.started {
             self.observer.observe(measurement)
@@ -91,7 +125,7 @@ where
                 .and_then(|()| self.observer.observe(measurement))
         }
         .ok();
-        let command = match estimate {
+        let mut command = match estimate {
             None => Command {
                 u: self.last,
                 status: Status::HeldMeasurementRejected,
@@ -104,6 +138,9 @@ where
                     status: Status::HeldReferenceRejected,
                 }),
         };
+        if !propagated && command.status.is_fresh() {
+            command.status = Status::ObserverRejectedInput;
+        }
         if estimate.is_some() {
             self.started = true;
         }
@@ -117,6 +154,13 @@ where
 
     /// Reports the input actually applied since the last tick (after downstream clipping);
     /// the next tick propagates the observer with it.
+    ///
+    /// A finite report is taken as it is, not clamped: the loop knows no actuator authority
+    /// (a failed-high actuator can apply more than was commanded, and the saturation may be
+    /// any [`Saturation`]), and a clipped value would feed the observer an input that was
+    /// not applied. A report large enough to overflow the observer is refused by it at the
+    /// next tick, which says [`Status::ObserverRejectedInput`]; a smaller absurd one is a
+    /// disturbance impulse the estimate absorbs and forgets at the observer's speed.
     ///
     /// # Errors
     /// [`Error::NonFiniteInput`]; the command stays the applied input.
@@ -159,8 +203,9 @@ where
         &self.observer
     }
 
-    /// The observer, mutably (for example to set a known acceleration). Changing it between
-    /// ticks is the caller's responsibility.
+    /// The observer, mutably. Changing it between ticks is the caller's responsibility; in
+    /// particular a known acceleration set here that differs from the law's
+    /// ([`SaturatedLaw::known_acceleration`]) leaves a steady offset.
     pub fn observer_mut(&mut self) -> &mut O {
         &mut self.observer
     }

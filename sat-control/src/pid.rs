@@ -9,9 +9,16 @@ use crate::saturation::clamp_finite;
 /// How the integral is kept from winding up while the output is limited. Both schemes are
 /// driven by the **applied** output (the controller's own limit, or what
 /// [`Pid::report_applied`] says after downstream clipping), not by the requested one.
+///
+/// Every scheme but [`None`](Self::None) also clamps the integral after each update to
+/// `[output_min − bias, output_max − bias]` per channel (integrator clamping): conditional
+/// integration only blocks an increment once the output is already limited, so without the
+/// clamp one finite outlier (a measurement of `1e30`) would push the integral far beyond
+/// anything the limits can use, and the output would stay at its limit for good.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AntiWindup {
-    /// No protection (to show what windup does).
+    /// No protection (to show what windup does): not even the integrator clamping the
+    /// other schemes add.
     None,
     /// Back-calculation: `İ = ki·e + (u_applied − u_requested)/T_t`, discretised implicitly
     /// (gain `dt/(T_t + dt)`, stable for every `dt`).
@@ -20,8 +27,8 @@ pub enum AntiWindup {
         /// (`T_i = kp/ki`, `T_d = kd/kp`), or `T_i/2` for a PI.
         tracking_time: f64,
     },
-    /// Conditional integration (clamping): the integral does not move in a direction that
-    /// would push a limited output further into its limit.
+    /// Conditional integration: the integral does not move in a direction that would push a
+    /// limited output further into its limit.
     ConditionalIntegration,
     /// Both: conditional integration and back-calculation.
     Both {
@@ -146,9 +153,19 @@ fn checked<T: RealField + Copy, const N: usize>(
 ) -> Result<SVector<T, N>, Error> {
     let mut out = SVector::<T, N>::zeros();
     for (o, &v) in out.iter_mut().zip(values.iter()) {
-        *o = convert(check(v, name)?);
+        *o = converted(check(v, name)?, name)?;
     }
     Ok(out)
+}
+
+/// `value` converted to `T`, refused when it is finite in `f64` but overflows `T`.
+fn converted<T: RealField + Copy>(value: f64, name: &'static str) -> Result<T, Error> {
+    let t: T = convert(value);
+    if t.is_finite() {
+        Ok(t)
+    } else {
+        Err(Error::NonFinite(name))
+    }
 }
 
 fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
@@ -161,14 +178,16 @@ fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 ///
 /// - `dt` is passed to every [`update`](Self::update); a zero, negative or non-finite `dt`
 ///   (or a NaN/∞ measurement or reference) holds the previous output, changes nothing and
-///   says so in [`Command::status`].
+///   says so in [`Command::status`]. The `dt` of a rejected measurement or reference still
+///   counts: the next accepted update spans the time since the last accepted one.
 /// - The derivative acts on `y`, and the reference rate `ṙ` is taken as given, so a
 ///   set-point step moves the output only through `kp` (no derivative kick). The filter is
 ///   `ẏ_f ← a·ẏ_f + (1 − a)·Δy/dt`, `a = T_f/(T_f + dt)` (backward Euler, stable for every
 ///   `dt`). The first update after construction or reset has no derivative.
 /// - The integral is stored in output units (`I = ∫ki·e`), so changing `ki` never bumps the
 ///   output, and [`set_gains`](Self::set_gains) rescales it so that changing `kp` or `kd`
-///   does not either.
+///   does not either. Under every anti-windup scheme it is clamped to
+///   `[output_min − bias, output_max − bias]` (see [`AntiWindup`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid<T: RealField + Copy, const N: usize> {
     gains: Gains<T, N>,
@@ -189,6 +208,9 @@ pub struct Pid<T: RealField + Copy, const N: usize> {
     output: SVector<T, N>,
     last_error: SVector<T, N>,
     last_rate_error: SVector<T, N>,
+    /// Time \[s\] covered by samples rejected since the last accepted update (not by
+    /// invalid time steps): the next accepted update spans it as well.
+    skipped_time: T,
     started: bool,
 }
 
@@ -200,10 +222,16 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// [`Error::Negative`]/[`Error::NonFinite`] for `kp`, `ki`, `kd`, `derivative_filter`;
     /// [`Error::NonPositive`] for `tracking_time` or `sample_period`; [`Error::NonFinite`]
     /// for the limits, `bias`, `feed_forward`; [`Error::EmptyRange`]`("output")` when
-    /// `output_min ≥ output_max`.
+    /// `output_min ≥ output_max` (also after conversion to `T`). Every coefficient is
+    /// checked again after the conversion to `T`: one that overflows `T` (say `kp = 1e39`
+    /// for `f32`) is [`Error::NonFinite`] naming it, a `sample_period` that underflows to 0
+    /// is [`Error::OutOfRange`]`("sample_period")`.
     pub fn new(params: &PidParams<N>) -> Result<Self, Error> {
         let gains = gains(&params.kp, &params.ki, &params.kd)?;
-        let filter = convert(non_negative(params.derivative_filter, "derivative_filter")?);
+        let filter = converted(
+            non_negative(params.derivative_filter, "derivative_filter")?,
+            "derivative_filter",
+        )?;
         let (conditional, tracking_time) = match params.anti_windup {
             AntiWindup::None => (false, None),
             AntiWindup::ConditionalIntegration => (true, None),
@@ -214,8 +242,13 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
                 (true, Some(positive(tracking_time, "tracking_time")?))
             }
         };
-        let output_min: SVector<f64, N> = checked(&params.output_min, "output_min", finite)?;
-        let output_max: SVector<f64, N> = checked(&params.output_max, "output_max", finite)?;
+        let tracking_time = match tracking_time {
+            Some(tt) => Some(converted::<T>(tt, "tracking_time")?),
+            None => None,
+        };
+        let output_min: SVector<T, N> = checked(&params.output_min, "output_min", finite)?;
+        let output_max: SVector<T, N> = checked(&params.output_max, "output_max", finite)?;
+        // Checked in `T`: limits distinct in `f64` may round to the same `f32`.
         if output_min
             .iter()
             .zip(output_max.iter())
@@ -223,14 +256,21 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         {
             return Err(Error::EmptyRange("output"));
         }
-        let sample_period = convert(positive(params.sample_period, "sample_period")?);
+        let sample_period: T = converted(
+            positive(params.sample_period, "sample_period")?,
+            "sample_period",
+        )?;
+        if sample_period <= T::zero() {
+            // Underflowed: every `tick` would be refused as an invalid time step.
+            return Err(Error::OutOfRange("sample_period"));
+        }
         let mut pid = Pid {
             gains,
             filter,
             conditional,
-            tracking_time: tracking_time.map(convert),
-            output_min: output_min.map(convert),
-            output_max: output_max.map(convert),
+            tracking_time,
+            output_min,
+            output_max,
             bias: checked(&params.bias, "bias", finite)?,
             feed_forward: checked(&params.feed_forward, "feed_forward", finite)?,
             sample_period,
@@ -242,6 +282,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             output: SVector::zeros(),
             last_error: SVector::zeros(),
             last_rate_error: SVector::zeros(),
+            skipped_time: T::zero(),
             started: false,
         };
         pid.output = pid.clamp(&SVector::zeros(), &SVector::zeros());
@@ -264,6 +305,12 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     }
 
     /// One update over the time step `dt` \[s\] since the previous one.
+    ///
+    /// A sample refused for a non-finite (or overflowing) measurement or reference still
+    /// lets its `dt` pass: the next accepted update differentiates and integrates over the
+    /// whole span since the last accepted one (`Δy` over the summed time, `ki·e` times it),
+    /// so one dropped sample neither doubles the derivative nor loses integration time. An
+    /// invalid `dt` passes no time.
     pub fn update(
         &mut self,
         measurement: &SVector<T, N>,
@@ -274,18 +321,23 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             return self.hold(Status::HeldInvalidTimeStep);
         }
         if !all_finite(measurement) {
-            return self.hold(Status::HeldMeasurementRejected);
+            return self.reject(Status::HeldMeasurementRejected, dt);
         }
         if !reference.is_finite() {
-            return self.hold(Status::HeldReferenceRejected);
+            return self.reject(Status::HeldReferenceRejected, dt);
         }
+        // The time since the last accepted update (an overflowing sum keeps `dt` alone).
+        let span = {
+            let total = self.skipped_time + dt;
+            if total.is_finite() { total } else { dt }
+        };
         let g = &self.gains;
         let error = reference.position - measurement;
         let (rate, integral) = if self.started {
-            let raw = (measurement - self.previous_measurement) / dt;
-            let a = self.filter / (self.filter + dt);
+            let raw = (measurement - self.previous_measurement) / span;
+            let a = self.filter / (self.filter + span);
             let rate = self.rate * a + raw * (T::one() - a);
-            let mut increment = g.ki.component_mul(&error) * dt;
+            let mut increment = g.ki.component_mul(&error) * span;
             if self.conditional {
                 increment = SVector::from_fn(|i, _| {
                     let pushes_up = increment[i] > T::zero();
@@ -300,15 +352,15 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
                 });
             }
             if let Some(tt) = self.tracking_time {
-                increment += (self.applied - self.requested) * (dt / (tt + dt));
+                increment += (self.applied - self.requested) * (span / (tt + span));
             }
-            (rate, self.integral + increment)
+            (rate, self.clamp_integral(&(self.integral + increment)))
         } else {
             (SVector::zeros(), self.integral)
         };
         if !(all_finite(&rate) && all_finite(&integral)) {
             // An absurd but finite sample would overflow the state: refuse it.
-            return self.hold(Status::HeldMeasurementRejected);
+            return self.reject(Status::HeldMeasurementRejected, dt);
         }
         let rate_error = reference.velocity - rate;
         let requested = g.kp.component_mul(&error)
@@ -335,8 +387,38 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         self.output = output;
         self.last_error = error;
         self.last_rate_error = rate_error;
+        self.skipped_time = T::zero();
         self.started = true;
         Command { u: output, status }
+    }
+
+    /// Holds the output for a rejected sample whose time step `dt` (valid) still passes.
+    fn reject(&mut self, status: Status, dt: T) -> Command<T, N> {
+        if self.started {
+            let total = self.skipped_time + dt;
+            if total.is_finite() {
+                self.skipped_time = total;
+            }
+        }
+        self.hold(status)
+    }
+
+    /// Integrator clamping: the integral may not leave `[output_min − bias, output_max −
+    /// bias]` per channel (beyond it the integral alone would hold the output at a limit, so
+    /// one wild sample would wind it up for good). A value already outside that range (a
+    /// bumpless [`set_gains`](Self::set_gains) may put it there) is not pulled back, only
+    /// kept from moving further out.
+    fn clamp_integral(&self, integral: &SVector<T, N>) -> SVector<T, N> {
+        if !self.conditional && self.tracking_time.is_none() {
+            // `AntiWindup::None`: no protection at all, by request.
+            return *integral;
+        }
+        SVector::from_fn(|i, _| {
+            let old = self.integral[i];
+            let lo = (self.output_min[i] - self.bias[i]).min(old);
+            let hi = (self.output_max[i] - self.bias[i]).max(old);
+            clamp_finite(integral[i], lo, hi, old)
+        })
     }
 
     /// Reports the output actually applied since the last update (after downstream
@@ -370,6 +452,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         self.applied = self.output;
         self.last_error = SVector::zeros();
         self.last_rate_error = SVector::zeros();
+        self.skipped_time = T::zero();
         self.started = true;
         Ok(())
     }

@@ -44,17 +44,30 @@ type Corruption = (usize, u8, usize, u8);
 /// first 2 s; checks every command and that the loop recovers.
 ///
 /// With `wild`, the garbage includes finite absurd values (±1e30): they are legal samples,
-/// so the state takes them (finite) and no recovery within 6 s is promised; without, only
-/// NaN and ±∞, which must be rejected without leaving a trace.
+/// so the state takes them (finite); without, only NaN and ±∞, which must be rejected
+/// without leaving a trace. Recovery is always checked without `wild`, and with it when
+/// `recovers_from_wild` (over 20 s instead of 6 s). A wild sample is a legal sample: it
+/// drives the vehicle at full authority for a while (the PID's derivative filter or the
+/// observer's `x̂3` forgets it only at their own rate), so after several of them no
+/// controller with saturated inputs can promise to return within a fixed time; what the PID
+/// can promise, and `pid_recovers_from_one_wild_sample` checks, is recovery after one, and
+/// at any rate an integral that stays within its clamping range (no windup for good).
 fn drive<T: Scalar, C: Controller<T, 3>>(
     mut control: C,
     corruptions: &[Corruption],
     bound: [f64; 3],
     wild: bool,
-) {
+    recovers_from_wild: bool,
+) -> C {
     let pick = |g: u8| if wild { g } else { g % 3 };
     let mut x = [[0.3, 0.0], [-0.2, 0.1], [0.5, -0.4]];
-    let steps = (6.0 / H) as usize;
+    let seconds = if wild && recovers_from_wild {
+        20.0
+    } else {
+        6.0
+    };
+    let steps = (seconds / H) as usize;
+    let mut last_u = [0.0_f64; 3];
     let mut applied_override: Option<SVector<T, 3>> = None;
     for k in 0..steps {
         let mut y = Vector3::new(to::<T>(x[0][0]), to(x[1][0]), to(x[2][0]));
@@ -93,6 +106,7 @@ fn drive<T: Scalar, C: Controller<T, 3>>(
                 u.is_finite() && u.abs() <= bound[i] * (1.0 + 1e-6),
                 "tick {k}: u = {u}"
             );
+            last_u[i] = u;
         }
         if bad_measurement {
             assert_eq!(cmd.status, Status::HeldMeasurementRejected);
@@ -113,15 +127,21 @@ fn drive<T: Scalar, C: Controller<T, 3>>(
             step(state, (f + 1.0 + 0.5 * (t + axis as f64).sin()) / M, H);
         }
     }
-    if wild {
-        return;
+    if wild && !recovers_from_wild {
+        return control;
     }
     for (axis, state) in x.iter().enumerate() {
         assert!(
             state[0].abs() < 0.05 && state[1].abs() < 0.1,
             "axis {axis} did not recover: {state:?}"
         );
+        // The output has left its limit: it balances the ~1 N disturbance.
+        assert!(
+            last_u[axis].abs() < 0.8 * bound[axis],
+            "axis {axis} still at its limit: {last_u:?}"
+        );
     }
+    control
 }
 
 fn corruptions() -> impl Strategy<Value = Vec<Corruption>> {
@@ -140,13 +160,25 @@ fn loops_survive_garbage<T: Scalar>() {
                         &StandardEhgoParams::binomial(0.03, H).with_input_gain(gain),
                     )
                     .unwrap();
-                    drive::<T, _>(OutputFeedbackLoop::new(o, law::<T>()), &c, bound, wild);
+                    drive::<T, _>(
+                        OutputFeedbackLoop::new(o, law::<T>()),
+                        &c,
+                        bound,
+                        wild,
+                        false,
+                    );
                 } else {
                     let o = CascadedEhgo::<T, 3>::new(
                         &CascadedEhgoParams::uniform(4.0, 1.0, 0.03, H).with_input_gain(gain),
                     )
                     .unwrap();
-                    drive::<T, _>(OutputFeedbackLoop::new(o, law::<T>()), &c, bound, wild);
+                    drive::<T, _>(
+                        OutputFeedbackLoop::new(o, law::<T>()),
+                        &c,
+                        bound,
+                        wild,
+                        false,
+                    );
                 }
                 Ok(())
             },
@@ -177,7 +209,12 @@ fn pid_survives_garbage<T: Scalar>() {
                     assert_eq!(cmd.status, Status::HeldInvalidTimeStep);
                     assert!(cmd.u.iter().all(|u| u.is_finite()));
                 }
-                drive::<T, _>(pid, &c, [12.0; 3], wild);
+                let pid = drive::<T, _>(pid, &c, [12.0; 3], wild, false);
+                // Wild or not, the integral never leaves [output_min − bias, output_max − bias].
+                for i in pid.integral().iter() {
+                    let i: f64 = (*i).into();
+                    prop_assert!(i.abs() <= 12.0 * (1.0 + 1e-6), "integral {i}");
+                }
                 Ok(())
             },
         )
@@ -479,3 +516,44 @@ fn invalid_tuning_inputs_are_typed_errors() {
     );
     assert!(NormBall::<f64, 3>::new(0.0).is_err());
 }
+
+/// One finite outlier (a measurement of ±1e30, then a reference of 1e30) no longer winds the
+/// PID's integral up for good: the integrator clamping holds it within
+/// `[output_min − bias, output_max − bias]`, and once good samples return the output leaves
+/// its limit and the loop converges.
+fn pid_recovers_from_one_wild_sample<T: Scalar>() {
+    let g = tuning::pid_from_bandwidth(M, 4.0, 1.0, 3.0).unwrap();
+    for scheme in [
+        AntiWindup::ConditionalIntegration,
+        AntiWindup::BackCalculation { tracking_time: 0.5 },
+        AntiWindup::Both { tracking_time: 0.5 },
+    ] {
+        for corruption in [(100, 0, 2, 3), (100, 0, 0, 4), (300, 1, 1, 3)] {
+            let p = PidParams::uniform(g.kp, g.ki, g.kd, 12.0, H)
+                .with_derivative_filter(0.02)
+                .with_anti_windup(scheme);
+            let pid = Pid::<T, 3>::new(&p).unwrap();
+            // The integral right after the outlier stays within the limits.
+            let mut probe = pid;
+            for k in 0..=corruption.0 {
+                let mut y = Vector3::<T>::zeros();
+                let mut r = Reference::<T, 3>::zero();
+                if k == corruption.0 {
+                    if corruption.1 == 0 {
+                        y[corruption.2] = garbage(corruption.3);
+                    } else {
+                        r.position[corruption.2] = garbage(corruption.3);
+                    }
+                }
+                probe.tick(&y, &r);
+            }
+            let i: f64 = probe.integral().amax().into();
+            assert!(i <= 12.0 * (1.0 + 1e-6), "{scheme:?}: integral {i}");
+            drive::<T, _>(pid, &[corruption], [12.0; 3], true, true);
+        }
+    }
+}
+for_f32_f64!(
+    pid_recovers_from_one_wild_sample,
+    pid_recovers_from_one_wild_sample
+);

@@ -271,3 +271,146 @@ fn pid_tuning_places_the_poles() {
     let t = tuning::pid_triple_pole(2.0, 3.0).unwrap();
     assert_eq!((t.kp, t.ki, t.kd), (54.0, 54.0, 18.0));
 }
+
+/// A rejected sample's time still passes: with a NaN in the middle of a ramp, the next
+/// accepted update differentiates over both periods (the derivative stays the ramp's slope,
+/// not twice it) and integrates over both (the same state as a PID that simply missed the
+/// sample and was told `dt = 2h`). An invalid `dt` passes no time.
+fn rejected_samples_keep_their_time<T: Scalar>() {
+    let h = 1e-3;
+    let slope = 2.0;
+    let tol = if core::mem::size_of::<T>() == 4 {
+        1e-3
+    } else {
+        1e-9
+    };
+    for filter in [0.0, 0.01] {
+        let p = PidParams::uniform(3.0, 5.0, 1.0, 1e6, h).with_derivative_filter(filter);
+        let mut with_nan = Pid::<T, 1>::new(&p).unwrap();
+        let mut skipping = Pid::<T, 1>::new(&p).unwrap();
+        let r = Reference::hold(v1::<T>(1.0));
+        let y = |k: usize| v1::<T>(slope * k as f64 * h);
+        for k in 0..40 {
+            let a = match k {
+                // A rejected measurement, then a rejected reference.
+                10 => with_nan.update(&v1(f64::NAN), &r, to(h)),
+                20 => with_nan.update(&y(k), &Reference::hold(v1(f64::INFINITY)), to(h)),
+                // An invalid time step: no time passes, nothing changes.
+                30 => with_nan.update(&y(k), &r, to(-h)),
+                _ => with_nan.update(&y(k), &r, to(h)),
+            };
+            match k {
+                10 | 20 | 30 => {
+                    assert!(!a.status.is_fresh());
+                    continue;
+                }
+                11 | 21 => {
+                    skipping.update(&y(k), &r, to(2.0 * h));
+                }
+                31 => {
+                    // After the invalid step the sample of tick 30 was never taken: the
+                    // update at 31 spans one period, from tick 29.
+                    skipping.update(&y(k), &r, to(h));
+                }
+                _ => {
+                    skipping.update(&y(k), &r, to(h));
+                }
+            }
+            let (i_a, i_b): (f64, f64) =
+                (with_nan.integral()[0].into(), skipping.integral()[0].into());
+            let (d_a, d_b): (f64, f64) = (
+                with_nan.measurement_rate()[0].into(),
+                skipping.measurement_rate()[0].into(),
+            );
+            assert!((i_a - i_b).abs() < tol, "k {k}: integral {i_a} vs {i_b}");
+            assert!((d_a - d_b).abs() < tol * 10.0, "k {k}: rate {d_a} vs {d_b}");
+            if filter == 0.0 && k > 0 && k != 31 {
+                // The plain backward difference is the slope exactly, also across the NaN.
+                assert!((d_a - slope).abs() < tol * 10.0, "k {k}: rate {d_a}");
+            }
+        }
+        // The integral accounts for every accepted period: ki·Σ e·Δt with e = 1 − y.
+        let mut expected = 0.0;
+        let mut last = 0usize;
+        for k in 1..40 {
+            if k == 10 || k == 20 || k == 30 {
+                continue;
+            }
+            let span = if k == 31 { 1 } else { k - last };
+            expected += 5.0 * (1.0 - slope * k as f64 * h) * span as f64 * h;
+            last = k;
+        }
+        let i: f64 = with_nan.integral()[0].into();
+        assert!(
+            (i - expected).abs() < tol,
+            "integral {i}, expected {expected}"
+        );
+    }
+}
+for_f32_f64!(
+    rejected_samples_keep_their_time,
+    rejected_samples_keep_their_time
+);
+
+/// Coefficients valid in `f64` are checked again in `T`: what overflows or underflows `f32`
+/// is a typed error naming the field, not a dead (or infinite) controller.
+#[test]
+fn pid_coefficients_are_checked_after_conversion() {
+    let ok = PidParams::<1>::uniform(1.0, 0.5, 0.2, 3.0, 1e-3);
+    let f32_only = |p: PidParams<1>, e: Error| {
+        assert!(Pid::<f64, 1>::new(&p).is_ok(), "{p:?}");
+        assert_eq!(Pid::<f32, 1>::new(&p).err(), Some(e));
+    };
+    f32_only(PidParams { kp: [1e39], ..ok }, Error::NonFinite("kp"));
+    f32_only(PidParams { ki: [1e39], ..ok }, Error::NonFinite("ki"));
+    f32_only(PidParams { kd: [1e39], ..ok }, Error::NonFinite("kd"));
+    f32_only(
+        ok.with_derivative_filter(1e39),
+        Error::NonFinite("derivative_filter"),
+    );
+    f32_only(
+        ok.with_anti_windup(AntiWindup::Both {
+            tracking_time: 1e39,
+        }),
+        Error::NonFinite("tracking_time"),
+    );
+    f32_only(
+        ok.with_limits([-1e39], [1.0]),
+        Error::NonFinite("output_min"),
+    );
+    f32_only(
+        ok.with_limits([-1.0], [1e39]),
+        Error::NonFinite("output_max"),
+    );
+    f32_only(ok.with_bias([1e39]), Error::NonFinite("bias"));
+    f32_only(
+        ok.with_feed_forward([1e39]),
+        Error::NonFinite("feed_forward"),
+    );
+    // Distinct in f64, equal in f32.
+    f32_only(
+        ok.with_limits([1.0], [1.0 + 1e-12]),
+        Error::EmptyRange("output"),
+    );
+    // Underflows to zero: every tick would be an invalid time step.
+    f32_only(
+        PidParams {
+            sample_period: 1e-50,
+            ..ok
+        },
+        Error::OutOfRange("sample_period"),
+    );
+    f32_only(
+        PidParams {
+            sample_period: 1e39,
+            ..ok
+        },
+        Error::NonFinite("sample_period"),
+    );
+    assert_eq!(
+        Pid::<f32, 1>::new(&ok)
+            .unwrap()
+            .set_gains([1e39], [0.0], [0.0]),
+        Err(Error::NonFinite("kp"))
+    );
+}
