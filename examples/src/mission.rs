@@ -245,7 +245,8 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
             let detection = sensors.camera(t, &camera_at, &state.attitude, &bar);
             // During a position dropout the bar's world position cannot be formed: keep the
             // last estimate rather than a NaN.
-            if let (Some(rel), true) = (detection, measured_position.iter().all(|c| c.is_finite())) {
+            if let (Some(rel), true) = (detection, measured_position.iter().all(|c| c.is_finite()))
+            {
                 bar_estimate = Some(measured_position + state.attitude * mount + rel);
             }
 
