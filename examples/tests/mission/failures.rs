@@ -80,18 +80,19 @@ fn position_dropout_does_not_crash_the_run() {
     }
 }
 
-/// A 35 m/s fan (3.5× the paper's) pushes the drone off its wind station faster than the
+/// A 40 m/s fan (4× the paper's; at 35 m/s the PID, pushed out of the narrow jet, can still
+/// recover and perch) pushes the drone off its wind station faster than the
 /// tilt-limited thrust can resist: the mission aborts for lost tracking during the wind hold
 /// and lands where it is, downwind, upright, with finite traces.
 #[test]
 fn gust_beyond_authority_aborts_to_a_safe_landing() {
     let mut scenario = Scenario::nominal(1);
-    scenario.fan_speed = 35.0;
+    scenario.fan_speed = 40.0;
     for family in Family::ALL {
         let r = fly(family, &scenario);
-        assert_finite(&r, "35 m/s fan");
-        assert_never_hung(&r, "35 m/s fan");
-        assert_landed_safely(&r, "35 m/s fan");
+        assert_finite(&r, "40 m/s fan");
+        assert_never_hung(&r, "40 m/s fan");
+        assert_landed_safely(&r, "40 m/s fan");
         assert_eq!(
             r.outcome.abort,
             Some(AbortReason::LostTracking),
