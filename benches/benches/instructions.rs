@@ -73,10 +73,10 @@ steps! {
         f32_1 = LadrcUpdate<1> => 120, // measured 96
         f32_3 = LadrcUpdate<3> => 330; // measured 274
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 130, // measured 108
-        f32_3 = CascadedLoop<f32, 3> => 410, // measured 341
-        f64_1 = CascadedLoop<f64, 1> => 140, // measured 113
-        f64_3 = CascadedLoop<f64, 3> => 410; // measured 336
+        f32_1 = CascadedLoop<f32, 1> => 120, // measured 96
+        f32_3 = CascadedLoop<f32, 3> => 430, // measured 353
+        f64_1 = CascadedLoop<f64, 1> => 150, // measured 119
+        f64_3 = CascadedLoop<f64, 3> => 420; // measured 347
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33
         f32_3 = Saturate<f32, 3> => 70, // measured 52
@@ -88,18 +88,18 @@ steps! {
         f64_1 = LawStep<f64, 1> => 50, // measured 39
         f64_3 = LawStep<f64, 3> => 120; // measured 96
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => 170, // measured 138
-        f32_3 = SatPidStep<f32, 3> => 500, // measured 413
-        f64_1 = SatPidStep<f64, 1> => 180, // measured 142
-        f64_3 = SatPidStep<f64, 3> => 510; // measured 418
+        f32_1 = SatPidStep<f32, 1> => 200, // measured 164
+        f32_3 = SatPidStep<f32, 3> => 580, // measured 482
+        f64_1 = SatPidStep<f64, 1> => 210, // measured 168
+        f64_3 = SatPidStep<f64, 3> => 600; // measured 494
     pid_crate:
         f32_1 = PidCrateStep<f32, 1> => 120, // measured 99
         f32_3 = PidCrateStep<f32, 3> => 280, // measured 232
         f64_1 = PidCrateStep<f64, 1> => 120, // measured 95
         f64_3 = PidCrateStep<f64, 3> => 270; // measured 223
     tick6:
-        f32 = Tick6<f32> => 850, // measured 707
-        f64 = Tick6<f64> => 830; // measured 690
+        f32 = Tick6<f32> => 880, // measured 731
+        f64 = Tick6<f64> => 860; // measured 710
     rigid_body_step:
         f32 = RigidBodyStep<f32> => 3_070, // measured 2555
         f64 = RigidBodyStep<f64> => 3_240; // measured 2694

@@ -197,6 +197,9 @@ pub struct Pid<T: RealField + Copy, const N: usize> {
     output_min: SVector<T, N>,
     output_max: SVector<T, N>,
     bias: SVector<T, N>,
+    /// `output_min − bias` and `output_max − bias`: the integrator clamp, precomputed.
+    integral_min: SVector<T, N>,
+    integral_max: SVector<T, N>,
     feed_forward: SVector<T, N>,
     sample_period: T,
     // state
@@ -264,6 +267,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             // Underflowed: every `tick` would be refused as an invalid time step.
             return Err(Error::OutOfRange("sample_period"));
         }
+        let bias: SVector<T, N> = checked(&params.bias, "bias", finite)?;
         let mut pid = Pid {
             gains,
             filter,
@@ -271,7 +275,9 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             tracking_time,
             output_min,
             output_max,
-            bias: checked(&params.bias, "bias", finite)?,
+            bias,
+            integral_min: output_min - bias,
+            integral_max: output_max - bias,
             feed_forward: checked(&params.feed_forward, "feed_forward", finite)?,
             sample_period,
             integral: SVector::zeros(),
@@ -413,12 +419,18 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             // `AntiWindup::None`: no protection at all, by request.
             return *integral;
         }
-        SVector::from_fn(|i, _| {
-            let old = self.integral[i];
-            let lo = (self.output_min[i] - self.bias[i]).min(old);
-            let hi = (self.output_max[i] - self.bias[i]).max(old);
-            clamp_finite(integral[i], lo, hi, old)
-        })
+        let mut clamped = *integral;
+        for (((v, &old), &lo), &hi) in clamped
+            .iter_mut()
+            .zip(self.integral.iter())
+            .zip(self.integral_min.iter())
+            .zip(self.integral_max.iter())
+        {
+            let lo = if old < lo { old } else { lo };
+            let hi = if old > hi { old } else { hi };
+            *v = clamp_finite(*v, lo, hi, old);
+        }
+        clamped
     }
 
     /// Reports the output actually applied since the last update (after downstream

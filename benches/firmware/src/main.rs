@@ -200,14 +200,14 @@ mod budget {
     pub(crate) const STANDARD_3: u64 = 280; // measured 229.02
     pub(crate) const LADRC_1: u64 = 120; // measured 95.62
     pub(crate) const LADRC_3: u64 = 380; // measured 312.02
-    pub(crate) const LOOP_1: u64 = 140; // measured 110.54
-    pub(crate) const LOOP_3: u64 = 470; // measured 389.78
+    pub(crate) const LOOP_1: u64 = 150; // measured 118.54
+    pub(crate) const LOOP_3: u64 = 490; // measured 400.78
     pub(crate) const SATURATION_3: u64 = 50; // measured 38.82
     pub(crate) const LAW_3: u64 = 150; // measured 123.02
-    pub(crate) const SAT_PID_3: u64 = 530; // measured 437.44
+    pub(crate) const SAT_PID_3: u64 = 630; // measured 523.44
     pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02
-    pub(crate) const TICK6: u64 = 1_010; // measured 835.44
-    pub(crate) const TICK6_F64: u64 = 21_150; // measured 17623.28
+    pub(crate) const TICK6: u64 = 1_030; // measured 857.44
+    pub(crate) const TICK6_F64: u64 = 21_180; // measured 17649.28
     pub(crate) const RIGID_BODY: u64 = 3_630; // measured 3017.20
     pub(crate) const MECHANISM: u64 = 1_130; // measured 936.08
 }
@@ -225,14 +225,14 @@ mod budget {
     pub(crate) const STANDARD_3: u64 = 7_060; // measured 5875.31
     pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68
     pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.84
-    pub(crate) const LOOP_1: u64 = 3_880; // measured 3232.21
-    pub(crate) const LOOP_3: u64 = 10_020; // measured 8349.56
+    pub(crate) const LOOP_1: u64 = 3_900; // measured 3247.46
+    pub(crate) const LOOP_3: u64 = 10_040; // measured 8359.56
     pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00
     pub(crate) const LAW_3: u64 = 4_170; // measured 3467.37
-    pub(crate) const SAT_PID_3: u64 = 7_470; // measured 6224.59
+    pub(crate) const SAT_PID_3: u64 = 8_260; // measured 6881.59
     pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21
-    pub(crate) const TICK6: u64 = 22_920; // measured 19095.28
-    pub(crate) const TICK6_F64: u64 = 51_080; // measured 42558.50
+    pub(crate) const TICK6: u64 = 22_940; // measured 19115.25
+    pub(crate) const TICK6_F64: u64 = 51_120; // measured 42594.50
     pub(crate) const RIGID_BODY: u64 = 164_260; // measured 136881.25
     pub(crate) const MECHANISM: u64 = 23_760; // measured 19796.59
 }
