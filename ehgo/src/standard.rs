@@ -23,9 +23,22 @@ pub struct StandardEhgoParams<const N: usize> {
     pub discretization: Discretization,
     /// How the applied input becomes the known acceleration `ν`.
     pub input_gain: InputGain<N>,
+    /// Return the filtered estimate `x̂_k|k` (which uses `y_k`) from
+    /// [`observe`](Observer::observe) instead of the one-step prediction `x̂_k|k−1`
+    /// (default `false`, the predictor of `observer-math` §4.2). The recursion is the same:
+    /// `x̂_k|k = x̂_k|k−1 + L_f(y_k − x̂1_k|k−1)` with `L = A_d·L_f`; a controller that uses the
+    /// filtered estimate sees the measurement one sample earlier.
+    pub filtered: bool,
 }
 
 impl<const N: usize> StandardEhgoParams<N> {
+    /// The same parameters, returning the filtered estimate `x̂_k|k`.
+    #[must_use]
+    pub fn with_filtered_estimate(mut self) -> Self {
+        self.filtered = true;
+        self
+    }
+
     /// Binomial gains `α = (3, 3, 1)`, the same `ε` on every channel, matched poles, `ν = u`.
     #[must_use]
     pub fn binomial(epsilon: f64, sample_period: f64) -> Self {
@@ -35,6 +48,7 @@ impl<const N: usize> StandardEhgoParams<N> {
             sample_period,
             discretization: Discretization::MatchedPole,
             input_gain: InputGain::Acceleration,
+            filtered: false,
         }
     }
 
@@ -75,6 +89,8 @@ impl<const N: usize> StandardEhgoParams<N> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 3],
+    /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
+    filter_gains: Option<[SVector<T, N>; 2]>,
     sample_period: T,
     /// `h²/2` for the exact sampled chain, zero for forward Euler.
     half_h_squared: T,
@@ -196,26 +212,32 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// input gain that is zero, non-finite or singular.
     pub fn new(params: &StandardEhgoParams<N>) -> Result<Self, Error> {
         let mut gains = [SVector::<T, N>::zeros(); 3];
+        let mut filter = [SVector::<T, N>::zeros(); 2];
+        let h = params.sample_period;
         for (i, &eps) in params.epsilon.iter().enumerate() {
-            let channel = discrete_gains(
-                params.alpha,
-                eps,
-                params.sample_period,
-                params.discretization,
-            )?;
+            let channel = discrete_gains(params.alpha, eps, h, params.discretization)?;
             for (gain, value) in gains.iter_mut().zip(channel) {
                 if let Some(g) = gain.get_mut(i) {
                     *g = to_scalar(value, "discrete gains", true)?;
                 }
             }
+            // L_f = A_d⁻¹ L, rows 2 and 3 (the x̂2, x̂3 corrections).
+            for (gain, value) in filter
+                .iter_mut()
+                .zip([channel[1] - h * channel[2], channel[2]])
+            {
+                if let Some(g) = gain.get_mut(i) {
+                    *g = to_scalar(value, "discrete gains", false)?;
+                }
+            }
         }
-        let h = params.sample_period;
         let half_h_squared = match params.discretization {
             Discretization::MatchedPole => 0.5 * h * h,
             Discretization::ForwardEuler => 0.0,
         };
         Ok(StandardEhgo {
             gains,
+            filter_gains: params.filtered.then_some(filter),
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
             input: params.input_gain.converted()?,
@@ -327,9 +349,15 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     }
 
     fn estimate(&self) -> Estimate<T, N> {
-        Estimate {
-            rate: self.rate,
-            disturbance: self.disturbance,
+        match (self.filter_gains, self.pending) {
+            (Some([l2, l3]), Some((_, innovation))) => Estimate {
+                rate: self.rate + l2.component_mul(&innovation),
+                disturbance: self.disturbance + l3.component_mul(&innovation),
+            },
+            _ => Estimate {
+                rate: self.rate,
+                disturbance: self.disturbance,
+            },
         }
     }
 

@@ -204,3 +204,42 @@ for_f32_and_f64! {
         assert!((Into::<f64>::into(g[0][0]) / l[0] - 1.0).abs() < 1e-6);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// The filtered estimate is the predictor's own correction: x̂_k+1|k = A_d x̂_k|k + B_d ν_k,
+    /// row by row (x̂2' = x̂2 + h(x̂3 + ν), x̂3' = x̂3), at every sample; and it is blind to the
+    /// known input like the prediction.
+    #[test]
+    fn filtered_estimate_is_consistent_with_the_prediction(
+        eps in 0.005f64..0.05, x3 in piecewise(3.0), nu in piecewise(3.0),
+    ) {
+        let h = 1e-3;
+        let steps = 600;
+        let x3 = x3.sample(steps);
+        let nu = nu.sample(steps);
+        let params = StandardEhgoParams::<1>::binomial(eps, h);
+        let mut filtered = StandardEhgo::<f64, 1>::new(&params.with_filtered_estimate()).unwrap();
+        let mut predicted = StandardEhgo::<f64, 1>::new(&params).unwrap();
+        let mut plant = ExactPlant { x1: 0.3, x2: 0.0 };
+        for o in [&mut filtered, &mut predicted] {
+            o.reset_at_rest(&Vector1::new(plant.x1)).unwrap();
+        }
+        let mut previous: Option<(Estimate<f64, 1>, f64)> = None;
+        for k in 0..steps {
+            let y = Vector1::new(plant.x1);
+            let f = filtered.observe(&y).unwrap();
+            let p = predicted.observe(&y).unwrap();
+            if let Some((f_prev, nu_prev)) = previous {
+                let scale = 1e-12 * (1.0 + f_prev.rate[0].abs() + f_prev.disturbance[0].abs() / eps);
+                prop_assert!((p.rate[0] - (f_prev.rate[0] + h * (f_prev.disturbance[0] + nu_prev))).abs() <= scale * 10.0);
+                prop_assert!((p.disturbance[0] - f_prev.disturbance[0]).abs() <= scale * 1e3);
+            }
+            filtered.propagate(&Vector1::new(nu[k])).unwrap();
+            predicted.propagate(&Vector1::new(nu[k])).unwrap();
+            previous = Some((f, nu[k]));
+            plant.step(x3[k] + nu[k], h);
+        }
+    }
+}

@@ -2,15 +2,17 @@
 //!
 //! **The procedure.** Each loop (position, attitude) gets the same nominal closed-loop poles
 //! for all three families: a double pole at `−ω` (`ζ = 1`), `ω_p` for position and `ω_a` for
-//! attitude, giving `kp = ω²`, `kd = 2ω`. Both observers get the same `ε = 1/(ρ·ω)`
-//! (observer-to-loop bandwidth ratio `ρ`, 3 by default): the cascaded EHGO with
-//! `l1 = 2, l2 = 1` (closed-loop observer damping `ζ = ½√(l1/l2) ≈ 0.71`), the standard EHGO
-//! with the binomial `α = (3, 3, 1)`. The PID places the same double pole and adds an integral
-//! pole at `−ω/4`; its derivative is filtered with `τ1 = ε/l1`, the time constant of the
-//! cascaded EHGO's velocity stage (whose `x̂2` is exactly that dirty derivative); its output limits are the saturated laws'
-//! ceilings `B(1 + h_s)`, its anti-windup is back-calculation on the applied output. Each law is saturated at the same bound `B`
-//! per axis; the observers and the laws know the nominal mass 2.7 kg and the nominal inertia,
-//! never the true ones.
+//! attitude, giving `kp = ω²`, `kd = 2ω`. Both observers get the same `ε = l2/(ρ·ω)`
+//! (observer-to-loop bandwidth ratio `ρ`, 3 by default): the cascaded EHGO with `l1 = 2,
+//! l2 = 1` (closed-loop observer damping `ζ = ½√(l1/l2) ≈ 0.71`), the standard EHGO with the
+//! binomial `α = (3, 3, 1)` and its filtered estimate `x̂_k|k`, so that both observers give the
+//! law an estimate that uses the current measurement. The PID places the same double pole and
+//! adds an integral pole at `−ω/4`; its derivative is filtered with `τ1 = ε/l1`, the time
+//! constant of the cascaded EHGO's velocity stage (whose `x̂2` is exactly that dirty
+//! derivative); its output limits are the saturated laws' ceilings `B(1 + h_s)`, its
+//! anti-windup is back-calculation on the applied output. Each law is saturated at the same
+//! bound `B` per axis; the observers and the laws know the nominal mass 2.7 kg and the nominal
+//! inertia, never the true ones.
 
 use std::fmt;
 
@@ -266,6 +268,7 @@ fn build_loop(
                 Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
             } else {
                 let params = StandardEhgoParams::<3>::binomial(g.epsilon, period)
+                    .with_filtered_estimate()
                     .with_input_gain(input_gain);
                 let mut observer = StandardEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
                 observer

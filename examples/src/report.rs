@@ -164,7 +164,7 @@ pub fn gains(tuning: &Tuning) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω), ρ = {}; cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1); PID adds a pole at −{}ω, derivative filter ε/l1; smooth sat h_s = {}",
+        "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω), ρ = {}; cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1), filtered estimate; PID adds a pole at −{}ω, derivative filter ε/l1; smooth sat h_s = {}",
         tuning.observer_ratio, tuning.l1, tuning.l2, tuning.integral_ratio, tuning.overshoot
     );
     for (name, omega, bound, unit) in [
