@@ -12,7 +12,7 @@ use quad_dynamics::{
 use crate::controllers::{Family, FlightController, Tuning, reference3, split};
 use crate::flight::{actuate, attitude_from_force, thrust_force};
 use crate::metrics::{Metrics, Recorder};
-use crate::scenario::{Leg, Reference, Scenario, Segment, layout, layout::v};
+use crate::scenario::{Leg, Reference, Scenario, layout, layout::v};
 use crate::sensors::{SensorSpec, Sensors};
 
 /// Where the mission is.
@@ -262,21 +262,17 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
             match phase {
                 Phase::Grounded if t >= layout::ENGAGE => {
                     engage = true;
-                    leg = Leg::MinJerk(Segment {
-                        t0: t,
-                        t1: layout::TAKEOFF_DONE,
-                        p0: here,
-                        p1: Vector3::new(0.0, 0.0, layout::ALTITUDE),
-                    });
+                    let cruise = Vector3::new(0.0, 0.0, layout::ALTITUDE);
+                    leg = Leg::min_jerk(t, layout::TAKEOFF_DONE, here, cruise);
                     next = Phase::Takeoff;
                 }
                 Phase::Takeoff if t >= layout::TAKEOFF_DONE => {
-                    leg = Leg::MinJerk(Segment {
-                        t0: t,
-                        t1: layout::AT_WIND_STATION,
-                        p0: reference.position,
-                        p1: v(layout::WIND_STATION),
-                    });
+                    leg = Leg::min_jerk(
+                        t,
+                        layout::AT_WIND_STATION,
+                        reference.position,
+                        v(layout::WIND_STATION),
+                    );
                     next = Phase::ToWindStation;
                 }
                 Phase::ToWindStation if t >= layout::AT_WIND_STATION => {
@@ -286,12 +282,7 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
                 Phase::WindHold if t >= layout::LEAVE_WIND_STATION => {
                     let below =
                         Vector3::new(planned_x, 0.0, contact_height - layout::APPROACH_DEPTH);
-                    leg = Leg::MinJerk(Segment {
-                        t0: t,
-                        t1: layout::BELOW_PERCH,
-                        p0: reference.position,
-                        p1: below,
-                    });
+                    leg = Leg::min_jerk(t, layout::BELOW_PERCH, reference.position, below);
                     next = Phase::ToPerch;
                 }
                 Phase::ToPerch if t >= layout::BELOW_PERCH => {
@@ -310,12 +301,7 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
                         };
                         // Re-plan only when the camera moves the goal by more than a centimetre.
                         if (target - goal).norm() > 0.01 {
-                            leg = Leg::MinJerk(Segment {
-                                t0: t,
-                                t1: t + 0.8,
-                                p0: reference.position,
-                                p1: target,
-                            });
+                            leg = Leg::min_jerk(t, t + 0.8, reference.position, target);
                         }
                     }
                     let ready = mechanism.state() == Grip::Armed;
@@ -396,22 +382,12 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
                 Phase::Escape if matches!(mechanism.state(), Grip::Released | Grip::Slipped) => {
                     released = true;
                     let below = here - Vector3::new(0.0, 0.0, 0.5);
-                    leg = Leg::MinJerk(Segment {
-                        t0: t,
-                        t1: t + 2.0,
-                        p0: reference.position,
-                        p1: below,
-                    });
+                    leg = Leg::min_jerk(t, t + 2.0, reference.position, below);
                     next = Phase::Descend;
                 }
                 Phase::Descend if elapsed >= 2.0 => {
                     let over = Vector3::new(layout::LANDING[0], layout::LANDING[1], 0.6);
-                    leg = Leg::MinJerk(Segment {
-                        t0: t,
-                        t1: t + 4.0,
-                        p0: reference.position,
-                        p1: over,
-                    });
+                    leg = Leg::min_jerk(t, t + 4.0, reference.position, over);
                     next = Phase::ToLanding;
                 }
                 Phase::ToLanding if elapsed >= 4.0 => {
@@ -636,22 +612,12 @@ fn reset_loops(controller: &mut FlightController, position: &Vector3<f64>, euler
 /// Backs off 0.3 m and re-tensions the strips before another try.
 fn begin_retry(leg: &mut Leg, mechanism: &mut Mechanism<f64>, from: Vector3<f64>, t: f64) -> Phase {
     let _ = mechanism.tension();
-    *leg = Leg::MinJerk(Segment {
-        t0: t,
-        t1: t + 1.5,
-        p0: from,
-        p1: from - Vector3::new(0.0, 0.0, 0.3),
-    });
+    *leg = Leg::min_jerk(t, t + 1.5, from, from - Vector3::new(0.0, 0.0, 0.3));
     Phase::Retry
 }
 
 /// Stops where it is, then descends to the ground.
 fn begin_abort(leg: &mut Leg, here: Vector3<f64>, t: f64) -> Phase {
-    *leg = Leg::MinJerk(Segment {
-        t0: t,
-        t1: t + 2.0,
-        p0: here,
-        p1: here,
-    });
+    *leg = Leg::min_jerk(t, t + 2.0, here, here);
     Phase::Abort
 }

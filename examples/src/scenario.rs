@@ -249,6 +249,12 @@ pub enum Leg {
 }
 
 impl Leg {
+    /// A minimum-jerk leg from `p0` at `t0` to `p1` at `t1`.
+    #[must_use]
+    pub fn min_jerk(t0: f64, t1: f64, p0: Vector3<f64>, p1: Vector3<f64>) -> Self {
+        Leg::MinJerk(Segment { t0, t1, p0, p1 })
+    }
+
     /// The reference at time `t`.
     #[must_use]
     pub fn at(&self, t: f64) -> Reference {
