@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, RealField, SVector};
 use crate::discretization::{positive, to_scalar};
 use crate::observer::InputMap;
 use crate::stage::AllFinite;
-use crate::{Discretization, Error, Estimate, InputGain, Observer};
+use crate::{Advisories, Discretization, Error, Estimate, InputGain, Observer};
 
 /// Parameters of a [`StandardEhgo`] over `N` channels, in `f64`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +91,7 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 3],
     /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
     filter_gains: Option<[SVector<T, N>; 2]>,
+    advisories: Advisories,
     sample_period: T,
     /// `h²/2` for the exact sampled chain, zero for forward Euler.
     half_h_squared: T,
@@ -231,6 +232,14 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
                 }
             }
         }
+        // h/ε > 1 on some channel: essentially finite differencing (both forms); forward Euler
+        // above 1 rings (its stage poles turn negative).
+        let advisories = params
+            .epsilon
+            .iter()
+            .fold(Advisories::default(), |a, &eps| {
+                a.merge(Advisories::of(params.discretization, h / eps))
+            });
         let half_h_squared = match params.discretization {
             Discretization::MatchedPole => 0.5 * h * h,
             Discretization::ForwardEuler => 0.0,
@@ -238,6 +247,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         Ok(StandardEhgo {
             gains,
             filter_gains: params.filtered.then_some(filter),
+            advisories,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
             input: params.input_gain.converted()?,
@@ -248,6 +258,12 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             disturbance: SVector::zeros(),
             pending: None,
         })
+    }
+
+    /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
+    #[must_use]
+    pub fn advisories(&self) -> Advisories {
+        self.advisories
     }
 
     /// The injection gains `[L1, L2, L3]` per channel.

@@ -140,6 +140,15 @@ fn invalid_designs_are_refused_with_the_parameter_named() {
         discrete_gains([3.0, 3.0, 1.0], h / 2.1, h, Discretization::ForwardEuler),
         Err(Error::UnstableDiscretization("epsilon"))
     );
+    // Valid designs outside the continuous-time regime are flagged, not refused.
+    let flags = |p: StandardEhgoParams<1>| StandardEhgo::<f64, 1>::new(&p).unwrap().advisories();
+    assert!(flags(StandardEhgoParams::binomial(0.01, h)).is_clear());
+    let coarse = flags(StandardEhgoParams::binomial(h / 1.5, h));
+    assert!(coarse.finite_differencing && !coarse.oscillatory);
+    let ringing = flags(
+        StandardEhgoParams::binomial(h / 1.5, h).with_discretization(Discretization::ForwardEuler),
+    );
+    assert!(ringing.finite_differencing && ringing.oscillatory);
     let params =
         StandardEhgoParams::<1>::binomial(0.01, h).with_input_gain(InputGain::PerChannel([0.0]));
     assert_eq!(
