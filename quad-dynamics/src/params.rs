@@ -93,67 +93,64 @@ impl QuadParams {
     /// time constants (max_step ≥ τ/2) or an inertia violating the triangle inequality, and
     /// [`Error::WrongOrder`] when `rotor_speed_min >= rotor_speed_max`.
     pub fn validate(&self) -> Result<(), Error> {
-        let all: [(&'static str, f64); 21] = [
-            ("mass", self.mass),
-            ("gravity", self.gravity),
-            ("inertia", self.inertia[0]),
-            ("inertia", self.inertia[1]),
-            ("inertia", self.inertia[2]),
-            ("arm_length", self.arm_length),
-            ("thrust_coefficient", self.thrust_coefficient),
-            ("torque_coefficient", self.torque_coefficient),
-            ("rotor_speed_min", self.rotor_speed_min),
-            ("rotor_speed_max", self.rotor_speed_max),
-            ("motor_time_constant_up", self.motor_time_constant_up),
-            ("motor_time_constant_down", self.motor_time_constant_down),
-            ("parasitic_drag", self.parasitic_drag[0]),
-            ("parasitic_drag", self.parasitic_drag[1]),
-            ("parasitic_drag", self.parasitic_drag[2]),
-            ("rotor_drag", self.rotor_drag),
-            ("motor_efficiency", self.motor_efficiency),
-            ("idle_power", self.idle_power),
-            ("max_step", self.max_step),
-            ("max_external_force", self.max_external_force),
-            ("max_external_torque", self.max_external_torque),
+        // Every field once, with what it must be besides finite.
+        let fields: [(&'static str, f64, Sign); 21] = [
+            ("mass", self.mass, Sign::Positive),
+            ("gravity", self.gravity, Sign::Positive),
+            ("inertia", self.inertia[0], Sign::Positive),
+            ("inertia", self.inertia[1], Sign::Positive),
+            ("inertia", self.inertia[2], Sign::Positive),
+            ("arm_length", self.arm_length, Sign::Positive),
+            (
+                "thrust_coefficient",
+                self.thrust_coefficient,
+                Sign::Positive,
+            ),
+            (
+                "torque_coefficient",
+                self.torque_coefficient,
+                Sign::Positive,
+            ),
+            ("rotor_speed_min", self.rotor_speed_min, Sign::NonNegative),
+            ("rotor_speed_max", self.rotor_speed_max, Sign::Positive),
+            (
+                "motor_time_constant_up",
+                self.motor_time_constant_up,
+                Sign::Positive,
+            ),
+            (
+                "motor_time_constant_down",
+                self.motor_time_constant_down,
+                Sign::Positive,
+            ),
+            ("parasitic_drag", self.parasitic_drag[0], Sign::NonNegative),
+            ("parasitic_drag", self.parasitic_drag[1], Sign::NonNegative),
+            ("parasitic_drag", self.parasitic_drag[2], Sign::NonNegative),
+            ("rotor_drag", self.rotor_drag, Sign::NonNegative),
+            ("motor_efficiency", self.motor_efficiency, Sign::Positive),
+            ("idle_power", self.idle_power, Sign::NonNegative),
+            ("max_step", self.max_step, Sign::Positive),
+            (
+                "max_external_force",
+                self.max_external_force,
+                Sign::Positive,
+            ),
+            (
+                "max_external_torque",
+                self.max_external_torque,
+                Sign::Positive,
+            ),
         ];
-        for (name, v) in all {
+        for &(name, v, _) in &fields {
             if !v.is_finite() {
                 return Err(Error::NonFinite(name));
             }
         }
-        let positive: [(&'static str, f64); 15] = [
-            ("mass", self.mass),
-            ("gravity", self.gravity),
-            ("inertia", self.inertia[0]),
-            ("inertia", self.inertia[1]),
-            ("inertia", self.inertia[2]),
-            ("arm_length", self.arm_length),
-            ("thrust_coefficient", self.thrust_coefficient),
-            ("torque_coefficient", self.torque_coefficient),
-            ("rotor_speed_max", self.rotor_speed_max),
-            ("motor_time_constant_up", self.motor_time_constant_up),
-            ("motor_time_constant_down", self.motor_time_constant_down),
-            ("motor_efficiency", self.motor_efficiency),
-            ("max_step", self.max_step),
-            ("max_external_force", self.max_external_force),
-            ("max_external_torque", self.max_external_torque),
-        ];
-        for (name, v) in positive {
-            if v <= 0.0 {
-                return Err(Error::NonPositive(name));
-            }
-        }
-        let non_negative: [(&'static str, f64); 6] = [
-            ("rotor_speed_min", self.rotor_speed_min),
-            ("parasitic_drag", self.parasitic_drag[0]),
-            ("parasitic_drag", self.parasitic_drag[1]),
-            ("parasitic_drag", self.parasitic_drag[2]),
-            ("rotor_drag", self.rotor_drag),
-            ("idle_power", self.idle_power),
-        ];
-        for (name, v) in non_negative {
-            if v < 0.0 {
-                return Err(Error::Negative(name));
+        for &(name, v, sign) in &fields {
+            match sign {
+                Sign::Positive if v <= 0.0 => return Err(Error::NonPositive(name)),
+                Sign::NonNegative if v < 0.0 => return Err(Error::Negative(name)),
+                _ => {}
             }
         }
         if self.rotor_speed_min >= self.rotor_speed_max {
@@ -194,4 +191,11 @@ impl Default for QuadParams {
 /// `sqrt` for f64 in `no_std` (through num-traits' libm backend).
 pub(crate) fn libm_sqrt(x: f64) -> f64 {
     num_traits::Float::sqrt(x)
+}
+
+/// What a parameter must be besides finite.
+#[derive(Clone, Copy)]
+enum Sign {
+    Positive,
+    NonNegative,
 }
