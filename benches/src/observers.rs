@@ -84,15 +84,40 @@ impl<T: RealField + Copy, const N: usize> Workload for StageUpdate<T, N> {
     }
 }
 
-/// One update of the paper's cascaded EHGO, `N` channels, `ν = u/m0`: `observe(y)` then
-/// `propagate(u)` (observer-math §4.5: 10 flops per channel, 11 with the input gain).
+/// One update of an extended high-gain observer over `N` channels: `observe(y)` then
+/// `propagate(u)` on the tables of a seed, the observer at rest on the first sample.
 #[derive(Debug, Clone)]
-pub struct CascadedUpdate<T: RealField + Copy, const N: usize> {
-    observer: CascadedEhgo<T, N>,
+pub struct ObserverUpdate<O, T: RealField + Copy, const N: usize> {
+    observer: O,
     y: [SVector<T, N>; SAMPLES],
     u: [SVector<T, N>; SAMPLES],
     last: Estimate<T, N>,
     k: usize,
+}
+
+/// The paper's cascaded EHGO, `ν = u/m0` (observer-math §4.5: 10 flops per channel, 11 with
+/// the input gain).
+pub type CascadedUpdate<T, const N: usize> = ObserverUpdate<CascadedEhgo<T, N>, T, N>;
+
+/// Khalil's standard EHGO (binomial gains, discrete matched-pole design), `ν = u/m0`.
+pub type StandardUpdate<T, const N: usize> = ObserverUpdate<StandardEhgo<T, N>, T, N>;
+
+impl<O, T, const N: usize> ObserverUpdate<O, T, N>
+where
+    O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
+    T: RealField + Copy,
+{
+    fn on_tables(mut observer: O, seed: u64) -> Self {
+        let y = measurements(seed);
+        let _ = observer.reset_at_rest(&y[0]);
+        ObserverUpdate {
+            observer,
+            y,
+            u: inputs(seed),
+            last: Estimate::zero(),
+            k: 0,
+        }
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedUpdate<T, N> {
@@ -101,42 +126,10 @@ impl<T: RealField + Copy, const N: usize> CascadedUpdate<T, N> {
     /// # Panics
     /// Never with these constants.
     pub fn new(seed: u64) -> Self {
-        let y = measurements(seed);
-        let mut observer = CascadedEhgo::new(&cascaded_params())
+        let observer = CascadedEhgo::new(&cascaded_params())
             .unwrap_or_else(|_| unreachable!("fixed parameters"));
-        let _ = observer.reset_at_rest(&y[0]);
-        CascadedUpdate {
-            observer,
-            y,
-            u: inputs(seed),
-            last: Estimate::zero(),
-            k: 0,
-        }
+        Self::on_tables(observer, seed)
     }
-}
-
-impl<T: RealField + Copy, const N: usize> Workload for CascadedUpdate<T, N> {
-    type Output = Estimate<T, N>;
-    #[inline(never)]
-    fn step(&mut self) -> Estimate<T, N> {
-        let k = advance(&mut self.k);
-        if let Ok(estimate) = self.observer.observe(&self.y[k]) {
-            self.last = estimate;
-        }
-        let _ = self.observer.propagate(&self.u[k]);
-        self.last
-    }
-}
-
-/// One update of Khalil's standard EHGO (binomial gains, discrete matched-pole design),
-/// `N` channels, `ν = u/m0`: `observe(y)` then `propagate(u)`.
-#[derive(Debug, Clone)]
-pub struct StandardUpdate<T: RealField + Copy, const N: usize> {
-    observer: StandardEhgo<T, N>,
-    y: [SVector<T, N>; SAMPLES],
-    u: [SVector<T, N>; SAMPLES],
-    last: Estimate<T, N>,
-    k: usize,
 }
 
 impl<T: RealField + Copy, const N: usize> StandardUpdate<T, N> {
@@ -145,23 +138,19 @@ impl<T: RealField + Copy, const N: usize> StandardUpdate<T, N> {
     /// # Panics
     /// Never with these constants.
     pub fn new(seed: u64) -> Self {
-        let y = measurements(seed);
         let params = StandardEhgoParams::<N>::binomial(STANDARD_EPSILON, SAMPLE_PERIOD)
             .with_input_gain(InputGain::NominalMass([MASS; N]));
-        let mut observer =
+        let observer =
             StandardEhgo::new(&params).unwrap_or_else(|_| unreachable!("fixed parameters"));
-        let _ = observer.reset_at_rest(&y[0]);
-        StandardUpdate {
-            observer,
-            y,
-            u: inputs(seed),
-            last: Estimate::zero(),
-            k: 0,
-        }
+        Self::on_tables(observer, seed)
     }
 }
 
-impl<T: RealField + Copy, const N: usize> Workload for StandardUpdate<T, N> {
+impl<O, T, const N: usize> Workload for ObserverUpdate<O, T, N>
+where
+    O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
+    T: RealField + Copy,
+{
     type Output = Estimate<T, N>;
     #[inline(never)]
     fn step(&mut self) -> Estimate<T, N> {
