@@ -119,7 +119,7 @@ pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
         Family::Pid,
         LoopRatios {
             position: 2.0,
-            attitude: 4.0,
+            attitude: 3.0,
         },
     ),
     (

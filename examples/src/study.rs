@@ -22,7 +22,7 @@ pub const TUNING_SEEDS: [u64; 6] = [101, 102, 103, 104, 105, 106];
 /// Seeds the tuned families are reported on; never used for tuning.
 pub const HELD_OUT_SEEDS: [u64; 8] = [201, 202, 203, 204, 205, 206, 207, 208];
 /// The ratio grid of the protocol, per loop.
-pub const RATIO_GRID: [f64; 7] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0];
+pub const RATIO_GRID: [f64; 8] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0];
 /// Weight of the tilt set-point noise in the cost \[cm per degree\].
 pub const NOISE_WEIGHT: f64 = 2.0;
 /// Weight of the impact-rejection error in the cost \[cm per degree\].

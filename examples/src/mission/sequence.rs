@@ -137,12 +137,62 @@ pub struct Sequencer {
     reached_perched: bool,
     released: bool,
     landed: bool,
-    steady_since: Option<f64>,
+    steady: SteadyGate,
 }
 
 /// The longest the alignment waits for a steady hover before climbing anyway \[s\].
-fn waited_limit() -> f64 {
-    4.0
+///
+/// Long enough for the slowest tuned loop to settle in calm air (the PID's integral pole at
+/// `−ω/4` has a 2 s time constant and needs about 8 s after the 4 m transit), so every family
+/// starts its final rise from the same point when it can; a loop that cannot (gusts, noise,
+/// a wrong nominal model) climbs anyway after this wait and meets a different contact, which
+/// the impact report then shows.
+const WAIT_LIMIT: f64 = 15.0;
+
+/// The same limit before a retry: the impact is compared on the first attempt only, and
+/// three attempts, the landing and the hang must fit in the mission's time.
+const RETRY_WAIT_LIMIT: f64 = 4.0;
+
+/// Decides that the hover over the aim point is steady from the *mean* of the measured
+/// offset over consecutive blocks, so that white sensor noise (3 mm per 100 Hz sample) cannot
+/// keep it from ever passing the way a per-sample test would: two consecutive
+/// [`Self::BLOCK`]-long blocks whose mean offset is within [`Self::TOLERANCE`] (the block
+/// mean of 25 samples has a noise std of 0.6 mm).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct SteadyGate {
+    block_start: Option<f64>,
+    sum: f64,
+    count: u32,
+    blocks_on_aim: u32,
+}
+
+impl SteadyGate {
+    const BLOCK: f64 = 0.25;
+    const TOLERANCE: f64 = 0.001;
+
+    /// Feeds one measured offset from the aim point (`None` in a dropout, which restarts the
+    /// count) and says whether the hover is steady.
+    fn update(&mut self, t: f64, offset: Option<f64>) -> bool {
+        let Some(offset) = offset else {
+            *self = SteadyGate::default();
+            return false;
+        };
+        let start = *self.block_start.get_or_insert(t);
+        self.sum += offset;
+        self.count += 1;
+        if t - start + 1e-9 >= Self::BLOCK {
+            let mean = self.sum / f64::from(self.count);
+            self.blocks_on_aim = if mean.abs() < Self::TOLERANCE {
+                self.blocks_on_aim + 1
+            } else {
+                0
+            };
+            self.block_start = None;
+            self.sum = 0.0;
+            self.count = 0;
+        }
+        self.blocks_on_aim >= 2
+    }
 }
 
 impl Sequencer {
@@ -161,7 +211,7 @@ impl Sequencer {
             reached_perched: false,
             released: false,
             landed: false,
-            steady_since: None,
+            steady: SteadyGate::default(),
         }
     }
 
@@ -276,21 +326,21 @@ impl Sequencer {
                         self.leg = Leg::min_jerk(t, t + 0.8, from, target);
                     }
                 }
-                // Climb only from a steady hover over the aim point (within 5 mm along x for
-                // 0.3 s), so that every controller starts the same final rise; after 4 s of
-                // waiting, climb anyway.
+                // Climb only from a steady hover over the aim point (see `SteadyGate`), so
+                // that every controller starts the same final rise; after `WAIT_LIMIT`,
+                // climb anyway.
                 let aim_x = obs.bar.map_or(self.plan.planned_x, |b| b.x) + self.plan.contact_offset;
-                let on_aim = measured_ok && (obs.measured.x - aim_x).abs() < 0.005;
-                self.steady_since = match (on_aim, self.steady_since) {
-                    (true, None) => Some(t),
-                    (true, since) => since,
-                    (false, _) => None,
-                };
-                let steady = self.steady_since.is_some_and(|since| t - since >= 0.3);
+                let offset = measured_ok.then(|| obs.measured.x - aim_x);
+                let steady = self.steady.update(t, offset);
                 let waited = elapsed >= (layout::START_APPROACH - layout::BELOW_PERCH);
-                let settled = waited && (steady || elapsed >= waited_limit());
+                let limit = if self.attempts == 0 {
+                    WAIT_LIMIT
+                } else {
+                    RETRY_WAIT_LIMIT
+                };
+                let settled = waited && (steady || elapsed >= limit);
                 if settled && obs.grip == Grip::Armed {
-                    self.steady_since = None;
+                    self.steady = SteadyGate::default();
                     self.attempts += 1;
                     self.leg = Leg::Climb {
                         t0: t,
@@ -500,18 +550,45 @@ mod tests {
     }
 
     #[test]
+    fn the_steady_gate_sees_through_noise_but_not_through_an_offset() {
+        // ±3 mm of sample-to-sample noise around the aim point: steady after two blocks.
+        let mut gate = SteadyGate::default();
+        let passed_at = (0..100)
+            .map(|k| (f64::from(k) * 0.01, if k % 2 == 0 { 0.003 } else { -0.003 }))
+            .find(|&(t, e)| gate.update(t, Some(e)))
+            .map(|(t, _)| t);
+        assert!(
+            passed_at.is_some_and(|t| (0.49..0.52).contains(&t)),
+            "{passed_at:?}"
+        );
+        // A quiet 1.5 mm offset never passes, however long it lasts.
+        let mut gate = SteadyGate::default();
+        assert!((0..2000).all(|k| !gate.update(f64::from(k) * 0.01, Some(0.0015))));
+        // A dropout restarts the count: one block before it and one after are not two.
+        let mut gate = SteadyGate::default();
+        let mut steady = false;
+        for k in 0..60 {
+            let t = f64::from(k) * 0.01;
+            let offset = if k == 30 { None } else { Some(0.0) };
+            steady |= gate.update(t, offset);
+        }
+        assert!(!steady);
+        assert!((60..120).any(|k| gate.update(f64::from(k) * 0.01, Some(0.0))));
+    }
+
+    #[test]
     fn the_climb_waits_for_a_steady_hover_over_the_aim_point() {
         let mut seq = Sequencer::new(plan());
         fly_to_phase(&mut seq, Phase::Align);
         let start = seq.phase_start();
-        // Hovering 2 cm off the aim point: no climb until the 4 s limit.
+        // Hovering 2 cm off the aim point: no climb until the wait limit.
         let mut t = start;
         while seq.phase() == Phase::Align {
             let off = seq.reference().position + Vector3::new(0.02, 0.0, 0.0);
             seq.advance(&observe(t, off, Grip::Armed));
             t += 0.01;
         }
-        assert!(t - start >= 4.0, "climbed after {:.2} s", t - start);
+        assert!(t - start >= WAIT_LIMIT, "climbed after {:.2} s", t - start);
         // On the aim point it climbs after the minimum wait plus 0.3 s steady.
         let mut seq = Sequencer::new(plan());
         fly_to_phase(&mut seq, Phase::Align);

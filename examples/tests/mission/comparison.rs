@@ -97,32 +97,30 @@ fn robustness_cells_at_ratio_one_reproduce_the_nominal_mission() {
     }
 }
 
-/// Flown noise-free with a contact offset, the sequence brings the standard EHGO to the
-/// asked contact point within 1 mm. The issue asks the same of every family, and the tuned
-/// cascaded EHGO and PID do not deliver it yet: their loops swing along x during the final
-/// climb (the PID swings ±1–4 cm, barely damped; the cascaded EHGO about ±5 mm), so
-/// the impact rows of those two still compare different contacts. The measured deviations
-/// are asserted below so that a fix shows up here; issue 13 stays open on this point.
+/// Flown noise-free with a contact offset, every family meets the bar at the asked contact
+/// point within 1 mm on its first attempt: the alignment waits for a steady hover (block means
+/// of the measured offset) before the final rise, long enough for the slowest tuned loop (the
+/// PID's integral tail) to settle, so the impact rows compare one impact.
 #[test]
-fn the_contact_point_is_the_asked_one_for_the_standard_ehgo() {
+fn every_family_meets_the_asked_contact_point_within_a_millimetre() {
     for offset in [0.0, 0.01] {
         let mut scenario = Scenario::nominal(1);
         scenario.noise_scale = 0.0;
         scenario.turbulence = 0.0;
         scenario.approach_offset = 0.0;
         scenario.contact_offset = offset;
-        let r = mission::run(Family::StandardEhgo, &scenario, &Tuning::default()).expect("mission");
-        let p = r
-            .metrics
-            .impact
-            .expect("first-attempt impact")
-            .contact_point;
-        assert!(
-            (p[0] - offset).abs() < 1e-3,
-            "contact {:.2} mm off the bar's axis, asked {:.2} mm",
-            p[0] * 1e3,
-            offset * 1e3
-        );
+        for family in Family::EVERY {
+            let r = mission::run(family, &scenario, &Tuning::default()).expect("mission");
+            let impact = r.metrics.impact.expect("first-attempt impact");
+            let p = impact.contact_point;
+            assert!(
+                (p[0] - offset).abs() < 1e-3,
+                "{family}: contact {:.2} mm off the bar's axis, asked {:.2} mm",
+                p[0] * 1e3,
+                offset * 1e3
+            );
+            assert_eq!(r.outcome.attempts, 1, "{family}");
+        }
     }
 }
 
@@ -182,23 +180,4 @@ fn the_scenario_refuses_bad_new_values() {
         let err = s.validate().expect_err(name);
         assert!(err.contains(name), "{err}");
     }
-}
-
-#[test]
-fn the_tuned_pid_limit_cycles_and_meets_the_bar_off_axis() {
-    let mut scenario = Scenario::nominal(1);
-    scenario.noise_scale = 0.0;
-    scenario.turbulence = 0.0;
-    scenario.approach_offset = 0.0;
-    let r = mission::run(Family::Pid, &scenario, &Tuning::default()).expect("mission");
-    let impact = r
-        .metrics
-        .impact
-        .expect("the PID grips on its first attempt");
-    assert!(
-        impact.contact_point[0].abs() > 0.005,
-        "{:?}",
-        impact.contact_point
-    );
-    assert!(r.outcome.success);
 }
