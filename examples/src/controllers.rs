@@ -139,7 +139,7 @@ pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
     (
         Family::FilteredCascadedEhgo,
         LoopRatios {
-            position: 6.0,
+            position: 4.0,
             attitude: 6.0,
         },
     ),
@@ -147,7 +147,7 @@ pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
         Family::LowPowerEhgo,
         LoopRatios {
             position: 8.0,
-            attitude: 2.0,
+            attitude: 1.0,
         },
     ),
 ];

@@ -269,7 +269,7 @@ pub mod layout {
     pub const SPIN_UP: f64 = 0.5;
     /// The mission ends at the latest here \[s\] (room for three perch attempts, the hang,
     /// the escape and the landing).
-    pub const END: f64 = 60.0;
+    pub const END: f64 = 70.0; // the first attempt may wait 15 s for a steady hover
 
     /// The window of the paper's position-under-wind statistics \[s\].
     pub const WIND_WINDOW: (f64, f64) = (6.0, 10.0);

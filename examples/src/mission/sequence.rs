@@ -138,6 +138,7 @@ pub struct Sequencer {
     released: bool,
     landed: bool,
     steady: SteadyGate,
+    bar_average: BarAverage,
 }
 
 /// The longest the alignment waits for a steady hover before climbing anyway \[s\].
@@ -152,6 +153,39 @@ const WAIT_LIMIT: f64 = 15.0;
 /// The same limit before a retry: the impact is compared on the first attempt only, and
 /// three attempts, the landing and the hang must fit in the mission's time.
 const RETRY_WAIT_LIMIT: f64 = 4.0;
+
+/// The bar's position as the flight computer knows it: an exponential average of the
+/// camera's world-frame estimates with a [`Self::TIME_CONSTANT`] of 1 s. Each estimate
+/// carries the position noise and, while the drone moves, the camera's latency times its
+/// speed; the average forgets the second within a few seconds of hovering and cuts the first
+/// by about 7× at 100 Hz, so that the hover can converge on the aim point to a millimetre.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct BarAverage {
+    last: Option<(f64, Vector3<f64>)>,
+}
+
+impl BarAverage {
+    const TIME_CONSTANT: f64 = 1.0;
+    /// The smallest correction worth a new leg \[m\].
+    const REPLAN: f64 = 0.0005;
+
+    fn update(&mut self, t: f64, bar: Vector3<f64>) {
+        if !bar.iter().all(|c| c.is_finite()) {
+            return;
+        }
+        self.last = Some(match self.last {
+            None => (t, bar),
+            Some((t_last, mean)) => {
+                let weight = 1.0 - (-(t - t_last).max(0.0) / Self::TIME_CONSTANT).exp();
+                (t, mean + (bar - mean) * weight)
+            }
+        });
+    }
+
+    fn value(&self) -> Option<Vector3<f64>> {
+        self.last.map(|(_, mean)| mean)
+    }
+}
 
 /// Decides that the hover over the aim point is steady from the *mean* of the measured
 /// offset over consecutive blocks, so that white sensor noise (3 mm per 100 Hz sample) cannot
@@ -212,6 +246,7 @@ impl Sequencer {
             released: false,
             landed: false,
             steady: SteadyGate::default(),
+            bar_average: BarAverage::default(),
         }
     }
 
@@ -313,23 +348,32 @@ impl Sequencer {
                 next = Phase::Align;
             }
             Phase::Align => {
-                // Centre under the bar as the camera sees it; re-plan only when the camera
-                // moves the goal by more than a centimetre.
+                // Centre under the bar as the camera sees it, averaged (`BarAverage`): a
+                // move of more than a centimetre is re-planned at once; a finer correction
+                // once the previous move is done, so the hover converges on the aim point.
                 if let Some(bar) = obs.bar {
+                    self.bar_average.update(t, bar);
+                }
+                if let Some(bar) = self.bar_average.value() {
                     let target = self.below_bar(bar);
-                    let goal = match self.leg {
-                        Leg::MinJerk(segment) => segment.p1,
-                        Leg::Hold(p) => p,
-                        Leg::Climb { .. } => from,
+                    let (goal, moving) = match self.leg {
+                        Leg::MinJerk(segment) => (segment.p1, t < segment.t1),
+                        Leg::Hold(p) => (p, false),
+                        Leg::Climb { .. } => (from, false),
                     };
-                    if (target - goal).norm() > 0.01 {
+                    let gap = (target - goal).norm();
+                    if gap > 0.01 || (!moving && gap > BarAverage::REPLAN) {
                         self.leg = Leg::min_jerk(t, t + 0.8, from, target);
                     }
                 }
                 // Climb only from a steady hover over the aim point (see `SteadyGate`), so
                 // that every controller starts the same final rise; after `WAIT_LIMIT`,
                 // climb anyway.
-                let aim_x = obs.bar.map_or(self.plan.planned_x, |b| b.x) + self.plan.contact_offset;
+                let aim_x = self
+                    .bar_average
+                    .value()
+                    .map_or(self.plan.planned_x, |b| b.x)
+                    + self.plan.contact_offset;
                 let offset = measured_ok.then(|| obs.measured.x - aim_x);
                 let steady = self.steady.update(t, offset);
                 let waited = elapsed >= (layout::START_APPROACH - layout::BELOW_PERCH);
@@ -435,10 +479,14 @@ impl Sequencer {
                 };
                 next = Phase::Landing;
             }
-            // Down: the ground is below 3 cm, or the descent stalled 15 cm above the
-            // reference (a biased altitude reading must not keep the rotors on for ever).
+            // Down: the ground is below 3 cm, or the reference has descended below the
+            // ground while the drone stayed 15 cm above it (a biased altitude reading must
+            // not keep the rotors on for ever). A drone merely lagging or overshooting its
+            // descending reference in the air is not down: the reference is still above
+            // the ground then.
             Phase::Landing | Phase::Abort
-                if self.descending() && (here.z < 0.03 || here.z - from.z > 0.15) =>
+                if self.descending()
+                    && (here.z < 0.03 || (from.z < 0.0 && here.z - from.z > 0.15)) =>
             {
                 self.flying = false;
                 self.landed = true;
@@ -547,6 +595,22 @@ mod tests {
             t += 0.01;
         }
         t
+    }
+
+    #[test]
+    fn the_bar_average_forgets_a_biased_start_and_ignores_garbage() {
+        let bar = Vector3::new(7.0, 0.0, 1.8);
+        let mut average = BarAverage::default();
+        assert_eq!(average.value(), None);
+        // The first estimate, taken on the move, is 2 cm off; then 5 s of true estimates.
+        average.update(0.0, bar + Vector3::new(0.02, 0.0, 0.0));
+        for k in 1..=500 {
+            average.update(f64::from(k) * 0.01, bar);
+            average.update(f64::from(k) * 0.01, Vector3::repeat(f64::NAN));
+        }
+        let left = (average.value().expect("a value") - bar).norm();
+        // e^-5 of the 2 cm bias remains: 0.13 mm.
+        assert!((left - 0.02 * (-5.0_f64).exp()).abs() < 1e-5, "{left}");
     }
 
     #[test]
@@ -671,5 +735,32 @@ mod tests {
         seq.advance(&observe(6.0, far, Grip::Armed));
         assert_eq!(seq.abort(), Some(AbortReason::LostTracking));
         assert_eq!(seq.phase(), Phase::Abort);
+    }
+
+    #[test]
+    fn an_abort_lands_on_the_ground_not_above_its_descending_reference() {
+        let mut seq = Sequencer::new(plan());
+        fly_until(&mut seq, 6.0, Grip::Armed);
+        let far = seq.reference().position + Vector3::new(0.0, 2.0, 0.0);
+        seq.advance(&observe(6.0, far, Grip::Armed));
+        assert_eq!(seq.phase(), Phase::Abort);
+        // The drone overshoots 25 cm above its descending reference all the way down: in
+        // the air that is not a landing; once the reference is below the ground it is.
+        let mut t = 6.01;
+        while seq.phase() == Phase::Abort && t < 40.0 {
+            let reference = seq.reference().position;
+            let here = Vector3::new(reference.x, reference.y, (reference.z + 0.25).max(0.1));
+            seq.advance(&observe(t, here, Grip::Armed));
+            assert!(
+                seq.phase() == Phase::Abort || reference.z < 0.0,
+                "declared {:?} at {:.2} m with the reference at {:.2} m",
+                seq.phase(),
+                here.z,
+                reference.z
+            );
+            t += 0.01;
+        }
+        assert_eq!(seq.phase(), Phase::Landed);
+        assert!(seq.landed());
     }
 }

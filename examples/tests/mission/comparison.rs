@@ -97,17 +97,18 @@ fn robustness_cells_at_ratio_one_reproduce_the_nominal_mission() {
     }
 }
 
-/// Flown noise-free with a contact offset, every family meets the bar at the asked contact
-/// point within 1 mm on its first attempt: the alignment waits for a steady hover (block means
-/// of the measured offset) before the final rise, long enough for the slowest tuned loop (the
-/// PID's integral tail) to settle, so the impact rows compare one impact.
+/// Flown noise-free with a contact offset and the default 2 cm error of the planned approach
+/// point, every family meets the bar at the asked contact point within 1 mm on its first
+/// attempt: the alignment centres on the averaged camera estimate and waits for a steady hover
+/// (block means of the measured offset) before the final rise, long enough for the slowest
+/// tuned loop (the PID's integral tail) to settle, so the impact rows compare one impact.
 #[test]
 fn every_family_meets_the_asked_contact_point_within_a_millimetre() {
     for offset in [0.0, 0.01] {
         let mut scenario = Scenario::nominal(1);
         scenario.noise_scale = 0.0;
         scenario.turbulence = 0.0;
-        scenario.approach_offset = 0.0;
+        assert!(scenario.approach_offset.abs() > 0.01);
         scenario.contact_offset = offset;
         for family in Family::EVERY {
             let r = mission::run(family, &scenario, &Tuning::default()).expect("mission");
