@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use crate::mechanism::{Command, State};
+use crate::state::{Command, State};
 
 /// Everything that can go wrong in this crate.
 ///

@@ -51,7 +51,8 @@
 //! spring–damper about the two axes normal to it (the wrapped strips stop the hanging drone from
 //! yawing or rolling on the bar). When the joint force's
 //! magnitude exceeds the current capacity the grip breaks (`Slipped`; in `Opening` the drone is
-//! let go early).
+//! let go early). Each of these laws is a pure function in [`laws`], tested alone against
+//! closed forms and hand-derived vectors; [`Mechanism`] only sequences them.
 //!
 //! **Frames, units, signs.** SI units. [`RelativeKinematics`]: the world frame is any inertial
 //! frame in which the perch is at rest; `position` and `velocity` are the mount point's,
@@ -67,20 +68,24 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod capacity;
+mod coefficients;
 mod error;
 mod geometry;
+pub mod laws;
 mod mechanism;
 mod params;
+mod state;
 
 pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
 pub use error::Error;
 pub use geometry::{
     ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, Perch, RelativeKinematics, Wrench,
 };
-pub use mechanism::{Command, MAX_STEP, Mechanism, State};
+pub use mechanism::{MAX_STEP, Mechanism};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
+pub use state::{Command, State};
 
 /// Instantiates the generic code for both scalars so that the no_std builds check both.
 #[allow(dead_code)]

@@ -1,0 +1,211 @@
+//! The mechanism's physical laws as pure functions: the closure dynamics, the capture test,
+//! the Kelvin–Voigt contact, the strips' release pulse and the joint of a held grip.
+//!
+//! [`Mechanism`](crate::Mechanism) sequences them; they are exposed so that each law can be read
+//! and checked against the model in the crate docs without driving the state machine:
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use perch_model::{Perch, laws};
+//!
+//! // The mount point 1 mm inside a 50 mm bar's surface, moving into it at 0.5 m/s: the bar
+//! // pushes it back out (down, −z) with k·depth + c·rate.
+//! let bar = Perch::<f64>::horizontal_y(0.050)?;
+//! let position = Vector3::new(0.0, 0.0, -0.024);
+//! let velocity = Vector3::new(0.0, 0.0, 0.5);
+//! let force = laws::contact_force(&bar, &position, &velocity, 2.0e4, 100.0);
+//! assert!((force - Vector3::new(0.0, 0.0, -(2.0e4 * 0.001 + 100.0 * 0.5))).norm() < 1e-9);
+//! # Ok::<(), perch_model::Error>(())
+//! ```
+//!
+//! Frames and signs are those of [`RelativeKinematics`]: world frame, positions and velocities
+//! of the mount point relative to a fixed point on the perch axis; forces act on the airframe.
+
+use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
+
+use crate::geometry::{Perch, RelativeKinematics, Wrench};
+
+fn conv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert::<f64, T>(x)
+}
+
+fn min<T: RealField + Copy>(a: T, b: T) -> T {
+    if a < b { a } else { b }
+}
+
+/// Component of `p` perpendicular to the unit `axis`.
+pub(crate) fn radial<T: RealField + Copy>(p: &Vector3<T>, axis: &Unit<Vector3<T>>) -> Vector3<T> {
+    p - axis.as_ref() * axis.dot(p)
+}
+
+/// The outward surface normal at the point of the perch nearest to `position`; on the axis
+/// itself (no direction), the direction perpendicular to the axis pointing as far down (−z) as
+/// possible, so that a drone centred on the bar is pushed down, not sideways.
+pub fn surface_normal<T: RealField + Copy>(
+    axis: &Unit<Vector3<T>>,
+    position: &Vector3<T>,
+) -> Unit<Vector3<T>> {
+    let tiny = conv::<T>(1e-9);
+    Unit::try_new(radial(position, axis), tiny).unwrap_or_else(|| {
+        let tiny = conv::<T>(1e-3);
+        Unit::try_new(radial(&-Vector3::z(), axis), tiny)
+            .or_else(|| Unit::try_new(radial(&Vector3::x(), axis), tiny))
+            .unwrap_or_else(Vector3::x_axis)
+    })
+}
+
+/// One RK4 step of length `h` of the strips' closure fraction,
+/// `s̈ = ω_n²(1 − s) − 2ζω_n ṡ`, from `(s, ṡ)`; returns `(s, ṡ)` after the step.
+///
+/// Closed form for checking: from rest at `s = 0`, critically damped (`ζ = 1`),
+/// `s(t) = 1 − (1 + ω_n t)e^{−ω_n t}`; RK4's error per step is O((ω_n h)⁵).
+pub fn closure_step<T: RealField + Copy>(
+    s: T,
+    rate: T,
+    h: T,
+    natural_frequency: T,
+    damping: T,
+) -> (T, T) {
+    let two: T = conv(2.0);
+    let half: T = conv(0.5);
+    let six: T = conv(6.0);
+    let w2 = natural_frequency * natural_frequency;
+    let c = two * damping * natural_frequency;
+    let acc = |s: T, v: T| w2 * (T::one() - s) - c * v;
+    let (k1s, k1v) = (rate, acc(s, rate));
+    let (k2s, k2v) = (
+        rate + half * h * k1v,
+        acc(s + half * h * k1s, rate + half * h * k1v),
+    );
+    let (k3s, k3v) = (
+        rate + half * h * k2v,
+        acc(s + half * h * k2s, rate + half * h * k2v),
+    );
+    let (k4s, k4v) = (rate + h * k3v, acc(s + h * k3s, rate + h * k3v));
+    (
+        s + h / six * (k1s + two * k2s + two * k3s + k4s),
+        rate + h / six * (k1v + two * k2v + two * k3v + k4v),
+    )
+}
+
+/// Whether strips closing now would wrap the perch: the gap from the mount point to the perch
+/// surface is at most `reach`, the perch lies on the strips' side (body +z), and the hinge axis
+/// (`hinge`, body frame) is aligned with the perch axis within the misalignment whose cosine is
+/// `cos_misalignment`.
+pub fn wraps<T: RealField + Copy>(
+    kin: &RelativeKinematics<T>,
+    hinge: &Unit<Vector3<T>>,
+    reach: T,
+    cos_misalignment: T,
+) -> bool {
+    let axis = kin.perch.axis();
+    let r = radial(&kin.position, &axis);
+    let half: T = conv(0.5);
+    let gap = r.norm() - half * kin.perch.diameter();
+    let up = kin.attitude * Vector3::z();
+    let hinge = kin.attitude * *hinge;
+    gap <= reach && r.dot(&up) < T::zero() && hinge.dot(&axis).abs() >= cos_misalignment
+}
+
+/// The Kelvin–Voigt contact force of the perch surface on the mount point (world frame):
+/// `n·max(0, k·depth + c·rate)` while the point is inside the surface (`depth > 0`), with `n`
+/// the outward normal ([`surface_normal`]) and `rate = −v·n` the speed of penetration. It never
+/// pulls: a point leaving faster than `k·depth/c` feels nothing.
+pub fn contact_force<T: RealField + Copy>(
+    perch: &Perch<T>,
+    position: &Vector3<T>,
+    velocity: &Vector3<T>,
+    stiffness: T,
+    damping: T,
+) -> Vector3<T> {
+    let axis = perch.axis();
+    let half: T = conv(0.5);
+    let depth = half * perch.diameter() - radial(position, &axis).norm();
+    if depth <= T::zero() {
+        return Vector3::zeros();
+    }
+    let n = surface_normal(&axis, position);
+    let rate = -velocity.dot(&n);
+    let f = stiffness * depth + damping * rate;
+    if f > T::zero() {
+        n.as_ref() * f
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// The shape of the strips' release reaction over its duration: `4u(1 − u)` at the fraction
+/// `u ∈ [0, 1]` of the reaction time (zero at both ends, one at the middle).
+pub fn release_pulse<T: RealField + Copy>(u: T) -> T {
+    let four: T = conv(4.0);
+    four * u * (T::one() - u)
+}
+
+/// Where a grip holds: captured at contact and fixed while it holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GripPoint<T: RealField + Copy> {
+    /// The grip point on the perch surface (world frame, relative to the perch axis) \[m\].
+    pub anchor: Vector3<T>,
+    /// The outward surface normal at the grip point.
+    pub normal: Unit<Vector3<T>>,
+    /// The perch axis.
+    pub axis: Unit<Vector3<T>>,
+    /// The airframe's attitude at contact.
+    pub attitude: UnitQuaternion<T>,
+}
+
+/// The joint's spring and damper coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointGains<T: RealField + Copy> {
+    /// Translational stiffness \[N/m\].
+    pub stiffness: T,
+    /// Translational damping \[N·s/m\].
+    pub damping: T,
+    /// Torsional stiffness about the perch axis \[N·m/rad\].
+    pub torsion_stiffness: T,
+    /// Torsional damping about the perch axis \[N·m·s/rad\].
+    pub torsion_damping: T,
+    /// Clamp stiffness about the two axes normal to the perch \[N·m/rad\].
+    pub clamp_stiffness: T,
+    /// Clamp damping about the two axes normal to the perch \[N·m·s/rad\].
+    pub clamp_damping: T,
+}
+
+/// The wrench of a held grip on the airframe (world frame; force at the mount point, torque a
+/// couple), scaled by `build_up ∈ [0, 1]` (the pinch build-up after contact):
+///
+/// - force: `−k·(p − anchor) − c·v`, with the component along the outward normal limited to
+///   pulling (≤ 0): the joint pulls the mount point to the bar, the contact pushes it away;
+/// - torque: a torsion spring–damper about the perch axis and a clamp spring–damper about the
+///   two axes normal to it, on the rotation since contact `θ = 2·sign(w)·q_rel.v` (exact to
+///   first order) with `q_rel = q·q_contact⁻¹`, and on the world-frame angular velocity.
+pub fn joint_wrench<T: RealField + Copy>(
+    kin: &RelativeKinematics<T>,
+    grip: &GripPoint<T>,
+    gains: &JointGains<T>,
+    build_up: T,
+) -> Wrench<T> {
+    let delta = kin.position - grip.anchor;
+    let f = -(delta * gains.stiffness) - kin.velocity * gains.damping;
+    let along_normal = f.dot(&grip.normal);
+    let f = f - grip.normal.as_ref() * (along_normal - min(along_normal, T::zero()));
+    let rel = kin.attitude * grip.attitude.inverse();
+    let sign = if rel.w < T::zero() {
+        -T::one()
+    } else {
+        T::one()
+    };
+    let two: T = conv(2.0);
+    let rotation = rel.imag() * (two * sign);
+    let omega = kin.attitude * kin.angular_velocity;
+    let theta = rotation.dot(&grip.axis);
+    let rate = omega.dot(&grip.axis);
+    let rotation_normal = rotation - grip.axis.as_ref() * theta;
+    let rate_normal = omega - grip.axis.as_ref() * rate;
+    let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * rate);
+    let clamp = -(rotation_normal * gains.clamp_stiffness + rate_normal * gains.clamp_damping);
+    Wrench {
+        force: f * build_up,
+        torque: (grip.axis.as_ref() * torsion + clamp) * build_up,
+    }
+}

@@ -1,0 +1,265 @@
+//! The mechanism's laws alone, against hand-derived test vectors and closed forms.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use perch_model::laws::{
+    GripPoint, JointGains, closure_step, contact_force, joint_wrench, release_pulse,
+    surface_normal, wraps,
+};
+use perch_model::{Perch, RelativeKinematics};
+
+fn bar() -> Perch<f64> {
+    Perch::horizontal_y(0.050).expect("a 50 mm bar")
+}
+
+fn at(position: Vector3<f64>, velocity: Vector3<f64>) -> RelativeKinematics<f64> {
+    RelativeKinematics {
+        perch: bar(),
+        position,
+        velocity,
+        attitude: UnitQuaternion::identity(),
+        angular_velocity: Vector3::zeros(),
+    }
+}
+
+const GAINS: JointGains<f64> = JointGains {
+    stiffness: 5.0e3,
+    damping: 40.0,
+    torsion_stiffness: 2.0,
+    torsion_damping: 0.1,
+    clamp_stiffness: 30.0,
+    clamp_damping: 1.0,
+};
+
+/// The grip captured with the mount point on the bottom of the bar, level.
+fn bottom_grip() -> GripPoint<f64> {
+    GripPoint {
+        anchor: Vector3::new(0.0, 0.0, -0.025),
+        normal: -Vector3::z_axis(),
+        axis: Vector3::y_axis(),
+        attitude: UnitQuaternion::identity(),
+    }
+}
+
+#[test]
+fn the_closure_step_follows_the_closed_forms() {
+    let wn = 120.0;
+    for zeta in [1.0, 0.4] {
+        let h = 0.05 / wn;
+        let (mut s, mut rate) = (0.0, 0.0);
+        let mut worst: f64 = 0.0;
+        for k in 1..=400 {
+            (s, rate) = closure_step(s, rate, h, wn, zeta);
+            let t = f64::from(k) * h;
+            // From rest at 0 towards 1: critically damped 1 − (1 + ωt)e^{−ωt}; underdamped
+            // 1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t).
+            let exact = if zeta == 1.0 {
+                1.0 - (1.0 + wn * t) * (-wn * t).exp()
+            } else {
+                let wd = wn * (1.0 - zeta * zeta).sqrt();
+                1.0 - (-zeta * wn * t).exp()
+                    * ((wd * t).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * t).sin())
+            };
+            worst = worst.max((s - exact).abs());
+        }
+        // RK4 at ω h = 0.05: local error ~ (ωh)⁵/120 ≈ 3e-9, 400 steps.
+        assert!(worst < 2e-7, "ζ = {zeta}: worst {worst:e}");
+    }
+    // At rest at the fixed point nothing moves.
+    assert_eq!(closure_step(1.0, 0.0, 1e-3, 120.0, 0.7), (1.0, 0.0));
+}
+
+#[test]
+fn the_contact_pushes_out_in_proportion_and_never_pulls() {
+    let (k, c) = (2.0e4, 100.0);
+    // Outside the surface: nothing.
+    let outside = contact_force(&bar(), &Vector3::new(0.0, 0.0, -0.026), &Vector3::z(), k, c);
+    assert_eq!(outside, Vector3::zeros());
+    // 1 mm in, at rest: k·depth along the outward normal (−z below the bar).
+    let resting = contact_force(
+        &bar(),
+        &Vector3::new(0.0, 0.0, -0.024),
+        &Vector3::zeros(),
+        k,
+        c,
+    );
+    assert!(
+        (resting - Vector3::new(0.0, 0.0, -20.0)).norm() < 1e-9,
+        "{resting}"
+    );
+    // Moving in at 0.3 m/s adds c·0.3; moving out at 0.3 m/s takes it away: 20 − 30 < 0 → 0.
+    let into = contact_force(
+        &bar(),
+        &Vector3::new(0.0, 0.0, -0.024),
+        &Vector3::new(0.0, 0.0, 0.3),
+        k,
+        c,
+    );
+    assert!(
+        (into - Vector3::new(0.0, 0.0, -50.0)).norm() < 1e-9,
+        "{into}"
+    );
+    let leaving = contact_force(
+        &bar(),
+        &Vector3::new(0.0, 0.0, -0.024),
+        &Vector3::new(0.0, 0.0, -0.3),
+        k,
+        c,
+    );
+    assert_eq!(leaving, Vector3::zeros());
+    // Sideways contact: the normal is radial (+x on the +x side), sliding along y is ignored.
+    let side = contact_force(
+        &bar(),
+        &Vector3::new(0.024, 5.0, 0.0),
+        &Vector3::new(0.0, 1.0, 0.0),
+        k,
+        c,
+    );
+    assert!(
+        (side - Vector3::new(20.0, 0.0, 0.0)).norm() < 1e-9,
+        "{side}"
+    );
+}
+
+#[test]
+fn on_the_axis_the_normal_points_down() {
+    let axis = Vector3::y_axis();
+    let n = surface_normal(&axis, &Vector3::new(0.0, 3.0, 0.0));
+    assert!((n.into_inner() + Vector3::z()).norm() < 1e-12);
+    // A vertical perch has no downward normal: +x is taken.
+    let n = surface_normal(&Vector3::<f64>::z_axis(), &Vector3::zeros());
+    assert!((n.into_inner() - Vector3::x()).norm() < 1e-12);
+    // Off the axis the normal is the radial direction.
+    let n = surface_normal(&axis, &Vector3::new(0.03, 1.0, 0.04));
+    assert!((n.into_inner() - Vector3::new(0.6, 0.0, 0.8)).norm() < 1e-12);
+}
+
+#[test]
+fn the_release_pulse_is_a_parabola_on_its_window() {
+    assert_eq!(release_pulse(0.0_f64), 0.0);
+    assert_eq!(release_pulse(1.0), 0.0);
+    assert_eq!(release_pulse(0.5), 1.0);
+    assert!((release_pulse(0.25_f64) - 0.75).abs() < 1e-15);
+    assert!((release_pulse(0.1_f64) - release_pulse(0.9)).abs() < 1e-15);
+}
+
+#[test]
+fn strips_wrap_only_a_bar_in_reach_above_them_and_aligned() {
+    let hinge = Vector3::y_axis();
+    let (reach, cos) = (0.03, 20_f64.to_radians().cos());
+    // 10 mm below the surface, level: wraps.
+    assert!(wraps(
+        &at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros()),
+        &hinge,
+        reach,
+        cos
+    ));
+    // 40 mm below: out of reach.
+    assert!(!wraps(
+        &at(Vector3::new(0.0, 0.0, -0.065), Vector3::zeros()),
+        &hinge,
+        reach,
+        cos
+    ));
+    // Above the bar: the bar is on the strips' back side.
+    assert!(!wraps(
+        &at(Vector3::new(0.0, 0.0, 0.035), Vector3::zeros()),
+        &hinge,
+        reach,
+        cos
+    ));
+    // Yawed 30° (hinge 30° off the bar's axis, allowed 20°): no wrap; 10°: wraps.
+    for (yaw, expected) in [(30_f64, false), (10.0, true)] {
+        let mut kin = at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros());
+        kin.attitude = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw.to_radians());
+        assert_eq!(wraps(&kin, &hinge, reach, cos), expected, "yaw {yaw}°");
+    }
+}
+
+#[test]
+fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
+    let grip = bottom_grip();
+    // 2 mm below the anchor (away from the bar): pulled up with k·0.002 = 10 N.
+    let away = joint_wrench(
+        &at(Vector3::new(0.0, 0.0, -0.027), Vector3::zeros()),
+        &grip,
+        &GAINS,
+        1.0,
+    );
+    assert!(
+        (away.force - Vector3::new(0.0, 0.0, 10.0)).norm() < 1e-9,
+        "{}",
+        away.force
+    );
+    assert!(away.torque.norm() < 1e-12);
+    // 2 mm into the bar and 1 mm along +x: the joint would push down (out of the bar) — that
+    // is the contact's job, so only the tangential −k·0.001 = −5 N along x remains.
+    let inside = joint_wrench(
+        &at(Vector3::new(0.001, 0.0, -0.023), Vector3::zeros()),
+        &grip,
+        &GAINS,
+        1.0,
+    );
+    assert!(
+        (inside.force - Vector3::new(-5.0, 0.0, 0.0)).norm() < 1e-9,
+        "{}",
+        inside.force
+    );
+    // Damping: moving down at 0.1 m/s at the anchor adds c·0.1 = 4 N upwards.
+    let moving = joint_wrench(
+        &at(Vector3::new(0.0, 0.0, -0.025), Vector3::new(0.0, 0.0, -0.1)),
+        &grip,
+        &GAINS,
+        1.0,
+    );
+    assert!((moving.force - Vector3::new(0.0, 0.0, 4.0)).norm() < 1e-9);
+    // The pinch build-up scales the whole wrench.
+    let half = joint_wrench(
+        &at(Vector3::new(0.0, 0.0, -0.027), Vector3::zeros()),
+        &grip,
+        &GAINS,
+        0.5,
+    );
+    assert!((half.force - away.force * 0.5).norm() < 1e-12);
+}
+
+#[test]
+fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
+    let grip = bottom_grip();
+    let angle: f64 = 0.01;
+    let anchor = Vector3::new(0.0, 0.0, -0.025);
+    // Swinging about the bar's axis (y): torsion −k_t·θ about y (θ = 2 sin(θ/2) to first order).
+    let mut kin = at(anchor, Vector3::zeros());
+    kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle);
+    let theta = 2.0 * (angle / 2.0).sin();
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!(
+        (w.torque - Vector3::new(0.0, -2.0 * theta, 0.0)).norm() < 1e-12,
+        "{}",
+        w.torque
+    );
+    // Yawing (about z, normal to the bar): the clamp, −k_c·θ about z.
+    kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle);
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!(
+        (w.torque - Vector3::new(0.0, 0.0, -30.0 * theta)).norm() < 1e-12,
+        "{}",
+        w.torque
+    );
+    // Rates, level: −c_t·ω about the axis and −c_c·ω across it (body = world here).
+    kin.attitude = UnitQuaternion::identity();
+    kin.angular_velocity = Vector3::new(0.5, 2.0, 0.0);
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!(
+        (w.torque - Vector3::new(-0.5, -0.2, 0.0)).norm() < 1e-12,
+        "{}",
+        w.torque
+    );
+    // The short way round: a rotation by 2π − θ is the same as −θ.
+    kin.angular_velocity = Vector3::zeros();
+    kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle);
+    let plus = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let q = kin.attitude;
+    kin.attitude = UnitQuaternion::new_unchecked(-q.into_inner());
+    let minus = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!((plus.torque - minus.torque).norm() < 1e-12);
+}
