@@ -75,6 +75,11 @@ pub struct MissionResult {
 }
 
 /// The ground: a stiff, damped contact below z = 0 for the centre of mass, with friction.
+/// A touchdown faster than this \[m/s, downwards\] counts as a crash: almost four times the
+/// fastest descent the sequence commands (0.4 m/s in an abort), where a 2.7 kg frame on
+/// rigid legs takes damage and its propellers strike.
+pub const HARD_TOUCHDOWN_SPEED: f64 = 1.5;
+
 fn ground_wrench(state: &RigidBodyState<f64>) -> Wrench<f64> {
     let z = state.position.z;
     if z >= 0.0 {
@@ -736,12 +741,15 @@ impl Mission {
                 &self.mechanism,
             );
         }
+        // The ground is stiff (it stops the drone within about a centimetre), so a strike is
+        // told by its speed in contact, not by its depth.
+        let strike = state.position.z < 0.0 && -state.velocity.z > HARD_TOUCHDOWN_SPEED;
         self.state = next_state;
         if !self.state.is_finite() {
             self.crashed = true;
             self.done = true;
         }
-        if self.state.position.z < -0.05 && self.state.velocity.norm() > 2.0 {
+        if strike {
             self.crashed = true;
         }
         if self.sequence.phase() == Phase::Landed && t - self.sequence.phase_start() > 1.0 {

@@ -406,6 +406,10 @@ impl Sequencer {
                 if obs.grip == Grip::Armed && gap.is_some_and(|g| g <= lead) {
                     req.trigger = true;
                 }
+                // The reference has risen 15 cm past the contact height without a trigger: the
+                // bar was not seen in time. A trigger in progress is waited for (the strips
+                // settle within ~0.1 s), whatever the reference does: a loop that trails its
+                // climb may still be short of the bar.
                 let overshoot = from.z > self.plan.contact_height + 0.15;
                 match obs.grip {
                     Grip::Gripped => {
@@ -413,21 +417,31 @@ impl Sequencer {
                         self.leg = Leg::Hold(here);
                         next = Phase::Settle;
                     }
-                    Grip::FreeClosed => {
+                    // Closed on nothing, or gripped and lost it at once: open and try again.
+                    Grip::FreeClosed | Grip::Slipped => {
                         req.tension = true;
                         next = self.begin_retry(t);
                     }
-                    // Never triggered (no detection): back off and try again, still armed.
-                    _ if overshoot => next = self.begin_retry(t),
+                    Grip::Armed if overshoot => next = self.begin_retry(t),
                     _ => {}
                 }
             }
             Phase::Retry => {
-                if self.attempts >= 3 {
-                    self.abort.get_or_insert(AbortReason::PerchMissed);
-                    next = self.begin_abort(here, t);
-                } else if elapsed >= 1.5 && obs.grip == Grip::Armed {
-                    next = Phase::Align;
+                match obs.grip {
+                    // The strips closed on the bar after all (a late closure during the back-off):
+                    // the drone is perched.
+                    Grip::Gripped => {
+                        req.contact = true;
+                        self.leg = Leg::Hold(here);
+                        next = Phase::Settle;
+                    }
+                    Grip::FreeClosed | Grip::Slipped => req.tension = true,
+                    _ if self.attempts >= 3 => {
+                        self.abort.get_or_insert(AbortReason::PerchMissed);
+                        next = self.begin_abort(here, t);
+                    }
+                    Grip::Armed if elapsed >= 1.5 => next = Phase::Align,
+                    _ => {}
                 }
             }
             Phase::Settle | Phase::SpinDown | Phase::Perched | Phase::SpinUp
@@ -690,6 +704,51 @@ mod tests {
         ));
         assert_eq!(seq.phase(), Phase::Abort);
         assert_eq!(seq.abort(), Some(AbortReason::PerchMissed));
+    }
+
+    #[test]
+    fn a_slip_in_the_climb_is_re_tensioned_and_a_late_grip_is_kept() {
+        // Gripped and lost within the closure: open the strips, back off, try again.
+        let mut seq = Sequencer::new(plan());
+        let t = fly_to_phase(&mut seq, Phase::Approach);
+        let req = seq.advance(&observe(t, seq.reference().position, Grip::Slipped));
+        assert!(req.tension);
+        assert_eq!(seq.phase(), Phase::Retry);
+        // Still slipped next tick (the command is applied by the harness): asked again.
+        let req = seq.advance(&observe(t + 0.01, seq.reference().position, Grip::Slipped));
+        assert!(req.tension);
+        let t = fly_to_phase(&mut seq, Phase::Align);
+        assert!(t > 0.0);
+        // A closure that lands on the bar while backing off is a perch, not a retry.
+        let mut seq = Sequencer::new(plan());
+        let t = fly_to_phase(&mut seq, Phase::Approach);
+        seq.advance(&observe(t, seq.reference().position, Grip::FreeClosed));
+        assert_eq!(seq.phase(), Phase::Retry);
+        let req = seq.advance(&observe(t + 0.01, seq.reference().position, Grip::Gripped));
+        assert!(req.contact);
+        assert_eq!(seq.phase(), Phase::Settle);
+    }
+
+    #[test]
+    fn a_trigger_in_progress_is_waited_for_past_the_overshoot() {
+        // The reference climbs far past the bar while the drone trails it by 17 cm and the
+        // strips are closing: no retry until they settle.
+        let mut seq = Sequencer::new(plan());
+        let t0 = fly_to_phase(&mut seq, Phase::Approach);
+        let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.17);
+        let mut t = t0;
+        for _ in 0..400 {
+            seq.advance(&observe(t, trailing(&seq), Grip::Closing));
+            t += 0.01;
+        }
+        assert!(seq.reference().position.z > plan().contact_height + 0.15);
+        assert_eq!(
+            seq.phase(),
+            Phase::Approach,
+            "no retry while the strips close"
+        );
+        seq.advance(&observe(t, trailing(&seq), Grip::Gripped));
+        assert_eq!(seq.phase(), Phase::Settle);
     }
 
     #[test]
