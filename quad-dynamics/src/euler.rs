@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, RealField, UnitQuaternion, Vector3, convert};
 
 use crate::Error;
+use crate::integrator::{Integrable, rk4_step};
 
 /// ZYX Euler angles \[φ, θ, ψ\] \[rad\] → attitude (body → world).
 #[must_use]
@@ -118,6 +119,15 @@ pub struct EulerState<T: RealField + Copy> {
     pub rates: Vector3<T>,
 }
 
+impl<T: RealField + Copy> Integrable<T> for EulerState<T> {
+    fn axpy(&self, h: T, k: &Self) -> Self {
+        EulerState {
+            angles: self.angles + k.angles * h,
+            rates: self.rates + k.rates * h,
+        }
+    }
+}
+
 /// The torque driving an [`EulerModel`] step, held constant over the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EulerTorque<T: RealField + Copy> {
@@ -179,13 +189,13 @@ impl<T: RealField + Copy> EulerModel<T> {
         // Checked in T as well: 1e-46 is zero in f32, 1e39 is infinite.
         let mut j = Matrix3::<T>::zeros();
         for (o, &v) in j.iter_mut().zip(inertia.iter()) {
-            *o = crate::in_type::<T>(v, "inertia")?;
+            *o = crate::error::in_type::<T>(v, "inertia")?;
         }
         if j.cholesky().is_none() {
             return Err(Error::OutOfRange("inertia"));
         }
         // The largest angular acceleration the stated ranges allow must be finite in T.
-        let (t_max, _) = crate::float_limits::<T>();
+        let (t_max, _) = crate::error::float_limits::<T>();
         let inverse = inertia.try_inverse().ok_or(Error::OutOfRange("inertia"))?;
         let worst = inverse.amax() * (TORQUE_LIMIT + inertia.amax() * RATE_LIMIT * RATE_LIMIT);
         if !(worst.is_finite() && worst <= t_max / 1e12) {
@@ -278,21 +288,7 @@ impl<T: RealField + Copy> EulerModel<T> {
                 in_range(t, TORQUE_LIMIT, "torque")?
             }
         }
-        let half = convert::<f64, T>(0.5);
-        let add = |s: &EulerState<T>, h: T, k: &EulerState<T>| EulerState {
-            angles: s.angles + k.angles * h,
-            rates: s.rates + k.rates * h,
-        };
-        let k1 = self.deriv(state, torque)?;
-        let k2 = self.deriv(&add(state, dt * half, &k1), torque)?;
-        let k3 = self.deriv(&add(state, dt * half, &k2), torque)?;
-        let k4 = self.deriv(&add(state, dt, &k3), torque)?;
-        let h6 = dt / convert::<f64, T>(6.0);
-        let two = convert::<f64, T>(2.0);
-        let next = EulerState {
-            angles: state.angles + (k1.angles + k2.angles * two + k3.angles * two + k4.angles) * h6,
-            rates: state.rates + (k1.rates + k2.rates * two + k3.rates * two + k4.rates) * h6,
-        };
+        let next = rk4_step(state, T::zero(), dt, |s, _| self.deriv(s, torque))?;
         if in_range(&next.angles, ANGLE_LIMIT, "dt").is_ok()
             && in_range(&next.rates, RATE_LIMIT, "dt").is_ok()
         {

@@ -157,7 +157,7 @@ impl<T: RealField + Copy> Mixer<T> {
         let demand_limit = DEMAND_LIMIT_FACTOR * authority;
         // Every coefficient must be representable in T, and inverse·demand must stay finite
         // with margin (arm_length 1e300 used to give NaN thrusts): checked in f64 and in T.
-        let (t_max, _) = crate::float_limits::<T>();
+        let (t_max, _) = crate::error::float_limits::<T>();
         let inv_max = inv.amax();
         let e_max = e.amax();
         let fits = |x: f64| x.is_finite() && x <= t_max / 64.0;
@@ -168,9 +168,9 @@ impl<T: RealField + Copy> Mixer<T> {
             return Err(Error::OutOfRange("rotor_speed_max"));
         }
         // Rotor geometry and yaw coefficient must not vanish in T either.
-        crate::in_type::<T>(a, "arm_length")?;
-        crate::in_type::<T>(c, "torque_coefficient")?;
-        crate::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
+        crate::error::in_type::<T>(a, "arm_length")?;
+        crate::error::in_type::<T>(c, "torque_coefficient")?;
+        crate::error::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
         let inv_k_t = 1.0 / params.thrust_coefficient;
         if !fits(inv_k_t) || !fits(inv_k_t * thrust_max) {
             return Err(Error::OutOfRange("thrust_coefficient"));

@@ -1,197 +1,14 @@
-//! The quaternion truth model: state, inputs, external wrench and the RK4 step.
+//! The quaternion truth model: construction from the parameters, the stated ranges and the
+//! RK4 step of the rigid body with its rotors.
 
 use nalgebra::{Quaternion, RealField, SVector, UnitQuaternion, Vector3, Vector4, convert};
 
 use crate::Error;
+use crate::integrator::{Integrable, rk4_step};
 use crate::mixer::Mixer;
 use crate::params::{ParasiticDragLaw, QuadParams};
+use crate::state::{Frame, Inputs, RigidBodyState, StepReport, Wrench};
 use crate::wind::WindField;
-
-/// Rigid-body and rotor state of the truth model.
-///
-/// Frames: world z up (gravity is −g e₃), body x forward, y left, z up (along the thrust).
-/// `attitude` rotates body vectors into the world frame (v_world = q · v_body).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBodyState<T: RealField + Copy> {
-    /// Centre-of-mass position in the world frame \[m\].
-    pub position: Vector3<T>,
-    /// Centre-of-mass velocity in the world frame (ground speed) \[m/s\].
-    pub velocity: Vector3<T>,
-    /// Attitude, body → world.
-    pub attitude: UnitQuaternion<T>,
-    /// Angular velocity of the body relative to the world, in body axes \[rad/s\].
-    pub body_rate: Vector3<T>,
-    /// Rotor speeds, numbered as in [`Mixer`] \[rad/s\], within the rotor speed limits.
-    pub rotor_speed: SVector<T, 4>,
-}
-
-impl<T: RealField + Copy> RigidBodyState<T> {
-    /// At rest at `position`, level, rotors stopped.
-    #[must_use]
-    pub fn at_rest(position: Vector3<T>) -> Self {
-        Self {
-            position,
-            velocity: Vector3::zeros(),
-            attitude: UnitQuaternion::identity(),
-            body_rate: Vector3::zeros(),
-            rotor_speed: SVector::zeros(),
-        }
-    }
-
-    /// `true` when every component is finite.
-    #[must_use]
-    pub fn is_finite(&self) -> bool {
-        finite3(&self.position)
-            && finite3(&self.velocity)
-            && self.attitude.coords.iter().all(|x| x.is_finite())
-            && finite3(&self.body_rate)
-            && self.rotor_speed.iter().all(|x| x.is_finite())
-    }
-}
-
-/// The frame in which a [`Wrench`]'s force and torque are expressed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Frame {
-    /// World axes (z up): a world-fixed direction, e.g. a perch reaction or a tether.
-    #[default]
-    World,
-    /// Body axes: rotates with the airframe.
-    Body,
-}
-
-/// An external force and couple acting on the airframe (the paper's d_f, d_τ; the perch contact).
-///
-/// The force acts at `point`, given in **body** axes relative to the centre of mass, so the body
-/// torque it adds is `point × F_body`; `torque` is a pure couple added on top. Both `force` and
-/// `torque` are expressed in `frame`. Held constant over a [`Quadrotor::step`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Wrench<T: RealField + Copy> {
-    /// Force \[N\], in `frame`.
-    pub force: Vector3<T>,
-    /// Pure couple \[N·m\], in `frame`.
-    pub torque: Vector3<T>,
-    /// Frame of `force` and `torque`.
-    pub frame: Frame,
-    /// Application point of `force`, body axes, relative to the centre of mass \[m\].
-    pub point: Vector3<T>,
-}
-
-impl<T: RealField + Copy> Wrench<T> {
-    /// No external load.
-    #[must_use]
-    pub fn zero() -> Self {
-        Self::world(Vector3::zeros(), Vector3::zeros())
-    }
-
-    /// Force and couple in world axes, force at the centre of mass.
-    #[must_use]
-    pub fn world(force: Vector3<T>, torque: Vector3<T>) -> Self {
-        Self {
-            force,
-            torque,
-            frame: Frame::World,
-            point: Vector3::zeros(),
-        }
-    }
-
-    /// Force and couple in body axes, force at the centre of mass.
-    #[must_use]
-    pub fn body(force: Vector3<T>, torque: Vector3<T>) -> Self {
-        Self {
-            force,
-            torque,
-            frame: Frame::Body,
-            point: Vector3::zeros(),
-        }
-    }
-
-    /// The same wrench with its force applied at `point` (body axes, from the centre of mass) \[m\].
-    #[must_use]
-    pub fn at_point(mut self, point: Vector3<T>) -> Self {
-        self.point = point;
-        self
-    }
-}
-
-impl<T: RealField + Copy> Default for Wrench<T> {
-    fn default() -> Self {
-        Self::zero()
-    }
-}
-
-/// What the vehicle is given for one step: the rotor speed commands (what an ESC is asked for) and
-/// an external wrench. Both are held constant (zero-order hold) over the step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Inputs<T: RealField + Copy> {
-    /// Commanded rotor speeds \[rad/s\]; clamped to the speed limits, a non-finite entry stops
-    /// that motor (command = minimum speed). Both are reported in [`StepReport`].
-    pub rotor_command: SVector<T, 4>,
-    /// External wrench; dropped (and reported) when non-finite or above the configured limits.
-    pub external: Wrench<T>,
-}
-
-impl<T: RealField + Copy> Inputs<T> {
-    /// Rotor commands with no external wrench.
-    #[must_use]
-    pub fn rotors(rotor_command: SVector<T, 4>) -> Self {
-        Self {
-            rotor_command,
-            external: Wrench::zero(),
-        }
-    }
-}
-
-/// What happened during one [`Quadrotor::step`]: the energy drawn and every input that was
-/// clamped or rejected.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepReport<T: RealField + Copy> {
-    /// Electrical energy drawn by the four motors over the step \[J\] (∫ Σ P_i dt, integrated by
-    /// the same RK4 as the state).
-    pub energy: T,
-    /// Number of equal RK4 sub-steps taken (0 when `dt` was rejected).
-    pub substeps: u32,
-    /// Rotor commands that were non-finite (replaced by the minimum speed: motor stopped).
-    pub command_nonfinite: [bool; 4],
-    /// Finite rotor commands outside \[min, max\] speed that were clamped.
-    pub command_clamped: [bool; 4],
-    /// The external wrench was non-finite or above the limits and was ignored.
-    pub wrench_rejected: bool,
-    /// The wind field returned a non-finite velocity, or a component beyond
-    /// [`Quadrotor::velocity_limit`], at some stage; zero wind was used there.
-    pub wind_rejected: bool,
-    /// `dt` or `t` was non-finite, `dt` was not positive, or `dt` needed more than
-    /// [`MAX_SUBSTEPS`] sub-steps: the state was returned unchanged.
-    pub dt_rejected: bool,
-    /// The input state was outside the stated ranges ([`Quadrotor::accepts`]), or the
-    /// integration produced a non-finite state; the input state was returned unchanged.
-    pub state_rejected: bool,
-}
-
-impl<T: RealField + Copy> StepReport<T> {
-    fn new() -> Self {
-        Self {
-            energy: T::zero(),
-            substeps: 0,
-            command_nonfinite: [false; 4],
-            command_clamped: [false; 4],
-            wrench_rejected: false,
-            wind_rejected: false,
-            dt_rejected: false,
-            state_rejected: false,
-        }
-    }
-
-    /// `true` when nothing was clamped or rejected.
-    #[must_use]
-    pub fn is_clean(&self) -> bool {
-        !(self.command_nonfinite.iter().any(|&b| b)
-            || self.command_clamped.iter().any(|&b| b)
-            || self.wrench_rejected
-            || self.wind_rejected
-            || self.dt_rejected
-            || self.state_rejected)
-    }
-}
 
 /// Upper bound on the sub-steps of one [`Quadrotor::step`]; a longer `dt` is rejected.
 pub const MAX_SUBSTEPS: u32 = 100_000;
@@ -263,7 +80,7 @@ struct X<T: RealField + Copy> {
     e: T,
 }
 
-impl<T: RealField + Copy> X<T> {
+impl<T: RealField + Copy> Integrable<T> for X<T> {
     fn axpy(&self, h: T, k: &Self) -> Self {
         Self {
             p: self.p + k.p * h,
@@ -284,7 +101,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
     pub fn new(params: QuadParams) -> Result<Self, Error> {
         params.validate()?;
         let mixer = Mixer::new(&params)?;
-        let c = |x: f64, name: &'static str| crate::in_type::<T>(x, name);
+        let c = |x: f64, name: &'static str| crate::error::in_type::<T>(x, name);
         let [ix, iy, iz] = params.inertia;
         let [dx, dy, dz] = params.parasitic_drag;
         // The stated ranges: the RK4 sub-step stays well inside its stability region for the
@@ -352,7 +169,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         };
         // The largest forces and powers of the stated ranges must be finite in T with
         // margin (mass f64::MAX or inertia 1e-46 in f32 used to be accepted).
-        let (t_max, _) = crate::float_limits::<T>();
+        let (t_max, _) = crate::error::float_limits::<T>();
         let speed2 = params.rotor_speed_max * params.rotor_speed_max;
         let airspeed = 2.0 * velocity_limit;
         let worst_force = 4.0 * params.thrust_coefficient * speed2
@@ -555,28 +372,19 @@ impl<T: RealField + Copy> Quadrotor<T> {
             return (*state, report);
         };
         let h = dt / convert::<f64, T>(f64::from(n));
-        let half = convert::<f64, T>(0.5);
-        let sixth = convert::<f64, T>(1.0 / 6.0);
-        let two = convert::<f64, T>(2.0);
         let mut x = to_x(state);
         let mut time = t;
         for _ in 0..n {
-            let (k1, ok1) = self.stage(&x, &cmd, &load, wind, time);
-            let x2 = x.axpy(h * half, &k1);
-            let (k2, ok2) = self.stage(&x2, &cmd, &load, wind, time + h * half);
-            let x3 = x.axpy(h * half, &k2);
-            let (k3, ok3) = self.stage(&x3, &cmd, &load, wind, time + h * half);
-            let x4 = x.axpy(h, &k3);
-            let (k4, ok4) = self.stage(&x4, &cmd, &load, wind, time + h);
-            if !(ok1 && ok2 && ok3 && ok4) {
+            let mut wind_ok = true;
+            let Ok(next) = rk4_step(&x, time, h, |stage_x, stage_t| {
+                let (k, ok) = self.stage(stage_x, &cmd, &load, wind, stage_t);
+                wind_ok &= ok;
+                Ok::<_, core::convert::Infallible>(k)
+            });
+            if !wind_ok {
                 report.wind_rejected = true;
             }
-            let hs = h * sixth;
-            x = x
-                .axpy(hs, &k1)
-                .axpy(hs * two, &k2)
-                .axpy(hs * two, &k3)
-                .axpy(hs, &k4);
+            x = next;
             // Renormalise (a unit quaternion cannot come back zero from a finite step of size
             // h·|ω| ≪ 1; the finiteness check below catches the rest).
             let norm = x.q.norm();

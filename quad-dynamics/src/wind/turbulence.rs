@@ -1,0 +1,152 @@
+//! Seeded Gauss–Markov turbulence and the normal source it draws from.
+
+use nalgebra::{RealField, Vector3, convert};
+
+use super::WindField;
+use crate::Error;
+
+/// Seeded turbulence: a mean wind plus an independent first-order Gauss–Markov process per world
+/// axis, u_{k+1} = a u_k + σ √(1 − a²) n_k with a = exp(−Δt/τ) (exact discretisation of
+/// u̇ = −u/τ + noise with stationary standard deviation σ), n_k standard normal from a SplitMix64
+/// generator and the Box–Muller transform.
+///
+/// The field is uniform in space and held constant between calls of [`advance`](Self::advance),
+/// which moves it one sample period Δt forward (call it once per Δt of simulated time; `velocity`
+/// ignores `t`). Identical seeds and parameters give identical sequences on every platform up to
+/// the scalar's rounding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turbulence<T: RealField + Copy> {
+    mean: Vector3<T>,
+    gain: T,
+    decay: T,
+    sigma: Vector3<T>,
+    state: Vector3<T>,
+    rng: SplitMix64,
+}
+
+impl<T: RealField + Copy> Turbulence<T> {
+    /// Turbulence around `mean` \[m/s\] with per-axis standard deviation `sigma` \[m/s\],
+    /// correlation time `tau` \[s\] and sample period `dt` \[s\]; the process starts at the mean.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument.
+    pub fn new(
+        mean: Vector3<f64>,
+        sigma: Vector3<f64>,
+        tau: f64,
+        dt: f64,
+        seed: u64,
+    ) -> Result<Self, Error> {
+        if !mean.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("mean"));
+        }
+        if !sigma.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("sigma"));
+        }
+        if !tau.is_finite() {
+            return Err(Error::NonFinite("tau"));
+        }
+        if !dt.is_finite() {
+            return Err(Error::NonFinite("dt"));
+        }
+        if sigma.iter().any(|&s| s < 0.0) {
+            return Err(Error::Negative("sigma"));
+        }
+        if tau <= 0.0 {
+            return Err(Error::NonPositive("tau"));
+        }
+        if dt <= 0.0 {
+            return Err(Error::NonPositive("dt"));
+        }
+        let a = num_traits::Float::exp(-dt / tau);
+        let g = num_traits::Float::sqrt(1.0 - a * a);
+        Ok(Self {
+            mean: mean.map(convert::<f64, T>),
+            gain: convert(g),
+            decay: convert(a),
+            sigma: sigma.map(convert::<f64, T>),
+            state: Vector3::zeros(),
+            rng: SplitMix64::new(seed),
+        })
+    }
+
+    /// Moves the process one sample period forward.
+    pub fn advance(&mut self) {
+        let n = Vector3::new(
+            self.rng.normal::<T>(),
+            self.rng.normal::<T>(),
+            self.rng.normal::<T>(),
+        );
+        self.state = self.state * self.decay + self.sigma.component_mul(&n) * self.gain;
+    }
+
+    /// The current deviation from the mean \[m/s\].
+    #[must_use]
+    pub fn deviation(&self) -> Vector3<T> {
+        self.state
+    }
+}
+
+impl<T: RealField + Copy> WindField<T> for Turbulence<T> {
+    fn velocity(&self, _position: &Vector3<T>, _t: T) -> Vector3<T> {
+        self.mean + self.state
+    }
+}
+
+/// SplitMix64 pseudo-random generator (Steele, Lea, Flood 2014): tiny, `no_std`, good enough for
+/// simulation noise; not cryptographic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator from a seed (any value, including 0).
+    #[must_use]
+    pub const fn new(seed: u64) -> Self {
+        Self { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in the open interval (0, 1), from the top 32 bits.
+    pub fn uniform<T: RealField + Copy>(&mut self) -> T {
+        let hi = u32::try_from(self.next_u64() >> 32).unwrap_or(u32::MAX);
+        convert::<f64, T>((f64::from(hi) + 0.5) * (1.0 / 4_294_967_296.0))
+    }
+
+    /// Standard normal (Box–Muller; one of the pair is used).
+    pub fn normal<T: RealField + Copy>(&mut self) -> T {
+        let u1: T = self.uniform();
+        let u2: T = self.uniform();
+        let r = (convert::<f64, T>(-2.0) * u1.ln()).sqrt();
+        r * (T::two_pi() * u2).cos()
+    }
+}
+
+/// A source of independent standard normal samples (mean 0, variance 1) that drives a shaping
+/// filter such as [`Dryden`](super::Dryden). [`SplitMix64`] implements it (Box–Muller); implement it for your
+/// own generator to share one stream between sensors and wind, or to replay recorded noise.
+pub trait NormalSource<T> {
+    /// The next standard normal sample.
+    fn standard_normal(&mut self) -> T;
+}
+
+impl<T: RealField + Copy> NormalSource<T> for SplitMix64 {
+    fn standard_normal(&mut self) -> T {
+        self.normal()
+    }
+}
+
+impl<T, N: NormalSource<T> + ?Sized> NormalSource<T> for &mut N {
+    fn standard_normal(&mut self) -> T {
+        (**self).standard_normal()
+    }
+}
