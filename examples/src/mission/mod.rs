@@ -749,8 +749,10 @@ impl Mission {
             self.crashed = true;
             self.done = true;
         }
+        // A crash ends the mission: the drone is not flown on (or perched) after it.
         if strike {
             self.crashed = true;
+            self.done = true;
         }
         if self.sequence.phase() == Phase::Landed && t - self.sequence.phase_start() > 1.0 {
             self.done = true;

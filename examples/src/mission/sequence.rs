@@ -422,7 +422,8 @@ impl Sequencer {
                         req.tension = true;
                         next = self.begin_retry(t);
                     }
-                    Grip::Armed if overshoot => next = self.begin_retry(t),
+                    // Not in the tick that asks for the trigger: its closure is waited for.
+                    Grip::Armed if overshoot && !req.trigger => next = self.begin_retry(t),
                     _ => {}
                 }
             }
@@ -518,7 +519,14 @@ impl Sequencer {
         }
         // A gust beyond authority or a tumble: abort to a safe landing where it is.
         if self.flying && !matches!(next, Phase::Abort | Phase::Landed | Phase::Landing) {
-            let lost = (here - self.reference.position).norm() > 1.5;
+            // Lost: 1.5 m from the reference, or sunk to the ground while the reference flies
+            // (the hover height is about 1.2 m, less than the 1.5 m a drone would have to
+            // sink to trip the first test).
+            let sunk = self.phase != Phase::Takeoff
+                && measured_ok
+                && here.z < 0.15
+                && self.reference.position.z > 0.5;
+            let lost = (here - self.reference.position).norm() > 1.5 || sunk;
             if lost || obs.tilt > 70_f64.to_radians() {
                 self.abort.get_or_insert(if lost {
                     AbortReason::LostTracking
@@ -749,6 +757,41 @@ mod tests {
         );
         seq.advance(&observe(t, trailing(&seq), Grip::Gripped));
         assert_eq!(seq.phase(), Phase::Settle);
+    }
+
+    #[test]
+    fn the_trigger_tick_never_starts_a_retry() {
+        // The drone trails its climb by 18 cm: when the camera range asks for the trigger the
+        // reference is already past the overshoot height; the closure is waited for.
+        let mut seq = Sequencer::new(plan());
+        let mut t = fly_to_phase(&mut seq, Phase::Approach);
+        let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.18);
+        let mut triggered = false;
+        for _ in 0..1000 {
+            let req = seq.advance(&observe(t, trailing(&seq), Grip::Armed));
+            t += 0.01;
+            if req.trigger {
+                assert!(seq.reference().position.z > plan().contact_height + 0.15);
+                assert_eq!(seq.phase(), Phase::Approach);
+                triggered = true;
+                break;
+            }
+        }
+        assert!(triggered);
+        seq.advance(&observe(t, trailing(&seq), Grip::Triggered));
+        assert_eq!(seq.phase(), Phase::Approach);
+    }
+
+    #[test]
+    fn sinking_to_the_ground_while_the_reference_flies_is_lost_tracking() {
+        let mut seq = Sequencer::new(plan());
+        fly_until(&mut seq, 6.0, Grip::Armed);
+        assert!(seq.reference().position.z > 0.5);
+        let mut low = seq.reference().position;
+        low.z = 0.1;
+        seq.advance(&observe(6.0, low, Grip::Armed));
+        assert_eq!(seq.abort(), Some(AbortReason::LostTracking));
+        assert_eq!(seq.phase(), Phase::Abort);
     }
 
     #[test]

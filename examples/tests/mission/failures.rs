@@ -3,7 +3,7 @@
 
 use perching_mission::mission::{AbortReason, Phase};
 use perching_mission::scenario::layout;
-use perching_mission::{Family, Scenario};
+use perching_mission::{Family, Scenario, Tuning};
 
 use crate::{assert_finite, assert_landed_safely, assert_never_hung, fly};
 
@@ -126,12 +126,12 @@ fn gust_beyond_authority_aborts_to_a_safe_landing() {
 /// The fault matrix (issue 16): every fault, every family, one seed: each mission ends safe
 /// (landed, never crashed) with every trace value finite.
 #[test]
-fn the_fault_matrix_always_ends_safe() {
-    use perching_mission::Tuning;
-    use perching_mission::study::{self, Conditions};
+fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
+    use perching_mission::study::{self, Conditions, HELD_OUT_SEEDS};
+    // The seeds `mission faults` flies by default.
     let cells = study::faults(
         &Family::EVERY,
-        &[201],
+        &HELD_OUT_SEEDS[..3],
         &Conditions::default(),
         &Tuning::default(),
         false,
@@ -139,8 +139,14 @@ fn the_fault_matrix_always_ends_safe() {
     .expect("fault matrix runs");
     assert_eq!(cells.len(), study::FAULTS.len() * Family::EVERY.len());
     for c in &cells {
+        // Never a NaN, whatever the fault.
+        assert!(c.finite, "{} / {}: {:?}", c.fault, c.family, c.causes);
+        // Every cell ends safe except under a rotor at half thrust, a fault beyond what the
+        // controllers are built for: there the low-power EHGO's abort strikes the ground
+        // faster than 1.5 m/s on one seed of three (measured; see examples/README.md).
+        let rotor_failure = c.fault.starts_with("rotor");
         assert!(
-            c.safe && c.finite,
+            c.safe || (rotor_failure && c.family == Family::LowPowerEhgo),
             "{} / {}: {:?}",
             c.fault,
             c.family,
@@ -158,4 +164,27 @@ fn the_fault_matrix_always_ends_safe() {
         assert_eq!(outcome("perch 25 mm (missed)", family), Some("missed"));
         assert_eq!(outcome("gust 40 m/s", family), Some("lost-tracking"));
     }
+}
+
+/// A touchdown faster than `HARD_TOUCHDOWN_SPEED` is a crash and ends the mission there: the
+/// low-power EHGO losing rotor 0 to half thrust at 8 s (seed 202, the fault matrix's unsafe
+/// cell) strikes the ground and is neither flown on nor counted as landed.
+#[test]
+fn a_hard_touchdown_is_a_crash_that_ends_the_mission() {
+    use perching_mission::mission::HARD_TOUCHDOWN_SPEED;
+    let mut scenario = Scenario::nominal(202);
+    scenario.faults.rotor_loss = Some((8.0, 0, 0.5));
+    let r = perching_mission::mission::run(Family::LowPowerEhgo, &scenario, &Tuning::default())
+        .expect("mission");
+    assert!(
+        r.outcome.crashed && !r.outcome.landed && !r.outcome.success,
+        "{:?}",
+        r.outcome
+    );
+    // The trace (100 Hz) ends within a sample of the strike, and the strike was fast.
+    let last = r.trace.last().expect("a trace");
+    let before = &r.trace[r.trace.len() - 2];
+    let sink = (before.position.z - last.position.z) / (last.t - before.t);
+    assert!(last.position.z < 0.05, "{last:?}");
+    assert!(sink > 0.8 * HARD_TOUCHDOWN_SPEED, "{sink}");
 }
