@@ -86,11 +86,18 @@ fn self_reset_comes_after_exactly_the_stated_number_of_refusals() {
     let r = Reference::zero();
     let first = control.tick(&y(0.125), &r);
     assert_eq!((first.u[0], first.status), (-0.5, Status::Ok));
-    assert_eq!(control.observer().resets, 1, "the first tick starts at rest");
+    assert_eq!(
+        control.observer().resets,
+        1,
+        "the first tick starts at rest"
+    );
     control.observer_mut().refuses = true;
     for _ in 1..SELF_RESET_AFTER {
         let held = control.tick(&y(0.25), &r);
-        assert_eq!((held.u[0], held.status), (-0.5, Status::HeldMeasurementRejected));
+        assert_eq!(
+            (held.u[0], held.status),
+            (-0.5, Status::HeldMeasurementRejected)
+        );
         assert_eq!(control.observer().resets, 1);
     }
     let fresh = control.tick(&y(0.125), &r);

@@ -65,4 +65,7 @@ fn inside_means_norm_within_radius<T: Scalar>() {
         "{u:?}"
     );
 }
-for_f32_f64!(inside_means_norm_within_radius, inside_means_norm_within_radius);
+for_f32_f64!(
+    inside_means_norm_within_radius,
+    inside_means_norm_within_radius
+);

@@ -30,7 +30,11 @@ fn two_steps<T: Scalar>(
     let mut pid = Pid::<T, 1>::new(p).unwrap();
     let y = v1::<T>(0.0);
     let first = pid.update(&y, &Reference::hold(v1(error)), to(0.5));
-    assert_eq!(pid.integral(), v1(0.0), "the first update does not integrate");
+    assert_eq!(
+        pid.integral(),
+        v1(0.0),
+        "the first update does not integrate"
+    );
     if let Some(applied) = report {
         pid.report_applied(&v1(applied)).unwrap();
     }
@@ -122,7 +126,10 @@ fn back_calculation_step_is_exact<T: Scalar>() {
     let (_, _, i) = two_steps::<T>(&slow, 0.5, 0.5, None);
     assert_eq!(i, 0.0);
 }
-for_f32_f64!(back_calculation_step_is_exact, back_calculation_step_is_exact);
+for_f32_f64!(
+    back_calculation_step_is_exact,
+    back_calculation_step_is_exact
+);
 
 /// Both schemes: the conditional block removes `ki·e·h`, the back-calculation term remains:
 /// `0 + (1 − 2)/2 = −0.5` high, `+0.5` low.
