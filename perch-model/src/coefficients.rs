@@ -113,14 +113,15 @@ impl<T: RealField + Copy> Coeffs<T> {
             ("drone_mass", k.weight),
             ("coil_diameter", k.coil_diameter),
         ];
-        let tiny: T = conv(eps);
+        // The smallest normal number of T (f32: 1.18e-38): a value below it is zero or a
+        // subnormal, which loses precision, and 1/v could overflow.
+        let min_normal: T = conv(if eps > 1e-10 {
+            f64::from(f32::MIN_POSITIVE)
+        } else {
+            f64::MIN_POSITIVE
+        });
         for (name, v) in positive {
-            // Zero or subnormal in T (1e-46 in f32), or infinite.
-            if !(v.is_finite()
-                && v > T::zero()
-                && (T::one() / v).is_finite()
-                && v * tiny > T::zero())
-            {
+            if !(v.is_finite() && v >= min_normal) {
                 return Err(Error::OutOfRange(name));
             }
         }

@@ -160,6 +160,13 @@ fn strips_wrap_only_a_bar_in_reach_above_them_and_aligned() {
         reach,
         cos
     ));
+    // Level with the bar's axis, beside it (10 mm from its surface): not on the strips' side.
+    assert!(!wraps(
+        &at(Vector3::new(0.035, 0.0, 0.0), Vector3::zeros()),
+        &hinge,
+        reach,
+        cos
+    ));
     // Above the bar: the bar is on the strips' back side.
     assert!(!wraps(
         &at(Vector3::new(0.0, 0.0, 0.035), Vector3::zeros()),

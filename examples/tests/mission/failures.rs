@@ -144,14 +144,13 @@ fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
         // Every cell ends safe except under a rotor at half thrust, a fault beyond what the
         // controllers are built for: there the low-power EHGO's abort strikes the ground
         // faster than 1.5 m/s on one seed of three (measured; see examples/README.md).
-        let rotor_failure = c.fault.starts_with("rotor");
-        assert!(
-            c.safe || (rotor_failure && c.family == Family::LowPowerEhgo),
-            "{} / {}: {:?}",
-            c.fault,
-            c.family,
-            c.causes
-        );
+        let known_unsafe = c.fault.starts_with("rotor") && c.family == Family::LowPowerEhgo;
+        let crashes = c.causes.iter().filter(|cause| **cause == "crashed").count();
+        if known_unsafe {
+            assert!(!c.safe && crashes == 1, "{}: {:?}", c.fault, c.causes);
+        } else {
+            assert!(c.safe, "{} / {}: {:?}", c.fault, c.family, c.causes);
+        }
     }
     let outcome = |fault: &str, family: Family| {
         cells

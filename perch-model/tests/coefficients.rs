@@ -1,0 +1,101 @@
+//! The parameters as the mechanism uses them: the hinge axis normalised, and the refusal of
+//! coefficients the float type cannot carry.
+
+#[macro_use]
+mod common;
+
+use common::below;
+use perch_model::{Error, Mechanism, MechanismParams, PinchCapstan};
+
+/// The largest release torque seen while the strips snap shut on nothing, stepping at 0.1 ms.
+fn peak_release_torque(params: &MechanismParams) -> nalgebra::Vector3<f64> {
+    let mut m = Mechanism::<f64>::new(params, PinchCapstan::paper()).expect("valid");
+    let far = below::<f64>(0.05, 1.0);
+    m.trigger().expect("armed");
+    let mut peak = nalgebra::Vector3::zeros();
+    for _ in 0..2000 {
+        let w = m.step(1e-4, &far).expect("steps");
+        if w.torque.norm() > peak.norm() {
+            peak = w.torque;
+        }
+    }
+    peak
+}
+
+#[test]
+fn the_hinge_axis_is_normalised_before_use() {
+    // The release reaction is asymmetry × strip torque about the *unit* hinge axis, however
+    // long the axis given: [1, 3, 0.5] has length √10.25, and no component is 0 or 2 (where
+    // x·x = x + x would hide a wrong norm).
+    let mut params = MechanismParams::paper_mechanism();
+    params.strip_hinge_axis = [1.0, 3.0, 0.5];
+    params.strip_asymmetry = 0.2;
+    let peak = peak_release_torque(&params);
+    let expected_magnitude = 0.2 * params.strip_torque;
+    let unit = nalgebra::Vector3::new(1.0, 3.0, 0.5) / 10.25_f64.sqrt();
+    // The 4u(1−u) pulse peaks at 1 mid-way; 0.1 ms steps sample it within 1e-4 of the peak.
+    assert!(
+        (peak.norm() - expected_magnitude).abs() < 1e-4 * expected_magnitude,
+        "{} vs {expected_magnitude}",
+        peak.norm()
+    );
+    assert!((peak.normalize() - unit).norm() < 1e-9, "{peak}");
+}
+
+#[test]
+fn a_stiffness_whose_forces_overflow_f32_is_refused_in_f32_only() {
+    // 1e30 N/m over the stated kinematic range (4e6 m of deflection) is 4e36 N: finite in f32
+    // but beyond its margin T::MAX/1e3 = 3.4e35, so refused for f32; fine for f64.
+    let mut params = MechanismParams::paper_mechanism();
+    params.contact_stiffness = 1e30;
+    params.restitution = 0.5;
+    assert_eq!(
+        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("contact_stiffness"))
+    );
+    assert!(Mechanism::<f64>::new(&params, PinchCapstan::paper()).is_ok());
+    // The same for a joint stiffness, and a value just inside the margin is accepted.
+    let mut params = MechanismParams::paper_mechanism();
+    params.joint_stiffness = 1e30;
+    assert_eq!(
+        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("joint_stiffness"))
+    );
+    params.joint_stiffness = 5e28;
+    assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
+}
+
+#[test]
+fn a_time_constant_below_the_smallest_normal_float_is_refused() {
+    // 5e-39 s is positive in f64 but a subnormal in f32 (its smallest normal is 1.18e-38):
+    // refused for f32, accepted for f64. 1e-37 is a normal f32 and accepted.
+    for (value, f32_ok) in [(5e-39, false), (1e-37, true)] {
+        let mut params = MechanismParams::paper_mechanism();
+        params.pinch_time = value;
+        assert_eq!(
+            Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok(),
+            f32_ok,
+            "pinch_time {value:e}"
+        );
+        if !f32_ok {
+            assert_eq!(
+                Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+                Some(Error::OutOfRange("pinch_time"))
+            );
+        }
+        assert!(Mechanism::<f64>::new(&params, PinchCapstan::paper()).is_ok());
+    }
+}
+
+#[test]
+fn a_reach_or_torque_beyond_the_margin_is_refused() {
+    // |v| ≤ T::MAX/1e3: 1e36 is finite in f32 but beyond 3.4e35.
+    let mut params = MechanismParams::paper_mechanism();
+    params.capture_reach = 1e36;
+    assert_eq!(
+        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("capture_reach"))
+    );
+    params.capture_reach = 1e35;
+    assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
+}
