@@ -1,0 +1,99 @@
+//! Small contracts of the public types: what `is_finite` and `is_clean` say, the gust window's
+//! ramp times, and the refusal of parameters the float type can only hold as a subnormal.
+
+use nalgebra::Vector3;
+use quad_dynamics::{Error, GustWindow, QuadParams, Quadrotor, RigidBodyState, StepReport};
+
+#[test]
+fn a_state_is_finite_only_when_every_component_is() {
+    let good = RigidBodyState::<f64>::at_rest(Vector3::new(1.0, 2.0, 3.0));
+    assert!(good.is_finite());
+    let spoilt: [fn(&mut RigidBodyState<f64>); 5] = [
+        |s| s.position.y = f64::NAN,
+        |s| s.velocity.z = f64::INFINITY,
+        |s| {
+            s.attitude = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                f64::NAN,
+                0.0,
+                0.0,
+                0.0,
+            ))
+        },
+        |s| s.body_rate.x = f64::NEG_INFINITY,
+        |s| s.rotor_speed[3] = f64::NAN,
+    ];
+    for (k, spoil) in spoilt.iter().enumerate() {
+        let mut s = good;
+        spoil(&mut s);
+        assert!(!s.is_finite(), "component {k}");
+    }
+}
+
+fn clean_report() -> StepReport<f64> {
+    StepReport {
+        energy: 0.0,
+        substeps: 1,
+        command_nonfinite: [false; 4],
+        command_clamped: [false; 4],
+        wrench_rejected: false,
+        wind_rejected: false,
+        dt_rejected: false,
+        state_rejected: false,
+    }
+}
+
+#[test]
+fn a_report_is_clean_only_when_nothing_was_clamped_or_rejected() {
+    assert!(clean_report().is_clean());
+    let flags: [fn(&mut StepReport<f64>); 6] = [
+        |r| r.command_nonfinite[2] = true,
+        |r| r.command_clamped[0] = true,
+        |r| r.wrench_rejected = true,
+        |r| r.wind_rejected = true,
+        |r| r.dt_rejected = true,
+        |r| r.state_rejected = true,
+    ];
+    for (k, raise) in flags.iter().enumerate() {
+        let mut r = clean_report();
+        raise(&mut r);
+        assert!(!r.is_clean(), "flag {k}");
+    }
+}
+
+#[test]
+fn the_gust_window_ramps_over_its_own_durations() {
+    // Start 1 s, ramp up 2 s, hold 3 s, ramp down 4 s: the 1 − cos ramps are at one half
+    // mid-way through each ramp, whatever its length.
+    let w = GustWindow::<f64>::new(1.0, 2.0, 3.0, 4.0).expect("valid");
+    assert_eq!(w.factor(0.5), 0.0);
+    assert!((w.factor(2.0) - 0.5).abs() < 1e-12);
+    assert_eq!(w.factor(4.5), 1.0);
+    assert!((w.factor(8.0) - 0.5).abs() < 1e-12);
+    // A quarter into the ramp down: ½(1 + cos(π/4)).
+    let quarter = 0.5 * (1.0 + core::f64::consts::FRAC_PI_4.cos());
+    assert!((w.factor(7.0) - quarter).abs() < 1e-12);
+    assert_eq!(w.factor(10.5), 0.0);
+}
+
+#[test]
+fn a_coefficient_that_is_subnormal_in_the_float_type_is_refused() {
+    // 5e-39 is a normal f64 but a subnormal f32 (smallest normal 1.18e-38): refused in f32
+    // only; the smallest normal f32 itself is accepted; zero stays allowed.
+    for (value, f32_ok) in [
+        (5e-39, false),
+        (f64::from(f32::MIN_POSITIVE), true),
+        (0.0, true),
+    ] {
+        let mut params = QuadParams::paper_drone();
+        params.rotor_drag = value;
+        let f32_model = Quadrotor::<f32>::new(params);
+        assert_eq!(f32_model.is_ok(), f32_ok, "rotor_drag {value:e}");
+        if !f32_ok {
+            assert_eq!(f32_model.err(), Some(Error::OutOfRange("rotor_drag")));
+        }
+        assert!(
+            Quadrotor::<f64>::new(params).is_ok(),
+            "rotor_drag {value:e}"
+        );
+    }
+}
