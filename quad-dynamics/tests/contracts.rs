@@ -2,7 +2,10 @@
 //! ramp times, and the refusal of parameters the float type can only hold as a subnormal.
 
 use nalgebra::Vector3;
-use quad_dynamics::{Error, GustWindow, QuadParams, Quadrotor, RigidBodyState, StepReport};
+use quad_dynamics::{
+    Error, GustWindow, QuadParams, Quadrotor, RigidBodyState, SplitMix64, StepReport, TimeGated,
+    Turbulence, WindField,
+};
 
 #[test]
 fn a_state_is_finite_only_when_every_component_is() {
@@ -95,5 +98,42 @@ fn a_coefficient_that_is_subnormal_in_the_float_type_is_refused() {
             Quadrotor::<f64>::new(params).is_ok(),
             "rotor_drag {value:e}"
         );
+    }
+}
+
+#[test]
+fn a_gated_field_is_scaled_by_the_window_factor() {
+    // Half-way up a 2 s ramp the factor is ½: a 4 m/s constant wind blows at 2 m/s.
+    let gated = TimeGated {
+        inner: Vector3::new(4.0, 0.0, -2.0),
+        window: GustWindow::<f64>::new(1.0, 2.0, 3.0, 4.0).expect("valid"),
+    };
+    let v = gated.velocity(&Vector3::zeros(), 2.0);
+    assert!((v - Vector3::new(2.0, 0.0, -1.0)).norm() < 1e-12, "{v}");
+    assert_eq!(gated.velocity(&Vector3::zeros(), 0.0), Vector3::zeros());
+}
+
+#[test]
+fn turbulence_is_the_documented_first_order_recursion_on_its_normal_stream() {
+    // u_{k+1} = a·u_k + √(1 − a²)·σ⊙n_k, a = e^{−Δt/τ}, n_k three normals per step from
+    // SplitMix64(seed), from u_0 = 0; the wind is mean + u.
+    let (sigma, tau, dt, seed) = (Vector3::new(0.5, 1.0, 2.0), 0.8, 0.01, 7);
+    let mean = Vector3::new(3.0, 0.0, 0.0);
+    let mut turbulence = Turbulence::<f64>::new(mean, sigma, tau, dt, seed).expect("valid");
+    let mut normals = SplitMix64::new(seed);
+    let a = (-dt / tau).exp();
+    let gain = (1.0 - a * a).sqrt();
+    let mut expected = Vector3::zeros();
+    for _ in 0..3 {
+        let n = Vector3::new(
+            normals.normal::<f64>(),
+            normals.normal::<f64>(),
+            normals.normal::<f64>(),
+        );
+        expected = expected * a + sigma.component_mul(&n) * gain;
+        turbulence.advance();
+        assert!((turbulence.deviation() - expected).norm() < 1e-12);
+        let wind = turbulence.velocity(&Vector3::zeros(), 0.0);
+        assert!((wind - (mean + expected)).norm() < 1e-12);
     }
 }
