@@ -61,6 +61,13 @@ fn a_stiffness_whose_forces_overflow_f32_is_refused_in_f32_only() {
         Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
         Some(Error::OutOfRange("joint_stiffness"))
     );
+    // The margin counts the whole range, four times MAX_KINEMATIC: 1e29 × 4e6 = 4e35 is
+    // beyond 3.4e35 (refused) although 1e29 × 1e6 would not be; 5e28 × 4e6 = 2e35 is inside.
+    params.joint_stiffness = 1e29;
+    assert_eq!(
+        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("joint_stiffness"))
+    );
     params.joint_stiffness = 5e28;
     assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
 }
