@@ -1,18 +1,26 @@
 //! The parameters as the mechanism uses them: the hinge axis normalised, and the refusal of
 //! coefficients the float type cannot carry.
 
-#[macro_use]
-mod common;
+use nalgebra::{UnitQuaternion, Vector3};
+use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
 
-use common::below;
-use perch_model::{Error, Mechanism, MechanismParams, PinchCapstan};
+/// Level, at rest, a metre below a 50 mm bar: out of reach.
+fn far_below_the_bar() -> RelativeKinematics<f64> {
+    RelativeKinematics {
+        perch: Perch::horizontal_y(0.05).expect("a bar"),
+        position: Vector3::new(0.0, 0.0, -1.025),
+        velocity: Vector3::zeros(),
+        attitude: UnitQuaternion::identity(),
+        angular_velocity: Vector3::zeros(),
+    }
+}
 
 /// The largest release torque seen while the strips snap shut on nothing, stepping at 0.1 ms.
-fn peak_release_torque(params: &MechanismParams) -> nalgebra::Vector3<f64> {
+fn peak_release_torque(params: &MechanismParams) -> Vector3<f64> {
     let mut m = Mechanism::<f64>::new(params, PinchCapstan::paper()).expect("valid");
-    let far = below::<f64>(0.05, 1.0);
+    let far = far_below_the_bar();
     m.trigger().expect("armed");
-    let mut peak = nalgebra::Vector3::zeros();
+    let mut peak = Vector3::zeros();
     for _ in 0..2000 {
         let w = m.step(1e-4, &far).expect("steps");
         if w.torque.norm() > peak.norm() {
@@ -32,7 +40,7 @@ fn the_hinge_axis_is_normalised_before_use() {
     params.strip_asymmetry = 0.2;
     let peak = peak_release_torque(&params);
     let expected_magnitude = 0.2 * params.strip_torque;
-    let unit = nalgebra::Vector3::new(1.0, 3.0, 0.5) / 10.25_f64.sqrt();
+    let unit = Vector3::new(1.0, 3.0, 0.5) / 10.25_f64.sqrt();
     // The 4u(1−u) pulse peaks at 1 mid-way; 0.1 ms steps sample it within 1e-4 of the peak.
     assert!(
         (peak.norm() - expected_magnitude).abs() < 1e-4 * expected_magnitude,
