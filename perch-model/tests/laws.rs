@@ -269,4 +269,17 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     kin.attitude = UnitQuaternion::new_unchecked(-q.into_inner());
     let minus = joint_wrench(&kin, &grip, &GAINS, 1.0);
     assert!((plus.torque - minus.torque).norm() < 1e-12);
+    // Exactly a half turn about the bar (w = 0) is taken the way a turn just short of it
+    // (w → 0⁺) goes, so the torque is continuous from that side: θ = 2, torsion −k_t·2.
+    kin.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0));
+    let half_turn = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!(
+        (half_turn.torque - Vector3::new(0.0, -4.0, 0.0)).norm() < 1e-12,
+        "{}",
+        half_turn.torque
+    );
+    kin.attitude =
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::PI - 1e-6);
+    let just_short = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    assert!((just_short.torque - half_turn.torque).norm() < 1e-5);
 }
