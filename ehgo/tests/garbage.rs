@@ -12,10 +12,20 @@
 //!
 //! `cargo test --release -p ehgo --test garbage` runs ≥ 10⁵ hostile inputs per entry point
 //! and observer and scalar; `-- --ignored` runs the 10⁶ campaign (it prints the counts).
+//! `GARBAGE_INPUTS=n` sets the default campaign's size: the mutation runs
+//! (`.ci/mutants-in-diff`) use 10⁴, which keeps a mutant's test run to seconds.
 
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 mod common;
+
+/// Hostile inputs per entry point in the default campaign: 10⁵, or `GARBAGE_INPUTS`.
+fn campaign_size() -> usize {
+    std::env::var("GARBAGE_INPUTS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100_000)
+}
 
 use common::*;
 use ehgo::{
@@ -500,7 +510,7 @@ macro_rules! for_scalars {
             /// ≥ 10⁵ hostile inputs per entry point, per observer.
             #[test]
             fn garbage_campaign() {
-                subjects_campaign::<T>(100_000, 0x16);
+                subjects_campaign::<T>(campaign_size(), 0x16);
             }
 
             /// ≥ 10⁶ hostile inputs per entry point, per observer (`-- --ignored`).

@@ -41,6 +41,26 @@ pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
     (max, eps)
 }
 
+/// A stiffness or damping coefficient the laws can use: finite, not negative, and small enough
+/// that its force over the largest deflection or velocity of the stated kinematic ranges
+/// (`4·MAX_KINEMATIC`: twice a position, plus the perch) stays below `T::MAX/1000`.
+pub(crate) fn coefficient_in_range<T: RealField + Copy>(
+    name: &'static str,
+    v: T,
+) -> Result<(), Error> {
+    if !v.is_finite() {
+        return Err(Error::NonFinite(name));
+    }
+    if v < T::zero() {
+        return Err(Error::Negative(name));
+    }
+    let (t_max, _) = float_limits::<T>();
+    if v * conv(4.0 * crate::MAX_KINEMATIC) > conv(t_max / 1e3) {
+        return Err(Error::OutOfRange(name));
+    }
+    Ok(())
+}
+
 pub(crate) fn conv<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert::<f64, T>(x)
 }
@@ -87,8 +107,6 @@ impl<T: RealField + Copy> Coeffs<T> {
         let k = self;
         let (t_max, eps) = float_limits::<T>();
         let margin: T = conv(t_max / 1e3);
-        // Largest deflection and velocity inside the ranges: 2·MAX_KINEMATIC + MAX_DIAMETER.
-        let reach: T = conv(4.0 * crate::MAX_KINEMATIC);
         let named = [
             ("contact_stiffness", k.contact_stiffness),
             ("restitution", k.contact_damping),
@@ -100,9 +118,9 @@ impl<T: RealField + Copy> Coeffs<T> {
             ("joint_clamp_damping", k.joint.clamp_damping),
         ];
         for (name, v) in named {
-            if !(v.is_finite() && v * reach <= margin) {
-                return Err(Error::OutOfRange(name));
-            }
+            // The parameters are finite and positive in f64 (validated before): a coefficient
+            // that is infinite here is one `T` cannot hold, which is a range error.
+            coefficient_in_range(name, v).map_err(|_| Error::OutOfRange(name))?;
         }
         let positive = [
             ("closure_natural_frequency", k.wn),

@@ -13,24 +13,39 @@
 //! let bar = Perch::<f64>::horizontal_y(0.050)?;
 //! let position = Vector3::new(0.0, 0.0, -0.024);
 //! let velocity = Vector3::new(0.0, 0.0, 0.5);
-//! let force = laws::contact_force(&bar, &position, &velocity, 2.0e4, 100.0);
+//! let force = laws::contact_force(&bar, &position, &velocity, 2.0e4, 100.0)?;
 //! assert!((force - Vector3::new(0.0, 0.0, -(2.0e4 * 0.001 + 100.0 * 0.5))).norm() < 1e-9);
 //! # Ok::<(), perch_model::Error>(())
 //! ```
 //!
 //! Frames and signs are those of [`RelativeKinematics`]: world frame, positions and velocities
 //! of the mount point relative to a fixed point on the perch axis; forces act on the airframe.
+//!
+//! # Input ranges
+//! Every function checks its inputs and refuses, naming the input, what is NaN or infinite
+//! ([`Error::NonFinite`]) or outside the range within which its arithmetic stays finite with
+//! margin in `T` ([`Error::OutOfRange`], [`Error::Negative`]); an `Ok` value is always finite.
+//! The ranges are those the [`Mechanism`](crate::Mechanism) itself works in:
+//!
+//! - positions, velocities and angular velocities: each component within ±[`MAX_KINEMATIC`];
+//!   attitudes and unit vectors: squared norm within [`ATTITUDE_NORM_TOLERANCE`] of 1;
+//! - stiffness and damping coefficients `c`: `0 ≤ c` and `c · 4·MAX_KINEMATIC ≤ T::MAX / 1000`
+//!   (so `c ≤ 8.5e28` in `f32`), the check the mechanism's constructor makes;
+//! - the closure step: `ω_n ∈ (0, MAX_CLOSURE_FREQUENCY]`, `h > 0` with `ω_n·h ≤ 1` (the
+//!   mechanism sub-steps at `ω_n·h = 0.05`), `ζ ∈ [0, 10]`, `|s| ≤ MAX_KINEMATIC` and
+//!   `|ṡ| ≤ MAX_KINEMATIC·ω_n`;
+//! - fractions (`u` of the release pulse, the joint's `build_up`): finite, clamped to `[0, 1]`
+//!   (outside its window the pulse is zero; a build-up is never negative nor above one).
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
-use crate::geometry::{Perch, RelativeKinematics, Wrench};
+use crate::coefficients::coefficient_in_range;
+use crate::error::Error;
+use crate::geometry::{MAX_KINEMATIC, Perch, RelativeKinematics, Wrench, bounded, unit_length};
+use crate::params::MAX_CLOSURE_FREQUENCY;
 
 fn conv<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert::<f64, T>(x)
-}
-
-fn min<T: RealField + Copy>(a: T, b: T) -> T {
-    if a < b { a } else { b }
 }
 
 /// Component of `p` perpendicular to the unit `axis`.
@@ -38,20 +53,28 @@ pub(crate) fn radial<T: RealField + Copy>(p: &Vector3<T>, axis: &Unit<Vector3<T>
     p - axis.as_ref() * axis.dot(p)
 }
 
+fn finite<T: RealField + Copy>(name: &'static str, x: T) -> Result<T, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::NonFinite(name))
+    }
+}
+
 /// The outward surface normal at the point of the perch nearest to `position`; on the axis
 /// itself (no direction), the direction perpendicular to the axis pointing as far down (−z) as
 /// possible, so that a drone centred on the bar is pushed down, not sideways.
+///
+/// # Errors
+/// [`Error::NonFinite`] or [`Error::OutOfRange`] naming `axis` (not of unit length) or
+/// `position` (a component beyond [`MAX_KINEMATIC`]).
 pub fn surface_normal<T: RealField + Copy>(
     axis: &Unit<Vector3<T>>,
     position: &Vector3<T>,
-) -> Unit<Vector3<T>> {
-    let tiny = conv::<T>(1e-9);
-    Unit::try_new(radial(position, axis), tiny).unwrap_or_else(|| {
-        let tiny = conv::<T>(1e-3);
-        Unit::try_new(radial(&-Vector3::z(), axis), tiny)
-            .or_else(|| Unit::try_new(radial(&Vector3::x(), axis), tiny))
-            .unwrap_or_else(Vector3::x_axis)
-    })
+) -> Result<Unit<Vector3<T>>, Error> {
+    unit_length("axis", axis.iter())?;
+    bounded("position", position)?;
+    Ok(raw::surface_normal(axis, position))
 }
 
 /// One RK4 step of length `h` of the strips' closure fraction,
@@ -59,86 +82,110 @@ pub fn surface_normal<T: RealField + Copy>(
 ///
 /// Closed form for checking: from rest at `s = 0`, critically damped (`ζ = 1`),
 /// `s(t) = 1 − (1 + ω_n t)e^{−ω_n t}`; RK4's error per step is O((ω_n h)⁵).
+///
+/// # Errors
+/// Naming the input: [`Error::NonFinite`] for NaN or ±∞; [`Error::OutOfRange`] for
+/// `natural_frequency` outside `(0, MAX_CLOSURE_FREQUENCY]`, `h` with `ω_n·h > 1` (beyond
+/// which RK4 no longer follows the dynamics), `damping` above 10, `s` beyond
+/// ±[`MAX_KINEMATIC`] or `rate` beyond ±`MAX_KINEMATIC·ω_n`; [`Error::NonPositive`] for
+/// `h ≤ 0`; [`Error::Negative`] for `damping < 0`.
 pub fn closure_step<T: RealField + Copy>(
     s: T,
     rate: T,
     h: T,
     natural_frequency: T,
     damping: T,
-) -> (T, T) {
-    let two: T = conv(2.0);
-    let half: T = conv(0.5);
-    let six: T = conv(6.0);
-    let w2 = natural_frequency * natural_frequency;
-    let c = two * damping * natural_frequency;
-    let acc = |s: T, v: T| w2 * (T::one() - s) - c * v;
-    let (k1s, k1v) = (rate, acc(s, rate));
-    let (k2s, k2v) = (
-        rate + half * h * k1v,
-        acc(s + half * h * k1s, rate + half * h * k1v),
-    );
-    let (k3s, k3v) = (
-        rate + half * h * k2v,
-        acc(s + half * h * k2s, rate + half * h * k2v),
-    );
-    let (k4s, k4v) = (rate + h * k3v, acc(s + h * k3s, rate + h * k3v));
-    (
-        s + h / six * (k1s + two * k2s + two * k3s + k4s),
-        rate + h / six * (k1v + two * k2v + two * k3v + k4v),
-    )
+) -> Result<(T, T), Error> {
+    let wn = finite("natural_frequency", natural_frequency)?;
+    if !(wn > T::zero() && wn <= conv(MAX_CLOSURE_FREQUENCY)) {
+        return Err(Error::OutOfRange("natural_frequency"));
+    }
+    if finite("h", h)? <= T::zero() {
+        return Err(Error::NonPositive("h"));
+    }
+    if wn * h > T::one() {
+        return Err(Error::OutOfRange("h"));
+    }
+    if finite("damping", damping)? < T::zero() {
+        return Err(Error::Negative("damping"));
+    }
+    if damping > conv(10.0) {
+        return Err(Error::OutOfRange("damping"));
+    }
+    let limit: T = conv(MAX_KINEMATIC);
+    if finite("s", s)?.abs() > limit {
+        return Err(Error::OutOfRange("s"));
+    }
+    if finite("rate", rate)?.abs() > limit * wn {
+        return Err(Error::OutOfRange("rate"));
+    }
+    Ok(raw::closure_step(s, rate, h, wn, damping))
 }
 
 /// Whether strips closing now would wrap the perch: the gap from the mount point to the perch
 /// surface is at most `reach`, the perch lies on the strips' side (body +z), and the hinge axis
 /// (`hinge`, body frame) is aligned with the perch axis within the misalignment whose cosine is
 /// `cos_misalignment`.
+///
+/// # Errors
+/// What [`RelativeKinematics::validate`] refuses; [`Error::NonFinite`] or
+/// [`Error::OutOfRange`] for a `hinge` not of unit length, a `reach` beyond ±`MAX_KINEMATIC`
+/// or a `cos_misalignment` outside `[−1, 1]`; [`Error::Negative`] for a negative `reach`.
 pub fn wraps<T: RealField + Copy>(
     kin: &RelativeKinematics<T>,
     hinge: &Unit<Vector3<T>>,
     reach: T,
     cos_misalignment: T,
-) -> bool {
-    let axis = kin.perch.axis();
-    let r = radial(&kin.position, &axis);
-    let half: T = conv(0.5);
-    let gap = r.norm() - half * kin.perch.diameter();
-    let up = kin.attitude * Vector3::z();
-    let hinge = kin.attitude * *hinge;
-    gap <= reach && r.dot(&up) < T::zero() && hinge.dot(&axis).abs() >= cos_misalignment
+) -> Result<bool, Error> {
+    kin.validate()?;
+    unit_length("hinge", hinge.iter())?;
+    if finite("reach", reach)? < T::zero() {
+        return Err(Error::Negative("reach"));
+    }
+    if reach > conv(MAX_KINEMATIC) {
+        return Err(Error::OutOfRange("reach"));
+    }
+    if !(finite("cos_misalignment", cos_misalignment)?.abs() <= T::one()) {
+        return Err(Error::OutOfRange("cos_misalignment"));
+    }
+    Ok(raw::wraps(kin, hinge, reach, cos_misalignment))
 }
 
 /// The Kelvin–Voigt contact force of the perch surface on the mount point (world frame):
 /// `n·max(0, k·depth + c·rate)` while the point is inside the surface (`depth > 0`), with `n`
 /// the outward normal ([`surface_normal`]) and `rate = −v·n` the speed of penetration. It never
 /// pulls: a point leaving faster than `k·depth/c` feels nothing.
+///
+/// # Errors
+/// Naming the input: `position` or `velocity` non-finite or beyond ±[`MAX_KINEMATIC`];
+/// `stiffness` or `damping` non-finite, negative or too large for `T` (see the
+/// [module docs](self#input-ranges)).
 pub fn contact_force<T: RealField + Copy>(
     perch: &Perch<T>,
     position: &Vector3<T>,
     velocity: &Vector3<T>,
     stiffness: T,
     damping: T,
-) -> Vector3<T> {
-    let axis = perch.axis();
-    let half: T = conv(0.5);
-    let depth = half * perch.diameter() - radial(position, &axis).norm();
-    if depth <= T::zero() {
-        return Vector3::zeros();
-    }
-    let n = surface_normal(&axis, position);
-    let rate = -velocity.dot(&n);
-    let f = stiffness * depth + damping * rate;
-    if f > T::zero() {
-        n.as_ref() * f
-    } else {
-        Vector3::zeros()
-    }
+) -> Result<Vector3<T>, Error> {
+    bounded("position", position)?;
+    bounded("velocity", velocity)?;
+    coefficient_in_range("stiffness", stiffness)?;
+    coefficient_in_range("damping", damping)?;
+    Ok(raw::contact_force(
+        perch, position, velocity, stiffness, damping,
+    ))
 }
 
 /// The shape of the strips' release reaction over its duration: `4u(1 − u)` at the fraction
-/// `u ∈ [0, 1]` of the reaction time (zero at both ends, one at the middle).
-pub fn release_pulse<T: RealField + Copy>(u: T) -> T {
-    let four: T = conv(4.0);
-    four * u * (T::one() - u)
+/// `u ∈ [0, 1]` of the reaction time (zero at both ends, one at the middle), and zero outside
+/// that window.
+///
+/// # Errors
+/// [`Error::NonFinite`]`("u")` for NaN or ±∞.
+pub fn release_pulse<T: RealField + Copy>(u: T) -> Result<T, Error> {
+    // Clamped into the window: the parabola is zero at both ends, so this is zero outside.
+    let u = finite("u", u)?.max(T::zero()).min(T::one());
+    Ok(raw::release_pulse(u))
 }
 
 /// Where a grip holds: captured at contact and fixed while it holds.
@@ -152,6 +199,21 @@ pub struct GripPoint<T: RealField + Copy> {
     pub axis: Unit<Vector3<T>>,
     /// The airframe's attitude at contact.
     pub attitude: UnitQuaternion<T>,
+}
+
+impl<T: RealField + Copy> GripPoint<T> {
+    /// Refuses, naming the field, an `anchor` with a component non-finite or beyond
+    /// ±[`MAX_KINEMATIC`], and a `normal`, `axis` or `attitude` not of unit length (squared norm
+    /// within [`ATTITUDE_NORM_TOLERANCE`] of 1).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        bounded("anchor", &self.anchor)?;
+        unit_length("normal", self.normal.iter())?;
+        unit_length("axis", self.axis.iter())?;
+        unit_length("attitude", self.attitude.coords.iter())
+    }
 }
 
 /// The joint's spring and damper coefficients.
@@ -171,6 +233,23 @@ pub struct JointGains<T: RealField + Copy> {
     pub clamp_damping: T,
 }
 
+impl<T: RealField + Copy> JointGains<T> {
+    /// Refuses, naming the field, a gain that is non-finite, negative or too large for `T`
+    /// (see the [module docs](self#input-ranges)).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`], [`Error::Negative`] or [`Error::OutOfRange`] naming the field
+    /// (`joint_stiffness`, …, as in [`MechanismParams`](crate::MechanismParams)).
+    pub fn validate(&self) -> Result<(), Error> {
+        coefficient_in_range("joint_stiffness", self.stiffness)?;
+        coefficient_in_range("joint_damping", self.damping)?;
+        coefficient_in_range("joint_torsion_stiffness", self.torsion_stiffness)?;
+        coefficient_in_range("joint_torsion_damping", self.torsion_damping)?;
+        coefficient_in_range("joint_clamp_stiffness", self.clamp_stiffness)?;
+        coefficient_in_range("joint_clamp_damping", self.clamp_damping)
+    }
+}
+
 /// The wrench of a held grip on the airframe (world frame; force at the mount point, torque a
 /// couple), scaled by `build_up ∈ [0, 1]` (the pinch build-up after contact):
 ///
@@ -179,33 +258,151 @@ pub struct JointGains<T: RealField + Copy> {
 /// - torque: a torsion spring–damper about the perch axis and a clamp spring–damper about the
 ///   two axes normal to it, on the rotation since contact `θ = 2·sign(w)·q_rel.v` (exact to
 ///   first order) with `q_rel = q·q_contact⁻¹`, and on the world-frame angular velocity.
+///
+/// # Errors
+/// What [`RelativeKinematics::validate`], [`GripPoint::validate`] and
+/// [`JointGains::validate`] refuse, and [`Error::NonFinite`] or [`Error::OutOfRange`] for a
+/// `build_up` outside `[0, 1]`.
 pub fn joint_wrench<T: RealField + Copy>(
     kin: &RelativeKinematics<T>,
     grip: &GripPoint<T>,
     gains: &JointGains<T>,
     build_up: T,
-) -> Wrench<T> {
-    let delta = kin.position - grip.anchor;
-    let f = -(delta * gains.stiffness) - kin.velocity * gains.damping;
-    let along_normal = f.dot(&grip.normal);
-    let f = f - grip.normal.as_ref() * (along_normal - min(along_normal, T::zero()));
-    let rel = kin.attitude * grip.attitude.inverse();
-    let sign = if rel.w < T::zero() {
-        -T::one()
-    } else {
-        T::one()
-    };
-    let two: T = conv(2.0);
-    let rotation = rel.imag() * (two * sign);
-    let omega = kin.attitude * kin.angular_velocity;
-    let theta = rotation.dot(&grip.axis);
-    let rate = omega.dot(&grip.axis);
-    let rotation_normal = rotation - grip.axis.as_ref() * theta;
-    let rate_normal = omega - grip.axis.as_ref() * rate;
-    let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * rate);
-    let clamp = -(rotation_normal * gains.clamp_stiffness + rate_normal * gains.clamp_damping);
-    Wrench {
-        force: f * build_up,
-        torque: (grip.axis.as_ref() * torsion + clamp) * build_up,
+) -> Result<Wrench<T>, Error> {
+    kin.validate()?;
+    grip.validate()?;
+    gains.validate()?;
+    if !(finite("build_up", build_up)? >= T::zero() && build_up <= T::one()) {
+        return Err(Error::OutOfRange("build_up"));
+    }
+    Ok(raw::joint_wrench(kin, grip, gains, build_up))
+}
+
+/// The laws without their input checks, for the [`Mechanism`](crate::Mechanism), which checks
+/// its coefficients once at construction and the kinematics at every call.
+pub(crate) mod raw {
+    use nalgebra::{RealField, Unit, Vector3};
+
+    use super::{GripPoint, JointGains, conv, radial};
+    use crate::geometry::{Perch, RelativeKinematics, Wrench};
+
+    fn min<T: RealField + Copy>(a: T, b: T) -> T {
+        if a < b { a } else { b }
+    }
+
+    pub(crate) fn surface_normal<T: RealField + Copy>(
+        axis: &Unit<Vector3<T>>,
+        position: &Vector3<T>,
+    ) -> Unit<Vector3<T>> {
+        let tiny = conv::<T>(1e-9);
+        Unit::try_new(radial(position, axis), tiny).unwrap_or_else(|| {
+            let tiny = conv::<T>(1e-3);
+            Unit::try_new(radial(&-Vector3::z(), axis), tiny)
+                .or_else(|| Unit::try_new(radial(&Vector3::x(), axis), tiny))
+                .unwrap_or_else(Vector3::x_axis)
+        })
+    }
+
+    pub(crate) fn closure_step<T: RealField + Copy>(
+        s: T,
+        rate: T,
+        h: T,
+        natural_frequency: T,
+        damping: T,
+    ) -> (T, T) {
+        let two: T = conv(2.0);
+        let half: T = conv(0.5);
+        let six: T = conv(6.0);
+        let w2 = natural_frequency * natural_frequency;
+        let c = two * damping * natural_frequency;
+        let acc = |s: T, v: T| w2 * (T::one() - s) - c * v;
+        let (k1s, k1v) = (rate, acc(s, rate));
+        let (k2s, k2v) = (
+            rate + half * h * k1v,
+            acc(s + half * h * k1s, rate + half * h * k1v),
+        );
+        let (k3s, k3v) = (
+            rate + half * h * k2v,
+            acc(s + half * h * k2s, rate + half * h * k2v),
+        );
+        let (k4s, k4v) = (rate + h * k3v, acc(s + h * k3s, rate + h * k3v));
+        (
+            s + h / six * (k1s + two * k2s + two * k3s + k4s),
+            rate + h / six * (k1v + two * k2v + two * k3v + k4v),
+        )
+    }
+
+    pub(crate) fn wraps<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        hinge: &Unit<Vector3<T>>,
+        reach: T,
+        cos_misalignment: T,
+    ) -> bool {
+        let axis = kin.perch.axis();
+        let r = radial(&kin.position, &axis);
+        let half: T = conv(0.5);
+        let gap = r.norm() - half * kin.perch.diameter();
+        let up = kin.attitude * Vector3::z();
+        let hinge = kin.attitude * *hinge;
+        gap <= reach && r.dot(&up) < T::zero() && hinge.dot(&axis).abs() >= cos_misalignment
+    }
+
+    pub(crate) fn contact_force<T: RealField + Copy>(
+        perch: &Perch<T>,
+        position: &Vector3<T>,
+        velocity: &Vector3<T>,
+        stiffness: T,
+        damping: T,
+    ) -> Vector3<T> {
+        let axis = perch.axis();
+        let half: T = conv(0.5);
+        let depth = half * perch.diameter() - radial(position, &axis).norm();
+        if depth <= T::zero() {
+            return Vector3::zeros();
+        }
+        let n = surface_normal(&axis, position);
+        let rate = -velocity.dot(&n);
+        let f = stiffness * depth + damping * rate;
+        if f > T::zero() {
+            n.as_ref() * f
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    pub(crate) fn release_pulse<T: RealField + Copy>(u: T) -> T {
+        let four: T = conv(4.0);
+        four * u * (T::one() - u)
+    }
+
+    pub(crate) fn joint_wrench<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+        gains: &JointGains<T>,
+        build_up: T,
+    ) -> Wrench<T> {
+        let delta = kin.position - grip.anchor;
+        let f = -(delta * gains.stiffness) - kin.velocity * gains.damping;
+        let along_normal = f.dot(&grip.normal);
+        let f = f - grip.normal.as_ref() * (along_normal - min(along_normal, T::zero()));
+        let rel = kin.attitude * grip.attitude.inverse();
+        let sign = if rel.w < T::zero() {
+            -T::one()
+        } else {
+            T::one()
+        };
+        let two: T = conv(2.0);
+        let rotation = rel.imag() * (two * sign);
+        let omega = kin.attitude * kin.angular_velocity;
+        let theta = rotation.dot(&grip.axis);
+        let rate = omega.dot(&grip.axis);
+        let rotation_normal = rotation - grip.axis.as_ref() * theta;
+        let rate_normal = omega - grip.axis.as_ref() * rate;
+        let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * rate);
+        let clamp = -(rotation_normal * gains.clamp_stiffness + rate_normal * gains.clamp_damping);
+        Wrench {
+            force: f * build_up,
+            torque: (grip.axis.as_ref() * torsion + clamp) * build_up,
+        }
     }
 }

@@ -290,11 +290,11 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     fn advance_closing(&mut self, h: T, kin: &RelativeKinematics<T>) -> T {
         let hs = min(h, self.k.closure_substep);
         let (s0, v0) = (self.s, self.s_dot);
-        let (s1, v1) = laws::closure_step(s0, v0, hs, self.k.wn, self.k.zeta);
+        let (s1, v1) = laws::raw::closure_step(s0, v0, hs, self.k.wn, self.k.zeta);
         let target = self.k.coil_diameter / kin.perch.diameter();
         if !self.missed && target < T::one() && s0 < target && s1 >= target {
             let alpha = (target - s0) / (s1 - s0);
-            if laws::wraps(kin, &self.k.hinge, self.k.reach, self.k.cos_misalignment) {
+            if laws::raw::wraps(kin, &self.k.hinge, self.k.reach, self.k.cos_misalignment) {
                 let t_hit = alpha * hs;
                 self.phase_time += t_hit;
                 self.s = target;
@@ -321,7 +321,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let axis = kin.perch.axis();
         let d = kin.perch.diameter();
         let r = radial(&kin.position, &axis);
-        let normal = laws::surface_normal(&axis, &kin.position);
+        let normal = laws::raw::surface_normal(&axis, &kin.position);
         let half: T = conv(0.5);
         let radius = max(r.norm(), half * d);
         let anchor = axis.as_ref() * axis.dot(&kin.position) + normal.as_ref() * radius;
@@ -387,7 +387,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
 
     fn wrench_unchecked(&self, kin: &RelativeKinematics<T>) -> Wrench<T> {
         let mut w = Wrench {
-            force: laws::contact_force(
+            force: laws::raw::contact_force(
                 &kin.perch,
                 &kin.position,
                 &kin.velocity,
@@ -397,7 +397,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             torque: Vector3::zeros(),
         };
         if let Some(t) = self.pulse_time {
-            let shape = laws::release_pulse(t / self.k.reaction_time);
+            let shape = laws::raw::release_pulse(t / self.k.reaction_time);
             w.torque += (kin.attitude * self.k.hinge).as_ref() * (self.k.net_strip_torque * shape);
         }
         if let Some(g) = self.grip.filter(|g| g.holding) {
@@ -412,7 +412,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             State::Gripped => min(T::one(), self.phase_time / self.k.pinch_time),
             _ => T::one(),
         };
-        laws::joint_wrench(kin, &g.point, &self.k.joint, build_up)
+        laws::raw::joint_wrench(kin, &g.point, &self.k.joint, build_up)
     }
 
     // ----------------------------------------------------------------------------- helpers, queries

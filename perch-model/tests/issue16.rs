@@ -3,46 +3,10 @@
 //! issue16` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3, convert};
+mod common;
+
+use common::Rng;
 use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn hostile(&mut self, good: f64) -> f64 {
-        let s = if self.next() & 1 == 0 { 1.0 } else { -1.0 };
-        match self.next() % 24 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => f64::NEG_INFINITY,
-            3 => s * f64::MAX,
-            4 => s * 1e300,
-            5 => s * 1e305,
-            6 => s * 1e39,
-            7 => s * 1e6,
-            8 => s * 5e-324 * (1 + self.next() % 1000) as f64,
-            9 => -0.0,
-            10 => s * 10f64.powf(-320.0 + 628.0 * self.unit()),
-            _ => good * (2.0 * self.unit() - 1.0),
-        }
-    }
-    fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T> {
-        Vector3::new(
-            convert(self.hostile(good)),
-            convert(self.hostile(good)),
-            convert(self.hostile(good)),
-        )
-    }
-}
 
 macro_rules! for_f32_f64 {
     ($name:ident, $body:ident) => {

@@ -48,7 +48,7 @@ fn the_closure_step_follows_the_closed_forms() {
         let (mut s, mut rate) = (0.0, 0.0);
         let mut worst: f64 = 0.0;
         for k in 1..=400 {
-            (s, rate) = closure_step(s, rate, h, wn, zeta);
+            (s, rate) = closure_step(s, rate, h, wn, zeta).expect("inside the ranges");
             let t = f64::from(k) * h;
             // From rest at 0 towards 1: critically damped 1 − (1 + ωt)e^{−ωt}; underdamped
             // 1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t).
@@ -65,14 +65,18 @@ fn the_closure_step_follows_the_closed_forms() {
         assert!(worst < 2e-7, "ζ = {zeta}: worst {worst:e}");
     }
     // At rest at the fixed point nothing moves.
-    assert_eq!(closure_step(1.0, 0.0, 1e-3, 120.0, 0.7), (1.0, 0.0));
+    assert_eq!(
+        closure_step(1.0, 0.0, 1e-3, 120.0, 0.7).expect("inside the ranges"),
+        (1.0, 0.0)
+    );
 }
 
 #[test]
 fn the_contact_pushes_out_in_proportion_and_never_pulls() {
     let (k, c) = (2.0e4, 100.0);
     // Outside the surface: nothing.
-    let outside = contact_force(&bar(), &Vector3::new(0.0, 0.0, -0.026), &Vector3::z(), k, c);
+    let outside = contact_force(&bar(), &Vector3::new(0.0, 0.0, -0.026), &Vector3::z(), k, c)
+        .expect("inside the ranges");
     assert_eq!(outside, Vector3::zeros());
     // 1 mm in, at rest: k·depth along the outward normal (−z below the bar).
     let resting = contact_force(
@@ -81,7 +85,8 @@ fn the_contact_pushes_out_in_proportion_and_never_pulls() {
         &Vector3::zeros(),
         k,
         c,
-    );
+    )
+    .expect("inside the ranges");
     assert!(
         (resting - Vector3::new(0.0, 0.0, -20.0)).norm() < 1e-9,
         "{resting}"
@@ -93,7 +98,8 @@ fn the_contact_pushes_out_in_proportion_and_never_pulls() {
         &Vector3::new(0.0, 0.0, 0.3),
         k,
         c,
-    );
+    )
+    .expect("inside the ranges");
     assert!(
         (into - Vector3::new(0.0, 0.0, -50.0)).norm() < 1e-9,
         "{into}"
@@ -104,7 +110,8 @@ fn the_contact_pushes_out_in_proportion_and_never_pulls() {
         &Vector3::new(0.0, 0.0, -0.3),
         k,
         c,
-    );
+    )
+    .expect("inside the ranges");
     assert_eq!(leaving, Vector3::zeros());
     // Sideways contact: the normal is radial (+x on the +x side), sliding along y is ignored.
     let side = contact_force(
@@ -113,7 +120,8 @@ fn the_contact_pushes_out_in_proportion_and_never_pulls() {
         &Vector3::new(0.0, 1.0, 0.0),
         k,
         c,
-    );
+    )
+    .expect("inside the ranges");
     assert!(
         (side - Vector3::new(20.0, 0.0, 0.0)).norm() < 1e-9,
         "{side}"
@@ -123,23 +131,29 @@ fn the_contact_pushes_out_in_proportion_and_never_pulls() {
 #[test]
 fn on_the_axis_the_normal_points_down() {
     let axis = Vector3::y_axis();
-    let n = surface_normal(&axis, &Vector3::new(0.0, 3.0, 0.0));
+    let n = surface_normal(&axis, &Vector3::new(0.0, 3.0, 0.0)).expect("inside the ranges");
     assert!((n.into_inner() + Vector3::z()).norm() < 1e-12);
     // A vertical perch has no downward normal: +x is taken.
-    let n = surface_normal(&Vector3::<f64>::z_axis(), &Vector3::zeros());
+    let n =
+        surface_normal(&Vector3::<f64>::z_axis(), &Vector3::zeros()).expect("inside the ranges");
     assert!((n.into_inner() - Vector3::x()).norm() < 1e-12);
     // Off the axis the normal is the radial direction.
-    let n = surface_normal(&axis, &Vector3::new(0.03, 1.0, 0.04));
+    let n = surface_normal(&axis, &Vector3::new(0.03, 1.0, 0.04)).expect("inside the ranges");
     assert!((n.into_inner() - Vector3::new(0.6, 0.0, 0.8)).norm() < 1e-12);
 }
 
 #[test]
 fn the_release_pulse_is_a_parabola_on_its_window() {
-    assert_eq!(release_pulse(0.0_f64), 0.0);
-    assert_eq!(release_pulse(1.0), 0.0);
-    assert_eq!(release_pulse(0.5), 1.0);
-    assert!((release_pulse(0.25_f64) - 0.75).abs() < 1e-15);
-    assert!((release_pulse(0.1_f64) - release_pulse(0.9)).abs() < 1e-15);
+    assert_eq!(release_pulse(0.0_f64).expect("inside the ranges"), 0.0);
+    assert_eq!(release_pulse(1.0).expect("inside the ranges"), 0.0);
+    assert_eq!(release_pulse(0.5).expect("inside the ranges"), 1.0);
+    assert!((release_pulse(0.25_f64).expect("inside the ranges") - 0.75).abs() < 1e-15);
+    assert!(
+        (release_pulse(0.1_f64).expect("inside the ranges")
+            - release_pulse(0.9).expect("inside the ranges"))
+        .abs()
+            < 1e-15
+    );
 }
 
 #[test]
@@ -147,38 +161,54 @@ fn strips_wrap_only_a_bar_in_reach_above_them_and_aligned() {
     let hinge = Vector3::y_axis();
     let (reach, cos) = (0.03, 20_f64.to_radians().cos());
     // 10 mm below the surface, level: wraps.
-    assert!(wraps(
-        &at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros()),
-        &hinge,
-        reach,
-        cos
-    ));
+    assert!(
+        wraps(
+            &at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros()),
+            &hinge,
+            reach,
+            cos
+        )
+        .expect("inside the ranges")
+    );
     // 40 mm below: out of reach.
-    assert!(!wraps(
-        &at(Vector3::new(0.0, 0.0, -0.065), Vector3::zeros()),
-        &hinge,
-        reach,
-        cos
-    ));
+    assert!(
+        !wraps(
+            &at(Vector3::new(0.0, 0.0, -0.065), Vector3::zeros()),
+            &hinge,
+            reach,
+            cos
+        )
+        .expect("inside the ranges")
+    );
     // Level with the bar's axis, beside it (10 mm from its surface): not on the strips' side.
-    assert!(!wraps(
-        &at(Vector3::new(0.035, 0.0, 0.0), Vector3::zeros()),
-        &hinge,
-        reach,
-        cos
-    ));
+    assert!(
+        !wraps(
+            &at(Vector3::new(0.035, 0.0, 0.0), Vector3::zeros()),
+            &hinge,
+            reach,
+            cos
+        )
+        .expect("inside the ranges")
+    );
     // Above the bar: the bar is on the strips' back side.
-    assert!(!wraps(
-        &at(Vector3::new(0.0, 0.0, 0.035), Vector3::zeros()),
-        &hinge,
-        reach,
-        cos
-    ));
+    assert!(
+        !wraps(
+            &at(Vector3::new(0.0, 0.0, 0.035), Vector3::zeros()),
+            &hinge,
+            reach,
+            cos
+        )
+        .expect("inside the ranges")
+    );
     // Yawed 30° (hinge 30° off the bar's axis, allowed 20°): no wrap; 10°: wraps.
     for (yaw, expected) in [(30_f64, false), (10.0, true)] {
         let mut kin = at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros());
         kin.attitude = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw.to_radians());
-        assert_eq!(wraps(&kin, &hinge, reach, cos), expected, "yaw {yaw}°");
+        assert_eq!(
+            wraps(&kin, &hinge, reach, cos).expect("inside the ranges"),
+            expected,
+            "yaw {yaw}°"
+        );
     }
 }
 
@@ -191,7 +221,8 @@ fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
         &grip,
         &GAINS,
         1.0,
-    );
+    )
+    .expect("inside the ranges");
     assert!(
         (away.force - Vector3::new(0.0, 0.0, 10.0)).norm() < 1e-9,
         "{}",
@@ -205,7 +236,8 @@ fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
         &grip,
         &GAINS,
         1.0,
-    );
+    )
+    .expect("inside the ranges");
     assert!(
         (inside.force - Vector3::new(-5.0, 0.0, 0.0)).norm() < 1e-9,
         "{}",
@@ -217,7 +249,8 @@ fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
         &grip,
         &GAINS,
         1.0,
-    );
+    )
+    .expect("inside the ranges");
     assert!((moving.force - Vector3::new(0.0, 0.0, 4.0)).norm() < 1e-9);
     // The pinch build-up scales the whole wrench.
     let half = joint_wrench(
@@ -225,7 +258,8 @@ fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
         &grip,
         &GAINS,
         0.5,
-    );
+    )
+    .expect("inside the ranges");
     assert!((half.force - away.force * 0.5).norm() < 1e-12);
 }
 
@@ -238,7 +272,7 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     let mut kin = at(anchor, Vector3::zeros());
     kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle);
     let theta = 2.0 * (angle / 2.0).sin();
-    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!(
         (w.torque - Vector3::new(0.0, -2.0 * theta, 0.0)).norm() < 1e-12,
         "{}",
@@ -246,7 +280,7 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     );
     // Yawing (about z, normal to the bar): the clamp, −k_c·θ about z.
     kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle);
-    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!(
         (w.torque - Vector3::new(0.0, 0.0, -30.0 * theta)).norm() < 1e-12,
         "{}",
@@ -255,7 +289,7 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     // Rates, level: −c_t·ω about the axis and −c_c·ω across it (body = world here).
     kin.attitude = UnitQuaternion::identity();
     kin.angular_velocity = Vector3::new(0.5, 2.0, 0.0);
-    let w = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let w = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!(
         (w.torque - Vector3::new(-0.5, -0.2, 0.0)).norm() < 1e-12,
         "{}",
@@ -264,15 +298,15 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     // The short way round: a rotation by 2π − θ is the same as −θ.
     kin.angular_velocity = Vector3::zeros();
     kin.attitude = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle);
-    let plus = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let plus = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     let q = kin.attitude;
     kin.attitude = UnitQuaternion::new_unchecked(-q.into_inner());
-    let minus = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let minus = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!((plus.torque - minus.torque).norm() < 1e-12);
     // Exactly a half turn about the bar (w = 0) is taken the way a turn just short of it
     // (w → 0⁺) goes, so the torque is continuous from that side: θ = 2, torsion −k_t·2.
     kin.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0));
-    let half_turn = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let half_turn = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!(
         (half_turn.torque - Vector3::new(0.0, -4.0, 0.0)).norm() < 1e-12,
         "{}",
@@ -280,6 +314,6 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     );
     kin.attitude =
         UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::PI - 1e-6);
-    let just_short = joint_wrench(&kin, &grip, &GAINS, 1.0);
+    let just_short = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!((just_short.torque - half_turn.torque).norm() < 1e-5);
 }
