@@ -119,3 +119,8 @@ pub use observer::{Estimate, InputGain, Observer};
 pub use range::InputRange;
 pub use stage::{AllFinite, Cascade, HighGainStage, Stage, StageCorrection};
 pub use standard::{StandardEhgo, StandardEhgoParams, discrete_gains};
+
+// The README's examples are compiled and run with the doc-tests, so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

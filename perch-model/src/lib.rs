@@ -111,3 +111,8 @@ fn _instantiate() {
     one::<f32>();
     one::<f64>();
 }
+
+// The README's examples are compiled and run with the doc-tests, so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

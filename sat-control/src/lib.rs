@@ -130,3 +130,8 @@ pub use law::{ESTIMATE_LIMIT_FACTOR, LawParams, NominalGain, SaturatedLaw};
 pub use output_feedback::{APPLIED_LIMIT_FACTOR, OutputFeedbackLoop, SELF_RESET_AFTER};
 pub use pid::{AntiWindup, Pid, PidParams};
 pub use saturation::{BoxLimit, HardClamp, NormBall, Saturation, SmoothSat};
+
+// The README's examples are compiled and run with the doc-tests, so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
