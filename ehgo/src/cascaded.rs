@@ -49,6 +49,28 @@ impl<const N: usize> CascadedEhgoParams<N> {
         }
     }
 
+    /// Gains and `ε` per channel (matched poles, `ν = u`): e.g. a fast attitude channel and a
+    /// slower vertical one in one observer.
+    ///
+    /// ```
+    /// use ehgo::{CascadedEhgo, CascadedEhgoParams};
+    ///
+    /// let params = CascadedEhgoParams::per_channel([4.0, 4.0], [1.0, 2.0], [0.02, 0.05], 1e-3);
+    /// assert_eq!(params.l2, [1.0, 2.0]);
+    /// let observer = CascadedEhgo::<f32, 2>::new(&params)?;
+    /// # let _ = observer;
+    /// # Ok::<(), ehgo::Error>(())
+    /// ```
+    #[must_use]
+    pub fn per_channel(l1: [f64; N], l2: [f64; N], epsilon: [f64; N], sample_period: f64) -> Self {
+        CascadedEhgoParams {
+            l1,
+            l2,
+            epsilon,
+            ..Self::uniform(1.0, 1.0, 1.0, sample_period)
+        }
+    }
+
     /// The same parameters with another input gain.
     #[must_use]
     pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
@@ -139,18 +161,6 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
         self.range
     }
 
-    /// Advances one sample with the known acceleration `ν` given directly, bypassing the
-    /// input gain (for `ν = M0⁻¹u` computed outside, or a model that is not `b0·u`). The
-    /// known acceleration `κ` is not added.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`] or [`Error::InputOutOfRange`] (beyond
-    /// [`InputRange::acceleration`]), the state unchanged; [`Error::Restarted`].
-    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(nu)?;
-        self.stages.propagate(nu)
-    }
-
     /// The known acceleration the observer's model predicts for the applied input `u`:
     /// `b0·u + κ`.
     #[must_use]
@@ -195,6 +205,11 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         self.range.check_input(applied)?;
         let nu = self.known_acceleration_for(applied);
         self.stages.propagate(&nu)
+    }
+
+    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
+        self.range.check_acceleration(nu)?;
+        self.stages.propagate(nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {

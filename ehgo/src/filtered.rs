@@ -195,6 +195,15 @@ impl<const N: usize> FilteredCascadedEhgoParams<N> {
             filter_time_constant: [filter_time_constant; N],
         }
     }
+
+    /// The cascade's parameters with `τ_f` per channel.
+    #[must_use]
+    pub fn per_channel(cascaded: CascadedEhgoParams<N>, filter_time_constant: [f64; N]) -> Self {
+        FilteredCascadedEhgoParams {
+            cascaded,
+            filter_time_constant,
+        }
+    }
 }
 
 /// The cascaded EHGO behind a first-order low-pass filter of the measurement:
@@ -277,17 +286,6 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         &self.stages
     }
 
-    /// Advances one sample with the known acceleration `ν` given directly (before the
-    /// filter), bypassing the input gain and `κ`.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`] or [`Error::InputOutOfRange`] (beyond
-    /// [`InputRange::acceleration`]), the state unchanged; [`Error::Restarted`].
-    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(nu)?;
-        self.advance(nu)
-    }
-
     /// One step with an in-range `ν`: a failure can only come from an unusable state, which
     /// restarts at rest on the last measurement (with the input filter restarted too).
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
@@ -353,6 +351,11 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         self.range.check_input(applied)?;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance(&nu)
+    }
+
+    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
+        self.range.check_acceleration(nu)?;
+        self.advance(nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {

@@ -36,6 +36,26 @@ impl<const N: usize> LowPowerEhgoParams<N> {
         }
     }
 
+    /// The four stage gains and `ε` per channel (`ν = u`).
+    ///
+    /// ```
+    /// use ehgo::{LowPowerEhgo, LowPowerEhgoParams};
+    ///
+    /// let binomial = LowPowerEhgoParams::<1>::binomial(0.02, 1e-3);
+    /// let params = LowPowerEhgoParams::per_channel(binomial.gains, [0.02, 0.04], 1e-3);
+    /// let observer = LowPowerEhgo::<f32, 2>::new(&params)?;
+    /// # let _ = observer;
+    /// # Ok::<(), ehgo::Error>(())
+    /// ```
+    #[must_use]
+    pub fn per_channel(gains: [f64; 4], epsilon: [f64; N], sample_period: f64) -> Self {
+        LowPowerEhgoParams {
+            gains,
+            epsilon,
+            ..Self::binomial(1.0, sample_period)
+        }
+    }
+
     /// The same parameters with another input gain.
     #[must_use]
     pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
@@ -289,16 +309,6 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.advisories
     }
 
-    /// Advances one sample with `ν` given directly, bypassing the input gain and `κ`.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`] or [`Error::InputOutOfRange`] (beyond
-    /// [`InputRange::acceleration`]), the state unchanged; [`Error::Restarted`].
-    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(nu)?;
-        self.advance_or_restart(nu)
-    }
-
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let h = self.sample_period;
         let [l11, l12, l21, l22] = &self.gains;
@@ -368,6 +378,11 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         self.range.check_input(applied)?;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)
+    }
+
+    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
+        self.range.check_acceleration(nu)?;
+        self.advance_or_restart(nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {

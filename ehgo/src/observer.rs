@@ -53,6 +53,29 @@ pub trait Observer {
     /// A non-finite measurement is refused and the state is unchanged.
     fn reset_at_rest(&mut self, measurement: &Self::Measurement) -> Result<(), Self::Error>;
 
+    /// Advances one sample with the known acceleration `ν` given directly, bypassing the
+    /// input gain and `κ` (for `ν = M0⁻¹u` computed outside, or a model that is not `b0·u`).
+    /// What [`propagate`](Observer::propagate) does with `ν = b0·u + κ`.
+    ///
+    /// ```
+    /// use ehgo::{CascadedEhgo, CascadedEhgoParams, Observer};
+    /// use nalgebra::Vector1;
+    ///
+    /// // Generic code can feed ν to any observer.
+    /// fn hover<O: Observer<Input = Vector1<f64>>>(o: &mut O, nu: f64) -> Result<(), O::Error> {
+    ///     o.propagate_acceleration(&Vector1::new(nu))
+    /// }
+    /// let mut o = CascadedEhgo::<f64, 1>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3))?;
+    /// o.reset_at_rest(&Vector1::new(0.0))?;
+    /// hover(&mut o, -9.81)?;
+    /// # Ok::<(), ehgo::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A non-finite or out-of-range `nu` is refused and the state is unchanged; an observer
+    /// whose state became unusable restarts and says so.
+    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error>;
+
     /// Sets the known acceleration `κ` added to the model's input every propagation (gravity
     /// on a vertical channel, `−a_d` for a reference acceleration). A controller that cancels
     /// `κ` in its law should set the same value here, so that the disturbance estimate

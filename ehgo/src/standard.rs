@@ -53,6 +53,27 @@ impl<const N: usize> StandardEhgoParams<N> {
         }
     }
 
+    /// The characteristic polynomial's `α` and `ε` per channel (matched poles, `ν = u`,
+    /// predictor estimate).
+    ///
+    /// ```
+    /// use ehgo::{StandardEhgo, StandardEhgoParams};
+    ///
+    /// // A triple pole at −1/ε on each channel, with its own ε.
+    /// let params = StandardEhgoParams::per_channel([3.0, 3.0, 1.0], [0.02, 0.05], 1e-3);
+    /// let observer = StandardEhgo::<f64, 2>::new(&params)?;
+    /// # let _ = observer;
+    /// # Ok::<(), ehgo::Error>(())
+    /// ```
+    #[must_use]
+    pub fn per_channel(alpha: [f64; 3], epsilon: [f64; N], sample_period: f64) -> Self {
+        StandardEhgoParams {
+            alpha,
+            epsilon,
+            ..Self::binomial(1.0, sample_period)
+        }
+    }
+
     /// The same parameters with another input gain.
     #[must_use]
     pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
@@ -315,16 +336,6 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.reference + self.offset
     }
 
-    /// Advances one sample with `ν` given directly, bypassing the input gain and `κ`.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteInput`] or [`Error::InputOutOfRange`] (beyond
-    /// [`InputRange::acceleration`]), the state unchanged; [`Error::Restarted`].
-    pub fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(nu)?;
-        self.advance_or_restart(nu)
-    }
-
     /// The predictor step; a non-finite `nu` shows in the new offset and rate, which are
     /// checked (with the disturbance) before anything changes.
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
@@ -395,6 +406,11 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         self.range.check_input(applied)?;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)
+    }
+
+    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
+        self.range.check_acceleration(nu)?;
+        self.advance_or_restart(nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {

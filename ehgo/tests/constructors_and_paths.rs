@@ -441,3 +441,38 @@ fn advisory_thresholds() {
         .unwrap();
     assert!(c.advisories().finite_differencing);
 }
+
+/// The per-channel constructors set exactly the per-channel fields, and the rest as the
+/// uniform constructors do.
+#[test]
+fn per_channel_constructors_set_each_channel() {
+    let c = CascadedEhgoParams::per_channel([4.0, 3.0], [1.0, 2.0], [0.02, 0.05], 1e-3);
+    let expected = CascadedEhgoParams {
+        l1: [4.0, 3.0],
+        l2: [1.0, 2.0],
+        epsilon: [0.02, 0.05],
+        ..CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
+    };
+    assert_eq!(c, expected);
+    let s = StandardEhgoParams::per_channel([3.0, 3.0, 1.0], [0.02, 0.05], 2e-3);
+    let expected = StandardEhgoParams {
+        epsilon: [0.02, 0.05],
+        ..StandardEhgoParams::binomial(0.02, 2e-3)
+    };
+    assert_eq!(s, expected);
+    let l = LowPowerEhgoParams::per_channel([2.0, 2.0, 2.0, 0.5], [0.02, 0.04], 1e-3);
+    let expected = LowPowerEhgoParams {
+        epsilon: [0.02, 0.04],
+        ..LowPowerEhgoParams::binomial(0.02, 1e-3)
+    };
+    assert_eq!(l, expected);
+    let f = FilteredCascadedEhgoParams::per_channel(c, [0.004, 0.008]);
+    assert_eq!(f.filter_time_constant, [0.004, 0.008]);
+    assert_eq!(f.cascaded, c);
+    // Equal channels: the same observer as the uniform constructor.
+    let uniform = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3);
+    assert_eq!(
+        CascadedEhgoParams::per_channel([4.0; 2], [1.0; 2], [0.02; 2], 1e-3),
+        uniform
+    );
+}

@@ -226,6 +226,9 @@ fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
         fn propagate(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
             Ok(())
         }
+        fn propagate_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+            Ok(())
+        }
         fn estimate(&self) -> Estimate<f64, 1> {
             // A velocity proportional to the output, so that the command depends on it.
             Estimate {

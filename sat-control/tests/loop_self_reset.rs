@@ -34,6 +34,9 @@ impl Observer for Scripted {
     fn propagate(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
         Ok(())
     }
+    fn propagate_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+        Ok(())
+    }
     fn estimate(&self) -> Estimate<f64, 1> {
         Estimate {
             rate: SVector::repeat(self.rate),
