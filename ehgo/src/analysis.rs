@@ -202,22 +202,18 @@ fn deflate_unit_root(p: &[f64; SLOTS]) -> ([f64; SLOTS], f64) {
     (q, running + p[degree])
 }
 
-/// `a(z⁻¹)·b(z⁻¹)` where `b` has at most three coefficients; the product must fit.
-fn multiply(a: &[f64; SLOTS], b: [f64; 3]) -> Result<[f64; SLOTS], Error> {
+/// `a(z⁻¹)·b(z⁻¹)` where `b` has at most three coefficients and `a` degree at most
+/// `SLOTS − 3`, so that the product fits: [`ChannelModel::tracking`] multiplies a numerator
+/// (degree ≤ `MAX_STATES`) deflated by at least one unit root, so of degree ≤ `MAX_STATES − 1`
+/// `= SLOTS − 4`. The last two coefficients of `a` are zero by that bound and are not read.
+fn multiply(a: &[f64; SLOTS], b: [f64; 3]) -> [f64; SLOTS] {
     let mut out = [0.0; SLOTS];
-    for (i, &ai) in a.iter().enumerate() {
-        if ai == 0.0 {
-            continue;
-        }
+    for i in 0..SLOTS - 2 {
         for (j, &bj) in b.iter().enumerate() {
-            match out.get_mut(i + j) {
-                Some(o) => *o += ai * bj,
-                None if bj != 0.0 => return Err(Error::NonFinite("transfer function degree")),
-                None => {}
-            }
+            out[i + j] += a[i] * bj;
         }
     }
-    Ok(out)
+    out
 }
 
 /// The response of `x̂3` to a unit step of the disturbance `x3` (plant and observer at rest,
@@ -486,13 +482,13 @@ impl ChannelModel {
         }
         tf.numerator = match quantity {
             // x̂2/x2 with x2 = h z⁻¹/(1 − z⁻¹)·a: H_y·(h/2)(1 + z⁻¹)/(1 − z⁻¹).
-            Quantity::Rate => multiply(&deflated, [0.5 * h, 0.5 * h, 0.0])?,
+            Quantity::Rate => multiply(&deflated, [0.5 * h, 0.5 * h, 0.0]),
             Quantity::Disturbance => {
                 let (twice, remainder) = deflate_unit_root(&deflated);
                 if remainder.abs() > 1e-7 * scale {
                     return Err(Error::NonFinite("tracking: no double zero at z = 1"));
                 }
-                multiply(&twice, [0.0, 0.5 * h * h, 0.5 * h * h])?
+                multiply(&twice, [0.0, 0.5 * h * h, 0.5 * h * h])
             }
         };
         Ok(tf)

@@ -678,3 +678,51 @@ proptest! {
         prop_assert!(at_choice <= 1.1 * best, "choice {} (eps {}) vs brute force {}", at_choice, choice.epsilon, best);
     }
 }
+
+/// `response` and `dc_gain` are the transforms of the impulse response (`Σ g_k e^{−jkωh}` and
+/// `Σ g_k`), for every transfer function of every design; the sampling periods are the
+/// design's.
+#[test]
+fn frequency_response_and_dc_gain_transform_the_impulse_response() {
+    for design in designs() {
+        let model = design.model();
+        let h = design.h();
+        assert_eq!(model.sample_period(), h);
+        let mut tfs = Vec::new();
+        for q in [Quantity::Rate, Quantity::Disturbance] {
+            tfs.push(model.from_measurement(q));
+            tfs.push(model.from_known_input(q));
+            tfs.push(model.tracking(q).unwrap());
+        }
+        for tf in tfs {
+            assert_eq!(tf.sample_period(), h);
+            let g = impulse(&tf, 40_000);
+            let scale = g.iter().map(|v| v.abs()).sum::<f64>().max(1e-300);
+            assert!(
+                g[g.len() - 1].abs() < 1e-12 * scale,
+                "{design:?}: impulse not decayed"
+            );
+            let dc: f64 = g.iter().sum();
+            assert!(
+                (tf.dc_gain() - dc).abs() <= 1e-9 * scale,
+                "{design:?}: dc {} against {dc}",
+                tf.dc_gain()
+            );
+            for omega_h in [0.05, 0.7, 2.5] {
+                let omega = omega_h / h;
+                let (mut re, mut im) = (0.0, 0.0);
+                for (k, gk) in g.iter().enumerate() {
+                    let angle = -(k as f64) * omega_h;
+                    re += gk * angle.cos();
+                    im += gk * angle.sin();
+                }
+                let (r, i) = tf.response(omega);
+                assert!(
+                    (r - re).abs() <= 1e-9 * scale && (i - im).abs() <= 1e-9 * scale,
+                    "{design:?} at ωh = {omega_h}: ({r}, {i}) against ({re}, {im})"
+                );
+                assert!((tf.magnitude(omega) - re.hypot(im)).abs() <= 1e-9 * scale);
+            }
+        }
+    }
+}
