@@ -5,8 +5,8 @@
 use ehgo::{CascadedEhgo, Estimate};
 use nalgebra::{RealField, SVector, convert};
 use sat_control::{
-    Command, Controller, LawParams, OutputFeedbackLoop, Pid, PidParams, Reference, SaturatedLaw,
-    Saturation, SmoothSat,
+    ControlOutput, Controller, LawParams, OutputFeedbackLoop, Pid, PidParams, Reference,
+    SaturatedLaw, Saturation, SmoothSat,
 };
 
 use crate::observers::{INPUT_BOUND, MASS, cascaded_params, measurements};
@@ -18,7 +18,7 @@ pub const LAW_GAINS: (f64, f64) = (6.0, 5.0);
 /// Integral gain of the PIDs \[N/(m·s)\].
 pub const PID_KI: f64 = 2.0;
 
-/// The smooth saturation `sat` of the paper (`h_s = 0.5`, [`SmoothSat::reference`]) on `N`
+/// The smooth saturation `sat` of the paper (`h_s = 0.5`, [`SmoothSat::closed_loop_test`]) on `N`
 /// arguments spread over `[-2, 2]`: a third in the linear part, the rest in the knee or flat.
 #[derive(Debug, Clone)]
 pub struct Saturate<T: RealField + Copy, const N: usize> {
@@ -31,7 +31,7 @@ impl<T: RealField + Copy, const N: usize> Saturate<T, N> {
     /// On the argument table of `seed`.
     pub fn new(seed: u64) -> Self {
         Saturate {
-            sat: SmoothSat::reference(),
+            sat: SmoothSat::closed_loop_test(),
             v: table(seed, 0.0, 0.0, 2.0),
             k: 0,
         }
@@ -66,7 +66,7 @@ impl<T: RealField + Copy, const N: usize> LawStep<T, N> {
         let (kp, kd) = LAW_GAINS;
         let law = SaturatedLaw::new(
             &LawParams::uniform(kp, kd, INPUT_BOUND, MASS),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .unwrap_or_else(|_| unreachable!("fixed parameters"));
         let rates = table::<T, N>(seed ^ 0xA1, 0.0, 0.05, 0.2);
@@ -93,9 +93,9 @@ impl<T: RealField + Copy, const N: usize> LawStep<T, N> {
 }
 
 impl<T: RealField + Copy, const N: usize> Workload for LawStep<T, N> {
-    type Output = Command<T, N>;
+    type Output = ControlOutput<T, N>;
     #[inline(never)]
-    fn step(&mut self) -> Command<T, N> {
+    fn step(&mut self) -> ControlOutput<T, N> {
         let k = advance(&mut self.k);
         self.law
             .command(&self.y[k], &self.estimates[k], &self.reference)
@@ -210,7 +210,7 @@ impl<T: RealField + Copy, const N: usize> CascadedLoop<T, N> {
             .unwrap_or_else(|_| unreachable!("fixed parameters"));
         let law = SaturatedLaw::new(
             &LawParams::uniform(kp, kd, INPUT_BOUND, MASS),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .unwrap_or_else(|_| unreachable!("fixed parameters"));
         let y = measurements(seed);

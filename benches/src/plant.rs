@@ -2,7 +2,7 @@
 //! mechanism.
 
 use nalgebra::{RealField, SVector, UnitQuaternion, Vector3, convert};
-use perch_model::{Mechanism, Perch, RelativeKinematics, State, Wrench};
+use perch_model::{Mechanism, MechanismWrench, Perch, RelativeKinematics, State};
 use quad_dynamics::{Calm, Inputs, QuadParams, Quadrotor, RigidBodyState};
 
 use crate::{SAMPLE_PERIOD, SAMPLES, Workload, advance, table};
@@ -119,14 +119,14 @@ impl<T: RealField + Copy> MechanismStep<T> {
 }
 
 impl<T: RealField + Copy> Workload for MechanismStep<T> {
-    type Output = Wrench<T>;
+    type Output = MechanismWrench<T>;
     #[inline(never)]
-    fn step(&mut self) -> Wrench<T> {
+    fn step(&mut self) -> MechanismWrench<T> {
         let k = advance(&mut self.k);
         let wrench = self
             .mechanism
             .step(convert(SAMPLE_PERIOD), &self.kinematics[k])
-            .unwrap_or_else(|_| Wrench::zero());
+            .unwrap_or_else(|_| MechanismWrench::zero());
         if k == SAMPLES - 1 {
             self.mechanism = self.start.clone();
         }

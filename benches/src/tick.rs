@@ -62,7 +62,7 @@ impl<T: RealField + Copy> Tick6<T> {
         let pos_law = SaturatedLaw::new(
             &LawParams::uniform(kp, kd, INPUT_BOUND, MASS)
                 .with_known_acceleration([0.0, 0.0, -GRAVITY]),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .unwrap_or_else(|_| unreachable!("fixed parameters"));
 
@@ -76,7 +76,7 @@ impl<T: RealField + Copy> Tick6<T> {
         let att_law = SaturatedLaw::new(
             &LawParams::uniform(kp, kd, bound, 1.0)
                 .with_nominal_gain(NominalGain::Inertia(INERTIA)),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .unwrap_or_else(|_| unreachable!("fixed parameters"));
 

@@ -26,7 +26,7 @@ use ehgo::{
 use nalgebra::SVector;
 use quad_dynamics::QuadParams;
 use sat_control::{
-    Command, Controller, LawParams, NominalGain, OutputFeedbackLoop, SaturatedLaw, SmoothSat,
+    ControlOutput, Controller, LawParams, NominalGain, OutputFeedbackLoop, SaturatedLaw, SmoothSat,
     tuning,
 };
 
@@ -428,7 +428,7 @@ fn build_loop(
 
 /// The command of a loop as a plain vector and a saturation flag.
 #[must_use]
-pub fn split(command: &Command<f64, 3>) -> (SVector<f64, 3>, bool) {
+pub fn split(command: &ControlOutput<f64, 3>) -> (SVector<f64, 3>, bool) {
     (
         command.u,
         matches!(command.status, sat_control::Status::Saturated),

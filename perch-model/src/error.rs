@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use crate::state::{Command, State};
+use crate::state::{MechanismCommand, State};
 
 /// Everything that can go wrong in this crate.
 ///
@@ -29,7 +29,7 @@ pub enum Error {
     /// The command is not allowed in the current state; nothing was changed.
     IllegalCommand {
         /// The refused command.
-        command: Command,
+        command: MechanismCommand,
         /// The state the mechanism was (and still is) in.
         state: State,
     },

@@ -149,14 +149,14 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
 ///
 /// As returned by the mechanism: both in the world frame, the force applied at the mount point,
 /// the torque a pure couple (so the torque about the centre of mass is
-/// `torque + (R · mount_point) × force`, see [`Wrench::to_body_about_com`]).
+/// `torque + (R · mount_point) × force`, see [`MechanismWrench::to_body_about_com`]).
 ///
-/// Not to be confused with `quad_dynamics::Wrench` (same name, a frame tag and an application
-/// point added); this crate does not depend on it. A harness that feeds the mechanism's wrench to
+/// `quad_dynamics::Wrench` is the quadrotor model's external wrench (with a frame tag and an
+/// application point); this crate does not depend on it. A harness that feeds the mechanism's wrench to
 /// the quadrotor model converts it as
 ///
 /// ```text
-/// let w = mechanism.wrench(&kinematics)?;                     // perch_model::Wrench
+/// let w = mechanism.wrench(&kinematics)?;                     // perch_model::MechanismWrench
 /// let external = quad_dynamics::Wrench::world(w.force, w.torque)
 ///     .at_point(mechanism.mount_point());                     // the force acts at the mount
 /// ```
@@ -164,16 +164,16 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
 /// `world` because both vectors are in the world frame; `at_point(mount_point_body)` because the
 /// force acts at the mount point (given in the body frame), so the model adds its moment about
 /// the centre of mass itself; the torque passes unchanged, being a couple. (Equivalently, pass
-/// [`Wrench::to_body_about_com`]'s result as a body-frame wrench at the centre of mass.)
+/// [`MechanismWrench::to_body_about_com`]'s result as a body-frame wrench at the centre of mass.)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Wrench<T: RealField + Copy> {
+pub struct MechanismWrench<T: RealField + Copy> {
     /// Force on the airframe \[N\].
     pub force: Vector3<T>,
     /// Torque (couple) on the airframe \[N·m\].
     pub torque: Vector3<T>,
 }
 
-impl<T: RealField + Copy> Wrench<T> {
+impl<T: RealField + Copy> MechanismWrench<T> {
     /// No force, no torque.
     pub fn zero() -> Self {
         Self {
@@ -189,10 +189,10 @@ impl<T: RealField + Copy> Wrench<T> {
         &self,
         attitude: &UnitQuaternion<T>,
         mount_body: &Vector3<T>,
-    ) -> Wrench<T> {
+    ) -> MechanismWrench<T> {
         let force = attitude.inverse_transform_vector(&self.force);
         let torque = attitude.inverse_transform_vector(&self.torque) + mount_body.cross(&force);
-        Wrench { force, torque }
+        MechanismWrench { force, torque }
     }
 
     /// Whether every component is finite.
@@ -204,7 +204,7 @@ impl<T: RealField + Copy> Wrench<T> {
     }
 }
 
-impl<T: RealField + Copy> core::ops::Add for Wrench<T> {
+impl<T: RealField + Copy> core::ops::Add for MechanismWrench<T> {
     type Output = Self;
     fn add(self, rhs: Self) -> Self {
         Self {

@@ -41,7 +41,9 @@ use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
 use crate::coefficients::coefficient_in_range;
 use crate::error::Error;
-use crate::geometry::{MAX_KINEMATIC, Perch, RelativeKinematics, Wrench, bounded, unit_length};
+use crate::geometry::{
+    MAX_KINEMATIC, MechanismWrench, Perch, RelativeKinematics, bounded, unit_length,
+};
 use crate::params::MAX_CLOSURE_FREQUENCY;
 
 fn conv<T: RealField + Copy>(x: f64) -> T {
@@ -268,7 +270,7 @@ pub fn joint_wrench<T: RealField + Copy>(
     grip: &GripPoint<T>,
     gains: &JointGains<T>,
     build_up: T,
-) -> Result<Wrench<T>, Error> {
+) -> Result<MechanismWrench<T>, Error> {
     kin.validate()?;
     grip.validate()?;
     gains.validate()?;
@@ -284,7 +286,7 @@ pub(crate) mod raw {
     use nalgebra::{RealField, Unit, Vector3};
 
     use super::{GripPoint, JointGains, conv, radial};
-    use crate::geometry::{Perch, RelativeKinematics, Wrench};
+    use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
 
     fn min<T: RealField + Copy>(a: T, b: T) -> T {
         if a < b { a } else { b }
@@ -380,7 +382,7 @@ pub(crate) mod raw {
         grip: &GripPoint<T>,
         gains: &JointGains<T>,
         build_up: T,
-    ) -> Wrench<T> {
+    ) -> MechanismWrench<T> {
         let delta = kin.position - grip.anchor;
         let f = -(delta * gains.stiffness) - kin.velocity * gains.damping;
         let along_normal = f.dot(&grip.normal);
@@ -400,7 +402,7 @@ pub(crate) mod raw {
         let rate_normal = omega - grip.axis.as_ref() * rate;
         let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * rate);
         let clamp = -(rotation_normal * gains.clamp_stiffness + rate_normal * gains.clamp_damping);
-        Wrench {
+        MechanismWrench {
             force: f * build_up,
             torque: (grip.axis.as_ref() * torsion + clamp) * build_up,
         }

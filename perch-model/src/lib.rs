@@ -32,7 +32,7 @@
 //! # Ok::<(), perch_model::Error>(())
 //! ```
 //!
-//! **Model.** A state machine ([`State`]) driven by commands ([`Command`]; an illegal command is
+//! **Model.** A state machine ([`State`]) driven by commands ([`MechanismCommand`]; an illegal command is
 //! refused with [`Error::IllegalCommand`] and changes nothing) and by [`Mechanism::step`]. After
 //! `trigger()` the servo latency runs, then the closure fraction s ∈ \[0, 1\] follows
 //! s̈ = ω_n²(1 − s) − 2ζω_n ṡ from rest at 0 (RK4 sub-steps inside `step`). When s reaches d₀/d
@@ -57,9 +57,9 @@
 //! **Frames, units, signs.** SI units. [`RelativeKinematics`]: the world frame is any inertial
 //! frame in which the perch is at rest; `position` and `velocity` are the mount point's,
 //! relative to a fixed point on the perch axis, in the world frame; `attitude` maps body vectors
-//! to world vectors; `angular_velocity` is in the body frame. [`Wrench`]: world frame, the force
+//! to world vectors; `angular_velocity` is in the body frame. [`MechanismWrench`]: world frame, the force
 //! on the airframe applied at the mount point, the torque a pure couple;
-//! [`Wrench::to_body_about_com`] moves it to the centre of mass in the body frame. `T` is `f32` or
+//! [`MechanismWrench::to_body_about_com`] moves it to the centre of mass in the body frame. `T` is `f32` or
 //! `f64` (`T: nalgebra::RealField + Copy`); parameters are f64 and validated once.
 #![no_std]
 #![forbid(unsafe_code)]
@@ -79,13 +79,14 @@ mod state;
 pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
 pub use error::Error;
 pub use geometry::{
-    ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, Perch, RelativeKinematics, Wrench,
+    ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, MechanismWrench, Perch,
+    RelativeKinematics,
 };
 pub use mechanism::{MAX_STEP, Mechanism};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
-pub use state::{Command, State};
+pub use state::{MechanismCommand, State};
 
 /// Instantiates the generic code for both scalars so that the no_std builds check both.
 #[allow(dead_code)]

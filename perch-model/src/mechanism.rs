@@ -5,10 +5,10 @@ use nalgebra::{RealField, UnitQuaternion, Vector3};
 use crate::capacity::{GripCapacity, PinchCapstan};
 use crate::coefficients::{Coeffs, conv};
 use crate::error::Error;
-use crate::geometry::{Perch, RelativeKinematics, Wrench};
+use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
 use crate::laws::{self, GripPoint, radial};
 use crate::params::MechanismParams;
-use crate::state::{Command, State};
+use crate::state::{MechanismCommand, State};
 
 /// The longest `dt` one [`Mechanism::step`] accepts \[s\].
 pub const MAX_STEP: f64 = 1.0;
@@ -116,8 +116,8 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     ///
     /// # Errors
     /// [`Error::IllegalCommand`] if the command is not legal in the current state
-    /// ([`Command::is_legal_in`]); the mechanism is then unchanged.
-    pub fn command(&mut self, command: Command) -> Result<(), Error> {
+    /// ([`MechanismCommand::is_legal_in`]); the mechanism is then unchanged.
+    pub fn command(&mut self, command: MechanismCommand) -> Result<(), Error> {
         if !command.is_legal_in(self.state) {
             return Err(Error::IllegalCommand {
                 command,
@@ -127,20 +127,20 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let zero = T::zero();
         self.phase_time = zero;
         match command {
-            Command::Trigger => {
+            MechanismCommand::Trigger => {
                 self.state = State::Triggered;
                 self.s = zero;
                 self.s_dot = zero;
                 self.missed = false;
                 self.closure_time = None;
             }
-            Command::Escape => self.state = State::Opening,
-            Command::Tension => {
+            MechanismCommand::Escape => self.state = State::Opening,
+            MechanismCommand::Tension => {
                 self.state = State::Tensioning;
                 self.s = T::one();
                 self.s_dot = zero;
             }
-            Command::Arm => {
+            MechanismCommand::Arm => {
                 self.state = State::Armed;
                 self.s = zero;
                 self.s_dot = zero;
@@ -155,7 +155,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// # Errors
     /// [`Error::IllegalCommand`] outside `Armed` (nothing changes).
     pub fn trigger(&mut self) -> Result<(), Error> {
-        self.command(Command::Trigger)
+        self.command(MechanismCommand::Trigger)
     }
 
     /// `Gripped → Opening`: the reel re-tensions the strips; the capacity ramps to zero over the
@@ -164,7 +164,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// # Errors
     /// [`Error::IllegalCommand`] outside `Gripped` (nothing changes).
     pub fn escape(&mut self) -> Result<(), Error> {
-        self.command(Command::Escape)
+        self.command(MechanismCommand::Escape)
     }
 
     /// `FreeClosed | Slipped → Tensioning`: the reel opens the closed strips, then `Armed`.
@@ -172,7 +172,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// # Errors
     /// [`Error::IllegalCommand`] in any other state (nothing changes).
     pub fn tension(&mut self) -> Result<(), Error> {
-        self.command(Command::Tension)
+        self.command(MechanismCommand::Tension)
     }
 
     /// `Released → Armed`: latches the opened strips.
@@ -180,7 +180,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// # Errors
     /// [`Error::IllegalCommand`] outside `Released` (nothing changes).
     pub fn arm(&mut self) -> Result<(), Error> {
-        self.command(Command::Arm)
+        self.command(MechanismCommand::Arm)
     }
 
     // ----------------------------------------------------------------------------- stepping
@@ -197,7 +197,11 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// [`Error::NonFinite`]`("dt")`, [`Error::NonPositive`]`("dt")`,
     /// [`Error::OutOfRange`]`("dt")` above [`MAX_STEP`], or [`Error::NonFinite`] naming a field of
     /// `kin`. On error nothing changes.
-    pub fn step(&mut self, dt: T, kin: &RelativeKinematics<T>) -> Result<Wrench<T>, Error> {
+    pub fn step(
+        &mut self,
+        dt: T,
+        kin: &RelativeKinematics<T>,
+    ) -> Result<MechanismWrench<T>, Error> {
         if !dt.is_finite() {
             return Err(Error::NonFinite("dt"));
         }
@@ -380,13 +384,13 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     ///
     /// # Errors
     /// [`Error::NonFinite`] naming a field of `kin`.
-    pub fn wrench(&self, kin: &RelativeKinematics<T>) -> Result<Wrench<T>, Error> {
+    pub fn wrench(&self, kin: &RelativeKinematics<T>) -> Result<MechanismWrench<T>, Error> {
         kin.validate()?;
         Ok(self.wrench_unchecked(kin))
     }
 
-    fn wrench_unchecked(&self, kin: &RelativeKinematics<T>) -> Wrench<T> {
-        let mut w = Wrench {
+    fn wrench_unchecked(&self, kin: &RelativeKinematics<T>) -> MechanismWrench<T> {
+        let mut w = MechanismWrench {
             force: laws::raw::contact_force(
                 &kin.perch,
                 &kin.position,
@@ -407,7 +411,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     }
 
     /// The held grip's wrench, scaled by the pinch build-up while `Gripped`.
-    fn joint(&self, kin: &RelativeKinematics<T>, g: &Grip<T>) -> Wrench<T> {
+    fn joint(&self, kin: &RelativeKinematics<T>, g: &Grip<T>) -> MechanismWrench<T> {
         let build_up = match self.state {
             State::Gripped => min(T::one(), self.phase_time / self.k.pinch_time),
             _ => T::one(),

@@ -48,7 +48,7 @@ impl State {
 
 /// A command to the mechanism.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Command {
+pub enum MechanismCommand {
     /// Release the caliper (servo): legal in `Armed`.
     Trigger,
     /// Open the strips to leave the perch: legal in `Gripped`.
@@ -59,23 +59,26 @@ pub enum Command {
     Arm,
 }
 
-impl Command {
+impl MechanismCommand {
     /// Every command.
-    pub const ALL: [Command; 4] = [
-        Command::Trigger,
-        Command::Escape,
-        Command::Tension,
-        Command::Arm,
+    pub const ALL: [MechanismCommand; 4] = [
+        MechanismCommand::Trigger,
+        MechanismCommand::Escape,
+        MechanismCommand::Tension,
+        MechanismCommand::Arm,
     ];
 
     /// Whether the command is legal in `state`.
     pub fn is_legal_in(self, state: State) -> bool {
         matches!(
             (self, state),
-            (Command::Trigger, State::Armed)
-                | (Command::Escape, State::Gripped)
-                | (Command::Tension, State::FreeClosed | State::Slipped)
-                | (Command::Arm, State::Released)
+            (MechanismCommand::Trigger, State::Armed)
+                | (MechanismCommand::Escape, State::Gripped)
+                | (
+                    MechanismCommand::Tension,
+                    State::FreeClosed | State::Slipped
+                )
+                | (MechanismCommand::Arm, State::Released)
         )
     }
 }

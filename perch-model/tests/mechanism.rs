@@ -6,8 +6,8 @@ mod common;
 use common::{MASS, PointMass, W, below, c, close_on, f, first_passage, step_response};
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 use perch_model::{
-    Command, Error, GripCapacity, MAX_STEP, MIN_RESTITUTION, Mechanism, MechanismParams,
-    PAPER_D_MIN, Perch, PinchCapstan, RelativeKinematics, SplitLogNormal, State, Wrench,
+    Error, GripCapacity, MAX_STEP, MIN_RESTITUTION, Mechanism, MechanismCommand, MechanismParams,
+    MechanismWrench, PAPER_D_MIN, Perch, PinchCapstan, RelativeKinematics, SplitLogNormal, State,
 };
 use proptest::prelude::*;
 
@@ -267,17 +267,17 @@ for_f32_f64! {
     #[test]
     fn every_command_in_every_state() {
         for state in State::ALL {
-            for command in Command::ALL {
+            for command in MechanismCommand::ALL {
                 let mut m = reach::<T>(state);
                 let before = m.clone();
                 let r = m.command(command);
                 if command.is_legal_in(state) {
                     assert_eq!(r, Ok(()));
                     let expect = match command {
-                        Command::Trigger => State::Triggered,
-                        Command::Escape => State::Opening,
-                        Command::Tension => State::Tensioning,
-                        Command::Arm => State::Armed,
+                        MechanismCommand::Trigger => State::Triggered,
+                        MechanismCommand::Escape => State::Opening,
+                        MechanismCommand::Tension => State::Tensioning,
+                        MechanismCommand::Arm => State::Armed,
                     };
                     assert_eq!(m.state(), expect);
                 } else {
@@ -288,7 +288,7 @@ for_f32_f64! {
             }
         }
         // The spec's table, spelled out.
-        let legal: Vec<(Command, State)> = Command::ALL
+        let legal: Vec<(MechanismCommand, State)> = MechanismCommand::ALL
             .iter()
             .flat_map(|&cmd| State::ALL.iter().map(move |&s| (cmd, s)))
             .filter(|(cmd, s)| cmd.is_legal_in(*s))
@@ -296,11 +296,11 @@ for_f32_f64! {
         assert_eq!(
             legal,
             vec![
-                (Command::Trigger, State::Armed),
-                (Command::Escape, State::Gripped),
-                (Command::Tension, State::FreeClosed),
-                (Command::Tension, State::Slipped),
-                (Command::Arm, State::Released),
+                (MechanismCommand::Trigger, State::Armed),
+                (MechanismCommand::Escape, State::Gripped),
+                (MechanismCommand::Tension, State::FreeClosed),
+                (MechanismCommand::Tension, State::Slipped),
+                (MechanismCommand::Arm, State::Released),
             ]
         );
     }
@@ -342,7 +342,7 @@ for_f32_f64! {
                 for &(op, cmd, x, z, v, bad, yaw) in ops {
                     let before = m.clone();
                     if op < 3 {
-                        let command = Command::ALL[cmd];
+                        let command = MechanismCommand::ALL[cmd];
                         match m.command(command) {
                             Ok(()) => prop_assert!(command.is_legal_in(before.state())),
                             Err(e) => {
@@ -784,13 +784,13 @@ for_f32_f64! {
         assert!(f((k.position - p_expect).norm()) < 1e-6);
         assert!(f((k.velocity - v_expect).norm()) < 1e-6);
         // A world +x force at the mount of a level drone: torque about the CoM r x F = +y * 0.09 F.
-        let w = Wrench { force: Vector3::new(c(10.0), T::zero(), T::zero()), torque: Vector3::zeros() };
+        let w = MechanismWrench { force: Vector3::new(c(10.0), T::zero(), T::zero()), torque: Vector3::zeros() };
         let b = w.to_body_about_com(&UnitQuaternion::identity(), &m.mount_point());
         assert!((f(b.torque.y) - 0.9).abs() < 1e-6);
         assert!(f((b.force - w.force).norm()) < 1e-6);
         // Rotated: body-frame force is R^T F.
         let b = w.to_body_about_com(&q, &m.mount_point());
         assert!(f((b.force - q.inverse() * w.force).norm()) < 1e-5);
-        assert!(f((w + Wrench::zero()).force.x) == 10.0);
+        assert!(f((w + MechanismWrench::zero()).force.x) == 10.0);
     }
 }

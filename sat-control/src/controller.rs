@@ -109,7 +109,7 @@ impl Status {
 /// The command to apply over the next sampling period, and how it was obtained. `u` is
 /// always finite and within the controller's bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Command<T: RealField + Copy, const N: usize> {
+pub struct ControlOutput<T: RealField + Copy, const N: usize> {
     /// The input to apply (a force \[N\], a torque \[N·m\], per channel).
     pub u: SVector<T, N>,
     /// How `u` was obtained.
@@ -129,8 +129,12 @@ pub struct Command<T: RealField + Copy, const N: usize> {
 pub trait Controller<T: RealField + Copy, const N: usize> {
     /// One sampling period: takes the measurement and the reference of tick `k` and returns
     /// the command to apply until tick `k + 1`. Never fails and never returns a non-finite
-    /// command; a rejected sample is reported in [`Command::status`].
-    fn tick(&mut self, measurement: &SVector<T, N>, reference: &Reference<T, N>) -> Command<T, N>;
+    /// command; a rejected sample is reported in [`ControlOutput::status`].
+    fn tick(
+        &mut self,
+        measurement: &SVector<T, N>,
+        reference: &Reference<T, N>,
+    ) -> ControlOutput<T, N>;
 
     /// Reports the input actually applied since the last tick, when it differs from the
     /// command (downstream clipping, a failed actuator). The next tick uses it (observer

@@ -5,14 +5,14 @@ use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEh
 use nalgebra::SVector;
 
 use crate::{
-    BoxLimit, Command, Controller, Error, LawParams, NominalGain, NormBall, OutputFeedbackLoop,
-    Pid, PidParams, Reference, SaturatedLaw, Saturation, SmoothSat,
+    BoxLimit, ControlOutput, Controller, Error, LawParams, NominalGain, NormBall,
+    OutputFeedbackLoop, Pid, PidParams, Reference, SaturatedLaw, Saturation, SmoothSat,
 };
 
 macro_rules! instantiate {
     ($position:ident, $attitude:ident, $pid:ident, $sat:ident, $t:ty) => {
         /// One tick of a cascaded position loop and one of a standard one.
-        pub fn $position(y: [$t; 3]) -> Result<[Command<$t, 3>; 2], Error> {
+        pub fn $position(y: [$t; 3]) -> Result<[ControlOutput<$t, 3>; 2], Error> {
             let law = LawParams::<3>::uniform(6.0, 5.0, 20.0, 1.2);
             let gain = InputGain::NominalMass([1.2; 3]);
             let cascaded = CascadedEhgo::<$t, 3>::new(
@@ -30,7 +30,7 @@ macro_rules! instantiate {
         }
 
         /// One tick of an attitude loop with a full inertia matrix.
-        pub fn $attitude(y: [$t; 3]) -> Result<Command<$t, 3>, Error> {
+        pub fn $attitude(y: [$t; 3]) -> Result<ControlOutput<$t, 3>, Error> {
             let rows = [[0.02, 0.0, 0.001], [0.0, 0.02, 0.0], [0.001, 0.0, 0.04]];
             let law = LawParams::<3>::uniform(30.0, 10.0, 0.5, 1.0)
                 .with_nominal_gain(NominalGain::Inertia(rows));
@@ -48,7 +48,7 @@ macro_rules! instantiate {
         }
 
         /// One PID update.
-        pub fn $pid(y: [$t; 3], dt: $t) -> Result<Command<$t, 3>, Error> {
+        pub fn $pid(y: [$t; 3], dt: $t) -> Result<ControlOutput<$t, 3>, Error> {
             let mut pid = Pid::<$t, 3>::new(&PidParams::uniform(10.0, 2.0, 4.0, 20.0, 1e-3))?;
             Ok(pid.update(&SVector::from(y), &Reference::zero(), dt))
         }

@@ -3,7 +3,7 @@
 use ehgo::Estimate;
 use nalgebra::{RealField, SMatrix, SVector, convert};
 
-use crate::controller::{Command, Reference, Status};
+use crate::controller::{ControlOutput, Reference, Status};
 use crate::error::{Error, finite, positive};
 use crate::saturation::{Saturation, SmoothSat};
 
@@ -74,9 +74,9 @@ impl<const N: usize> LawParams<N> {
 
     /// The reference closed-loop test setup of `observer-math` §6.5 \[peer\]:
     /// `K = (−6, −5)` (`kp = 6`, `kd = 5`), `B = 6`, `m0 = 1`. Use with
-    /// [`SmoothSat::reference`] (`h_s = 0.5`).
+    /// [`SmoothSat::closed_loop_test`] (`h_s = 0.5`).
     #[must_use]
-    pub fn reference_test() -> Self {
+    pub fn closed_loop_test() -> Self {
         Self::uniform(6.0, 5.0, 6.0, 1.0)
     }
 
@@ -370,7 +370,7 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
         reference: &Reference<T, N>,
-    ) -> Command<T, N> {
+    ) -> ControlOutput<T, N> {
         let a_c = self.desired_acceleration(measurement, estimate, reference);
         self.saturated(&a_c)
     }
@@ -383,14 +383,14 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
         reference: &Reference<T, N>,
-    ) -> Option<Command<T, N>> {
+    ) -> Option<ControlOutput<T, N>> {
         let a_c = self.desired_acceleration(measurement, estimate, reference);
         a_c.iter()
             .all(|v| v.is_finite())
             .then(|| self.saturated(&a_c))
     }
 
-    fn saturated(&self, a_c: &SVector<T, N>) -> Command<T, N> {
+    fn saturated(&self, a_c: &SVector<T, N>) -> ControlOutput<T, N> {
         let v = match &self.scale {
             Scale::Diagonal(g) => g.component_mul(a_c),
             Scale::Full(w) => w * a_c,
@@ -401,7 +401,7 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         } else {
             Status::Saturated
         };
-        Command {
+        ControlOutput {
             u: self.bound.component_mul(&s),
             status,
         }

@@ -66,8 +66,8 @@
 //! - [`Pid`]: explicit `dt`, derivative on the filtered measurement, anti-windup by
 //!   back-calculation or conditional integration driven by the **applied** output, limits,
 //!   reset, bumpless gain changes (the paper's classical baseline);
-//! - all three implement [`Controller`]: `tick(measurement, reference) -> Command`,
-//!   `report_applied(u)`, `reset(measurement)`. A [`Command`] is always finite and within
+//! - all three implement [`Controller`]: `tick(measurement, reference) -> ControlOutput`,
+//!   `report_applied(u)`, `reset(measurement)`. A [`ControlOutput`] is always finite and within
 //!   its bound; its [`Status`] says whether it is fresh, saturated or held after a
 //!   rejected sample.
 //! - [`Saturation`]s: [`SmoothSat`] (the paper's C¹ `sat`), [`HardClamp`], [`BoxLimit`],
@@ -124,7 +124,7 @@ mod pid;
 mod saturation;
 pub mod tuning;
 
-pub use controller::{Command, Controller, Reference, Status};
+pub use controller::{ControlOutput, Controller, Reference, Status};
 pub use error::Error;
 pub use law::{ESTIMATE_LIMIT_FACTOR, LawParams, NominalGain, SaturatedLaw};
 pub use output_feedback::{APPLIED_LIMIT_FACTOR, OutputFeedbackLoop, SELF_RESET_AFTER};

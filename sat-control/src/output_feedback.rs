@@ -3,7 +3,7 @@
 use ehgo::{Estimate, Observer};
 use nalgebra::{RealField, SVector};
 
-use crate::controller::{Command, Controller, Reference, Status};
+use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
 use crate::law::SaturatedLaw;
 use crate::saturation::{Saturation, SmoothSat, refusal, within};
@@ -162,7 +162,7 @@ where
         &mut self,
         measurement: &SVector<T, N>,
         reference: &Reference<T, N>,
-    ) -> Command<T, N> {
+    ) -> ControlOutput<T, N> {
         let limit = self.law.input_limit();
         // The applied input was checked against its range when it was stored, but the
         // observer may still refuse it (its own range): it then does not advance, say so.
@@ -203,11 +203,11 @@ where
             && within(&reference.velocity, limit)
             && within(&reference.acceleration, limit);
         let mut command = match estimate {
-            None => Command {
+            None => ControlOutput {
                 u: self.last,
                 status: Status::HeldMeasurementRejected,
             },
-            Some(_) if !reference_ok => Command {
+            Some(_) if !reference_ok => ControlOutput {
                 u: self.last,
                 status: Status::HeldReferenceRejected,
             },
@@ -224,7 +224,7 @@ where
                         reset = true;
                         self.law.command(measurement, &fresh, reference)
                     }
-                    None => Command {
+                    None => ControlOutput {
                         u: self.last,
                         status: Status::HeldMeasurementRejected,
                     },
@@ -329,7 +329,11 @@ where
     O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
     Error: From<O::Error>,
 {
-    fn tick(&mut self, measurement: &SVector<T, N>, reference: &Reference<T, N>) -> Command<T, N> {
+    fn tick(
+        &mut self,
+        measurement: &SVector<T, N>,
+        reference: &Reference<T, N>,
+    ) -> ControlOutput<T, N> {
         OutputFeedbackLoop::tick(self, measurement, reference)
     }
 

@@ -2,7 +2,7 @@
 
 use nalgebra::{RealField, SVector, convert};
 
-use crate::controller::{Command, Controller, Reference, Status};
+use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::{Error, finite, non_negative, positive};
 use crate::saturation::{clamp_finite, float_limits, refusal, within};
 
@@ -237,7 +237,7 @@ fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 ///
 /// - `dt` is passed to every [`update`](Self::update); a zero, negative or non-finite `dt`
 ///   (or a NaN/∞ measurement or reference) holds the previous output, changes nothing and
-///   says so in [`Command::status`]. The `dt` of a rejected measurement or reference still
+///   says so in [`ControlOutput::status`]. The `dt` of a rejected measurement or reference still
 ///   counts: the next accepted update spans the time since the last accepted one.
 /// - The derivative acts on `y`, and the reference rate `ṙ` is taken as given, so a
 ///   set-point step moves the output only through `kp` (no derivative kick). The filter is
@@ -404,8 +404,8 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         })
     }
 
-    fn hold(&self, status: Status) -> Command<T, N> {
-        Command {
+    fn hold(&self, status: Status) -> ControlOutput<T, N> {
+        ControlOutput {
             u: self.output,
             status,
         }
@@ -423,7 +423,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         measurement: &SVector<T, N>,
         reference: &Reference<T, N>,
         dt: T,
-    ) -> Command<T, N> {
+    ) -> ControlOutput<T, N> {
         let r = self.ranges;
         if !(dt >= r.dt_min && dt <= r.dt_max) {
             return self.hold(Status::HeldInvalidTimeStep);
@@ -495,11 +495,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         self.last_rate_error = rate_error;
         self.skipped_time = T::zero();
         self.started = true;
-        Command { u: output, status }
+        ControlOutput { u: output, status }
     }
 
     /// Holds the output for a rejected sample whose time step `dt` (valid) still passes.
-    fn reject(&mut self, status: Status, dt: T) -> Command<T, N> {
+    fn reject(&mut self, status: Status, dt: T) -> ControlOutput<T, N> {
         if self.started {
             self.skipped_time = (self.skipped_time + dt).min(self.ranges.dt_max);
         }
@@ -662,7 +662,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
 
 impl<T: RealField + Copy, const N: usize> Controller<T, N> for Pid<T, N> {
     /// [`Pid::update`] with the nominal sampling period.
-    fn tick(&mut self, measurement: &SVector<T, N>, reference: &Reference<T, N>) -> Command<T, N> {
+    fn tick(
+        &mut self,
+        measurement: &SVector<T, N>,
+        reference: &Reference<T, N>,
+    ) -> ControlOutput<T, N> {
         self.update(measurement, reference, self.sample_period)
     }
 

@@ -63,7 +63,7 @@ impl<T: RealField + Copy> SmoothSat<T> {
 
     /// `h_s = 0.5`, the value of the reference closed-loop test (`observer-math` §6.5) \[peer\].
     #[must_use]
-    pub fn reference() -> Self {
+    pub fn closed_loop_test() -> Self {
         SmoothSat {
             overshoot: convert(0.5),
             knee: convert(2.0),

@@ -45,7 +45,7 @@ struct Outcome {
 }
 
 fn law<T: Scalar>() -> SaturatedLaw<T, 1> {
-    SaturatedLaw::new(&LawParams::reference_test(), SmoothSat::new(H_S).unwrap()).unwrap()
+    SaturatedLaw::new(&LawParams::closed_loop_test(), SmoothSat::new(H_S).unwrap()).unwrap()
 }
 
 fn cascaded<T: Scalar>(eps: f64, h: f64) -> CascadedEhgo<T, 1> {

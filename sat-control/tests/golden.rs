@@ -29,7 +29,11 @@ fn commands(mut controller: Box<dyn Controller<f64, 1>>) -> Vec<(usize, f64)> {
 }
 
 fn law() -> SaturatedLaw<f64, 1> {
-    SaturatedLaw::new(&LawParams::reference_test(), SmoothSat::reference()).unwrap()
+    SaturatedLaw::new(
+        &LawParams::closed_loop_test(),
+        SmoothSat::closed_loop_test(),
+    )
+    .unwrap()
 }
 
 fn check(name: &str, got: &[(usize, f64)], golden: &[(usize, f64)]) {

@@ -385,7 +385,7 @@ fn reproducer_9_constructors_refuse_what_they_cannot_represent() {
     let law = |rows: [[f64; 3]; 3]| {
         SaturatedLaw::<f64, 3>::new(
             &LawParams::uniform(1.0, 1.0, 1.0, 1.0).with_nominal_gain(NominalGain::Inertia(rows)),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .err()
     };
@@ -405,7 +405,7 @@ fn reproducer_9_constructors_refuse_what_they_cannot_represent() {
     assert_eq!(
         SaturatedLaw::<f32, 3>::new(
             &LawParams::uniform(1.0, 1.0, 1.0, 1.0).with_known_acceleration([1e37, 0.0, 0.0]),
-            SmoothSat::reference(),
+            SmoothSat::closed_loop_test(),
         )
         .err(),
         Some(Error::OutOfRange("known_acceleration"))

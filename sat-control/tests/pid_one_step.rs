@@ -8,7 +8,7 @@ mod common;
 
 use common::{Scalar, to};
 use nalgebra::{SVector, Vector1};
-use sat_control::{AntiWindup, Command, Pid, PidParams, Reference, Status};
+use sat_control::{AntiWindup, ControlOutput, Pid, PidParams, Reference, Status};
 
 fn v1<T: Scalar>(v: f64) -> SVector<T, 1> {
     Vector1::new(to(v))
@@ -26,7 +26,7 @@ fn two_steps<T: Scalar>(
     error: f64,
     second_error: f64,
     report: Option<f64>,
-) -> (Command<T, 1>, Command<T, 1>, f64) {
+) -> (ControlOutput<T, 1>, ControlOutput<T, 1>, f64) {
     let mut pid = Pid::<T, 1>::new(p).unwrap();
     let y = v1::<T>(0.0);
     let first = pid.update(&y, &Reference::hold(v1(error)), to(0.5));

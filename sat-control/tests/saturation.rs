@@ -102,7 +102,7 @@ fn smooth_sat_closed_form() {
     assert_eq!(sat.apply(2.0), 1.5);
     assert_eq!(sat.apply(100.0), 1.5);
     assert_eq!(sat.derivative(1.5), 0.5);
-    assert_eq!(sat, SmoothSat::reference());
+    assert_eq!(sat, SmoothSat::closed_loop_test());
 }
 
 fn non_finite_inputs<T: Scalar>() {

@@ -25,13 +25,13 @@ use perching_mission::{Family, Scenario, Tuning, mechanism_lab, mission, output,
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
-    command: Option<Command>,
+    command: Option<Action>,
     #[command(flatten)]
     run: RunArgs,
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {
+enum Action {
     /// Fly one scenario with the chosen controllers (the default).
     Run(RunArgs),
     /// Run N randomised missions per controller in parallel (or one shard of them).
@@ -652,16 +652,16 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match &cli.command {
         None => run_one(&cli.run),
-        Some(Command::Run(args)) => run_one(args),
-        Some(Command::Sweep(args)) => run_sweep(args),
-        Some(Command::Merge(args)) => run_merge(args),
-        Some(Command::Tune(args)) => run_tune(args),
-        Some(Command::Pareto(args)) => run_pareto(args),
-        Some(Command::Robustness(args)) => run_robustness(args),
-        Some(Command::Faults(args)) => run_faults(args),
-        Some(Command::PullTest(args)) => mechanism_lab::pull_test::run(args),
-        Some(Command::Objects(args)) => mechanism_lab::objects::run(args),
-        Some(Command::Closure(args)) => mechanism_lab::closure::run(args),
+        Some(Action::Run(args)) => run_one(args),
+        Some(Action::Sweep(args)) => run_sweep(args),
+        Some(Action::Merge(args)) => run_merge(args),
+        Some(Action::Tune(args)) => run_tune(args),
+        Some(Action::Pareto(args)) => run_pareto(args),
+        Some(Action::Robustness(args)) => run_robustness(args),
+        Some(Action::Faults(args)) => run_faults(args),
+        Some(Action::PullTest(args)) => mechanism_lab::pull_test::run(args),
+        Some(Action::Objects(args)) => mechanism_lab::objects::run(args),
+        Some(Action::Closure(args)) => mechanism_lab::closure::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -687,7 +687,7 @@ impl Mission {
             Err(_) => {
                 // Non-finite kinematics: the vehicle state is already lost; no wrench.
                 self.refusals += 1;
-                perch_model::Wrench::zero()
+                perch_model::MechanismWrench::zero()
             }
         };
         self.recorder.mechanism_force(

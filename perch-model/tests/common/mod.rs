@@ -3,7 +3,7 @@
 #![allow(dead_code, unreachable_pub)]
 
 use nalgebra::{RealField, UnitQuaternion, Vector3};
-use perch_model::{GripCapacity, Mechanism, Perch, RelativeKinematics, State, Wrench};
+use perch_model::{GripCapacity, Mechanism, MechanismWrench, Perch, RelativeKinematics, State};
 
 /// Runs the items once with `T = f32` (module `f32_tests`) and once with `T = f64` (`f64_tests`);
 /// `REL` is a relative tolerance suited to the scalar.
@@ -88,7 +88,7 @@ impl<T: RealField + Copy> PointMass<T> {
         m: &mut Mechanism<T, C>,
         dt: T,
         external: Vector3<T>,
-    ) -> Wrench<T> {
+    ) -> MechanismWrench<T> {
         let w = m.step(dt, &self.kin).unwrap();
         let a = (w.force + external) / self.mass;
         self.kin.velocity += a * dt;
