@@ -339,6 +339,16 @@ for_f32_and_f64! {
             let rise = predicted[1].iter().position(|&v| v >= 1.0 - (-1.0f64).exp()).unwrap();
             assert!((summary.rise_time - rise as f64 * h).abs() < 1e-12, "{design:?}");
             assert!((summary.final_value - 1.0).abs() < 1e-9, "{design:?}: {summary:?}");
+            // The peak is that of the sequence (which has settled by n; the two filter forms
+            // differ by rounding), and so is its time where there is an overshoot to find.
+            let (peak_k, peak) = predicted[1]
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |(bk, b), (k, &v)| if v > b { (k, v) } else { (bk, b) });
+            assert!((summary.peak - peak).abs() < 1e-9, "{design:?}: {summary:?} against {peak}");
+            if peak > 1.0 + 1e-6 {
+                assert!((summary.peak_time - peak_k as f64 * h).abs() < 1e-12, "{design:?}: {summary:?} against k = {peak_k}");
+            }
         }
     }
 }
@@ -725,4 +735,57 @@ fn frequency_response_and_dc_gain_transform_the_impulse_response() {
             }
         }
     }
+}
+
+/// A noise density `n_d` is `σ = n_d·√(1/(2h))` per sample; an RMS is itself.
+#[test]
+fn noise_density_converts_to_an_rms_per_sample() {
+    assert_eq!(Noise::Rms(0.3).rms(1e-3), 0.3);
+    let sigma = Noise::Density(0.01).rms(2e-3);
+    assert!(
+        (sigma - 0.01 * (1.0f64 / 4e-3).sqrt()).abs() < 1e-15,
+        "{sigma}"
+    );
+}
+
+/// The chosen ε is at least as good, on the analysis's own prediction, as the best of a fine
+/// scan of the same prediction over the range (the objective is unimodal for these designs),
+/// and lies in the range.
+#[test]
+fn optimal_epsilon_minimises_its_own_prediction() {
+    let h = 2e-3;
+    let (sigma, rate) = (1e-3, 2.0);
+    let predict = |eps: f64| {
+        let m =
+            ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0).unwrap();
+        rate * m.ramp_error(Quantity::Disturbance).unwrap().abs()
+            + sigma * m.noise_gain(Quantity::Disturbance).unwrap()
+    };
+    let (lo, hi) = (4.0 * h, 400.0 * h);
+    let choice = optimal_epsilon(
+        |eps| ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0),
+        Noise::Rms(sigma),
+        rate,
+        lo,
+        hi,
+    )
+    .unwrap();
+    assert!(choice.epsilon >= lo && choice.epsilon <= hi, "{choice:?}");
+    assert!(
+        (choice.predicted_error - predict(choice.epsilon)).abs() < 1e-12 * choice.predicted_error
+    );
+    assert!((choice.bias + choice.noise - choice.predicted_error).abs() < 1e-15);
+    let best = (0..=2000)
+        .map(|i| lo * (hi / lo).powf(f64::from(i) / 2000.0))
+        .map(predict)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        choice.predicted_error <= best * (1.0 + 1e-9),
+        "{choice:?} against a scan's {best}"
+    );
+    // The optimum is inside, not at an end of the range.
+    assert!(
+        choice.epsilon > lo * 1.01 && choice.epsilon < hi / 1.01,
+        "{choice:?}"
+    );
 }

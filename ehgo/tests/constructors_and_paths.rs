@@ -476,3 +476,14 @@ fn per_channel_constructors_set_each_channel() {
         uniform
     );
 }
+
+/// `h·l/ε` so small that the stage coefficient underflows to zero is refused (the stage would
+/// never move), not accepted as a frozen observer.
+#[test]
+fn a_stage_coefficient_that_underflows_is_refused() {
+    let params = CascadedEhgoParams::<1>::uniform(1.0, 1.0, 1e300, 1e-300);
+    assert_eq!(
+        CascadedEhgo::<f64, 1>::new(&params).err(),
+        Some(Error::NonPositive("h*l/epsilon"))
+    );
+}
