@@ -137,3 +137,114 @@ fn turbulence_is_the_documented_first_order_recursion_on_its_normal_stream() {
         assert!((wind - (mean + expected)).norm() < 1e-12);
     }
 }
+
+/// A step that leaves the rate range is refused even when the angles stay in theirs (and the
+/// reverse case is covered by the angle range's own test).
+#[test]
+fn an_euler_step_that_leaves_the_rate_range_is_refused() {
+    use quad_dynamics::{EulerModel, EulerState, EulerTorque};
+    let model = EulerModel::<f64>::new(nalgebra::Matrix3::from_diagonal(&Vector3::new(
+        0.02, 0.02, 0.04,
+    )))
+    .unwrap();
+    let state = EulerState {
+        angles: Vector3::zeros(),
+        rates: Vector3::new(9.9e3, 0.0, 0.0),
+    };
+    // 1e6 N·m on 0.02 kg·m²: 5e7 rad/s² for 1 ms takes the rate to ~6e4 rad/s, beyond 1e4,
+    // while the angle moves by ~35 rad, well inside 1e4.
+    let torque = EulerTorque::Generalized(Vector3::new(1e6, 0.0, 0.0));
+    assert_eq!(
+        model.step(&state, &torque, 1e-3),
+        Err(Error::OutOfRange("dt"))
+    );
+    // The same step with a small torque is fine.
+    let gentle = EulerTorque::Generalized(Vector3::new(1.0, 0.0, 0.0));
+    assert!(model.step(&state, &gentle, 1e-3).is_ok());
+}
+
+/// `Clipping::any` is true when any one flag is.
+#[test]
+fn clipping_is_any_of_its_flags() {
+    use quad_dynamics::Clipping;
+    let none = Clipping::default();
+    assert!(!none.any());
+    let flags: [fn(&mut Clipping); 5] = [
+        |c| c.thrust = true,
+        |c| c.roll_pitch = true,
+        |c| c.yaw = true,
+        |c| c.nonfinite = true,
+        |c| c.out_of_range = true,
+    ];
+    for (k, set) in flags.iter().enumerate() {
+        let mut c = none;
+        set(&mut c);
+        assert!(c.any(), "flag {k}");
+    }
+}
+
+fn mixer(priority: quad_dynamics::Priority) -> quad_dynamics::Mixer<f64> {
+    quad_dynamics::Mixer::new(&QuadParams::paper_drone())
+        .unwrap()
+        .with_priority(priority)
+}
+
+/// Each clipping flag is set for what was given up, and only for that.
+#[test]
+fn the_mixer_flags_exactly_what_it_gives_up() {
+    use quad_dynamics::{Priority, ThrustTorque};
+    for priority in [Priority::RollPitchOverThrust, Priority::ThrustOverRollPitch] {
+        let m = mixer(priority);
+        let (lo, hi) = m.thrust_limits();
+        let hover = 2.0 * (lo + hi);
+        // Feasible: nothing flagged.
+        let a = m.allocate(&ThrustTorque::new(hover, Vector3::new(0.05, -0.03, 0.01)));
+        assert!(!a.clipped.any(), "{priority:?}: {:?}", a.clipped);
+    }
+    // Thrust beyond the rotors' total with a diagonal roll/pitch: the collective moves down
+    // to make room, which leaves one rotor pair room for a yaw of one sign. That yaw is
+    // achieved in full and not flagged; the thrust is flagged.
+    let m = mixer(Priority::RollPitchOverThrust);
+    let (_, hi) = m.thrust_limits();
+    let mut achieved_in_full = 0;
+    for yaw in [0.02, -0.02] {
+        let a = m.allocate(&ThrustTorque::new(4.2 * hi, Vector3::new(0.3, 0.3, yaw)));
+        assert!(a.clipped.thrust, "{yaw}: {:?}", a.clipped);
+        if (a.achieved.torque.z - yaw).abs() < 1e-9 {
+            achieved_in_full += 1;
+            assert!(!a.clipped.yaw, "{yaw}: {:?} {:?}", a.clipped, a.achieved);
+        }
+    }
+    assert_eq!(achieved_in_full, 1);
+}
+
+/// With thrust first, a roll/pitch demand that does not fit is scaled, keeping its direction,
+/// and flagged; a diagonal demand (which leaves two rotors without a roll/pitch share) keeps a
+/// non-zero share too.
+#[test]
+fn thrust_first_scales_roll_and_pitch_keeping_their_direction() {
+    use quad_dynamics::{Priority, ThrustTorque};
+    let m = mixer(Priority::ThrustOverRollPitch);
+    let (lo, hi) = m.thrust_limits();
+    let collective = 4.0 * (lo + 0.9 * (hi - lo));
+    for (roll, pitch) in [(3.0, 0.0), (2.0, 2.0), (-1.5, 1.5)] {
+        let a = m.allocate(&ThrustTorque::new(
+            collective,
+            Vector3::new(roll, pitch, 0.0),
+        ));
+        assert!(a.clipped.roll_pitch, "({roll}, {pitch}): {:?}", a.clipped);
+        assert!(!a.clipped.thrust, "({roll}, {pitch}): {:?}", a.clipped);
+        assert!((a.achieved.thrust - collective).abs() < 1e-9 * collective);
+        let got = Vector3::new(a.achieved.torque.x, a.achieved.torque.y, 0.0);
+        let asked = Vector3::new(roll, pitch, 0.0);
+        assert!(
+            got.norm() > 0.05 * asked.norm(),
+            "({roll}, {pitch}): {got:?}"
+        );
+        assert!(got.norm() < asked.norm());
+        assert!(
+            got.cross(&asked).norm() < 1e-9 * asked.norm() * got.norm() + 1e-12,
+            "direction kept: {got:?}"
+        );
+    }
+}
