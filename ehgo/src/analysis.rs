@@ -207,8 +207,10 @@ fn deflate_unit_root(p: &[f64; SLOTS]) -> ([f64; SLOTS], f64) {
 /// (degree ≤ `MAX_STATES`) deflated by at least one unit root, so of degree ≤ `MAX_STATES − 1`
 /// `= SLOTS − 4`. The last two coefficients of `a` are zero by that bound and are not read.
 fn multiply(a: &[f64; SLOTS], b: [f64; 3]) -> [f64; SLOTS] {
+    /// The coefficients of `a` that can be non-zero: `i + j < SLOTS` for every `j < 3`.
+    const A_TERMS: usize = SLOTS - 2;
     let mut out = [0.0; SLOTS];
-    for i in 0..SLOTS - 2 {
+    for i in 0..A_TERMS {
         for (j, &bj) in b.iter().enumerate() {
             out[i + j] += a[i] * bj;
         }
