@@ -19,6 +19,9 @@ pub enum Error {
     Zero(&'static str),
     /// The nominal input matrix (for example the inertia `M0`) is singular.
     Singular(&'static str),
+    /// A nominal inertia is not symmetric or not positive definite (it would turn the
+    /// input's push into a pull on some axis).
+    NotPositiveDefinite(&'static str),
     /// Forward Euler would diverge: `h·l/ε ≥ 2` for a high-gain stage, or a pole of the
     /// discretised standard EHGO lies on or outside the unit circle.
     UnstableDiscretization(&'static str),
@@ -67,6 +70,9 @@ impl fmt::Display for Error {
             Error::NonFinite(name) => write!(f, "parameter `{name}` must be finite"),
             Error::Zero(name) => write!(f, "parameter `{name}` must be non-zero"),
             Error::Singular(name) => write!(f, "matrix `{name}` is singular"),
+            Error::NotPositiveDefinite(name) => {
+                write!(f, "`{name}` is not symmetric positive definite")
+            }
             Error::UnstableDiscretization(name) => write!(
                 f,
                 "forward Euler is unstable for `{name}` (h·l/ε ≥ 2 or a pole outside the unit circle); \

@@ -100,6 +100,7 @@ mod cascaded;
 mod discretization;
 mod error;
 mod filtered;
+mod inertia;
 #[doc(hidden)]
 pub mod instantiate;
 mod low_power;
@@ -114,6 +115,7 @@ pub use error::Error;
 pub use filtered::{
     FilteredCascadedEhgo, FilteredCascadedEhgoParams, LowPassCorrection, LowPassStage,
 };
+pub use inertia::{MAX_CONDITION, NominalInertia};
 pub use low_power::{LowPowerEhgo, LowPowerEhgoParams, low_power_gains};
 pub use observer::{Estimate, InputGain, Observer};
 pub use range::InputRange;

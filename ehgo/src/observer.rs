@@ -4,6 +4,7 @@ use nalgebra::{RealField, SMatrix, SVector};
 
 use crate::Error;
 use crate::discretization::{finite, positive, to_scalar};
+use crate::inertia::{NominalInertia, well_conditioned_inverse};
 
 /// A sampled-data state observer, driven the way a real control loop runs:
 ///
@@ -180,9 +181,8 @@ impl<const N: usize> InputGain<N> {
                 Ok((InputMap::Diagonal(gains), norm))
             }
             InputGain::InverseOf(rows) => {
-                let m0 = matrix_from_rows(&rows, "M0")?;
-                let inverse = well_conditioned_inverse(&m0, "M0")?;
-                full_map(&inverse, "M0")
+                let m0 = NominalInertia::new(&rows)?;
+                full_map(&m0.inverse(), "M0")
             }
             // The same refusal as `PerChannel(0)`: a singular (or numerically singular)
             // input gain makes some input invisible to the observer.
@@ -192,21 +192,6 @@ impl<const N: usize> InputGain<N> {
                 full_map(&g, "input_gain")
             }
         }
-    }
-}
-
-/// `m⁻¹`, refused for singular matrices and for numerically singular ones (condition number
-/// of 1e12 or more, as sat-control's law refuses the same `M0`).
-fn well_conditioned_inverse<const N: usize>(
-    m: &SMatrix<f64, N, N>,
-    name: &'static str,
-) -> Result<SMatrix<f64, N, N>, Error> {
-    let inverse = m.try_inverse().ok_or(Error::Singular(name))?;
-    let condition = m.abs().row_sum().max() * inverse.abs().row_sum().max();
-    if condition.is_finite() && condition < 1e12 {
-        Ok(inverse)
-    } else {
-        Err(Error::Singular(name))
     }
 }
 

@@ -487,3 +487,39 @@ fn a_stage_coefficient_that_underflows_is_refused() {
         Some(Error::NonPositive("h*l/epsilon"))
     );
 }
+
+/// `NominalInertia` (behind `InputGain::InverseOf` and sat-control's `NominalGain::Inertia`)
+/// accepts a symmetric positive-definite, well-conditioned `M0` and refuses the rest by kind.
+#[test]
+fn a_nominal_inertia_is_symmetric_positive_definite_and_well_conditioned() {
+    use ehgo::{MAX_CONDITION, NominalInertia};
+    let good = [[0.02, 0.001, 0.0], [0.001, 0.03, 0.0], [0.0, 0.0, 0.04]];
+    let m0 = NominalInertia::new(&good).unwrap();
+    assert!((m0.matrix() * m0.inverse() - Matrix3::identity()).amax() < 1e-12);
+    assert_eq!(m0.matrix()[(0, 1)], 0.001);
+    let cases: [([[f64; 2]; 2], Error); 5] = [
+        ([[f64::NAN, 0.0], [0.0, 1.0]], Error::NonFinite("M0")),
+        ([[1.0, 1.0], [1.0, 1.0]], Error::Singular("M0")),
+        // Condition number 2e12 ≥ MAX_CONDITION.
+        (
+            [[1.0, 0.0], [0.0, 0.5 / MAX_CONDITION]],
+            Error::Singular("M0"),
+        ),
+        ([[1.0, 0.5], [0.0, 1.0]], Error::NotPositiveDefinite("M0")),
+        ([[1.0, 0.0], [0.0, -1.0]], Error::NotPositiveDefinite("M0")),
+    ];
+    for (rows, error) in cases {
+        assert_eq!(NominalInertia::new(&rows), Err(error), "{rows:?}");
+        let params = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3)
+            .with_input_gain(InputGain::InverseOf(rows));
+        assert_eq!(
+            CascadedEhgo::<f64, 2>::new(&params).err(),
+            Some(error),
+            "{rows:?}"
+        );
+    }
+    // Just inside the condition limit, and asymmetry within 1e-9 of the largest entry.
+    assert!(NominalInertia::new(&[[1.0, 0.0], [0.0, 2.0 / MAX_CONDITION]]).is_ok());
+    assert!(NominalInertia::new(&[[1.0, 0.5], [0.5 + 0.5e-9, 1.0]]).is_ok());
+    assert!(NominalInertia::new(&[[1.0, 0.5], [0.5 + 2e-9, 1.0]]).is_err());
+}

@@ -408,31 +408,15 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
     }
 }
 
-/// `M0` from rows, checked finite and safely invertible in `f64`.
+/// `M0` from rows, checked by [`ehgo::NominalInertia`] (finite, well conditioned, symmetric
+/// positive definite: a non-symmetric or negative-definite `M0` would turn the law's push into
+/// a pull on some axis), with the errors in this crate's terms.
 pub(crate) fn inertia<const N: usize>(rows: &[[f64; N]; N]) -> Result<SMatrix<f64, N, N>, Error> {
-    let mut m = SMatrix::<f64, N, N>::zeros();
-    for (i, row) in rows.iter().enumerate() {
-        for (j, &v) in row.iter().enumerate() {
-            if let Some(slot) = m.get_mut((i, j)) {
-                *slot = finite(v, "M0")?;
-            }
-        }
-    }
-    let inverse = m.try_inverse().ok_or(Error::Singular("M0"))?;
-    if !inverse.iter().all(|v| v.is_finite()) {
-        return Err(Error::Singular("M0"));
-    }
-    // Reject numerically singular matrices: condition number (max row sums) above 1e12.
-    let norm = m.abs().row_sum().max();
-    let inverse_norm = inverse.abs().row_sum().max();
-    let condition = norm * inverse_norm;
-    if condition.is_nan() || condition >= 1e12 {
-        return Err(Error::Singular("M0"));
-    }
-    // An inertia is symmetric positive definite: a non-symmetric or negative-definite `M0`
-    // would turn the law's push into a pull on some axis.
-    if (m - m.transpose()).amax() > 1e-9 * m.amax() || m.cholesky().is_none() {
-        return Err(Error::OutOfRange("M0"));
-    }
-    Ok(m)
+    ehgo::NominalInertia::new(rows)
+        .map(|m0| m0.matrix())
+        .map_err(|e| match e {
+            ehgo::Error::NonFinite(_) => Error::NonFinite("M0"),
+            ehgo::Error::NotPositiveDefinite(_) => Error::OutOfRange("M0"),
+            _ => Error::Singular("M0"),
+        })
 }
