@@ -523,3 +523,41 @@ fn a_nominal_inertia_is_symmetric_positive_definite_and_well_conditioned() {
     assert!(NominalInertia::new(&[[1.0, 0.5], [0.5 + 0.5e-9, 1.0]]).is_ok());
     assert!(NominalInertia::new(&[[1.0, 0.5], [0.5 + 2e-9, 1.0]]).is_err());
 }
+
+/// The limited-gain-power observer's Hurwitz test uses the error polynomial's own `s²`
+/// coefficient `k11·k21 + k12`: `(1, 1, 1, 1)` gives `s⁴ + 2s³ + 2s² + s + 1`, which fails
+/// Routh–Hurwitz (`c3·c2·c1 = 4 < c1² + c3²·c0 = 5`), while `(2, 2, 2, ½)` is `(s + 1)⁴`.
+#[test]
+fn the_low_power_gains_are_checked_on_their_error_polynomial() {
+    assert_eq!(
+        ehgo::low_power_gains([1.0, 1.0, 1.0, 1.0], 0.02, 1e-3),
+        Err(Error::NotHurwitz("gains"))
+    );
+    assert!(ehgo::low_power_gains([2.0, 2.0, 2.0, 0.5], 0.02, 1e-3).is_ok());
+}
+
+/// The filtered cascade reports its cascade's advisories.
+#[test]
+fn the_filtered_cascade_reports_its_advisories() {
+    // h·l1/ε = 1e-2·4/0.02 = 2 > 1: finite differencing.
+    let params = FilteredCascadedEhgoParams::new(
+        CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-2),
+        0.005,
+    );
+    let observer = FilteredCascadedEhgo::<f64, 1>::new(&params).unwrap();
+    assert!(
+        observer.advisories().finite_differencing,
+        "{:?}",
+        observer.advisories()
+    );
+    let calm = FilteredCascadedEhgoParams::new(
+        CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3),
+        0.005,
+    );
+    assert!(
+        FilteredCascadedEhgo::<f64, 1>::new(&calm)
+            .unwrap()
+            .advisories()
+            .is_clear()
+    );
+}

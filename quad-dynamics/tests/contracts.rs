@@ -248,3 +248,113 @@ fn thrust_first_scales_roll_and_pitch_keeping_their_direction() {
         );
     }
 }
+
+/// Sub-steps see the wind at their own times: one 20 ms step through the start of a gust
+/// equals twenty 1 ms steps (each one sub-step) to rounding, and differs from the calm flight.
+#[test]
+fn sub_steps_advance_the_wind_time() {
+    let quad = Quadrotor::<f64>::new(QuadParams {
+        max_step: 1e-3,
+        ..QuadParams::paper_drone()
+    })
+    .unwrap();
+    let gust = TimeGated {
+        inner: Vector3::new(8.0, 0.0, 0.0),
+        window: GustWindow::new(0.005, 0.004, 1.0, 0.004).unwrap(),
+    };
+    let start = quad.hover_state(Vector3::zeros(), 0.0);
+    let inputs = quad.hover_inputs();
+    let (once, _) = quad.step(&start, &inputs, &gust, 0.0, 0.02);
+    let mut many = start;
+    for k in 0..20 {
+        many = quad
+            .step(&many, &inputs, &gust, f64::from(k) * 1e-3, 1e-3)
+            .0;
+    }
+    assert!(
+        (once.velocity - many.velocity).norm() < 1e-9,
+        "{:?} vs {:?}",
+        once.velocity,
+        many.velocity
+    );
+    let (calm, _) = quad.step(&start, &inputs, &quad_dynamics::Calm, 0.0, 0.02);
+    assert!((once.velocity - calm.velocity).norm() > 1e-4);
+}
+
+/// An external wrench is refused when its force or its torque alone exceeds its limit.
+#[test]
+fn an_external_wrench_beyond_either_limit_is_refused() {
+    use quad_dynamics::{Inputs, Wrench};
+    let params = QuadParams::paper_drone();
+    let quad = Quadrotor::<f64>::new(params).unwrap();
+    let start = quad.hover_state(Vector3::zeros(), 0.0);
+    let with = |external: Wrench<f64>| Inputs {
+        external,
+        ..quad.hover_inputs()
+    };
+    let (mf, mt) = (params.max_external_force, params.max_external_torque);
+    for (wrench, refused) in [
+        (
+            Wrench::body(Vector3::new(0.5 * mf, 0.0, 0.0), Vector3::zeros()),
+            false,
+        ),
+        (
+            Wrench::body(Vector3::zeros(), Vector3::new(0.0, 0.5 * mt, 0.0)),
+            false,
+        ),
+        (
+            Wrench::body(Vector3::new(1.01 * mf, 0.0, 0.0), Vector3::zeros()),
+            true,
+        ),
+        (
+            Wrench::body(Vector3::zeros(), Vector3::new(0.0, 1.01 * mt, 0.0)),
+            true,
+        ),
+        (
+            Wrench::body(
+                Vector3::new(1.5, 0.0, 0.0),
+                Vector3::new(0.0, 0.0, 1.5 * mt),
+            ),
+            true,
+        ),
+    ] {
+        let (_, report) = quad.step(&start, &with(wrench), &quad_dynamics::Calm, 0.0, 1e-3);
+        assert_eq!(report.wrench_rejected, refused, "{wrench:?}");
+    }
+}
+
+/// A motor efficiency of exactly one is allowed; an inertia that breaks the triangle
+/// inequality on any axis is refused.
+#[test]
+fn efficiency_one_is_allowed_and_each_triangle_inequality_is_checked() {
+    let p = QuadParams::paper_drone();
+    assert!(
+        Quadrotor::<f64>::new(QuadParams {
+            motor_efficiency: 1.0,
+            ..p
+        })
+        .is_ok()
+    );
+    assert_eq!(
+        Quadrotor::<f64>::new(QuadParams {
+            motor_efficiency: 1.01,
+            ..p
+        })
+        .err(),
+        Some(Error::OutOfRange("motor_efficiency"))
+    );
+    for inertia in [[0.1, 0.03, 0.04], [0.03, 0.1, 0.04], [0.03, 0.04, 0.1]] {
+        assert_eq!(
+            Quadrotor::<f64>::new(QuadParams { inertia, ..p }).err(),
+            Some(Error::OutOfRange("inertia")),
+            "{inertia:?}"
+        );
+    }
+    assert!(
+        Quadrotor::<f64>::new(QuadParams {
+            inertia: [0.03, 0.04, 0.07],
+            ..p
+        })
+        .is_ok()
+    );
+}
