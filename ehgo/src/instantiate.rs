@@ -1,6 +1,7 @@
 //! Concrete `f32` and `f64` instantiations, so that building this crate alone for a
 //! `no_std` target (as CI does for `thumbv7em-none-eabihf` and `thumbv6m-none-eabi`) compiles
-//! and code-generates every observer for both scalars. Not part of the API.
+//! and code-generates every observer for both scalars. Compiled only with `--cfg instantiate`
+//! (CI's `no_std` builds), where CI checks the symbols with `nm`. Not part of the API.
 
 use nalgebra::SVector;
 

@@ -101,7 +101,7 @@ mod discretization;
 mod error;
 mod filtered;
 mod inertia;
-#[doc(hidden)]
+#[cfg(instantiate)]
 pub mod instantiate;
 mod low_power;
 mod observer;

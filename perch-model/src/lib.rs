@@ -71,6 +71,8 @@ mod capacity;
 mod coefficients;
 mod error;
 mod geometry;
+#[cfg(instantiate)]
+pub mod instantiate;
 pub mod laws;
 mod mechanism;
 mod params;
@@ -87,31 +89,6 @@ pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
 pub use state::{MechanismCommand, State};
-
-/// Instantiates the generic code for both scalars so that the no_std builds check both.
-#[allow(dead_code)]
-fn _instantiate() {
-    fn one<T: nalgebra::RealField + Copy>() {
-        let params = MechanismParams::paper_mechanism();
-        let _ = Mechanism::<T>::new(&params, PinchCapstan::paper());
-        let _ = Mechanism::<T, SplitLogNormal<T>>::new(&params, SplitLogNormal::paper_fit());
-        let mut m = Mechanism::<T>::paper();
-        if let Ok(perch) = Perch::horizontal_y(nalgebra::convert::<f64, T>(0.05)) {
-            let kin = m.kinematics(
-                perch,
-                nalgebra::Vector3::zeros(),
-                nalgebra::Vector3::zeros(),
-                nalgebra::UnitQuaternion::identity(),
-                nalgebra::Vector3::zeros(),
-            );
-            let _ = m.trigger();
-            let _ = m.step(nalgebra::convert::<f64, T>(1e-3), &kin);
-            let _ = m.wrench(&kin);
-        }
-    }
-    one::<f32>();
-    one::<f64>();
-}
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.
 #[cfg(doctest)]

@@ -52,6 +52,8 @@
 
 mod error;
 pub mod euler;
+#[cfg(instantiate)]
+pub mod instantiate;
 mod integrator;
 pub mod mixer;
 mod model;
@@ -69,68 +71,6 @@ pub use wind::{
     Calm, Dryden, DrydenAxis, FanJet, GustWindow, NormalSource, SplitMix64, TimeGated, Turbulence,
     WindField,
 };
-
-/// Instantiates the generic code for f32 and f64 so that the `no_std` target builds check both.
-#[allow(dead_code)]
-fn _instantiate() {
-    fn one<T: nalgebra::RealField + Copy>() {
-        let p = QuadParams::paper_drone();
-        if let Ok(q) = Quadrotor::<T>::new(p) {
-            let s = q.hover_state(nalgebra::Vector3::zeros(), T::zero());
-            let wind = (
-                Calm,
-                TimeGated {
-                    inner: nalgebra::Vector3::<T>::zeros(),
-                    window: GustWindow::paper_fan(),
-                },
-            );
-            let _ = q.step(
-                &s,
-                &q.hover_inputs(),
-                &wind,
-                T::zero(),
-                nalgebra::convert(1e-3),
-            );
-            let _ = q
-                .mixer()
-                .allocate(&ThrustTorque::new(T::one(), nalgebra::Vector3::zeros()));
-        }
-        if let Ok(mut t) = Turbulence::<T>::new(
-            nalgebra::Vector3::zeros(),
-            nalgebra::Vector3::repeat(1.0),
-            1.0,
-            1e-3,
-            7,
-        ) {
-            t.advance();
-        }
-        if let Ok(axes) = DrydenAxis::low_altitude(1.5, 7.7)
-            && let Ok(mut d) = Dryden::<T>::new(nalgebra::Vector3::zeros(), 4.0, axes, 1e-2)
-        {
-            d.advance(&mut SplitMix64::new(1));
-            let _ = d.velocity(&nalgebra::Vector3::zeros(), T::zero());
-        }
-        if let Ok(m) = EulerModel::<T>::from_params(&p) {
-            let st = EulerState {
-                angles: nalgebra::Vector3::zeros(),
-                rates: nalgebra::Vector3::zeros(),
-            };
-            let _ = m.step(
-                &st,
-                &EulerTorque::Body(nalgebra::Vector3::zeros()),
-                nalgebra::convert(1e-3),
-            );
-        }
-        let _ = FanJet::<T>::new(
-            nalgebra::Vector3::zeros(),
-            nalgebra::Vector3::x(),
-            nalgebra::convert(10.0),
-            nalgebra::convert(3.0),
-        );
-    }
-    one::<f32>();
-    one::<f64>();
-}
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.
 #[cfg(doctest)]

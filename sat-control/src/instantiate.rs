@@ -1,5 +1,7 @@
 //! Concrete `f32` and `f64` instantiations, so that building this crate alone for a
-//! `no_std` target code-generates every controller for both scalars. Not part of the API.
+//! `no_std` target code-generates every controller for both scalars. Compiled only with
+//! `--cfg instantiate` (CI's `no_std` builds), where CI checks the symbols with `nm`. Not part
+//! of the API.
 
 use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
 use nalgebra::SVector;

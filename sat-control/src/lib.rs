@@ -116,7 +116,7 @@
 
 mod controller;
 mod error;
-#[doc(hidden)]
+#[cfg(instantiate)]
 pub mod instantiate;
 mod law;
 mod output_feedback;
