@@ -299,3 +299,52 @@ fn low_altitude_scales_and_intensities() {
         Some(Error::NonPositive("scale_length"))
     );
 }
+
+/// The sampled filters' noise is exact: a unit draw at the first step (each of the five draws
+/// in turn, zeros after) gives impulse responses whose summed squares are each component's
+/// stationary variance σ², to rounding (the discrete Lyapunov identity of an exactly
+/// discretised process). A sign error in one noise term changes the cross-covariance and
+/// breaks it.
+#[test]
+fn impulse_responses_carry_exactly_sigma_squared() {
+    struct Impulse {
+        at: usize,
+        count: usize,
+    }
+    impl NormalSource<f64> for Impulse {
+        fn standard_normal(&mut self) -> f64 {
+            let v = if self.count == self.at { 1.0 } else { 0.0 };
+            self.count += 1;
+            v
+        }
+    }
+    let axes = [
+        DrydenAxis {
+            scale_length: 20.0,
+            sigma: 1.5,
+        },
+        DrydenAxis {
+            scale_length: 12.0,
+            sigma: 1.2,
+        },
+        DrydenAxis {
+            scale_length: 4.0,
+            sigma: 0.8,
+        },
+    ];
+    let (airspeed, dt) = (5.0, 0.01);
+    let mut energy = Vector3::<f64>::zeros();
+    for at in 0..5 {
+        let mut gust = Dryden::<f64>::new(Vector3::zeros(), airspeed, axes, dt).unwrap();
+        let mut source = Impulse { at, count: 0 };
+        for _ in 0..100_000 {
+            gust.advance(&mut source);
+            let c = gust.components();
+            energy += c.component_mul(&c);
+        }
+    }
+    for (i, axis) in axes.iter().enumerate() {
+        let ratio = energy[i] / (axis.sigma * axis.sigma);
+        assert!((ratio - 1.0).abs() < 1e-9, "axis {i}: Σ y² / σ² = {ratio}");
+    }
+}

@@ -393,3 +393,53 @@ impl<T: RealField + Copy> WindField<T> for Dryden<T> {
         self.velocity_now()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use num_traits::Float;
+
+    use super::regularized_lower_gamma;
+
+    /// `P(n, x)` against closed forms where they do not cancel (x ≥ 1) and a long series with
+    /// the exact first term where they do (x < 1), for n = 1, 2, 3 on both sides of the switch.
+    #[test]
+    fn the_regularised_lower_gamma_matches_its_closed_forms_and_series() {
+        fn series(n: u32, x: f64) -> f64 {
+            let mut term = (1..=n).fold(1.0, |t, k| t * x / f64::from(k));
+            let mut sum = 0.0;
+            for k in n + 1..n + 80 {
+                sum += term;
+                term *= x / f64::from(k);
+            }
+            Float::exp(-x) * sum
+        }
+        for x in [1.0_f64, 1.5, 2.5, 8.0, 50.0, 300.0] {
+            let e = Float::exp(-x);
+            let closed = [
+                1.0 - e,
+                1.0 - e * (1.0 + x),
+                1.0 - e * (1.0 + x + 0.5 * x * x),
+            ];
+            for (n, want) in (1..=3).zip(closed) {
+                let got = regularized_lower_gamma(n, x);
+                assert!(
+                    Float::abs(got - want) <= 1e-14 * want,
+                    "P({n}, {x}) = {got}, want {want}"
+                );
+            }
+        }
+        for x in [1e-6_f64, 1e-3, 0.3, 0.999] {
+            for n in 1..=3 {
+                let (got, want) = (regularized_lower_gamma(n, x), series(n, x));
+                assert!(
+                    Float::abs(got - want) <= 1e-14 * want,
+                    "P({n}, {x}) = {got}, want {want}"
+                );
+            }
+        }
+        assert_eq!(regularized_lower_gamma(3, 0.0), 0.0);
+        assert_eq!(regularized_lower_gamma(2, 701.0), 1.0);
+        // Just below the cut-off the closed form is 1 to rounding too.
+        assert!(Float::abs(regularized_lower_gamma(3, 699.0) - 1.0) < 1e-15);
+    }
+}
