@@ -1,5 +1,13 @@
 //! Golden trace: the commands of the three controller shapes on a fixed disturbed double
-//! integrator, recorded from this implementation in f64 and checked on every change.
+//! integrator every 10 samples over 3 s, recorded from this implementation in f64 into
+//! `tests/data/golden.csv` (tolerance in its header) and checked on every change. After a
+//! deliberate change of behaviour, re-record it with
+//!
+//! ```text
+//! cargo test --release -p sat-control --test golden -- --ignored bless
+//! ```
+//!
+//! and review the diff of the CSV.
 
 use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
 use nalgebra::Vector1;
@@ -18,7 +26,7 @@ fn commands(mut controller: Box<dyn Controller<f64, 1>>) -> Vec<(usize, f64)> {
         let u = controller
             .tick(&Vector1::new(x), &Reference::hold(Vector1::new(0.0)))
             .u[0];
-        if [0, 1, 10, 100, 1000, 3000].contains(&k) {
+        if k % 10 == 0 || k == 1 {
             out.push((k, u));
         }
         let a = u + 1.0 + 0.8 * (1.5 * t).sin();
@@ -36,22 +44,7 @@ fn law() -> SaturatedLaw<f64, 1> {
     .unwrap()
 }
 
-fn check(name: &str, got: &[(usize, f64)], golden: &[(usize, f64)]) {
-    assert_eq!(got.len(), golden.len());
-    for (g, w) in got.iter().zip(golden) {
-        assert_eq!(g.0, w.0);
-        assert!(
-            (g.1 - w.1).abs() <= 1e-12 * (1.0 + w.1.abs()),
-            "{name} k {}: u = {:e}, golden {:e}",
-            g.0,
-            g.1,
-            w.1
-        );
-    }
-}
-
-#[test]
-fn commands_match_the_recorded_trace() {
+fn controllers() -> [(&'static str, Box<dyn Controller<f64, 1>>); 3] {
     let c = CascadedEhgo::<f64, 1>::new(
         &CascadedEhgoParams::uniform(1.0, 1.0, 0.02, 1e-3)
             .with_input_gain(InputGain::NominalMass([1.0])),
@@ -67,40 +60,75 @@ fn commands_match_the_recorded_trace() {
             .with_anti_windup(AntiWindup::BackCalculation { tracking_time: 0.5 }),
     )
     .unwrap();
-    check(
-        "cascaded",
-        &commands(Box::new(OutputFeedbackLoop::new(c, law()))),
-        &[
-            (0, -3.0),
-            (1, -5.772105216613742),
-            (10, -9.0),
-            (100, -7.620744106590269),
-            (1000, -1.3753167340692103),
-            (3000, -0.18849259253851086),
-        ],
+    [
+        ("cascaded", Box::new(OutputFeedbackLoop::new(c, law()))),
+        ("standard", Box::new(OutputFeedbackLoop::new(s, law()))),
+        ("pid", Box::new(pid)),
+    ]
+}
+
+/// The recorded traces, read at compile time.
+const GOLDEN: &str = include_str!("data/golden.csv");
+
+/// `rel` of the header line `# tolerance f64 <rel>`: `|u − golden| ≤ rel·(1 + |golden|)`.
+fn tolerance() -> f64 {
+    GOLDEN
+        .lines()
+        .find_map(|l| l.strip_prefix("# tolerance f64 "))
+        .expect("a tolerance line")
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+fn recorded(controller: &str) -> Vec<(usize, f64)> {
+    GOLDEN
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("controller"))
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0] == controller).then(|| (f[1].parse().unwrap(), f[2].parse().unwrap()))
+        })
+        .collect()
+}
+
+#[test]
+fn commands_match_the_recorded_trace() {
+    let rel = tolerance();
+    for (name, controller) in controllers() {
+        let got = commands(controller);
+        let golden = recorded(name);
+        assert!(golden.len() > 300, "{name}: {} rows recorded", golden.len());
+        assert_eq!(got.len(), golden.len(), "{name}: rows");
+        for (g, w) in got.iter().zip(&golden) {
+            assert_eq!(g.0, w.0);
+            assert!(
+                (g.1 - w.1).abs() <= rel * (1.0 + w.1.abs()),
+                "{name} k {}: u = {:e}, golden {:e}",
+                g.0,
+                g.1,
+                w.1
+            );
+        }
+    }
+}
+
+/// Re-records `tests/data/golden.csv` (run on purpose only, see the module docs).
+#[test]
+#[ignore = "re-records the golden trace: cargo test --release -p sat-control --test golden -- --ignored bless"]
+fn bless() {
+    let mut out = String::from(
+        "# Golden trace of tests/golden.rs: m x'' = u + m d(t), d = 1 + 0.8 sin 1.5t, m = m0 = 1,\n\
+         # x(0) = (0.5, 1), 1 kHz, reference 0; the command u at sample k.\n\
+         # Written by `cargo test --release -p sat-control --test golden -- --ignored bless`.\n\
+         # tolerance f64 1e-12\n\
+         controller,k,u\n",
     );
-    check(
-        "standard",
-        &commands(Box::new(OutputFeedbackLoop::new(s, law()))),
-        &[
-            (0, -3.0),
-            (1, -2.9909939999999997),
-            (10, -7.296111164617171),
-            (100, -8.814531607245534),
-            (1000, -1.3757869076506473),
-            (3000, -0.17699228527216004),
-        ],
-    );
-    check(
-        "pid",
-        &commands(Box::new(pid)),
-        &[
-            (0, -3.0),
-            (1, -3.4610869070908956),
-            (10, -6.08487152383808),
-            (100, -6.022636226857745),
-            (1000, -1.521383320844043),
-            (3000, -0.07462690810100236),
-        ],
-    );
+    for (name, controller) in controllers() {
+        for (k, u) in commands(controller) {
+            out.push_str(&format!("{name},{k},{u:e}\n"));
+        }
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden.csv");
+    std::fs::write(path, out).unwrap();
 }
