@@ -611,3 +611,26 @@ fn the_first_measurement_initialises_a_new_observer() {
         "filtered",
     );
 }
+
+/// The measurement range shrinks with the stages' amplification `(1 + β/h)·c`, where a
+/// forward-Euler stage that rings (`1 < β < 2`) has `c = β/(2 − β)`: at `β1 = 1.5` (c = 3)
+/// against `β1 = 0.75` (c = 1), with the same stage 2, the ranges are in the ratio
+/// `(1 + 1500)·3 / (1 + 750)`.
+#[test]
+fn a_ringing_stage_narrows_the_measurement_range_by_its_peak_gain() {
+    let (h, eps) = (1e-3, 0.02);
+    let range = |x1: f64| {
+        let p = CascadedEhgoParams::<1>::uniform(x1 * eps / h, 0.5 * eps / h, eps, h)
+            .with_discretization(Discretization::ForwardEuler);
+        CascadedEhgo::<f64, 1>::new(&p)
+            .unwrap()
+            .input_range()
+            .measurement
+    };
+    let ratio = range(0.75) / range(1.5);
+    let expected = (1.0 + 1.5 / h) * 3.0 / (1.0 + 0.75 / h);
+    assert!(
+        (ratio / expected - 1.0).abs() < 1e-12,
+        "{ratio} against {expected}"
+    );
+}

@@ -3,7 +3,7 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::error::{Error, finite, positive};
+use crate::error::{Error, positive};
 use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
 
 /// A pull-out capacity model: the largest load \[N\] the fully pinched strips hold on a perch of
@@ -116,7 +116,9 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         if !(d0 > 0.0 && d0 < d_lo && g > 0.0) {
             return Err(Error::NoSolution("pinch_capstan"));
         }
-        let stall = finite("stall_force", weight / g)?;
+        // `positive`, not `finite`: a shape that overflows (β = 1e4 gives e^{βx} = ∞) would
+        // otherwise give a zero stall force, a mechanism that holds nothing.
+        let stall = positive("stall_force", weight / g)?;
         Ok(Self::from_f64(stall, d0, beta))
     }
 

@@ -184,3 +184,41 @@ fn paper_range_constants() {
     assert_eq!(PAPER_D_MIN, 0.035);
     assert_eq!(PAPER_D_MAX, 0.085);
 }
+
+/// `with_coil_diameter` sets the stall force so that the capacity at `d_lo` is the weight.
+#[test]
+fn with_coil_diameter_carries_the_weight_at_d_lo() {
+    let model = PinchCapstan::<f64>::with_coil_diameter(2.5, 0.031, 0.035, 26.5).unwrap();
+    assert!(
+        (model.capacity(0.035) - 26.5).abs() < 1e-9,
+        "{}",
+        model.capacity(0.035)
+    );
+    let other = PinchCapstan::<f64>::with_coil_diameter(1.2, 0.020, 0.050, 10.0).unwrap();
+    assert!(
+        (other.capacity(0.050) - 10.0).abs() < 1e-9,
+        "{}",
+        other.capacity(0.050)
+    );
+}
+
+/// A calibration whose shape overflows (β so large that `e^{βx}` is infinite) is refused, not
+/// turned into a zero stall force.
+#[test]
+fn a_calibration_that_overflows_is_refused() {
+    for beta in [800.0, 1e4, 1e300] {
+        match PinchCapstan::<f64>::calibrated(beta, 0.035, 0.085, 26.5) {
+            Ok(m) => {
+                let f = m.stall_force();
+                assert!(f.is_finite() && f > 0.0, "β = {beta}: stall {f}");
+            }
+            Err(e) => assert!(
+                matches!(
+                    e,
+                    Error::NonPositive(_) | Error::NonFinite(_) | Error::NoSolution(_)
+                ),
+                "{e:?}"
+            ),
+        }
+    }
+}

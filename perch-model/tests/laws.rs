@@ -317,3 +317,22 @@ fn the_joint_resists_rotation_softly_about_the_bar_and_stiffly_across_it() {
     let just_short = joint_wrench(&kin, &grip, &GAINS, 1.0).expect("inside the ranges");
     assert!((just_short.torque - half_turn.torque).norm() < 1e-5);
 }
+
+/// A wrench is finite only when all six components are.
+#[test]
+fn a_wrench_is_finite_only_when_every_component_is() {
+    let good = perch_model::MechanismWrench {
+        force: Vector3::new(1.0, 2.0, 3.0),
+        torque: Vector3::new(0.1, 0.2, 0.3),
+    };
+    assert!(good.is_finite());
+    for i in 0..6 {
+        let mut w = good;
+        if i < 3 {
+            w.force[i] = f64::NAN;
+        } else {
+            w.torque[i - 3] = f64::INFINITY;
+        }
+        assert!(!w.is_finite(), "component {i}");
+    }
+}
