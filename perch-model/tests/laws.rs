@@ -336,3 +336,46 @@ fn a_wrench_is_finite_only_when_every_component_is() {
         assert!(!w.is_finite(), "component {i}");
     }
 }
+
+/// The joint's wrench in a general pose, against the formulas worked by hand: a grip taken at a
+/// tilted attitude, the airframe turned since by 0.1 rad about the bar, moving along the bar's
+/// normal plane and spinning both about and across the bar, at half build-up.
+#[test]
+fn the_joint_wrench_in_a_general_pose_is_the_formula() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let gains = JointGains {
+        clamp_damping: 2.0,
+        ..GAINS
+    };
+    let at_contact = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.3);
+    let grip = GripPoint {
+        attitude: at_contact,
+        ..bottom_grip()
+    };
+    let turned = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.1) * at_contact;
+    let world_rate = Vector3::new(0.4, 0.2, 0.0);
+    let kin = RelativeKinematics {
+        perch: bar(),
+        position: grip.anchor,
+        velocity: Vector3::new(0.1, 0.0, 0.0),
+        attitude: turned,
+        angular_velocity: turned.inverse_transform_vector(&world_rate),
+    };
+    let w = joint_wrench(&kin, &grip, &gains, 0.5).expect("inside the ranges");
+    // Rotation since contact: 0.1 rad about y, θ = 2 sin(0.05); rate about y 0.2, across 0.4 x̂.
+    let theta = 2.0 * (0.05f64).sin();
+    let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * 0.2);
+    let expected_torque =
+        0.5 * (Vector3::y() * torsion - Vector3::new(0.4, 0.0, 0.0) * gains.clamp_damping);
+    let expected_force = 0.5 * Vector3::new(-gains.damping * 0.1, 0.0, 0.0);
+    assert!(
+        (w.torque - expected_torque).norm() < 1e-12,
+        "{:?} vs {expected_torque:?}",
+        w.torque
+    );
+    assert!(
+        (w.force - expected_force).norm() < 1e-12,
+        "{:?} vs {expected_force:?}",
+        w.force
+    );
+}
