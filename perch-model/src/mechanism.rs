@@ -302,7 +302,8 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 let t_hit = alpha * hs;
                 self.phase_time += t_hit;
                 self.s = target;
-                self.s_dot = v0 + (v1 - v0) * alpha;
+                // The strips stop on the bar.
+                self.s_dot = T::zero();
                 self.capture(kin, target);
                 return h - t_hit;
             }

@@ -114,3 +114,57 @@ fn a_reach_or_torque_beyond_the_margin_is_refused() {
     params.capture_reach = 1e35;
     assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
 }
+
+/// The parameter checks at their edges: a misalignment of exactly π/2 and an asymmetry of
+/// exactly ±1 are allowed; the hinge axis is refused only when its length (all three
+/// components) is below 1e-9.
+#[test]
+fn parameter_checks_hold_at_their_edges() {
+    let p = MechanismParams::paper_mechanism();
+    let ok = |q: MechanismParams| Mechanism::<f64>::new(&q, PinchCapstan::paper()).err();
+    assert_eq!(
+        ok(MechanismParams {
+            max_misalignment: core::f64::consts::FRAC_PI_2,
+            ..p
+        }),
+        None
+    );
+    assert_eq!(
+        ok(MechanismParams {
+            strip_asymmetry: 1.0,
+            ..p
+        }),
+        None
+    );
+    assert_eq!(
+        ok(MechanismParams {
+            strip_asymmetry: -1.0,
+            ..p
+        }),
+        None
+    );
+    assert_eq!(
+        ok(MechanismParams {
+            strip_hinge_axis: [1.0, 0.0, 1.0],
+            ..p
+        }),
+        None
+    );
+    assert_eq!(
+        ok(MechanismParams {
+            strip_hinge_axis: [0.0, 1.0, 1.0],
+            ..p
+        }),
+        None
+    );
+    for tiny in [[1e-10, 0.0, 0.0], [0.0, 1e-10, 0.0], [0.0, 0.0, 1e-10]] {
+        assert_eq!(
+            ok(MechanismParams {
+                strip_hinge_axis: tiny,
+                ..p
+            }),
+            Some(Error::ZeroVector("strip_hinge_axis")),
+            "{tiny:?}"
+        );
+    }
+}

@@ -794,3 +794,28 @@ for_f32_f64! {
         assert!(f((w + MechanismWrench::zero()).force.x) == 10.0);
     }
 }
+
+/// Time left over in a step after the reel finishes is spent in the next state.
+#[test]
+fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
+    let mut m = Mechanism::<f64>::paper();
+    let far = common::below::<f64>(0.05, 0.5);
+    m.trigger().unwrap();
+    while m.state() != State::FreeClosed {
+        m.step(1e-3, &far).unwrap();
+    }
+    m.tension().unwrap();
+    let reel = m.reel_time();
+    while m.time_in_state() < reel - 0.005 {
+        m.step(1e-3, &far).unwrap();
+    }
+    let left = reel - m.time_in_state();
+    m.step(0.015, &far).unwrap();
+    assert_eq!(m.state(), State::Armed);
+    assert!(
+        (m.time_in_state() - (0.015 - left)).abs() < 1e-12,
+        "{} against {}",
+        m.time_in_state(),
+        0.015 - left
+    );
+}

@@ -358,3 +358,27 @@ fn efficiency_one_is_allowed_and_each_triangle_inequality_is_checked() {
         .is_ok()
     );
 }
+
+/// With thrust first, a yaw the rotors cannot give is scaled and flagged, while a small
+/// roll/pitch that still fits is achieved in full and not flagged.
+#[test]
+fn thrust_first_flags_only_the_yaw_it_gives_up() {
+    use quad_dynamics::{Priority, ThrustTorque};
+    let m = mixer(Priority::ThrustOverRollPitch);
+    let (lo, hi) = m.thrust_limits();
+    let a = m.allocate(&ThrustTorque::new(
+        2.0 * (lo + hi),
+        Vector3::new(0.02, -0.01, 50.0),
+    ));
+    assert!(a.clipped.yaw, "{:?}", a.clipped);
+    assert!(
+        !a.clipped.roll_pitch && !a.clipped.thrust,
+        "{:?}",
+        a.clipped
+    );
+    assert!(
+        (a.achieved.torque.x - 0.02).abs() < 1e-9 && (a.achieved.torque.y + 0.01).abs() < 1e-9,
+        "{:?}",
+        a.achieved
+    );
+}

@@ -348,3 +348,28 @@ fn impulse_responses_carry_exactly_sigma_squared() {
         assert!((ratio - 1.0).abs() < 1e-9, "axis {i}: Σ y² / σ² = {ratio}");
     }
 }
+
+/// The sign convention of the second-order filters' noise: a positive unit draw of the second
+/// normal of v (draw 2) or of w (draw 4) moves that component up at once (the output gain
+/// `σ√3/2` and the Cholesky factor's diagonal are both positive).
+#[test]
+fn a_positive_second_draw_moves_its_component_up() {
+    struct One(usize, usize);
+    impl NormalSource<f64> for One {
+        fn standard_normal(&mut self) -> f64 {
+            self.1 += 1;
+            if self.1 - 1 == self.0 { 1.0 } else { 0.0 }
+        }
+    }
+    let axes = [DrydenAxis {
+        scale_length: 10.0,
+        sigma: 1.0,
+    }; 3];
+    for (draw, component) in [(2, 1), (4, 2)] {
+        let mut gust = Dryden::<f64>::new(Vector3::zeros(), 5.0, axes, 0.01).unwrap();
+        gust.advance(&mut One(draw, 0));
+        let c = gust.components();
+        assert!(c[component] > 0.0, "draw {draw}: {c:?}");
+        assert_eq!(c[3 - component], 0.0, "draw {draw}: {c:?}");
+    }
+}
