@@ -64,6 +64,9 @@ use crate::{CascadedEhgoParams, Error, StandardEhgoParams};
 pub const MAX_STATES: usize = 6;
 /// Coefficient slots of a [`TransferFunction`] (degree ≤ `MAX_STATES + 2` in `z⁻¹`).
 const SLOTS: usize = MAX_STATES + 3;
+/// The coefficients of a multiplicand of `multiply` that can be non-zero: `i + j < SLOTS` for
+/// every `j < 3`.
+const MULTIPLICAND_SLOTS: usize = SLOTS - 2;
 
 pub(crate) type StateMatrix = SMatrix<f64, MAX_STATES, MAX_STATES>;
 pub(crate) type StateColumn = SVector<f64, MAX_STATES>;
@@ -207,10 +210,8 @@ fn deflate_unit_root(p: &[f64; SLOTS]) -> ([f64; SLOTS], f64) {
 /// (degree ≤ `MAX_STATES`) deflated by at least one unit root, so of degree ≤ `MAX_STATES − 1`
 /// `= SLOTS − 4`. The last two coefficients of `a` are zero by that bound and are not read.
 fn multiply(a: &[f64; SLOTS], b: [f64; 3]) -> [f64; SLOTS] {
-    /// The coefficients of `a` that can be non-zero: `i + j < SLOTS` for every `j < 3`.
-    const A_TERMS: usize = SLOTS - 2;
     let mut out = [0.0; SLOTS];
-    for i in 0..A_TERMS {
+    for i in 0..MULTIPLICAND_SLOTS {
         for (j, &bj) in b.iter().enumerate() {
             out[i + j] += a[i] * bj;
         }
