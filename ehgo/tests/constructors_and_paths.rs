@@ -454,14 +454,17 @@ fn per_channel_constructors_set_each_channel() {
         ..CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
     };
     assert_eq!(c, expected);
-    let s = StandardEhgoParams::per_channel([3.0, 3.0, 1.0], [0.02, 0.05], 2e-3);
+    // Non-default α and gains, so that each field is seen to be set.
+    let s = StandardEhgoParams::per_channel([6.0, 11.0, 6.0], [0.02, 0.05], 2e-3);
     let expected = StandardEhgoParams {
+        alpha: [6.0, 11.0, 6.0],
         epsilon: [0.02, 0.05],
         ..StandardEhgoParams::binomial(0.02, 2e-3)
     };
     assert_eq!(s, expected);
-    let l = LowPowerEhgoParams::per_channel([2.0, 2.0, 2.0, 0.5], [0.02, 0.04], 1e-3);
+    let l = LowPowerEhgoParams::per_channel([3.0, 2.5, 2.0, 0.4], [0.02, 0.04], 1e-3);
     let expected = LowPowerEhgoParams {
+        gains: [3.0, 2.5, 2.0, 0.4],
         epsilon: [0.02, 0.04],
         ..LowPowerEhgoParams::binomial(0.02, 1e-3)
     };
