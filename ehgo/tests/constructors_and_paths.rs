@@ -637,3 +637,36 @@ fn a_ringing_stage_narrows_the_measurement_range_by_its_peak_gain() {
         "{ratio} against {expected}"
     );
 }
+
+/// Every error says what went wrong, naming the parameter where it has one.
+#[test]
+fn errors_display_what_went_wrong() {
+    let cases: [(Error, &str); 16] = [
+        (Error::NonPositive("l1"), "`l1` must be strictly positive"),
+        (Error::NonFinite("epsilon"), "`epsilon` must be finite"),
+        (Error::Zero("b0"), "`b0` must be non-zero"),
+        (Error::Singular("M0"), "`M0` is singular"),
+        (
+            Error::NotPositiveDefinite("M0"),
+            "`M0` is not symmetric positive definite",
+        ),
+        (
+            Error::UnstableDiscretization("l2"),
+            "forward Euler is unstable for `l2`",
+        ),
+        (Error::NotHurwitz("alpha"), "`alpha` is not Hurwitz"),
+        (Error::GainRatioTooLarge, "max_gain_ratio"),
+        (Error::NonFiniteMeasurement, "measurement is not finite"),
+        (Error::NonFiniteInput, "input is not finite"),
+        (Error::Overflow, "overflow"),
+        (Error::MeasurementOutOfRange, "measurement beyond"),
+        (Error::InputOutOfRange, "beyond the observer's stated range"),
+        (Error::EstimateOutOfRange, "reset refused"),
+        (Error::Restarted, "restarted at rest"),
+        (Error::NoChannels, "at least one channel"),
+    ];
+    for (error, words) in cases {
+        let text = error.to_string();
+        assert!(text.contains(words), "{error:?}: {text}");
+    }
+}
