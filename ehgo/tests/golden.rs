@@ -106,7 +106,10 @@ fn recorded(observer: &str) -> Vec<(usize, f64, f64)> {
         .collect()
 }
 
-fn traces<T: Scalar>() -> [(&'static str, Vec<(usize, f64, f64)>); 3] {
+/// `(k, x̂2, x̂3)` at the recorded samples.
+type Trace = Vec<(usize, f64, f64)>;
+
+fn traces<T: Scalar>() -> [(&'static str, Trace); 3] {
     [
         ("cascaded", cascaded::<T>()),
         ("standard", standard::<T>(false)),
