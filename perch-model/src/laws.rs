@@ -28,7 +28,7 @@
 //! The ranges are those the [`Mechanism`](crate::Mechanism) itself works in:
 //!
 //! - positions, velocities and angular velocities: each component within ±[`MAX_KINEMATIC`];
-//!   attitudes and unit vectors: squared norm within [`ATTITUDE_NORM_TOLERANCE`] of 1;
+//!   attitudes and unit vectors: squared norm within [`ATTITUDE_NORM_TOLERANCE`](crate::ATTITUDE_NORM_TOLERANCE) of 1;
 //! - stiffness and damping coefficients `c`: `0 ≤ c` and `c · 4·MAX_KINEMATIC ≤ T::MAX / 1000`
 //!   (so `c ≤ 8.5e28` in `f32`), the check the mechanism's constructor makes;
 //! - the closure step: `ω_n ∈ (0, MAX_CLOSURE_FREQUENCY]`, `h > 0` with `ω_n·h ≤ 1` (the
@@ -206,7 +206,7 @@ pub struct GripPoint<T: RealField + Copy> {
 impl<T: RealField + Copy> GripPoint<T> {
     /// Refuses, naming the field, an `anchor` with a component non-finite or beyond
     /// ±[`MAX_KINEMATIC`], and a `normal`, `axis` or `attitude` not of unit length (squared norm
-    /// within [`ATTITUDE_NORM_TOLERANCE`] of 1).
+    /// within [`ATTITUDE_NORM_TOLERANCE`](crate::ATTITUDE_NORM_TOLERANCE) of 1).
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
