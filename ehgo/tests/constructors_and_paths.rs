@@ -670,3 +670,22 @@ fn errors_display_what_went_wrong() {
         assert!(text.contains(words), "{error:?}: {text}");
     }
 }
+
+/// `NominalInertia`'s two tolerances at their exact edges. Symmetry within `1e-9·max|M0|`,
+/// inclusive: with `max|M0| = 4` an asymmetry of exactly `4e-9` (4·fl(1e-9), exact) is
+/// accepted, twice that refused. Condition number below `MAX_CONDITION`, exclusive:
+/// `diag(1e12, 1)` has ‖M0‖∞·‖M0⁻¹‖∞ = 1e12·1 exactly and is refused, `diag(5e11, 1)` is not.
+#[test]
+fn the_nominal_inertia_tolerances_hold_at_their_exact_edges() {
+    use ehgo::{MAX_CONDITION, NominalInertia};
+    assert!(NominalInertia::new(&[[4.0, 4e-9], [0.0, 4.0]]).is_ok());
+    assert_eq!(
+        NominalInertia::new(&[[4.0, 8e-9], [0.0, 4.0]]),
+        Err(Error::NotPositiveDefinite("M0"))
+    );
+    assert_eq!(
+        NominalInertia::new(&[[MAX_CONDITION, 0.0], [0.0, 1.0]]),
+        Err(Error::Singular("M0"))
+    );
+    assert!(NominalInertia::new(&[[0.5 * MAX_CONDITION, 0.0], [0.0, 1.0]]).is_ok());
+}
