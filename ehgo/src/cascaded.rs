@@ -117,27 +117,10 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// Nothing observed, propagated or reset yet: the first measurement initialises the
-    /// observer at rest on itself.
-    fresh: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
-    /// Builds the observer. Until it is first propagated or reset, an observation initialises
-    /// it at rest on that measurement, so a caller that forgets
-    /// [`reset_at_rest`](Observer::reset_at_rest) does not see the first measurement as a
-    /// jump from zero.
-    ///
-    /// ```
-    /// use ehgo::{CascadedEhgo, CascadedEhgoParams, Observer};
-    /// use nalgebra::Vector1;
-    ///
-    /// let mut o = CascadedEhgo::<f64, 1>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3))?;
-    /// // The drone hovers 80 m from the origin: no 3 900 m/s velocity spike at the start.
-    /// let first = o.observe(&Vector1::new(80.0))?;
-    /// assert_eq!(first.rate[0], 0.0);
-    /// # Ok::<(), ehgo::Error>(())
-    /// ```
+    /// Builds the observer at rest on a zero measurement.
     ///
     /// # Errors
     /// A typed [`Error`] naming the first invalid parameter: `l1`, `l2`, `epsilon`,
@@ -169,7 +152,6 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
-            fresh: true,
         })
     }
 
@@ -213,13 +195,6 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
-        if self.fresh {
-            // Nothing propagated yet: start at rest on this measurement, not on zero (which
-            // would read as a jump of the whole measurement in one sample). Still fresh, so
-            // that a second observation of the same instant replaces this one.
-            self.reset_at_rest(measurement)?;
-            self.fresh = true;
-        }
         let (rate, disturbance) = self.stages.observe(measurement)?;
         Ok(Estimate { rate, disturbance })
     }
@@ -228,14 +203,12 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         // One range check (NaN fails it too); the stages' own check of the new residual then
         // only fires for an unusable state, which restarts.
         self.range.check_input(applied)?;
-        self.fresh = false;
         let nu = self.known_acceleration_for(applied);
         self.stages.propagate(&nu)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.fresh = false;
         self.stages.propagate(nu)
     }
 
@@ -252,7 +225,6 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
-        self.fresh = false;
         self.stages.reset_at_rest(measurement)
     }
 
@@ -262,7 +234,6 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.range.check_reset(measurement, Some(estimate))?;
-        self.fresh = false;
         self.stages
             .reset_to(measurement, &(estimate.rate, estimate.disturbance))
     }

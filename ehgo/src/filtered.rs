@@ -238,16 +238,10 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// Nothing observed, propagated or reset yet: the first measurement initialises the
-    /// observer at rest on itself.
-    fresh: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
-    /// Builds the observer. Until it is first propagated or reset, an observation initialises
-    /// it at rest on that measurement, so a caller that forgets
-    /// [`reset_at_rest`](Observer::reset_at_rest) does not see the first measurement as a
-    /// jump from zero.
+    /// Builds the observer at rest on a zero measurement.
     ///
     /// # Errors
     /// What [`CascadedEhgo::new`](crate::CascadedEhgo::new) refuses, and a non-positive,
@@ -274,7 +268,6 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
-            fresh: true,
         })
     }
 
@@ -343,13 +336,6 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
-        if self.fresh {
-            // Nothing propagated yet: start at rest on this measurement, not on zero (which
-            // would read as a jump of the whole measurement in one sample). Still fresh, so
-            // that a second observation of the same instant replaces this one.
-            self.reset_at_rest(measurement)?;
-            self.fresh = true;
-        }
         match self.stages.observe(measurement) {
             Ok((_, (rate, disturbance))) => Ok(Estimate { rate, disturbance }),
             Err(e) => {
@@ -363,14 +349,12 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_input(applied)?;
-        self.fresh = false;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance(&nu)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.fresh = false;
         self.advance(nu)
     }
 
@@ -387,7 +371,6 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
-        self.fresh = false;
         self.stages.reset_at_rest(measurement)?;
         self.filtered_input = SVector::zeros();
         Ok(())
@@ -399,7 +382,6 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.range.check_reset(measurement, Some(estimate))?;
-        self.fresh = false;
         // The filter starts settled on the measurement.
         self.stages.reset_to(
             measurement,

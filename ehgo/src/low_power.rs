@@ -224,16 +224,10 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     /// `(y_k, y_k − ξ11_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
     range: InputRange<T>,
-    /// Nothing observed, propagated or reset yet: the first measurement initialises the
-    /// observer at rest on itself.
-    fresh: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
-    /// Builds the observer. Until it is first propagated or reset, an observation initialises
-    /// it at rest on that measurement, so a caller that forgets
-    /// [`reset_at_rest`](Observer::reset_at_rest) does not see the first measurement as a
-    /// jump from zero.
+    /// Builds the observer at rest on a zero measurement.
     ///
     /// # Errors
     /// What [`low_power_gains`] refuses, and an input gain that is zero, non-finite or
@@ -259,7 +253,6 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         Ok(LowPowerEhgo {
             // |y| ≤ H/(Π(1+|L_ij|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
             range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
-            fresh: true,
             gains,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
@@ -371,13 +364,6 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
-        if self.fresh {
-            // Nothing propagated yet: start at rest on this measurement, not on zero (which
-            // would read as a jump of the whole measurement in one sample). Still fresh, so
-            // that a second observation of the same instant replaces this one.
-            self.reset_at_rest(measurement)?;
-            self.fresh = true;
-        }
         let innovation = (measurement - self.reference) - self.offset;
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
@@ -390,14 +376,12 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_input(applied)?;
-        self.fresh = false;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.fresh = false;
         self.advance_or_restart(nu)
     }
 
@@ -424,7 +408,6 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.range.check_reset(measurement, Some(estimate))?;
-        self.fresh = false;
         self.reference = *measurement;
         self.offset = SVector::zeros();
         self.velocity_1 = estimate.rate;

@@ -128,9 +128,6 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
     range: InputRange<T>,
-    /// Nothing observed, propagated or reset yet: the first measurement initialises the
-    /// observer at rest on itself.
-    fresh: bool,
 }
 
 /// The discrete injection gains `L = [L1, L2, L3]` of one channel of the standard EHGO.
@@ -232,10 +229,7 @@ fn expm1(a: &Matrix3<f64>) -> Matrix3<f64> {
 }
 
 impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
-    /// Builds the observer. Until it is first propagated or reset, an observation initialises
-    /// it at rest on that measurement, so a caller that forgets
-    /// [`reset_at_rest`](Observer::reset_at_rest) does not see the first measurement as a
-    /// jump from zero.
+    /// Builds the observer at rest on a zero measurement.
     ///
     /// # Errors
     /// A typed [`Error`] naming the first invalid parameter (see [`discrete_gains`]) or an
@@ -293,7 +287,6 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             pending: None,
             // |y| ≤ H/((1+|L1|)(1+|L2|)(1+|L3|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
             range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
-            fresh: true,
         })
     }
 
@@ -392,13 +385,6 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
-        if self.fresh {
-            // Nothing propagated yet: start at rest on this measurement, not on zero (which
-            // would read as a jump of the whole measurement in one sample). Still fresh, so
-            // that a second observation of the same instant replaces this one.
-            self.reset_at_rest(measurement)?;
-            self.fresh = true;
-        }
         let innovation = (measurement - self.reference) - self.offset;
         self.pending = Some((*measurement, innovation));
         let estimate = self.estimate();
@@ -418,14 +404,12 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_input(applied)?;
-        self.fresh = false;
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.fresh = false;
         self.advance_or_restart(nu)
     }
 
@@ -458,7 +442,6 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.range.check_reset(measurement, Some(estimate))?;
-        self.fresh = false;
         self.reference = *measurement;
         self.offset = SVector::zeros();
         self.rate = estimate.rate;

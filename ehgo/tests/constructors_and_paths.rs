@@ -565,56 +565,6 @@ fn the_filtered_cascade_reports_its_advisories() {
     );
 }
 
-/// A new observer is initialised by its first measurement (no spike from a wrong zero) until
-/// it is propagated or reset; after a propagation a measurement is an ordinary sample.
-#[test]
-fn the_first_measurement_initialises_a_new_observer() {
-    fn check<O>(mut fresh: O, name: &str)
-    where
-        O: Observer<
-                Measurement = Vector1<f64>,
-                Input = Vector1<f64>,
-                Estimate = Estimate<f64, 1>,
-                Error = Error,
-            > + Copy,
-    {
-        let mut reset = fresh;
-        reset.reset_at_rest(&Vector1::new(80.0)).unwrap();
-        let mut coasted = fresh;
-        let first = fresh.observe(&Vector1::new(80.0)).unwrap();
-        assert_eq!(first, reset.observe(&Vector1::new(80.0)).unwrap(), "{name}");
-        assert!(
-            first.rate[0].abs() < 1e-9 && first.disturbance[0].abs() < 1e-6,
-            "{name}: {first:?}"
-        );
-        // A second observation of the same instant replaces the first.
-        let again = fresh.observe(&Vector1::new(80.5)).unwrap();
-        assert!(again.rate[0].abs() < 1e-9, "{name}: {again:?}");
-        // Once propagated, a measurement is a sample of a moving state (here: from zero).
-        // (A few samples: the predictors see a measurement one or more samples later.)
-        let mut moved = Estimate::zero();
-        for _ in 0..5 {
-            coasted.propagate(&Vector1::new(0.0)).unwrap();
-            moved = coasted.observe(&Vector1::new(80.0)).unwrap();
-        }
-        assert!(moved.rate[0] > 10.0, "{name}: {moved:?}");
-    }
-    let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
-    check(CascadedEhgo::<f64, 1>::new(&c).unwrap(), "cascaded");
-    check(
-        StandardEhgo::<f64, 1>::new(&StandardEhgoParams::binomial(0.02, 1e-3)).unwrap(),
-        "standard",
-    );
-    check(
-        LowPowerEhgo::<f64, 1>::new(&LowPowerEhgoParams::binomial(0.02, 1e-3)).unwrap(),
-        "low power",
-    );
-    check(
-        FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005)).unwrap(),
-        "filtered",
-    );
-}
-
 /// The measurement range shrinks with the stages' amplification `(1 + β/h)·c`, where a
 /// forward-Euler stage that rings (`1 < β < 2`) has `c = β/(2 − β)`: at `β1 = 1.5` (c = 3)
 /// against `β1 = 0.75` (c = 1), with the same stage 2, the ranges are in the ratio
