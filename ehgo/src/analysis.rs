@@ -65,8 +65,10 @@ pub const MAX_STATES: usize = 6;
 /// Coefficient slots of a [`TransferFunction`] (degree ≤ `MAX_STATES + 2` in `z⁻¹`).
 const SLOTS: usize = MAX_STATES + 3;
 /// The coefficients of a multiplicand of `multiply` that can be non-zero: `i + j < SLOTS` for
-/// every `j < 3`.
-const MULTIPLICAND_SLOTS: usize = SLOTS - 2;
+/// every `j < 3`. A literal checked below (an expression here would be a mutation target
+/// whose equivalent variants no test could kill).
+const MULTIPLICAND_SLOTS: usize = 7;
+const _: () = assert!(MULTIPLICAND_SLOTS + 2 == SLOTS);
 
 pub(crate) type StateMatrix = SMatrix<f64, MAX_STATES, MAX_STATES>;
 pub(crate) type StateColumn = SVector<f64, MAX_STATES>;
