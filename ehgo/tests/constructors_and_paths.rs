@@ -638,4 +638,9 @@ fn the_nominal_inertia_tolerances_hold_at_their_exact_edges() {
         Err(Error::Singular("M0"))
     );
     assert!(NominalInertia::new(&[[0.5 * MAX_CONDITION, 0.0], [0.0, 1.0]]).is_ok());
+    // The product of the two norms, not their sum: diag(2e6, 1e-6) has norms 2e6 and 1e6.
+    assert_eq!(
+        NominalInertia::new(&[[2e6, 0.0], [0.0, 1e-6]]),
+        Err(Error::Singular("M0"))
+    );
 }
