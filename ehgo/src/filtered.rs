@@ -6,17 +6,11 @@ use nalgebra::{RealField, SVector};
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
 use crate::observer::InputMap;
-use crate::stage::AllFinite;
+use crate::stage::chain::{AllFinite, Chain};
 use crate::{
     Advisories, Cascade, CascadedEhgoParams, Discretization, Error, Estimate, HighGainStage,
     InputRange, Observer, Stage,
 };
-
-impl AllFinite for () {
-    fn all_finite(&self) -> bool {
-        true
-    }
-}
 
 /// A first-order low-pass filter over `N` channels, `w_f = w/(1 + τ_f s)`, as a [`Stage`]
 /// that goes **in front of** a cascade: `Cascade::new(LowPassStage, cascade)`.
@@ -29,28 +23,43 @@ impl AllFinite for () {
 /// keeps its digits at large `|w|` like [`HighGainStage`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPassStage<T: RealField + Copy, const N: usize> {
+    design: FilterDesign<T, N>,
+    state: FilterState<T, N>,
+}
+
+/// The coefficients of a [`LowPassStage`], fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FilterDesign<T: RealField + Copy, const N: usize> {
     /// `1 − γ` per channel.
     retain: SVector<T, N>,
-    previous_signal: SVector<T, N>,
-    /// `w_prev − w_f`.
-    lag: SVector<T, N>,
     advisories: Advisories,
     /// The filter's peak gain (1 unless forward Euler rings).
     amplification: f64,
 }
 
-/// A correction of one [`LowPassStage`], not yet committed.
+/// The state words of a [`LowPassStage`]; the default is at rest on a zero signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterState<T: RealField + Copy, const N: usize> {
+    previous_signal: SVector<T, N>,
+    /// `w_prev − w_f`.
+    lag: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> Default for FilterState<T, N> {
+    fn default() -> Self {
+        FilterState {
+            previous_signal: SVector::zeros(),
+            lag: SVector::zeros(),
+        }
+    }
+}
+
+/// A correction of one [`LowPassStage`], not yet committed (crate-private: the module is).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPassCorrection<T: RealField + Copy, const N: usize> {
     signal: SVector<T, N>,
     lag: SVector<T, N>,
     filtered: SVector<T, N>,
-}
-
-impl<T: RealField + Copy, const N: usize> AllFinite for LowPassCorrection<T, N> {
-    fn all_finite(&self) -> bool {
-        self.lag.all_finite() && self.filtered.all_finite()
-    }
 }
 
 /// `γ` per channel for time constants `tau` at period `h`.
@@ -92,33 +101,37 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
             amplification = amplification.max(crate::stage::ringing(g));
         }
         Ok(LowPassStage {
-            retain,
-            previous_signal: SVector::zeros(),
-            lag: SVector::zeros(),
-            advisories,
-            amplification,
+            design: FilterDesign {
+                retain,
+                advisories,
+                amplification,
+            },
+            state: FilterState::default(),
         })
     }
 
     /// The filtered signal at the last committed sample.
     #[must_use]
     pub fn filtered(&self) -> SVector<T, N> {
-        self.previous_signal - self.lag
+        self.state.previous_signal - self.state.lag
     }
 }
 
-impl<T: RealField + Copy, const N: usize> Stage for LowPassStage<T, N> {
-    type Signal = SVector<T, N>;
-    type Rate = SVector<T, N>;
-    type Known = ();
-    type Rates = SVector<T, N>;
+impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
+    type Input = SVector<T, N>;
+    type Output = SVector<T, N>;
+    type Forcing = ();
+    type AllRates = SVector<T, N>;
     type Correction = LowPassCorrection<T, N>;
+    type State = FilterState<T, N>;
 
-    fn correct(&self, signal: &Self::Signal) -> Self::Correction {
+    #[inline]
+    fn correct(&self, signal: &SVector<T, N>) -> LowPassCorrection<T, N> {
         // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + lag.
         let lag = self
+            .design
             .retain
-            .component_mul(&((signal - self.previous_signal) + self.lag));
+            .component_mul(&((signal - self.state.previous_signal) + self.state.lag));
         LowPassCorrection {
             signal: *signal,
             lag,
@@ -126,53 +139,72 @@ impl<T: RealField + Copy, const N: usize> Stage for LowPassStage<T, N> {
         }
     }
 
-    fn rates_of(correction: &Self::Correction) -> Self::Rates {
+    #[inline]
+    fn correction_rates(correction: &LowPassCorrection<T, N>) -> SVector<T, N> {
         correction.filtered
     }
 
-    fn rate_of(correction: &Self::Correction) -> Self::Rate {
+    #[inline]
+    fn correction_output(correction: &LowPassCorrection<T, N>) -> SVector<T, N> {
         correction.filtered
     }
 
-    fn commit(&mut self, correction: &Self::Correction) {
-        self.previous_signal = correction.signal;
-        self.lag = correction.lag;
+    #[inline]
+    fn commit(&mut self, correction: &LowPassCorrection<T, N>) {
+        self.state = FilterState {
+            previous_signal: correction.signal,
+            lag: correction.lag,
+        };
     }
 
+    #[inline]
     fn advance(&mut self, _known: &()) -> Result<(), Error> {
         Ok(())
     }
 
-    fn advance_unforced(&mut self) {}
+    #[inline]
+    fn coast(&mut self) {}
 
-    fn rates(&self) -> Self::Rates {
+    fn committed_rates(&self) -> SVector<T, N> {
         self.filtered()
     }
 
-    fn rate(&self) -> Self::Rate {
+    fn committed_output(&self) -> SVector<T, N> {
         self.filtered()
     }
 
-    fn restart_at_rest(&mut self, signal: &Self::Signal) {
-        self.previous_signal = *signal;
-        self.lag = SVector::zeros();
+    fn set_at_rest(&mut self, signal: &SVector<T, N>) {
+        self.state = FilterState {
+            previous_signal: *signal,
+            lag: SVector::zeros(),
+        };
     }
 
-    fn restart_to(&mut self, signal: &Self::Signal, filtered: &Self::Rates) {
-        self.previous_signal = *signal;
-        self.lag = signal - filtered;
+    fn set_to(&mut self, signal: &SVector<T, N>, filtered: &SVector<T, N>) {
+        self.state = FilterState {
+            previous_signal: *signal,
+            lag: signal - filtered,
+        };
+    }
+
+    fn state(&self) -> FilterState<T, N> {
+        self.state
+    }
+
+    fn restore(&mut self, state: &FilterState<T, N>) {
+        self.state = *state;
     }
 
     fn state_is_finite(&self) -> bool {
-        self.previous_signal.all_finite() && self.lag.all_finite()
+        self.state.previous_signal.all_finite() && self.state.lag.all_finite()
     }
 
-    fn advisories(&self) -> Advisories {
-        self.advisories
+    fn design_advisories(&self) -> Advisories {
+        self.design.advisories
     }
 
-    fn last_signal(&self) -> Option<Self::Signal> {
-        Some(self.previous_signal)
+    fn last_signal(&self) -> SVector<T, N> {
+        self.state.previous_signal
     }
 }
 
@@ -257,12 +289,12 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         let disturbance = HighGainStage::with_gain_name(c.l2, c.epsilon, h, d, "l2")?;
         let (input, input_norm) = c.input_gain.converted()?;
         // The filter multiplies y and ν by at most its peak gain before the cascade's.
-        let af = filter.amplification;
+        let af = filter.design.amplification;
         let hold = 1.0 + h;
         let (a1, a2) = (velocity.amplification(), disturbance.amplification());
         let range = InputRange::from_gains(af * a1 * a2, a2 * hold, af * hold * hold, input_norm)?;
         Ok(FilteredCascadedEhgo {
-            input_filter_retain: filter.retain,
+            input_filter_retain: filter.design.retain,
             stages: Cascade::new(filter, Cascade::new(velocity, disturbance)),
             filtered_input: SVector::zeros(),
             input,
@@ -292,9 +324,8 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         if self.try_advance(nu) {
             return Ok(());
         }
-        if let Some(last) = self.stages.last_signal() {
-            self.stages.restart_at_rest(&last);
-        }
+        let last = self.stages.last_signal();
+        self.stages.set_at_rest(&last);
         self.filtered_input = SVector::zeros();
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.try_advance(nu);

@@ -60,7 +60,7 @@
 //! for every sampling period, has unit DC gain on backward differences (ramps give the exact
 //! velocity, a constant acceleration with known `ν` the exact `x̂3`), and costs the same as
 //! forward Euler, which is available and refused when `h·l/ε ≥ 2`. The stages store a small
-//! residual instead of `ξ` (see [`stage`]), which keeps `f32` accurate at large `|y|`.
+//! residual instead of `ξ` (see [`HighGainStage`]), which keeps `f32` accurate at large `|y|`.
 //! The standard EHGO uses the discrete matched-pole design of `observer-math` §4.2.
 //!
 //! # What the tests prove
@@ -106,20 +106,18 @@ pub mod instantiate;
 mod low_power;
 mod observer;
 mod range;
-pub mod stage;
+mod stage;
 mod standard;
 
 pub use cascaded::{CascadedEhgo, CascadedEhgoParams};
 pub use discretization::{Advisories, Discretization};
 pub use error::Error;
-pub use filtered::{
-    FilteredCascadedEhgo, FilteredCascadedEhgoParams, LowPassCorrection, LowPassStage,
-};
+pub use filtered::{FilteredCascadedEhgo, FilteredCascadedEhgoParams, LowPassStage};
 pub use inertia::{MAX_CONDITION, NominalInertia};
 pub use low_power::{LowPowerEhgo, LowPowerEhgoParams, low_power_gains};
 pub use observer::{Estimate, InputGain, Observer};
 pub use range::InputRange;
-pub use stage::{AllFinite, Cascade, HighGainStage, Stage, StageCorrection};
+pub use stage::{Cascade, HighGainStage, Stage};
 pub use standard::{StandardEhgo, StandardEhgoParams, discrete_gains};
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.

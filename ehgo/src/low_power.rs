@@ -6,7 +6,7 @@ use nalgebra::{Matrix4, RealField, SVector};
 use crate::analysis::ChannelModel;
 use crate::discretization::{positive, to_scalar};
 use crate::observer::InputMap;
-use crate::stage::AllFinite;
+use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange, Observer};
 
 /// Parameters of a [`LowPowerEhgo`] over `N` channels, in `f64`.

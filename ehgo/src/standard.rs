@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, RealField, SVector};
 use crate::InputRange;
 use crate::discretization::{positive, to_scalar};
 use crate::observer::InputMap;
-use crate::stage::AllFinite;
+use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, Observer};
 
 /// Parameters of a [`StandardEhgo`] over `N` channels, in `f64`.

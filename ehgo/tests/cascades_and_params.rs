@@ -169,7 +169,7 @@ for_f32_and_f64! {
         assert_eq!(chain, before);
         let huge = Vector2::new(to::<T>(1e30), to(0.0));
         assert!(chain.reset_to(&zero, &(huge, huge)).is_ok() || chain == before);
-        assert!(chain.state_is_finite());
+        assert!(chain.is_finite());
     }
 
     /// The attitude loop's input: ν = M0⁻¹u across channels, computed once from M0.

@@ -335,10 +335,9 @@ fn left_and_right_nested_cascades_agree() {
         assert_eq!((a2, a3, a4), (b2, b3, b4));
         right.propagate(&Vector1::new(0.3)).unwrap();
         left.propagate(&Vector1::new(0.3)).unwrap();
-        assert_eq!(right.rate(), left.rate());
+        assert_eq!(right.last_rate(), left.last_rate());
     }
-    assert_eq!(left.last_signal(), right.last_signal());
-    assert_ne!(left.rate(), Vector1::new(0.0));
+    assert_ne!(left.last_rate(), Vector1::new(0.0));
 }
 
 /// The Jury test against the spectral radius of the forward-Euler error matrix, over a grid

@@ -639,17 +639,23 @@ macro_rules! for_scalars {
                 assert_eq!(slow.propagate(&Vector1::new(-max)), Err(Error::Overflow));
                 assert_eq!(slow.propagate(&Vector1::new(to(f64::NAN))), Err(Error::NonFiniteInput));
                 assert_eq!(slow, before);
-                let mut s = HighGainStage::<T, 1>::new([2.0], [0.02], 1e-3, Discretization::MatchedPole).unwrap();
-                s.observe(&Vector1::new(to(1.0))).unwrap();
-                // A state at the edge of the scalar: the same input from rest would fit.
-                s.reset_to(&Vector1::new(to(1.0)), &Vector1::new(max * to::<T>(0.9))).unwrap();
-                let known = Vector1::new(max * to::<T>(0.9));
+                let fresh = HighGainStage::<T, 1>::new([2.0], [0.02], 1e-3, Discretization::MatchedPole).unwrap();
+                let mut s = fresh;
+                // A signal large enough that restarting on any other one would show.
+                let signal = Vector1::new(max * to::<T>(1e-3));
+                s.observe(&signal).unwrap();
+                // A state at the edge of the scalar: rate + ν overflows, ν from rest fits.
+                s.reset_to(&signal, &Vector1::new(max * to::<T>(0.9))).unwrap();
+                let known = Vector1::new(max * to::<T>(0.2));
                 assert_eq!(s.propagate(&known), Err(Error::Restarted));
-                assert!(s.state_is_finite());
-                assert_eq!(s.rate(), Vector1::new(to(0.0)));
-                assert_eq!(s.last_signal(), Some(Vector1::new(to(1.0))));
-                // Restarted at rest on 1.0 and advanced with the input: ξ = 1 − h·ν.
-                s.observe(&Vector1::new(to(1.0))).unwrap();
+                assert!(s.is_finite());
+                assert_eq!(s.last_rate(), Vector1::new(to(0.0)));
+                // Exactly a twin restarted at rest on the last signal and advanced with ν.
+                let mut twin = fresh;
+                twin.reset_at_rest(&signal).unwrap();
+                twin.propagate(&known).unwrap();
+                assert_eq!(s, twin);
+                s.observe(&signal).unwrap();
                 assert!(s.propagate(&Vector1::new(to(0.0))).is_ok());
             }
         }
