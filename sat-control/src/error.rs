@@ -16,7 +16,9 @@ pub enum Error {
     Negative(&'static str),
     /// A parameter is NaN or infinite, or a derived coefficient overflowed.
     NonFinite(&'static str),
-    /// A parameter lies outside its documented range (for example `h_s` outside `(0, 1]`).
+    /// A parameter lies outside its documented range (for example `h_s` outside `(0, 1]`),
+    /// or is finite in `f64` but cannot be held by the float type `T` (it overflows `T`, or
+    /// a divisor flushes to zero in it).
     OutOfRange(&'static str),
     /// A lower limit is not below its upper limit.
     EmptyRange(&'static str),
@@ -73,36 +75,5 @@ impl core::error::Error for Error {}
 impl From<ehgo::Error> for Error {
     fn from(e: ehgo::Error) -> Self {
         Error::Observer(e)
-    }
-}
-
-/// `value` if finite and strictly positive.
-pub(crate) fn positive(value: f64, name: &'static str) -> Result<f64, Error> {
-    if !value.is_finite() {
-        Err(Error::NonFinite(name))
-    } else if value <= 0.0 {
-        Err(Error::NonPositive(name))
-    } else {
-        Ok(value)
-    }
-}
-
-/// `value` if finite and not negative.
-pub(crate) fn non_negative(value: f64, name: &'static str) -> Result<f64, Error> {
-    if !value.is_finite() {
-        Err(Error::NonFinite(name))
-    } else if value < 0.0 {
-        Err(Error::Negative(name))
-    } else {
-        Ok(value)
-    }
-}
-
-/// `value` if finite.
-pub(crate) fn finite(value: f64, name: &'static str) -> Result<f64, Error> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::NonFinite(name))
     }
 }

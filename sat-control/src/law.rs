@@ -3,8 +3,9 @@
 use ehgo::Estimate;
 use nalgebra::{RealField, SMatrix, SVector, convert};
 
+use crate::checks::{self, divisor, invertible, positive, scalar};
 use crate::controller::{ControlOutput, Reference, Status};
-use crate::error::{Error, finite, positive};
+use crate::error::Error;
 use crate::saturation::{Saturation, SmoothSat};
 
 /// See [`SaturatedLaw::estimate_limit`].
@@ -144,48 +145,6 @@ pub struct SaturatedLaw<T: RealField + Copy, const N: usize, S = SmoothSat<T>> {
     saturation: S,
 }
 
-fn vector<T: RealField + Copy, const N: usize>(
-    values: &[f64; N],
-    name: &'static str,
-    positive_only: bool,
-) -> Result<SVector<T, N>, Error> {
-    let mut out = SVector::<T, N>::zeros();
-    for (o, &v) in out.iter_mut().zip(values.iter()) {
-        let checked = if positive_only {
-            positive(v, name)?
-        } else {
-            finite(v, name)?
-        };
-        *o = if positive_only {
-            usable_divisor(convert(checked), name)?
-        } else {
-            in_range(convert(checked), name)?
-        };
-    }
-    Ok(out)
-}
-
-/// `value` (already converted to `T`) if it did not overflow `T`.
-fn in_range<T: RealField + Copy>(value: T, name: &'static str) -> Result<T, Error> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::NonFinite(name))
-    }
-}
-
-/// `value` (already converted to `T`, positive in `f64`) if it neither overflowed `T` nor
-/// became so small that it, or its reciprocal, is useless: zero, or `1/value` overflows
-/// (for example `1e-40` in `f32`, a subnormal that would scale every command to nothing).
-fn usable_divisor<T: RealField + Copy>(value: T, name: &'static str) -> Result<T, Error> {
-    let value = in_range(value, name)?;
-    if value > T::zero() && (T::one() / value).is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
-
 impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N, S> {
     /// Builds the law.
     ///
@@ -199,47 +158,41 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
     /// [`Error::NonFinite`]`("known_acceleration")`.
     ///
     /// The parameters are validated in `f64`, then every coefficient is checked again in
-    /// `T`: one that overflows `T` is [`Error::NonFinite`] naming it (`"kp"`, `"kd"`,
-    /// `"bound"`, `"known_acceleration"`, `"m0/bound"`, `"M0/bound"`), and a gain, bound or
-    /// scale that underflows (zero, or a reciprocal that overflows, like `m0 = 1e-40` in
-    /// `f32`) is [`Error::OutOfRange`] naming it, instead of a loop that never pushes.
+    /// `T`: one that overflows `T`, and a gain, bound or scale that underflows (zero, or a
+    /// reciprocal that overflows, like `m0 = 1e-40` in `f32`), is [`Error::OutOfRange`]
+    /// naming it (`"kp"`, `"kd"`, `"bound"`, `"known_acceleration"`, `"m0/bound"`,
+    /// `"M0/bound"`), instead of a loop that never pushes.
     pub fn new(params: &LawParams<N>, saturation: S) -> Result<Self, Error> {
-        let kp = vector::<T, N>(&params.kp, "kp", true)?;
-        let kd = vector::<T, N>(&params.kd, "kd", true)?;
-        let bound64 = vector::<f64, N>(&params.bound, "bound", true)?;
-        let mut bound = SVector::<T, N>::zeros();
-        for (b, &v) in bound.iter_mut().zip(bound64.iter()) {
-            *b = usable_divisor(convert(v), "bound")?;
-        }
+        let kp = checks::vector::<T, N>(&params.kp, "kp", divisor)?;
+        let kd = checks::vector::<T, N>(&params.kd, "kd", divisor)?;
+        let bound64 = checks::vector::<f64, N>(&params.bound, "bound", positive)?;
+        let bound = checks::vector::<T, N>(&params.bound, "bound", divisor)?;
         let known_acceleration =
-            vector::<T, N>(&params.known_acceleration, "known_acceleration", false)?;
+            checks::vector::<T, N>(&params.known_acceleration, "known_acceleration", scalar)?;
         let scale = match params.nominal_gain {
             NominalGain::Mass(m0) => {
-                let m0 = vector::<f64, N>(&m0, "m0", true)?;
+                let m0 = checks::vector::<f64, N>(&m0, "m0", positive)?;
                 let g = m0.component_div(&bound64);
+                // A quotient of two positive finite numbers: positive, but it may overflow
+                // or underflow `f64` itself.
                 if !g.iter().all(|v| v.is_finite() && *v > 0.0) {
-                    return Err(Error::NonFinite("m0/bound"));
+                    return Err(Error::OutOfRange("m0/bound"));
                 }
-                let mut scale = SVector::<T, N>::zeros();
-                for (s, &v) in scale.iter_mut().zip(g.iter()) {
-                    *s = usable_divisor(convert(v), "m0/bound")?;
-                }
-                Scale::Diagonal(scale)
+                Scale::Diagonal(checks::vector::<T, N>(&g.into(), "m0/bound", divisor)?)
             }
             NominalGain::Inertia(rows) => {
                 let m0 = inertia(&rows)?;
                 let w = SMatrix::<f64, N, N>::from_diagonal(&bound64.map(|b| 1.0 / b)) * m0;
-                if !w.iter().all(|v| v.is_finite()) {
-                    return Err(Error::NonFinite("M0/bound"));
+                let mut scaled = SMatrix::<T, N, N>::zeros();
+                for (t, &v) in scaled.iter_mut().zip(w.iter()) {
+                    *t =
+                        checks::scalar(v, "M0/bound").map_err(|_| Error::OutOfRange("M0/bound"))?;
                 }
-                let w: SMatrix<T, N, N> = w.map(convert);
-                if !w.iter().all(|v| v.is_finite()) {
-                    return Err(Error::NonFinite("M0/bound"));
-                }
+                let w = scaled;
                 // `M0` is non-singular, so every row has a non-zero entry; in `T` its largest
                 // one must stay usable (not flushed to zero or subnormal).
                 for row in w.row_iter() {
-                    usable_divisor(row.amax(), "M0/bound")?;
+                    invertible(row.amax(), "M0/bound")?;
                 }
                 Scale::Full(w)
             }
@@ -247,7 +200,7 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         // The stated input range: with |y|, |r|, |ṙ|, |r̈|, |x̂2|, |x̂3| ≤ L, |a_c| ≤ 6·g·L + |κ|
         // (g = max(kp, kd, 1)) and the saturation's argument at most S·|a_c| (S the largest
         // row sum of the scale): L = T::MAX/64 / (8·g·S) keeps it below T::MAX/64.
-        let (t_max, _) = crate::saturation::float_limits::<T>();
+        let (t_max, _) = checks::float_limits::<T>();
         let margin = t_max / 64.0;
         let g = params
             .kp

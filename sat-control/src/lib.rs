@@ -114,6 +114,7 @@
 // `!(x <= limit)` is the range check that NaN fails too (issue 16): deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod checks;
 mod controller;
 mod error;
 #[cfg(instantiate)]

@@ -2,9 +2,10 @@
 
 use nalgebra::{RealField, SVector, convert};
 
+use crate::checks::{self, float_limits, non_negative, positive, scalar};
 use crate::controller::{ControlOutput, Controller, Reference, Status};
-use crate::error::{Error, finite, non_negative, positive};
-use crate::saturation::{clamp_finite, float_limits, refusal, within};
+use crate::error::Error;
+use crate::saturation::{clamp_finite, refusal, within};
 
 /// Every term of the PID's request (`kp·e`, `I`, `kd·(ṙ − ẏ_f)`, `bias`, `ff·r̈`) is kept below
 /// `T::MAX / HEADROOM`, so their sum (and any difference of two requests) stays finite.
@@ -199,32 +200,10 @@ fn gains<T: RealField + Copy, const N: usize>(
     kd: &[f64; N],
 ) -> Result<Gains<T, N>, Error> {
     Ok(Gains {
-        kp: checked(kp, "kp", non_negative)?,
-        ki: checked(ki, "ki", non_negative)?,
-        kd: checked(kd, "kd", non_negative)?,
+        kp: checks::vector(kp, "kp", |v, n| scalar(non_negative(v, n)?, n))?,
+        ki: checks::vector(ki, "ki", |v, n| scalar(non_negative(v, n)?, n))?,
+        kd: checks::vector(kd, "kd", |v, n| scalar(non_negative(v, n)?, n))?,
     })
-}
-
-fn checked<T: RealField + Copy, const N: usize>(
-    values: &[f64; N],
-    name: &'static str,
-    check: fn(f64, &'static str) -> Result<f64, Error>,
-) -> Result<SVector<T, N>, Error> {
-    let mut out = SVector::<T, N>::zeros();
-    for (o, &v) in out.iter_mut().zip(values.iter()) {
-        *o = converted(check(v, name)?, name)?;
-    }
-    Ok(out)
-}
-
-/// `value` converted to `T`, refused when it is finite in `f64` but overflows `T`.
-fn converted<T: RealField + Copy>(value: f64, name: &'static str) -> Result<T, Error> {
-    let t: T = convert(value);
-    if t.is_finite() {
-        Ok(t)
-    } else {
-        Err(Error::NonFinite(name))
-    }
 }
 
 fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
@@ -249,6 +228,14 @@ fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 ///   `[output_min − bias, output_max − bias]` (see [`AntiWindup`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid<T: RealField + Copy, const N: usize> {
+    config: PidConfig<T, N>,
+    state: PidState<T, N>,
+}
+
+/// What [`Pid::new`] derives from the parameters (and [`Pid::set_gains`] replaces): every
+/// coefficient, limit and range, never touched by an update or a reset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PidConfig<T: RealField + Copy, const N: usize> {
     gains: Gains<T, N>,
     filter: T,
     conditional: bool,
@@ -269,7 +256,11 @@ pub struct Pid<T: RealField + Copy, const N: usize> {
     /// output_max − output_min`.
     applied_min: SVector<T, N>,
     applied_max: SVector<T, N>,
-    // state
+}
+
+/// What an update changes. A reset is one assignment of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PidState<T: RealField + Copy, const N: usize> {
     integral: SVector<T, N>,
     previous_measurement: SVector<T, N>,
     rate: SVector<T, N>,
@@ -281,7 +272,26 @@ pub struct Pid<T: RealField + Copy, const N: usize> {
     /// Time \[s\] covered by samples rejected since the last accepted update (not by
     /// invalid time steps): the next accepted update spans it as well.
     skipped_time: T,
+    /// `false` until the first update after construction: that one has no derivative.
     started: bool,
+}
+
+impl<T: RealField + Copy, const N: usize> PidState<T, N> {
+    /// At rest with `output` held (the clamped bias or zero), `measurement` as the last one.
+    fn at_rest(measurement: &SVector<T, N>, output: SVector<T, N>, started: bool) -> Self {
+        PidState {
+            integral: SVector::zeros(),
+            previous_measurement: *measurement,
+            rate: SVector::zeros(),
+            requested: output,
+            applied: output,
+            output,
+            last_error: SVector::zeros(),
+            last_rate_error: SVector::zeros(),
+            skipped_time: T::zero(),
+            started,
+        }
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> Pid<T, N> {
@@ -294,11 +304,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// for the limits, `bias`, `feed_forward`; [`Error::EmptyRange`]`("output")` when
     /// `output_min ≥ output_max` (also after conversion to `T`). Every coefficient is
     /// checked again after the conversion to `T`: one that overflows `T` (say `kp = 1e39`
-    /// for `f32`) is [`Error::NonFinite`] naming it, a `sample_period` that underflows to 0
-    /// is [`Error::OutOfRange`]`("sample_period")`.
+    /// for `f32`) is [`Error::OutOfRange`] naming it, and so is a `sample_period` that
+    /// underflows to 0.
     pub fn new(params: &PidParams<N>) -> Result<Self, Error> {
         let gains = gains(&params.kp, &params.ki, &params.kd)?;
-        let filter = converted(
+        let filter = scalar(
             non_negative(params.derivative_filter, "derivative_filter")?,
             "derivative_filter",
         )?;
@@ -313,11 +323,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             }
         };
         let tracking_time = match tracking_time {
-            Some(tt) => Some(converted::<T>(tt, "tracking_time")?),
+            Some(tt) => Some(scalar::<T>(tt, "tracking_time")?),
             None => None,
         };
-        let output_min: SVector<T, N> = checked(&params.output_min, "output_min", finite)?;
-        let output_max: SVector<T, N> = checked(&params.output_max, "output_max", finite)?;
+        let output_min: SVector<T, N> = checks::vector(&params.output_min, "output_min", scalar)?;
+        let output_max: SVector<T, N> = checks::vector(&params.output_max, "output_max", scalar)?;
         // Checked in `T`: limits distinct in `f64` may round to the same `f32`.
         if output_min
             .iter()
@@ -326,7 +336,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         {
             return Err(Error::EmptyRange("output"));
         }
-        let sample_period: T = converted(
+        let sample_period: T = scalar(
             positive(params.sample_period, "sample_period")?,
             "sample_period",
         )?;
@@ -334,8 +344,9 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             // Underflowed: every `tick` would be refused as an invalid time step.
             return Err(Error::OutOfRange("sample_period"));
         }
-        let bias: SVector<T, N> = checked(&params.bias, "bias", finite)?;
-        let feed_forward: SVector<T, N> = checked(&params.feed_forward, "feed_forward", finite)?;
+        let bias: SVector<T, N> = checks::vector(&params.bias, "bias", scalar)?;
+        let feed_forward: SVector<T, N> =
+            checks::vector(&params.feed_forward, "feed_forward", scalar)?;
         let (t_max, _) = float_limits::<T>();
         let largest: T = convert(t_max / HEADROOM / 8.0);
         for i in 0..N {
@@ -364,7 +375,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             // `AntiWindup::None`: unprotected, but kept finite (a term of the request).
             (SVector::repeat(-largest), SVector::repeat(largest))
         };
-        let mut pid = Pid {
+        let config = PidConfig {
             gains,
             filter,
             conditional,
@@ -381,32 +392,32 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             ranges,
             applied_min: output_min - span,
             applied_max: output_max + span,
-            integral: SVector::zeros(),
-            previous_measurement: SVector::zeros(),
-            rate: SVector::zeros(),
-            requested: SVector::zeros(),
-            applied: SVector::zeros(),
-            output: SVector::zeros(),
-            last_error: SVector::zeros(),
-            last_rate_error: SVector::zeros(),
-            skipped_time: T::zero(),
-            started: false,
         };
-        pid.output = pid.clamp(&SVector::zeros(), &SVector::zeros());
-        pid.applied = pid.output;
-        pid.requested = pid.output;
+        // Zero clamped into the limits: the output a PID that has never run holds.
+        let resting = SVector::from_fn(|i, _| {
+            clamp_finite(T::zero(), output_min[i], output_max[i], T::zero())
+        });
+        let pid = Pid {
+            config,
+            state: PidState::at_rest(&SVector::zeros(), resting, false),
+        };
         Ok(pid)
     }
 
     fn clamp(&self, v: &SVector<T, N>, fallback: &SVector<T, N>) -> SVector<T, N> {
         SVector::from_fn(|i, _| {
-            clamp_finite(v[i], self.output_min[i], self.output_max[i], fallback[i])
+            clamp_finite(
+                v[i],
+                self.config.output_min[i],
+                self.config.output_max[i],
+                fallback[i],
+            )
         })
     }
 
     fn hold(&self, status: Status) -> ControlOutput<T, N> {
         ControlOutput {
-            u: self.output,
+            u: self.state.output,
             status,
         }
     }
@@ -424,7 +435,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         reference: &Reference<T, N>,
         dt: T,
     ) -> ControlOutput<T, N> {
-        let r = self.ranges;
+        let r = self.config.ranges;
         if !(dt >= r.dt_min && dt <= r.dt_max) {
             return self.hold(Status::HeldInvalidTimeStep);
         }
@@ -438,20 +449,20 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             return self.reject(Status::HeldReferenceRejected, dt);
         }
         // The time since the last accepted update, at most `dt_max`.
-        let span = (self.skipped_time + dt).min(r.dt_max);
-        let g = &self.gains;
+        let span = (self.state.skipped_time + dt).min(r.dt_max);
+        let g = &self.config.gains;
         let error = reference.position - measurement;
-        let (rate, integral) = if self.started {
-            let raw = (measurement - self.previous_measurement) / span;
-            let a = self.filter / (self.filter + span);
-            let rate = self.rate * a + raw * (T::one() - a);
+        let (rate, integral) = if self.state.started {
+            let raw = (measurement - self.state.previous_measurement) / span;
+            let a = self.config.filter / (self.config.filter + span);
+            let rate = self.state.rate * a + raw * (T::one() - a);
             let mut increment = g.ki.component_mul(&error) * span;
-            if self.conditional {
+            if self.config.conditional {
                 increment = SVector::from_fn(|i, _| {
                     let pushes_up = increment[i] > T::zero();
                     let pushes_down = increment[i] < T::zero();
-                    let limited_high = self.requested[i] > self.applied[i];
-                    let limited_low = self.requested[i] < self.applied[i];
+                    let limited_high = self.state.requested[i] > self.state.applied[i];
+                    let limited_low = self.state.requested[i] < self.state.applied[i];
                     if (pushes_up && limited_high) || (pushes_down && limited_low) {
                         T::zero()
                     } else {
@@ -459,12 +470,15 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
                     }
                 });
             }
-            if let Some(tt) = self.tracking_time {
-                increment += (self.applied - self.requested) * (span / (tt + span));
+            if let Some(tt) = self.config.tracking_time {
+                increment += (self.state.applied - self.state.requested) * (span / (tt + span));
             }
-            (rate, self.clamp_integral(&(self.integral + increment)))
+            (
+                rate,
+                self.clamp_integral(&(self.state.integral + increment)),
+            )
         } else {
-            (SVector::zeros(), self.integral)
+            (SVector::zeros(), self.state.integral)
         };
         // No finiteness check here: the ranges above keep every term below T::MAX/64
         // (`ranges`), and the garbage campaign (tests/garbage.rs) checks it.
@@ -472,36 +486,39 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         let requested = g.kp.component_mul(&error)
             + integral
             + g.kd.component_mul(&rate_error)
-            + self.bias
-            + self.feed_forward.component_mul(&reference.acceleration);
-        let output = self.clamp(&requested, &self.output);
+            + self.config.bias
+            + self
+                .config
+                .feed_forward
+                .component_mul(&reference.acceleration);
+        let output = self.clamp(&requested, &self.state.output);
         let status = if output == requested {
             Status::Ok
         } else {
             Status::Saturated
         };
-        self.integral = integral;
-        self.rate = rate;
-        self.previous_measurement = *measurement;
+        self.state.integral = integral;
+        self.state.rate = rate;
+        self.state.previous_measurement = *measurement;
         // A non-finite request (overflow) must not enter the back-calculation.
-        self.requested = if all_finite(&requested) {
+        self.state.requested = if all_finite(&requested) {
             requested
         } else {
             output
         };
-        self.applied = output;
-        self.output = output;
-        self.last_error = error;
-        self.last_rate_error = rate_error;
-        self.skipped_time = T::zero();
-        self.started = true;
+        self.state.applied = output;
+        self.state.output = output;
+        self.state.last_error = error;
+        self.state.last_rate_error = rate_error;
+        self.state.skipped_time = T::zero();
+        self.state.started = true;
         ControlOutput { u: output, status }
     }
 
     /// Holds the output for a rejected sample whose time step `dt` (valid) still passes.
     fn reject(&mut self, status: Status, dt: T) -> ControlOutput<T, N> {
-        if self.started {
-            self.skipped_time = (self.skipped_time + dt).min(self.ranges.dt_max);
+        if self.state.started {
+            self.state.skipped_time = (self.state.skipped_time + dt).min(self.config.ranges.dt_max);
         }
         self.hold(status)
     }
@@ -515,9 +532,9 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         SVector::from_fn(|i, _| {
             clamp_finite(
                 integral[i],
-                self.integral_min[i],
-                self.integral_max[i],
-                self.integral[i],
+                self.config.integral_min[i],
+                self.config.integral_max[i],
+                self.state.integral[i],
             )
         })
     }
@@ -535,10 +552,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// [`applied_range`](Self::applied_range); the controller's own output stays the applied
     /// one.
     pub fn report_applied(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        let inside =
-            (0..N).all(|i| applied[i] >= self.applied_min[i] && applied[i] <= self.applied_max[i]);
+        let inside = (0..N).all(|i| {
+            applied[i] >= self.config.applied_min[i] && applied[i] <= self.config.applied_max[i]
+        });
         if inside {
-            self.applied = *applied;
+            self.state.applied = *applied;
             Ok(())
         } else {
             Err(refusal(applied, "applied"))
@@ -552,19 +570,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// [`Error::NonFiniteInput`], or [`Error::InputOutOfRange`]`("measurement")` beyond
     /// [`input_limit`](Self::input_limit); nothing changes.
     pub fn reset(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        if !within(measurement, self.ranges.input_limit) {
+        if !within(measurement, self.config.ranges.input_limit) {
             return Err(refusal(measurement, "measurement"));
         }
-        self.integral = SVector::zeros();
-        self.rate = SVector::zeros();
-        self.previous_measurement = *measurement;
-        self.output = self.clamp(&self.bias, &SVector::zeros());
-        self.requested = self.output;
-        self.applied = self.output;
-        self.last_error = SVector::zeros();
-        self.last_rate_error = SVector::zeros();
-        self.skipped_time = T::zero();
-        self.started = true;
+        let output = self.clamp(&self.config.bias, &SVector::zeros());
+        self.state = PidState::at_rest(measurement, output, true);
         Ok(())
     }
 
@@ -585,21 +595,27 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// measurement could be carried; nothing changes.
     pub fn set_gains(&mut self, kp: [f64; N], ki: [f64; N], kd: [f64; N]) -> Result<(), Error> {
         let new = gains::<T, N>(&kp, &ki, &kd)?;
-        let ranges = ranges::<T, N>(&kp, &ki, &kd, &self.feed_forward64, self.sample_period64)?;
-        let integral = self.integral
-            + (self.gains.kp - new.kp).component_mul(&self.last_error)
-            + (self.gains.kd - new.kd).component_mul(&self.last_rate_error);
+        let ranges = ranges::<T, N>(
+            &kp,
+            &ki,
+            &kd,
+            &self.config.feed_forward64,
+            self.config.sample_period64,
+        )?;
+        let integral = self.state.integral
+            + (self.config.gains.kp - new.kp).component_mul(&self.state.last_error)
+            + (self.config.gains.kd - new.kd).component_mul(&self.state.last_rate_error);
         // Clamped against the range itself, not the current value (NaN from ∞ − ∞ keeps it).
-        self.integral = SVector::from_fn(|i, _| {
+        self.state.integral = SVector::from_fn(|i, _| {
             clamp_finite(
                 integral[i],
-                self.integral_min[i],
-                self.integral_max[i],
-                self.integral[i],
+                self.config.integral_min[i],
+                self.config.integral_max[i],
+                self.state.integral[i],
             )
         });
-        self.gains = new;
-        self.ranges = ranges;
+        self.config.gains = new;
+        self.config.ranges = ranges;
         Ok(())
     }
 
@@ -612,51 +628,55 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// mission's gains at `h = 2 ms`.
     #[must_use]
     pub fn input_limit(&self) -> T {
-        self.ranges.input_limit
+        self.config.ranges.input_limit
     }
 
     /// The accepted time steps `[dt_min, dt_max] = [h·ε, h/ε]` (`h` the sampling period,
     /// `ε` the machine epsilon of `T`); outside it, [`Status::HeldInvalidTimeStep`].
     #[must_use]
     pub fn time_step_range(&self) -> (T, T) {
-        (self.ranges.dt_min, self.ranges.dt_max)
+        (self.config.ranges.dt_min, self.config.ranges.dt_max)
     }
 
     /// The accepted range of [`report_applied`](Self::report_applied) per channel:
     /// `[output_min − span, output_max + span]`, `span = output_max − output_min`.
     #[must_use]
     pub fn applied_range(&self) -> (SVector<T, N>, SVector<T, N>) {
-        (self.applied_min, self.applied_max)
+        (self.config.applied_min, self.config.applied_max)
     }
 
     /// The integral term `I` (output units).
     #[must_use]
     pub fn integral(&self) -> SVector<T, N> {
-        self.integral
+        self.state.integral
     }
 
     /// The filtered measurement rate `ẏ_f`.
     #[must_use]
     pub fn measurement_rate(&self) -> SVector<T, N> {
-        self.rate
+        self.state.rate
     }
 
     /// The last output.
     #[must_use]
     pub fn output(&self) -> SVector<T, N> {
-        self.output
+        self.state.output
     }
 
     /// The nominal sampling period used by [`Controller::tick`].
     #[must_use]
     pub fn sample_period(&self) -> T {
-        self.sample_period
+        self.config.sample_period
     }
 
     /// The gains `(kp, ki, kd)`.
     #[must_use]
     pub fn gains(&self) -> (SVector<T, N>, SVector<T, N>, SVector<T, N>) {
-        (self.gains.kp, self.gains.ki, self.gains.kd)
+        (
+            self.config.gains.kp,
+            self.config.gains.ki,
+            self.config.gains.kd,
+        )
     }
 }
 
@@ -667,7 +687,7 @@ impl<T: RealField + Copy, const N: usize> Controller<T, N> for Pid<T, N> {
         measurement: &SVector<T, N>,
         reference: &Reference<T, N>,
     ) -> ControlOutput<T, N> {
-        self.update(measurement, reference, self.sample_period)
+        self.update(measurement, reference, self.config.sample_period)
     }
 
     fn report_applied(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {

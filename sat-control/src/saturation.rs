@@ -5,7 +5,8 @@
 
 use nalgebra::{RealField, SVector, convert};
 
-use crate::error::{Error, positive};
+use crate::checks::divisor;
+use crate::error::Error;
 
 /// A pure map from a requested vector to an admissible one.
 ///
@@ -140,16 +141,6 @@ impl<T: RealField + Copy, const N: usize> Saturation<T, N> for HardClamp {
     }
 }
 
-/// A positive `f64` converted to `T`, refused when it overflows `T` or flushes to zero.
-fn representable<T: RealField + Copy>(value: f64, name: &'static str) -> Result<T, Error> {
-    let t: T = convert(value);
-    if t.is_finite() && t > T::zero() {
-        Ok(t)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
-
 /// `v` clamped to `[−limit, limit]`, NaN to 0 (`f32::clamp` would pass NaN through).
 pub(crate) fn clamp_symmetric<T: RealField + Copy>(v: T, limit: T) -> T {
     clamp_finite(v, -limit, limit, T::zero())
@@ -172,18 +163,6 @@ pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
     } else {
         Error::NonFiniteInput
     }
-}
-
-/// The largest finite value of `T` and its machine epsilon, in `f64` (for the range
-/// derivations done once at construction).
-pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
-    let max = T::max_value()
-        .and_then(|m| m.to_subset())
-        .unwrap_or(f64::from(f32::MAX));
-    let eps = T::default_epsilon()
-        .to_subset()
-        .unwrap_or(f64::from(f32::EPSILON));
-    (max, eps)
 }
 
 /// `true` for NaN (which compares unordered with everything).
@@ -220,7 +199,7 @@ impl<T: RealField + Copy, const N: usize> BoxLimit<T, N> {
     pub fn new(limits: [f64; N]) -> Result<Self, Error> {
         let mut out = SVector::<T, N>::zeros();
         for (o, &l) in out.iter_mut().zip(limits.iter()) {
-            *o = representable(positive(l, "limits")?, "limits")?;
+            *o = divisor(l, "limits")?;
         }
         Ok(BoxLimit { limits: out })
     }
@@ -259,7 +238,7 @@ impl<T: RealField + Copy, const N: usize> NormBall<T, N> {
     /// `f32`, which would return `[inf, NaN, NaN]`).
     pub fn new(radius: f64) -> Result<Self, Error> {
         Ok(NormBall {
-            radius: representable(positive(radius, "radius")?, "radius")?,
+            radius: divisor(radius, "radius")?,
         })
     }
 

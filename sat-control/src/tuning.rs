@@ -17,7 +17,8 @@
 
 use num_traits::Float;
 
-use crate::error::{Error, positive};
+use crate::checks::positive;
+use crate::error::Error;
 
 /// A derived result, refused when it overflowed (`pd_from_bandwidth(1e300, 1)` used to return
 /// `Ok(∞)`) or underflowed to zero where it must be positive.
@@ -309,9 +310,9 @@ pub fn min_bound(
     let m0 = positive(m0, "m0")?;
     let kp = positive(gains.kp, "kp")?;
     let kd = positive(gains.kd, "kd")?;
-    let e = crate::error::non_negative(position_error.abs(), "position_error")?;
-    let v = crate::error::non_negative(velocity_error.abs(), "velocity_error")?;
-    let a = crate::error::non_negative(reference_acceleration.abs(), "reference_acceleration")?;
-    let d = crate::error::non_negative(disturbance.abs(), "disturbance")?;
+    let e = crate::checks::non_negative(position_error.abs(), "position_error")?;
+    let v = crate::checks::non_negative(velocity_error.abs(), "velocity_error")?;
+    let a = crate::checks::non_negative(reference_acceleration.abs(), "reference_acceleration")?;
+    let d = crate::checks::non_negative(disturbance.abs(), "disturbance")?;
     derived(m0 * (kp * e + kd * v + a + d), "bound")
 }

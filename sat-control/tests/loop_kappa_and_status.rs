@@ -157,21 +157,21 @@ fn law_coefficients_are_checked_after_conversion() {
             bound: [1e-5; 3],
             ..ok.with_nominal_gain(NominalGain::Mass([1e35; 3]))
         },
-        Error::NonFinite("m0/bound"),
+        Error::OutOfRange("m0/bound"),
     );
     f32_only(
         LawParams {
             bound: [1e39, 6.0, 6.0],
             ..ok
         },
-        Error::NonFinite("bound"),
+        Error::OutOfRange("bound"),
     );
     f32_only(
         LawParams {
             kp: [1e39; 3],
             ..ok
         },
-        Error::NonFinite("kp"),
+        Error::OutOfRange("kp"),
     );
     f32_only(
         LawParams {
@@ -182,7 +182,7 @@ fn law_coefficients_are_checked_after_conversion() {
     );
     f32_only(
         ok.with_known_acceleration([0.0, 0.0, -1e39]),
-        Error::NonFinite("known_acceleration"),
+        Error::OutOfRange("known_acceleration"),
     );
     let tiny = [[1e-41, 0.0, 0.0], [0.0, 1e-41, 0.0], [0.0, 0.0, 1e-41]];
     f32_only(
@@ -192,7 +192,7 @@ fn law_coefficients_are_checked_after_conversion() {
     let huge = [[1e40, 0.0, 0.0], [0.0, 1e40, 0.0], [0.0, 0.0, 1e40]];
     f32_only(
         ok.with_nominal_gain(NominalGain::Inertia(huge)),
-        Error::NonFinite("M0/bound"),
+        Error::OutOfRange("M0/bound"),
     );
 }
 

@@ -361,40 +361,40 @@ fn pid_coefficients_are_checked_after_conversion() {
         assert!(Pid::<f64, 1>::new(&p).is_ok(), "{p:?}");
         assert_eq!(Pid::<f32, 1>::new(&p).err(), Some(e));
     };
-    f32_only(PidParams { kp: [1e39], ..ok }, Error::NonFinite("kp"));
-    f32_only(PidParams { ki: [1e39], ..ok }, Error::NonFinite("ki"));
-    f32_only(PidParams { kd: [1e39], ..ok }, Error::NonFinite("kd"));
+    f32_only(PidParams { kp: [1e39], ..ok }, Error::OutOfRange("kp"));
+    f32_only(PidParams { ki: [1e39], ..ok }, Error::OutOfRange("ki"));
+    f32_only(PidParams { kd: [1e39], ..ok }, Error::OutOfRange("kd"));
     f32_only(
         ok.with_derivative_filter(1e39),
-        Error::NonFinite("derivative_filter"),
+        Error::OutOfRange("derivative_filter"),
     );
     f32_only(
         ok.with_anti_windup(AntiWindup::Both {
             tracking_time: 1e39,
         }),
-        Error::NonFinite("tracking_time"),
+        Error::OutOfRange("tracking_time"),
     );
     f32_only(
         ok.with_limits([-1e39], [1.0]),
-        Error::NonFinite("output_min"),
+        Error::OutOfRange("output_min"),
     );
     f32_only(
         ok.with_limits([-1.0], [1e39]),
-        Error::NonFinite("output_max"),
+        Error::OutOfRange("output_max"),
     );
     // A bias outside the output limits is refused in every type (issue 16), one that
-    // overflows f32 as non-finite first.
+    // overflows f32 as out of range for the type.
     assert_eq!(
         Pid::<f64, 1>::new(&ok.with_bias([1e39])).err(),
         Some(Error::OutOfRange("bias"))
     );
     assert_eq!(
         Pid::<f32, 1>::new(&ok.with_bias([1e39])).err(),
-        Some(Error::NonFinite("bias"))
+        Some(Error::OutOfRange("bias"))
     );
     f32_only(
         ok.with_feed_forward([1e39]),
-        Error::NonFinite("feed_forward"),
+        Error::OutOfRange("feed_forward"),
     );
     // Distinct in f64, equal in f32.
     f32_only(
@@ -414,12 +414,12 @@ fn pid_coefficients_are_checked_after_conversion() {
             sample_period: 1e39,
             ..ok
         },
-        Error::NonFinite("sample_period"),
+        Error::OutOfRange("sample_period"),
     );
     assert_eq!(
         Pid::<f32, 1>::new(&ok)
             .unwrap()
             .set_gains([1e39], [0.0], [0.0]),
-        Err(Error::NonFinite("kp"))
+        Err(Error::OutOfRange("kp"))
     );
 }
