@@ -3,7 +3,8 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::error::{Error, positive};
+use crate::checks::{conv, positive};
+use crate::error::Error;
 use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
 
 /// A pull-out capacity model: the largest load \[N\] the fully pinched strips hold on a perch of
@@ -32,10 +33,6 @@ pub trait GripCapacity<T> {
 pub const PAPER_D_MIN: f64 = 0.035;
 /// The upper edge of the paper's operating range, 85 mm \[paper\].
 pub const PAPER_D_MAX: f64 = 0.085;
-
-fn conv<T: RealField + Copy>(x: f64) -> T {
-    nalgebra::convert::<f64, T>(x)
-}
 
 /// The "pinch × capstan" capacity (the default model) \[est\]:
 ///
@@ -81,9 +78,9 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument.
     pub fn new(stall_force: f64, coil_diameter: f64, beta: f64) -> Result<Self, Error> {
-        positive("stall_force", stall_force)?;
-        positive("coil_diameter", coil_diameter)?;
-        positive("beta", beta)?;
+        positive(stall_force, "stall_force")?;
+        positive(coil_diameter, "coil_diameter")?;
+        positive(beta, "beta")?;
         Ok(Self::from_f64(stall_force, coil_diameter, beta))
     }
 
@@ -104,10 +101,10 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     /// [`Error::OutOfRange`]`("d_hi")` unless d_lo < d_hi,
     /// [`Error::NoSolution`] if the solved shape is degenerate.
     pub fn calibrated(beta: f64, d_lo: f64, d_hi: f64, weight: f64) -> Result<Self, Error> {
-        positive("beta", beta)?;
-        positive("d_lo", d_lo)?;
-        positive("d_hi", d_hi)?;
-        positive("weight", weight)?;
+        positive(beta, "beta")?;
+        positive(d_lo, "d_lo")?;
+        positive(d_hi, "d_hi")?;
+        positive(weight, "weight")?;
         if d_hi <= d_lo {
             return Err(Error::OutOfRange("d_hi"));
         }
@@ -118,7 +115,7 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         }
         // `positive`, not `finite`: a shape that overflows (β = 1e4 gives e^{βx} = ∞) would
         // otherwise give a zero stall force, a mechanism that holds nothing.
-        let stall = positive("stall_force", weight / g)?;
+        let stall = positive(weight / g, "stall_force")?;
         Ok(Self::from_f64(stall, d0, beta))
     }
 
@@ -135,15 +132,15 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         d_lo: f64,
         weight: f64,
     ) -> Result<Self, Error> {
-        positive("beta", beta)?;
-        positive("coil_diameter", coil_diameter)?;
-        positive("d_lo", d_lo)?;
-        positive("weight", weight)?;
+        positive(beta, "beta")?;
+        positive(coil_diameter, "coil_diameter")?;
+        positive(d_lo, "d_lo")?;
+        positive(weight, "weight")?;
         if d_lo <= coil_diameter {
             return Err(Error::OutOfRange("d_lo"));
         }
         let g = pinch_capstan_shape(coil_diameter / d_lo, beta);
-        let stall = positive("stall_force", weight / g)?;
+        let stall = positive(weight / g, "stall_force")?;
         Ok(Self::from_f64(stall, coil_diameter, beta))
     }
 
@@ -214,10 +211,10 @@ impl<T: RealField + Copy> SplitLogNormal<T> {
         sigma_left: f64,
         sigma_right: f64,
     ) -> Result<Self, Error> {
-        positive("peak_force", peak_force)?;
-        positive("peak_diameter", peak_diameter)?;
-        positive("sigma_left", sigma_left)?;
-        positive("sigma_right", sigma_right)?;
+        positive(peak_force, "peak_force")?;
+        positive(peak_diameter, "peak_diameter")?;
+        positive(sigma_left, "sigma_left")?;
+        positive(sigma_right, "sigma_right")?;
         Ok(Self::from_f64(
             peak_force,
             peak_diameter,
@@ -263,11 +260,11 @@ impl<T: RealField + Copy> SplitLogNormal<T> {
         peak_diameter: f64,
         peak_force: f64,
     ) -> Result<Self, Error> {
-        positive("d_lo", d_lo)?;
-        positive("d_hi", d_hi)?;
-        positive("weight", weight)?;
-        positive("peak_diameter", peak_diameter)?;
-        positive("peak_force", peak_force)?;
+        positive(d_lo, "d_lo")?;
+        positive(d_hi, "d_hi")?;
+        positive(weight, "weight")?;
+        positive(peak_diameter, "peak_diameter")?;
+        positive(peak_force, "peak_force")?;
         if !(d_lo < peak_diameter && peak_diameter < d_hi) {
             return Err(Error::OutOfRange("peak_diameter"));
         }

@@ -4,6 +4,7 @@
 use nalgebra::{RealField, Unit, Vector3};
 use num_traits::Float;
 
+use crate::checks::{coefficient_in_range, conv, float_limits};
 use crate::error::Error;
 use crate::laws::JointGains;
 use crate::params::{MechanismParams, contact_damping_ratio};
@@ -28,41 +29,6 @@ pub(crate) struct Coeffs<T: RealField + Copy> {
     pub(crate) joint: JointGains<T>,
     pub(crate) reel_time: T,
     pub(crate) closure_substep: T,
-}
-
-/// The largest finite value of `T` and its machine epsilon, in `f64`.
-pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
-    let max = T::max_value()
-        .and_then(|m| m.to_subset())
-        .unwrap_or(f64::from(f32::MAX));
-    let eps = T::default_epsilon()
-        .to_subset()
-        .unwrap_or(f64::from(f32::EPSILON));
-    (max, eps)
-}
-
-/// A stiffness or damping coefficient the laws can use: finite, not negative, and small enough
-/// that its force over the largest deflection or velocity of the stated kinematic ranges
-/// (`4·MAX_KINEMATIC`: twice a position, plus the perch) stays below `T::MAX/1000`.
-pub(crate) fn coefficient_in_range<T: RealField + Copy>(
-    name: &'static str,
-    v: T,
-) -> Result<(), Error> {
-    if !v.is_finite() {
-        return Err(Error::NonFinite(name));
-    }
-    if v < T::zero() {
-        return Err(Error::Negative(name));
-    }
-    let (t_max, _) = float_limits::<T>();
-    if v * conv(4.0 * crate::MAX_KINEMATIC) > conv(t_max / 1e3) {
-        return Err(Error::OutOfRange(name));
-    }
-    Ok(())
-}
-
-pub(crate) fn conv<T: RealField + Copy>(x: f64) -> T {
-    nalgebra::convert::<f64, T>(x)
 }
 
 impl<T: RealField + Copy> Coeffs<T> {
@@ -120,7 +86,7 @@ impl<T: RealField + Copy> Coeffs<T> {
         for (name, v) in named {
             // The parameters are finite and positive in f64 (validated before): a coefficient
             // that is infinite here is one `T` cannot hold, which is a range error.
-            coefficient_in_range(name, v).map_err(|_| Error::OutOfRange(name))?;
+            coefficient_in_range(v, name).map_err(|_| Error::OutOfRange(name))?;
         }
         let positive = [
             ("closure_natural_frequency", k.wn),

@@ -55,39 +55,3 @@ impl fmt::Display for Error {
 }
 
 impl core::error::Error for Error {}
-
-/// `Ok(x)` when `x` is finite, else `NonFinite(name)`.
-pub(crate) fn finite(name: &'static str, x: f64) -> Result<f64, Error> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::NonFinite(name))
-    }
-}
-
-/// Finite and strictly positive.
-pub(crate) fn positive(name: &'static str, x: f64) -> Result<f64, Error> {
-    if finite(name, x)? > 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::NonPositive(name))
-    }
-}
-
-/// Finite and not negative.
-pub(crate) fn non_negative(name: &'static str, x: f64) -> Result<f64, Error> {
-    if finite(name, x)? >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::Negative(name))
-    }
-}
-
-/// Finite and inside the open interval (lo, hi).
-pub(crate) fn open_range(name: &'static str, x: f64, lo: f64, hi: f64) -> Result<f64, Error> {
-    if finite(name, x)? > lo && x < hi {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}

@@ -2,6 +2,7 @@
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
+use crate::checks::{bounded, unit_length};
 use crate::error::Error;
 
 /// A cylindrical perch (a bar): its diameter and the direction of its axis, world frame.
@@ -73,41 +74,6 @@ pub const ATTITUDE_NORM_TOLERANCE: f64 = 1e-3;
 /// velocity \[rad/s\] in [`RelativeKinematics`].
 pub const MAX_KINEMATIC: f64 = 1.0e6;
 
-pub(crate) fn bounded<T: RealField + Copy>(
-    name: &'static str,
-    v: &Vector3<T>,
-) -> Result<(), Error> {
-    if !v.iter().all(|x| x.is_finite()) {
-        return Err(Error::NonFinite(name));
-    }
-    let limit = nalgebra::convert::<f64, T>(MAX_KINEMATIC);
-    if v.iter().any(|x| x.abs() > limit) {
-        return Err(Error::OutOfRange(name));
-    }
-    Ok(())
-}
-
-/// A `Unit` built with `new_unchecked` (or one whose fields were set by hand) may be anything:
-/// finite, with a squared norm within [`ATTITUDE_NORM_TOLERANCE`] of 1.
-pub(crate) fn unit_length<'a, T: RealField + Copy>(
-    name: &'static str,
-    mut coords: impl Iterator<Item = &'a T>,
-) -> Result<(), Error> {
-    let mut n2 = T::zero();
-    let mut finite = true;
-    for &x in coords.by_ref() {
-        finite &= x.is_finite();
-        n2 += x * x;
-    }
-    if !finite {
-        return Err(Error::NonFinite(name));
-    }
-    if !((n2 - T::one()).abs() <= nalgebra::convert::<f64, T>(ATTITUDE_NORM_TOLERANCE)) {
-        return Err(Error::OutOfRange(name));
-    }
-    Ok(())
-}
-
 /// The airframe's state relative to the perch, as the mechanism needs it.
 ///
 /// Frames: the world frame is any inertial frame in which the perch is at rest (z up for the
@@ -137,11 +103,11 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
     pub fn validate(&self) -> Result<(), Error> {
-        bounded("position", &self.position)?;
-        bounded("velocity", &self.velocity)?;
+        bounded(&self.position, "position")?;
+        bounded(&self.velocity, "velocity")?;
         // A finite non-unit quaternion ((1, 1e200, 0, 0) used to pass and gave a NaN torque).
-        unit_length("attitude", self.attitude.coords.iter())?;
-        bounded("angular_velocity", &self.angular_velocity)
+        unit_length(self.attitude.coords.iter(), "attitude")?;
+        bounded(&self.angular_velocity, "angular_velocity")
     }
 }
 

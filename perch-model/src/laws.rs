@@ -39,11 +39,9 @@
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
-use crate::coefficients::coefficient_in_range;
+use crate::checks::{bounded, coefficient_in_range, finite, unit_length};
 use crate::error::Error;
-use crate::geometry::{
-    MAX_KINEMATIC, MechanismWrench, Perch, RelativeKinematics, bounded, unit_length,
-};
+use crate::geometry::{MAX_KINEMATIC, MechanismWrench, Perch, RelativeKinematics};
 use crate::params::MAX_CLOSURE_FREQUENCY;
 
 fn conv<T: RealField + Copy>(x: f64) -> T {
@@ -53,14 +51,6 @@ fn conv<T: RealField + Copy>(x: f64) -> T {
 /// Component of `p` perpendicular to the unit `axis`.
 pub(crate) fn radial<T: RealField + Copy>(p: &Vector3<T>, axis: &Unit<Vector3<T>>) -> Vector3<T> {
     p - axis.as_ref() * axis.dot(p)
-}
-
-fn finite<T: RealField + Copy>(name: &'static str, x: T) -> Result<T, Error> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::NonFinite(name))
-    }
 }
 
 /// The outward surface normal at the point of the perch nearest to `position`; on the axis
@@ -74,8 +64,8 @@ pub fn surface_normal<T: RealField + Copy>(
     axis: &Unit<Vector3<T>>,
     position: &Vector3<T>,
 ) -> Result<Unit<Vector3<T>>, Error> {
-    unit_length("axis", axis.iter())?;
-    bounded("position", position)?;
+    unit_length(axis.iter(), "axis")?;
+    bounded(position, "position")?;
     Ok(raw::surface_normal(axis, position))
 }
 
@@ -98,27 +88,27 @@ pub fn closure_step<T: RealField + Copy>(
     natural_frequency: T,
     damping: T,
 ) -> Result<(T, T), Error> {
-    let wn = finite("natural_frequency", natural_frequency)?;
+    let wn = finite(natural_frequency, "natural_frequency")?;
     if !(wn > T::zero() && wn <= conv(MAX_CLOSURE_FREQUENCY)) {
         return Err(Error::OutOfRange("natural_frequency"));
     }
-    if finite("h", h)? <= T::zero() {
+    if finite(h, "h")? <= T::zero() {
         return Err(Error::NonPositive("h"));
     }
     if wn * h > T::one() {
         return Err(Error::OutOfRange("h"));
     }
-    if finite("damping", damping)? < T::zero() {
+    if finite(damping, "damping")? < T::zero() {
         return Err(Error::Negative("damping"));
     }
     if damping > conv(10.0) {
         return Err(Error::OutOfRange("damping"));
     }
     let limit: T = conv(MAX_KINEMATIC);
-    if finite("s", s)?.abs() > limit {
+    if finite(s, "s")?.abs() > limit {
         return Err(Error::OutOfRange("s"));
     }
-    if finite("rate", rate)?.abs() > limit * wn {
+    if finite(rate, "rate")?.abs() > limit * wn {
         return Err(Error::OutOfRange("rate"));
     }
     Ok(raw::closure_step(s, rate, h, wn, damping))
@@ -140,14 +130,14 @@ pub fn wraps<T: RealField + Copy>(
     cos_misalignment: T,
 ) -> Result<bool, Error> {
     kin.validate()?;
-    unit_length("hinge", hinge.iter())?;
-    if finite("reach", reach)? < T::zero() {
+    unit_length(hinge.iter(), "hinge")?;
+    if finite(reach, "reach")? < T::zero() {
         return Err(Error::Negative("reach"));
     }
     if reach > conv(MAX_KINEMATIC) {
         return Err(Error::OutOfRange("reach"));
     }
-    if !(finite("cos_misalignment", cos_misalignment)?.abs() <= T::one()) {
+    if !(finite(cos_misalignment, "cos_misalignment")?.abs() <= T::one()) {
         return Err(Error::OutOfRange("cos_misalignment"));
     }
     Ok(raw::wraps(kin, hinge, reach, cos_misalignment))
@@ -169,10 +159,10 @@ pub fn contact_force<T: RealField + Copy>(
     stiffness: T,
     damping: T,
 ) -> Result<Vector3<T>, Error> {
-    bounded("position", position)?;
-    bounded("velocity", velocity)?;
-    coefficient_in_range("stiffness", stiffness)?;
-    coefficient_in_range("damping", damping)?;
+    bounded(position, "position")?;
+    bounded(velocity, "velocity")?;
+    coefficient_in_range(stiffness, "stiffness")?;
+    coefficient_in_range(damping, "damping")?;
     Ok(raw::contact_force(
         perch, position, velocity, stiffness, damping,
     ))
@@ -186,7 +176,7 @@ pub fn contact_force<T: RealField + Copy>(
 /// [`Error::NonFinite`]`("u")` for NaN or ±∞.
 pub fn release_pulse<T: RealField + Copy>(u: T) -> Result<T, Error> {
     // Clamped into the window: the parabola is zero at both ends, so this is zero outside.
-    let u = finite("u", u)?.max(T::zero()).min(T::one());
+    let u = finite(u, "u")?.max(T::zero()).min(T::one());
     Ok(raw::release_pulse(u))
 }
 
@@ -211,10 +201,10 @@ impl<T: RealField + Copy> GripPoint<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
     pub fn validate(&self) -> Result<(), Error> {
-        bounded("anchor", &self.anchor)?;
-        unit_length("normal", self.normal.iter())?;
-        unit_length("axis", self.axis.iter())?;
-        unit_length("attitude", self.attitude.coords.iter())
+        bounded(&self.anchor, "anchor")?;
+        unit_length(self.normal.iter(), "normal")?;
+        unit_length(self.axis.iter(), "axis")?;
+        unit_length(self.attitude.coords.iter(), "attitude")
     }
 }
 
@@ -243,12 +233,12 @@ impl<T: RealField + Copy> JointGains<T> {
     /// [`Error::NonFinite`], [`Error::Negative`] or [`Error::OutOfRange`] naming the field
     /// (`joint_stiffness`, …, as in [`MechanismParams`](crate::MechanismParams)).
     pub fn validate(&self) -> Result<(), Error> {
-        coefficient_in_range("joint_stiffness", self.stiffness)?;
-        coefficient_in_range("joint_damping", self.damping)?;
-        coefficient_in_range("joint_torsion_stiffness", self.torsion_stiffness)?;
-        coefficient_in_range("joint_torsion_damping", self.torsion_damping)?;
-        coefficient_in_range("joint_clamp_stiffness", self.clamp_stiffness)?;
-        coefficient_in_range("joint_clamp_damping", self.clamp_damping)
+        coefficient_in_range(self.stiffness, "joint_stiffness")?;
+        coefficient_in_range(self.damping, "joint_damping")?;
+        coefficient_in_range(self.torsion_stiffness, "joint_torsion_stiffness")?;
+        coefficient_in_range(self.torsion_damping, "joint_torsion_damping")?;
+        coefficient_in_range(self.clamp_stiffness, "joint_clamp_stiffness")?;
+        coefficient_in_range(self.clamp_damping, "joint_clamp_damping")
     }
 }
 
@@ -274,7 +264,7 @@ pub fn joint_wrench<T: RealField + Copy>(
     kin.validate()?;
     grip.validate()?;
     gains.validate()?;
-    if !(finite("build_up", build_up)? >= T::zero() && build_up <= T::one()) {
+    if !(finite(build_up, "build_up")? >= T::zero() && build_up <= T::one()) {
         return Err(Error::OutOfRange("build_up"));
     }
     Ok(raw::joint_wrench(kin, grip, gains, build_up))
@@ -388,13 +378,12 @@ pub(crate) mod raw {
         let along_normal = f.dot(&grip.normal);
         let f = f - grip.normal.as_ref() * (along_normal - min(along_normal, T::zero()));
         let rel = kin.attitude * grip.attitude.inverse();
-        let sign = if rel.w < T::zero() {
-            -T::one()
+        let twice_sign: T = if rel.w < T::zero() {
+            conv(-2.0)
         } else {
-            T::one()
+            conv(2.0)
         };
-        let two: T = conv(2.0);
-        let rotation = rel.imag() * (two * sign);
+        let rotation = rel.imag() * twice_sign;
         let omega = kin.attitude * kin.angular_velocity;
         let theta = rotation.dot(&grip.axis);
         let rate = omega.dot(&grip.axis);

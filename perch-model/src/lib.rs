@@ -68,6 +68,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod capacity;
+mod checks;
 mod coefficients;
 mod error;
 mod geometry;

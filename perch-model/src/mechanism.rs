@@ -3,7 +3,8 @@
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 
 use crate::capacity::{GripCapacity, PinchCapstan};
-use crate::coefficients::{Coeffs, conv};
+use crate::checks::conv;
+use crate::coefficients::Coeffs;
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
 use crate::laws::{self, GripPoint, radial};

@@ -2,7 +2,8 @@
 
 use num_traits::Float;
 
-use crate::error::{Error, finite, non_negative, open_range, positive};
+use crate::checks::{finite, non_negative, open_range, positive};
+use crate::error::Error;
 
 /// The paper's all-up mass, 2.7 kg \[paper\].
 pub const PAPER_DRONE_MASS: f64 = 2.7;
@@ -140,49 +141,49 @@ impl MechanismParams {
     /// The first offending field, as [`Error::NonFinite`], [`Error::NonPositive`],
     /// [`Error::Negative`], [`Error::OutOfRange`] or [`Error::ZeroVector`].
     pub fn validate(&self) -> Result<(), Error> {
-        positive("drone_mass", self.drone_mass)?;
-        positive("gravity", self.gravity)?;
-        non_negative("trigger_latency", self.trigger_latency)?;
-        positive("closure_natural_frequency", self.closure_natural_frequency)?;
+        positive(self.drone_mass, "drone_mass")?;
+        positive(self.gravity, "gravity")?;
+        non_negative(self.trigger_latency, "trigger_latency")?;
+        positive(self.closure_natural_frequency, "closure_natural_frequency")?;
         if self.closure_natural_frequency > MAX_CLOSURE_FREQUENCY {
             return Err(Error::OutOfRange("closure_natural_frequency"));
         }
-        open_range("closure_damping", self.closure_damping, 0.0, 1.0)?;
-        positive("coil_diameter", self.coil_diameter)?;
-        positive("pinch_time", self.pinch_time)?;
-        non_negative("capture_reach", self.capture_reach)?;
-        positive("max_misalignment", self.max_misalignment)?;
+        open_range(self.closure_damping, "closure_damping", 0.0, 1.0)?;
+        positive(self.coil_diameter, "coil_diameter")?;
+        positive(self.pinch_time, "pinch_time")?;
+        non_negative(self.capture_reach, "capture_reach")?;
+        positive(self.max_misalignment, "max_misalignment")?;
         if self.max_misalignment > core::f64::consts::FRAC_PI_2 {
             return Err(Error::OutOfRange("max_misalignment"));
         }
         for x in self.mount_point {
-            finite("mount_point", x)?;
+            finite(x, "mount_point")?;
         }
         for x in self.strip_hinge_axis {
-            finite("strip_hinge_axis", x)?;
+            finite(x, "strip_hinge_axis")?;
         }
         let [hx, hy, hz] = self.strip_hinge_axis;
         if Float::sqrt(hx * hx + hy * hy + hz * hz) < 1e-9 {
             return Err(Error::ZeroVector("strip_hinge_axis"));
         }
-        non_negative("strip_torque", self.strip_torque)?;
-        finite("strip_asymmetry", self.strip_asymmetry)?;
+        non_negative(self.strip_torque, "strip_torque")?;
+        finite(self.strip_asymmetry, "strip_asymmetry")?;
         if Float::abs(self.strip_asymmetry) > 1.0 {
             return Err(Error::OutOfRange("strip_asymmetry"));
         }
-        positive("strip_reaction_time", self.strip_reaction_time)?;
-        positive("contact_stiffness", self.contact_stiffness)?;
-        open_range("restitution", self.restitution, MIN_RESTITUTION, 1.0)?;
-        positive("joint_stiffness", self.joint_stiffness)?;
-        non_negative("joint_damping", self.joint_damping)?;
-        non_negative("joint_torsion_stiffness", self.joint_torsion_stiffness)?;
-        non_negative("joint_torsion_damping", self.joint_torsion_damping)?;
-        non_negative("joint_clamp_stiffness", self.joint_clamp_stiffness)?;
-        non_negative("joint_clamp_damping", self.joint_clamp_damping)?;
-        positive("reel_speed", self.reel_speed)?;
-        positive("reel_radius", self.reel_radius)?;
-        positive("take_up", self.take_up)?;
-        finite("reel_time", self.reel_time())?;
+        positive(self.strip_reaction_time, "strip_reaction_time")?;
+        positive(self.contact_stiffness, "contact_stiffness")?;
+        open_range(self.restitution, "restitution", MIN_RESTITUTION, 1.0)?;
+        positive(self.joint_stiffness, "joint_stiffness")?;
+        non_negative(self.joint_damping, "joint_damping")?;
+        non_negative(self.joint_torsion_stiffness, "joint_torsion_stiffness")?;
+        non_negative(self.joint_torsion_damping, "joint_torsion_damping")?;
+        non_negative(self.joint_clamp_stiffness, "joint_clamp_stiffness")?;
+        non_negative(self.joint_clamp_damping, "joint_clamp_damping")?;
+        positive(self.reel_speed, "reel_speed")?;
+        positive(self.reel_radius, "reel_radius")?;
+        positive(self.take_up, "take_up")?;
+        finite(self.reel_time(), "reel_time")?;
         Ok(())
     }
 }

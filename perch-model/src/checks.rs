@@ -1,0 +1,122 @@
+//! The crate's one set of input and parameter checks, and its one `f64 → T` conversion.
+//!
+//! Every check takes the value first and its name second, and refuses with the crate's
+//! [`Error`] naming it: NaN or ±∞ is [`Error::NonFinite`], the wrong sign
+//! [`Error::NonPositive`] or [`Error::Negative`], and a value beyond its stated range (or one
+//! that `T` cannot carry) [`Error::OutOfRange`]. The checks are generic over the scalar, so
+//! the parameters (in `f64`) and the laws' inputs (in `T`) go through the same code.
+
+use nalgebra::{RealField, Vector3};
+
+use crate::Error;
+use crate::geometry::{ATTITUDE_NORM_TOLERANCE, MAX_KINEMATIC};
+
+/// `x` if finite.
+pub(crate) fn finite<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::NonFinite(name))
+    }
+}
+
+/// `x` if finite and strictly positive.
+pub(crate) fn positive<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
+    if finite(x, name)? > T::zero() {
+        Ok(x)
+    } else {
+        Err(Error::NonPositive(name))
+    }
+}
+
+/// `x` if finite and not negative.
+pub(crate) fn non_negative<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
+    if finite(x, name)? >= T::zero() {
+        Ok(x)
+    } else {
+        Err(Error::Negative(name))
+    }
+}
+
+/// `x` if finite and inside the open interval `(lo, hi)`.
+pub(crate) fn open_range<T: RealField + Copy>(
+    x: T,
+    name: &'static str,
+    lo: T,
+    hi: T,
+) -> Result<T, Error> {
+    if finite(x, name)? > lo && x < hi {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}
+
+/// A kinematic vector within the stated range: finite, each component at most
+/// [`MAX_KINEMATIC`] in magnitude.
+pub(crate) fn bounded<T: RealField + Copy>(
+    v: &Vector3<T>,
+    name: &'static str,
+) -> Result<(), Error> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(Error::NonFinite(name));
+    }
+    let limit = conv::<T>(MAX_KINEMATIC);
+    if v.iter().any(|x| x.abs() > limit) {
+        return Err(Error::OutOfRange(name));
+    }
+    Ok(())
+}
+
+/// A unit vector or quaternion given by its coordinates: finite, with a squared norm within
+/// [`ATTITUDE_NORM_TOLERANCE`] of 1 (a `Unit` built with `new_unchecked`, or one whose fields
+/// were set by hand, may be anything).
+pub(crate) fn unit_length<'a, T: RealField + Copy>(
+    mut coords: impl Iterator<Item = &'a T>,
+    name: &'static str,
+) -> Result<(), Error> {
+    let mut n2 = T::zero();
+    let mut finite = true;
+    for &x in coords.by_ref() {
+        finite &= x.is_finite();
+        n2 += x * x;
+    }
+    if !finite {
+        return Err(Error::NonFinite(name));
+    }
+    if !((n2 - T::one()).abs() <= conv::<T>(ATTITUDE_NORM_TOLERANCE)) {
+        return Err(Error::OutOfRange(name));
+    }
+    Ok(())
+}
+
+/// A stiffness or damping coefficient the laws can use: finite, not negative, and small enough
+/// that its force over the largest deflection or velocity of the stated kinematic ranges
+/// (`4·MAX_KINEMATIC`: twice a position, plus the perch) stays below `T::MAX/1000`.
+pub(crate) fn coefficient_in_range<T: RealField + Copy>(
+    v: T,
+    name: &'static str,
+) -> Result<(), Error> {
+    non_negative(v, name)?;
+    let (t_max, _) = float_limits::<T>();
+    if v * conv(4.0 * MAX_KINEMATIC) > conv(t_max / 1e3) {
+        return Err(Error::OutOfRange(name));
+    }
+    Ok(())
+}
+
+/// The largest finite value of `T` and its machine epsilon, in `f64`.
+pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
+    let max = T::max_value()
+        .and_then(|m| m.to_subset())
+        .unwrap_or(f64::from(f32::MAX));
+    let eps = T::default_epsilon()
+        .to_subset()
+        .unwrap_or(f64::from(f32::EPSILON));
+    (max, eps)
+}
+
+/// `x` in `T` (rounded; the callers check what `T` cannot carry, see `Coeffs`).
+pub(crate) fn conv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert::<f64, T>(x)
+}
