@@ -1,0 +1,256 @@
+//! One first-order high-gain stage.
+
+use nalgebra::{RealField, SVector};
+
+use super::chain::{AllFinite, Chain, StageCorrection};
+use crate::discretization::to_scalar;
+use crate::{Advisories, Discretization, Error};
+
+/// One first-order high-gain stage over `N` channels: `rate ≈ dw/dt − ν`.
+///
+/// It differentiates a signal `w` (over `N` channels) with the transfer
+/// function `s/(1 + τs)`, `τ = ε/l`, minus a known input `ν` that it is told about:
+///
+/// ```text
+/// continuous:  ξ' = (l/ε)(w − ξ) + ν,       rate = (l/ε)(w − ξ)
+/// discrete:    rate_k = (β/h)(w_k − ξ_k),   ξ_{k+1} = ξ_k + h(rate_k + ν_k)
+/// ```
+///
+/// # Stored form
+///
+/// The stage does not store `ξ`. It stores the previous input `w_prev` and the *residual*
+/// `r = w_prev − ξ`, which is small (about `τ·rate`), and corrects with
+/// `w − ξ = (w − w_prev) + r`. This is algebraically the consistent form of
+/// `observer-math` §4.1, with the same 10 flops per channel for two stages (11 with the
+/// known input), but it never adds a small increment to a large absolute state: in `f32`
+/// with `|y|` near 100 the error stays at the level of the difference form (§4.4's table)
+/// instead of the ξ-form's 10× larger one. It also gives clean semantics to a real loop's
+/// irregularities: observing the same instant twice replaces the first measurement, and
+/// propagating without observing coasts over a missed sample with the rates held.
+///
+/// # Channels and coefficients
+/// Per channel `i` it has its own gain `l_i` and `ε_i` (time constant `τ_i = ε_i/l_i`);
+/// the sampling period `h` is shared. Coefficients are computed once, in `f64`, and kept
+/// apart from the state, so a reset is one assignment of the state and never touches them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HighGainStage<T: RealField + Copy, const N: usize> {
+    design: StageDesign<T, N>,
+    state: StageState<T, N>,
+}
+
+/// The coefficients of a [`HighGainStage`], fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StageDesign<T: RealField + Copy, const N: usize> {
+    /// Output gain `β/h` per channel \[1/s\].
+    gain: SVector<T, N>,
+    /// Sampling period `h` \[s\].
+    sample_period: T,
+    advisories: Advisories,
+    /// `max_i (1 + β_i/h)·c_i` in `f64`, `c_i` the ringing factor of forward Euler: how much
+    /// the stage can multiply a signal step (the observers derive their input range from it).
+    amplification: f64,
+}
+
+/// The state words of a [`HighGainStage`]; the default is at rest on a zero signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageState<T: RealField + Copy, const N: usize> {
+    /// The signal at the last committed sample.
+    previous_signal: SVector<T, N>,
+    /// `w_prev − ξ`: the part of the next correction already known.
+    residual: SVector<T, N>,
+    /// The last committed rate estimate.
+    rate: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> StageState<T, N> {
+    /// At rest on `signal`: no rate, no residual.
+    fn at_rest(signal: &SVector<T, N>) -> Self {
+        StageState {
+            previous_signal: *signal,
+            residual: SVector::zeros(),
+            rate: SVector::zeros(),
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Default for StageState<T, N> {
+    fn default() -> Self {
+        Self::at_rest(&SVector::zeros())
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
+    /// A stage with per-channel gains `l` and `ε`, sampling period `h` \[s\], at rest on a
+    /// zero signal.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `l`, `epsilon` or
+    /// `sample_period`; [`Error::UnstableDiscretization`] for forward Euler with
+    /// `h·l/ε ≥ 2`.
+    pub fn new(
+        l: [f64; N],
+        epsilon: [f64; N],
+        sample_period: f64,
+        discretization: Discretization,
+    ) -> Result<Self, Error> {
+        Self::with_gain_name(l, epsilon, sample_period, discretization, "l")
+    }
+
+    pub(crate) fn with_gain_name(
+        l: [f64; N],
+        epsilon: [f64; N],
+        sample_period: f64,
+        discretization: Discretization,
+        gain_name: &'static str,
+    ) -> Result<Self, Error> {
+        crate::range::check_channels_and_period::<N>(sample_period)?;
+        let mut gain = SVector::<T, N>::zeros();
+        let mut advisories = Advisories::default();
+        let mut amplification = 1.0_f64;
+        for ((g, &l_i), &eps_i) in gain.iter_mut().zip(l.iter()).zip(epsilon.iter()) {
+            let (x, beta) = discretization.checked_beta(l_i, eps_i, sample_period, gain_name)?;
+            *g = to_scalar(beta / sample_period, "h*l/epsilon", true)?;
+            advisories = advisories.merge(Advisories::of(discretization, x));
+            amplification = amplification.max((1.0 + beta / sample_period) * ringing(beta));
+        }
+        Ok(HighGainStage {
+            design: StageDesign {
+                gain,
+                sample_period: to_scalar(sample_period, "sample_period", true)?,
+                advisories,
+                amplification,
+            },
+            state: StageState::default(),
+        })
+    }
+
+    /// How much the stage can multiply a signal: `max_i (1 + β_i/h)·c_i`, with
+    /// `c_i = β_i/(2 − β_i)` for forward Euler with `β_i > 1` (its ringing) and 1 otherwise.
+    pub(crate) fn amplification(&self) -> f64 {
+        self.design.amplification
+    }
+
+    /// The output gains `β_i/h` \[1/s\].
+    #[must_use]
+    pub fn gain(&self) -> SVector<T, N> {
+        self.design.gain
+    }
+
+    /// The sampling period `h` \[s\].
+    #[must_use]
+    pub fn sample_period(&self) -> T {
+        self.design.sample_period
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
+    type Input = SVector<T, N>;
+    type Output = SVector<T, N>;
+    type Forcing = SVector<T, N>;
+    type AllRates = SVector<T, N>;
+    type Correction = StageCorrection<T, N>;
+    type State = StageState<T, N>;
+
+    #[inline]
+    fn correct(&self, signal: &SVector<T, N>) -> StageCorrection<T, N> {
+        // w − ξ, formed from two small numbers instead of two large ones.
+        let innovation = (signal - self.state.previous_signal) + self.state.residual;
+        StageCorrection {
+            signal: *signal,
+            innovation,
+            rate: self.design.gain.component_mul(&innovation),
+        }
+    }
+
+    #[inline]
+    fn correction_rates(correction: &StageCorrection<T, N>) -> SVector<T, N> {
+        correction.rate
+    }
+
+    #[inline]
+    fn correction_output(correction: &StageCorrection<T, N>) -> SVector<T, N> {
+        correction.rate
+    }
+
+    #[inline]
+    fn commit(&mut self, correction: &StageCorrection<T, N>) {
+        self.state = StageState {
+            previous_signal: correction.signal,
+            residual: correction.innovation,
+            rate: correction.rate,
+        };
+    }
+
+    #[inline]
+    fn advance(&mut self, known: &SVector<T, N>) -> Result<(), Error> {
+        // ξ += h(rate + ν)  ⇔  r −= h(rate + ν)
+        let residual = self.state.residual - (self.state.rate + known) * self.design.sample_period;
+        if !residual.all_finite() {
+            return Err(Error::Overflow);
+        }
+        self.state.residual = residual;
+        Ok(())
+    }
+
+    #[inline]
+    fn coast(&mut self) {
+        let residual = self.state.residual - self.state.rate * self.design.sample_period;
+        if residual.all_finite() {
+            self.state.residual = residual;
+        }
+    }
+
+    #[inline]
+    fn committed_rates(&self) -> SVector<T, N> {
+        self.state.rate
+    }
+
+    #[inline]
+    fn committed_output(&self) -> SVector<T, N> {
+        self.state.rate
+    }
+
+    fn set_at_rest(&mut self, signal: &SVector<T, N>) {
+        self.state = StageState::at_rest(signal);
+    }
+
+    fn set_to(&mut self, signal: &SVector<T, N>, rates: &SVector<T, N>) {
+        // rate = (β/h)(w − ξ) ⇒ w − ξ = rate/(β/h); β > 0 is checked at construction.
+        self.state = StageState {
+            previous_signal: *signal,
+            residual: rates.component_div(&self.design.gain),
+            rate: *rates,
+        };
+    }
+
+    fn state(&self) -> StageState<T, N> {
+        self.state
+    }
+
+    fn restore(&mut self, state: &StageState<T, N>) {
+        self.state = *state;
+    }
+
+    fn state_is_finite(&self) -> bool {
+        let s = &self.state;
+        s.previous_signal.all_finite() && s.residual.all_finite() && s.rate.all_finite()
+    }
+
+    fn design_advisories(&self) -> Advisories {
+        self.design.advisories
+    }
+
+    fn last_signal(&self) -> SVector<T, N> {
+        self.state.previous_signal
+    }
+}
+
+/// The peak gain of the first-order recursion `ξ ← (1 − β)ξ + βw` over its input: 1 when it
+/// is monotone (`β ≤ 1`), `β/(2 − β)` when it rings (forward Euler, `1 < β < 2`).
+pub(crate) fn ringing(beta: f64) -> f64 {
+    if beta <= 1.0 {
+        1.0
+    } else {
+        beta / (2.0 - beta)
+    }
+}

@@ -1,0 +1,296 @@
+//! First-order high-gain stages and their cascades (the building blocks of the observers).
+
+mod cascade;
+mod high_gain;
+
+pub use cascade::Cascade;
+pub use high_gain::HighGainStage;
+pub(crate) use high_gain::ringing;
+
+use crate::{Advisories, Error};
+
+/// The implementer side of [`Stage`]: how one sample is split into a pure correction and a
+/// commit, so that a cascade can check every stage's candidate before any state changes.
+///
+/// Sealed: the module is private, so no type outside this crate implements [`Stage`], and
+/// the rule that a NaN or an overflow anywhere in a chain must reach the last stage's rate
+/// (the one value [`Stage::observe`] checks) cannot be broken from outside. None of this is
+/// part of the public API.
+pub(crate) mod chain {
+    use nalgebra::{RealField, SVector};
+
+    use crate::{Advisories, Error};
+
+    /// Values that can say whether every number in them is finite.
+    pub trait AllFinite {
+        /// `true` when no component is NaN or ±∞.
+        fn all_finite(&self) -> bool;
+    }
+
+    impl<T: RealField + Copy, const N: usize> AllFinite for SVector<T, N> {
+        #[inline]
+        fn all_finite(&self) -> bool {
+            self.iter().all(|v| v.is_finite())
+        }
+    }
+
+    impl<A: AllFinite, B: AllFinite> AllFinite for (A, B) {
+        #[inline]
+        fn all_finite(&self) -> bool {
+            self.0.all_finite() && self.1.all_finite()
+        }
+    }
+
+    impl AllFinite for () {
+        #[inline]
+        fn all_finite(&self) -> bool {
+            true
+        }
+    }
+
+    /// One differentiating block as the cascade sees it. The associated types are
+    /// [`Stage`](super::Stage)'s under other names (the public trait re-exposes them).
+    pub trait Chain {
+        /// The signal the first stage differentiates.
+        type Input: Copy + AllFinite;
+        /// The last stage's rate: what a following stage would differentiate.
+        type Output: Copy + AllFinite;
+        /// The known input that enters the last stage.
+        type Forcing: Copy + AllFinite;
+        /// Every stage's rate, first stage first, nested to the right.
+        type AllRates: Copy + AllFinite;
+        /// A correction computed from a signal but not yet committed.
+        type Correction: Copy;
+        /// The state words alone (no coefficient): what a reset replaces and a refused
+        /// reset restores.
+        type State: Copy;
+
+        /// What observing `signal` at the current sample would give, changing nothing. A
+        /// NaN or ∞ in the signal, or an overflow anywhere in the chain, must show in
+        /// [`correction_output`](Self::correction_output).
+        fn correct(&self, signal: &Self::Input) -> Self::Correction;
+        /// The rates a correction carries.
+        fn correction_rates(correction: &Self::Correction) -> Self::AllRates;
+        /// The last stage's rate a correction carries.
+        fn correction_output(correction: &Self::Correction) -> Self::Output;
+        /// Makes a correction (from `correct` on this state) the current sample, unchecked.
+        fn commit(&mut self, correction: &Self::Correction);
+        /// Advances one sample period with `known` entering the last stage; leaves the
+        /// state unchanged and returns [`Error::Overflow`] if the result would not be finite.
+        fn advance(&mut self, known: &Self::Forcing) -> Result<(), Error>;
+        /// Advances one sample period with no known input (a stage ahead of the last);
+        /// a stage whose result would not be finite keeps its state.
+        fn coast(&mut self);
+        /// The last committed rates.
+        fn committed_rates(&self) -> Self::AllRates;
+        /// The last committed rate of the last stage.
+        fn committed_output(&self) -> Self::Output;
+        /// Sets the state at rest on `signal`, unchecked.
+        fn set_at_rest(&mut self, signal: &Self::Input);
+        /// Sets the state so that observing `signal` again returns `rates`, unchecked.
+        fn set_to(&mut self, signal: &Self::Input, rates: &Self::AllRates);
+        /// A copy of the state words.
+        fn state(&self) -> Self::State;
+        /// Puts back a copy taken with [`state`](Self::state).
+        fn restore(&mut self, state: &Self::State);
+        /// `true` when every number in the state is finite.
+        fn state_is_finite(&self) -> bool;
+        /// What the design flags.
+        fn design_advisories(&self) -> Advisories;
+        /// The first stage's signal at the last committed sample, which `propagate`
+        /// restarts on when the state has become unusable.
+        fn last_signal(&self) -> Self::Input;
+    }
+
+    /// A correction of one [`HighGainStage`](super::HighGainStage), not yet committed.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct StageCorrection<T: RealField + Copy, const N: usize> {
+        pub(crate) signal: SVector<T, N>,
+        pub(crate) innovation: SVector<T, N>,
+        pub(crate) rate: SVector<T, N>,
+    }
+}
+
+use chain::{AllFinite, Chain};
+
+/// A differentiating block: one high-gain stage or a cascade of them.
+///
+/// The public face of a block is small: [`observe`](Stage::observe) a sample,
+/// [`propagate`](Stage::propagate) to the next one, read the [`rates`](Stage::rates), and
+/// restart with [`reset_at_rest`](Stage::reset_at_rest) or [`reset_to`](Stage::reset_to).
+/// The trait is **sealed**: it is implemented for [`HighGainStage`],
+/// [`LowPassStage`](crate::LowPassStage) and every [`Cascade`] of them, and for nothing
+/// outside this crate, so that the guarantees below hold for every block.
+///
+/// Every call leaves the state exactly as it was when it fails, except
+/// [`Error::Restarted`], which says that the block restarted at rest.
+///
+/// ```
+/// use ehgo::{Cascade, Discretization, HighGainStage, Stage};
+/// use nalgebra::Vector1;
+/// let velocity = HighGainStage::<f64, 1>::new([2.0], [0.05], 1e-3, Discretization::MatchedPole)?;
+/// let disturbance = HighGainStage::<f64, 1>::new([1.0], [0.05], 1e-3, Discretization::MatchedPole)?;
+/// let mut chain = Cascade::new(velocity, disturbance);
+/// chain.reset_at_rest(&Vector1::new(0.0))?;
+/// for k in 1..=2000 {
+///     let y = 0.5 * (f64::from(k) * 1e-3).powi(2); // y = t²/2: ẏ = t, ÿ = 1
+///     chain.observe(&Vector1::new(y))?;
+///     chain.propagate(&Vector1::new(0.0))?;
+/// }
+/// let (rate, second) = chain.rates();
+/// assert!((rate.x - 2.0).abs() < 0.1 && (second.x - 1.0).abs() < 0.01);
+/// # Ok::<(), ehgo::Error>(())
+/// ```
+pub trait Stage: Chain {
+    /// The signal the first stage differentiates.
+    type Signal: Copy;
+    /// The rate estimate of the last stage: what a following stage would differentiate.
+    type Rate: Copy;
+    /// The known input that enters the last stage.
+    type Known: Copy;
+    /// The rate estimates of every stage, first stage first, nested to the right
+    /// (`(x̂2, (x̂3, x̂4))` for three stages).
+    type Rates: Copy;
+
+    /// Observes `signal` at the current sample and returns every stage's rate estimate.
+    /// Observing again before [`propagate`](Stage::propagate) replaces the sample.
+    ///
+    /// A bare stage or cascade has no stated input range (the observers do, see
+    /// [`InputRange`](crate::InputRange)): a finite signal that overflows the chain means
+    /// the state and the signal are too far apart to be differentiated, so the chain
+    /// **restarts at rest on the signal** and says so ([`Error::Restarted`]): it can never be
+    /// trapped by an absurd state, and the next sample is processed normally.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`] for a NaN or infinite signal (the state is unchanged);
+    /// [`Error::Restarted`] when a finite signal would overflow a stage.
+    fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error>;
+
+    /// Advances to the next sample with the known input that was applied over it.
+    ///
+    /// When the update overflows for a finite input, the chain finds out which was absurd:
+    /// if a chain at rest on the last signal can take the input, the state was unusable and
+    /// the chain restarts there (and advances with the input); otherwise the input was.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`], or [`Error::Overflow`] for an input that even a chain at
+    /// rest cannot take, with the state unchanged; [`Error::Restarted`] when the state was
+    /// unusable and the chain restarted.
+    fn propagate(&mut self, known: &Self::Known) -> Result<(), Error>;
+
+    /// Every stage's last committed rate estimate.
+    fn rates(&self) -> Self::Rates;
+
+    /// The last stage's last committed rate estimate (the last element of
+    /// [`rates`](Stage::rates)).
+    fn last_rate(&self) -> Self::Rate;
+
+    /// Restarts at rest on `signal`: every rate estimate zero, no peaking at the next sample.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`]; the state is unchanged.
+    fn reset_at_rest(&mut self, signal: &Self::Signal) -> Result<(), Error>;
+
+    /// Restarts so that observing `signal` again returns `rates`.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`] for the signal, [`Error::NonFiniteInput`] for the
+    /// rates, [`Error::Overflow`] when the state they imply is not representable; the state
+    /// is unchanged in every case.
+    fn reset_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) -> Result<(), Error>;
+
+    /// What the design flags (see [`Advisories`]), merged over every stage.
+    fn advisories(&self) -> Advisories;
+
+    /// `true` when every number in the state is finite: always, since every update that
+    /// would leave a non-finite number is refused; exposed for tests and health monitors.
+    fn is_finite(&self) -> bool;
+}
+
+impl<C: Chain> Stage for C {
+    type Signal = C::Input;
+    type Rate = C::Output;
+    type Known = C::Forcing;
+    type Rates = C::AllRates;
+
+    #[inline]
+    fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
+        let correction = self.correct(signal);
+        // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
+        // overflow in any stage) reaches the last stage's rate, because every stage multiplies
+        // its innovation by a positive finite gain and feeds the result on.
+        if !C::correction_output(&correction).all_finite() {
+            if !signal.all_finite() {
+                return Err(Error::NonFiniteMeasurement);
+            }
+            self.set_at_rest(signal);
+            return Err(Error::Restarted);
+        }
+        self.commit(&correction);
+        Ok(C::correction_rates(&correction))
+    }
+
+    #[inline]
+    fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
+        // A non-finite input makes the last stage's residual non-finite, which `advance`
+        // refuses; only then is it worth finding out which it was.
+        match self.advance(known) {
+            Ok(()) => Ok(()),
+            Err(_) if !known.all_finite() => Err(Error::NonFiniteInput),
+            Err(_) => {
+                let saved = self.state();
+                let signal = self.last_signal();
+                self.set_at_rest(&signal);
+                match self.advance(known) {
+                    Ok(()) => Err(Error::Restarted),
+                    Err(refused) => {
+                        self.restore(&saved);
+                        Err(refused)
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn rates(&self) -> Self::Rates {
+        self.committed_rates()
+    }
+
+    #[inline]
+    fn last_rate(&self) -> Self::Rate {
+        self.committed_output()
+    }
+
+    fn reset_at_rest(&mut self, signal: &Self::Signal) -> Result<(), Error> {
+        if !signal.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        self.set_at_rest(signal);
+        Ok(())
+    }
+
+    fn reset_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) -> Result<(), Error> {
+        if !signal.all_finite() {
+            return Err(Error::NonFiniteMeasurement);
+        }
+        if !rates.all_finite() {
+            return Err(Error::NonFiniteInput);
+        }
+        let saved = self.state();
+        self.set_to(signal, rates);
+        if !self.state_is_finite() {
+            self.restore(&saved);
+            return Err(Error::Overflow);
+        }
+        Ok(())
+    }
+
+    fn advisories(&self) -> Advisories {
+        self.design_advisories()
+    }
+
+    fn is_finite(&self) -> bool {
+        self.state_is_finite()
+    }
+}
