@@ -1,210 +1,16 @@
 //! The classical PID, the paper's baseline and a controller in its own right.
 
-use nalgebra::{RealField, SVector, convert};
+use nalgebra::{RealField, SVector};
 
-use crate::checks::{self, float_limits, non_negative, positive, scalar};
 use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
 use crate::saturation::{clamp_finite, refusal, within};
 
-/// Every term of the PID's request (`kp·e`, `I`, `kd·(ṙ − ẏ_f)`, `bias`, `ff·r̈`) is kept below
-/// `T::MAX / HEADROOM`, so their sum (and any difference of two requests) stays finite.
-const HEADROOM: f64 = 64.0;
+mod config;
+mod params;
 
-/// The stated ranges of a PID, derived from its parameters at construction (and again at
-/// [`Pid::set_gains`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Ranges<T: RealField + Copy> {
-    /// `|y|, |r|, |ṙ|, |r̈| ≤ input_limit` per component.
-    input_limit: T,
-    /// Accepted time steps `[dt_min, dt_max]`.
-    dt_min: T,
-    dt_max: T,
-}
-
-/// The input limit and the time-step range for these gains (see [`Pid::input_limit`]).
-fn ranges<T: RealField + Copy, const N: usize>(
-    kp: &[f64; N],
-    ki: &[f64; N],
-    kd: &[f64; N],
-    feed_forward: &[f64; N],
-    sample_period: f64,
-) -> Result<Ranges<T>, Error> {
-    let (t_max, eps) = float_limits::<T>();
-    let dt_min = sample_period * eps;
-    let dt_max = sample_period / eps;
-    // |e| ≤ 2L, |Δy/dt| ≤ 2L/dt_min, |ṙ − ẏ_f| ≤ 3L/dt_min (dt_min ≪ 1): each term of the
-    // request at most M/8 with M = T::MAX/HEADROOM, i.e. L·D ≤ M/16 for
-    let mut worst = 1.0 / dt_min;
-    for i in 0..N {
-        let terms = [
-            kp.get(i).copied().unwrap_or(0.0),
-            ki.get(i).copied().unwrap_or(0.0) * dt_max,
-            1.5 * kd.get(i).copied().unwrap_or(0.0) / dt_min,
-            0.5 * feed_forward.get(i).copied().unwrap_or(0.0).abs(),
-        ];
-        for t in terms {
-            // NaN (0·∞ cannot occur: the gains are finite) would be skipped by `>`.
-            if !(t <= worst) {
-                worst = t;
-            }
-        }
-    }
-    let limit = t_max / HEADROOM / 16.0 / worst;
-    let r = Ranges {
-        input_limit: convert::<f64, T>(limit),
-        dt_min: convert::<f64, T>(dt_min),
-        dt_max: convert::<f64, T>(dt_max),
-    };
-    // A PID whose arithmetic cannot carry a unit measurement is refused.
-    if !(limit.is_finite() && limit >= 1.0 && r.input_limit >= T::one()) {
-        return Err(Error::OutOfRange("input_limit"));
-    }
-    if !(r.dt_min > T::zero() && r.dt_max.is_finite()) {
-        return Err(Error::OutOfRange("sample_period"));
-    }
-    Ok(r)
-}
-
-/// How the integral is kept from winding up while the output is limited. Both schemes are
-/// driven by the **applied** output (the controller's own limit, or what
-/// [`Pid::report_applied`] says after downstream clipping), not by the requested one.
-///
-/// Every scheme but [`None`](Self::None) also clamps the integral after each update to
-/// `[output_min − bias, output_max − bias]` per channel (integrator clamping): conditional
-/// integration only blocks an increment once the output is already limited, so without the
-/// clamp one finite outlier (a measurement of `1e30`) would push the integral far beyond
-/// anything the limits can use, and the output would stay at its limit for good.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum AntiWindup {
-    /// No protection (to show what windup does): not even the integrator clamping the
-    /// other schemes add.
-    None,
-    /// Back-calculation: `İ = ki·e + (u_applied − u_requested)/T_t`, discretised implicitly
-    /// (gain `dt/(T_t + dt)`, stable for every `dt`).
-    BackCalculation {
-        /// Tracking time constant `T_t` \[s\], `> 0`. A common choice is `√(T_i·T_d)`
-        /// (`T_i = kp/ki`, `T_d = kd/kp`), or `T_i/2` for a PI.
-        tracking_time: f64,
-    },
-    /// Conditional integration: the integral does not move in a direction that would push a
-    /// limited output further into its limit.
-    ConditionalIntegration,
-    /// Both: conditional integration and back-calculation.
-    Both {
-        /// Tracking time constant `T_t` \[s\], `> 0`.
-        tracking_time: f64,
-    },
-}
-
-/// Parameters of a [`Pid`] over `N` independent channels, in `f64`.
-///
-/// Convention (the usual PID one): the error is `e = r − y` (**reference − measured**),
-/// gains are non-negative, and
-/// `u = clamp( kp·e + I + kd·(ṙ − ẏ_f) + bias + ff·r̈ )`, `İ = ki·e` (+ anti-windup), where
-/// `ẏ_f` is the measurement's derivative through a first-order filter `1/(T_f s + 1)`.
-/// On a double integrator `m ÿ = u` this is the same sign as the saturated law's
-/// `u = −m0·(kp·(y − r) + …)` with `kp_pid = m0·kp_law`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PidParams<const N: usize> {
-    /// Proportional gain per channel \[N/m\] (output per unit error), `≥ 0`.
-    pub kp: [f64; N],
-    /// Integral gain per channel \[N/(m·s)\], `≥ 0`.
-    pub ki: [f64; N],
-    /// Derivative gain per channel \[N·s/m\], `≥ 0`; acts on the measurement.
-    pub kd: [f64; N],
-    /// Derivative filter time constant `T_f` \[s\], `≥ 0` (0: a plain backward difference).
-    /// A common choice is `T_d/N_f` with `N_f` in 5–20.
-    pub derivative_filter: f64,
-    /// Anti-windup scheme.
-    pub anti_windup: AntiWindup,
-    /// Lower output limit per channel \[N\].
-    pub output_min: [f64; N],
-    /// Upper output limit per channel \[N\], `> output_min`.
-    pub output_max: [f64; N],
-    /// Constant output offset per channel \[N\] (for example hover thrust `m0·g` on `z`).
-    pub bias: [f64; N],
-    /// Reference-acceleration feed-forward gain per channel \[kg\] (`m0`, or 0 for none).
-    pub feed_forward: [f64; N],
-    /// Nominal sampling period \[s\], used by [`Controller::tick`].
-    pub sample_period: f64,
-}
-
-impl<const N: usize> PidParams<N> {
-    /// The same gains on every channel, symmetric limits `±limit`, no derivative filter,
-    /// conditional integration, no bias, no feed-forward.
-    #[must_use]
-    pub fn uniform(kp: f64, ki: f64, kd: f64, limit: f64, sample_period: f64) -> Self {
-        PidParams {
-            kp: [kp; N],
-            ki: [ki; N],
-            kd: [kd; N],
-            derivative_filter: 0.0,
-            anti_windup: AntiWindup::ConditionalIntegration,
-            output_min: [-limit; N],
-            output_max: [limit; N],
-            bias: [0.0; N],
-            feed_forward: [0.0; N],
-            sample_period,
-        }
-    }
-
-    /// The same parameters with a derivative filter time constant \[s\].
-    #[must_use]
-    pub fn with_derivative_filter(mut self, time_constant: f64) -> Self {
-        self.derivative_filter = time_constant;
-        self
-    }
-
-    /// The same parameters with another anti-windup scheme.
-    #[must_use]
-    pub fn with_anti_windup(mut self, anti_windup: AntiWindup) -> Self {
-        self.anti_windup = anti_windup;
-        self
-    }
-
-    /// The same parameters with other output limits.
-    #[must_use]
-    pub fn with_limits(mut self, output_min: [f64; N], output_max: [f64; N]) -> Self {
-        self.output_min = output_min;
-        self.output_max = output_max;
-        self
-    }
-
-    /// The same parameters with a constant output offset.
-    #[must_use]
-    pub fn with_bias(mut self, bias: [f64; N]) -> Self {
-        self.bias = bias;
-        self
-    }
-
-    /// The same parameters with reference-acceleration feed-forward gains.
-    #[must_use]
-    pub fn with_feed_forward(mut self, gains: [f64; N]) -> Self {
-        self.feed_forward = gains;
-        self
-    }
-}
-
-/// Validated gains.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Gains<T: RealField + Copy, const N: usize> {
-    kp: SVector<T, N>,
-    ki: SVector<T, N>,
-    kd: SVector<T, N>,
-}
-
-fn gains<T: RealField + Copy, const N: usize>(
-    kp: &[f64; N],
-    ki: &[f64; N],
-    kd: &[f64; N],
-) -> Result<Gains<T, N>, Error> {
-    Ok(Gains {
-        kp: checks::vector(kp, "kp", |v, n| scalar(non_negative(v, n)?, n))?,
-        ki: checks::vector(ki, "ki", |v, n| scalar(non_negative(v, n)?, n))?,
-        kd: checks::vector(kd, "kd", |v, n| scalar(non_negative(v, n)?, n))?,
-    })
-}
+use config::{PidConfig, gains, ranges};
+pub use params::{AntiWindup, PidParams};
 
 fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
     v.iter().all(|x| x.is_finite())
@@ -230,32 +36,6 @@ fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 pub struct Pid<T: RealField + Copy, const N: usize> {
     config: PidConfig<T, N>,
     state: PidState<T, N>,
-}
-
-/// What [`Pid::new`] derives from the parameters (and [`Pid::set_gains`] replaces): every
-/// coefficient, limit and range, never touched by an update or a reset.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct PidConfig<T: RealField + Copy, const N: usize> {
-    gains: Gains<T, N>,
-    filter: T,
-    conditional: bool,
-    tracking_time: Option<T>,
-    output_min: SVector<T, N>,
-    output_max: SVector<T, N>,
-    bias: SVector<T, N>,
-    /// `output_min − bias` and `output_max − bias`: the integrator clamp, precomputed.
-    integral_min: SVector<T, N>,
-    integral_max: SVector<T, N>,
-    feed_forward: SVector<T, N>,
-    /// `feed_forward` in `f64`, for re-deriving the ranges at `set_gains`.
-    feed_forward64: [f64; N],
-    sample_period: T,
-    sample_period64: f64,
-    ranges: Ranges<T>,
-    /// The accepted applied outputs: `[output_min − span, output_max + span]`, `span =
-    /// output_max − output_min`.
-    applied_min: SVector<T, N>,
-    applied_max: SVector<T, N>,
 }
 
 /// What an update changes. A reset is one assignment of it.
@@ -307,95 +87,15 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// for `f32`) is [`Error::OutOfRange`] naming it, and so is a `sample_period` that
     /// underflows to 0.
     pub fn new(params: &PidParams<N>) -> Result<Self, Error> {
-        let gains = gains(&params.kp, &params.ki, &params.kd)?;
-        let filter = scalar(
-            non_negative(params.derivative_filter, "derivative_filter")?,
-            "derivative_filter",
-        )?;
-        let (conditional, tracking_time) = match params.anti_windup {
-            AntiWindup::None => (false, None),
-            AntiWindup::ConditionalIntegration => (true, None),
-            AntiWindup::BackCalculation { tracking_time } => {
-                (false, Some(positive(tracking_time, "tracking_time")?))
-            }
-            AntiWindup::Both { tracking_time } => {
-                (true, Some(positive(tracking_time, "tracking_time")?))
-            }
-        };
-        let tracking_time = match tracking_time {
-            Some(tt) => Some(scalar::<T>(tt, "tracking_time")?),
-            None => None,
-        };
-        let output_min: SVector<T, N> = checks::vector(&params.output_min, "output_min", scalar)?;
-        let output_max: SVector<T, N> = checks::vector(&params.output_max, "output_max", scalar)?;
-        // Checked in `T`: limits distinct in `f64` may round to the same `f32`.
-        if output_min
-            .iter()
-            .zip(output_max.iter())
-            .any(|(lo, hi)| lo >= hi)
-        {
-            return Err(Error::EmptyRange("output"));
-        }
-        let sample_period: T = scalar(
-            positive(params.sample_period, "sample_period")?,
-            "sample_period",
-        )?;
-        if sample_period <= T::zero() {
-            // Underflowed: every `tick` would be refused as an invalid time step.
-            return Err(Error::OutOfRange("sample_period"));
-        }
-        let bias: SVector<T, N> = checks::vector(&params.bias, "bias", scalar)?;
-        let feed_forward: SVector<T, N> =
-            checks::vector(&params.feed_forward, "feed_forward", scalar)?;
-        let (t_max, _) = float_limits::<T>();
-        let largest: T = convert(t_max / HEADROOM / 8.0);
-        for i in 0..N {
-            if !(output_min[i].abs() <= largest) {
-                return Err(Error::OutOfRange("output_min"));
-            }
-            if !(output_max[i].abs() <= largest) {
-                return Err(Error::OutOfRange("output_max"));
-            }
-            // A bias outside the limits would start the integral clamp empty-sided.
-            if !(bias[i] >= output_min[i] && bias[i] <= output_max[i]) {
-                return Err(Error::OutOfRange("bias"));
-            }
-        }
-        let ranges = ranges::<T, N>(
-            &params.kp,
-            &params.ki,
-            &params.kd,
-            &params.feed_forward,
-            params.sample_period,
-        )?;
-        let span = output_max - output_min;
-        let (integral_min, integral_max) = if conditional || tracking_time.is_some() {
-            (output_min - bias, output_max - bias)
-        } else {
-            // `AntiWindup::None`: unprotected, but kept finite (a term of the request).
-            (SVector::repeat(-largest), SVector::repeat(largest))
-        };
-        let config = PidConfig {
-            gains,
-            filter,
-            conditional,
-            tracking_time,
-            output_min,
-            output_max,
-            bias,
-            integral_min,
-            integral_max,
-            feed_forward,
-            feed_forward64: params.feed_forward,
-            sample_period,
-            sample_period64: params.sample_period,
-            ranges,
-            applied_min: output_min - span,
-            applied_max: output_max + span,
-        };
+        let config = PidConfig::new(params)?;
         // Zero clamped into the limits: the output a PID that has never run holds.
         let resting = SVector::from_fn(|i, _| {
-            clamp_finite(T::zero(), output_min[i], output_max[i], T::zero())
+            clamp_finite(
+                T::zero(),
+                config.output_min[i],
+                config.output_max[i],
+                T::zero(),
+            )
         });
         let pid = Pid {
             config,
