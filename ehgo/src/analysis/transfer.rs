@@ -1,0 +1,134 @@
+//! Transfer functions in `z⁻¹` with fixed-size coefficient arrays, and the polynomial
+//! arithmetic the analysis needs.
+
+use num_traits::Float;
+
+use super::{MULTIPLICAND_SLOTS, SLOTS};
+
+/// A rational transfer function in `z⁻¹`:
+/// `(n0 + n1 z⁻¹ + …)/(1 + d1 z⁻¹ + …)`, sampled at `h`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferFunction {
+    pub(super) numerator: [f64; SLOTS],
+    pub(super) denominator: [f64; SLOTS],
+    pub(super) sample_period: f64,
+}
+
+impl TransferFunction {
+    /// The numerator coefficients `n_k` of `z⁻ᵏ` (trailing zeros included).
+    #[must_use]
+    pub fn numerator(&self) -> &[f64] {
+        &self.numerator
+    }
+
+    /// The denominator coefficients `d_k` of `z⁻ᵏ`, `d_0 = 1` (trailing zeros included).
+    #[must_use]
+    pub fn denominator(&self) -> &[f64] {
+        &self.denominator
+    }
+
+    /// The sampling period `h` \[s\].
+    #[must_use]
+    pub fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    /// The frequency response `H(e^{jωh})` as `(re, im)`, `ω` in rad/s.
+    #[must_use]
+    pub fn response(&self, omega: f64) -> (f64, f64) {
+        let theta = omega * self.sample_period;
+        let n = polyval(&self.numerator, theta);
+        let d = polyval(&self.denominator, theta);
+        let dd = d.0 * d.0 + d.1 * d.1;
+        ((n.0 * d.0 + n.1 * d.1) / dd, (n.1 * d.0 - n.0 * d.1) / dd)
+    }
+
+    /// `|H(e^{jωh})|`, `ω` in rad/s.
+    #[must_use]
+    pub fn magnitude(&self, omega: f64) -> f64 {
+        let (re, im) = self.response(omega);
+        Float::hypot(re, im)
+    }
+
+    /// `H(1)`, the gain to a constant.
+    #[must_use]
+    pub fn dc_gain(&self) -> f64 {
+        self.numerator.iter().sum::<f64>() / self.denominator.iter().sum::<f64>()
+    }
+
+    /// The response to `input` (zero initial state) written into `output`, sample by
+    /// sample: the difference equation of the transfer function, run exactly.
+    pub fn filter(&self, input: &[f64], output: &mut [f64]) {
+        for k in 0..output.len().min(input.len()) {
+            let mut acc = 0.0;
+            for j in 0..SLOTS.min(k + 1) {
+                acc += self.numerator[j] * input[k - j];
+                if j > 0 {
+                    acc -= self.denominator[j] * output[k - j];
+                }
+            }
+            output[k] = acc;
+        }
+    }
+
+    /// The impulse response `g_0, g_1, …` written into `output`.
+    pub fn impulse_response(&self, output: &mut [f64]) {
+        let mut state = [0.0; SLOTS];
+        for (k, out) in output.iter_mut().enumerate() {
+            let impulse = if k == 0 { 1.0 } else { 0.0 };
+            *out = step_filter(&self.numerator, &self.denominator, &mut state, impulse);
+        }
+    }
+}
+
+/// `Σ c_k e^{−jkθ}`.
+pub(super) fn polyval(c: &[f64; SLOTS], theta: f64) -> (f64, f64) {
+    let (mut re, mut im) = (0.0, 0.0);
+    for (k, &ck) in c.iter().enumerate() {
+        let angle = -(k as f64) * theta;
+        re += ck * Float::cos(angle);
+        im += ck * Float::sin(angle);
+    }
+    (re, im)
+}
+
+/// One step of a transposed direct-form-II filter (`state` holds the delayed sums).
+pub(super) fn step_filter(
+    numerator: &[f64; SLOTS],
+    denominator: &[f64; SLOTS],
+    state: &mut [f64; SLOTS],
+    input: f64,
+) -> f64 {
+    let out = numerator[0] * input + state[0];
+    for j in 1..SLOTS {
+        let next = if j + 1 < SLOTS { state[j] } else { 0.0 };
+        state[j - 1] = numerator[j] * input - denominator[j] * out + next;
+    }
+    out
+}
+
+/// `p(z⁻¹) = (1 − z⁻¹)·q(z⁻¹) + r`: returns `q` and the remainder `r = p(1)`.
+pub(super) fn deflate_unit_root(p: &[f64; SLOTS]) -> ([f64; SLOTS], f64) {
+    let degree = p.iter().rposition(|&c| c != 0.0).unwrap_or(0);
+    let mut q = [0.0; SLOTS];
+    let mut running = 0.0;
+    for k in 0..degree {
+        running += p[k];
+        q[k] = running;
+    }
+    (q, running + p[degree])
+}
+
+/// `a(z⁻¹)·b(z⁻¹)` where `b` has at most three coefficients and `a` degree at most
+/// `SLOTS − 3`, so that the product fits: [`ChannelModel::tracking`] multiplies a numerator
+/// (degree ≤ `MAX_STATES`) deflated by at least one unit root, so of degree ≤ `MAX_STATES − 1`
+/// `= SLOTS − 4`. The last two coefficients of `a` are zero by that bound and are not read.
+pub(super) fn multiply(a: &[f64; SLOTS], b: [f64; 3]) -> [f64; SLOTS] {
+    let mut out = [0.0; SLOTS];
+    for i in 0..MULTIPLICAND_SLOTS {
+        for (j, &bj) in b.iter().enumerate() {
+            out[i + j] += a[i] * bj;
+        }
+    }
+    out
+}
