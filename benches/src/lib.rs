@@ -55,27 +55,15 @@ fn advance(k: &mut usize) -> usize {
     now
 }
 
-/// The SplitMix64 generator (Steele, Lea and Flood 2014): fixed seeds, identical sequences on
-/// every platform.
-#[derive(Debug, Clone, Copy)]
-pub struct SplitMix64(pub u64);
+/// The workspace's seeded generator (SplitMix64, from `quad-dynamics`): fixed seeds, identical
+/// sequences on every platform.
+pub use quad_dynamics::SplitMix64;
 
-impl SplitMix64 {
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[-1, 1)`.
-    pub fn next_signed(&mut self) -> f64 {
-        // 53 random bits → [0, 1), exactly representable.
-        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        2.0 * unit - 1.0
-    }
+/// Uniform in `[-1, 1)` from the top 53 bits of the next output of `rng`.
+pub fn next_signed(rng: &mut SplitMix64) -> f64 {
+    // 53 random bits → [0, 1), exactly representable.
+    let unit = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    2.0 * unit - 1.0
 }
 
 /// A table of `N`-channel samples: a random walk with steps up to `step` plus noise up to
@@ -86,13 +74,13 @@ pub fn table<T: RealField + Copy, const N: usize>(
     step: f64,
     noise: f64,
 ) -> [SVector<T, N>; SAMPLES] {
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut walk = [offset; N];
     let mut out = [SVector::<T, N>::zeros(); SAMPLES];
     for sample in out.iter_mut() {
         for (i, w) in walk.iter_mut().enumerate() {
-            *w += step * rng.next_signed();
-            sample[i] = convert(*w + noise * rng.next_signed());
+            *w += step * next_signed(&mut rng);
+            sample[i] = convert(*w + noise * next_signed(&mut rng));
         }
     }
     out

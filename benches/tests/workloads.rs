@@ -109,7 +109,7 @@ fn tables_are_reproducible() {
     let a = table::<f64, 3>(1, 0.0, 0.1, 0.01);
     let b = table::<f64, 3>(1, 0.0, 0.1, 0.01);
     assert_eq!(a, b);
-    let mut rng = SplitMix64(0);
+    let mut rng = SplitMix64::new(0);
     // The first SplitMix64 output of seed 0 (the reference implementation's).
     assert_eq!(rng.next_u64(), 0xE220_A839_7B1D_CDAF);
 }

@@ -68,8 +68,8 @@ pub use model::{MAX_SUBSTEPS, POSITION_LIMIT, Quadrotor, RATE_CAP, SPEED_CAP};
 pub use params::{ParasiticDragLaw, QuadParams};
 pub use state::{Frame, Inputs, RigidBodyState, StepReport, Wrench};
 pub use wind::{
-    Calm, Dryden, DrydenAxis, FanJet, GustWindow, NormalSource, SplitMix64, TimeGated, Turbulence,
-    WindField,
+    BoxMuller, Calm, Dryden, DrydenAxis, FanJet, GustWindow, NormalSource, SplitMix64, TimeGated,
+    Turbulence, WindField,
 };
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.

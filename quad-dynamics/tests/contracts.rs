@@ -382,3 +382,51 @@ fn thrust_first_flags_only_the_yaw_it_gives_up() {
         a.achieved
     );
 }
+
+/// `SplitMix64` as a `rand_core` generator gives the same bits as its own `next_u64`: the
+/// high half for `next_u32`, little-endian words for `fill_bytes` (a partial last word too).
+#[test]
+fn splitmix64_is_a_rand_core_generator() {
+    use rand_core::Rng;
+    let mut reference = quad_dynamics::SplitMix64::new(42);
+    let mut rng = quad_dynamics::SplitMix64::new(42);
+    assert_eq!(rng.next_u64(), reference.next_u64());
+    assert_eq!(
+        u64::from(Rng::next_u32(&mut rng)),
+        reference.next_u64() >> 32
+    );
+    let mut bytes = [0_u8; 13];
+    rng.fill_bytes(&mut bytes);
+    let first = reference.next_u64().to_le_bytes();
+    let second = reference.next_u64().to_le_bytes();
+    assert_eq!(&bytes[..8], &first);
+    assert_eq!(&bytes[8..], &second[..5]);
+    assert_eq!(Rng::next_u64(&mut rng), reference.next_u64());
+}
+
+/// `BoxMuller` uses both halves of each pair: the second sample is the sine half of the
+/// uniforms the first one drew, and a third starts a new pair.
+#[test]
+fn box_muller_returns_both_halves_of_each_pair() {
+    use quad_dynamics::{BoxMuller, NormalSource, SplitMix64};
+    let mut bits = SplitMix64::new(3);
+    use num_traits::Float;
+    // The same functions as the library (num-traits, so libm where it is the backend).
+    let unit = |b: u64| ((b >> 11) + 1) as f64 / 9_007_199_254_740_992.0;
+    let (u1, u2) = (unit(bits.next_u64()), unit(bits.next_u64()));
+    let r = Float::sqrt(-2.0 * Float::ln(u1));
+    let (sin, cos) = Float::sin_cos(core::f64::consts::TAU * u2);
+    let mut normals = BoxMuller::new(SplitMix64::new(3));
+    let a: f64 = normals.standard_normal();
+    let b: f64 = normals.standard_normal();
+    assert_eq!(a, r * cos);
+    assert_eq!(b, r * sin);
+    let (u3, u4) = (unit(bits.next_u64()), unit(bits.next_u64()));
+    let c: f32 = normals.standard_normal();
+    let expected =
+        Float::sqrt(-2.0 * Float::ln(u3)) * Float::sin_cos(core::f64::consts::TAU * u4).1;
+    assert_eq!(c, expected as f32);
+    // The generator comes back where the samples left it.
+    let mut rest = normals.into_inner();
+    assert_eq!(rest.next_u64(), bits.next_u64());
+}

@@ -9,7 +9,7 @@ mod dryden;
 mod turbulence;
 
 pub use dryden::{Dryden, DrydenAxis};
-pub use turbulence::{NormalSource, SplitMix64, Turbulence};
+pub use turbulence::{BoxMuller, NormalSource, SplitMix64, Turbulence};
 
 /// A wind velocity field \[m/s\] in world axes, evaluated at a world position \[m\] and time \[s\].
 ///

@@ -95,6 +95,12 @@ impl<T: RealField + Copy> WindField<T> for Turbulence<T> {
 
 /// SplitMix64 pseudo-random generator (Steele, Lea, Flood 2014): tiny, `no_std`, good enough for
 /// simulation noise; not cryptographic.
+///
+/// It is a [`rand_core`] generator (`rand_core::Rng` through [`rand_core::TryRng`] with an
+/// infallible error), so it can drive anything written against `rand_core`, and any other
+/// `rand_core` generator can drive this crate's noise through [`BoxMuller`]. Its own
+/// [`normal`](Self::normal) keeps the stream every published figure of the workspace was
+/// measured with: one Box–Muller pair per sample, the sine half unused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SplitMix64 {
     state: u64,
@@ -122,12 +128,93 @@ impl SplitMix64 {
         convert::<f64, T>((f64::from(hi) + 0.5) * (1.0 / 4_294_967_296.0))
     }
 
-    /// Standard normal (Box–Muller; one of the pair is used).
+    /// Standard normal (Box–Muller, the cosine half of each pair; see the type's docs).
     pub fn normal<T: RealField + Copy>(&mut self) -> T {
         let u1: T = self.uniform();
         let u2: T = self.uniform();
         let r = (convert::<f64, T>(-2.0) * u1.ln()).sqrt();
         r * (T::two_pi() * u2).cos()
+    }
+}
+
+impl rand_core::TryRng for SplitMix64 {
+    type Error = core::convert::Infallible;
+
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        // The high half: SplitMix64's best-mixed bits.
+        Ok(u32::try_from(self.next_u64() >> 32).unwrap_or(u32::MAX))
+    }
+
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(self.next_u64())
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Self::Error> {
+        for chunk in dst.chunks_mut(8) {
+            let bytes = self.next_u64().to_le_bytes();
+            chunk.copy_from_slice(&bytes[..chunk.len()]);
+        }
+        Ok(())
+    }
+}
+
+/// Standard normal samples from any [`rand_core`] generator, by the Box–Muller transform with
+/// both halves of each pair used (one pair of uniforms gives two samples).
+///
+/// ```
+/// use quad_dynamics::{BoxMuller, NormalSource, SplitMix64};
+/// // Any `rand_core::Rng` works here; SplitMix64 is one.
+/// let mut normals = BoxMuller::new(SplitMix64::new(7));
+/// let n = 20_000;
+/// let (mut sum, mut sum_sq) = (0.0_f64, 0.0_f64);
+/// for _ in 0..n {
+///     let x: f64 = normals.standard_normal();
+///     sum += x;
+///     sum_sq += x * x;
+/// }
+/// let mean = sum / f64::from(n);
+/// assert!(mean.abs() < 0.03 && (sum_sq / f64::from(n) - 1.0).abs() < 0.05);
+/// ```
+#[derive(Debug, Clone)]
+pub struct BoxMuller<R> {
+    rng: R,
+    /// The sine half of the last pair, not yet returned.
+    spare: Option<f64>,
+}
+
+impl<R: rand_core::Rng> BoxMuller<R> {
+    /// Normal samples drawn from `rng`.
+    pub const fn new(rng: R) -> Self {
+        Self { rng, spare: None }
+    }
+
+    /// The generator back.
+    pub fn into_inner(self) -> R {
+        self.rng
+    }
+
+    /// Uniform in `(0, 1]` from 53 random bits (never 0, so its logarithm is finite).
+    fn uniform(&mut self) -> f64 {
+        // `bits + 1 ≤ 2^53` is exact in `f64`, and so is the division by 2^53.
+        let bits = (self.rng.next_u64() >> 11) + 1;
+        bits as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+
+    /// The next sample in `f64`.
+    pub fn next_f64(&mut self) -> f64 {
+        if let Some(spare) = self.spare.take() {
+            return spare;
+        }
+        let r = num_traits::Float::sqrt(-2.0 * num_traits::Float::ln(self.uniform()));
+        let (sin, cos) = num_traits::Float::sin_cos(core::f64::consts::TAU * self.uniform());
+        self.spare = Some(r * sin);
+        r * cos
+    }
+}
+
+impl<T: RealField + Copy, R: rand_core::Rng> NormalSource<T> for BoxMuller<R> {
+    fn standard_normal(&mut self) -> T {
+        convert(self.next_f64())
     }
 }
 
