@@ -41,14 +41,15 @@ impl Discretization {
         }
     }
 
-    /// `β` for one channel, with the parameters checked: `l`, `ε`, `h` finite and positive,
-    /// and forward Euler stable.
+    /// `β` for channel `channel`, with the parameters checked: `l`, `ε`, `h` finite and
+    /// positive, and forward Euler stable.
     pub(crate) fn checked_beta(
         self,
         gain: f64,
         epsilon: f64,
         sample_period: f64,
         gain_name: &'static str,
+        channel: usize,
     ) -> Result<(f64, f64), Error> {
         positive(gain, gain_name)?;
         positive(epsilon, "epsilon")?;
@@ -58,7 +59,10 @@ impl Discretization {
             return Err(Error::NonFinite("h*l/epsilon"));
         }
         if self == Discretization::ForwardEuler && x >= 2.0 {
-            return Err(Error::UnstableDiscretization(gain_name));
+            return Err(Error::UnstableStage {
+                gain: gain_name,
+                channel,
+            });
         }
         let beta = self.beta(x);
         if beta <= 0.0 || beta.is_nan() {

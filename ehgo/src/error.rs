@@ -22,8 +22,18 @@ pub enum Error {
     /// A nominal inertia is not symmetric or not positive definite (it would turn the
     /// input's push into a pull on some axis).
     NotPositiveDefinite(&'static str),
-    /// Forward Euler would diverge: `h·l/ε ≥ 2` for a high-gain stage, or a pole of the
-    /// discretised standard EHGO lies on or outside the unit circle.
+    /// Forward Euler would diverge in one first-order stage (a high-gain stage or the
+    /// low-pass filter): `h·l/ε ≥ 2` for the gain `gain` on channel `channel` (counted from 0;
+    /// the first such channel is named).
+    UnstableStage {
+        /// The gain or time constant whose stage is refused (`"l1"`, `"l2"`,
+        /// `"filter_time_constant"`).
+        gain: &'static str,
+        /// The first channel whose stage is refused.
+        channel: usize,
+    },
+    /// A pole of the discretised standard EHGO (or of a model the analysis builds) lies on or
+    /// outside the unit circle.
     UnstableDiscretization(&'static str),
     /// The standard EHGO's `s³ + α1 s² + α2 s + α3` is not Hurwitz.
     NotHurwitz(&'static str),
@@ -73,10 +83,15 @@ impl fmt::Display for Error {
             Error::NotPositiveDefinite(name) => {
                 write!(f, "`{name}` is not symmetric positive definite")
             }
+            Error::UnstableStage { gain, channel } => write!(
+                f,
+                "forward Euler is unstable for `{gain}` on channel {channel} (h·l/ε ≥ 2); \
+                 use the matched-pole discretisation or a shorter sampling period"
+            ),
             Error::UnstableDiscretization(name) => write!(
                 f,
-                "forward Euler is unstable for `{name}` (h·l/ε ≥ 2 or a pole outside the unit circle); \
-                 use the matched-pole discretisation or a shorter sampling period"
+                "`{name}`: a pole of the discretised observer lies on or outside the unit \
+                 circle; use the matched-pole discretisation or a shorter sampling period"
             ),
             Error::NotHurwitz(name) => write!(f, "`{name}` is not Hurwitz"),
             Error::GainRatioTooLarge => write!(

@@ -71,10 +71,10 @@ fn filter_gains<const N: usize>(
     crate::range::check_channels_and_period::<N>(sample_period)?;
     let mut gamma = [0.0; N];
     let mut advisories = Advisories::default();
-    for (g, &t) in gamma.iter_mut().zip(tau.iter()) {
+    for (channel, (g, &t)) in gamma.iter_mut().zip(tau.iter()).enumerate() {
         crate::discretization::positive(t, "filter_time_constant")?;
         let (x, beta) =
-            discretization.checked_beta(1.0, t, sample_period, "filter_time_constant")?;
+            discretization.checked_beta(1.0, t, sample_period, "filter_time_constant", channel)?;
         *g = beta;
         advisories = advisories.merge(Advisories::of(discretization, x));
     }
@@ -87,7 +87,7 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
     ///
     /// # Errors
     /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `filter_time_constant` or
-    /// `sample_period`; [`Error::UnstableDiscretization`] for forward Euler with `h/τ ≥ 2`.
+    /// `sample_period`; [`Error::UnstableStage`] for forward Euler with `h/τ ≥ 2`.
     pub fn new(
         tau: [f64; N],
         sample_period: f64,
@@ -442,9 +442,9 @@ impl ChannelModel {
         let c = &params.cascaded;
         let base = ChannelModel::cascaded(c, channel)?;
         let h = c.sample_period;
-        let (_, gamma) = c
-            .discretization
-            .checked_beta(1.0, tau, h, "filter_time_constant")?;
+        let (_, gamma) =
+            c.discretization
+                .checked_beta(1.0, tau, h, "filter_time_constant", channel)?;
         base.behind_low_pass(gamma)
     }
 }

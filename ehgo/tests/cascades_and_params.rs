@@ -112,7 +112,10 @@ for_f32_and_f64! {
         let mut p = ok; p.epsilon[0] = 1e-320; assert_eq!(build(p), Err(Error::NonFinite("h*l/epsilon")));
         // Forward Euler: refused at h·l/ε ≥ 2, flagged above 1.
         let euler = ok.with_discretization(Discretization::ForwardEuler);
-        let mut p = euler; p.epsilon = [0.002; 3]; assert_eq!(build(p), Err(Error::UnstableDiscretization("l1")));
+        let mut p = euler; p.epsilon = [0.002; 3]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 0 }));
+        // The first refused channel is named.
+        let mut p = euler; p.epsilon = [0.02, 0.02, 0.002]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 2 }));
+        let mut p = euler; p.l2 = [1.0, 50.0, 1.0]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l2", channel: 1 }));
         let mut p = euler; p.epsilon = [0.0025; 3];
         let flagged = CascadedEhgo::<T, 3>::new(&p).unwrap().advisories();
         assert!(flagged.oscillatory && flagged.finite_differencing);

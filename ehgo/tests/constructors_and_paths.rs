@@ -590,7 +590,7 @@ fn a_ringing_stage_narrows_the_measurement_range_by_its_peak_gain() {
 /// Every error says what went wrong, naming the parameter where it has one.
 #[test]
 fn errors_display_what_went_wrong() {
-    let cases: [(Error, &str); 16] = [
+    let cases: [(Error, &str); 17] = [
         (Error::NonPositive("l1"), "`l1` must be strictly positive"),
         (Error::NonFinite("epsilon"), "`epsilon` must be finite"),
         (Error::Zero("b0"), "`b0` must be non-zero"),
@@ -600,8 +600,15 @@ fn errors_display_what_went_wrong() {
             "`M0` is not symmetric positive definite",
         ),
         (
-            Error::UnstableDiscretization("l2"),
-            "forward Euler is unstable for `l2`",
+            Error::UnstableStage {
+                gain: "l2",
+                channel: 1,
+            },
+            "forward Euler is unstable for `l2` on channel 1",
+        ),
+        (
+            Error::UnstableDiscretization("epsilon"),
+            "`epsilon`: a pole of the discretised observer lies on or outside the unit circle",
         ),
         (Error::NotHurwitz("alpha"), "`alpha` is not Hurwitz"),
         (Error::GainRatioTooLarge, "max_gain_ratio"),

@@ -208,7 +208,10 @@ fn invalid_parameters_are_refused() {
     let euler = base.with_discretization(Discretization::ForwardEuler);
     assert_eq!(
         FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(euler, 4e-4)).err(),
-        Some(Error::UnstableDiscretization("filter_time_constant"))
+        Some(Error::UnstableStage {
+            gain: "filter_time_constant",
+            channel: 0
+        })
     );
     assert_eq!(
         FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(

@@ -174,8 +174,8 @@ impl ChannelModel {
         };
         let h = params.sample_period;
         let d = params.discretization;
-        let (_, beta1) = d.checked_beta(l1, eps, h, "l1")?;
-        let (_, beta2) = d.checked_beta(l2, eps, h, "l2")?;
+        let (_, beta1) = d.checked_beta(l1, eps, h, "l1", channel)?;
+        let (_, beta2) = d.checked_beta(l2, eps, h, "l2", channel)?;
         Ok(cascaded_model(beta1, beta2, h))
     }
 

@@ -85,7 +85,7 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     ///
     /// # Errors
     /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `l`, `epsilon` or
-    /// `sample_period`; [`Error::UnstableDiscretization`] for forward Euler with
+    /// `sample_period`; [`Error::UnstableStage`] (naming the first refused channel) for forward Euler with
     /// `h·l/ε ≥ 2`.
     pub fn new(
         l: [f64; N],
@@ -107,8 +107,14 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
         let mut gain = SVector::<T, N>::zeros();
         let mut advisories = Advisories::default();
         let mut amplification = 1.0_f64;
-        for ((g, &l_i), &eps_i) in gain.iter_mut().zip(l.iter()).zip(epsilon.iter()) {
-            let (x, beta) = discretization.checked_beta(l_i, eps_i, sample_period, gain_name)?;
+        for (channel, ((g, &l_i), &eps_i)) in gain
+            .iter_mut()
+            .zip(l.iter())
+            .zip(epsilon.iter())
+            .enumerate()
+        {
+            let (x, beta) =
+                discretization.checked_beta(l_i, eps_i, sample_period, gain_name, channel)?;
             *g = to_scalar(beta / sample_period, "h*l/epsilon", true)?;
             advisories = advisories.merge(Advisories::of(discretization, x));
             amplification = amplification.max((1.0 + beta / sample_period) * ringing(beta));
