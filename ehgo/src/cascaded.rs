@@ -117,6 +117,9 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
+    /// `false` until the first measurement or reset: the first `observe` starts the
+    /// observer at rest on its measurement instead of on a zero it never saw.
+    primed: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
@@ -152,6 +155,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
+            primed: false,
         })
     }
 
@@ -187,6 +191,22 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
+    /// A measurement before the first propagation of a new observer: start at rest on it,
+    /// then observe it (no peaking on the step from the zero the observer was built on).
+    /// Until the first propagation a new measurement replaces this one the same way, so
+    /// observing twice at the first instant means what it means at every other. Out of line
+    /// and cold: it runs once.
+    #[cold]
+    #[inline(never)]
+    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        Observer::reset_at_rest(self, measurement)?;
+        let estimate = Observer::observe(self, measurement);
+        self.primed = false;
+        estimate
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     type Measurement = SVector<T, N>;
     type Input = SVector<T, N>;
@@ -195,6 +215,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
+        if !self.primed {
+            return self.prime(measurement);
+        }
         let (rate, disturbance) = self.stages.observe(measurement)?;
         Ok(Estimate { rate, disturbance })
     }
@@ -204,12 +227,18 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         // only fires for an unusable state, which restarts.
         self.range.check_input(applied)?;
         let nu = self.known_acceleration_for(applied);
-        self.stages.propagate(&nu)
+        self.stages.propagate(&nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.stages.propagate(nu)
+        self.stages.propagate(nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -225,7 +254,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
-        self.stages.reset_at_rest(measurement)
+        self.stages.reset_at_rest(measurement)?;
+        self.primed = true;
+        Ok(())
     }
 
     fn reset_to(
@@ -235,7 +266,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     ) -> Result<(), Error> {
         self.range.check_reset(measurement, Some(estimate))?;
         self.stages
-            .reset_to(measurement, &(estimate.rate, estimate.disturbance))
+            .reset_to(measurement, &(estimate.rate, estimate.disturbance))?;
+        self.primed = true;
+        Ok(())
     }
 }
 

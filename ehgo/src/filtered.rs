@@ -270,6 +270,9 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
+    /// `false` until the first measurement or reset: the first `observe` starts the
+    /// observer at rest on its measurement instead of on a zero it never saw.
+    primed: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
@@ -300,6 +303,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
+            primed: false,
         })
     }
 
@@ -359,6 +363,22 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
+    /// A measurement before the first propagation of a new observer: start at rest on it,
+    /// then observe it (no peaking on the step from the zero the observer was built on).
+    /// Until the first propagation a new measurement replaces this one the same way, so
+    /// observing twice at the first instant means what it means at every other. Out of line
+    /// and cold: it runs once.
+    #[cold]
+    #[inline(never)]
+    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        Observer::reset_at_rest(self, measurement)?;
+        let estimate = Observer::observe(self, measurement);
+        self.primed = false;
+        estimate
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N> {
     type Measurement = SVector<T, N>;
     type Input = SVector<T, N>;
@@ -367,6 +387,9 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
+        if !self.primed {
+            return self.prime(measurement);
+        }
         match self.stages.observe(measurement) {
             Ok((_, (rate, disturbance))) => Ok(Estimate { rate, disturbance }),
             Err(e) => {
@@ -381,12 +404,18 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_input(applied)?;
         let nu = self.input.apply(applied) + self.known_acceleration;
-        self.advance(&nu)
+        self.advance(&nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.advance(nu)
+        self.advance(nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -404,6 +433,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         self.range.check_reset(measurement, None)?;
         self.stages.reset_at_rest(measurement)?;
         self.filtered_input = SVector::zeros();
+        self.primed = true;
         Ok(())
     }
 
@@ -419,6 +449,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
             &(*measurement, (estimate.rate, estimate.disturbance)),
         )?;
         self.filtered_input = SVector::zeros();
+        self.primed = true;
         Ok(())
     }
 }

@@ -224,6 +224,9 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     /// `(y_k, y_k − ξ11_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
     range: InputRange<T>,
+    /// `false` until the first measurement or reset: the first `observe` starts the
+    /// observer at rest on its measurement instead of on a zero it never saw.
+    primed: bool,
 }
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
@@ -265,6 +268,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             rate: SVector::zeros(),
             disturbance: SVector::zeros(),
             pending: None,
+            primed: false,
         })
     }
 
@@ -356,6 +360,22 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
+    /// A measurement before the first propagation of a new observer: start at rest on it,
+    /// then observe it (no peaking on the step from the zero the observer was built on).
+    /// Until the first propagation a new measurement replaces this one the same way, so
+    /// observing twice at the first instant means what it means at every other. Out of line
+    /// and cold: it runs once.
+    #[cold]
+    #[inline(never)]
+    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        Observer::reset_at_rest(self, measurement)?;
+        let estimate = Observer::observe(self, measurement);
+        self.primed = false;
+        estimate
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     type Measurement = SVector<T, N>;
     type Input = SVector<T, N>;
@@ -364,6 +384,9 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         self.range.check_measurement(measurement)?;
+        if !self.primed {
+            return self.prime(measurement);
+        }
         let innovation = (measurement - self.reference) - self.offset;
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
@@ -377,12 +400,18 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_input(applied)?;
         let nu = self.input.apply(applied) + self.known_acceleration;
-        self.advance_or_restart(&nu)
+        self.advance_or_restart(&nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.advance_or_restart(nu)
+        self.advance_or_restart(nu)?;
+        // Propagated: from now on a second observation replaces a sample, never primes.
+        self.primed = true;
+        Ok(())
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -414,6 +443,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         self.rate = estimate.rate;
         self.disturbance = estimate.disturbance;
         self.pending = None;
+        self.primed = true;
         Ok(())
     }
 }

@@ -650,3 +650,76 @@ fn the_nominal_inertia_tolerances_hold_at_their_exact_edges() {
         Err(Error::Singular("M0"))
     );
 }
+
+/// The first measurement of a new observer starts it at rest there: forgetting
+/// `reset_at_rest` used to spike by `(β1/h)·y0` (≈ 3 900 m/s at |y| = 80). Until the first
+/// propagation a second measurement replaces the first the same way; an explicit reset is
+/// kept as the rest point.
+fn first_measurement_starts_at_rest<O>(fresh: O)
+where
+    O: Observer<
+            Measurement = Vector1<f64>,
+            Input = Vector1<f64>,
+            Estimate = Estimate<f64, 1>,
+            Error = Error,
+        > + Copy
+        + PartialEq
+        + core::fmt::Debug,
+{
+    let y0 = Vector1::new(80.0);
+    let mut o = fresh;
+    assert_eq!(o.observe(&y0), Ok(Estimate::zero()));
+    // A replacement before any propagation primes again, at its own value.
+    let y1 = Vector1::new(80.3);
+    assert_eq!(o.observe(&y1), Ok(Estimate::zero()));
+    // Exactly a twin reset at rest on the measurement by hand, from the first propagation on.
+    let mut twin = fresh;
+    twin.reset_at_rest(&y1).unwrap();
+    assert_eq!(twin.observe(&y1), Ok(Estimate::zero()));
+    for k in 1..=20 {
+        o.propagate(&Vector1::new(0.5)).unwrap();
+        twin.propagate(&Vector1::new(0.5)).unwrap();
+        assert_eq!(o, twin, "step {k}");
+        let y = Vector1::new(80.3 + 1e-3 * f64::from(k));
+        assert_eq!(o.observe(&y), twin.observe(&y));
+    }
+    // After a propagation, a second observation replaces the sample (no priming).
+    let before = o;
+    let e1 = o.observe(&Vector1::new(90.0)).unwrap();
+    assert_ne!(e1, Estimate::zero());
+    let mut again = before;
+    assert_eq!(again.observe(&Vector1::new(90.0)), Ok(e1));
+    // An explicit reset is the rest point: the first measurement after it is a step.
+    let mut reset = fresh;
+    reset.reset_at_rest(&Vector1::new(5.0)).unwrap();
+    let mut step = Estimate::zero();
+    for _ in 0..3 {
+        reset.observe(&y0).unwrap();
+        reset.propagate(&Vector1::new(0.0)).unwrap();
+        step = reset.estimate();
+    }
+    assert!(step.rate[0] > 10.0, "{step:?}");
+    // A refused first measurement primes nothing.
+    let mut refused = fresh;
+    assert_eq!(
+        refused.observe(&Vector1::new(f64::NAN)),
+        Err(Error::NonFiniteMeasurement)
+    );
+    assert_eq!(refused, fresh);
+}
+
+#[test]
+fn every_observer_starts_on_its_first_measurement() {
+    let cascaded = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+    first_measurement_starts_at_rest(CascadedEhgo::<f64, 1>::new(&cascaded).unwrap());
+    first_measurement_starts_at_rest(
+        FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(cascaded, 0.005))
+            .unwrap(),
+    );
+    first_measurement_starts_at_rest(
+        StandardEhgo::<f64, 1>::new(&StandardEhgoParams::binomial(0.02, 1e-3)).unwrap(),
+    );
+    first_measurement_starts_at_rest(
+        LowPowerEhgo::<f64, 1>::new(&LowPowerEhgoParams::binomial(0.02, 1e-3)).unwrap(),
+    );
+}
