@@ -117,9 +117,11 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// `false` until the first measurement or reset: the first `observe` starts the
-    /// observer at rest on its measurement instead of on a zero it never saw.
-    primed: bool,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
@@ -155,7 +157,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
-            primed: false,
+            observe_limit: -T::one(),
         })
     }
 
@@ -202,7 +204,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         Observer::reset_at_rest(self, measurement)?;
         let estimate = Observer::observe(self, measurement);
-        self.primed = false;
+        self.observe_limit = -T::one();
         estimate
     }
 }
@@ -214,8 +216,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     type Error = Error;
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        self.range.check_measurement(measurement)?;
-        if !self.primed {
+        if !crate::range::within(measurement, self.observe_limit) {
+            // Refused, or the observer's first measurement.
+            self.range.check_measurement(measurement)?;
             return self.prime(measurement);
         }
         let (rate, disturbance) = self.stages.observe(measurement)?;
@@ -229,7 +232,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         let nu = self.known_acceleration_for(applied);
         self.stages.propagate(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -237,7 +240,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         self.range.check_acceleration(nu)?;
         self.stages.propagate(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -255,7 +258,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
         self.stages.reset_at_rest(measurement)?;
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -267,7 +270,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         self.range.check_reset(measurement, Some(estimate))?;
         self.stages
             .reset_to(measurement, &(estimate.rate, estimate.disturbance))?;
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 }

@@ -270,9 +270,11 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// `false` until the first measurement or reset: the first `observe` starts the
-    /// observer at rest on its measurement instead of on a zero it never saw.
-    primed: bool,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
@@ -303,7 +305,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
-            primed: false,
+            observe_limit: -T::one(),
         })
     }
 
@@ -374,7 +376,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         Observer::reset_at_rest(self, measurement)?;
         let estimate = Observer::observe(self, measurement);
-        self.primed = false;
+        self.observe_limit = -T::one();
         estimate
     }
 }
@@ -386,8 +388,9 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
     type Error = Error;
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        self.range.check_measurement(measurement)?;
-        if !self.primed {
+        if !crate::range::within(measurement, self.observe_limit) {
+            // Refused, or the observer's first measurement.
+            self.range.check_measurement(measurement)?;
             return self.prime(measurement);
         }
         match self.stages.observe(measurement) {
@@ -406,7 +409,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -414,7 +417,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         self.range.check_acceleration(nu)?;
         self.advance(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -433,7 +436,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         self.range.check_reset(measurement, None)?;
         self.stages.reset_at_rest(measurement)?;
         self.filtered_input = SVector::zeros();
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -449,7 +452,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
             &(*measurement, (estimate.rate, estimate.disturbance)),
         )?;
         self.filtered_input = SVector::zeros();
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 }

@@ -224,9 +224,11 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     /// `(y_k, y_k − ξ11_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
     range: InputRange<T>,
-    /// `false` until the first measurement or reset: the first `observe` starts the
-    /// observer at rest on its measurement instead of on a zero it never saw.
-    primed: bool,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
 }
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
@@ -268,7 +270,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             rate: SVector::zeros(),
             disturbance: SVector::zeros(),
             pending: None,
-            primed: false,
+            observe_limit: -T::one(),
         })
     }
 
@@ -371,7 +373,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         Observer::reset_at_rest(self, measurement)?;
         let estimate = Observer::observe(self, measurement);
-        self.primed = false;
+        self.observe_limit = -T::one();
         estimate
     }
 }
@@ -383,8 +385,9 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     type Error = Error;
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        self.range.check_measurement(measurement)?;
-        if !self.primed {
+        if !crate::range::within(measurement, self.observe_limit) {
+            // Refused, or the observer's first measurement.
+            self.range.check_measurement(measurement)?;
             return self.prime(measurement);
         }
         let innovation = (measurement - self.reference) - self.offset;
@@ -402,7 +405,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -410,7 +413,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         self.range.check_acceleration(nu)?;
         self.advance_or_restart(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -443,7 +446,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         self.rate = estimate.rate;
         self.disturbance = estimate.disturbance;
         self.pending = None;
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 }

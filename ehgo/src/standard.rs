@@ -128,9 +128,11 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
     range: InputRange<T>,
-    /// `false` until the first measurement or reset: the first `observe` starts the
-    /// observer at rest on its measurement instead of on a zero it never saw.
-    primed: bool,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
 }
 
 /// The discrete injection gains `L = [L1, L2, L3]` of one channel of the standard EHGO.
@@ -290,7 +292,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             pending: None,
             // |y| ≤ H/((1+|L1|)(1+|L2|)(1+|L3|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
             range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
-            primed: false,
+            observe_limit: -T::one(),
         })
     }
 
@@ -392,7 +394,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         Observer::reset_at_rest(self, measurement)?;
         let estimate = Observer::observe(self, measurement);
-        self.primed = false;
+        self.observe_limit = -T::one();
         estimate
     }
 }
@@ -404,8 +406,9 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     type Error = Error;
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        self.range.check_measurement(measurement)?;
-        if !self.primed {
+        if !crate::range::within(measurement, self.observe_limit) {
+            // Refused, or the observer's first measurement.
+            self.range.check_measurement(measurement)?;
             return self.prime(measurement);
         }
         let innovation = (measurement - self.reference) - self.offset;
@@ -430,7 +433,7 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -438,7 +441,7 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         self.range.check_acceleration(nu)?;
         self.advance_or_restart(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 
@@ -476,7 +479,7 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         self.rate = estimate.rate;
         self.disturbance = estimate.disturbance;
         self.pending = None;
-        self.primed = true;
+        self.observe_limit = self.range.measurement;
         Ok(())
     }
 }

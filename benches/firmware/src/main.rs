@@ -196,10 +196,10 @@ mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
     pub(crate) const STAGE_1: u64 = 30; // measured 24.02 (was 23.00 before issue 16's range checks)
     pub(crate) const STAGE_3: u64 = 120; // measured 96.02 (was 97.02 before issue 16's range checks)
-    pub(crate) const CASCADED_1: u64 = 80; // measured 66.00 (was 52.02 before issue 16's range checks)
+    pub(crate) const CASCADED_1: u64 = 101; // measured 84.02 (66.00 before issue 10's sealed Stage and first-measurement start; 52.02 before issue 16's range checks)
     pub(crate) const CASCADED_3: u64 = 310; // measured 252.00 (was 209.02 before issue 16's range checks)
     pub(crate) const CASCADED_F64_3: u64 = 5_340; // measured 4444.88 (was 4183.90 before issue 16's range checks)
-    pub(crate) const STANDARD_1: u64 = 120; // measured 100.00 (was 79.02 before issue 16's range checks)
+    pub(crate) const STANDARD_1: u64 = 149; // measured 124.02 (100.00 before issue 10's first-measurement start; 79.02 before issue 16's range checks)
     pub(crate) const STANDARD_3: u64 = 360; // measured 297.02 (was 229.02 before issue 16's range checks)
     pub(crate) const FILTERED_1: u64 = 110; // measured 87.02 (was 71.02 before issue 16's range checks)
     pub(crate) const FILTERED_3: u64 = 380; // measured 310.02 (was 250.02 before issue 16's range checks)
