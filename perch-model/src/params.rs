@@ -232,3 +232,57 @@ pub(crate) fn restitution_of(zeta: f64) -> f64 {
     let te = phi / wd;
     -Float::exp(-zeta * te) * (Float::cos(phi) - zeta / wd * Float::sin(phi))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{contact_damping_ratio, restitution_of};
+
+    /// The restitution of the no-tension Kelvin–Voigt contact, by simulation: `ẍ = −x − 2ζẋ`
+    /// (ω₀ = 1) from `x = 0, ẋ = 1` with RK4 until the force `x + 2ζẋ` reaches zero; the
+    /// release velocity is interpolated at the zero crossing.
+    fn simulated_restitution(zeta: f64) -> f64 {
+        let f = |x: f64, v: f64| (v, -x - 2.0 * zeta * v);
+        let (mut x, mut v) = (0.0_f64, 1.0_f64);
+        let h = 1e-5;
+        let mut force = 2.0 * zeta;
+        loop {
+            let (k1x, k1v) = f(x, v);
+            let (k2x, k2v) = f(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+            let (k3x, k3v) = f(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+            let (k4x, k4v) = f(x + h * k3x, v + h * k3v);
+            let (nx, nv) = (
+                x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
+                v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
+            );
+            let next = nx + 2.0 * zeta * nv;
+            if next <= 0.0 && nv < 0.0 {
+                let s = force / (force - next);
+                return -(v + s * (nv - v));
+            }
+            (x, v, force) = (nx, nv, next);
+        }
+    }
+
+    #[test]
+    fn the_restitution_law_matches_a_simulated_contact() {
+        for zeta in [0.05, 0.2, 0.4, 0.6] {
+            let law = restitution_of(zeta);
+            let simulated = simulated_restitution(zeta);
+            assert!(
+                (law - simulated).abs() < 1e-6,
+                "ζ = {zeta}: {law} vs {simulated}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_damping_ratio_inverts_the_restitution() {
+        for e in [0.2, 0.5, 0.8, 0.95] {
+            let zeta = contact_damping_ratio(e);
+            assert!(
+                (restitution_of(zeta) - e).abs() < 1e-12,
+                "e = {e}: ζ = {zeta}"
+            );
+        }
+    }
+}
