@@ -226,11 +226,13 @@ pub(crate) fn contact_damping_ratio(e: f64) -> f64 {
 }
 
 /// Coefficient of restitution of the no-tension Kelvin–Voigt contact at damping ratio ζ < 1.
+///
+/// The velocity at the release angle `φ` is `v₀ e^{−ζ t_e} (cos φ − (ζ/ω_d) sin φ)`, and with
+/// `cos φ = 2ζ² − 1`, `sin φ = 2ζω_d` the bracket is exactly −1: `e = e^{−ζ t_e}`.
 pub(crate) fn restitution_of(zeta: f64) -> f64 {
     let wd = Float::sqrt(1.0 - zeta * zeta);
     let phi = Float::atan2(2.0 * zeta * wd, 2.0 * zeta * zeta - 1.0);
-    let te = phi / wd;
-    -Float::exp(-zeta * te) * (Float::cos(phi) - zeta / wd * Float::sin(phi))
+    Float::exp(-zeta * phi / wd)
 }
 
 #[cfg(test)]
