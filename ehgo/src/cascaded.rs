@@ -125,7 +125,9 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
-    /// Builds the observer at rest on a zero measurement.
+    /// Builds the observer. It has seen no measurement yet: the first one given to
+    /// `observe` starts it at rest there (as `reset_at_rest` would), so forgetting the reset
+    /// costs no peaking.
     ///
     /// # Errors
     /// A typed [`Error`] naming the first invalid parameter: `l1`, `l2`, `epsilon`,

@@ -278,7 +278,9 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
-    /// Builds the observer at rest on a zero measurement.
+    /// Builds the observer. It has seen no measurement yet: the first one given to
+    /// `observe` starts it at rest there (as `reset_at_rest` would), so forgetting the reset
+    /// costs no peaking.
     ///
     /// # Errors
     /// What [`CascadedEhgo::new`](crate::CascadedEhgo::new) refuses, and a non-positive,

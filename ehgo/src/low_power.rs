@@ -232,7 +232,9 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
 }
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
-    /// Builds the observer at rest on a zero measurement.
+    /// Builds the observer. It has seen no measurement yet: the first one given to
+    /// `observe` starts it at rest there (as `reset_at_rest` would), so forgetting the reset
+    /// costs no peaking.
     ///
     /// # Errors
     /// What [`low_power_gains`] refuses, and an input gain that is zero, non-finite or

@@ -234,7 +234,9 @@ fn expm1(a: &Matrix3<f64>) -> Matrix3<f64> {
 }
 
 impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
-    /// Builds the observer at rest on a zero measurement.
+    /// Builds the observer. It has seen no measurement yet: the first one given to
+    /// `observe` starts it at rest there (as `reset_at_rest` would), so forgetting the reset
+    /// costs no peaking.
     ///
     /// # Errors
     /// A typed [`Error`] naming the first invalid parameter (see [`discrete_gains`]) or an

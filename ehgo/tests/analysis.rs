@@ -761,31 +761,63 @@ fn optimal_epsilon_minimises_its_own_prediction() {
         rate * m.ramp_error(Quantity::Disturbance).unwrap().abs()
             + sigma * m.noise_gain(Quantity::Disturbance).unwrap()
     };
-    let (lo, hi) = (4.0 * h, 400.0 * h);
-    let choice = optimal_epsilon(
-        |eps| ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0),
-        Noise::Rms(sigma),
-        rate,
-        lo,
-        hi,
-    )
-    .unwrap();
-    assert!(choice.epsilon >= lo && choice.epsilon <= hi, "{choice:?}");
+    // The ranges are shifted by quarter grid cells (the scan's 97 points are 4.9 % apart), so
+    // that the optimum lies above the best grid point in some and below it in others: the
+    // refinement must search both neighbouring cells.
+    for shift in [1.0, 1.012, 1.024, 1.036] {
+        let (lo, hi) = (4.0 * h * shift, 400.0 * h * shift);
+        let choice = optimal_epsilon(
+            |eps| ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0),
+            Noise::Rms(sigma),
+            rate,
+            lo,
+            hi,
+        )
+        .unwrap();
+        assert!(choice.epsilon >= lo && choice.epsilon <= hi, "{choice:?}");
+        assert!(
+            (choice.predicted_error - predict(choice.epsilon)).abs()
+                < 1e-12 * choice.predicted_error
+        );
+        assert!((choice.bias + choice.noise - choice.predicted_error).abs() < 1e-15);
+        let best = (0..=2000)
+            .map(|i| lo * (hi / lo).powf(f64::from(i) / 2000.0))
+            .map(predict)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            choice.predicted_error <= best * (1.0 + 1e-9),
+            "{choice:?} against a scan's {best}"
+        );
+        // The optimum is inside, not at an end of the range.
+        assert!(
+            choice.epsilon > lo * 1.01 && choice.epsilon < hi / 1.01,
+            "{choice:?}"
+        );
+    }
+}
+
+/// When the best ε lies outside the range, the choice is the nearer end of the range, never a
+/// value beyond it: the scan covers exactly `[min, max]`, and the refinement stays inside it.
+#[test]
+fn optimal_epsilon_stays_in_its_range() {
+    let h = 2e-3;
+    let design =
+        |eps| ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0);
+    let (sigma, rate) = (Noise::Rms(1e-3), 2.0);
+    let free = optimal_epsilon(design, sigma, rate, 4.0 * h, 400.0 * h).unwrap();
+    let best = free.epsilon;
+    // The whole range below the optimum: the answer is its top.
+    let (lo, hi) = (0.2 * best, 0.5 * best);
+    let below = optimal_epsilon(design, sigma, rate, lo, hi).unwrap();
     assert!(
-        (choice.predicted_error - predict(choice.epsilon)).abs() < 1e-12 * choice.predicted_error
+        below.epsilon <= hi && below.epsilon >= hi / 1.001,
+        "{below:?} in [{lo}, {hi}]"
     );
-    assert!((choice.bias + choice.noise - choice.predicted_error).abs() < 1e-15);
-    let best = (0..=2000)
-        .map(|i| lo * (hi / lo).powf(f64::from(i) / 2000.0))
-        .map(predict)
-        .fold(f64::INFINITY, f64::min);
+    // The whole range above it: the answer is its bottom.
+    let (lo, hi) = (2.0 * best, 5.0 * best);
+    let above = optimal_epsilon(design, sigma, rate, lo, hi).unwrap();
     assert!(
-        choice.predicted_error <= best * (1.0 + 1e-9),
-        "{choice:?} against a scan's {best}"
-    );
-    // The optimum is inside, not at an end of the range.
-    assert!(
-        choice.epsilon > lo * 1.01 && choice.epsilon < hi / 1.01,
-        "{choice:?}"
+        above.epsilon >= lo && above.epsilon <= lo * 1.001,
+        "{above:?} in [{lo}, {hi}]"
     );
 }

@@ -69,6 +69,8 @@ where
     }
     let rate = crate::discretization::finite(disturbance_rate, "disturbance rate")?.abs();
     let evaluate = |eps: f64| -> Result<EpsilonChoice, Error> {
+        // `exp(ln(x))` may round one ulp past the range's ends: the answer stays inside it.
+        let eps = eps.max(lo).min(hi);
         let model = design(eps)?;
         let sigma = noise.rms(model.sample_period);
         crate::discretization::finite(sigma, "noise")?;
@@ -83,7 +85,11 @@ where
     };
     let (log_lo, log_hi) = (Float::ln(lo), Float::ln(hi));
     let points = 97usize;
-    let at = |i: f64| Float::exp(log_lo + (log_hi - log_lo) * i / (points - 1) as f64);
+    let at = |i: f64| {
+        Float::exp(log_lo + (log_hi - log_lo) * i / (points - 1) as f64)
+            .max(lo)
+            .min(hi)
+    };
     let mut best: Option<(usize, EpsilonChoice)> = None;
     let mut first_error = None;
     for i in 0..points {

@@ -235,4 +235,17 @@ mod tests {
         assert!(c.reset_to(&y, &(small, small)).is_ok());
         assert_eq!(c.rates(), (small, small));
     }
+
+    /// A low-pass reset whose lag `signal − filtered` overflows is refused and changes nothing.
+    #[test]
+    fn a_low_pass_reset_that_overflows_is_refused() {
+        let filter =
+            crate::LowPassStage::<f64, 1>::new([0.01], 1e-3, Discretization::MatchedPole).unwrap();
+        let mut f = filter;
+        let (max, min) = (Vector1::new(f64::MAX), Vector1::new(-f64::MAX));
+        assert_eq!(f.reset_to(&max, &min), Err(crate::Error::Overflow));
+        assert_eq!(f, filter);
+        assert!(f.reset_to(&max, &max).is_ok());
+        assert_eq!(f.rates(), max);
+    }
 }
