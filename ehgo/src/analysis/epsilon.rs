@@ -85,11 +85,7 @@ where
     };
     let (log_lo, log_hi) = (Float::ln(lo), Float::ln(hi));
     let points = 97usize;
-    let at = |i: f64| {
-        Float::exp(log_lo + (log_hi - log_lo) * i / (points - 1) as f64)
-            .max(lo)
-            .min(hi)
-    };
+    let at = |i: f64| Float::exp(log_lo + (log_hi - log_lo) * i / (points - 1) as f64);
     let mut best: Option<(usize, EpsilonChoice)> = None;
     let mut first_error = None;
     for i in 0..points {
