@@ -72,13 +72,11 @@ fn drive<T: Scalar, C: Controller<T, 3>>(
     for k in 0..steps {
         let mut y = Vector3::new(to::<T>(x[0][0]), to(x[1][0]), to(x[2][0]));
         let mut r = Reference::<T, 3>::zero();
-        let mut bad_measurement = false;
         for &(at, what, i, g) in corruptions.iter().filter(|c| c.0 == k) {
             let _ = at;
             match what % 4 {
                 0 => {
                     y[i % 3] = garbage(pick(g));
-                    bad_measurement |= !y[i % 3].is_finite();
                 }
                 1 => r.position[i % 3] = garbage(pick(g)),
                 2 => {
@@ -99,6 +97,9 @@ fn drive<T: Scalar, C: Controller<T, 3>>(
                 }
             }
         }
+        // Judged on the measurement as sent: a later corruption of the same component may
+        // have replaced a NaN with a finite value.
+        let bad_measurement = !y.iter().all(|v| v.is_finite());
         let cmd = control.tick(&y, &r);
         for (i, u) in cmd.u.iter().enumerate() {
             let u: f64 = (*u).into();
