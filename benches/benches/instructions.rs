@@ -15,7 +15,8 @@
 
 use benches::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use benches::observers::{
-    CascadedUpdate, FilteredUpdate, LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
+    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate, LowPowerUpdate, StageUpdate,
+    StandardUpdate,
 };
 use benches::plant::{MechanismStep, RigidBodyStep};
 use benches::tick::Tick6;
@@ -66,6 +67,11 @@ steps! {
         f32_3 = CascadedUpdate<f32, 3> => 270, // measured 220 (was 191 before issue 16's range checks)
         f64_1 = CascadedUpdate<f64, 1> => 100, // measured 79 (was 68 before issue 16's range checks)
         f64_3 = CascadedUpdate<f64, 3> => 280; // measured 228 (was 197 before issue 16's range checks)
+    hand_written_cascaded:
+        f32_1 = HandWrittenCascaded<f32, 1> => 100,
+        f32_3 = HandWrittenCascaded<f32, 3> => 200,
+        f64_1 = HandWrittenCascaded<f64, 1> => 100,
+        f64_3 = HandWrittenCascaded<f64, 3> => 200;
     standard_update:
         f32_1 = StandardUpdate<f32, 1> => 130, // measured 108 (was 94 before issue 16's range checks)
         f32_3 = StandardUpdate<f32, 3> => 320, // measured 266 (was 221 before issue 16's range checks)
@@ -122,7 +128,7 @@ steps! {
 
 library_benchmark_group!(
     name = observers;
-    benchmarks = stage, cascaded_update, standard_update, filtered_update, low_power_update, ladrc_update, cascaded_loop
+    benchmarks = stage, cascaded_update, hand_written_cascaded, standard_update, filtered_update, low_power_update, ladrc_update, cascaded_loop
 );
 library_benchmark_group!(
     name = control;

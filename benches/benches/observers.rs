@@ -6,7 +6,8 @@ mod common;
 
 use benches::control::CascadedLoop;
 use benches::observers::{
-    CascadedUpdate, FilteredUpdate, LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
+    CascadedHover, CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate,
+    LowPowerUpdate, StageUpdate, StandardUpdate,
 };
 use common::{SEED, bench};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -48,6 +49,30 @@ fn observer_update(c: &mut Criterion) {
         "cascaded_f64",
         3,
         CascadedUpdate::<f64, 3>::new(SEED),
+    );
+    bench(
+        &mut g,
+        "cascaded_hover_f32",
+        1,
+        CascadedHover::<f32, 1>::new(SEED),
+    );
+    bench(
+        &mut g,
+        "cascaded_hover_f64",
+        1,
+        CascadedHover::<f64, 1>::new(SEED),
+    );
+    bench(
+        &mut g,
+        "hand_written_f32",
+        1,
+        HandWrittenCascaded::<f32, 1>::new(SEED),
+    );
+    bench(
+        &mut g,
+        "hand_written_f32",
+        3,
+        HandWrittenCascaded::<f32, 3>::new(SEED),
     );
     bench(
         &mut g,

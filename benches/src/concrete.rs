@@ -14,7 +14,8 @@ use core::hint::black_box;
 
 use crate::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use crate::observers::{
-    CascadedUpdate, FilteredUpdate, LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
+    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate, LowPowerUpdate, StageUpdate,
+    StandardUpdate,
 };
 use crate::plant::{MechanismStep, RigidBodyStep};
 use crate::tick::Tick6;
@@ -54,6 +55,8 @@ concrete! {
     cascaded_f32_1 = CascadedUpdate<f32, 1>;
     cascaded_f32_3 = CascadedUpdate<f32, 3>;
     cascaded_f64_3 = CascadedUpdate<f64, 3>;
+    hand_written_f32_1 = HandWrittenCascaded<f32, 1>;
+    hand_written_f32_3 = HandWrittenCascaded<f32, 3>;
     standard_f32_1 = StandardUpdate<f32, 1>;
     standard_f32_3 = StandardUpdate<f32, 3>;
     filtered_f32_1 = FilteredUpdate<f32, 1>;

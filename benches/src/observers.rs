@@ -261,3 +261,125 @@ impl<const N: usize> Workload for LadrcUpdate<N> {
         out
     }
 }
+
+/// A minimal hand-written cascaded EHGO, written here from `observer-math` §4.4's sketch (the
+/// ξ-form, matched poles, `ν = u/m0`), with no check of any kind: the floor the crate's
+/// [`CascadedUpdate`] is compared with in every run (the same parameters and tables).
+///
+/// ```text
+/// observe:    x̂2 = g1 (y − ξ1);  x̂3 = g2 (x̂2 − ξ2)
+/// propagate:  ξ1 += h·x̂2;  ξ2 += h·x̂3 + (h·b0)·u
+/// ```
+#[derive(Debug, Clone)]
+pub struct HandWrittenCascaded<T: RealField + Copy, const N: usize> {
+    g1: T,
+    g2: T,
+    h: T,
+    h_b0: T,
+    xi1: SVector<T, N>,
+    xi2: SVector<T, N>,
+    estimate: Estimate<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> HandWrittenCascaded<T, N> {
+    /// The observer of [`cascaded_params`], at rest on the first sample of the tables of `seed`.
+    pub fn new(seed: u64) -> Self {
+        let (l1, l2, eps) = CASCADED;
+        let h = SAMPLE_PERIOD;
+        // Matched pole: β = 1 − exp(−h·l/ε), g = β/h (observer-math §4.1).
+        let gain = |l: f64| -nalgebra::ComplexField::exp_m1(-h * l / eps) / h;
+        let y = measurements(seed);
+        HandWrittenCascaded {
+            g1: nalgebra::convert(gain(l1)),
+            g2: nalgebra::convert(gain(l2)),
+            h: nalgebra::convert(h),
+            h_b0: nalgebra::convert(h / MASS),
+            xi1: y[0],
+            xi2: SVector::zeros(),
+            estimate: Estimate::zero(),
+            y,
+            u: inputs(seed),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for HandWrittenCascaded<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        let k = advance(&mut self.k);
+        let (y, u) = (&self.y[k], &self.u[k]);
+        for i in 0..N {
+            let rate = self.g1 * (y[i] - self.xi1[i]);
+            let disturbance = self.g2 * (rate - self.xi2[i]);
+            self.xi1[i] += self.h * rate;
+            self.xi2[i] += self.h * disturbance + self.h_b0 * u[i];
+            self.estimate.rate[i] = rate;
+            self.estimate.disturbance[i] = disturbance;
+        }
+        self.estimate
+    }
+}
+
+/// The cascaded EHGO of [`cascaded_params`] fed a constant measurement (`y ≡ 0.5`, `u ≡ 0`:
+/// a hovering drone whose quantised position sensor reads the same value every tick), after
+/// 20 000 such ticks, which is where its residuals have decayed to: the case where a
+/// residual that is allowed to decay into the subnormal range would stall every update.
+#[derive(Debug, Clone)]
+pub struct CascadedHover<T: RealField + Copy, const N: usize> {
+    observer: CascadedEhgo<T, N>,
+    y: SVector<T, N>,
+    u: SVector<T, N>,
+    last: Estimate<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize> CascadedHover<T, N> {
+    /// Ticks enough for the residuals of a decaying observer to reach the bottom of `f64`'s
+    /// range (the slowest stage decays by `1 − β2 ≈ e^−0.02` per tick).
+    pub const SETTLING_TICKS: usize = 60_000;
+
+    /// The observer of [`cascaded_params`], settled on a constant measurement (`seed` is
+    /// unused: the inputs are constant).
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(_seed: u64) -> Self {
+        let mut observer = CascadedEhgo::new(&cascaded_params())
+            .unwrap_or_else(|_| unreachable!("fixed parameters"));
+        let y = SVector::repeat(nalgebra::convert(0.5));
+        let u = SVector::zeros();
+        // Start off rest, so that there is something to decay.
+        let _ = observer.reset_at_rest(&SVector::repeat(nalgebra::convert(0.4)));
+        let mut hover = CascadedHover {
+            observer,
+            y,
+            u,
+            last: Estimate::zero(),
+        };
+        for _ in 0..Self::SETTLING_TICKS {
+            hover.step();
+        }
+        hover
+    }
+
+    /// The observer as it is after settling.
+    pub fn observer(&self) -> &CascadedEhgo<T, N> {
+        &self.observer
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for CascadedHover<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        if let Ok(estimate) = self.observer.observe(&self.y) {
+            self.last = estimate;
+        }
+        let _ = self.observer.propagate(&self.u);
+        self.last
+    }
+}

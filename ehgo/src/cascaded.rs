@@ -172,6 +172,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     /// The known acceleration the observer's model predicts for the applied input `u`:
     /// `b0·u + κ`.
     #[must_use]
+    #[inline]
     pub fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
         self.input.apply(applied) + self.known_acceleration
     }
@@ -196,14 +197,15 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
-    /// A measurement before the first propagation of a new observer: start at rest on it,
-    /// then observe it (no peaking on the step from the zero the observer was built on).
+    /// A measurement outside the range (refused here), or one before the first propagation
+    /// of a new observer: start at rest on it, then observe it (no peaking on the step from the zero the observer was built on).
     /// Until the first propagation a new measurement replaces this one the same way, so
     /// observing twice at the first instant means what it means at every other. Out of line
     /// and cold: it runs once.
     #[cold]
     #[inline(never)]
     fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        self.range.check_measurement(measurement)?;
         Observer::reset_at_rest(self, measurement)?;
         let estimate = Observer::observe(self, measurement);
         self.observe_limit = -T::one();
@@ -217,20 +219,23 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     type Estimate = Estimate<T, N>;
     type Error = Error;
 
+    #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement.
-            self.range.check_measurement(measurement)?;
+            // Refused, or the observer's first measurement (cold, out of line).
             return self.prime(measurement);
         }
         let (rate, disturbance) = self.stages.observe(measurement)?;
         Ok(Estimate { rate, disturbance })
     }
 
+    #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
         // One range check (NaN fails it too); the stages' own check of the new residual then
         // only fires for an unusable state, which restarts.
-        self.range.check_input(applied)?;
+        if !crate::range::within(applied, self.range.input) {
+            return Err(crate::range::input_error(applied));
+        }
         let nu = self.known_acceleration_for(applied);
         self.stages.propagate(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.

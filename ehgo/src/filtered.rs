@@ -32,9 +32,20 @@ pub struct LowPassStage<T: RealField + Copy, const N: usize> {
 struct FilterDesign<T: RealField + Copy, const N: usize> {
     /// `1 − γ` per channel.
     retain: SVector<T, N>,
+    /// Lags smaller than this are set to zero (see `range::flush_threshold`).
+    flush: T,
     advisories: Advisories,
     /// The filter's peak gain (1 unless forward Euler rings).
     amplification: f64,
+}
+
+#[cfg(test)]
+impl<T: RealField + Copy, const N: usize> crate::range::StateWords<T> for FilterState<T, N> {
+    fn state_words(&self, visit: &mut dyn FnMut(T)) {
+        for v in [&self.previous_signal, &self.lag] {
+            v.iter().for_each(|&x| visit(x));
+        }
+    }
 }
 
 /// The state words of a [`LowPassStage`]; the default is at rest on a zero signal.
@@ -103,6 +114,7 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
         Ok(LowPassStage {
             design: FilterDesign {
                 retain,
+                flush: crate::range::flush_threshold(),
                 advisories,
                 amplification,
             },
@@ -128,10 +140,13 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
     #[inline]
     fn correct(&self, signal: &SVector<T, N>) -> LowPassCorrection<T, N> {
         // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + lag.
-        let lag = self
-            .design
-            .retain
-            .component_mul(&((signal - self.state.previous_signal) + self.state.lag));
+        // A lag decayed to nothing becomes zero, not a subnormal (`range::flush_threshold`).
+        let lag = crate::range::flushed(
+            self.design
+                .retain
+                .component_mul(&((signal - self.state.previous_signal) + self.state.lag)),
+            self.design.flush,
+        );
         LowPassCorrection {
             signal: *signal,
             lag,
@@ -342,10 +357,13 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
 
     fn try_advance(&mut self, nu: &SVector<T, N>) -> bool {
         // ν_f,k = ν_f,k−1 + γ(ν_k − ν_f,k−1) = ν_k − (1 − γ)(ν_k − ν_f,k−1).
-        let filtered = nu
-            - self
+        // A filtered input decayed to nothing becomes zero (`range::flush_threshold`).
+        let filtered = crate::range::flushed(
+            nu - self
                 .input_filter_retain
-                .component_mul(&(nu - self.filtered_input));
+                .component_mul(&(nu - self.filtered_input)),
+            self.stages.head().design.flush,
+        );
         if filtered.all_finite() && self.stages.advance(&filtered).is_ok() {
             self.filtered_input = filtered;
             true
@@ -358,6 +376,11 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     #[must_use]
     pub fn advisories(&self) -> Advisories {
         self.stages.advisories()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn filtered_input_state(&self) -> SVector<T, N> {
+        self.filtered_input
     }
 
     /// `true` when every number in the state is finite (always, by construction).

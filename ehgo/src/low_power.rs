@@ -208,6 +208,8 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 4],
     sample_period: T,
     half_h_squared: T,
+    /// State words smaller than this are set to zero (see `range::flush_threshold`).
+    flush: T,
     advisories: Advisories,
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
@@ -263,6 +265,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             gains,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
+            flush: crate::range::flush_threshold(),
             advisories,
             input,
             known_acceleration: SVector::zeros(),
@@ -337,10 +340,18 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         let velocity_1 = self.velocity_1 + acceleration * h + l12.component_mul(&innovation);
         let rate = self.rate + acceleration * h + l21.component_mul(&block_innovation);
         let disturbance = self.disturbance + l22.component_mul(&block_innovation);
+        // State words decayed to nothing become zero, not subnormals (`range::flush_threshold`).
+        let flush = |v| crate::range::flushed(v, self.flush);
+        let (offset, velocity_1, rate, disturbance) = (
+            flush(offset),
+            flush(velocity_1),
+            flush(rate),
+            flush(disturbance),
+        );
         if !(offset.all_finite()
-            && velocity_1.all_finite()
-            && rate.all_finite()
-            && disturbance.all_finite())
+            & velocity_1.all_finite()
+            & rate.all_finite()
+            & disturbance.all_finite())
         {
             return Err(Error::Overflow);
         }
@@ -351,6 +362,22 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.disturbance = disturbance;
         self.pending = None;
         Ok(())
+    }
+
+    #[cfg(test)]
+    pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
+        for v in [
+            &self.reference,
+            &self.offset,
+            &self.velocity_1,
+            &self.rate,
+            &self.disturbance,
+        ] {
+            v.iter().for_each(|&x| visit(x));
+        }
+        if let Some((y, innovation)) = &self.pending {
+            y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
+        }
     }
 
     /// `true` when every number in the state is finite (always, by construction).

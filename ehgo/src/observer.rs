@@ -237,6 +237,7 @@ fn matrix_from_rows<const N: usize>(
 }
 
 impl<T: RealField + Copy, const N: usize> InputMap<T, N> {
+    #[inline]
     pub(crate) fn apply(&self, input: &SVector<T, N>) -> SVector<T, N> {
         match self {
             InputMap::Identity => *input,

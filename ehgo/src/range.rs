@@ -82,10 +82,37 @@ impl<T: RealField + Copy> InputRange<T> {
     }
 }
 
+/// The magnitude below which a decaying residual is set to zero: `2^32/T::MAX`, the mirror
+/// of the headroom above (`f32` ≈ 1.3·10⁻²⁹, `f64` ≈ 2.4·10⁻²⁹⁹).
+///
+/// Why: an observer fed a constant measurement (a hovering drone, a quantised sensor) lets
+/// its residuals decay geometrically, by `1 − β` per sample, into the subnormal range, where
+/// they stick at a few multiples of the smallest subnormal; there every update that touches
+/// them runs 20× slower on x86-64 (microcode assists) and much slower on soft float. The
+/// threshold sits `2^32` above the smallest normal number, so that the products a residual
+/// goes through (by `h`, `β`, `1 − β`) stay normal too, and far below anything a residual
+/// means: it is added to `w − w_prev`, and for it to change an estimate by one ulp the signal
+/// itself would have to be below ~10⁻²² (`f32`). Flushing changes no result above it, bit for
+/// bit.
+pub(crate) fn flush_threshold<T: RealField + Copy>() -> T {
+    nalgebra::convert(1.0 / (largest::<T>() * HEADROOM))
+}
+
+/// `v` with every component smaller in magnitude than `threshold` set to zero (a select per
+/// channel, no branch). A NaN stays NaN, so the finiteness check after it still sees it.
+#[inline]
+pub(crate) fn flushed<T: RealField + Copy, const N: usize>(
+    v: SVector<T, N>,
+    threshold: T,
+) -> SVector<T, N> {
+    v.map(|x| if x.abs() < threshold { T::zero() } else { x })
+}
+
 /// `|v_i| ≤ limit` for every channel; `false` for NaN. The one range check per call.
 #[inline]
 pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
-    v.iter().all(|x| x.abs() <= limit)
+    // `&`, not `&&`: one branch for all channels, not one per channel.
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
 }
 
 /// Which error a measurement outside its range gets.
@@ -172,4 +199,176 @@ impl<T: RealField + Copy> InputRange<T> {
             Err(input_error(acceleration))
         }
     }
+}
+
+/// Every number an observer keeps as state, for the tests that inspect them all.
+#[cfg(test)]
+pub(crate) trait StateWords<T> {
+    /// Calls `visit` on every state word (not the coefficients).
+    fn state_words(&self, visit: &mut dyn FnMut(T));
+}
+
+#[cfg(test)]
+fn visit_vectors<T: RealField + Copy, const N: usize>(
+    vectors: &[&SVector<T, N>],
+    visit: &mut dyn FnMut(T),
+) {
+    for v in vectors {
+        for &x in v.iter() {
+            visit(x);
+        }
+    }
+}
+
+#[cfg(test)]
+mod state_word_impls {
+    use super::{StateWords, visit_vectors};
+    use crate::stage::chain::Chain;
+    use crate::{CascadedEhgo, FilteredCascadedEhgo, LowPowerEhgo, Observer, StandardEhgo};
+    use nalgebra::RealField;
+
+    impl<T: RealField + Copy, const N: usize> StateWords<T> for CascadedEhgo<T, N> {
+        fn state_words(&self, visit: &mut dyn FnMut(T)) {
+            let (head, tail) = self.stages().state();
+            head.state_words(visit);
+            tail.state_words(visit);
+        }
+    }
+
+    impl<T: RealField + Copy, const N: usize> StateWords<T> for FilteredCascadedEhgo<T, N> {
+        fn state_words(&self, visit: &mut dyn FnMut(T)) {
+            let (filter, (head, tail)) = self.stages().state();
+            filter.state_words(visit);
+            head.state_words(visit);
+            tail.state_words(visit);
+            visit_vectors(&[&self.filtered_input_state()], visit);
+        }
+    }
+
+    impl<T: RealField + Copy, const N: usize> StateWords<T> for StandardEhgo<T, N> {
+        fn state_words(&self, visit: &mut dyn FnMut(T)) {
+            self.visit_state(visit);
+            let e = self.estimate();
+            visit_vectors(&[&e.rate, &e.disturbance], visit);
+        }
+    }
+
+    impl<T: RealField + Copy, const N: usize> StateWords<T> for LowPowerEhgo<T, N> {
+        fn state_words(&self, visit: &mut dyn FnMut(T)) {
+            self.visit_state(visit);
+            let e = self.estimate();
+            visit_vectors(&[&e.rate, &e.disturbance], visit);
+        }
+    }
+}
+
+/// A constant measurement (a hovering drone, a quantised sensor) keeps every state word of
+/// every observer normal or zero: nothing decays into the subnormal range, where each update
+/// would run many times slower (`flush_threshold`).
+#[cfg(test)]
+mod constant_measurement {
+    use super::StateWords;
+    use crate::{
+        CascadedEhgo, CascadedEhgoParams, FilteredCascadedEhgo, FilteredCascadedEhgoParams,
+        InputGain, LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo, StandardEhgoParams,
+    };
+    use nalgebra::{SVector, Vector3};
+
+    /// Enough ticks for the slowest decay here (`1 − β2 = e^−0.02` per tick) to cross the
+    /// whole `f64` range, subnormals included (`e^−745` is below the smallest subnormal).
+    const TICKS: usize = 40_000;
+
+    /// Flies `observer` on a constant `y` and `u`; counts the state words for which
+    /// `acceptable` fails, over every tick.
+    fn fly<T, O>(
+        mut observer: O,
+        (start, y, u): (Vector3<T>, Vector3<T>, Vector3<T>),
+        acceptable: fn(T) -> bool,
+    ) -> usize
+    where
+        T: nalgebra::RealField + Copy,
+        O: Observer<Measurement = Vector3<T>, Input = Vector3<T>> + StateWords<T>,
+        O::Error: core::fmt::Debug,
+    {
+        let mut abnormal = 0;
+        observer
+            .reset_at_rest(&start)
+            .unwrap_or_else(|e| panic!("{e:?}"));
+        for _ in 0..TICKS {
+            observer.observe(&y).unwrap_or_else(|e| panic!("{e:?}"));
+            observer.propagate(&u).unwrap_or_else(|e| panic!("{e:?}"));
+            observer.state_words(&mut |x: T| {
+                if !acceptable(x) {
+                    abnormal += 1;
+                }
+            });
+        }
+        abnormal
+    }
+
+    macro_rules! constant_measurement_stays_normal {
+        ($name:ident, $t:ty) => {
+            #[test]
+            fn $name() {
+                fn is_normal_or_zero(x: $t) -> bool {
+                    x == 0.0 || x.is_normal()
+                }
+                assert!(is_normal_or_zero(super::flush_threshold::<$t>()));
+                let (h, eps) = (1e-3, 0.05);
+                let mass = InputGain::NominalMass([2.7; 3]);
+                let start = Vector3::<$t>::new(0.4, -1.0, 79.0);
+                let y = Vector3::<$t>::new(0.5, -1.25, 80.0);
+                for u in [SVector::zeros(), Vector3::<$t>::new(1.0, -2.0, 0.0)] {
+                    let cascaded =
+                        CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h).with_input_gain(mass);
+                    let counts = [
+                        fly(
+                            CascadedEhgo::<$t, 3>::new(&cascaded).unwrap(),
+                            (start, y, u),
+                            is_normal_or_zero,
+                        ),
+                        fly(
+                            FilteredCascadedEhgo::<$t, 3>::new(&FilteredCascadedEhgoParams::new(
+                                cascaded,
+                                eps / 4.0,
+                            ))
+                            .unwrap(),
+                            (start, y, u),
+                            is_normal_or_zero,
+                        ),
+                        fly(
+                            StandardEhgo::<$t, 3>::new(
+                                &StandardEhgoParams::binomial(eps, h).with_input_gain(mass),
+                            )
+                            .unwrap(),
+                            (start, y, u),
+                            is_normal_or_zero,
+                        ),
+                        fly(
+                            StandardEhgo::<$t, 3>::new(
+                                &StandardEhgoParams::binomial(eps, h)
+                                    .with_input_gain(mass)
+                                    .with_filtered_estimate(),
+                            )
+                            .unwrap(),
+                            (start, y, u),
+                            is_normal_or_zero,
+                        ),
+                        fly(
+                            LowPowerEhgo::<$t, 3>::new(
+                                &LowPowerEhgoParams::binomial(eps, h).with_input_gain(mass),
+                            )
+                            .unwrap(),
+                            (start, y, u),
+                            is_normal_or_zero,
+                        ),
+                    ];
+                    assert_eq!(counts, [0; 5], "subnormal state words (u = {u:?})");
+                }
+            }
+        };
+    }
+
+    constant_measurement_stays_normal!(f32_state_words_stay_normal_or_zero, f32);
+    constant_measurement_stays_normal!(f64_state_words_stay_normal_or_zero, f64);
 }

@@ -117,6 +117,8 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     sample_period: T,
     /// `h²/2` for the exact sampled chain, zero for forward Euler.
     half_h_squared: T,
+    /// State words smaller than this are set to zero (see `range::flush_threshold`).
+    flush: T,
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     /// The measurement `x̂1` is stored relative to.
@@ -285,6 +287,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             advisories,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
+            flush: crate::range::flush_threshold(),
             input,
             known_acceleration: SVector::zeros(),
             reference: SVector::zeros(),
@@ -364,7 +367,10 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             + l1.component_mul(&innovation);
         let rate = self.rate + acceleration * h + l2.component_mul(&innovation);
         let disturbance = self.disturbance + l3.component_mul(&innovation);
-        if !(offset.all_finite() && rate.all_finite() && disturbance.all_finite()) {
+        // State words decayed to nothing become zero, not subnormals (`range::flush_threshold`).
+        let flush = |v| crate::range::flushed(v, self.flush);
+        let (offset, rate, disturbance) = (flush(offset), flush(rate), flush(disturbance));
+        if !(offset.all_finite() & rate.all_finite() & disturbance.all_finite()) {
             return Err(Error::Overflow);
         }
         self.reference = reference;
@@ -373,6 +379,16 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.disturbance = disturbance;
         self.pending = None;
         Ok(())
+    }
+
+    #[cfg(test)]
+    pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
+        for v in [&self.reference, &self.offset, &self.rate, &self.disturbance] {
+            v.iter().for_each(|&x| visit(x));
+        }
+        if let Some((y, innovation)) = &self.pending {
+            y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
+        }
     }
 
     /// `true` when every number in the state is finite (always, by construction).

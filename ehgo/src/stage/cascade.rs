@@ -75,14 +75,14 @@ where
     type Correction = (A::Correction, B::Correction);
     type State = (A::State, B::State);
 
-    #[inline]
+    #[inline(always)]
     fn correct(&self, signal: &Self::Input) -> Self::Correction {
         let head = self.head.correct(signal);
         let tail = self.tail.correct(&A::correction_output(&head));
         (head, tail)
     }
 
-    #[inline]
+    #[inline(always)]
     fn correction_rates(correction: &Self::Correction) -> Self::AllRates {
         (
             A::correction_rates(&correction.0),
@@ -90,18 +90,18 @@ where
         )
     }
 
-    #[inline]
+    #[inline(always)]
     fn correction_output(correction: &Self::Correction) -> Self::Output {
         B::correction_output(&correction.1)
     }
 
-    #[inline]
+    #[inline(always)]
     fn commit(&mut self, correction: &Self::Correction) {
         self.head.commit(&correction.0);
         self.tail.commit(&correction.1);
     }
 
-    #[inline]
+    #[inline(always)]
     fn advance(&mut self, known: &Self::Forcing) -> Result<(), Error> {
         // The tail is the only part that can fail; advance it first so that a failure
         // leaves the whole chain untouched.
@@ -110,7 +110,7 @@ where
         Ok(())
     }
 
-    #[inline]
+    #[inline(always)]
     fn coast(&mut self) {
         self.tail.coast();
         self.head.coast();

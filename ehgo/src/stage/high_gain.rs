@@ -4,6 +4,7 @@ use nalgebra::{RealField, SVector};
 
 use super::chain::{AllFinite, Chain, StageCorrection};
 use crate::discretization::to_scalar;
+use crate::range::{flush_threshold, flushed};
 use crate::{Advisories, Discretization, Error};
 
 /// One first-order high-gain stage over `N` channels: `rate ≈ dw/dt − ν`.
@@ -45,6 +46,8 @@ struct StageDesign<T: RealField + Copy, const N: usize> {
     gain: SVector<T, N>,
     /// Sampling period `h` \[s\].
     sample_period: T,
+    /// Residuals smaller than this are set to zero (see `range::flush_threshold`).
+    flush: T,
     advisories: Advisories,
     /// `max_i (1 + β_i/h)·c_i` in `f64`, `c_i` the ringing factor of forward Euler: how much
     /// the stage can multiply a signal step (the observers derive their input range from it).
@@ -69,6 +72,15 @@ impl<T: RealField + Copy, const N: usize> StageState<T, N> {
             previous_signal: *signal,
             residual: SVector::zeros(),
             rate: SVector::zeros(),
+        }
+    }
+}
+
+#[cfg(test)]
+impl<T: RealField + Copy, const N: usize> crate::range::StateWords<T> for StageState<T, N> {
+    fn state_words(&self, visit: &mut dyn FnMut(T)) {
+        for v in [&self.previous_signal, &self.residual, &self.rate] {
+            v.iter().for_each(|&x| visit(x));
         }
     }
 }
@@ -123,6 +135,7 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
             design: StageDesign {
                 gain,
                 sample_period: to_scalar(sample_period, "sample_period", true)?,
+                flush: flush_threshold(),
                 advisories,
                 amplification,
             },
@@ -157,7 +170,7 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
     type Correction = StageCorrection<T, N>;
     type State = StageState<T, N>;
 
-    #[inline]
+    #[inline(always)]
     fn correct(&self, signal: &SVector<T, N>) -> StageCorrection<T, N> {
         // w − ξ, formed from two small numbers instead of two large ones.
         let innovation = (signal - self.state.previous_signal) + self.state.residual;
@@ -168,17 +181,17 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn correction_rates(correction: &StageCorrection<T, N>) -> SVector<T, N> {
         correction.rate
     }
 
-    #[inline]
+    #[inline(always)]
     fn correction_output(correction: &StageCorrection<T, N>) -> SVector<T, N> {
         correction.rate
     }
 
-    #[inline]
+    #[inline(always)]
     fn commit(&mut self, correction: &StageCorrection<T, N>) {
         self.state = StageState {
             previous_signal: correction.signal,
@@ -187,10 +200,14 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         };
     }
 
-    #[inline]
+    #[inline(always)]
     fn advance(&mut self, known: &SVector<T, N>) -> Result<(), Error> {
-        // ξ += h(rate + ν)  ⇔  r −= h(rate + ν)
-        let residual = self.state.residual - (self.state.rate + known) * self.design.sample_period;
+        // ξ += h(rate + ν)  ⇔  r −= h(rate + ν); a residual decayed to nothing becomes zero
+        // instead of a subnormal (see `range::flush_threshold`).
+        let residual = flushed(
+            self.state.residual - (self.state.rate + known) * self.design.sample_period,
+            self.design.flush,
+        );
         if !residual.all_finite() {
             return Err(Error::Overflow);
         }
@@ -198,9 +215,12 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         Ok(())
     }
 
-    #[inline]
+    #[inline(always)]
     fn coast(&mut self) {
-        let residual = self.state.residual - self.state.rate * self.design.sample_period;
+        let residual = flushed(
+            self.state.residual - self.state.rate * self.design.sample_period,
+            self.design.flush,
+        );
         if residual.all_finite() {
             self.state.residual = residual;
         }

@@ -29,15 +29,20 @@ pub(crate) mod chain {
 
     impl<T: RealField + Copy, const N: usize> AllFinite for SVector<T, N> {
         #[inline]
+        #[allow(clippy::eq_op)] // `v − v` is the point: 0 when finite, NaN otherwise
         fn all_finite(&self) -> bool {
-            self.iter().all(|v| v.is_finite())
+            // `x − x` is 0 for a finite `x` and NaN for ±∞ or NaN: a float comparison, which
+            // the compiler evaluates for all channels at once in vector registers (instead of
+            // moving each channel to an integer register to test its exponent bits), with
+            // `&`, not `&&`, so that there is one branch for all channels.
+            self.iter().fold(true, |ok, &v| ok & (v - v == T::zero()))
         }
     }
 
     impl<A: AllFinite, B: AllFinite> AllFinite for (A, B) {
         #[inline]
         fn all_finite(&self) -> bool {
-            self.0.all_finite() && self.1.all_finite()
+            self.0.all_finite() & self.1.all_finite()
         }
     }
 
@@ -213,43 +218,28 @@ impl<C: Chain> Stage for C {
     type Known = C::Forcing;
     type Rates = C::AllRates;
 
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
         let correction = self.correct(signal);
         // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
         // overflow in any stage) reaches the last stage's rate, because every stage multiplies
         // its innovation by a positive finite gain and feeds the result on.
         if !C::correction_output(&correction).all_finite() {
-            if !signal.all_finite() {
-                return Err(Error::NonFiniteMeasurement);
-            }
-            self.set_at_rest(signal);
-            return Err(Error::Restarted);
+            return Err(refused_signal(self, signal));
         }
         self.commit(&correction);
         Ok(C::correction_rates(&correction))
     }
 
-    #[inline]
+    #[inline(always)]
     fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
         // A non-finite input makes the last stage's residual non-finite, which `advance`
-        // refuses; only then is it worth finding out which it was.
-        match self.advance(known) {
-            Ok(()) => Ok(()),
-            Err(_) if !known.all_finite() => Err(Error::NonFiniteInput),
-            Err(_) => {
-                let saved = self.state();
-                let signal = self.last_signal();
-                self.set_at_rest(&signal);
-                match self.advance(known) {
-                    Ok(()) => Err(Error::Restarted),
-                    Err(refused) => {
-                        self.restore(&saved);
-                        Err(refused)
-                    }
-                }
-            }
+        // refuses; only then is it worth finding out which it was (out of line: the hot path
+        // is the one comparison).
+        if self.advance(known).is_ok() {
+            return Ok(());
         }
+        refused_known(self, known)
     }
 
     #[inline]
@@ -292,5 +282,39 @@ impl<C: Chain> Stage for C {
 
     fn is_finite(&self) -> bool {
         self.state_is_finite()
+    }
+}
+
+/// What [`Stage::observe`] does with a signal whose correction is not finite: refuse a
+/// non-finite signal, or restart at rest on a finite one. Cold and out of line, so that the
+/// hot path inlined into the caller is the arithmetic and one branch.
+#[cold]
+#[inline(never)]
+fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
+    if !signal.all_finite() {
+        return Error::NonFiniteMeasurement;
+    }
+    chain.set_at_rest(signal);
+    Error::Restarted
+}
+
+/// What [`Stage::propagate`] does when `advance` refused: a non-finite input is refused; a
+/// finite one that a chain at rest on the last signal can take means the state was unusable,
+/// so the chain restarts there; otherwise the input itself was absurd and nothing changes.
+#[cold]
+#[inline(never)]
+fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<(), Error> {
+    if !known.all_finite() {
+        return Err(Error::NonFiniteInput);
+    }
+    let saved = chain.state();
+    let signal = chain.last_signal();
+    chain.set_at_rest(&signal);
+    match chain.advance(known) {
+        Ok(()) => Err(Error::Restarted),
+        Err(refused) => {
+            chain.restore(&saved);
+            Err(refused)
+        }
     }
 }
