@@ -88,6 +88,46 @@ pub(super) fn gains<T: RealField + Copy, const N: usize>(
 
 /// What [`Pid::new`](crate::Pid::new) derives from the parameters (and [`Pid::set_gains`](crate::Pid::set_gains) replaces): every
 /// coefficient, limit and range, never touched by an update or a reset.
+/// The coefficients of one update over a span `Δ` of time: the derivative filter
+/// `rate ← retain·rate + rate_gain·Δy` (`retain = T_f/(T_f + Δ)`, `rate_gain = 1/(T_f + Δ)`,
+/// the same filter as `a·rate + (1 − a)·Δy/Δ` without the division by `Δ`) and the
+/// back-calculation gain `tracking = Δ/(T_t + Δ)` (0 without back-calculation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct StepCoefficients<T: RealField + Copy> {
+    pub(super) span: T,
+    pub(super) retain: T,
+    pub(super) rate_gain: T,
+    pub(super) tracking: T,
+}
+
+impl<T: RealField + Copy> StepCoefficients<T> {
+    /// For a span other than the nominal sample period (a skipped sample, an irregular
+    /// `dt`): computed in `T` at the update, two divisions. Out of line: the nominal span's
+    /// coefficients are computed once, at construction.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn for_span(span: T, filter: T, tracking_time: Option<T>) -> Self {
+        let inverse = T::one() / (filter + span);
+        StepCoefficients {
+            span,
+            retain: filter * inverse,
+            rate_gain: inverse,
+            tracking: tracking_time.map_or(T::zero(), |tt| span / (tt + span)),
+        }
+    }
+
+    /// For the nominal sample period `h`, in `f64` (then converted once).
+    fn nominal(h: f64, filter: f64, tracking_time: Option<f64>) -> Result<Self, Error> {
+        let inverse = 1.0 / (filter + h);
+        Ok(StepCoefficients {
+            span: scalar(h, "sample_period")?,
+            retain: scalar(filter * inverse, "derivative_filter")?,
+            rate_gain: scalar(inverse, "derivative_filter")?,
+            tracking: scalar(tracking_time.map_or(0.0, |tt| h / (tt + h)), "tracking_time")?,
+        })
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct PidConfig<T: RealField + Copy, const N: usize> {
     pub(super) gains: Gains<T, N>,
@@ -105,6 +145,8 @@ pub(super) struct PidConfig<T: RealField + Copy, const N: usize> {
     pub(super) feed_forward64: [f64; N],
     pub(super) sample_period: T,
     pub(super) sample_period64: f64,
+    /// The coefficients of an update over exactly one sample period.
+    pub(super) nominal: StepCoefficients<T>,
     pub(super) ranges: Ranges<T>,
     /// The accepted applied outputs: `[output_min − span, output_max + span]`, `span =
     /// output_max − output_min`.
@@ -130,6 +172,7 @@ impl<T: RealField + Copy, const N: usize> PidConfig<T, N> {
                 (true, Some(positive(tracking_time, "tracking_time")?))
             }
         };
+        let tracking_time64 = tracking_time;
         let tracking_time = match tracking_time {
             Some(tt) => Some(scalar::<T>(tt, "tracking_time")?),
             None => None,
@@ -197,6 +240,11 @@ impl<T: RealField + Copy, const N: usize> PidConfig<T, N> {
             feed_forward64: params.feed_forward,
             sample_period,
             sample_period64: params.sample_period,
+            nominal: StepCoefficients::nominal(
+                params.sample_period,
+                params.derivative_filter,
+                tracking_time64,
+            )?,
             ranges,
             applied_min: output_min - span,
             applied_max: output_max + span,

@@ -9,7 +9,7 @@ use crate::saturation::{clamp_finite, refusal, within};
 mod config;
 mod params;
 
-use config::{PidConfig, gains, ranges};
+use config::{PidConfig, StepCoefficients, gains, ranges};
 pub use params::{AntiWindup, PidParams};
 
 fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
@@ -153,9 +153,15 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         let g = &self.config.gains;
         let error = reference.position - measurement;
         let (rate, integral) = if self.state.started {
-            let raw = (measurement - self.state.previous_measurement) / span;
-            let a = self.config.filter / (self.config.filter + span);
-            let rate = self.state.rate * a + raw * (T::one() - a);
+            // No division on the nominal path: the coefficients of one sample period were
+            // computed at construction; another span computes its own (out of line).
+            let c = if span == self.config.nominal.span {
+                self.config.nominal
+            } else {
+                StepCoefficients::for_span(span, self.config.filter, self.config.tracking_time)
+            };
+            let rate = self.state.rate * c.retain
+                + (measurement - self.state.previous_measurement) * c.rate_gain;
             let mut increment = g.ki.component_mul(&error) * span;
             if self.config.conditional {
                 increment = SVector::from_fn(|i, _| {
@@ -170,8 +176,8 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
                     }
                 });
             }
-            if let Some(tt) = self.config.tracking_time {
-                increment += (self.state.applied - self.state.requested) * (span / (tt + span));
+            if self.config.tracking_time.is_some() {
+                increment += (self.state.applied - self.state.requested) * c.tracking;
             }
             (
                 rate,
