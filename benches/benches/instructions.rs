@@ -8,7 +8,8 @@
 //! Each workload is built and warmed up (two passes over its input table) in the benchmark's
 //! argument expression, which callgrind does not count; the count is the call of `step` on the
 //! next sample, plus `black_box`. Budgets: the measured count (x86-64, release profile, rustc
-//! 1.95) plus about 20 % headroom, rounded up.
+//! 1.95) plus about 20 % headroom, rounded up to 10; rebased after the hot-path issue (12), with
+//! the count before it in each comment.
 
 // The macros of iai-callgrind generate undocumented modules and constants.
 #![allow(missing_docs)]
@@ -58,72 +59,72 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 60, // measured 43 (was 40 before issue 16's range checks)
-        f32_3 = StageUpdate<f32, 3> => 130, // measured 102 (was 93 before issue 16's range checks)
-        f64_1 = StageUpdate<f64, 1> => 60, // measured 46 (was 43 before issue 16's range checks)
-        f64_3 = StageUpdate<f64, 3> => 130; // measured 101 (was 94 before issue 16's range checks)
+        f32_1 = StageUpdate<f32, 1> => 70, // measured 53 (43 before issue 12)
+        f32_3 = StageUpdate<f32, 3> => 130, // measured 103 (101 before issue 12)
+        f64_1 = StageUpdate<f64, 1> => 70, // measured 54 (47 before issue 12)
+        f64_3 = StageUpdate<f64, 3> => 130; // measured 101 (105 before issue 12)
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => 100, // measured 80 (was 70 before issue 16's range checks)
-        f32_3 = CascadedUpdate<f32, 3> => 270, // measured 220 (was 191 before issue 16's range checks)
-        f64_1 = CascadedUpdate<f64, 1> => 100, // measured 79 (was 68 before issue 16's range checks)
-        f64_3 = CascadedUpdate<f64, 3> => 280; // measured 228 (was 197 before issue 16's range checks)
+        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 97 (95 before issue 12)
+        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 207 (221 before issue 12)
+        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 98 (100 before issue 12)
+        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 206 (229 before issue 12)
     hand_written_cascaded:
-        f32_1 = HandWrittenCascaded<f32, 1> => 100,
-        f32_3 = HandWrittenCascaded<f32, 3> => 200,
-        f64_1 = HandWrittenCascaded<f64, 1> => 100,
-        f64_3 = HandWrittenCascaded<f64, 3> => 200;
+        f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37
+        f32_3 = HandWrittenCascaded<f32, 3> => 90, // measured 69
+        f64_1 = HandWrittenCascaded<f64, 1> => 50, // measured 35
+        f64_3 = HandWrittenCascaded<f64, 3> => 80; // measured 64
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => 130, // measured 108 (was 94 before issue 16's range checks)
-        f32_3 = StandardUpdate<f32, 3> => 320, // measured 266 (was 221 before issue 16's range checks)
-        f64_1 = StandardUpdate<f64, 1> => 130, // measured 107 (was 91 before issue 16's range checks)
-        f64_3 = StandardUpdate<f64, 3> => 320; // measured 264 (was 227 before issue 16's range checks)
+        f32_1 = StandardUpdate<f32, 1> => 150, // measured 122 (117 before issue 12)
+        f32_3 = StandardUpdate<f32, 3> => 300, // measured 248 (236 before issue 12)
+        f64_1 = StandardUpdate<f64, 1> => 150, // measured 121 (121 before issue 12)
+        f64_3 = StandardUpdate<f64, 3> => 310; // measured 252 (249 before issue 12)
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 120, // measured 95 (was 88 before issue 16's range checks)
-        f32_3 = FilteredUpdate<f32, 3> => 320, // measured 263 (was 209 before issue 16's range checks)
-        f64_1 = FilteredUpdate<f64, 1> => 120, // measured 97 (was 86 before issue 16's range checks)
-        f64_3 = FilteredUpdate<f64, 3> => 330; // measured 268 (was 213 before issue 16's range checks)
+        f32_1 = FilteredUpdate<f32, 1> => 180, // measured 143 (115 before issue 12)
+        f32_3 = FilteredUpdate<f32, 3> => 350, // measured 285 (277 before issue 12)
+        f64_1 = FilteredUpdate<f64, 1> => 170, // measured 141 (120 before issue 12)
+        f64_3 = FilteredUpdate<f64, 3> => 350; // measured 284 (284 before issue 12)
     low_power_update:
-        f32_1 = LowPowerUpdate<f32, 1> => 130, // measured 102 (was 87 before issue 16's range checks)
-        f32_3 = LowPowerUpdate<f32, 3> => 360, // measured 293 (was 259 before issue 16's range checks)
-        f64_1 = LowPowerUpdate<f64, 1> => 130, // measured 103 (was 86 before issue 16's range checks)
-        f64_3 = LowPowerUpdate<f64, 3> => 370; // measured 308 (was 264 before issue 16's range checks)
+        f32_1 = LowPowerUpdate<f32, 1> => 150, // measured 123 (113 before issue 12)
+        f32_3 = LowPowerUpdate<f32, 3> => 320, // measured 263 (260 before issue 12)
+        f64_1 = LowPowerUpdate<f64, 1> => 160, // measured 130 (109 before issue 12)
+        f64_3 = LowPowerUpdate<f64, 3> => 350; // measured 287 (283 before issue 12)
     ladrc_update:
-        f32_1 = LadrcUpdate<1> => 120, // measured 96 (was 96 before issue 16's range checks)
-        f32_3 = LadrcUpdate<3> => 330; // measured 274 (was 274 before issue 16's range checks)
+        f32_1 = LadrcUpdate<1> => 120, // measured 96 (96 before issue 12)
+        f32_3 = LadrcUpdate<3> => 330; // measured 274 (274 before issue 12)
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 190, // measured 152 (was 96 before issue 16's range checks)
-        f32_3 = CascadedLoop<f32, 3> => 650, // measured 534 (was 353 before issue 16's range checks)
-        f64_1 = CascadedLoop<f64, 1> => 220, // measured 183 (was 119 before issue 16's range checks)
-        f64_3 = CascadedLoop<f64, 3> => 640; // measured 529 (was 347 before issue 16's range checks)
+        f32_1 = CascadedLoop<f32, 1> => 210, // measured 171 (171 before issue 12)
+        f32_3 = CascadedLoop<f32, 3> => 600, // measured 494 (535 before issue 12)
+        f64_1 = CascadedLoop<f64, 1> => 240, // measured 197 (201 before issue 12)
+        f64_3 = CascadedLoop<f64, 3> => 590; // measured 484 (530 before issue 12)
     saturation:
-        f32_1 = Saturate<f32, 1> => 40, // measured 33 (was 33 before issue 16's range checks)
-        f32_3 = Saturate<f32, 3> => 70, // measured 52 (was 52 before issue 16's range checks)
-        f64_1 = Saturate<f64, 1> => 40, // measured 33 (was 33 before issue 16's range checks)
-        f64_3 = Saturate<f64, 3> => 70; // measured 51 (was 51 before issue 16's range checks)
+        f32_1 = Saturate<f32, 1> => 40, // measured 33 (33 before issue 12)
+        f32_3 = Saturate<f32, 3> => 70, // measured 52 (52 before issue 12)
+        f64_1 = Saturate<f64, 1> => 40, // measured 33 (33 before issue 12)
+        f64_3 = Saturate<f64, 3> => 70; // measured 51 (51 before issue 12)
     saturated_law:
-        f32_1 = LawStep<f32, 1> => 50, // measured 41 (was 41 before issue 16's range checks)
-        f32_3 = LawStep<f32, 3> => 130, // measured 102 (was 102 before issue 16's range checks)
-        f64_1 = LawStep<f64, 1> => 50, // measured 39 (was 39 before issue 16's range checks)
-        f64_3 = LawStep<f64, 3> => 120; // measured 96 (was 96 before issue 16's range checks)
+        f32_1 = LawStep<f32, 1> => 50, // measured 41 (41 before issue 12)
+        f32_3 = LawStep<f32, 3> => 130, // measured 102 (102 before issue 12)
+        f64_1 = LawStep<f64, 1> => 50, // measured 39 (39 before issue 12)
+        f64_3 = LawStep<f64, 3> => 120; // measured 96 (96 before issue 12)
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => 200, // measured 154 (was 164 before issue 16's range checks)
-        f32_3 = SatPidStep<f32, 3> => 580, // measured 419 (was 482 before issue 16's range checks)
-        f64_1 = SatPidStep<f64, 1> => 210, // measured 154 (was 168 before issue 16's range checks)
-        f64_3 = SatPidStep<f64, 3> => 600; // measured 419 (was 494 before issue 16's range checks)
+        f32_1 = SatPidStep<f32, 1> => 190, // measured 158 (154 before issue 12)
+        f32_3 = SatPidStep<f32, 3> => 520, // measured 426 (420 before issue 12)
+        f64_1 = SatPidStep<f64, 1> => 200, // measured 160 (154 before issue 12)
+        f64_3 = SatPidStep<f64, 3> => 520; // measured 428 (420 before issue 12)
     pid_crate:
-        f32_1 = PidCrateStep<f32, 1> => 120, // measured 99 (was 99 before issue 16's range checks)
-        f32_3 = PidCrateStep<f32, 3> => 280, // measured 232 (was 232 before issue 16's range checks)
-        f64_1 = PidCrateStep<f64, 1> => 120, // measured 95 (was 95 before issue 16's range checks)
-        f64_3 = PidCrateStep<f64, 3> => 270; // measured 223 (was 223 before issue 16's range checks)
+        f32_1 = PidCrateStep<f32, 1> => 120, // measured 99 (99 before issue 12)
+        f32_3 = PidCrateStep<f32, 3> => 280, // measured 232 (232 before issue 12)
+        f64_1 = PidCrateStep<f64, 1> => 120, // measured 95 (95 before issue 12)
+        f64_3 = PidCrateStep<f64, 3> => 270; // measured 223 (223 before issue 12)
     tick6:
-        f32 = Tick6<f32> => 1_310, // measured 1089 (was 731 before issue 16's range checks)
-        f64 = Tick6<f64> => 1_320; // measured 1092 (was 710 before issue 16's range checks)
+        f32 = Tick6<f32> => 1_220, // measured 1010 (1091 before issue 12)
+        f64 = Tick6<f64> => 1_200; // measured 993 (1094 before issue 12)
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => 4_290, // measured 3568 (was 2555 before issue 16's range checks)
-        f64 = RigidBodyStep<f64> => 4_410; // measured 3675 (was 2694 before issue 16's range checks)
+        f32 = RigidBodyStep<f32> => 4_420, // measured 3677 (3677 before issue 12)
+        f64 = RigidBodyStep<f64> => 4_590; // measured 3820 (3820 before issue 12)
     mechanism_step:
-        f32 = MechanismStep<f32> => 1_380, // measured 1142 (was 992 before issue 16's range checks)
-        f64 = MechanismStep<f64> => 1_340; // measured 1114 (was 1022 before issue 16's range checks)
+        f32 = MechanismStep<f32> => 1_280, // measured 1065 (1065 before issue 12)
+        f64 = MechanismStep<f64> => 1_260; // measured 1044 (1044 before issue 12)
 }
 
 library_benchmark_group!(

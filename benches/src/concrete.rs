@@ -14,8 +14,8 @@ use core::hint::black_box;
 
 use crate::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use crate::observers::{
-    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate, LowPowerUpdate, StageUpdate,
-    StandardUpdate,
+    CascadedHover, CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate,
+    LowPowerUpdate, StageUpdate, StandardUpdate,
 };
 use crate::plant::{MechanismStep, RigidBodyStep};
 use crate::tick::Tick6;
@@ -55,6 +55,7 @@ concrete! {
     cascaded_f32_1 = CascadedUpdate<f32, 1>;
     cascaded_f32_3 = CascadedUpdate<f32, 3>;
     cascaded_f64_3 = CascadedUpdate<f64, 3>;
+    cascaded_hover_f32_1 = CascadedHover<f32, 1>;
     hand_written_f32_1 = HandWrittenCascaded<f32, 1>;
     hand_written_f32_3 = HandWrittenCascaded<f32, 3>;
     standard_f32_1 = StandardUpdate<f32, 1>;

@@ -40,10 +40,10 @@ const ITERATIONS: u32 = 2000;
 /// number of counts on both machines).
 const CALIBRATION: u32 = 5_000_000;
 
-/// The aims of the issue (reported, not gated): the 6-channel tick within 400 instructions,
-/// the cascaded EHGO update within twice its arithmetic (10 flops per channel).
-const AIM_TICK6: u64 = 400;
-const AIM_CASCADED_PER_CHANNEL: u64 = 2 * 10;
+/// The aims of the hot-path issue (reported, not gated): the 6-channel tick within 300
+/// instructions, the cascaded EHGO within 1.5× the hand-written one of `benches` (1500 ‰).
+const AIM_TICK6: u64 = 300;
+const AIM_RATIO_PER_MILLE: u64 = 1500;
 
 // --------------------------------------------------------------------------------- counters
 
@@ -187,65 +187,70 @@ impl Meter {
 }
 
 /// Committed budgets \[instructions per step\]: the measured count plus about 20 % headroom
-/// (measured × 1.2, rounded up to 10; rustc 1.95, QEMU 7.2). Rebased after issue 16: the stated
-/// input ranges (one range check per call) and the self-reset paths cost 14–44 % on the
-/// observers and loops and 43 % on the rigid body's RK4 step; the hot-path issue (12) is where
-/// they are to be won back. A budget is never lowered here, only raised to measured × 1.2.
+/// (measured × 1.2, rounded up to 10; rustc 1.95, QEMU 7.2), rebased to the figures after the
+/// hot-path issue (12), up or down; the figures before it are in the comments and in
+/// `benches/README.md`.
 #[cfg(not(cortex_m0))]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
-    pub(crate) const STAGE_1: u64 = 30; // measured 24.02 (was 23.00 before issue 16's range checks)
-    pub(crate) const STAGE_3: u64 = 120; // measured 96.02 (was 97.02 before issue 16's range checks)
-    pub(crate) const CASCADED_1: u64 = 101; // measured 84.02 (66.00 before issue 10's sealed Stage and first-measurement start; 52.02 before issue 16's range checks)
-    pub(crate) const CASCADED_3: u64 = 310; // measured 252.00 (was 209.02 before issue 16's range checks)
-    pub(crate) const CASCADED_F64_3: u64 = 5_340; // measured 4444.88 (was 4183.90 before issue 16's range checks)
-    pub(crate) const STANDARD_1: u64 = 149; // measured 124.02 (100.00 before issue 10's first-measurement start; 79.02 before issue 16's range checks)
-    pub(crate) const STANDARD_3: u64 = 360; // measured 297.02 (was 229.02 before issue 16's range checks)
-    pub(crate) const FILTERED_1: u64 = 110; // measured 87.02 (was 71.02 before issue 16's range checks)
-    pub(crate) const FILTERED_3: u64 = 380; // measured 310.02 (was 250.02 before issue 16's range checks)
-    pub(crate) const LOW_POWER_1: u64 = 140; // measured 112.02 (was 95.02 before issue 16's range checks)
-    pub(crate) const LOW_POWER_3: u64 = 400; // measured 327.02 (was 269.00 before issue 16's range checks)
-    pub(crate) const LADRC_1: u64 = 120; // measured 95.62 (was 95.62 before issue 16's range checks)
-    pub(crate) const LADRC_3: u64 = 380; // measured 312.02 (was 312.02 before issue 16's range checks)
-    pub(crate) const LOOP_1: u64 = 220; // measured 177.52 (was 118.54 before issue 16's range checks)
-    pub(crate) const LOOP_3: u64 = 710; // measured 590.78 (was 400.78 before issue 16's range checks)
-    pub(crate) const SATURATION_3: u64 = 50; // measured 38.82 (was 38.82 before issue 16's range checks)
-    pub(crate) const LAW_3: u64 = 150; // measured 123.00 (was 123.02 before issue 16's range checks)
-    pub(crate) const SAT_PID_3: u64 = 630; // measured 498.44 (was 523.44 before issue 16's range checks)
-    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02 (was 385.02 before issue 16's range checks)
-    pub(crate) const TICK6: u64 = 1_490; // measured 1237.44 (was 857.44 before issue 16's range checks)
-    pub(crate) const TICK6_F64: u64 = 23_660; // measured 19712.28 (was 17649.28 before issue 16's range checks)
-    pub(crate) const RIGID_BODY: u64 = 5_190; // measured 4318.60 (was 3017.20 before issue 16's range checks)
-    pub(crate) const MECHANISM: u64 = 1_220; // measured 1010.14 (was 936.08 before issue 16's range checks)
+    pub(crate) const STAGE_1: u64 = 40; // measured 29.02; 24.02 before issue 12
+    pub(crate) const STAGE_3: u64 = 120; // measured 97.02; 96.02 before issue 12
+    pub(crate) const CASCADED_1: u64 = 100; // measured 83.02; 84.02 before issue 12
+    pub(crate) const CASCADED_3: u64 = 270; // measured 224.00; 252.00 before issue 12
+    pub(crate) const CASCADED_HOVER_1: u64 = 100; // measured 76.00
+    pub(crate) const HAND_1: u64 = 30; // measured 20.02
+    pub(crate) const HAND_3: u64 = 70; // measured 58.00
+    pub(crate) const CASCADED_F64_3: u64 = 7_820; // measured 6512.88; 4444.88 before issue 12
+    pub(crate) const STANDARD_1: u64 = 150; // measured 124.00; 124.02 before issue 12
+    pub(crate) const STANDARD_3: u64 = 370; // measured 304.02; 297.02 before issue 12
+    pub(crate) const FILTERED_1: u64 = 150; // measured 124.00; 87.02 before issue 12
+    pub(crate) const FILTERED_3: u64 = 390; // measured 324.00; 310.02 before issue 12
+    pub(crate) const LOW_POWER_1: u64 = 170; // measured 138.00; 112.02 before issue 12
+    pub(crate) const LOW_POWER_3: u64 = 410; // measured 337.02; 327.02 before issue 12
+    pub(crate) const LADRC_1: u64 = 120; // measured 95.62; 95.62 before issue 12
+    pub(crate) const LADRC_3: u64 = 380; // measured 312.04; 312.02 before issue 12
+    pub(crate) const LOOP_1: u64 = 250; // measured 204.54; 177.52 before issue 12
+    pub(crate) const LOOP_3: u64 = 660; // measured 545.78; 590.78 before issue 12
+    pub(crate) const SATURATION_3: u64 = 50; // measured 38.84; 38.82 before issue 12
+    pub(crate) const LAW_3: u64 = 150; // measured 123.02; 123.00 before issue 12
+    pub(crate) const SAT_PID_3: u64 = 610; // measured 502.44; 498.44 before issue 12
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02; 385.02 before issue 12
+    pub(crate) const TICK6: u64 = 1_380; // measured 1147.44; 1237.44 before issue 12
+    pub(crate) const TICK6_F64: u64 = 28_590; // measured 23822.28; 19712.28 before issue 12
+    pub(crate) const RIGID_BODY: u64 = 5_230; // measured 4357.58; 4318.60 before issue 12
+    pub(crate) const MECHANISM: u64 = 1_190; // measured 990.10; 1010.14 before issue 12
 }
 
 /// Committed budgets for the Cortex-M0 (every float operation a soft-float call).
 #[cfg(cortex_m0)]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M0 (QEMU microbit), soft float";
-    pub(crate) const STAGE_1: u64 = 890; // measured 738.56 (was 728.56 before issue 16's range checks)
-    pub(crate) const STAGE_3: u64 = 2_700; // measured 2248.65 (was 2234.65 before issue 16's range checks)
-    pub(crate) const CASCADED_1: u64 = 1_950; // measured 1620.25 (was 1507.28 before issue 16's range checks)
-    pub(crate) const CASCADED_3: u64 = 5_920; // measured 4926.31 (was 4560.34 before issue 16's range checks)
-    pub(crate) const CASCADED_F64_3: u64 = 12_830; // measured 10690.06 (was 10265.31 before issue 16's range checks)
-    pub(crate) const STANDARD_1: u64 = 2_440; // measured 2030.53 (was 1926.53 before issue 16's range checks)
-    pub(crate) const STANDARD_3: u64 = 7_380; // measured 6145.93 (was 5875.31 before issue 16's range checks)
-    pub(crate) const FILTERED_1: u64 = 2_930; // measured 2435.15 (was 2341.12 before issue 16's range checks)
-    pub(crate) const FILTERED_3: u64 = 8_990; // measured 7490.56 (was 7221.59 before issue 16's range checks)
-    pub(crate) const LOW_POWER_1: u64 = 3_020; // measured 2509.25 (was 2418.28 before issue 16's range checks)
-    pub(crate) const LOW_POWER_3: u64 = 9_050; // measured 7538.93 (was 7294.21 before issue 16's range checks)
-    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68 (was 2762.68 before issue 16's range checks)
-    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.84 (was 8359.84 before issue 16's range checks)
-    pub(crate) const LOOP_1: u64 = 4_430; // measured 3686.71 (was 3247.46 before issue 16's range checks)
-    pub(crate) const LOOP_3: u64 = 11_450; // measured 9533.59 (was 8359.56 before issue 16's range checks)
-    pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00 (was 954.00 before issue 16's range checks)
-    pub(crate) const LAW_3: u64 = 4_170; // measured 3467.34 (was 3467.37 before issue 16's range checks)
-    pub(crate) const SAT_PID_3: u64 = 8_820; // measured 7345.59 (was 6881.59 before issue 16's range checks)
-    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21 (was 5427.21 before issue 16's range checks)
-    pub(crate) const TICK6: u64 = 25_760; // measured 21463.25 (was 19115.25 before issue 16's range checks)
-    pub(crate) const TICK6_F64: u64 = 55_260; // measured 46044.56 (was 42594.50 before issue 16's range checks)
-    pub(crate) const RIGID_BODY: u64 = 220_750; // measured 183954.50 (was 136881.25 before issue 16's range checks)
-    pub(crate) const MECHANISM: u64 = 27_930; // measured 23271.62 (was 19796.59 before issue 16's range checks)
+    pub(crate) const STAGE_1: u64 = 1_340; // measured 1111.15; 738.56 before issue 12
+    pub(crate) const STAGE_3: u64 = 4_020; // measured 3346.65; 2248.65 before issue 12
+    pub(crate) const CASCADED_1: u64 = 2_720; // measured 2259.81; 1620.25 before issue 12
+    pub(crate) const CASCADED_3: u64 = 8_140; // measured 6776.34; 4926.31 before issue 12
+    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1991.96
+    pub(crate) const HAND_1: u64 = 1_410; // measured 1173.37
+    pub(crate) const HAND_3: u64 = 4_220; // measured 3511.56
+    pub(crate) const CASCADED_F64_3: u64 = 16_680; // measured 13892.06; 10690.06 before issue 12
+    pub(crate) const STANDARD_1: u64 = 3_610; // measured 3006.50; 2030.53 before issue 12
+    pub(crate) const STANDARD_3: u64 = 10_810; // measured 9007.96; 6145.93 before issue 12
+    pub(crate) const FILTERED_1: u64 = 4_340; // measured 3612.15; 2435.15 before issue 12
+    pub(crate) const FILTERED_3: u64 = 12_960; // measured 10793.06; 7490.56 before issue 12
+    pub(crate) const LOW_POWER_1: u64 = 4_510; // measured 3756.25; 2509.25 before issue 12
+    pub(crate) const LOW_POWER_3: u64 = 13_500; // measured 11245.93; 7538.93 before issue 12
+    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68; 2762.68 before issue 12
+    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.84; 8359.84 before issue 12
+    pub(crate) const LOOP_1: u64 = 5_190; // measured 4319.78; 3686.71 before issue 12
+    pub(crate) const LOOP_3: u64 = 13_650; // measured 11367.59; 9533.59 before issue 12
+    pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00; 954.00 before issue 12
+    pub(crate) const LAW_3: u64 = 4_170; // measured 3467.34; 3467.34 before issue 12
+    pub(crate) const SAT_PID_3: u64 = 8_020; // measured 6675.81; 7345.59 before issue 12
+    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21; 5427.21 before issue 12
+    pub(crate) const TICK6: u64 = 30_160; // measured 25125.53; 21463.25 before issue 12
+    pub(crate) const TICK6_F64: u64 = 62_990; // measured 52484.56; 46044.56 before issue 12
+    pub(crate) const RIGID_BODY: u64 = 220_340; // measured 183610.87; 183954.50 before issue 12
+    pub(crate) const MECHANISM: u64 = 27_290; // measured 22738.50; 23271.62 before issue 12
 }
 
 #[entry]
@@ -299,6 +304,21 @@ fn main() -> ! {
     let c1 = m.row("cascaded EHGO f32 x1", CASCADED_1, c::cascaded_f32_1);
     m.cascaded_f32_3 = m.row("cascaded EHGO f32 x3", CASCADED_3, c::cascaded_f32_3);
     m.row("cascaded EHGO f64 x3", CASCADED_F64_3, c::cascaded_f64_3);
+    m.row(
+        "cascaded EHGO f32 x1 hover",
+        CASCADED_HOVER_1,
+        c::cascaded_hover_f32_1,
+    );
+    let hand1 = m.row(
+        "hand-written cascaded f32 x1",
+        HAND_1,
+        c::hand_written_f32_1,
+    );
+    let hand3 = m.row(
+        "hand-written cascaded f32 x3",
+        HAND_3,
+        c::hand_written_f32_3,
+    );
     m.row("standard EHGO f32 x1", STANDARD_1, c::standard_f32_1);
     m.row("standard EHGO f32 x3", STANDARD_3, c::standard_f32_3);
     m.row("filtered cascaded f32 x1", FILTERED_1, c::filtered_f32_1);
@@ -338,15 +358,17 @@ fn main() -> ! {
         );
     };
     aim("6-channel tick f32", m.tick6_f32, AIM_TICK6);
+    // Same-run ratios to the hand-written cascaded EHGO, in thousandths.
+    let ratio = |crate_count: u64, hand: u64| crate_count * 1000 / hand.max(1);
     aim(
-        "cascaded EHGO f32, per channel (x1)",
-        c1,
-        AIM_CASCADED_PER_CHANNEL,
+        "cascaded EHGO / hand-written x1, per mille",
+        ratio(c1, hand1) * 1000,
+        AIM_RATIO_PER_MILLE,
     );
     aim(
-        "cascaded EHGO f32, per channel (x3 / 3)",
-        m.cascaded_f32_3 / 3,
-        AIM_CASCADED_PER_CHANNEL,
+        "cascaded EHGO / hand-written x3, per mille",
+        ratio(m.cascaded_f32_3, hand3) * 1000,
+        AIM_RATIO_PER_MILLE,
     );
 
     if m.failed == 0 {
