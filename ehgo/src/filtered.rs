@@ -32,7 +32,7 @@ pub struct LowPassStage<T: RealField + Copy, const N: usize> {
 struct FilterDesign<T: RealField + Copy, const N: usize> {
     /// `1 − γ` per channel.
     retain: SVector<T, N>,
-    /// Lags smaller than this are set to zero (see `range::flush_threshold`).
+    /// Flushes decayed lags to zero (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     /// The filter's peak gain (1 unless forward Euler rings).
@@ -114,7 +114,7 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
         Ok(LowPassStage {
             design: FilterDesign {
                 retain,
-                flush: crate::range::flush_threshold(),
+                flush: crate::range::flush_constant(),
                 advisories,
                 amplification,
             },
@@ -140,7 +140,7 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
     #[inline]
     fn correct(&self, signal: &SVector<T, N>) -> LowPassCorrection<T, N> {
         // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + lag.
-        // A lag decayed to nothing becomes zero, not a subnormal (`range::flush_threshold`).
+        // A lag decayed to nothing becomes zero, not a subnormal (`range::flush_constant`).
         let lag = crate::range::flushed(
             self.design
                 .retain
@@ -357,7 +357,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
 
     fn try_advance(&mut self, nu: &SVector<T, N>) -> bool {
         // ν_f,k = ν_f,k−1 + γ(ν_k − ν_f,k−1) = ν_k − (1 − γ)(ν_k − ν_f,k−1).
-        // A filtered input decayed to nothing becomes zero (`range::flush_threshold`).
+        // A filtered input decayed to nothing becomes zero (`range::flush_constant`).
         let filtered = crate::range::flushed(
             nu - self
                 .input_filter_retain

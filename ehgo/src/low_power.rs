@@ -208,7 +208,7 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 4],
     sample_period: T,
     half_h_squared: T,
-    /// State words smaller than this are set to zero (see `range::flush_threshold`).
+    /// Flushes decayed state words to zero (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     input: InputMap<T, N>,
@@ -265,7 +265,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             gains,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
-            flush: crate::range::flush_threshold(),
+            flush: crate::range::flush_constant(),
             advisories,
             input,
             known_acceleration: SVector::zeros(),
@@ -340,7 +340,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         let velocity_1 = self.velocity_1 + acceleration * h + l12.component_mul(&innovation);
         let rate = self.rate + acceleration * h + l21.component_mul(&block_innovation);
         let disturbance = self.disturbance + l22.component_mul(&block_innovation);
-        // State words decayed to nothing become zero, not subnormals (`range::flush_threshold`).
+        // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
         let flush = |v| crate::range::flushed(v, self.flush);
         let (offset, velocity_1, rate, disturbance) = (
             flush(offset),

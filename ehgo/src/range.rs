@@ -82,30 +82,38 @@ impl<T: RealField + Copy> InputRange<T> {
     }
 }
 
-/// The magnitude below which a decaying residual is set to zero: `2^32/T::MAX`, the mirror
-/// of the headroom above (`f32` ≈ 1.3·10⁻²⁹, `f64` ≈ 2.4·10⁻²⁹⁹).
+/// The constant `C` that flushes decayed state words: `2^32·MIN_POSITIVE/EPSILON` of `T`
+/// (`f32`: `2^-71` ≈ 4.2·10⁻²²; `f64`: `2^-938` ≈ 2.6·10⁻²⁸³).
 ///
 /// Why: an observer fed a constant measurement (a hovering drone, a quantised sensor) lets
 /// its residuals decay geometrically, by `1 − β` per sample, into the subnormal range, where
 /// they stick at a few multiples of the smallest subnormal; there every update that touches
-/// them runs 20× slower on x86-64 (microcode assists) and much slower on soft float. The
-/// threshold sits `2^32` above the smallest normal number, so that the products a residual
-/// goes through (by `h`, `β`, `1 − β`) stay normal too, and far below anything a residual
-/// means: it is added to `w − w_prev`, and for it to change an estimate by one ulp the signal
-/// itself would have to be below ~10⁻²² (`f32`). Flushing changes no result above it, bit for
-/// bit.
-pub(crate) fn flush_threshold<T: RealField + Copy>() -> T {
-    nalgebra::convert(1.0 / (largest::<T>() * HEADROOM))
+/// them runs 20× slower on x86-64 (microcode assists; measured 155 ns instead of 7 ns) and
+/// far slower in soft float. A state word `r` is therefore stored as `(r + C) − C`: two
+/// additions, no comparison. Its spacing near `C` is `ulp(C) = 2^32·MIN_POSITIVE`, so the
+/// result is zero or at least `2^32` times the smallest normal number (a residual decaying by
+/// `1 − β > ½` per sample settles on that spacing, where it stays normal) (the products it then
+/// goes through, by `h`, `β` or `1 − β`, stay normal too); it is `r` exactly, bit for bit,
+/// for `|r| ≥ 2^(p+1)·C` (`f32`: `1.4·10⁻¹⁴`; `f64`: `2^-885`), and within `ulp(C)/2`
+/// (`f32`: `2.5·10⁻²⁹`) of `r` below: far under anything a residual means, since it is added
+/// to `w − w_prev`, whose own rounding is an ulp of the signal.
+pub(crate) fn flush_constant<T: RealField + Copy>() -> T {
+    let epsilon = nalgebra::try_convert::<T, f64>(T::default_epsilon()).unwrap_or(f64::EPSILON);
+    // The smallest normal number of `T` is `4/T::MAX` to within rounding (2^-126, 2^-1022).
+    let smallest_normal = 4.0 / largest::<T>();
+    nalgebra::convert(smallest_normal / epsilon / HEADROOM)
 }
 
-/// `v` with every component smaller in magnitude than `threshold` set to zero (a select per
-/// channel, no branch). A NaN stays NaN, so the finiteness check after it still sees it.
-#[inline]
+/// `v` with every state word passed through `(x + C) − C` (see [`flush_constant`]): decayed
+/// words become zero or the spacing `ulp(C)` (a normal number) instead of subnormals; the
+/// rest are unchanged. Two additions per word,
+/// no branch; a NaN or ±∞ passes through, so the finiteness check after it still sees it.
+#[inline(always)]
 pub(crate) fn flushed<T: RealField + Copy, const N: usize>(
     v: SVector<T, N>,
-    threshold: T,
+    constant: T,
 ) -> SVector<T, N> {
-    v.map(|x| if x.abs() < threshold { T::zero() } else { x })
+    v.map(|x| (x + constant) - constant)
 }
 
 /// `|v_i| ≤ limit` for every channel; `false` for NaN. The one range check per call.
@@ -264,7 +272,7 @@ mod state_word_impls {
 
 /// A constant measurement (a hovering drone, a quantised sensor) keeps every state word of
 /// every observer normal or zero: nothing decays into the subnormal range, where each update
-/// would run many times slower (`flush_threshold`).
+/// would run many times slower (`flush_constant`).
 #[cfg(test)]
 mod constant_measurement {
     use super::StateWords;
@@ -313,7 +321,10 @@ mod constant_measurement {
                 fn is_normal_or_zero(x: $t) -> bool {
                     x == 0.0 || x.is_normal()
                 }
-                assert!(is_normal_or_zero(super::flush_threshold::<$t>()));
+                assert!(is_normal_or_zero(super::flush_constant::<$t>()));
+                // Its spacing is normal with room to spare.
+                let spacing = super::flush_constant::<$t>() * <$t>::EPSILON;
+                assert!(spacing >= <$t>::MIN_POSITIVE * 2.0_f32.powi(31) as $t);
                 let (h, eps) = (1e-3, 0.05);
                 let mass = InputGain::NominalMass([2.7; 3]);
                 let start = Vector3::<$t>::new(0.4, -1.0, 79.0);
@@ -364,6 +375,39 @@ mod constant_measurement {
                         ),
                     ];
                     assert_eq!(counts, [0; 5], "subnormal state words (u = {u:?})");
+                }
+                // At rest with no input every residual ends on zero or on the flush's spacing
+                // `q = ulp(C)` (where `q·(1 − β)` rounds back to `q`): the estimate is then at
+                // most `(β/h)·q`, far below anything, and no longer changes (an inexact flush
+                // would leave a drift `~C/β` instead, 10⁶ times larger).
+                let params = CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h);
+                let mut o = CascadedEhgo::<$t, 3>::new(&params).unwrap();
+                o.reset_at_rest(&start).unwrap();
+                for _ in 0..TICKS {
+                    o.observe(&y).unwrap();
+                    o.propagate(&SVector::zeros()).unwrap();
+                }
+                let settled = o.estimate();
+                let spacing = super::flush_constant::<$t>() * <$t>::EPSILON;
+                let bound = 100.0 * spacing / (h as $t);
+                for v in settled.rate.iter().chain(settled.disturbance.iter()) {
+                    assert!(v.abs() <= bound, "{v:e} > {bound:e}");
+                }
+                o.observe(&y).unwrap();
+                o.propagate(&SVector::zeros()).unwrap();
+                assert_eq!(o.estimate(), settled);
+                // The flush is exact for anything a residual means, and zeroes what decayed.
+                let c = super::flush_constant::<$t>();
+                for x in [1.0, -3.5e-3, 1e-10, 2.5e-12, -80.0, <$t>::MAX] {
+                    let v = Vector3::<$t>::new(x, -x, x * 0.75);
+                    assert_eq!(super::flushed(v, c), v);
+                }
+                for x in [
+                    c * <$t>::EPSILON / 4.0,
+                    <$t>::MIN_POSITIVE / 8.0,
+                    -<$t>::MIN_POSITIVE,
+                ] {
+                    assert_eq!(super::flushed(Vector3::repeat(x), c), Vector3::zeros());
                 }
             }
         };

@@ -117,7 +117,7 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     sample_period: T,
     /// `h²/2` for the exact sampled chain, zero for forward Euler.
     half_h_squared: T,
-    /// State words smaller than this are set to zero (see `range::flush_threshold`).
+    /// Flushes decayed state words to zero (see `range::flush_constant`).
     flush: T,
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
@@ -287,7 +287,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             advisories,
             sample_period: to_scalar(h, "sample_period", true)?,
             half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
-            flush: crate::range::flush_threshold(),
+            flush: crate::range::flush_constant(),
             input,
             known_acceleration: SVector::zeros(),
             reference: SVector::zeros(),
@@ -367,7 +367,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             + l1.component_mul(&innovation);
         let rate = self.rate + acceleration * h + l2.component_mul(&innovation);
         let disturbance = self.disturbance + l3.component_mul(&innovation);
-        // State words decayed to nothing become zero, not subnormals (`range::flush_threshold`).
+        // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
         let flush = |v| crate::range::flushed(v, self.flush);
         let (offset, rate, disturbance) = (flush(offset), flush(rate), flush(disturbance));
         if !(offset.all_finite() & rate.all_finite() & disturbance.all_finite()) {

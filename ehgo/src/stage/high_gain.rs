@@ -4,7 +4,7 @@ use nalgebra::{RealField, SVector};
 
 use super::chain::{AllFinite, Chain, StageCorrection};
 use crate::discretization::to_scalar;
-use crate::range::{flush_threshold, flushed};
+use crate::range::{flush_constant, flushed};
 use crate::{Advisories, Discretization, Error};
 
 /// One first-order high-gain stage over `N` channels: `rate ≈ dw/dt − ν`.
@@ -46,7 +46,7 @@ struct StageDesign<T: RealField + Copy, const N: usize> {
     gain: SVector<T, N>,
     /// Sampling period `h` \[s\].
     sample_period: T,
-    /// Residuals smaller than this are set to zero (see `range::flush_threshold`).
+    /// Flushes decayed residuals to zero (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     /// `max_i (1 + β_i/h)·c_i` in `f64`, `c_i` the ringing factor of forward Euler: how much
@@ -135,7 +135,7 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
             design: StageDesign {
                 gain,
                 sample_period: to_scalar(sample_period, "sample_period", true)?,
-                flush: flush_threshold(),
+                flush: flush_constant(),
                 advisories,
                 amplification,
             },
@@ -203,7 +203,7 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
     #[inline(always)]
     fn advance(&mut self, known: &SVector<T, N>) -> Result<(), Error> {
         // ξ += h(rate + ν)  ⇔  r −= h(rate + ν); a residual decayed to nothing becomes zero
-        // instead of a subnormal (see `range::flush_threshold`).
+        // instead of a subnormal (see `range::flush_constant`).
         let residual = flushed(
             self.state.residual - (self.state.rate + known) * self.design.sample_period,
             self.design.flush,
