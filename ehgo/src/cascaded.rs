@@ -196,20 +196,13 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
-    /// A measurement outside the range (refused here), or one before the first propagation
-    /// of a new observer: start at rest on it, then observe it (no peaking on the step from the zero the observer was built on).
-    /// Until the first propagation a new measurement replaces this one the same way, so
-    /// observing twice at the first instant means what it means at every other. Out of line
-    /// and cold: it runs once.
-    #[cold]
-    #[inline(never)]
-    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        self.range.check_measurement(measurement)?;
-        Observer::reset_at_rest(self, measurement)?;
-        let estimate = Observer::observe(self, measurement);
-        self.observe_limit = -T::one();
-        estimate
+impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for CascadedEhgo<T, N> {
+    fn stated_range(&self) -> &InputRange<T> {
+        &self.range
+    }
+
+    fn gate(&mut self) -> &mut T {
+        &mut self.observe_limit
     }
 }
 
@@ -223,7 +216,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
             // Refused, or the observer's first measurement (cold, out of line).
-            return self.prime(measurement);
+            return crate::range::first_measurement(self, measurement);
         }
         let (rate, disturbance) = self.stages.observe(measurement)?;
         Ok(Estimate { rate, disturbance })

@@ -32,7 +32,7 @@ pub struct LowPassStage<T: RealField + Copy, const N: usize> {
 struct FilterDesign<T: RealField + Copy, const N: usize> {
     /// `1 − γ` per channel.
     retain: SVector<T, N>,
-    /// Flushes decayed lags to zero (see `range::flush_constant`).
+    /// Flushes decayed lags (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     /// The filter's peak gain (1 unless forward Euler rings).
@@ -390,19 +390,13 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
-    /// A measurement before the first propagation of a new observer: start at rest on it,
-    /// then observe it (no peaking on the step from the zero the observer was built on).
-    /// Until the first propagation a new measurement replaces this one the same way, so
-    /// observing twice at the first instant means what it means at every other. Out of line
-    /// and cold: it runs once.
-    #[cold]
-    #[inline(never)]
-    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        Observer::reset_at_rest(self, measurement)?;
-        let estimate = Observer::observe(self, measurement);
-        self.observe_limit = -T::one();
-        estimate
+impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for FilteredCascadedEhgo<T, N> {
+    fn stated_range(&self) -> &InputRange<T> {
+        &self.range
+    }
+
+    fn gate(&mut self) -> &mut T {
+        &mut self.observe_limit
     }
 }
 
@@ -414,9 +408,8 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement.
-            self.range.check_measurement(measurement)?;
-            return self.prime(measurement);
+            // Refused, or the observer's first measurement (cold, out of line).
+            return crate::range::first_measurement(self, measurement);
         }
         match self.stages.observe(measurement) {
             Ok((_, (rate, disturbance))) => Ok(Estimate { rate, disturbance }),

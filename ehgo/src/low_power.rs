@@ -205,14 +205,32 @@ fn characteristic_4(e: &Matrix4<f64>) -> [f64; 4] {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
+    design: LowPowerEhgoDesign<T, N>,
+    known_acceleration: SVector<T, N>,
+    state: LowPowerEhgoState<T, N>,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
+}
+
+/// The coefficients of a [`LowPowerEhgo`], fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LowPowerEhgoDesign<T: RealField + Copy, const N: usize> {
+    range: InputRange<T>,
     gains: [SVector<T, N>; 4],
     sample_period: T,
     half_h_squared: T,
-    /// Flushes decayed state words to zero (see `range::flush_constant`).
+    /// Flushes decayed state words (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     input: InputMap<T, N>,
-    known_acceleration: SVector<T, N>,
+}
+
+/// The state words of a [`LowPowerEhgo`]; the default is at rest on a zero measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LowPowerEhgoState<T: RealField + Copy, const N: usize> {
     /// The measurement `ξ11` is stored relative to.
     reference: SVector<T, N>,
     /// `ξ11 − reference`.
@@ -225,12 +243,19 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     disturbance: SVector<T, N>,
     /// `(y_k, y_k − ξ11_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
-    range: InputRange<T>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
+}
+
+impl<T: RealField + Copy, const N: usize> Default for LowPowerEhgoState<T, N> {
+    fn default() -> Self {
+        LowPowerEhgoState {
+            reference: SVector::zeros(),
+            offset: SVector::zeros(),
+            velocity_1: SVector::zeros(),
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
+            pending: None,
+        }
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
@@ -260,21 +285,18 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         let (input, input_norm) = params.input_gain.converted()?;
         let hold = (1.0 + h) * (1.0 + h);
         Ok(LowPowerEhgo {
-            // |y| ≤ H/(Π(1+|L_ij|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
-            range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
-            gains,
-            sample_period: to_scalar(h, "sample_period", true)?,
-            half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
-            flush: crate::range::flush_constant(),
-            advisories,
-            input,
+            design: LowPowerEhgoDesign {
+                // |y| ≤ H/(Π(1+|L_ij|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
+                range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
+                gains,
+                sample_period: to_scalar(h, "sample_period", true)?,
+                half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
+                flush: crate::range::flush_constant(),
+                advisories,
+                input,
+            },
             known_acceleration: SVector::zeros(),
-            reference: SVector::zeros(),
-            offset: SVector::zeros(),
-            velocity_1: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
-            pending: None,
+            state: LowPowerEhgoState::default(),
             observe_limit: -T::one(),
         })
     }
@@ -282,17 +304,16 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     /// The magnitudes this observer accepts (see [`InputRange`]).
     #[must_use]
     pub fn input_range(&self) -> InputRange<T> {
-        self.range
+        self.design.range
     }
 
     /// At rest on `measurement`, as if it had just been observed with a zero innovation.
     fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
-        self.reference = *measurement;
-        self.offset = SVector::zeros();
-        self.velocity_1 = SVector::zeros();
-        self.rate = SVector::zeros();
-        self.disturbance = SVector::zeros();
-        self.pending = observed.then_some((*measurement, SVector::zeros()));
+        self.state = LowPowerEhgoState {
+            reference: *measurement,
+            pending: observed.then_some((*measurement, SVector::zeros())),
+            ..LowPowerEhgoState::default()
+        };
     }
 
     /// The predictor step with an in-range `ν`: a failure can only come from an unusable
@@ -301,7 +322,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         if self.advance(nu).is_ok() {
             return Ok(());
         }
-        let last = self.pending.map_or(self.reference, |(y, _)| y);
+        let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
@@ -311,37 +332,37 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     /// The discrete gains `[L11, L12, L21, L22]` per channel.
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 4] {
-        self.gains
+        self.design.gains
     }
 
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
     #[must_use]
     pub fn advisories(&self) -> Advisories {
-        self.advisories
+        self.design.advisories
     }
 
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let h = self.sample_period;
-        let [l11, l12, l21, l22] = &self.gains;
-        let (reference, innovation) = match self.pending {
+        let h = self.design.sample_period;
+        let [l11, l12, l21, l22] = &self.design.gains;
+        let (reference, innovation) = match self.state.pending {
             Some(observed) => observed,
-            None => (self.reference, SVector::zeros()),
+            None => (self.state.reference, SVector::zeros()),
         };
-        let acceleration = self.disturbance + nu;
-        let block_innovation = self.velocity_1 - self.rate;
+        let acceleration = self.state.disturbance + nu;
+        let block_innovation = self.state.velocity_1 - self.state.rate;
         // Relative to the new reference y_k: ξ11_k − y_k = −innovation.
-        let offset = if self.pending.is_some() {
+        let offset = if self.state.pending.is_some() {
             -innovation
         } else {
-            self.offset
-        } + self.velocity_1 * h
-            + acceleration * self.half_h_squared
+            self.state.offset
+        } + self.state.velocity_1 * h
+            + acceleration * self.design.half_h_squared
             + l11.component_mul(&innovation);
-        let velocity_1 = self.velocity_1 + acceleration * h + l12.component_mul(&innovation);
-        let rate = self.rate + acceleration * h + l21.component_mul(&block_innovation);
-        let disturbance = self.disturbance + l22.component_mul(&block_innovation);
+        let velocity_1 = self.state.velocity_1 + acceleration * h + l12.component_mul(&innovation);
+        let rate = self.state.rate + acceleration * h + l21.component_mul(&block_innovation);
+        let disturbance = self.state.disturbance + l22.component_mul(&block_innovation);
         // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.flush);
+        let flush = |v| crate::range::flushed(v, self.design.flush);
         let (offset, velocity_1, rate, disturbance) = (
             flush(offset),
             flush(velocity_1),
@@ -355,27 +376,29 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         {
             return Err(Error::Overflow);
         }
-        self.reference = reference;
-        self.offset = offset;
-        self.velocity_1 = velocity_1;
-        self.rate = rate;
-        self.disturbance = disturbance;
-        self.pending = None;
+        self.state = LowPowerEhgoState {
+            reference,
+            offset,
+            velocity_1,
+            rate,
+            disturbance,
+            pending: None,
+        };
         Ok(())
     }
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
         for v in [
-            &self.reference,
-            &self.offset,
-            &self.velocity_1,
-            &self.rate,
-            &self.disturbance,
+            &self.state.reference,
+            &self.state.offset,
+            &self.state.velocity_1,
+            &self.state.rate,
+            &self.state.disturbance,
         ] {
             v.iter().for_each(|&x| visit(x));
         }
-        if let Some((y, innovation)) = &self.pending {
+        if let Some((y, innovation)) = &self.state.pending {
             y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
         }
     }
@@ -383,27 +406,21 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.reference.all_finite()
-            && self.offset.all_finite()
-            && self.velocity_1.all_finite()
-            && self.rate.all_finite()
-            && self.disturbance.all_finite()
+        self.state.reference.all_finite()
+            && self.state.offset.all_finite()
+            && self.state.velocity_1.all_finite()
+            && self.state.rate.all_finite()
+            && self.state.disturbance.all_finite()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
-    /// A measurement before the first propagation of a new observer: start at rest on it,
-    /// then observe it (no peaking on the step from the zero the observer was built on).
-    /// Until the first propagation a new measurement replaces this one the same way, so
-    /// observing twice at the first instant means what it means at every other. Out of line
-    /// and cold: it runs once.
-    #[cold]
-    #[inline(never)]
-    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        Observer::reset_at_rest(self, measurement)?;
-        let estimate = Observer::observe(self, measurement);
-        self.observe_limit = -T::one();
-        estimate
+impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for LowPowerEhgo<T, N> {
+    fn stated_range(&self) -> &InputRange<T> {
+        &self.design.range
+    }
+
+    fn gate(&mut self) -> &mut T {
+        &mut self.observe_limit
     }
 }
 
@@ -415,46 +432,45 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement.
-            self.range.check_measurement(measurement)?;
-            return self.prime(measurement);
+            // Refused, or the observer's first measurement (cold, out of line).
+            return crate::range::first_measurement(self, measurement);
         }
-        let innovation = (measurement - self.reference) - self.offset;
+        let innovation = (measurement - self.state.reference) - self.state.offset;
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
             self.restart(measurement, true);
             return Err(Error::Restarted);
         }
-        self.pending = Some((*measurement, innovation));
+        self.state.pending = Some((*measurement, innovation));
         Ok(self.estimate())
     }
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_input(applied)?;
-        let nu = self.input.apply(applied) + self.known_acceleration;
+        self.design.range.check_input(applied)?;
+        let nu = self.design.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.range.check_acceleration(nu)?;
+        self.design.range.check_acceleration(nu)?;
         self.advance_or_restart(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 
     fn estimate(&self) -> Estimate<T, N> {
         Estimate {
-            rate: self.rate,
-            disturbance: self.disturbance,
+            rate: self.state.rate,
+            disturbance: self.state.disturbance,
         }
     }
 
     fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(kappa)?;
+        self.design.range.check_acceleration(kappa)?;
         self.known_acceleration = *kappa;
         Ok(())
     }
@@ -468,14 +484,15 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.range.check_reset(measurement, Some(estimate))?;
-        self.reference = *measurement;
-        self.offset = SVector::zeros();
-        self.velocity_1 = estimate.rate;
-        self.rate = estimate.rate;
-        self.disturbance = estimate.disturbance;
-        self.pending = None;
-        self.observe_limit = self.range.measurement;
+        self.design.range.check_reset(measurement, Some(estimate))?;
+        self.state = LowPowerEhgoState {
+            reference: *measurement,
+            velocity_1: estimate.rate,
+            rate: estimate.rate,
+            disturbance: estimate.disturbance,
+            ..LowPowerEhgoState::default()
+        };
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 }

@@ -143,6 +143,36 @@ pub(crate) fn input_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>
     }
 }
 
+/// What the shared first-measurement path needs from an observer: its range and its
+/// measurement gate (`range.measurement` once reset or propagated, −1 before).
+pub(crate) trait Gated<T: RealField + Copy, const N: usize>:
+    crate::Observer<Measurement = SVector<T, N>, Estimate = crate::Estimate<T, N>, Error = Error>
+{
+    /// The stated input range.
+    fn stated_range(&self) -> &InputRange<T>;
+    /// The measurement limit `observe` compares against.
+    fn gate(&mut self) -> &mut T;
+}
+
+/// The cold path of every observer's `observe`, taken when the measurement fails the gate:
+/// a measurement outside the range is refused (state unchanged); otherwise the observer has
+/// not propagated since it was built, so it starts at rest on this measurement and observes
+/// it (no peaking on the step from the zero it was built on). Until the first propagation
+/// the gate stays shut, so a second measurement at that first instant replaces the first,
+/// as observing twice does at every other instant. Out of line and cold: it runs once.
+#[cold]
+#[inline(never)]
+pub(crate) fn first_measurement<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
+    observer: &mut O,
+    measurement: &SVector<T, N>,
+) -> Result<crate::Estimate<T, N>, Error> {
+    observer.stated_range().check_measurement(measurement)?;
+    observer.reset_at_rest(measurement)?;
+    let estimate = observer.observe(measurement);
+    *observer.gate() = -T::one();
+    estimate
+}
+
 /// `N > 0` and a valid sampling period, checked before any per-channel loop (which would not
 /// run for `N = 0`).
 pub(crate) fn check_channels_and_period<const N: usize>(sample_period: f64) -> Result<f64, Error> {

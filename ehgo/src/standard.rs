@@ -110,6 +110,19 @@ impl<const N: usize> StandardEhgoParams<N> {
 /// measurement so that `f32` keeps its digits at large `|y|`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
+    design: StandardEhgoDesign<T, N>,
+    known_acceleration: SVector<T, N>,
+    state: StandardEhgoState<T, N>,
+    /// The measurement limit `observe` checks: `range.measurement` once the observer has
+    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
+    /// measurement takes the cold path, which starts the observer at rest on it instead of
+    /// on a zero it never saw. One comparison serves both checks.
+    observe_limit: T,
+}
+
+/// The coefficients of a [`StandardEhgo`], fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StandardEhgoDesign<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 3],
     /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
     filter_gains: Option<[SVector<T, N>; 2]>,
@@ -117,10 +130,15 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     sample_period: T,
     /// `h²/2` for the exact sampled chain, zero for forward Euler.
     half_h_squared: T,
-    /// Flushes decayed state words to zero (see `range::flush_constant`).
+    /// Flushes decayed state words (see `range::flush_constant`).
     flush: T,
     input: InputMap<T, N>,
-    known_acceleration: SVector<T, N>,
+    range: InputRange<T>,
+}
+
+/// The state words of a [`StandardEhgo`]; the default is at rest on a zero measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StandardEhgoState<T: RealField + Copy, const N: usize> {
     /// The measurement `x̂1` is stored relative to.
     reference: SVector<T, N>,
     /// `x̂1 − reference`.
@@ -129,12 +147,18 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     disturbance: SVector<T, N>,
     /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
-    range: InputRange<T>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
+}
+
+impl<T: RealField + Copy, const N: usize> Default for StandardEhgoState<T, N> {
+    fn default() -> Self {
+        StandardEhgoState {
+            reference: SVector::zeros(),
+            offset: SVector::zeros(),
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
+            pending: None,
+        }
+    }
 }
 
 /// The discrete injection gains `L = [L1, L2, L3]` of one channel of the standard EHGO.
@@ -282,21 +306,19 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         let (input, input_norm) = params.input_gain.converted()?;
         let hold = (1.0 + h) * (1.0 + h);
         Ok(StandardEhgo {
-            gains,
-            filter_gains: params.filtered.then_some(filter),
-            advisories,
-            sample_period: to_scalar(h, "sample_period", true)?,
-            half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
-            flush: crate::range::flush_constant(),
-            input,
+            design: StandardEhgoDesign {
+                gains,
+                filter_gains: params.filtered.then_some(filter),
+                advisories,
+                sample_period: to_scalar(h, "sample_period", true)?,
+                half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
+                flush: crate::range::flush_constant(),
+                input,
+                // |y| ≤ H/((1+|L1|)(1+|L2|)(1+|L3|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
+                range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
+            },
             known_acceleration: SVector::zeros(),
-            reference: SVector::zeros(),
-            offset: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
-            pending: None,
-            // |y| ≤ H/((1+|L1|)(1+|L2|)(1+|L3|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
-            range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
+            state: StandardEhgoState::default(),
             observe_limit: -T::one(),
         })
     }
@@ -304,16 +326,16 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// The magnitudes this observer accepts (see [`InputRange`]).
     #[must_use]
     pub fn input_range(&self) -> InputRange<T> {
-        self.range
+        self.design.range
     }
 
     /// At rest on `measurement`, as if it had just been observed with a zero innovation.
     fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
-        self.reference = *measurement;
-        self.offset = SVector::zeros();
-        self.rate = SVector::zeros();
-        self.disturbance = SVector::zeros();
-        self.pending = observed.then_some((*measurement, SVector::zeros()));
+        self.state = StandardEhgoState {
+            reference: *measurement,
+            pending: observed.then_some((*measurement, SVector::zeros())),
+            ..StandardEhgoState::default()
+        };
     }
 
     /// The predictor step with an in-range `ν`: a failure can only come from an unusable
@@ -322,7 +344,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         if self.advance(nu).is_ok() {
             return Ok(());
         }
-        let last = self.pending.map_or(self.reference, |(y, _)| y);
+        let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
@@ -332,61 +354,68 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
     #[must_use]
     pub fn advisories(&self) -> Advisories {
-        self.advisories
+        self.design.advisories
     }
 
     /// The injection gains `[L1, L2, L3]` per channel.
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 3] {
-        self.gains
+        self.design.gains
     }
 
     /// `x̂1`, the estimate of the measured output at the current sample.
     #[must_use]
     pub fn output_estimate(&self) -> SVector<T, N> {
-        self.reference + self.offset
+        self.state.reference + self.state.offset
     }
 
     /// The predictor step; a non-finite `nu` shows in the new offset and rate, which are
     /// checked (with the disturbance) before anything changes.
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let h = self.sample_period;
-        let [l1, l2, l3] = &self.gains;
-        let (reference, innovation) = match self.pending {
+        let h = self.design.sample_period;
+        let [l1, l2, l3] = &self.design.gains;
+        let (reference, innovation) = match self.state.pending {
             Some(observed) => observed,
-            None => (self.reference, SVector::zeros()),
+            None => (self.state.reference, SVector::zeros()),
         };
         // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
-        let acceleration = self.disturbance + nu;
-        let offset = if self.pending.is_some() {
+        let acceleration = self.state.disturbance + nu;
+        let offset = if self.state.pending.is_some() {
             -innovation
         } else {
-            self.offset
-        } + self.rate * h
-            + acceleration * self.half_h_squared
+            self.state.offset
+        } + self.state.rate * h
+            + acceleration * self.design.half_h_squared
             + l1.component_mul(&innovation);
-        let rate = self.rate + acceleration * h + l2.component_mul(&innovation);
-        let disturbance = self.disturbance + l3.component_mul(&innovation);
+        let rate = self.state.rate + acceleration * h + l2.component_mul(&innovation);
+        let disturbance = self.state.disturbance + l3.component_mul(&innovation);
         // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.flush);
+        let flush = |v| crate::range::flushed(v, self.design.flush);
         let (offset, rate, disturbance) = (flush(offset), flush(rate), flush(disturbance));
         if !(offset.all_finite() & rate.all_finite() & disturbance.all_finite()) {
             return Err(Error::Overflow);
         }
-        self.reference = reference;
-        self.offset = offset;
-        self.rate = rate;
-        self.disturbance = disturbance;
-        self.pending = None;
+        self.state = StandardEhgoState {
+            reference,
+            offset,
+            rate,
+            disturbance,
+            pending: None,
+        };
         Ok(())
     }
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        for v in [&self.reference, &self.offset, &self.rate, &self.disturbance] {
+        for v in [
+            &self.state.reference,
+            &self.state.offset,
+            &self.state.rate,
+            &self.state.disturbance,
+        ] {
             v.iter().for_each(|&x| visit(x));
         }
-        if let Some((y, innovation)) = &self.pending {
+        if let Some((y, innovation)) = &self.state.pending {
             y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
         }
     }
@@ -394,26 +423,20 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.reference.all_finite()
-            && self.offset.all_finite()
-            && self.rate.all_finite()
-            && self.disturbance.all_finite()
+        self.state.reference.all_finite()
+            && self.state.offset.all_finite()
+            && self.state.rate.all_finite()
+            && self.state.disturbance.all_finite()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
-    /// A measurement before the first propagation of a new observer: start at rest on it,
-    /// then observe it (no peaking on the step from the zero the observer was built on).
-    /// Until the first propagation a new measurement replaces this one the same way, so
-    /// observing twice at the first instant means what it means at every other. Out of line
-    /// and cold: it runs once.
-    #[cold]
-    #[inline(never)]
-    fn prime(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        Observer::reset_at_rest(self, measurement)?;
-        let estimate = Observer::observe(self, measurement);
-        self.observe_limit = -T::one();
-        estimate
+impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for StandardEhgo<T, N> {
+    fn stated_range(&self) -> &InputRange<T> {
+        &self.design.range
+    }
+
+    fn gate(&mut self) -> &mut T {
+        &mut self.observe_limit
     }
 }
 
@@ -425,16 +448,15 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
 
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement.
-            self.range.check_measurement(measurement)?;
-            return self.prime(measurement);
+            // Refused, or the observer's first measurement (cold, out of line).
+            return crate::range::first_measurement(self, measurement);
         }
-        let innovation = (measurement - self.reference) - self.offset;
-        self.pending = Some((*measurement, innovation));
+        let innovation = (measurement - self.state.reference) - self.state.offset;
+        self.state.pending = Some((*measurement, innovation));
         let estimate = self.estimate();
         // With an in-range measurement only an unusable state can make this non-finite; the
         // filtered estimate is checked too (it multiplies the innovation by up to ~1/h²).
-        let usable = match self.filter_gains {
+        let usable = match self.design.filter_gains {
             Some(_) => estimate.all_finite(),
             None => innovation.all_finite(),
         };
@@ -447,37 +469,37 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     }
 
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_input(applied)?;
-        let nu = self.input.apply(applied) + self.known_acceleration;
+        self.design.range.check_input(applied)?;
+        let nu = self.design.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.range.check_acceleration(nu)?;
+        self.design.range.check_acceleration(nu)?;
         self.advance_or_restart(nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 
     fn estimate(&self) -> Estimate<T, N> {
-        match (self.filter_gains, self.pending) {
+        match (self.design.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
-                rate: self.rate + l2.component_mul(&innovation),
-                disturbance: self.disturbance + l3.component_mul(&innovation),
+                rate: self.state.rate + l2.component_mul(&innovation),
+                disturbance: self.state.disturbance + l3.component_mul(&innovation),
             },
             _ => Estimate {
-                rate: self.rate,
-                disturbance: self.disturbance,
+                rate: self.state.rate,
+                disturbance: self.state.disturbance,
             },
         }
     }
 
     fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(kappa)?;
+        self.design.range.check_acceleration(kappa)?;
         self.known_acceleration = *kappa;
         Ok(())
     }
@@ -491,13 +513,14 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.range.check_reset(measurement, Some(estimate))?;
-        self.reference = *measurement;
-        self.offset = SVector::zeros();
-        self.rate = estimate.rate;
-        self.disturbance = estimate.disturbance;
-        self.pending = None;
-        self.observe_limit = self.range.measurement;
+        self.design.range.check_reset(measurement, Some(estimate))?;
+        self.state = StandardEhgoState {
+            reference: *measurement,
+            rate: estimate.rate,
+            disturbance: estimate.disturbance,
+            ..StandardEhgoState::default()
+        };
+        self.observe_limit = self.design.range.measurement;
         Ok(())
     }
 }

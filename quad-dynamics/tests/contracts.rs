@@ -138,6 +138,61 @@ fn turbulence_is_the_documented_first_order_recursion_on_its_normal_stream() {
     }
 }
 
+/// Turbulence draws its normals from any `NormalSource`: the seeded constructor is the
+/// workspace's `SplitMix64` through `with_source`, sample for sample, and a user's own source
+/// (here a replayed recording) drives the same recursion.
+#[test]
+fn turbulence_runs_on_a_source_of_the_users_choosing() {
+    use quad_dynamics::{BoxMuller, NormalSource};
+    let (mean, sigma, tau, dt) = (
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(0.5, 1.0, 2.0),
+        0.8,
+        0.01,
+    );
+    let mut seeded = Turbulence::<f64>::new(mean, sigma, tau, dt, 11).expect("valid");
+    let mut sourced = Turbulence::<f64, _>::with_source(mean, sigma, tau, dt, SplitMix64::new(11))
+        .expect("valid");
+    for _ in 0..50 {
+        seeded.advance();
+        sourced.advance();
+        assert_eq!(seeded.deviation(), sourced.deviation());
+    }
+
+    /// A recording of normals, replayed in order.
+    struct Replay(core::array::IntoIter<f64, 6>);
+    impl NormalSource<f64> for Replay {
+        fn standard_normal(&mut self) -> f64 {
+            self.0.next().unwrap_or(0.0)
+        }
+    }
+    let recorded = [1.0, -1.0, 0.5, 2.0, 0.0, -0.5];
+    let mut replayed =
+        Turbulence::<f64, _>::with_source(mean, sigma, tau, dt, Replay(recorded.into_iter()))
+            .expect("valid");
+    let (a, gain) = ((-dt / tau).exp(), (1.0 - (-dt / tau).exp().powi(2)).sqrt());
+    replayed.advance();
+    let first = sigma.component_mul(&Vector3::new(1.0, -1.0, 0.5)) * gain;
+    assert!((replayed.deviation() - first).norm() < 1e-15);
+    replayed.advance();
+    let second = first * a + sigma.component_mul(&Vector3::new(2.0, 0.0, -0.5)) * gain;
+    assert!((replayed.deviation() - second).norm() < 1e-15);
+
+    // A `rand_core` generator through Box–Muller works as well, and stays finite.
+    let mut boxed =
+        Turbulence::<f32, _>::with_source(mean, sigma, tau, dt, BoxMuller::new(SplitMix64::new(3)))
+            .expect("valid");
+    for _ in 0..1000 {
+        boxed.advance();
+    }
+    assert!(
+        boxed
+            .deviation()
+            .iter()
+            .all(|v| v.is_finite() && v.abs() < 20.0)
+    );
+}
+
 /// A step that leaves the rate range is refused even when the angles stay in theirs (and the
 /// reverse case is covered by the angle range's own test).
 #[test]

@@ -46,7 +46,7 @@ struct StageDesign<T: RealField + Copy, const N: usize> {
     gain: SVector<T, N>,
     /// Sampling period `h` \[s\].
     sample_period: T,
-    /// Flushes decayed residuals to zero (see `range::flush_constant`).
+    /// Flushes decayed residuals (see `range::flush_constant`).
     flush: T,
     advisories: Advisories,
     /// `max_i (1 + β_i/h)·c_i` in `f64`, `c_i` the ringing factor of forward Euler: how much

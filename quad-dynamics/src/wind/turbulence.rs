@@ -7,26 +7,48 @@ use crate::Error;
 
 /// Seeded turbulence: a mean wind plus an independent first-order Gauss–Markov process per world
 /// axis, u_{k+1} = a u_k + σ √(1 − a²) n_k with a = exp(−Δt/τ) (exact discretisation of
-/// u̇ = −u/τ + noise with stationary standard deviation σ), n_k standard normal from a SplitMix64
-/// generator and the Box–Muller transform.
+/// u̇ = −u/τ + noise with stationary standard deviation σ), n_k standard normal from a
+/// [`NormalSource`]: by default a [`SplitMix64`] seeded by [`new`](Self::new) (Box–Muller), or
+/// any source of your own through [`with_source`](Self::with_source), e.g. a
+/// [`BoxMuller`] over your firmware's `rand_core` generator.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use quad_dynamics::{BoxMuller, SplitMix64, Turbulence, WindField};
+///
+/// let sigma = Vector3::new(0.5, 0.5, 0.2);
+/// // Seeded: the workspace's own generator.
+/// let mut seeded = Turbulence::<f64>::new(Vector3::zeros(), sigma, 0.3, 1e-2, 7)?;
+/// // Or any `rand_core` generator through Box–Muller.
+/// let source = BoxMuller::new(SplitMix64::new(7));
+/// let mut own = Turbulence::<f64, _>::with_source(Vector3::zeros(), sigma, 0.3, 1e-2, source)?;
+/// for _ in 0..100 {
+///     seeded.advance();
+///     own.advance();
+/// }
+/// assert!(seeded.velocity(&Vector3::zeros(), 0.0).norm() < 5.0);
+/// assert!(own.deviation().iter().all(|v| v.is_finite()));
+/// # Ok::<(), quad_dynamics::Error>(())
+/// ```
 ///
 /// The field is uniform in space and held constant between calls of [`advance`](Self::advance),
 /// which moves it one sample period Δt forward (call it once per Δt of simulated time; `velocity`
 /// ignores `t`). Identical seeds and parameters give identical sequences on every platform up to
 /// the scalar's rounding.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Turbulence<T: RealField + Copy> {
+pub struct Turbulence<T: RealField + Copy, R = SplitMix64> {
     mean: Vector3<T>,
     gain: T,
     decay: T,
     sigma: Vector3<T>,
     state: Vector3<T>,
-    rng: SplitMix64,
+    normals: R,
 }
 
 impl<T: RealField + Copy> Turbulence<T> {
     /// Turbulence around `mean` \[m/s\] with per-axis standard deviation `sigma` \[m/s\],
-    /// correlation time `tau` \[s\] and sample period `dt` \[s\]; the process starts at the mean.
+    /// correlation time `tau` \[s\] and sample period `dt` \[s\], driven by a
+    /// [`SplitMix64`] seeded with `seed`; the process starts at the mean.
     ///
     /// # Errors
     /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument.
@@ -36,6 +58,22 @@ impl<T: RealField + Copy> Turbulence<T> {
         tau: f64,
         dt: f64,
         seed: u64,
+    ) -> Result<Self, Error> {
+        Turbulence::with_source(mean, sigma, tau, dt, SplitMix64::new(seed))
+    }
+}
+
+impl<T: RealField + Copy, R: NormalSource<T>> Turbulence<T, R> {
+    /// As [`new`](Turbulence::new), with the standard normal samples drawn from `normals`.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument.
+    pub fn with_source(
+        mean: Vector3<f64>,
+        sigma: Vector3<f64>,
+        tau: f64,
+        dt: f64,
+        normals: R,
     ) -> Result<Self, Error> {
         if !mean.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite("mean"));
@@ -66,16 +104,16 @@ impl<T: RealField + Copy> Turbulence<T> {
             decay: convert(a),
             sigma: sigma.map(convert::<f64, T>),
             state: Vector3::zeros(),
-            rng: SplitMix64::new(seed),
+            normals,
         })
     }
 
     /// Moves the process one sample period forward.
     pub fn advance(&mut self) {
         let n = Vector3::new(
-            self.rng.normal::<T>(),
-            self.rng.normal::<T>(),
-            self.rng.normal::<T>(),
+            self.normals.standard_normal(),
+            self.normals.standard_normal(),
+            self.normals.standard_normal(),
         );
         self.state = self.state * self.decay + self.sigma.component_mul(&n) * self.gain;
     }
@@ -87,7 +125,7 @@ impl<T: RealField + Copy> Turbulence<T> {
     }
 }
 
-impl<T: RealField + Copy> WindField<T> for Turbulence<T> {
+impl<T: RealField + Copy, R> WindField<T> for Turbulence<T, R> {
     fn velocity(&self, _position: &Vector3<T>, _t: T) -> Vector3<T> {
         self.mean + self.state
     }

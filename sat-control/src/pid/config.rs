@@ -101,6 +101,17 @@ pub(super) struct StepCoefficients<T: RealField + Copy> {
 }
 
 impl<T: RealField + Copy> StepCoefficients<T> {
+    /// The coefficients for `span`: the nominal ones when it is one sample period (no
+    /// division), else [`for_span`](Self::for_span)'s.
+    #[inline]
+    pub(super) fn select(nominal: &Self, span: T, filter: T, tracking_time: Option<T>) -> Self {
+        if span == nominal.span {
+            *nominal
+        } else {
+            Self::for_span(span, filter, tracking_time)
+        }
+    }
+
     /// For a span other than the nominal sample period (a skipped sample, an irregular
     /// `dt`): computed in `T` at the update, two divisions. Out of line: the nominal span's
     /// coefficients are computed once, at construction.
@@ -123,7 +134,10 @@ impl<T: RealField + Copy> StepCoefficients<T> {
             span: scalar(h, "sample_period")?,
             retain: scalar(filter * inverse, "derivative_filter")?,
             rate_gain: scalar(inverse, "derivative_filter")?,
-            tracking: scalar(tracking_time.map_or(0.0, |tt| h / (tt + h)), "tracking_time")?,
+            tracking: scalar(
+                tracking_time.map_or(0.0, |tt| h / (tt + h)),
+                "tracking_time",
+            )?,
         })
     }
 }

@@ -155,22 +155,24 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         let (rate, integral) = if self.state.started {
             // No division on the nominal path: the coefficients of one sample period were
             // computed at construction; another span computes its own (out of line).
-            let c = if span == self.config.nominal.span {
-                self.config.nominal
-            } else {
-                StepCoefficients::for_span(span, self.config.filter, self.config.tracking_time)
-            };
+            let c = StepCoefficients::select(
+                &self.config.nominal,
+                span,
+                self.config.filter,
+                self.config.tracking_time,
+            );
             let rate = self.state.rate * c.retain
                 + (measurement - self.state.previous_measurement) * c.rate_gain;
             let mut increment = g.ki.component_mul(&error) * span;
             if self.config.conditional {
+                // While the actuator holds the output below the request, no increment may
+                // push further up (`min(·, 0)`), and while it holds it above, none further
+                // down (`max(·, 0)`); an increment back toward the limit passes.
                 increment = SVector::from_fn(|i, _| {
-                    let pushes_up = increment[i] > T::zero();
-                    let pushes_down = increment[i] < T::zero();
-                    let limited_high = self.state.requested[i] > self.state.applied[i];
-                    let limited_low = self.state.requested[i] < self.state.applied[i];
-                    if (pushes_up && limited_high) || (pushes_down && limited_low) {
-                        T::zero()
+                    if self.state.requested[i] > self.state.applied[i] {
+                        increment[i].min(T::zero())
+                    } else if self.state.requested[i] < self.state.applied[i] {
+                        increment[i].max(T::zero())
                     } else {
                         increment[i]
                     }
