@@ -132,7 +132,8 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     /// # Errors
     /// A typed [`Error`] naming the first invalid parameter: `l1`, `l2`, `epsilon`,
     /// `sample_period` non-positive or non-finite; forward Euler with `h·l/ε ≥ 2`; an input
-    /// gain that is zero, non-finite or singular; `r_max·β2 ≥ 2`; [`Error::NoChannels`]
+    /// gain that is zero, non-finite or singular; `r_max·β2 ≥ 2` ([`Error::GainRatioTooLarge`],
+    /// with the channel and the product); [`Error::NoChannels`]
     /// for `N = 0`.
     pub fn new(params: &CascadedEhgoParams<N>) -> Result<Self, Error> {
         let d = params.discretization;
@@ -141,9 +142,10 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
         let disturbance = HighGainStage::with_gain_name(params.l2, params.epsilon, h, d, "l2")?;
         if let Some(r_max) = params.max_gain_ratio {
             crate::discretization::positive(r_max, "max_gain_ratio")?;
-            for (&l2, &eps) in params.l2.iter().zip(params.epsilon.iter()) {
-                if r_max * d.beta(h * l2 / eps) >= 2.0 {
-                    return Err(Error::GainRatioTooLarge);
+            for (channel, (&l2, &eps)) in params.l2.iter().zip(params.epsilon.iter()).enumerate() {
+                let product = r_max * d.beta(h * l2 / eps);
+                if product >= 2.0 {
+                    return Err(Error::GainRatioTooLarge { channel, product });
                 }
             }
         }

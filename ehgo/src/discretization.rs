@@ -62,6 +62,7 @@ impl Discretization {
             return Err(Error::UnstableStage {
                 gain: gain_name,
                 channel,
+                step: x,
             });
         }
         let beta = self.beta(x);

@@ -8,7 +8,7 @@ use core::fmt;
 /// sample errors come from [`Observer::observe`](crate::Observer::observe) and
 /// [`Observer::propagate`](crate::Observer::propagate), which leave the observer's state
 /// exactly as it was when they fail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter that must be strictly positive is zero or negative.
@@ -31,6 +31,8 @@ pub enum Error {
         gain: &'static str,
         /// The first channel whose stage is refused.
         channel: usize,
+        /// Its step `h·l/ε` (`h/τ` for the filter), the value that must stay below 2.
+        step: f64,
     },
     /// A pole of the discretised standard EHGO (or of a model the analysis builds) lies on or
     /// outside the unit circle.
@@ -39,7 +41,12 @@ pub enum Error {
     NotHurwitz(&'static str),
     /// The requested plant-to-nominal input-gain ratio `r_max` would destabilise the
     /// sampled cascaded loop: `r_max·β2 ≥ 2` (`observer-math` §4.2).
-    GainRatioTooLarge,
+    GainRatioTooLarge {
+        /// The first channel where it does.
+        channel: usize,
+        /// Its product `r_max·β2`, the value that must stay below 2.
+        product: f64,
+    },
     /// A measurement contained NaN or ±∞; the sample was ignored.
     NonFiniteMeasurement,
     /// An applied input (or known acceleration) contained NaN or ±∞; it was ignored.
@@ -83,10 +90,15 @@ impl fmt::Display for Error {
             Error::NotPositiveDefinite(name) => {
                 write!(f, "`{name}` is not symmetric positive definite")
             }
-            Error::UnstableStage { gain, channel } => write!(
+            Error::UnstableStage {
+                gain,
+                channel,
+                step,
+            } => write!(
                 f,
-                "forward Euler is unstable for `{gain}` on channel {channel} (h·l/ε ≥ 2); \
-                 use the matched-pole discretisation or a shorter sampling period"
+                "forward Euler is unstable for `{gain}` on channel {channel}: its step h·l/ε \
+                 is {step}, and must stay below 2; use the matched-pole discretisation or a \
+                 shorter sampling period"
             ),
             Error::UnstableDiscretization(name) => write!(
                 f,
@@ -94,10 +106,10 @@ impl fmt::Display for Error {
                  circle; use the matched-pole discretisation or a shorter sampling period"
             ),
             Error::NotHurwitz(name) => write!(f, "`{name}` is not Hurwitz"),
-            Error::GainRatioTooLarge => write!(
+            Error::GainRatioTooLarge { channel, product } => write!(
                 f,
-                "the sampled cascaded loop tolerates input-gain ratios only below 2/β2; \
-                 lower `max_gain_ratio` or raise ε"
+                "on channel {channel}, `max_gain_ratio`·β2 is {product}, and the sampled \
+                 cascaded loop needs it below 2; lower `max_gain_ratio` or raise ε"
             ),
             Error::NonFiniteMeasurement => write!(f, "measurement is not finite; sample ignored"),
             Error::NonFiniteInput => write!(f, "input is not finite; sample ignored"),

@@ -112,10 +112,10 @@ for_f32_and_f64! {
         let mut p = ok; p.epsilon[0] = 1e-320; assert_eq!(build(p), Err(Error::NonFinite("h*l/epsilon")));
         // Forward Euler: refused at h·l/ε ≥ 2, flagged above 1.
         let euler = ok.with_discretization(Discretization::ForwardEuler);
-        let mut p = euler; p.epsilon = [0.002; 3]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 0 }));
-        // The first refused channel is named.
-        let mut p = euler; p.epsilon = [0.02, 0.02, 0.002]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 2 }));
-        let mut p = euler; p.l2 = [1.0, 50.0, 1.0]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l2", channel: 1 }));
+        // The refusal names the gain, the first refused channel and its step h·l/ε.
+        let mut p = euler; p.epsilon = [0.002; 3]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 0, step: 1e-3 * 4.0 / 0.002 }));
+        let mut p = euler; p.epsilon = [0.02, 0.02, 0.002]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l1", channel: 2, step: 1e-3 * 4.0 / 0.002 }));
+        let mut p = euler; p.l2 = [1.0, 50.0, 1.0]; assert_eq!(build(p), Err(Error::UnstableStage { gain: "l2", channel: 1, step: 1e-3 * 50.0 / 0.02 }));
         let mut p = euler; p.epsilon = [0.0025; 3];
         let flagged = CascadedEhgo::<T, 3>::new(&p).unwrap().advisories();
         assert!(flagged.oscillatory && flagged.finite_differencing);
@@ -133,7 +133,7 @@ for_f32_and_f64! {
         // The sampled loop tolerates m0/m < 2/β2 only.
         let beta2 = Discretization::MatchedPole.beta(1e-3 * 1.0 / 0.02);
         assert_eq!(build(ok.with_max_gain_ratio(1.9 / beta2)), Ok(()));
-        assert_eq!(build(ok.with_max_gain_ratio(2.0 / beta2)), Err(Error::GainRatioTooLarge));
+        assert_eq!(build(ok.with_max_gain_ratio(2.0 / beta2)), Err(Error::GainRatioTooLarge { channel: 0, product: 2.0 / beta2 * beta2 }));
         assert_eq!(build(ok.with_max_gain_ratio(0.0)), Err(Error::NonPositive("max_gain_ratio")));
     }
 

@@ -603,15 +603,22 @@ fn errors_display_what_went_wrong() {
             Error::UnstableStage {
                 gain: "l2",
                 channel: 1,
+                step: 2.5,
             },
-            "forward Euler is unstable for `l2` on channel 1",
+            "forward Euler is unstable for `l2` on channel 1: its step h·l/ε is 2.5",
         ),
         (
             Error::UnstableDiscretization("epsilon"),
             "`epsilon`: a pole of the discretised observer lies on or outside the unit circle",
         ),
         (Error::NotHurwitz("alpha"), "`alpha` is not Hurwitz"),
-        (Error::GainRatioTooLarge, "max_gain_ratio"),
+        (
+            Error::GainRatioTooLarge {
+                channel: 2,
+                product: 2.25,
+            },
+            "on channel 2, `max_gain_ratio`·β2 is 2.25",
+        ),
         (Error::NonFiniteMeasurement, "measurement is not finite"),
         (Error::NonFiniteInput, "input is not finite"),
         (Error::Overflow, "overflow"),

@@ -210,7 +210,8 @@ fn invalid_parameters_are_refused() {
         FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(euler, 4e-4)).err(),
         Some(Error::UnstableStage {
             gain: "filter_time_constant",
-            channel: 0
+            channel: 0,
+            step: 1e-3 * 1.0 / 4e-4,
         })
     );
     assert_eq!(

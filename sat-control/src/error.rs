@@ -7,7 +7,7 @@ use core::fmt;
 /// Parameter errors come from constructors and setters and name the offending field; the
 /// others come from the few fallible per-sample calls, which leave the state unchanged when
 /// they fail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter that must be strictly positive is zero or negative.

@@ -278,10 +278,10 @@ fn sampled_data_limit() {
     let params = CascadedEhgoParams::<1>::uniform(1.0, 1.0, eps, h)
         .with_input_gain(InputGain::NominalMass([1.0]));
     assert!(CascadedEhgo::<f64, 1>::new(&params.with_max_gain_ratio(2.0)).is_ok());
-    assert_eq!(
+    assert!(matches!(
         CascadedEhgo::<f64, 1>::new(&params.with_max_gain_ratio(4.0)),
-        Err(ehgo::Error::GainRatioTooLarge)
-    );
+        Err(ehgo::Error::GainRatioTooLarge { channel: 0, product }) if product >= 2.0
+    ));
     let scenario = |ratio| Scenario {
         h,
         eps,
