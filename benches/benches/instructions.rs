@@ -59,43 +59,43 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 70, // measured 53 (43 before issue 12)
-        f32_3 = StageUpdate<f32, 3> => 130, // measured 103 (101 before issue 12)
-        f64_1 = StageUpdate<f64, 1> => 70, // measured 54 (47 before issue 12)
-        f64_3 = StageUpdate<f64, 3> => 130; // measured 101 (105 before issue 12)
+        f32_1 = StageUpdate<f32, 1> => 70, // measured 51 (43 before issue 12)
+        f32_3 = StageUpdate<f32, 3> => 130, // measured 101 (101 before issue 12)
+        f64_1 = StageUpdate<f64, 1> => 70, // measured 52 (47 before issue 12)
+        f64_3 = StageUpdate<f64, 3> => 120; // measured 99 (105 before issue 12)
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 97 (95 before issue 12)
-        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 207 (221 before issue 12)
-        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 98 (100 before issue 12)
-        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 206 (229 before issue 12)
+        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 94 (95 before issue 12)
+        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 202 (221 before issue 12)
+        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 95 (100 before issue 12)
+        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 203 (229 before issue 12)
     hand_written_cascaded:
-        f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37
-        f32_3 = HandWrittenCascaded<f32, 3> => 90, // measured 69
-        f64_1 = HandWrittenCascaded<f64, 1> => 50, // measured 35
-        f64_3 = HandWrittenCascaded<f64, 3> => 80; // measured 64
+        f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37 (new in issue 12)
+        f32_3 = HandWrittenCascaded<f32, 3> => 90, // measured 69 (new in issue 12)
+        f64_1 = HandWrittenCascaded<f64, 1> => 50, // measured 35 (new in issue 12)
+        f64_3 = HandWrittenCascaded<f64, 3> => 80; // measured 64 (new in issue 12)
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => 150, // measured 122 (117 before issue 12)
-        f32_3 = StandardUpdate<f32, 3> => 300, // measured 248 (236 before issue 12)
-        f64_1 = StandardUpdate<f64, 1> => 150, // measured 121 (121 before issue 12)
-        f64_3 = StandardUpdate<f64, 3> => 310; // measured 252 (249 before issue 12)
+        f32_1 = StandardUpdate<f32, 1> => 140, // measured 113 (117 before issue 12)
+        f32_3 = StandardUpdate<f32, 3> => 270, // measured 224 (236 before issue 12)
+        f64_1 = StandardUpdate<f64, 1> => 140, // measured 112 (121 before issue 12)
+        f64_3 = StandardUpdate<f64, 3> => 280; // measured 228 (249 before issue 12)
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 180, // measured 143 (115 before issue 12)
-        f32_3 = FilteredUpdate<f32, 3> => 350, // measured 285 (277 before issue 12)
-        f64_1 = FilteredUpdate<f64, 1> => 170, // measured 141 (120 before issue 12)
-        f64_3 = FilteredUpdate<f64, 3> => 350; // measured 284 (284 before issue 12)
+        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 125 (115 before issue 12)
+        f32_3 = FilteredUpdate<f32, 3> => 320, // measured 260 (277 before issue 12)
+        f64_1 = FilteredUpdate<f64, 1> => 150, // measured 120 (120 before issue 12)
+        f64_3 = FilteredUpdate<f64, 3> => 320; // measured 259 (284 before issue 12)
     low_power_update:
-        f32_1 = LowPowerUpdate<f32, 1> => 150, // measured 123 (113 before issue 12)
-        f32_3 = LowPowerUpdate<f32, 3> => 320, // measured 263 (260 before issue 12)
-        f64_1 = LowPowerUpdate<f64, 1> => 160, // measured 130 (109 before issue 12)
-        f64_3 = LowPowerUpdate<f64, 3> => 350; // measured 287 (283 before issue 12)
+        f32_1 = LowPowerUpdate<f32, 1> => 140, // measured 111 (113 before issue 12)
+        f32_3 = LowPowerUpdate<f32, 3> => 310, // measured 251 (260 before issue 12)
+        f64_1 = LowPowerUpdate<f64, 1> => 150, // measured 117 (109 before issue 12)
+        f64_3 = LowPowerUpdate<f64, 3> => 330; // measured 269 (283 before issue 12)
     ladrc_update:
         f32_1 = LadrcUpdate<1> => 120, // measured 96 (96 before issue 12)
         f32_3 = LadrcUpdate<3> => 330; // measured 274 (274 before issue 12)
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 210, // measured 171 (171 before issue 12)
-        f32_3 = CascadedLoop<f32, 3> => 600, // measured 494 (535 before issue 12)
-        f64_1 = CascadedLoop<f64, 1> => 240, // measured 197 (201 before issue 12)
-        f64_3 = CascadedLoop<f64, 3> => 590; // measured 484 (530 before issue 12)
+        f32_1 = CascadedLoop<f32, 1> => 210, // measured 168 (171 before issue 12)
+        f32_3 = CascadedLoop<f32, 3> => 590, // measured 491 (535 before issue 12)
+        f64_1 = CascadedLoop<f64, 1> => 240, // measured 194 (201 before issue 12)
+        f64_3 = CascadedLoop<f64, 3> => 580; // measured 481 (530 before issue 12)
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33 (33 before issue 12)
         f32_3 = Saturate<f32, 3> => 70, // measured 52 (52 before issue 12)
@@ -107,18 +107,18 @@ steps! {
         f64_1 = LawStep<f64, 1> => 50, // measured 39 (39 before issue 12)
         f64_3 = LawStep<f64, 3> => 120; // measured 96 (96 before issue 12)
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => 190, // measured 158 (154 before issue 12)
-        f32_3 = SatPidStep<f32, 3> => 520, // measured 426 (420 before issue 12)
-        f64_1 = SatPidStep<f64, 1> => 200, // measured 160 (154 before issue 12)
-        f64_3 = SatPidStep<f64, 3> => 520; // measured 428 (420 before issue 12)
+        f32_1 = SatPidStep<f32, 1> => 180, // measured 150 (154 before issue 12)
+        f32_3 = SatPidStep<f32, 3> => 500, // measured 416 (420 before issue 12)
+        f64_1 = SatPidStep<f64, 1> => 190, // measured 152 (154 before issue 12)
+        f64_3 = SatPidStep<f64, 3> => 510; // measured 418 (420 before issue 12)
     pid_crate:
         f32_1 = PidCrateStep<f32, 1> => 120, // measured 99 (99 before issue 12)
         f32_3 = PidCrateStep<f32, 3> => 280, // measured 232 (232 before issue 12)
         f64_1 = PidCrateStep<f64, 1> => 120, // measured 95 (95 before issue 12)
         f64_3 = PidCrateStep<f64, 3> => 270; // measured 223 (223 before issue 12)
     tick6:
-        f32 = Tick6<f32> => 1_220, // measured 1010 (1091 before issue 12)
-        f64 = Tick6<f64> => 1_200; // measured 993 (1094 before issue 12)
+        f32 = Tick6<f32> => 1_210, // measured 1004 (1091 before issue 12)
+        f64 = Tick6<f64> => 1_190; // measured 987 (1094 before issue 12)
     rigid_body_step:
         f32 = RigidBodyStep<f32> => 4_420, // measured 3677 (3677 before issue 12)
         f64 = RigidBodyStep<f64> => 4_590; // measured 3820 (3820 before issue 12)

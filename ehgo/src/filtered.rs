@@ -343,10 +343,18 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
 
     /// One step with an in-range `ν`: a failure can only come from an unusable state, which
     /// restarts at rest on the last measurement (with the input filter restarted too).
+    #[inline(always)]
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         if self.try_advance(nu) {
             return Ok(());
         }
+        self.restart_and_advance(nu)
+    }
+
+    /// The cold path of [`advance`](Self::advance): restart at rest on the last measurement.
+    #[cold]
+    #[inline(never)]
+    fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let last = self.stages.last_signal();
         self.stages.set_at_rest(&last);
         self.filtered_input = SVector::zeros();
@@ -355,6 +363,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         Err(Error::Restarted)
     }
 
+    #[inline(always)]
     fn try_advance(&mut self, nu: &SVector<T, N>) -> bool {
         // ν_f,k = ν_f,k−1 + γ(ν_k − ν_f,k−1) = ν_k − (1 − γ)(ν_k − ν_f,k−1).
         // A filtered input decayed to nothing becomes zero (`range::flush_constant`).
@@ -406,6 +415,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
     type Estimate = Estimate<T, N>;
     type Error = Error;
 
+    #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
             // Refused, or the observer's first measurement (cold, out of line).
@@ -422,8 +432,11 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         }
     }
 
+    #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_input(applied)?;
+        if !crate::range::within(applied, self.range.input) {
+            return Err(crate::range::input_error(applied));
+        }
         let nu = self.input.apply(applied) + self.known_acceleration;
         self.advance(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.

@@ -318,10 +318,18 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
 
     /// The predictor step with an in-range `ν`: a failure can only come from an unusable
     /// state, which restarts at rest on the last measurement and advances from there.
+    #[inline(always)]
     fn advance_or_restart(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         if self.advance(nu).is_ok() {
             return Ok(());
         }
+        self.restart_and_advance(nu)
+    }
+
+    /// The cold path of `advance_or_restart`: restart at rest on the last measurement.
+    #[cold]
+    #[inline(never)]
+    fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
@@ -341,6 +349,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.design.advisories
     }
 
+    #[inline(always)]
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let h = self.design.sample_period;
         let [l11, l12, l21, l22] = &self.design.gains;
@@ -430,6 +439,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     type Estimate = Estimate<T, N>;
     type Error = Error;
 
+    #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
             // Refused, or the observer's first measurement (cold, out of line).
@@ -445,8 +455,11 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         Ok(self.estimate())
     }
 
+    #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        self.design.range.check_input(applied)?;
+        if !crate::range::within(applied, self.design.range.input) {
+            return Err(crate::range::input_error(applied));
+        }
         let nu = self.design.input.apply(applied) + self.known_acceleration;
         self.advance_or_restart(&nu)?;
         // Propagated: from now on a second observation replaces a sample, never primes.

@@ -35,7 +35,8 @@ pub(crate) mod chain {
             // the compiler evaluates for all channels at once in vector registers (instead of
             // moving each channel to an integer register to test its exponent bits), with
             // `&`, not `&&`, so that there is one branch for all channels.
-            self.iter().fold(true, |ok, &v| ok & (v - v == T::zero()))
+            // (`<=` rather than `==`: one flag test on x86, where an equality needs two.)
+            self.iter().fold(true, |ok, &v| ok & (v - v <= T::zero()))
         }
     }
 
