@@ -311,8 +311,11 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
         self.state = LowPowerEhgoState {
             reference: *measurement,
+            offset: SVector::zeros(),
+            velocity_1: SVector::zeros(),
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
             pending: observed.then_some((*measurement, SVector::zeros())),
-            ..LowPowerEhgoState::default()
         };
     }
 
@@ -500,10 +503,11 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         self.design.range.check_reset(measurement, Some(estimate))?;
         self.state = LowPowerEhgoState {
             reference: *measurement,
+            offset: SVector::zeros(),
             velocity_1: estimate.rate,
             rate: estimate.rate,
             disturbance: estimate.disturbance,
-            ..LowPowerEhgoState::default()
+            pending: None,
         };
         self.observe_limit = self.design.range.measurement;
         Ok(())

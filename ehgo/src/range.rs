@@ -215,16 +215,6 @@ impl<T: RealField + Copy> InputRange<T> {
         }
     }
 
-    /// The check of `propagate`.
-    #[inline]
-    pub(crate) fn check_input<const N: usize>(&self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if within(applied, self.input) {
-            Ok(())
-        } else {
-            Err(input_error(applied))
-        }
-    }
-
     /// The check of `set_known_acceleration` and `propagate_acceleration`.
     #[inline]
     pub(crate) fn check_acceleration<const N: usize>(

@@ -333,8 +333,10 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
         self.state = StandardEhgoState {
             reference: *measurement,
+            offset: SVector::zeros(),
+            rate: SVector::zeros(),
+            disturbance: SVector::zeros(),
             pending: observed.then_some((*measurement, SVector::zeros())),
-            ..StandardEhgoState::default()
         };
     }
 
@@ -529,9 +531,10 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         self.design.range.check_reset(measurement, Some(estimate))?;
         self.state = StandardEhgoState {
             reference: *measurement,
+            offset: SVector::zeros(),
             rate: estimate.rate,
             disturbance: estimate.disturbance,
-            ..StandardEhgoState::default()
+            pending: None,
         };
         self.observe_limit = self.design.range.measurement;
         Ok(())

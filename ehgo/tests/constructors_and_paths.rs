@@ -213,7 +213,74 @@ fn coasting_until_unusable_restarts_with_a_status() {
         s.output_estimate(),
         Vector1::new(2.0 + 0.5 * 1e6 * r.acceleration)
     );
+    // Exactly a twin started at rest on the last measurement, observed there and advanced
+    // with the same input.
+    let mut twin = StandardEhgo::<f32, 1>::new(&StandardEhgoParams::binomial(1e3, 1e3)).unwrap();
+    twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
+    twin.observe(&Vector1::new(2.0)).unwrap();
+    twin.propagate_acceleration(&Vector1::new(r.acceleration))
+        .unwrap();
+    assert_eq!(s, twin);
+    // `reset_to` sets exactly the estimate it is given.
+    let given = Estimate {
+        rate: Vector1::new(0.75),
+        disturbance: Vector1::new(-0.25),
+    };
+    let mut t = twin;
+    t.reset_to(&Vector1::new(1.5), &given).unwrap();
+    assert_eq!(t.estimate(), given);
+    assert_eq!(t.output_estimate(), Vector1::new(1.5));
     assert!(s.observe(&Vector1::new(2.0)).is_ok());
+}
+
+/// The same self-restart for the limited-gain-power EHGO: its prediction also grows until it
+/// no longer fits; it restarts at rest on its last measurement, advances from there with the
+/// same input (so its rate is exactly `ν·h` and its disturbance zero), and says so.
+#[test]
+fn low_power_coasting_until_unusable_restarts_with_a_status() {
+    let mut o = LowPowerEhgo::<f32, 1>::new(&LowPowerEhgoParams::binomial(1e3, 1e3)).unwrap();
+    let r = o.input_range();
+    o.reset_to(
+        &Vector1::new(2.0),
+        &Estimate {
+            rate: Vector1::new(r.rate),
+            disturbance: Vector1::new(r.acceleration),
+        },
+    )
+    .unwrap();
+    let nu = Vector1::new(r.acceleration);
+    let mut outcome = Ok(());
+    let mut steps = 0;
+    while outcome.is_ok() && steps < 1_000_000 {
+        outcome = o.propagate_acceleration(&nu);
+        steps += 1;
+    }
+    assert_eq!(outcome, Err(Error::Restarted), "after {steps} steps");
+    assert!(o.is_finite());
+    let e = o.estimate();
+    assert_eq!(e.rate, nu * 1e3_f32);
+    assert_eq!(e.disturbance, Vector1::new(0.0));
+    // Exactly a twin started at rest on the last measurement, observed there and advanced
+    // with the same input; and the two stay identical.
+    let mut twin = LowPowerEhgo::<f32, 1>::new(&LowPowerEhgoParams::binomial(1e3, 1e3)).unwrap();
+    twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
+    twin.observe(&Vector1::new(2.0)).unwrap();
+    twin.propagate_acceleration(&nu).unwrap();
+    assert_eq!(o, twin);
+    for y in [2.5, 1.0, -3.0] {
+        assert_eq!(o.observe(&Vector1::new(y)), twin.observe(&Vector1::new(y)));
+        o.propagate_acceleration(&Vector1::new(0.0)).unwrap();
+        twin.propagate_acceleration(&Vector1::new(0.0)).unwrap();
+        assert_eq!(o, twin);
+    }
+    // `reset_to` sets exactly the estimate it is given.
+    let given = Estimate {
+        rate: Vector1::new(0.75),
+        disturbance: Vector1::new(-0.25),
+    };
+    o.reset_to(&Vector1::new(1.5), &given).unwrap();
+    assert_eq!(o.estimate(), given);
+    assert_eq!(o.observe(&Vector1::new(1.5)), Ok(given));
 }
 
 /// `propagate_acceleration` (both observers) is `propagate` with ν given directly.

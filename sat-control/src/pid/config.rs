@@ -265,3 +265,36 @@ impl<T: RealField + Copy, const N: usize> PidConfig<T, N> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::StepCoefficients;
+
+    /// The coefficients of any span are the stated formulas; those of the nominal span,
+    /// computed in `f64` at construction, are the same numbers (bit for bit in `f64`).
+    #[test]
+    fn step_coefficients_are_the_stated_formulas() {
+        let (h, filter, tt) = (1e-3, 0.01, 0.5);
+        for span in [h, 3e-3, 0.25] {
+            let c = StepCoefficients::<f64>::for_span(span, filter, Some(tt));
+            assert_eq!(c.span, span);
+            assert_eq!(c.rate_gain, 1.0 / (filter + span));
+            assert_eq!(c.retain, filter * (1.0 / (filter + span)));
+            assert_eq!(c.tracking, span / (tt + span));
+            let plain = StepCoefficients::<f64>::for_span(span, filter, None);
+            assert_eq!(plain.tracking, 0.0);
+            assert_eq!(plain.rate_gain, c.rate_gain);
+        }
+        let nominal = StepCoefficients::<f64>::nominal(h, filter, Some(tt)).unwrap();
+        assert_eq!(nominal, StepCoefficients::for_span(h, filter, Some(tt)));
+        // `select` takes the nominal coefficients for the nominal span and computes the rest.
+        let other = StepCoefficients::select(&nominal, 2.0 * h, filter, Some(tt));
+        assert_eq!(other, StepCoefficients::for_span(2.0 * h, filter, Some(tt)));
+        let mut marked = nominal;
+        marked.tracking = 0.125; // not what `for_span` would compute: proves which was taken
+        assert_eq!(
+            StepCoefficients::select(&marked, h, filter, Some(tt)),
+            marked
+        );
+    }
+}
