@@ -308,10 +308,17 @@ fn propagate_acceleration_is_propagate_with_nu() {
     ))
     .unwrap();
     let mut f2 = f1;
+    // A known acceleration κ enters `propagate` (`ν = b0·u + κ`), not `propagate_acceleration`.
+    let kappa = Vector2::new(0.25, -1.0);
+    c1.set_known_acceleration(&kappa).unwrap();
+    s1.set_known_acceleration(&kappa).unwrap();
+    l1.set_known_acceleration(&kappa).unwrap();
+    f1.set_known_acceleration(&kappa).unwrap();
     for k in 0..200 {
         let y = Vector2::new(0.01 * k as f64, -0.02 * k as f64);
         let u = Vector2::new(1.0, -3.0);
-        let nu = Vector2::new(0.5, -6.0);
+        // u/m0 + κ = (0.5, −6) + (0.25, −1), exactly.
+        let nu = Vector2::new(0.75, -7.0);
         assert_eq!(c1.observe(&y), c2.observe(&y));
         assert_eq!(s1.observe(&y), s2.observe(&y));
         assert_eq!(l1.observe(&y), l2.observe(&y));
