@@ -16,8 +16,8 @@
 
 use benches::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use benches::observers::{
-    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate, LowPowerUpdate, StageUpdate,
-    StandardUpdate,
+    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, HandWrittenStandard, LadrcUpdate,
+    LowPowerUpdate, StageUpdate, StandardUpdate,
 };
 use benches::plant::{MechanismStep, RigidBodyStep};
 use benches::tick::Tick6;
@@ -78,6 +78,11 @@ steps! {
         f32_3 = StandardUpdate<f32, 3> => 270, // measured 224 (236 before issue 12)
         f64_1 = StandardUpdate<f64, 1> => 140, // measured 112 (121 before issue 12)
         f64_3 = StandardUpdate<f64, 3> => 280; // measured 228 (249 before issue 12)
+    hand_written_standard:
+        f32_1 = HandWrittenStandard<f32, 1> => 60, // measured 43 (new in issue 12)
+        f32_3 = HandWrittenStandard<f32, 3> => 120, // measured 93 (new in issue 12)
+        f64_1 = HandWrittenStandard<f64, 1> => 60, // measured 42 (new in issue 12)
+        f64_3 = HandWrittenStandard<f64, 3> => 110; // measured 86 (new in issue 12)
     filtered_update:
         f32_1 = FilteredUpdate<f32, 1> => 150, // measured 125 (115 before issue 12)
         f32_3 = FilteredUpdate<f32, 3> => 320, // measured 260 (277 before issue 12)
@@ -129,7 +134,7 @@ steps! {
 
 library_benchmark_group!(
     name = observers;
-    benchmarks = stage, cascaded_update, hand_written_cascaded, standard_update, filtered_update, low_power_update, ladrc_update, cascaded_loop
+    benchmarks = stage, cascaded_update, hand_written_cascaded, standard_update, hand_written_standard, filtered_update, low_power_update, ladrc_update, cascaded_loop
 );
 library_benchmark_group!(
     name = control;

@@ -14,8 +14,8 @@ use core::hint::black_box;
 
 use crate::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use crate::observers::{
-    CascadedHover, CascadedUpdate, FilteredUpdate, HandWrittenCascaded, LadrcUpdate,
-    LowPowerUpdate, StageUpdate, StandardUpdate,
+    CascadedHover, CascadedUpdate, FilteredUpdate, HandWrittenCascaded, HandWrittenStandard,
+    LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
 };
 use crate::plant::{MechanismStep, RigidBodyStep};
 use crate::tick::Tick6;
@@ -60,6 +60,8 @@ concrete! {
     hand_written_f32_3 = HandWrittenCascaded<f32, 3>;
     standard_f32_1 = StandardUpdate<f32, 1>;
     standard_f32_3 = StandardUpdate<f32, 3>;
+    hand_written_standard_f32_1 = HandWrittenStandard<f32, 1>;
+    hand_written_standard_f32_3 = HandWrittenStandard<f32, 3>;
     filtered_f32_1 = FilteredUpdate<f32, 1>;
     filtered_f32_3 = FilteredUpdate<f32, 3>;
     low_power_f32_1 = LowPowerUpdate<f32, 1>;

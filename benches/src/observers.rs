@@ -383,3 +383,72 @@ impl<T: RealField + Copy, const N: usize> Workload for CascadedHover<T, N> {
         self.last
     }
 }
+
+/// A minimal hand-written standard EHGO, written here from `observer-math` §2 and §4.5 (the
+/// discrete matched-pole design with binomial `(s + 1)³` gains, `ν = u/m0`), with no check of
+/// any kind: the floor [`StandardUpdate`] is compared with in every run (the same parameters
+/// and tables). A one-step predictor, like the crate's: the estimate of sample `k` is formed
+/// from the samples before it.
+///
+/// ```text
+/// e = y − x̂1
+/// x̂1 ← x̂1 + h·x̂2 + (h²/2)(x̂3 + ν) + L1·e,   x̂2 ← x̂2 + h(x̂3 + ν) + L2·e,   x̂3 ← x̂3 + L3·e
+/// L = [3(1 − ρ), (1 − ρ)²(5 + ρ)/(2h), (1 − ρ)³/h²],  ρ = e^(−h/ε)
+/// ```
+#[derive(Debug, Clone)]
+pub struct HandWrittenStandard<T: RealField + Copy, const N: usize> {
+    l: [T; 3],
+    h: T,
+    half_h2: T,
+    inv_m0: T,
+    x: [SVector<T, N>; 3],
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> HandWrittenStandard<T, N> {
+    /// The observer of [`StandardUpdate`], at rest on the first sample of the tables of `seed`.
+    pub fn new(seed: u64) -> Self {
+        let h = SAMPLE_PERIOD;
+        let rho = nalgebra::ComplexField::exp(-h / STANDARD_EPSILON);
+        let a = 1.0 - rho;
+        let y = measurements(seed);
+        HandWrittenStandard {
+            l: [
+                nalgebra::convert(3.0 * a),
+                nalgebra::convert(a * a * (5.0 + rho) / (2.0 * h)),
+                nalgebra::convert(a * a * a / (h * h)),
+            ],
+            h: nalgebra::convert(h),
+            half_h2: nalgebra::convert(0.5 * h * h),
+            inv_m0: nalgebra::convert(1.0 / MASS),
+            x: [y[0], SVector::zeros(), SVector::zeros()],
+            y,
+            u: inputs(seed),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for HandWrittenStandard<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        let k = advance(&mut self.k);
+        let (y, u) = (&self.y[k], &self.u[k]);
+        let estimate = Estimate {
+            rate: self.x[1],
+            disturbance: self.x[2],
+        };
+        let [x1, x2, x3] = &mut self.x;
+        for i in 0..N {
+            let e = y[i] - x1[i];
+            let acceleration = x3[i] + self.inv_m0 * u[i];
+            x1[i] += self.h * x2[i] + self.half_h2 * acceleration + self.l[0] * e;
+            x2[i] += self.h * acceleration + self.l[1] * e;
+            x3[i] += self.l[2] * e;
+        }
+        estimate
+    }
+}

@@ -113,3 +113,26 @@ fn tables_are_reproducible() {
     // The first SplitMix64 output of seed 0 (the reference implementation's).
     assert_eq!(rng.next_u64(), 0xE220_A839_7B1D_CDAF);
 }
+
+/// The hand-written comparison rows compute what the crate's observers compute (the same
+/// algebra in another form: the ξ-form for the cascaded EHGO, the absolute `x̂1` for the
+/// standard one), so the ratios compare like with like. `f64`, over several passes of the
+/// tables.
+#[test]
+fn the_hand_written_observers_agree_with_the_crates() {
+    use benches::observers::{HandWrittenCascaded, HandWrittenStandard};
+    let close = |a: &ehgo::Estimate<f64, 3>, b: &ehgo::Estimate<f64, 3>, tol: f64| {
+        (a.rate - b.rate).amax() <= tol * (1.0 + b.rate.amax())
+            && (a.disturbance - b.disturbance).amax() <= tol * (1.0 + b.disturbance.amax())
+    };
+    let mut crate_cascaded = CascadedUpdate::<f64, 3>::new(SEED);
+    let mut hand_cascaded = HandWrittenCascaded::<f64, 3>::new(SEED);
+    let mut crate_standard = StandardUpdate::<f64, 3>::new(SEED);
+    let mut hand_standard = HandWrittenStandard::<f64, 3>::new(SEED);
+    for k in 0..4 * SAMPLES {
+        let (a, b) = (crate_cascaded.step(), hand_cascaded.step());
+        assert!(close(&a, &b, 1e-9), "cascaded, step {k}: {a:?} vs {b:?}");
+        let (a, b) = (crate_standard.step(), hand_standard.step());
+        assert!(close(&a, &b, 1e-9), "standard, step {k}: {a:?} vs {b:?}");
+    }
+}

@@ -203,6 +203,8 @@ mod budget {
     pub(crate) const CASCADED_F64_3: u64 = 7_800; // measured 6494.88; 4452.88 before issue 12
     pub(crate) const STANDARD_1: u64 = 140; // measured 110.02; 124.02 before issue 12
     pub(crate) const STANDARD_3: u64 = 330; // measured 274.02; 329.02 before issue 12
+    pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.00; new in issue 12
+    pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.02; new in issue 12
     pub(crate) const FILTERED_1: u64 = 140; // measured 109.00; 107.02 before issue 12
     pub(crate) const FILTERED_3: u64 = 360; // measured 297.02; 336.02 before issue 12
     pub(crate) const LOW_POWER_1: u64 = 150; // measured 119.00; 121.02 before issue 12
@@ -235,6 +237,8 @@ mod budget {
     pub(crate) const CASCADED_F64_3: u64 = 16_640; // measured 13865.06; 10696.06 before issue 12
     pub(crate) const STANDARD_1: u64 = 3_570; // measured 2967.34; 2052.53 before issue 12
     pub(crate) const STANDARD_3: u64 = 10_810; // measured 9001.31; 6153.96 before issue 12
+    pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03; new in issue 12
+    pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.53; new in issue 12
     pub(crate) const FILTERED_1: u64 = 4_300; // measured 3578.12; 2473.15 before issue 12
     pub(crate) const FILTERED_3: u64 = 12_990; // measured 10819.09; 7486.06 before issue 12
     pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3733.18; 2517.25 before issue 12
@@ -321,6 +325,16 @@ fn main() -> ! {
     );
     m.row("standard EHGO f32 x1", STANDARD_1, c::standard_f32_1);
     m.row("standard EHGO f32 x3", STANDARD_3, c::standard_f32_3);
+    m.row(
+        "hand-written standard f32 x1",
+        HAND_STANDARD_1,
+        c::hand_written_standard_f32_1,
+    );
+    m.row(
+        "hand-written standard f32 x3",
+        HAND_STANDARD_3,
+        c::hand_written_standard_f32_3,
+    );
     m.row("filtered cascaded f32 x1", FILTERED_1, c::filtered_f32_1);
     m.row("filtered cascaded f32 x3", FILTERED_3, c::filtered_f32_3);
     m.row("low-power EHGO f32 x1", LOW_POWER_1, c::low_power_f32_1);
