@@ -59,14 +59,14 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 70, // measured 51 (43 before issue 12)
-        f32_3 = StageUpdate<f32, 3> => 130, // measured 101 (101 before issue 12)
-        f64_1 = StageUpdate<f64, 1> => 70, // measured 52 (47 before issue 12)
-        f64_3 = StageUpdate<f64, 3> => 120; // measured 99 (105 before issue 12)
+        f32_1 = StageUpdate<f32, 1> => 60, // measured 46 (43 before issue 12)
+        f32_3 = StageUpdate<f32, 3> => 120, // measured 97 (101 before issue 12)
+        f64_1 = StageUpdate<f64, 1> => 60, // measured 47 (47 before issue 12)
+        f64_3 = StageUpdate<f64, 3> => 120; // measured 93 (105 before issue 12)
     cascaded_update:
         f32_1 = CascadedUpdate<f32, 1> => 120, // measured 94 (95 before issue 12)
         f32_3 = CascadedUpdate<f32, 3> => 250, // measured 202 (221 before issue 12)
-        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 95 (100 before issue 12)
+        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 94 (100 before issue 12)
         f64_3 = CascadedUpdate<f64, 3> => 250; // measured 203 (229 before issue 12)
     hand_written_cascaded:
         f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37 (new in issue 12)
@@ -84,9 +84,9 @@ steps! {
         f64_1 = HandWrittenStandard<f64, 1> => 60, // measured 42 (new in issue 12)
         f64_3 = HandWrittenStandard<f64, 3> => 110; // measured 86 (new in issue 12)
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 125 (115 before issue 12)
+        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 122 (115 before issue 12)
         f32_3 = FilteredUpdate<f32, 3> => 320, // measured 260 (277 before issue 12)
-        f64_1 = FilteredUpdate<f64, 1> => 150, // measured 120 (120 before issue 12)
+        f64_1 = FilteredUpdate<f64, 1> => 150, // measured 119 (120 before issue 12)
         f64_3 = FilteredUpdate<f64, 3> => 320; // measured 259 (284 before issue 12)
     low_power_update:
         f32_1 = LowPowerUpdate<f32, 1> => 140, // measured 111 (113 before issue 12)
@@ -99,7 +99,7 @@ steps! {
     cascaded_loop:
         f32_1 = CascadedLoop<f32, 1> => 210, // measured 168 (171 before issue 12)
         f32_3 = CascadedLoop<f32, 3> => 590, // measured 491 (535 before issue 12)
-        f64_1 = CascadedLoop<f64, 1> => 240, // measured 194 (201 before issue 12)
+        f64_1 = CascadedLoop<f64, 1> => 230, // measured 187 (201 before issue 12)
         f64_3 = CascadedLoop<f64, 3> => 580; // measured 481 (530 before issue 12)
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33 (33 before issue 12)

@@ -353,7 +353,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
 
     /// The cold path of [`advance`](Self::advance): restart at rest on the last measurement.
     #[cold]
-    #[inline(never)]
+    #[inline]
     fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let last = self.stages.last_signal();
         self.stages.set_at_rest(&last);

@@ -331,7 +331,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
 
     /// The cold path of `advance_or_restart`: restart at rest on the last measurement.
     #[cold]
-    #[inline(never)]
+    #[inline]
     fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
         self.restart(&last, true);

@@ -193,67 +193,67 @@ impl Meter {
 #[cfg(not(cortex_m0))]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
-    pub(crate) const STAGE_1: u64 = 40; // measured 29.02; 22.00 before issue 12
-    pub(crate) const STAGE_3: u64 = 120; // measured 97.02; 102.02 before issue 12
-    pub(crate) const CASCADED_1: u64 = 100; // measured 83.02; 84.02 before issue 12
-    pub(crate) const CASCADED_3: u64 = 270; // measured 224.02; 259.02 before issue 12
-    pub(crate) const CASCADED_HOVER_1: u64 = 100; // measured 76.02; new in issue 12
+    pub(crate) const STAGE_1: u64 = 30; // measured 24.02; 22.00 before issue 12
+    pub(crate) const STAGE_3: u64 = 110; // measured 90.00; 102.02 before issue 12
+    pub(crate) const CASCADED_1: u64 = 100; // measured 81.00; 84.02 before issue 12
+    pub(crate) const CASCADED_3: u64 = 270; // measured 224.00; 259.02 before issue 12
+    pub(crate) const CASCADED_HOVER_1: u64 = 90; // measured 72.02; new in issue 12
     pub(crate) const HAND_1: u64 = 30; // measured 20.02; new in issue 12
-    pub(crate) const HAND_3: u64 = 70; // measured 58.00; new in issue 12
-    pub(crate) const CASCADED_F64_3: u64 = 7_800; // measured 6494.88; 4452.88 before issue 12
-    pub(crate) const STANDARD_1: u64 = 140; // measured 110.02; 124.02 before issue 12
+    pub(crate) const HAND_3: u64 = 70; // measured 58.02; new in issue 12
+    pub(crate) const CASCADED_F64_3: u64 = 7_800; // measured 6494.90; 4452.88 before issue 12
+    pub(crate) const STANDARD_1: u64 = 140; // measured 109.02; 124.02 before issue 12
     pub(crate) const STANDARD_3: u64 = 330; // measured 274.02; 329.02 before issue 12
     pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.00; new in issue 12
     pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.02; new in issue 12
-    pub(crate) const FILTERED_1: u64 = 140; // measured 109.00; 107.02 before issue 12
+    pub(crate) const FILTERED_1: u64 = 130; // measured 108.02; 107.02 before issue 12
     pub(crate) const FILTERED_3: u64 = 360; // measured 297.02; 336.02 before issue 12
-    pub(crate) const LOW_POWER_1: u64 = 150; // measured 119.00; 121.02 before issue 12
+    pub(crate) const LOW_POWER_1: u64 = 150; // measured 118.02; 121.02 before issue 12
     pub(crate) const LOW_POWER_3: u64 = 370; // measured 308.02; 376.00 before issue 12
     pub(crate) const LADRC_1: u64 = 120; // measured 95.62; 95.62 before issue 12
-    pub(crate) const LADRC_3: u64 = 380; // measured 312.04; 312.02 before issue 12
-    pub(crate) const LOOP_1: u64 = 250; // measured 201.52; 208.52 before issue 12
+    pub(crate) const LADRC_3: u64 = 380; // measured 312.02; 312.02 before issue 12
+    pub(crate) const LOOP_1: u64 = 240; // measured 199.54; 208.52 before issue 12
     pub(crate) const LOOP_3: u64 = 660; // measured 545.78; 592.78 before issue 12
     pub(crate) const SATURATION_3: u64 = 50; // measured 38.82; 38.82 before issue 12
-    pub(crate) const LAW_3: u64 = 150; // measured 123.02; 123.00 before issue 12
-    pub(crate) const SAT_PID_3: u64 = 580; // measured 480.40; 499.44 before issue 12
-    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00; 385.00 before issue 12
+    pub(crate) const LAW_3: u64 = 150; // measured 123.00; 123.00 before issue 12
+    pub(crate) const SAT_PID_3: u64 = 580; // measured 480.38; 499.44 before issue 12
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02; 385.00 before issue 12
     pub(crate) const TICK6: u64 = 1_380; // measured 1147.44; 1241.44 before issue 12
     pub(crate) const TICK6_F64: u64 = 28_550; // measured 23786.28; 19723.28 before issue 12
-    pub(crate) const RIGID_BODY: u64 = 5_230; // measured 4357.60; 4357.58 before issue 12
-    pub(crate) const MECHANISM: u64 = 1_190; // measured 990.08; 990.08 before issue 12
+    pub(crate) const RIGID_BODY: u64 = 5_230; // measured 4357.58; 4357.58 before issue 12
+    pub(crate) const MECHANISM: u64 = 1_190; // measured 990.10; 990.08 before issue 12
 }
 
 /// Committed budgets for the Cortex-M0 (every float operation a soft-float call).
 #[cfg(cortex_m0)]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M0 (QEMU microbit), soft float";
-    pub(crate) const STAGE_1: u64 = 1_340; // measured 1113.15; 735.56 before issue 12
-    pub(crate) const STAGE_3: u64 = 4_030; // measured 3352.68; 2227.65 before issue 12
-    pub(crate) const CASCADED_1: u64 = 2_720; // measured 2262.84; 1621.25 before issue 12
+    pub(crate) const STAGE_1: u64 = 1_340; // measured 1115.15; 735.56 before issue 12
+    pub(crate) const STAGE_3: u64 = 4_030; // measured 3352.65; 2227.65 before issue 12
+    pub(crate) const CASCADED_1: u64 = 2_710; // measured 2257.28; 1621.25 before issue 12
     pub(crate) const CASCADED_3: u64 = 8_150; // measured 6785.34; 4911.93 before issue 12
-    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1994.96; new in issue 12
+    pub(crate) const CASCADED_HOVER_1: u64 = 2_390; // measured 1990.96; new in issue 12
     pub(crate) const HAND_1: u64 = 1_410; // measured 1173.37; new in issue 12
     pub(crate) const HAND_3: u64 = 4_220; // measured 3511.53; new in issue 12
     pub(crate) const CASCADED_F64_3: u64 = 16_640; // measured 13865.06; 10696.06 before issue 12
-    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2967.34; 2052.53 before issue 12
+    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2969.53; 2052.53 before issue 12
     pub(crate) const STANDARD_3: u64 = 10_810; // measured 9001.31; 6153.96 before issue 12
     pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03; new in issue 12
     pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.53; new in issue 12
-    pub(crate) const FILTERED_1: u64 = 4_300; // measured 3578.12; 2473.15 before issue 12
+    pub(crate) const FILTERED_1: u64 = 4_290; // measured 3573.12; 2473.15 before issue 12
     pub(crate) const FILTERED_3: u64 = 12_990; // measured 10819.09; 7486.06 before issue 12
-    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3733.18; 2517.25 before issue 12
-    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11206.21; 7553.93 before issue 12
+    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3733.25; 2517.25 before issue 12
+    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11206.25; 7553.93 before issue 12
     pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68; 2762.68 before issue 12
-    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.84; 8359.84 before issue 12
-    pub(crate) const LOOP_1: u64 = 5_190; // measured 4321.75; 3687.68 before issue 12
+    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.81; 8359.84 before issue 12
+    pub(crate) const LOOP_1: u64 = 5_190; // measured 4318.68; 3687.68 before issue 12
     pub(crate) const LOOP_3: u64 = 13_660; // measured 11376.59; 9538.43 before issue 12
     pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00; 954.00 before issue 12
-    pub(crate) const LAW_3: u64 = 4_170; // measured 3467.34; 3467.37 before issue 12
+    pub(crate) const LAW_3: u64 = 4_170; // measured 3467.37; 3467.37 before issue 12
     pub(crate) const SAT_PID_3: u64 = 7_830; // measured 6518.68; 7346.59 before issue 12
-    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.25; 5427.21 before issue 12
-    pub(crate) const TICK6: u64 = 30_180; // measured 25143.50; 21466.93 before issue 12
-    pub(crate) const TICK6_F64: u64 = 62_920; // measured 52432.53; 46033.56 before issue 12
-    pub(crate) const RIGID_BODY: u64 = 220_340; // measured 183610.87; 183610.87 before issue 12
+    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21; 5427.21 before issue 12
+    pub(crate) const TICK6: u64 = 30_180; // measured 25143.53; 21466.93 before issue 12
+    pub(crate) const TICK6_F64: u64 = 62_920; // measured 52432.56; 46033.56 before issue 12
+    pub(crate) const RIGID_BODY: u64 = 220_340; // measured 183610.84; 183610.87 before issue 12
     pub(crate) const MECHANISM: u64 = 27_290; // measured 22738.50; 22738.50 before issue 12
 }
 

@@ -235,7 +235,7 @@ impl<C: Chain> Stage for C {
     #[inline(always)]
     fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
         // A non-finite input makes the last stage's residual non-finite, which `advance`
-        // refuses; only then is it worth finding out which it was (out of line: the hot path
+        // refuses; only then is it worth finding out which it was (a cold path: the hot path
         // is the one comparison).
         if self.advance(known).is_ok() {
             return Ok(());
@@ -287,10 +287,12 @@ impl<C: Chain> Stage for C {
 }
 
 /// What [`Stage::observe`] does with a signal whose correction is not finite: refuse a
-/// non-finite signal, or restart at rest on a finite one. Cold and out of line, so that the
-/// hot path inlined into the caller is the arithmetic and one branch.
+/// non-finite signal, or restart at rest on a finite one. Cold, so that the compiler lays it
+/// out away from the hot path (the arithmetic and one branch); inlined, because a call would
+/// make the caller save registers on every update (measured: 5 instructions of a one-channel
+/// stage update on the Cortex-M4F).
 #[cold]
-#[inline(never)]
+#[inline]
 fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
     if !signal.all_finite() {
         return Error::NonFiniteMeasurement;
@@ -303,7 +305,7 @@ fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
 /// finite one that a chain at rest on the last signal can take means the state was unusable,
 /// so the chain restarts there; otherwise the input itself was absurd and nothing changes.
 #[cold]
-#[inline(never)]
+#[inline]
 fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<(), Error> {
     if !known.all_finite() {
         return Err(Error::NonFiniteInput);
