@@ -485,3 +485,41 @@ fn box_muller_returns_both_halves_of_each_pair() {
     let mut rest = normals.into_inner();
     assert_eq!(rest.next_u64(), bits.next_u64());
 }
+
+/// The fan jet's stated profile, value for value: the exit speed in the potential core, the
+/// `x_core/x_a` decay beyond it, the radial Gaussian `exp(−(r/(0.1·x_a))²)`, zero behind the
+/// fan and far off the axis, and the exit speed on the axis even at a subnormal distance
+/// (where `r/(0.1·x_a)` would be 0/0).
+#[test]
+fn the_fan_jet_speed_is_its_stated_profile() {
+    use quad_dynamics::FanJet;
+    let jet = FanJet::<f64>::new(Vector3::zeros(), Vector3::x(), 10.0, 0.5).expect("valid");
+    assert_eq!(jet.speed(0.25, 0.0), 10.0);
+    assert_eq!(jet.speed(5e-324, 0.0), 10.0);
+    assert_eq!(jet.speed(1.0, 0.0), 10.0 * (0.5 / 1.0));
+    let w: f64 = 0.05 / (0.1 * 1.0);
+    assert_eq!(jet.speed(1.0, 0.05), 10.0 * (0.5 / 1.0) * (-(w * w)).exp());
+    let w: f64 = 0.02 / (0.1 * 0.25);
+    assert_eq!(jet.speed(0.25, 0.02), 10.0 * (-(w * w)).exp());
+    assert_eq!(jet.speed(0.0, 0.0), 0.0);
+    assert_eq!(jet.speed(-1.0, 0.0), 0.0);
+    assert_eq!(jet.speed(1.0, 100.0), 0.0);
+    assert_eq!(jet.speed(1.0, f64::NAN), 0.0);
+    assert_eq!(jet.speed(1.0, f64::INFINITY), 0.0);
+    // A radial distance's sign does not matter.
+    assert_eq!(jet.speed(1.0, -0.05), jet.speed(1.0, 0.05));
+}
+
+/// `SplitMix64::uniform` is `(top 32 bits + ½)/2³²`: inside the open interval (0, 1), the
+/// same number from every platform.
+#[test]
+fn the_uniform_draw_is_the_stated_formula() {
+    let mut draws = SplitMix64::new(5);
+    let mut bits = draws;
+    for _ in 0..200 {
+        let top = (bits.next_u64() >> 32) as f64;
+        let u: f64 = draws.uniform();
+        assert_eq!(u, (top + 0.5) * (1.0 / 4_294_967_296.0));
+        assert!(u > 0.0 && u < 1.0);
+    }
+}

@@ -213,10 +213,12 @@ impl<T: RealField + Copy> FanJet<T> {
         })
     }
 
-    /// Jet speed along the axis at axial distance `x_a` \[m\] and radial distance `r` \[m\].
+    /// Jet speed along the axis at axial distance `x_a` \[m\] and radial distance `r` \[m\]
+    /// (its sign ignored); zero behind the fan, and for a non-finite `x_a` or `r`.
     #[must_use]
     pub fn speed(&self, x_a: T, r: T) -> T {
-        if x_a <= T::zero() || !x_a.is_finite() {
+        let r = r.abs();
+        if x_a <= T::zero() || !x_a.is_finite() || !r.is_finite() {
             return T::zero();
         }
         let decay = if x_a > self.x_core {
@@ -225,7 +227,8 @@ impl<T: RealField + Copy> FanJet<T> {
             T::one()
         };
         // On the axis (r = 0) the Gaussian is 1 whatever x_a (0/0 for x_a = 5e-324 used to
-        // give NaN); far off it (w² ≥ 1e4, or w² NaN from a non-finite r) it is 0.
+        // give NaN); far off it (w² ≥ 1e4) it is 0. (A NaN `r` used to skip the first branch
+        // and get the on-axis speed; it is refused above.)
         let w2 = if r > T::zero() {
             let w = r / (convert::<f64, T>(0.1) * x_a);
             w * w
