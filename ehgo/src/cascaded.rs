@@ -217,8 +217,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement (cold, out of line).
-            return crate::range::first_measurement(self, measurement);
+            // Refused, or the observer's first measurement, which starts it at rest there
+            // and goes on below (cold).
+            crate::range::first_measurement(self, measurement)?;
         }
         let (rate, disturbance) = self.stages.observe(measurement)?;
         Ok(Estimate { rate, disturbance })

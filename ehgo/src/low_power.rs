@@ -445,8 +445,9 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement (cold, out of line).
-            return crate::range::first_measurement(self, measurement);
+            // Refused, or the observer's first measurement, which starts it at rest there
+            // and goes on below (cold).
+            crate::range::first_measurement(self, measurement)?;
         }
         let innovation = (measurement - self.state.reference) - self.state.offset;
         // With an in-range measurement only an unusable state makes this non-finite.

@@ -460,8 +460,9 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement (cold, out of line).
-            return crate::range::first_measurement(self, measurement);
+            // Refused, or the observer's first measurement, which starts it at rest there
+            // and goes on below (cold).
+            crate::range::first_measurement(self, measurement)?;
         }
         let innovation = (measurement - self.state.reference) - self.state.offset;
         self.state.pending = Some((*measurement, innovation));
