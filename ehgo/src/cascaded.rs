@@ -3,6 +3,8 @@
 use nalgebra::{RealField, SVector};
 
 use crate::observer::InputMap;
+use crate::range::Gated;
+use crate::stage::chain::Chain;
 use crate::{
     Advisories, Cascade, Discretization, Error, Estimate, HighGainStage, InputGain, InputRange,
     Observer, Stage,
@@ -203,8 +205,9 @@ impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for Cascaded
         &self.range
     }
 
-    fn gate(&mut self) -> &mut T {
-        &mut self.observe_limit
+    #[inline(always)]
+    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
+        self.stages.set_at_rest(measurement);
     }
 }
 
@@ -260,7 +263,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
-        self.stages.reset_at_rest(measurement)?;
+        self.start_at_rest(measurement);
         self.observe_limit = self.range.measurement;
         Ok(())
     }

@@ -6,6 +6,7 @@ use nalgebra::{RealField, SVector};
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
 use crate::observer::InputMap;
+use crate::range::Gated;
 use crate::stage::chain::{AllFinite, Chain};
 use crate::{
     Advisories, Cascade, CascadedEhgoParams, Discretization, Error, Estimate, HighGainStage,
@@ -404,8 +405,10 @@ impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for Filtered
         &self.range
     }
 
-    fn gate(&mut self) -> &mut T {
-        &mut self.observe_limit
+    #[inline(always)]
+    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
+        self.stages.set_at_rest(measurement);
+        self.filtered_input = SVector::zeros();
     }
 }
 
@@ -466,8 +469,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         self.range.check_reset(measurement, None)?;
-        self.stages.reset_at_rest(measurement)?;
-        self.filtered_input = SVector::zeros();
+        self.start_at_rest(measurement);
         self.observe_limit = self.range.measurement;
         Ok(())
     }

@@ -245,16 +245,25 @@ struct LowPowerEhgoState<T: RealField + Copy, const N: usize> {
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
 }
 
-impl<T: RealField + Copy, const N: usize> Default for LowPowerEhgoState<T, N> {
-    fn default() -> Self {
+impl<T: RealField + Copy, const N: usize> LowPowerEhgoState<T, N> {
+    /// Started on `measurement` with the estimates `rate` (both blocks' velocity) and
+    /// `disturbance`, nothing pending.
+    #[inline(always)]
+    fn starting(measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Self {
         LowPowerEhgoState {
-            reference: SVector::zeros(),
+            reference: *measurement,
             offset: SVector::zeros(),
-            velocity_1: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
+            velocity_1: estimate.rate,
+            rate: estimate.rate,
+            disturbance: estimate.disturbance,
             pending: None,
         }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Default for LowPowerEhgoState<T, N> {
+    fn default() -> Self {
+        Self::starting(&SVector::zeros(), &Estimate::zero())
     }
 }
 
@@ -431,8 +440,9 @@ impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for LowPower
         &self.design.range
     }
 
-    fn gate(&mut self) -> &mut T {
-        &mut self.observe_limit
+    #[inline(always)]
+    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
+        self.state = LowPowerEhgoState::starting(measurement, &Estimate::zero());
     }
 }
 
@@ -502,14 +512,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.design.range.check_reset(measurement, Some(estimate))?;
-        self.state = LowPowerEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            velocity_1: estimate.rate,
-            rate: estimate.rate,
-            disturbance: estimate.disturbance,
-            pending: None,
-        };
+        self.state = LowPowerEhgoState::starting(measurement, estimate);
         self.observe_limit = self.design.range.measurement;
         Ok(())
     }

@@ -125,6 +125,7 @@ pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, lim
 
 /// Which error a measurement outside its range gets.
 #[cold]
+#[inline(always)]
 pub(crate) fn measurement_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> Error {
     if v.iter().all(|x| x.is_finite()) {
         Error::MeasurementOutOfRange
@@ -135,6 +136,7 @@ pub(crate) fn measurement_error<T: RealField + Copy, const N: usize>(v: &SVector
 
 /// Which error an input outside its range gets.
 #[cold]
+#[inline(always)]
 pub(crate) fn input_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> Error {
     if v.iter().all(|x| x.is_finite()) {
         Error::InputOutOfRange
@@ -150,8 +152,9 @@ pub(crate) trait Gated<T: RealField + Copy, const N: usize>:
 {
     /// The stated input range.
     fn stated_range(&self) -> &InputRange<T>;
-    /// The measurement limit `observe` compares against.
-    fn gate(&mut self) -> &mut T;
+    /// Starts at rest on a measurement already checked to be within the range (so every
+    /// state word it writes is representable); leaves the gate alone.
+    fn start_at_rest(&mut self, measurement: &SVector<T, N>);
 }
 
 /// The cold path of every observer's `observe`, taken when the measurement fails the gate:
@@ -166,14 +169,13 @@ pub(crate) trait Gated<T: RealField + Copy, const N: usize>:
 /// observed again and returned the estimate itself, 2 Cortex-M4F instructions more on every
 /// one-channel update and 5 at three channels).
 #[cold]
-#[inline]
+#[inline(always)]
 pub(crate) fn first_measurement<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     observer: &mut O,
     measurement: &SVector<T, N>,
 ) -> Result<(), Error> {
     observer.stated_range().check_measurement(measurement)?;
-    observer.reset_at_rest(measurement)?;
-    *observer.gate() = -T::one();
+    observer.start_at_rest(measurement);
     Ok(())
 }
 

@@ -149,15 +149,23 @@ struct StandardEhgoState<T: RealField + Copy, const N: usize> {
     pending: Option<(SVector<T, N>, SVector<T, N>)>,
 }
 
-impl<T: RealField + Copy, const N: usize> Default for StandardEhgoState<T, N> {
-    fn default() -> Self {
+impl<T: RealField + Copy, const N: usize> StandardEhgoState<T, N> {
+    /// Started on `measurement` with the estimates `rate` and `disturbance`, nothing pending.
+    #[inline(always)]
+    fn starting(measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Self {
         StandardEhgoState {
-            reference: SVector::zeros(),
+            reference: *measurement,
             offset: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
+            rate: estimate.rate,
+            disturbance: estimate.disturbance,
             pending: None,
         }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Default for StandardEhgoState<T, N> {
+    fn default() -> Self {
+        Self::starting(&SVector::zeros(), &Estimate::zero())
     }
 }
 
@@ -446,8 +454,9 @@ impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for Standard
         &self.design.range
     }
 
-    fn gate(&mut self) -> &mut T {
-        &mut self.observe_limit
+    #[inline(always)]
+    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
+        self.state = StandardEhgoState::starting(measurement, &Estimate::zero());
     }
 }
 
@@ -530,13 +539,7 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
         self.design.range.check_reset(measurement, Some(estimate))?;
-        self.state = StandardEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            rate: estimate.rate,
-            disturbance: estimate.disturbance,
-            pending: None,
-        };
+        self.state = StandardEhgoState::starting(measurement, estimate);
         self.observe_limit = self.design.range.measurement;
         Ok(())
     }

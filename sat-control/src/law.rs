@@ -338,11 +338,10 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         reference: &Reference<T, N>,
     ) -> Option<ControlOutput<T, N>> {
         let a_c = self.desired_acceleration(measurement, estimate, reference);
-        a_c.iter()
-            .all(|v| v.is_finite())
-            .then(|| self.saturated(&a_c))
+        crate::saturation::all_finite(&a_c).then(|| self.saturated(&a_c))
     }
 
+    #[inline]
     fn saturated(&self, a_c: &SVector<T, N>) -> ControlOutput<T, N> {
         let v = match &self.scale {
             Scale::Diagonal(g) => g.component_mul(a_c),

@@ -133,7 +133,10 @@ where
     /// The estimate lies within the law's [`SaturatedLaw::estimate_limit`].
     fn plausible(&self, e: &Estimate<T, N>) -> bool {
         let limit = self.law.estimate_limit();
-        (0..N).all(|i| e.rate[i].abs() <= limit[i] && e.disturbance[i].abs() <= limit[i])
+        // `&`, not `&&`: one branch for all channels.
+        (0..N).fold(true, |ok, i| {
+            ok & (e.rate[i].abs() <= limit[i]) & (e.disturbance[i].abs() <= limit[i])
+        })
     }
 
     /// Restarts the observer at rest on `measurement` and observes it: the defined
@@ -200,8 +203,8 @@ where
             self.refused_in_range = 0;
         }
         let reference_ok = within(&reference.position, limit)
-            && within(&reference.velocity, limit)
-            && within(&reference.acceleration, limit);
+            & within(&reference.velocity, limit)
+            & within(&reference.acceleration, limit);
         let mut command = match estimate {
             None => ControlOutput {
                 u: self.last,

@@ -148,8 +148,18 @@ pub(crate) fn clamp_symmetric<T: RealField + Copy>(v: T, limit: T) -> T {
 
 /// `true` when every component lies in `[−limit, limit]`: the one range check of a hot path
 /// (NaN compares false, so NaN and `±∞` fail it as well).
+#[inline]
 pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
-    v.iter().all(|x| x.abs() <= limit)
+    // `&`, not `&&`: one branch for all channels, not one per channel.
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
+}
+
+/// `true` when every component is finite: `x − x` is 0 for a finite `x` and NaN otherwise,
+/// a float comparison per channel folded into one branch (`is_finite` tests each channel's
+/// exponent bits in an integer register).
+#[inline]
+pub(crate) fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
+    v.iter().fold(true, |ok, &x| ok & ((x - x) <= T::zero()))
 }
 
 /// Why `v` failed [`within`]: [`Error::NonFiniteInput`] for NaN/`±∞`, else

@@ -292,7 +292,7 @@ impl<C: Chain> Stage for C {
 /// make the caller save registers on every update (measured: 5 instructions of a one-channel
 /// stage update on the Cortex-M4F).
 #[cold]
-#[inline]
+#[inline(always)]
 fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
     if !signal.all_finite() {
         return Error::NonFiniteMeasurement;
@@ -305,7 +305,7 @@ fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
 /// finite one that a chain at rest on the last signal can take means the state was unusable,
 /// so the chain restarts there; otherwise the input itself was absurd and nothing changes.
 #[cold]
-#[inline]
+#[inline(always)]
 fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<(), Error> {
     if !known.all_finite() {
         return Err(Error::NonFiniteInput);
