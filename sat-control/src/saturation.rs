@@ -154,12 +154,15 @@ pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, lim
     v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
 }
 
-/// `true` when every component is finite: `x − x` is 0 for a finite `x` and NaN otherwise,
-/// a float comparison per channel folded into one branch (`is_finite` tests each channel's
-/// exponent bits in an integer register).
+/// `true` when every component is finite: `|x| ≤ T::MAX` (false for NaN and ±∞), one
+/// comparison per channel folded into one branch, where `is_finite` branches per channel.
+/// (Not `x − x ≤ 0`: on soft float that is a subtraction call more per channel.)
 #[inline]
 pub(crate) fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
-    v.iter().fold(true, |ok, &x| ok & ((x - x) <= T::zero()))
+    // `max_value` is `Some` for every float type; a type without one has no finite values
+    // this crate accepts.
+    let largest = T::max_value().unwrap_or_else(T::zero);
+    v.iter().fold(true, |ok, &x| ok & (x.abs() <= largest))
 }
 
 /// Why `v` failed [`within`]: [`Error::NonFiniteInput`] for NaN/`±∞`, else
