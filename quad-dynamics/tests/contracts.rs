@@ -412,6 +412,18 @@ fn efficiency_one_is_allowed_and_each_triangle_inequality_is_checked() {
         })
         .is_ok()
     );
+    // The limit itself (a flat body: one moment the sum of the other two) is allowed on every
+    // axis; dyadic values, so that the sum is exact.
+    for inertia in [
+        [0.0625, 0.03125, 0.03125],
+        [0.03125, 0.0625, 0.03125],
+        [0.03125, 0.03125, 0.0625],
+    ] {
+        assert!(
+            Quadrotor::<f64>::new(QuadParams { inertia, ..p }).is_ok(),
+            "{inertia:?}"
+        );
+    }
 }
 
 /// With thrust first, a yaw the rotors cannot give is scaled and flagged, while a small

@@ -214,6 +214,16 @@ crate::for_f32_f64! {
             gust.advance(&mut wild);
             assert!(gust.deviation().iter().all(|x| x.is_finite()));
         }
+        // With a large intensity a maximal draw keeps the filter states finite (their gains are
+        // below 1) but not the components σ·state: those steps are refused too.
+        let strong = [DrydenAxis { scale_length: 20.0, sigma: 50.0 }; 3];
+        let mut gust = Dryden::<T>::new(Vector3::zeros(), 5.0, strong, 0.01).unwrap();
+        let mut wild = Wild(0);
+        for _ in 0..100 {
+            gust.advance(&mut wild);
+            assert!(gust.components().iter().all(|x| x.is_finite()));
+            assert!(gust.deviation().iter().all(|x| x.is_finite()));
+        }
         // Intensities beyond the scalar's range are refused, not turned into inf.
         let huge = [DrydenAxis { scale_length: 1.0, sigma: 1e300 }; 3];
         assert_eq!(Dryden::<T>::new(Vector3::zeros(), 1.0, huge, 0.01).err(),
@@ -229,6 +239,42 @@ crate::for_f32_f64! {
             }
         }
     }
+}
+
+/// The first step from rest is the noise term alone, with its sign: a unit draw for `u` moves
+/// the longitudinal component to `+σ_u·√(1 − e^{−2Δt/T_u})` (the variance tests cannot see a
+/// sign).
+#[test]
+fn a_unit_draw_moves_the_longitudinal_component_up() {
+    struct First(bool);
+    impl NormalSource<f64> for First {
+        fn standard_normal(&mut self) -> f64 {
+            if core::mem::replace(&mut self.0, false) {
+                1.0
+            } else {
+                0.0
+            }
+        }
+    }
+    let (sigma, length, airspeed, dt) = (1.5, 20.0, 5.0, 0.01);
+    let axes = [DrydenAxis {
+        scale_length: length,
+        sigma,
+    }; 3];
+    let mut gust = Dryden::<f64>::new(Vector3::zeros(), airspeed, axes, dt).unwrap();
+    gust.advance(&mut First(true));
+    let want = sigma * (-(-2.0 * dt * airspeed / length).exp_m1()).sqrt();
+    let got = gust.components().x;
+    assert!((got - want).abs() <= 1e-15 * want, "{got} against {want}");
+}
+
+/// Ground level is within the low-altitude model: its scale lengths are clamped to the
+/// model's lowest altitude there, so altitude 0 gives the same axes as that altitude.
+#[test]
+fn ground_level_takes_the_lowest_altitude() {
+    let at_ground = DrydenAxis::low_altitude(0.0, 7.7).unwrap();
+    let near_ground = DrydenAxis::low_altitude(1e-9, 7.7).unwrap();
+    assert_eq!(at_ground, near_ground);
 }
 
 #[test]

@@ -130,15 +130,6 @@ impl<T: RealField + Copy> DrydenSecondOrder<T> {
         }
     }
 
-    fn coefficients_finite(&self) -> bool {
-        self.transition
-            .iter()
-            .chain(self.noise.iter())
-            .flatten()
-            .chain(self.output.iter())
-            .all(|c| c.is_finite())
-    }
-
     fn next_state(&self, n0: T, n1: T) -> [T; 2] {
         let [z0, z1] = self.state;
         let [[p00, p01], [p10, p11]] = self.transition;
@@ -310,17 +301,17 @@ impl<T: RealField + Copy> Dryden<T> {
             airspeed,
         };
         // Only an intensity or mean beyond the scalar's range can fail here (e.g. 1e39 in f32).
+        // The filters' other coefficients are dimensionless and bounded whatever T and Δt:
+        // e^{−x}, √(1 − e^{−2x}), e^{−x}(1 ± x), e^{−x}x and the square roots of the
+        // regularised gammas all lie in [−1, 1] (x = Δt/T is 0 or +∞ at worst, never NaN), and
+        // the outputs are σ/2 and σ√3/2, below the 8σ checked here
+        // (tests/dryden.rs, `absurd_draws_never_enter_the_state`).
         let mean_ok = gust.mean.iter().all(|x| x.is_finite());
         let sigma_ok = axes.iter().all(|a| cv(8.0 * a.sigma).is_finite());
         if !mean_ok {
             return Err(Error::OutOfRange("mean"));
         }
-        if !(sigma_ok
-            && gust.u_decay.is_finite()
-            && gust.u_gain.is_finite()
-            && gust.v.coefficients_finite()
-            && gust.w.coefficients_finite())
-        {
+        if !sigma_ok {
             return Err(Error::OutOfRange("sigma"));
         }
         Ok(gust)
@@ -437,6 +428,12 @@ mod tests {
                 );
             }
         }
+        // x = 1 takes the closed form (the series is for x < 1; at x = 1 the two differ in the
+        // last bits): equal to the last bit.
+        let e1 = Float::exp(-1.0_f64);
+        assert_eq!(regularized_lower_gamma(1, 1.0), 1.0 - e1);
+        assert_eq!(regularized_lower_gamma(2, 1.0), 1.0 - e1 * 2.0);
+        assert_eq!(regularized_lower_gamma(3, 1.0), 1.0 - e1 * 2.5);
         assert_eq!(regularized_lower_gamma(3, 0.0), 0.0);
         assert_eq!(regularized_lower_gamma(2, 701.0), 1.0);
         // Just below the cut-off the closed form is 1 to rounding too.
