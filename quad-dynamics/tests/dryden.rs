@@ -268,13 +268,43 @@ fn a_unit_draw_moves_the_longitudinal_component_up() {
     assert!((got - want).abs() <= 1e-15 * want, "{got} against {want}");
 }
 
-/// Ground level is within the low-altitude model: its scale lengths are clamped to the
-/// model's lowest altitude there, so altitude 0 gives the same axes as that altitude.
+/// A step whose components are finite but whose wind (mean plus components) would overflow is
+/// refused like any other: the field never returns a non-finite velocity.
+#[test]
+fn a_step_that_would_overflow_the_wind_is_refused() {
+    struct Constant(f64);
+    impl NormalSource<f64> for Constant {
+        fn standard_normal(&mut self) -> f64 {
+            self.0
+        }
+    }
+    let axes = [DrydenAxis {
+        scale_length: 20.0,
+        sigma: 50.0,
+    }; 3];
+    let mean = Vector3::new(0.9 * f64::MAX, 0.0, 0.0);
+    let mut gust = Dryden::<f64>::new(mean, 5.0, axes, 0.01).unwrap();
+    // σ·√(1 − e^{−2Δt/T})·1e307 ≈ 3.5e307: finite, but 0.9·MAX + 3.5e307 is not.
+    gust.advance(&mut Constant(1e307));
+    assert!(gust.components().iter().all(|c| c.is_finite()));
+    assert_eq!(gust.components(), Vector3::zeros());
+    assert!(
+        gust.velocity(&Vector3::zeros(), 0.0)
+            .iter()
+            .all(|c| c.is_finite())
+    );
+}
+
+/// Ground level and calm air are within the low-altitude model: its scale lengths are clamped to the
+/// model's lowest altitude there, so altitude 0 gives the same axes as that altitude; a calm
+/// day (no wind at 6 m) gives zero intensities.
 #[test]
 fn ground_level_takes_the_lowest_altitude() {
     let at_ground = DrydenAxis::low_altitude(0.0, 7.7).unwrap();
     let near_ground = DrydenAxis::low_altitude(1e-9, 7.7).unwrap();
     assert_eq!(at_ground, near_ground);
+    let calm = DrydenAxis::low_altitude(10.0, 0.0).unwrap();
+    assert!(calm.iter().all(|axis| axis.sigma == 0.0));
 }
 
 #[test]

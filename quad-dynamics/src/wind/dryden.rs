@@ -436,6 +436,11 @@ mod tests {
         assert_eq!(regularized_lower_gamma(3, 1.0), 1.0 - e1 * 2.5);
         assert_eq!(regularized_lower_gamma(3, 0.0), 0.0);
         assert_eq!(regularized_lower_gamma(2, 701.0), 1.0);
+        // Far beyond it, where `x^k` would overflow, and at infinity (a zero time constant).
+        for n in 1..=3 {
+            assert_eq!(regularized_lower_gamma(n, 1e300), 1.0);
+            assert_eq!(regularized_lower_gamma(n, f64::INFINITY), 1.0);
+        }
         // Just below the cut-off the closed form is 1 to rounding too.
         assert!(Float::abs(regularized_lower_gamma(3, 699.0) - 1.0) < 1e-15);
     }
