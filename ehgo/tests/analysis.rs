@@ -821,3 +821,27 @@ fn optimal_epsilon_stays_in_its_range() {
         "{above:?} in [{lo}, {hi}]"
     );
 }
+
+/// Each model has the state count of its observer: the cascade's two stages (ξ1, ξ2), the
+/// standard EHGO's three error states, the filtered cascade's two more (the low-pass's
+/// `w_f,k−1` and `ν_f,k−1`), the low-power EHGO's two blocks of two.
+#[test]
+fn every_model_counts_its_observers_states() {
+    let (eps, h) = (0.05, 0.002);
+    let cascaded = ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0);
+    assert_eq!(cascaded.unwrap().states(), 2);
+    for filtered in [false, true] {
+        let params = Design::standard_params(eps, h, filtered, Discretization::MatchedPole);
+        assert_eq!(ChannelModel::standard(&params, 0).unwrap().states(), 3);
+    }
+    let low_pass =
+        FilteredCascadedEhgoParams::new(CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, h), 0.01);
+    assert_eq!(
+        ChannelModel::filtered_cascaded(&low_pass, 0)
+            .unwrap()
+            .states(),
+        4
+    );
+    let low_power = LowPowerEhgoParams::<1>::binomial(eps, h);
+    assert_eq!(ChannelModel::low_power(&low_power, 0).unwrap().states(), 4);
+}

@@ -61,6 +61,8 @@ use num_traits::Float;
 use crate::{CascadedEhgoParams, Error, StandardEhgoParams};
 
 mod epsilon;
+#[cfg(test)]
+mod tests;
 mod transfer;
 
 pub use epsilon::{EpsilonChoice, Noise, optimal_epsilon};
