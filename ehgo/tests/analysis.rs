@@ -845,3 +845,50 @@ fn every_model_counts_its_observers_states() {
     let low_power = LowPowerEhgoParams::<1>::binomial(eps, h);
     assert_eq!(ChannelModel::low_power(&low_power, 0).unwrap().states(), 4);
 }
+
+/// The bandwidth is the first −3 dB crossing of the tracking response: below the Nyquist
+/// frequency, where the magnitude is `1/√2` of the DC gain to rounding, and at or above that
+/// level at every lower frequency of a fine grid (so a later crossing is not taken). `None`
+/// means the level is kept up to Nyquist.
+#[test]
+fn bandwidth_is_the_first_crossing() {
+    for design in designs() {
+        let model = design.model();
+        let nyquist = core::f64::consts::PI / design.h();
+        for quantity in [Quantity::Rate, Quantity::Disturbance] {
+            let tf = model.tracking(quantity).unwrap();
+            let target = tf.dc_gain().abs() * core::f64::consts::FRAC_1_SQRT_2;
+            let below = match model.bandwidth(quantity).unwrap() {
+                Some(bw) => {
+                    assert!(bw <= nyquist, "{design:?} {quantity:?}: {bw} above Nyquist");
+                    let at = tf.magnitude(bw);
+                    assert!(
+                        (at - target).abs() <= 1e-9 * target,
+                        "{design:?} {quantity:?}: |T({bw})| = {at}, want {target}"
+                    );
+                    bw
+                }
+                None => nyquist,
+            };
+            let floor = nyquist * 1e-6;
+            for i in 0..4000 {
+                let w = floor * (below / floor).powf(f64::from(i) / 4000.0);
+                assert!(
+                    tf.magnitude(w) >= target * (1.0 - 1e-9),
+                    "{design:?} {quantity:?}: |T({w})| below the level before {below}"
+                );
+            }
+        }
+    }
+}
+
+/// A crossing below the scan's floor (`10⁻⁶` of the Nyquist frequency) is reported as the
+/// floor: a very slow observer.
+#[test]
+fn a_bandwidth_below_the_scan_is_its_floor() {
+    let h = 0.002;
+    let model =
+        ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, 1e4, h), 0).unwrap();
+    let floor = core::f64::consts::PI / h * 1e-6;
+    assert_eq!(model.bandwidth(Quantity::Disturbance).unwrap(), Some(floor));
+}

@@ -382,7 +382,8 @@ impl ChannelModel {
 
     /// The −3 dB bandwidth of [`tracking`](Self::tracking) \[rad/s\]: the lowest frequency at
     /// which `|T(e^{jωh})|` falls to `1/√2` of its DC gain; `None` if it never does below
-    /// the Nyquist frequency `π/h`.
+    /// the Nyquist frequency `π/h`. The scan starts at `10⁻⁶` of the Nyquist frequency: a
+    /// crossing below it is reported as that frequency.
     ///
     /// # Errors
     /// As [`tracking`](Self::tracking).
