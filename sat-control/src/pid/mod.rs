@@ -1,6 +1,6 @@
 //! The classical PID, the paper's baseline and a controller in its own right.
 
-use nalgebra::{RealField, SVector};
+use nalgebra::{RealField, SVector, convert};
 
 use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
@@ -104,15 +104,20 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         Ok(pid)
     }
 
+    // Loops over the channels rather than `SVector::from_fn`, which the Cortex-M builds
+    // left as an out-of-line call.
+    #[inline]
     fn clamp(&self, v: &SVector<T, N>, fallback: &SVector<T, N>) -> SVector<T, N> {
-        SVector::from_fn(|i, _| {
-            clamp_finite(
+        let mut out = *v;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = clamp_finite(
                 v[i],
                 self.config.output_min[i],
                 self.config.output_max[i],
                 fallback[i],
-            )
-        })
+            );
+        }
+        out
     }
 
     fn hold(&self, status: Status) -> ControlOutput<T, N> {
@@ -143,13 +148,15 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             return self.reject(Status::HeldMeasurementRejected, dt);
         }
         if !(within(&reference.position, r.input_limit)
-            && within(&reference.velocity, r.input_limit)
-            && within(&reference.acceleration, r.input_limit))
+            & within(&reference.velocity, r.input_limit)
+            & within(&reference.acceleration, r.input_limit))
         {
             return self.reject(Status::HeldReferenceRejected, dt);
         }
-        // The time since the last accepted update, at most `dt_max`.
-        let span = (self.state.skipped_time + dt).min(r.dt_max);
+        // The time since the last accepted update, at most `dt_max` (a select, not `min`,
+        // which is a `fminf` call on a Cortex-M4F; both operands are finite here).
+        let since = self.state.skipped_time + dt;
+        let span = if since > r.dt_max { r.dt_max } else { since };
         let g = &self.config.gains;
         let error = reference.position - measurement;
         let (rate, integral) = if self.state.started {
@@ -167,16 +174,17 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             if self.config.conditional {
                 // While the actuator holds the output below the request, no increment may
                 // push further up (`min(·, 0)`), and while it holds it above, none further
-                // down (`max(·, 0)`); an increment back toward the limit passes.
-                increment = SVector::from_fn(|i, _| {
+                // down (`max(·, 0)`); an increment back toward the limit passes. For a finite
+                // x (the ranges keep it below T::MAX/64), min(x, 0) = (x − |x|)/2 and
+                // max(x, 0) = (x + |x|)/2 exactly, with no branch and no `fminf` call.
+                let half = convert::<f64, T>(0.5);
+                for (i, x) in increment.iter_mut().enumerate() {
                     if self.state.requested[i] > self.state.applied[i] {
-                        increment[i].min(T::zero())
+                        *x = (*x - x.abs()) * half;
                     } else if self.state.requested[i] < self.state.applied[i] {
-                        increment[i].max(T::zero())
-                    } else {
-                        increment[i]
+                        *x = (*x + x.abs()) * half;
                     }
-                });
+                }
             }
             if self.config.tracking_time.is_some() {
                 increment += (self.state.applied - self.state.requested) * c.tracking;
@@ -236,15 +244,18 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// wild sample would wind it up for good), and a value outside that range (left by a
     /// [`set_gains`](Self::set_gains) before issue 16) is pulled back at the next update.
     /// Under [`AntiWindup::None`] the range is `±T::MAX/512`: no protection, only finite.
+    #[inline]
     fn clamp_integral(&self, integral: &SVector<T, N>) -> SVector<T, N> {
-        SVector::from_fn(|i, _| {
-            clamp_finite(
+        let mut out = *integral;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = clamp_finite(
                 integral[i],
                 self.config.integral_min[i],
                 self.config.integral_max[i],
                 self.state.integral[i],
-            )
-        })
+            );
+        }
+        out
     }
 
     /// Reports the output actually applied since the last update (after downstream
