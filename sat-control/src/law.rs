@@ -341,7 +341,7 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         crate::saturation::all_finite(&a_c).then(|| self.saturated(&a_c))
     }
 
-    #[inline]
+    #[inline(always)]
     fn saturated(&self, a_c: &SVector<T, N>) -> ControlOutput<T, N> {
         let v = match &self.scale {
             Scale::Diagonal(g) => g.component_mul(a_c),
