@@ -101,8 +101,9 @@ pub(super) fn step_filter(
 ) -> f64 {
     let out = numerator[0] * input + state[0];
     for j in 1..SLOTS {
-        let next = if j + 1 < SLOTS { state[j] } else { 0.0 };
-        state[j - 1] = numerator[j] * input - denominator[j] * out + next;
+        // The last slot is never written (the loop writes `j − 1`), so it stays at the zero
+        // the caller starts it with: the last delayed sum has no successor.
+        state[j - 1] = numerator[j] * input - denominator[j] * out + state[j];
     }
     out
 }
