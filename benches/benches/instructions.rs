@@ -59,48 +59,48 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 60, // measured 46 (43 before issue 12)
-        f32_3 = StageUpdate<f32, 3> => 120, // measured 97 (101 before issue 12)
-        f64_1 = StageUpdate<f64, 1> => 60, // measured 47 (47 before issue 12)
-        f64_3 = StageUpdate<f64, 3> => 120; // measured 93 (105 before issue 12)
+        f32_1 = StageUpdate<f32, 1> => 60, // measured 47 (43 before issue 12)
+        f32_3 = StageUpdate<f32, 3> => 120, // measured 93 (101 before issue 12)
+        f64_1 = StageUpdate<f64, 1> => 60, // measured 49 (47 before issue 12)
+        f64_3 = StageUpdate<f64, 3> => 110; // measured 91 (105 before issue 12)
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 94 (95 before issue 12)
-        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 202 (221 before issue 12)
-        f64_1 = CascadedUpdate<f64, 1> => 120, // measured 94 (100 before issue 12)
-        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 203 (229 before issue 12)
+        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 93 (95 before issue 12)
+        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 203 (221 before issue 12)
+        f64_1 = CascadedUpdate<f64, 1> => 110, // measured 89 (100 before issue 12)
+        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 202 (229 before issue 12)
     hand_written_cascaded:
         f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37 (new in issue 12)
         f32_3 = HandWrittenCascaded<f32, 3> => 90, // measured 69 (new in issue 12)
         f64_1 = HandWrittenCascaded<f64, 1> => 50, // measured 35 (new in issue 12)
         f64_3 = HandWrittenCascaded<f64, 3> => 80; // measured 64 (new in issue 12)
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => 140, // measured 113 (117 before issue 12)
-        f32_3 = StandardUpdate<f32, 3> => 270, // measured 224 (236 before issue 12)
-        f64_1 = StandardUpdate<f64, 1> => 140, // measured 112 (121 before issue 12)
-        f64_3 = StandardUpdate<f64, 3> => 280; // measured 228 (249 before issue 12)
+        f32_1 = StandardUpdate<f32, 1> => 140, // measured 110 (117 before issue 12)
+        f32_3 = StandardUpdate<f32, 3> => 270, // measured 222 (236 before issue 12)
+        f64_1 = StandardUpdate<f64, 1> => 130, // measured 104 (121 before issue 12)
+        f64_3 = StandardUpdate<f64, 3> => 270; // measured 225 (249 before issue 12)
     hand_written_standard:
         f32_1 = HandWrittenStandard<f32, 1> => 60, // measured 43 (new in issue 12)
         f32_3 = HandWrittenStandard<f32, 3> => 120, // measured 93 (new in issue 12)
         f64_1 = HandWrittenStandard<f64, 1> => 60, // measured 42 (new in issue 12)
         f64_3 = HandWrittenStandard<f64, 3> => 110; // measured 86 (new in issue 12)
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 122 (115 before issue 12)
-        f32_3 = FilteredUpdate<f32, 3> => 320, // measured 260 (277 before issue 12)
-        f64_1 = FilteredUpdate<f64, 1> => 150, // measured 119 (120 before issue 12)
-        f64_3 = FilteredUpdate<f64, 3> => 320; // measured 259 (284 before issue 12)
+        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 123 (115 before issue 12)
+        f32_3 = FilteredUpdate<f32, 3> => 320, // measured 261 (277 before issue 12)
+        f64_1 = FilteredUpdate<f64, 1> => 140, // measured 115 (120 before issue 12)
+        f64_3 = FilteredUpdate<f64, 3> => 310; // measured 258 (284 before issue 12)
     low_power_update:
-        f32_1 = LowPowerUpdate<f32, 1> => 140, // measured 111 (113 before issue 12)
-        f32_3 = LowPowerUpdate<f32, 3> => 310, // measured 251 (260 before issue 12)
-        f64_1 = LowPowerUpdate<f64, 1> => 150, // measured 117 (109 before issue 12)
-        f64_3 = LowPowerUpdate<f64, 3> => 330; // measured 269 (283 before issue 12)
+        f32_1 = LowPowerUpdate<f32, 1> => 130, // measured 107 (113 before issue 12)
+        f32_3 = LowPowerUpdate<f32, 3> => 300, // measured 246 (260 before issue 12)
+        f64_1 = LowPowerUpdate<f64, 1> => 140, // measured 109 (109 before issue 12)
+        f64_3 = LowPowerUpdate<f64, 3> => 320; // measured 259 (283 before issue 12)
     ladrc_update:
         f32_1 = LadrcUpdate<1> => 120, // measured 96 (96 before issue 12)
         f32_3 = LadrcUpdate<3> => 330; // measured 274 (274 before issue 12)
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 210, // measured 168 (171 before issue 12)
-        f32_3 = CascadedLoop<f32, 3> => 590, // measured 491 (535 before issue 12)
-        f64_1 = CascadedLoop<f64, 1> => 230, // measured 187 (201 before issue 12)
-        f64_3 = CascadedLoop<f64, 3> => 580; // measured 481 (530 before issue 12)
+        f32_1 = CascadedLoop<f32, 1> => 190, // measured 152 (171 before issue 12)
+        f32_3 = CascadedLoop<f32, 3> => 540, // measured 443 (535 before issue 12)
+        f64_1 = CascadedLoop<f64, 1> => 220, // measured 177 (201 before issue 12)
+        f64_3 = CascadedLoop<f64, 3> => 510; // measured 424 (530 before issue 12)
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33 (33 before issue 12)
         f32_3 = Saturate<f32, 3> => 70, // measured 52 (52 before issue 12)
@@ -108,28 +108,28 @@ steps! {
         f64_3 = Saturate<f64, 3> => 70; // measured 51 (51 before issue 12)
     saturated_law:
         f32_1 = LawStep<f32, 1> => 50, // measured 41 (41 before issue 12)
-        f32_3 = LawStep<f32, 3> => 130, // measured 102 (102 before issue 12)
+        f32_3 = LawStep<f32, 3> => 120, // measured 93 (102 before issue 12)
         f64_1 = LawStep<f64, 1> => 50, // measured 39 (39 before issue 12)
-        f64_3 = LawStep<f64, 3> => 120; // measured 96 (96 before issue 12)
+        f64_3 = LawStep<f64, 3> => 120; // measured 93 (96 before issue 12)
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => 180, // measured 150 (154 before issue 12)
-        f32_3 = SatPidStep<f32, 3> => 500, // measured 416 (420 before issue 12)
-        f64_1 = SatPidStep<f64, 1> => 190, // measured 152 (154 before issue 12)
-        f64_3 = SatPidStep<f64, 3> => 510; // measured 418 (420 before issue 12)
+        f32_1 = SatPidStep<f32, 1> => 160, // measured 131 (154 before issue 12)
+        f32_3 = SatPidStep<f32, 3> => 370, // measured 306 (420 before issue 12)
+        f64_1 = SatPidStep<f64, 1> => 170, // measured 134 (154 before issue 12)
+        f64_3 = SatPidStep<f64, 3> => 370; // measured 304 (420 before issue 12)
     pid_crate:
         f32_1 = PidCrateStep<f32, 1> => 120, // measured 99 (99 before issue 12)
         f32_3 = PidCrateStep<f32, 3> => 280, // measured 232 (232 before issue 12)
         f64_1 = PidCrateStep<f64, 1> => 120, // measured 95 (95 before issue 12)
         f64_3 = PidCrateStep<f64, 3> => 270; // measured 223 (223 before issue 12)
     tick6:
-        f32 = Tick6<f32> => 1_210, // measured 1004 (1091 before issue 12)
-        f64 = Tick6<f64> => 1_190; // measured 987 (1094 before issue 12)
+        f32 = Tick6<f32> => 1090, // measured 903 (1091 before issue 12)
+        f64 = Tick6<f64> => 1050; // measured 871 (1094 before issue 12)
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => 4_420, // measured 3677 (3677 before issue 12)
-        f64 = RigidBodyStep<f64> => 4_590; // measured 3820 (3820 before issue 12)
+        f32 = RigidBodyStep<f32> => 4420, // measured 3677 (3677 before issue 12)
+        f64 = RigidBodyStep<f64> => 4590; // measured 3820 (3820 before issue 12)
     mechanism_step:
-        f32 = MechanismStep<f32> => 1_280, // measured 1065 (1065 before issue 12)
-        f64 = MechanismStep<f64> => 1_260; // measured 1044 (1044 before issue 12)
+        f32 = MechanismStep<f32> => 1280, // measured 1065 (1065 before issue 12)
+        f64 = MechanismStep<f64> => 1260; // measured 1044 (1044 before issue 12)
 }
 
 library_benchmark_group!(
