@@ -544,3 +544,19 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::schur_stable_in_w;
+
+    /// Jury's last condition is strict: `(z² − ½z + 1)(z − ½)` has a pair of roots on the unit
+    /// circle, and its `|c0² − 1| = |c0·c2 − c1| = ¾` exactly (every coefficient is dyadic).
+    /// In `w = z − 1` it is `w³ + 2w² + 2.25w + 0.75`. Pulling the pair inside (`z² − ½z + 0.9`)
+    /// makes it stable.
+    #[test]
+    fn roots_on_the_unit_circle_are_not_stable() {
+        assert!(!schur_stable_in_w(2.0, 2.25, 0.75));
+        // (z² − ½z + 0.9)(z − ½) = z³ − z² + 1.15z − 0.45: p2 = 2, p1 = 2.15, p0 = 0.7.
+        assert!(schur_stable_in_w(2.0, 2.15, 0.7));
+    }
+}

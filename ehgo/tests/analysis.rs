@@ -892,3 +892,35 @@ fn a_bandwidth_below_the_scan_is_its_floor() {
     let floor = core::f64::consts::PI / h * 1e-6;
     assert_eq!(model.bandwidth(Quantity::Disturbance).unwrap(), Some(floor));
 }
+
+/// The limited-gain-power observer's discrete gains put its poles at `e^{hλ}` of the
+/// continuous error polynomial's roots. With the gains (5, 10, 5, 2.4) that polynomial is
+/// `s⁴ + 10s³ + 35s² + 50s + 24 = (s+1)(s+2)(s+3)(s+4)` (in units of 1/ε; `c0 = k12·k22`,
+/// `c1 = k12·k21`, `c2 = k11·k21 + k12`, `c3 = k11 + k21`), so the discrete denominator is
+/// `∏ (1 − e^{−i·h/ε} z⁻¹)`, i = 1…4.
+#[test]
+fn low_power_poles_are_the_sampled_continuous_poles() {
+    let (eps, h) = (0.05, 0.002);
+    let params = LowPowerEhgoParams::<1>::per_channel([5.0, 10.0, 5.0, 2.4], [eps], h);
+    let model = ChannelModel::low_power(&params, 0).unwrap();
+    let tf = model.from_measurement(Quantity::Rate);
+    let den = tf.denominator();
+    let mut want = vec![1.0];
+    for i in 1..=4 {
+        let pole = (-f64::from(i) * h / eps).exp();
+        let mut next = vec![0.0; want.len() + 1];
+        for (k, &c) in want.iter().enumerate() {
+            next[k] += c;
+            next[k + 1] -= pole * c;
+        }
+        want = next;
+    }
+    for (k, &d) in den.iter().enumerate() {
+        let w = want.get(k).copied().unwrap_or(0.0);
+        assert!(
+            (d / den[0] - w).abs() < 1e-12,
+            "z^-{k}: {} against {w}",
+            d / den[0]
+        );
+    }
+}
