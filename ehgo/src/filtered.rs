@@ -374,7 +374,9 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
                 .component_mul(&(nu - self.filtered_input)),
             self.stages.head().design.flush,
         );
-        if filtered.all_finite() && self.stages.advance(&filtered).is_ok() {
+        // A non-finite filtered input makes the last stage's new residual non-finite, which
+        // its own check refuses: one check covers both.
+        if self.stages.advance(&filtered).is_ok() {
             self.filtered_input = filtered;
             true
         } else {
