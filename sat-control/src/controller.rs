@@ -52,6 +52,18 @@ impl<T: RealField + Copy, const N: usize> Reference<T, N> {
         Reference::hold(SVector::zeros())
     }
 
+    /// `true` when every component of the three vectors lies in `[−limit, limit]` (NaN
+    /// fails): the range check of the loop and the PID, as one fold with one branch (three
+    /// `within`s compile to a branch each).
+    #[inline]
+    pub(crate) fn within(&self, limit: T) -> bool {
+        (0..N).fold(true, |ok, i| {
+            ok & (self.position[i].abs() <= limit)
+                & (self.velocity[i].abs() <= limit)
+                & (self.acceleration[i].abs() <= limit)
+        })
+    }
+
     /// `true` when every component is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {

@@ -202,12 +202,7 @@ where
         } else if estimate.is_some() {
             self.refused_in_range = 0;
         }
-        // One fold over the three vectors: one branch (three `within`s became three).
-        let reference_ok = (0..N).fold(true, |ok, i| {
-            ok & (reference.position[i].abs() <= limit)
-                & (reference.velocity[i].abs() <= limit)
-                & (reference.acceleration[i].abs() <= limit)
-        });
+        let reference_ok = reference.within(limit);
         let mut command = match estimate {
             None => ControlOutput {
                 u: self.last,

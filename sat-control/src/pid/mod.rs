@@ -147,10 +147,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         if !within(measurement, r.input_limit) {
             return self.reject(Status::HeldMeasurementRejected, dt);
         }
-        if !(within(&reference.position, r.input_limit)
-            & within(&reference.velocity, r.input_limit)
-            & within(&reference.acceleration, r.input_limit))
-        {
+        if !reference.within(r.input_limit) {
             return self.reject(Status::HeldReferenceRejected, dt);
         }
         // The time since the last accepted update, at most `dt_max` (a select, not `min`,
