@@ -134,3 +134,32 @@ fn overflowing_dt_max_is_refused<T: Scalar>() {
     assert_close(hi, t_max / 4.0, "dt_max");
 }
 for_f32_f64!(overflowing_dt_max_is_refused, overflowing_dt_max_is_refused);
+
+/// The span a good update integrates over is the time since the last accepted one, at most
+/// `dt_max`: after a refused sample of `dt_max` and a good one of `dt_max` (twice `dt_max` in
+/// all) the PID integrates over `dt_max`, as a twin that saw only the good one does.
+#[test]
+fn the_integrated_span_is_at_most_dt_max() {
+    use nalgebra::Vector1;
+    use sat_control::Reference;
+    let h = 0.01;
+    // A tiny ki keeps ki·e·dt_max (dt_max = h/ε ≈ 4.5e13) far inside the integral's limit.
+    let mut pid = Pid::<f64, 1>::new(&PidParams::uniform(0.0, 1e-16, 0.0, 10.0, h)).unwrap();
+    let mut twin = pid.clone();
+    let (_, dt_max) = pid.time_step_range();
+    let reference = Reference::hold(Vector1::new(1.0));
+    let at = Vector1::new(0.0);
+    pid.update(&at, &reference, h);
+    twin.update(&at, &reference, h);
+    // Refused (its time still counts toward the next span), then a good sample.
+    pid.update(&Vector1::new(f64::NAN), &reference, dt_max);
+    pid.update(&at, &reference, dt_max);
+    twin.update(&at, &reference, dt_max);
+    let integrated = 1e-16 * dt_max;
+    assert!(
+        (pid.integral()[0] - integrated).abs() <= 1e-12 * integrated,
+        "{}",
+        pid.integral()[0]
+    );
+    assert_eq!(pid.integral(), twin.integral());
+}
