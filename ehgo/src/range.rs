@@ -164,10 +164,11 @@ pub(crate) trait Gated<T: RealField + Copy, const N: usize>:
 /// Until the first propagation the gate stays shut, so a second measurement at that first
 /// instant replaces the first, as observing twice does at every other instant.
 ///
-/// Cold and out of line. It only starts the observer and does not observe: the caller goes
-/// on to its normal update, so the estimate has one path through `observe` (before, this path
-/// observed again and returned the estimate itself, 2 Cortex-M4F instructions more on every
-/// one-channel update and 5 at three channels).
+/// Cold, and inlined as a cold block with no call in it: it only writes the state
+/// ([`Gated::start_at_rest`], the range already checked) and does not observe, and the caller
+/// goes on to its normal update, so the estimate has one path through `observe`. Before, this
+/// path called `reset_at_rest` and `observe` again: the calls made every one-channel update
+/// build a frame (the cascaded EHGO's one-channel update, 81 → 72 Cortex-M4F instructions).
 #[cold]
 #[inline(always)]
 pub(crate) fn first_measurement<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
