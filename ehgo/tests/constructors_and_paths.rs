@@ -174,6 +174,17 @@ fn errors_name_their_input() {
     )
     .unwrap();
     assert!((light.input_range().input / r.input - 0.5).abs() < 1e-12);
+    // The other limits' formulas, H = f64::MAX·2⁻³², a2 = 1 + β2/h: the rate H/(a2(1 + h)),
+    // κ and ν H/(1 + h)², the input H/((1 + h)²·max(‖B‖∞, 1)) with B = 1 here.
+    let (h, big) = (1e-3, f64::MAX * 2f64.powi(-32));
+    let a2 = 1.0 + (1.0 - (-0.05f64).exp()) / h;
+    for (got, want) in [
+        (r.rate, big / (a2 * (1.0 + h))),
+        (r.acceleration, big / ((1.0 + h) * (1.0 + h))),
+        (r.input, big / ((1.0 + h) * (1.0 + h))),
+    ] {
+        assert!((got / want - 1.0).abs() < 1e-12, "{got:e} against {want:e}");
+    }
     // f32 ranges are about 2^-32 of f32::MAX over the gains: far beyond physics.
     let f =
         CascadedEhgo::<f32, 1>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)).unwrap();

@@ -81,3 +81,11 @@ fn tracking_refuses_a_biased_observer() {
     assert!(leaky_disturbance.tracking(Quantity::Rate).is_ok());
     assert!(leaky_disturbance.tracking(Quantity::Disturbance).is_err());
 }
+
+/// A low-pass adds two states: a four-state model (the low-power EHGO's size) still fits the
+/// six slots, a five-state one does not.
+#[test]
+fn the_low_pass_fits_up_to_the_slot_count() {
+    assert_eq!(diagonal(4, 0.5).behind_low_pass(0.5).unwrap().states(), 6);
+    assert!(diagonal(5, 0.5).behind_low_pass(0.5).is_err());
+}
