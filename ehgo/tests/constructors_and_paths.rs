@@ -621,6 +621,19 @@ fn the_low_power_gains_are_checked_on_their_error_polynomial() {
         Err(Error::NotHurwitz("gains"))
     );
     assert!(ehgo::low_power_gains([2.0, 2.0, 2.0, 0.5], 0.02, 1e-3).is_ok());
+    // Near the boundary, with c1, c3 ≠ 1, 2 (so that no product equals a sum): gains
+    // (2, 3, 1, k22) give c3 = 3, c2 = 5, c1 = 3, c0 = 3·k22, and c3·c2·c1 = 45 against
+    // c1² + c3²·c0 = 9 + 27·k22: stable below k22 = 4/3, not at it (exactly 45 = 45) or above.
+    let gains = |k22: f64| ehgo::low_power_gains([2.0, 3.0, 1.0, k22], 0.02, 1e-3);
+    assert!(gains(1.25).is_ok());
+    for k22 in [4.0 / 3.0, 1.4] {
+        assert_eq!(gains(k22), Err(Error::NotHurwitz("gains")), "k22 = {k22}");
+    }
+    // Every gain must be positive: a zero one is refused before the polynomial is looked at.
+    assert_eq!(
+        ehgo::low_power_gains([2.0, 2.0, 2.0, 0.0], 0.02, 1e-3),
+        Err(Error::NotHurwitz("gains"))
+    );
 }
 
 /// The filtered cascade reports its cascade's advisories.
