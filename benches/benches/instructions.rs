@@ -84,10 +84,10 @@ steps! {
         f64_1 = HandWrittenStandard<f64, 1> => 60, // measured 42 (new in issue 12)
         f64_3 = HandWrittenStandard<f64, 3> => 110; // measured 86 (new in issue 12)
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 123 (115 before issue 12)
-        f32_3 = FilteredUpdate<f32, 3> => 320, // measured 261 (277 before issue 12)
-        f64_1 = FilteredUpdate<f64, 1> => 140, // measured 115 (120 before issue 12)
-        f64_3 = FilteredUpdate<f64, 3> => 310; // measured 258 (284 before issue 12)
+        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 118 (115 before issue 12)
+        f32_3 = FilteredUpdate<f32, 3> => 300, // measured 248 (277 before issue 12)
+        f64_1 = FilteredUpdate<f64, 1> => 140, // measured 110 (120 before issue 12)
+        f64_3 = FilteredUpdate<f64, 3> => 300; // measured 246 (284 before issue 12)
     low_power_update:
         f32_1 = LowPowerUpdate<f32, 1> => 130, // measured 107 (113 before issue 12)
         f32_3 = LowPowerUpdate<f32, 3> => 300, // measured 246 (260 before issue 12)
@@ -98,9 +98,9 @@ steps! {
         f32_3 = LadrcUpdate<3> => 330; // measured 274 (274 before issue 12)
     cascaded_loop:
         f32_1 = CascadedLoop<f32, 1> => 190, // measured 152 (171 before issue 12)
-        f32_3 = CascadedLoop<f32, 3> => 540, // measured 443 (535 before issue 12)
+        f32_3 = CascadedLoop<f32, 3> => 540, // measured 445 (535 before issue 12)
         f64_1 = CascadedLoop<f64, 1> => 220, // measured 177 (201 before issue 12)
-        f64_3 = CascadedLoop<f64, 3> => 510; // measured 424 (530 before issue 12)
+        f64_3 = CascadedLoop<f64, 3> => 520; // measured 426 (530 before issue 12)
     saturation:
         f32_1 = Saturate<f32, 1> => 40, // measured 33 (33 before issue 12)
         f32_3 = Saturate<f32, 3> => 70, // measured 52 (52 before issue 12)
@@ -115,15 +115,15 @@ steps! {
         f32_1 = SatPidStep<f32, 1> => 160, // measured 131 (154 before issue 12)
         f32_3 = SatPidStep<f32, 3> => 370, // measured 306 (420 before issue 12)
         f64_1 = SatPidStep<f64, 1> => 170, // measured 134 (154 before issue 12)
-        f64_3 = SatPidStep<f64, 3> => 370; // measured 304 (420 before issue 12)
+        f64_3 = SatPidStep<f64, 3> => 380; // measured 310 (420 before issue 12)
     pid_crate:
         f32_1 = PidCrateStep<f32, 1> => 120, // measured 99 (99 before issue 12)
         f32_3 = PidCrateStep<f32, 3> => 280, // measured 232 (232 before issue 12)
         f64_1 = PidCrateStep<f64, 1> => 120, // measured 95 (95 before issue 12)
         f64_3 = PidCrateStep<f64, 3> => 270; // measured 223 (223 before issue 12)
     tick6:
-        f32 = Tick6<f32> => 1090, // measured 903 (1091 before issue 12)
-        f64 = Tick6<f64> => 1050; // measured 871 (1094 before issue 12)
+        f32 = Tick6<f32> => 1090, // measured 907 (1091 before issue 12)
+        f64 = Tick6<f64> => 1050; // measured 875 (1094 before issue 12)
     rigid_body_step:
         f32 = RigidBodyStep<f32> => 4420, // measured 3677 (3677 before issue 12)
         f64 = RigidBodyStep<f64> => 4590; // measured 3820 (3820 before issue 12)
