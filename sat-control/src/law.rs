@@ -338,7 +338,9 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
         reference: &Reference<T, N>,
     ) -> Option<ControlOutput<T, N>> {
         let a_c = self.desired_acceleration(measurement, estimate, reference);
-        crate::saturation::all_finite(&a_c).then(|| self.saturated(&a_c))
+        a_c.iter()
+            .all(|v| v.is_finite())
+            .then(|| self.saturated(&a_c))
     }
 
     #[inline(always)]

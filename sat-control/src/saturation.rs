@@ -154,17 +154,6 @@ pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, lim
     v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
 }
 
-/// `true` when every component is finite: `|x| ≤ T::MAX` (false for NaN and ±∞), one
-/// comparison per channel folded into one branch, where `is_finite` branches per channel.
-/// (Not `x − x ≤ 0`: on soft float that is a subtraction call more per channel.)
-#[inline]
-pub(crate) fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
-    // `max_value` is `Some` for every float type; a type without one has no finite values
-    // this crate accepts.
-    let largest = T::max_value().unwrap_or_else(T::zero);
-    v.iter().fold(true, |ok, &x| ok & (x.abs() <= largest))
-}
-
 /// Why `v` failed [`within`]: [`Error::NonFiniteInput`] for NaN/`±∞`, else
 /// [`Error::InputOutOfRange`] naming it. Only called off the hot path, after a refusal.
 pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
