@@ -145,7 +145,7 @@ fn the_integrated_span_is_at_most_dt_max() {
     let h = 0.01;
     // A tiny ki keeps ki·e·dt_max (dt_max = h/ε ≈ 4.5e13) far inside the integral's limit.
     let mut pid = Pid::<f64, 1>::new(&PidParams::uniform(0.0, 1e-16, 0.0, 10.0, h)).unwrap();
-    let mut twin = pid.clone();
+    let mut twin = pid;
     let (_, dt_max) = pid.time_step_range();
     let reference = Reference::hold(Vector1::new(1.0));
     let at = Vector1::new(0.0);
