@@ -60,10 +60,12 @@ impl<T: RealField + Copy> InputRange<T> {
     ) -> Result<Self, Error> {
         let headroom = largest::<T>() * HEADROOM;
         let limit = |gain: f64, name: &'static str| -> Result<T, Error> {
+            // Finite and at most `headroom` (< T::MAX) for any gain: `max` maps NaN to 1 and
+            // an infinite gain gives 0, so the conversion is finite too.
             let value = headroom / gain.max(1.0);
             // A design so extreme that nothing is representable: refuse it at construction.
             let converted: T = nalgebra::convert(value);
-            if value.is_finite() && converted.is_finite() && converted > T::one() {
+            if converted > T::one() {
                 Ok(converted)
             } else {
                 Err(Error::NonFinite(name))

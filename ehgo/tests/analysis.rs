@@ -924,3 +924,38 @@ fn low_power_poles_are_the_sampled_continuous_poles() {
         );
     }
 }
+
+/// An underdamped standard EHGO (error polynomial `s³ + 2s² + 2s + 1.5`, a lightly damped
+/// complex pair) overshoots a disturbance step: the summary's peak and its time are those of
+/// the step response run through the tracking transfer function.
+#[test]
+fn an_overshooting_step_reports_its_peak_and_its_time() {
+    let (eps, h) = (0.02, 1e-3);
+    let params = StandardEhgoParams::<1>::per_channel([2.0, 2.0, 1.5], [eps], h);
+    let model = ChannelModel::standard(&params, 0).unwrap();
+    let n = 20_000;
+    let mut response = vec![0.0; n];
+    model
+        .tracking(Quantity::Disturbance)
+        .unwrap()
+        .filter(&vec![1.0; n], &mut response);
+    let (peak_k, peak) =
+        response
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |(bk, b), (k, &v)| if v > b { (k, v) } else { (bk, b) },
+            );
+    assert!(peak > 1.05, "the design overshoots: {peak}");
+    let summary = model.disturbance_step().unwrap();
+    assert!(
+        (summary.peak - peak).abs() < 1e-9,
+        "{summary:?} against {peak}"
+    );
+    assert!(
+        (summary.peak_time - peak_k as f64 * h).abs() < 1e-12,
+        "{summary:?} against k = {peak_k}"
+    );
+    assert!(summary.peak_time > summary.rise_time);
+}

@@ -662,6 +662,34 @@ fn the_filtered_cascade_reports_its_advisories() {
     );
 }
 
+/// The filter's own discretisation is advised on like a stage's: a time constant shorter
+/// than the sample period (`h/τ_f = 2`) makes the filter a finite difference, and forward
+/// Euler at `1 < h/τ_f < 2` rings, behind a cascade that is itself clear.
+#[test]
+fn the_filter_reports_its_own_advisories() {
+    let (h, eps) = (1e-3, 0.02);
+    let filtered = |tau: f64, d: Discretization| {
+        let cascade = CascadedEhgoParams::<1>::uniform(4.0, 1.0, eps, h).with_discretization(d);
+        assert!(
+            CascadedEhgo::<f64, 1>::new(&cascade)
+                .unwrap()
+                .advisories()
+                .is_clear()
+        );
+        FilteredCascadedEhgo::<f64, 1>::new(&FilteredCascadedEhgoParams::new(cascade, tau))
+            .unwrap()
+            .advisories()
+    };
+    let fast = filtered(0.5 * h, Discretization::MatchedPole);
+    assert!(fast.finite_differencing && !fast.oscillatory, "{fast:?}");
+    let ringing = filtered(h / 1.5, Discretization::ForwardEuler);
+    assert!(
+        ringing.finite_differencing && ringing.oscillatory,
+        "{ringing:?}"
+    );
+    assert!(filtered(5.0 * h, Discretization::ForwardEuler).is_clear());
+}
+
 /// The measurement range shrinks with the stages' amplification `(1 + β/h)·c`, where a
 /// forward-Euler stage that rings (`1 < β < 2`) has `c = β/(2 − β)`: at `β1 = 1.5` (c = 3)
 /// against `β1 = 0.75` (c = 1), with the same stage 2, the ranges are in the ratio

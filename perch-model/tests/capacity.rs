@@ -131,6 +131,15 @@ for_f32_f64! {
             SplitLogNormal::<T>::through(0.035, 0.085, W, 0.047, 20.0),
             Err(Error::OutOfRange("peak_force"))
         );
+        // The peak strictly inside the range: at either end the curve cannot cross the weight
+        // there (its width on that side would be zero).
+        for peak in [0.035, 0.085] {
+            assert_eq!(
+                SplitLogNormal::<T>::through(0.035, 0.085, W, peak, 40.0),
+                Err(Error::OutOfRange("peak_diameter")),
+                "peak at {peak}"
+            );
+        }
     }
 
     proptest! {

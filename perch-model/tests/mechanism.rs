@@ -703,6 +703,7 @@ for_f32_f64! {
         close_on(&mut m, &kin, 1e-3);
         m.step(c(0.05), &kin).unwrap();
         let full = f(m.capacity_now());
+        let closed_on_the_bar = f(m.closure_fraction());
         m.escape().unwrap();
         let reel = 0.03 / (std::f64::consts::PI * 0.0045);
         assert!((f(m.reel_time()) - reel).abs() < 1e-5);
@@ -716,6 +717,9 @@ for_f32_f64! {
                 let expect = full * (1.0 - t / reel);
                 assert!((f(m.capacity_now()) - expect).abs() < 1e-3 * full + 1e-4);
                 assert!(m.is_holding());
+                // The strips open from where they closed on the bar, not from fully coiled.
+                let opening = closed_on_the_bar * (1.0 - f(m.time_in_state()) / f(m.reel_time()));
+                assert!((f(m.closure_fraction()) - opening).abs() < 1e-5, "{t} s");
             }
         }
         assert_eq!(m.state(), State::Released);
@@ -772,6 +776,29 @@ for_f32_f64! {
     }
 
     #[test]
+    fn strip_reaction_does_not_depend_on_the_step_size() {
+        // A 1 ms step spans two closure sub-steps; the pulse's clock must advance by the time
+        // each one spends, the same as ten 0.1 ms steps.
+        let far = below::<T>(0.05, 1.0);
+        let mut coarse = Mechanism::<T>::paper();
+        let mut fine = Mechanism::<T>::paper();
+        coarse.trigger().unwrap();
+        fine.trigger().unwrap();
+        // The closure is sub-stepped at h ≤ 0.05/ω_n (the `step` docs).
+        assert!(0.05 / MechanismParams::paper_mechanism().closure_natural_frequency < 1e-3);
+        for k in 0..40 {
+            let a = coarse.step(c(1e-3), &far).unwrap().torque;
+            let mut b = Vector3::zeros();
+            for _ in 0..10 {
+                b = fine.step(c(1e-4), &far).unwrap().torque;
+            }
+            // 0.3 % of the 0.036 N m peak: f32's rounding of the pulse clock near the pulse's
+            // end moves it by ~1e-6; a clock advanced by the wrong time, by ~1e-2.
+            assert!(f((a - b).norm()) < 1e-4, "{k} ms: {a:?} against {b:?}");
+        }
+    }
+
+    #[test]
     fn kinematics_and_wrench_frames() {
         let m = Mechanism::<T>::paper();
         let perch = Perch::horizontal_y(c(0.05)).unwrap();
@@ -818,4 +845,104 @@ fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
         m.time_in_state(),
         0.015 - left
     );
+}
+
+/// A capacity model that returns a fixed value, whatever the diameter.
+struct Fixed(f64);
+
+impl GripCapacity<f64> for Fixed {
+    fn capacity(&self, _diameter: f64) -> f64 {
+        self.0
+    }
+}
+
+/// A user's capacity model that returns ∞ or NaN grips with no capacity: the grip holds
+/// while nothing pulls (a load of 0 does not exceed a capacity of 0) and lets go at the first
+/// pull; the capacity reported stays finite.
+#[test]
+fn a_non_finite_capacity_model_grips_with_no_capacity() {
+    for model_capacity in [f64::INFINITY, f64::NAN, 0.0] {
+        let params = MechanismParams::paper_mechanism();
+        let mut m = Mechanism::new(&params, Fixed(model_capacity)).unwrap();
+        let at_rest = common::below::<f64>(0.05, 0.005);
+        close_on(&mut m, &at_rest, 1e-3);
+        assert_eq!(m.state(), State::Gripped, "capacity {model_capacity}");
+        for _ in 0..100 {
+            let w = m.step(1e-3, &at_rest).unwrap();
+            assert_eq!(m.capacity_now(), 0.0, "capacity {model_capacity}");
+            assert_eq!(m.load(), 0.0);
+            assert!(w.is_finite());
+        }
+        assert_eq!(m.state(), State::Gripped, "capacity {model_capacity}");
+        let mut pulled = at_rest;
+        pulled.position.z -= 0.001;
+        m.step(1e-3, &pulled).unwrap();
+        assert_eq!(m.state(), State::Slipped, "capacity {model_capacity}");
+    }
+}
+
+/// A step of exactly [`MAX_STEP`] is accepted (the bound is inclusive), the next float above
+/// it is refused.
+#[test]
+fn a_step_of_max_step_is_accepted() {
+    let far = common::below::<f64>(0.05, 1.0);
+    let mut m = Mechanism::<f64>::paper();
+    m.trigger().unwrap();
+    assert!(m.step(MAX_STEP, &far).is_ok());
+    assert_eq!(m.state(), State::FreeClosed);
+    let above = f64::from_bits(MAX_STEP.to_bits() + 1);
+    assert_eq!(m.step(above, &far), Err(Error::OutOfRange("dt")));
+}
+
+/// A step that ends exactly at the end of the reel finishes it: the strips are latched open.
+#[test]
+fn a_step_to_the_exact_end_of_the_reel_finishes_it() {
+    let mut m = Mechanism::<f64>::paper();
+    let far = common::below::<f64>(0.05, 0.5);
+    m.trigger().unwrap();
+    while m.state() != State::FreeClosed {
+        m.step(1e-3, &far).unwrap();
+    }
+    m.tension().unwrap();
+    while m.reel_time() - m.time_in_state() > 0.5 {
+        m.step(0.25, &far).unwrap();
+    }
+    let left = m.reel_time() - m.time_in_state();
+    assert!(left > 0.0 && left <= 0.5);
+    m.step(left, &far).unwrap();
+    assert_eq!(m.state(), State::Armed);
+    assert_eq!(m.time_in_state(), 0.0);
+}
+
+/// A perch of exactly the natural coil diameter cannot be gripped (the capacity is zero
+/// there): the strips coil fully and close free.
+#[test]
+fn a_perch_of_the_coil_diameter_is_not_gripped() {
+    let d0 = MechanismParams::paper_mechanism().coil_diameter;
+    let mut m = Mechanism::<f64>::paper();
+    let kin = common::below::<f64>(d0, 0.002);
+    close_on(&mut m, &kin, 1e-3);
+    assert_eq!(m.state(), State::FreeClosed);
+    assert_eq!(m.closure_fraction(), 1.0);
+    assert_eq!(m.closure_time(), None);
+}
+
+/// The time of a step is not lost or counted twice at the contact: the closure time (from the
+/// trigger to the contact) plus the time gripped is the time since the trigger, for steps
+/// that place the contact inside them.
+#[test]
+fn the_step_containing_the_contact_spends_the_rest_of_it_gripped() {
+    for dt in [1e-3, 2.5e-3, 7e-3] {
+        let mut m = Mechanism::<f64>::paper();
+        let kin = common::below::<f64>(0.05, 0.005);
+        let elapsed = close_on(&mut m, &kin, dt);
+        assert_eq!(m.state(), State::Gripped);
+        let closure = m.closure_time().unwrap();
+        assert!(
+            (closure + m.time_in_state() - elapsed).abs() < 1e-9,
+            "dt {dt}: {closure} + {} against {elapsed}",
+            m.time_in_state()
+        );
+        assert!(m.time_in_state() > 0.0 && m.time_in_state() < dt);
+    }
 }

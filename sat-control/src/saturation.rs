@@ -185,6 +185,23 @@ pub(crate) fn clamp_finite<T: RealField + Copy>(v: T, lo: T, hi: T, fallback: T)
     }
 }
 
+/// [`clamp_finite`] per channel: `v_i` clamped to `[lo_i, hi_i]`, NaN to `fallback_i`.
+// A loop over the channels rather than `SVector::from_fn`, which the Cortex-M builds left
+// as an out-of-line call.
+#[inline]
+pub(crate) fn clamp_each<T: RealField + Copy, const N: usize>(
+    v: &SVector<T, N>,
+    lo: &SVector<T, N>,
+    hi: &SVector<T, N>,
+    fallback: &SVector<T, N>,
+) -> SVector<T, N> {
+    let mut out = *v;
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = clamp_finite(v[i], lo[i], hi[i], fallback[i]);
+    }
+    out
+}
+
 /// A per-component box `|v_i| ≤ limit_i`. NaN components map to 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoxLimit<T: RealField + Copy, const N: usize> {

@@ -110,7 +110,9 @@ pub struct StepResponse {
     pub rise_time: f64,
     /// The largest `x̂3` (1 = no overshoot).
     pub peak: f64,
-    /// When the peak occurs \[s\].
+    /// When the peak occurs \[s\]. Meaningful for a response that overshoots; one that
+    /// approaches its final value from below has its largest value in the settled tail,
+    /// where samples differ from the final value only by rounding, and so does this time.
     pub peak_time: f64,
     /// The final value (1 for an unbiased observer).
     pub final_value: f64,

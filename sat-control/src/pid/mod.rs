@@ -4,7 +4,7 @@ use nalgebra::{RealField, SVector, convert};
 
 use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
-use crate::saturation::{clamp_finite, refusal, within};
+use crate::saturation::{clamp_each, refusal, within};
 
 mod config;
 mod params;
@@ -89,14 +89,8 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     pub fn new(params: &PidParams<N>) -> Result<Self, Error> {
         let config = PidConfig::new(params)?;
         // Zero clamped into the limits: the output a PID that has never run holds.
-        let resting = SVector::from_fn(|i, _| {
-            clamp_finite(
-                T::zero(),
-                config.output_min[i],
-                config.output_max[i],
-                T::zero(),
-            )
-        });
+        let zero = SVector::zeros();
+        let resting = clamp_each(&zero, &config.output_min, &config.output_max, &zero);
         let pid = Pid {
             config,
             state: PidState::at_rest(&SVector::zeros(), resting, false),
@@ -104,20 +98,14 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
         Ok(pid)
     }
 
-    // Loops over the channels rather than `SVector::from_fn`, which the Cortex-M builds
-    // left as an out-of-line call.
     #[inline]
     fn clamp(&self, v: &SVector<T, N>, fallback: &SVector<T, N>) -> SVector<T, N> {
-        let mut out = *v;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = clamp_finite(
-                v[i],
-                self.config.output_min[i],
-                self.config.output_max[i],
-                fallback[i],
-            );
-        }
-        out
+        clamp_each(
+            v,
+            &self.config.output_min,
+            &self.config.output_max,
+            fallback,
+        )
     }
 
     fn hold(&self, status: Status) -> ControlOutput<T, N> {
@@ -243,16 +231,13 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// Under [`AntiWindup::None`] the range is `±T::MAX/512`: no protection, only finite.
     #[inline]
     fn clamp_integral(&self, integral: &SVector<T, N>) -> SVector<T, N> {
-        let mut out = *integral;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = clamp_finite(
-                integral[i],
-                self.config.integral_min[i],
-                self.config.integral_max[i],
-                self.state.integral[i],
-            );
-        }
-        out
+        let c = &self.config;
+        clamp_each(
+            integral,
+            &c.integral_min,
+            &c.integral_max,
+            &self.state.integral,
+        )
     }
 
     /// Reports the output actually applied since the last update (after downstream
@@ -322,14 +307,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             + (self.config.gains.kp - new.kp).component_mul(&self.state.last_error)
             + (self.config.gains.kd - new.kd).component_mul(&self.state.last_rate_error);
         // Clamped against the range itself, not the current value (NaN from ∞ − ∞ keeps it).
-        self.state.integral = SVector::from_fn(|i, _| {
-            clamp_finite(
-                integral[i],
-                self.config.integral_min[i],
-                self.config.integral_max[i],
-                self.state.integral[i],
-            )
-        });
+        self.state.integral = self.clamp_integral(&integral);
         self.config.gains = new;
         self.config.ranges = ranges;
         Ok(())
