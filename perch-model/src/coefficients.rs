@@ -35,9 +35,14 @@ impl<T: RealField + Copy> Coeffs<T> {
     pub(crate) fn from_params(p: &MechanismParams) -> Self {
         let zeta_c = contact_damping_ratio(p.restitution);
         let contact_damping = 2.0 * zeta_c * Float::sqrt(p.contact_stiffness * p.drone_mass);
+        // Normalised after scaling by its largest component, so that a finite axis whose
+        // squared norm overflows (1e300) is still a unit vector, not (0, 0, 0). `validate`
+        // refused the zero axis, so `largest > 0`.
         let [hx, hy, hz] = p.strip_hinge_axis;
-        let hn = Float::sqrt(hx * hx + hy * hy + hz * hz);
-        let hinge = Vector3::new(conv(hx / hn), conv(hy / hn), conv(hz / hn));
+        let largest = hx.abs().max(hy.abs()).max(hz.abs());
+        let (sx, sy, sz) = (hx / largest, hy / largest, hz / largest);
+        let sn = Float::sqrt(sx * sx + sy * sy + sz * sz);
+        let hinge = Vector3::new(conv(sx / sn), conv(sy / sn), conv(sz / sn));
         let [mx, my, mz] = p.mount_point;
         Coeffs {
             weight: conv(p.weight()),
@@ -119,11 +124,11 @@ impl<T: RealField + Copy> Coeffs<T> {
                 return Err(Error::OutOfRange(name));
             }
         }
-        if !(k
+        // (The hinge is a unit vector by construction, in any `T`.)
+        if !k
             .mount
             .iter()
             .all(|x| x.abs() <= conv(crate::MAX_KINEMATIC))
-            && k.hinge.iter().all(|x| x.is_finite()))
         {
             return Err(Error::OutOfRange("mount_point"));
         }

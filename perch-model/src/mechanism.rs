@@ -261,11 +261,13 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 if h < left {
                     self.phase_time += h;
                     let u = self.phase_time / self.k.reel_time;
-                    self.s = match (self.state, self.grip) {
-                        (State::Opening, Some(g)) => g.closure_fraction * (T::one() - u),
-                        (State::Opening, None) => zero,
-                        _ => T::one() - u,
+                    // Opening starts from the fraction the strips closed to on the bar (a
+                    // grip that let go keeps it); tensioning from fully coiled.
+                    let start = match self.state {
+                        State::Opening => self.grip.map_or(zero, |g| g.closure_fraction),
+                        _ => T::one(),
                     };
+                    self.s = start * (T::one() - u);
                     zero
                 } else {
                     self.state = if self.state == State::Opening {

@@ -75,3 +75,55 @@ fn a_degenerate_capstan_shape_has_no_solution() {
     );
     assert!(PinchCapstan::<f64>::calibrated(3.0, 0.035, 0.085, 26.5).is_ok());
 }
+
+/// A mount point beyond the kinematic range cannot be represented in the stepping (its
+/// rotation feeds every position): refused in either float type, naming it.
+#[test]
+fn a_mount_point_beyond_the_kinematic_range_is_refused() {
+    let params = MechanismParams {
+        mount_point: [0.0, 0.0, 2.0e6],
+        ..MechanismParams::paper_mechanism()
+    };
+    assert_eq!(
+        perch_model::Mechanism::<f64>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("mount_point"))
+    );
+    assert_eq!(
+        perch_model::Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
+        Some(Error::OutOfRange("mount_point"))
+    );
+}
+
+/// The strips' hinge axis is a direction: a finite axis whose squared norm overflows
+/// (`1e300`) is the same axis as its unit vector, not a zero one, so the strips' reaction
+/// pulse is the same.
+#[test]
+fn a_huge_hinge_axis_is_the_same_direction() {
+    let unit = MechanismParams::paper_mechanism();
+    let axis = unit.strip_hinge_axis;
+    let huge = MechanismParams {
+        strip_hinge_axis: axis.map(|a| a * 1e300),
+        ..unit
+    };
+    let far = perch_model::RelativeKinematics {
+        perch: perch_model::Perch::horizontal_y(0.05).unwrap(),
+        position: nalgebra::Vector3::new(0.0, 0.0, -1.0),
+        velocity: nalgebra::Vector3::zeros(),
+        attitude: nalgebra::UnitQuaternion::identity(),
+        angular_velocity: nalgebra::Vector3::zeros(),
+    };
+    let mut a = perch_model::Mechanism::<f64>::new(&unit, PinchCapstan::paper()).unwrap();
+    let mut b = perch_model::Mechanism::<f64>::new(&huge, PinchCapstan::paper()).unwrap();
+    a.trigger().unwrap();
+    b.trigger().unwrap();
+    let mut largest = 0.0f64;
+    for _ in 0..40 {
+        let (wa, wb) = (a.step(1e-3, &far).unwrap(), b.step(1e-3, &far).unwrap());
+        assert!(
+            (wa.torque - wb.torque).norm() <= 1e-15,
+            "{wa:?} against {wb:?}"
+        );
+        largest = largest.max(wa.torque.norm());
+    }
+    assert!(largest > 0.01, "the pulse was felt: {largest}");
+}

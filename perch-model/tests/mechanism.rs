@@ -946,3 +946,37 @@ fn the_step_containing_the_contact_spends_the_rest_of_it_gripped() {
         assert!(m.time_in_state() > 0.0 && m.time_in_state() < dt);
     }
 }
+
+/// The pinch builds up linearly over the pinch time after the contact: the capacity and the
+/// joint's pull are `t/t_pinch` of their full values at `t` into the grip, and full after.
+#[test]
+fn the_grip_builds_up_over_the_pinch_time() {
+    let pinch = MechanismParams::paper_mechanism().pinch_time;
+    let d = 0.05;
+    let mut m = Mechanism::<f64>::paper();
+    let at_rest = common::below::<f64>(d, 0.005);
+    close_on(&mut m, &at_rest, 1e-4);
+    assert_eq!(m.state(), State::Gripped);
+    // 1 mm further from the bar: the joint pulls back, the contact is not touched.
+    let mut pulled = at_rest;
+    pulled.position.z -= 0.001;
+    let full_capacity = m.capacity(d);
+    let mut early = None;
+    while m.time_in_state() < 2.0 * pinch {
+        let t = m.time_in_state();
+        let build_up = (t / pinch).min(1.0);
+        assert!((m.capacity_now() - full_capacity * build_up).abs() <= 1e-9 * full_capacity);
+        let pull = m.wrench(&pulled).unwrap().force;
+        if early.is_none() && t > 0.2 * pinch && t < 0.8 * pinch {
+            early = Some((t, pull));
+        }
+        m.step(1e-3, &at_rest).unwrap();
+    }
+    let full_pull = m.wrench(&pulled).unwrap().force;
+    assert!(full_pull.z > 1.0, "the joint pulls back up: {full_pull:?}");
+    let (t, pull) = early.expect("a sample inside the build-up");
+    assert!(
+        (pull - full_pull * (t / pinch)).norm() <= 1e-9 * full_pull.norm(),
+        "{pull:?} at {t} s against {full_pull:?}"
+    );
+}
