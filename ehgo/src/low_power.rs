@@ -71,11 +71,7 @@ impl<const N: usize> LowPowerEhgoParams<N> {
 /// In `w = z − 1` the error matrix has the polynomial
 /// `w⁴ + (L11+L21)w³ + (L11L21 + hL12)w² + hL12(L21 + hL22/2)·w + h²L12L22`; matching it to
 /// `e^(hΛ/ε) − I`'s leaves one cubic in `L11`, solved by Newton from the continuous value
-/// `h·k11/ε` (for the binomial gains the cubic is monotone, so the root is unique). Where
-/// Newton does not reach a root with `hL12 > 0` (it can cycle on a flat stretch of the
-/// cubic), the real root with `hL12 > 0` nearest `h·k11/ε` is found by bracketing. Every
-/// root places the poles alike; with three to choose from, they differ in how the gain
-/// is shared between the two blocks. As
+/// `h·k11/ε` (for the binomial gains the cubic is monotone, so the root is unique). As
 /// `h → 0`, `L → h·[k11/ε, k12/ε², k21/ε, k22/ε²]`, the Euler gains.
 ///
 /// # Errors
@@ -113,10 +109,9 @@ pub fn low_power_gains(
     let e = expm1_4(&(companion * x));
     let [d3, d2, d1, d0] = characteristic_4(&e);
     let target = d1 - d0 / 2.0;
-    let f = |u: f64| matching_cubic(d3, d2, target, u);
+    let f = |u: f64| (d2 - d3 * u + u * u) * (d3 - u) - target;
     let df = |u: f64| (2.0 * u - d3) * (d3 - u) - (d2 - d3 * u + u * u);
-    let continuous = x * k11;
-    let mut u = continuous;
+    let mut u = x * k11;
     for _ in 0..200 {
         let step = f(u) / df(u);
         if !step.is_finite() {
@@ -130,86 +125,17 @@ pub fn low_power_gains(
     let scale = (d3.abs() * d3.abs() * d3.abs())
         .max(target.abs())
         .max(1e-300);
-    let solves = |u: f64| u.is_finite() && f(u).abs() <= 1e-9 * scale;
-    // `h·L12` of a root; the design needs it positive.
-    let hl12_of = |u: f64| d2 - u * (d3 - u);
-    if !(solves(u) && hl12_of(u) > 0.0) {
-        // Newton can cycle where the cubic has a flat stretch between its turning points;
-        // the root is then found by bracketing, the one nearest the continuous value.
-        u = nearest_root(d3, d2, target, continuous, |r| hl12_of(r) > 0.0)
-            .filter(|&r| solves(r))
-            .ok_or(Error::NonFinite("discrete gains"))?;
+    if !(u.is_finite() && f(u).abs() <= 1e-9 * scale) {
+        return Err(Error::NonFinite("discrete gains"));
     }
     let l21 = d3 - u;
     let hl12 = d2 - u * l21;
     let out = [u, hl12 / h, l21, d0 / (h * hl12)];
-    if out.iter().all(|g| g.is_finite()) {
+    if out.iter().all(|g| g.is_finite()) && hl12 > 0.0 {
         Ok(out)
     } else {
         Err(Error::NonFinite("discrete gains"))
     }
-}
-
-/// The cubic in `L11` that the matching leaves: `(d2 − d3·u + u²)(d3 − u) − target`.
-fn matching_cubic(d3: f64, d2: f64, target: f64, u: f64) -> f64 {
-    (d2 - d3 * u + u * u) * (d3 - u) - target
-}
-
-/// The real root of [`matching_cubic`] nearest `guess` among those `admissible` accepts, or
-/// `None`. The cubic (leading term `−u³`) is monotone between its turning points
-/// `(2d3 ± √(d3² − 3d2))/3`, so each of the at most three intervals they cut
-/// `[−B, B]` into (`B` Cauchy's bound on the roots) holds at most one root, found by
-/// bisection to the last bit.
-fn nearest_root(
-    d3: f64,
-    d2: f64,
-    target: f64,
-    guess: f64,
-    admissible: impl Fn(f64) -> bool,
-) -> Option<f64> {
-    let f = |u: f64| matching_cubic(d3, d2, target, u);
-    let bound = 1.0
-        + (2.0 * d3)
-            .abs()
-            .max((d3 * d3 + d2).abs())
-            .max((d2 * d3 - target).abs());
-    if !bound.is_finite() {
-        return None;
-    }
-    let discriminant = d3 * d3 - 3.0 * d2;
-    let edges = if discriminant > 0.0 {
-        let root = discriminant.sqrt();
-        [
-            -bound,
-            (2.0 * d3 - root) / 3.0,
-            (2.0 * d3 + root) / 3.0,
-            bound,
-        ]
-    } else {
-        // Monotone everywhere: one interval (the middle one is empty).
-        [-bound, bound, bound, bound]
-    };
-    let mut nearest: Option<f64> = None;
-    for pair in edges.windows(2) {
-        let (mut lo, mut hi) = (pair[0], pair[1]);
-        let positive_at_lo = f(lo) > 0.0;
-        if positive_at_lo == (f(hi) > 0.0) {
-            continue;
-        }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if (f(mid) > 0.0) == positive_at_lo {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let root = 0.5 * (lo + hi);
-        if admissible(root) && nearest.is_none_or(|n| (root - guess).abs() < (n - guess).abs()) {
-            nearest = Some(root);
-        }
-    }
-    nearest
 }
 
 /// `e^A − I` by scaling and squaring without cancellation: `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`.
@@ -634,97 +560,5 @@ impl ChannelModel {
         c[0][2] = 1.0;
         c[1][3] = 1.0;
         Ok(ChannelModel::from_parts(4, a, b_y, b_nu, c, [0.0; 2], h))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `(u − 1)(u − 2)(3 − u)` is the matching cubic with `d3 = 3`, `d2 = 2`, `target = 0`.
-    #[test]
-    fn the_nearest_admissible_root_is_taken() {
-        let all = |_: f64| true;
-        // Bisection to the last bit: within a few ulps of the root.
-        let near =
-            |found: Option<f64>, want: f64| found.is_some_and(|r| (r - want).abs() <= 1e-15 * want);
-        for (guess, want) in [
-            (-5.0, 1.0),
-            (1.4, 1.0),
-            (1.6, 2.0),
-            (2.4, 2.0),
-            (2.6, 3.0),
-            (9.0, 3.0),
-        ] {
-            assert!(
-                near(nearest_root(3.0, 2.0, 0.0, guess, all), want),
-                "guess {guess}"
-            );
-        }
-        // Without the middle root, 1.8 is nearer 1 than 3, and 2.2 nearer 3.
-        let not_two = |r: f64| (r - 2.0).abs() > 1e-6;
-        assert!(near(nearest_root(3.0, 2.0, 0.0, 1.8, not_two), 1.0));
-        assert!(near(nearest_root(3.0, 2.0, 0.0, 2.2, not_two), 3.0));
-        assert_eq!(nearest_root(3.0, 2.0, 0.0, 1.8, |_| false), None);
-        // One real root where the cubic is monotone (d3² < 3·d2): u = 1 of
-        // (u² − u + 1)(1 − u) = 0, whose other roots are complex.
-        assert!(near(nearest_root(1.0, 1.0, 0.0, 7.0, all), 1.0));
-        // And a bound the arithmetic cannot hold.
-        assert_eq!(nearest_root(1e200, 1.0, 0.0, 0.0, all), None);
-    }
-
-    /// The gains solve the matching: in `w = z − 1`, `L11 + L21 = d3`,
-    /// `L11·L21 + hL12 = d2`, `hL12(L21 + hL22/2) = d1` and `h²L12L22 = d0`, with `d` the
-    /// polynomial of `e^(hΛ/ε) − I`.
-    fn assert_matches(gains: [f64; 4], epsilon: f64, h: f64) {
-        let [k11, k12, k21, k22] = gains;
-        let (c3, c2, c1, c0) = (k11 + k21, k11 * k21 + k12, k12 * k21, k12 * k22);
-        #[rustfmt::skip]
-        let companion = Matrix4::new(
-            -c3, -c2, -c1, -c0,
-            1.0, 0.0, 0.0, 0.0,
-            0.0, 1.0, 0.0, 0.0,
-            0.0, 0.0, 1.0, 0.0,
-        );
-        let [d3, d2, d1, d0] = characteristic_4(&expm1_4(&(companion * (h / epsilon))));
-        let [l11, l12, l21, l22] = low_power_gains(gains, epsilon, h).unwrap();
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
-        assert!(close(l11 + l21, d3), "{gains:?}");
-        assert!(close(l11 * l21 + h * l12, d2), "{gains:?}");
-        assert!(close(h * l12 * (l21 + h * l22 / 2.0), d1), "{gains:?}");
-        assert!(close(h * h * l12 * l22, d0), "{gains:?}");
-        assert!(l12 > 0.0 && l22 > 0.0, "{gains:?}");
-    }
-
-    /// Designs whose cubic has a flat stretch between its turning points, where Newton from
-    /// the continuous value cycles: they used to be refused as having no real design. Each
-    /// has one real root (found by a scan of the cubic), now found by bracketing.
-    #[test]
-    fn designs_newton_cycles_on_are_found() {
-        for (gains, x) in [
-            (
-                [
-                    2.675_573_027_318_917_8,
-                    0.605_783_204_521_440_9,
-                    7.244_184_811_887_791,
-                    11.390_966_295_853_449,
-                ],
-                0.449_089_789_842_838_54,
-            ),
-            (
-                [
-                    10.718_419_508_293_456,
-                    13.537_945_858_054_478,
-                    1.523_855_624_907_471_7,
-                    0.087_530_555_524_063_89,
-                ],
-                0.017_817_219_415_854_776,
-            ),
-        ] {
-            assert_matches(gains, 1.0, x);
-        }
-        // The designs Newton solves are unchanged by the fallback (it is not taken).
-        assert_matches([5.0, 10.0, 5.0, 2.4], 0.05, 0.002);
-        assert_matches([2.0, 2.0, 2.0, 0.5], 0.02, 1e-3);
     }
 }
