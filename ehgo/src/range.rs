@@ -445,3 +445,22 @@ mod constant_measurement {
     constant_measurement_stays_normal!(f32_state_words_stay_normal_or_zero, f32);
     constant_measurement_stays_normal!(f64_state_words_stay_normal_or_zero, f64);
 }
+
+#[cfg(test)]
+mod range_floor {
+    use super::{HEADROOM, InputRange, largest};
+
+    /// A range must exceed one unit of the signal: a design whose amplification leaves a
+    /// range of exactly 1 is refused, and one a float above it is not (in both `T`).
+    #[test]
+    fn a_range_of_exactly_one_is_refused() {
+        fn check<T: nalgebra::RealField + Copy>() {
+            let headroom = largest::<T>() * HEADROOM;
+            assert!(InputRange::<T>::from_gains(headroom, 1.0, 1.0, 1.0).is_err());
+            assert!(InputRange::<T>::from_gains(1.0, headroom, 1.0, 1.0).is_err());
+            assert!(InputRange::<T>::from_gains(headroom / 2.0, 1.0, 1.0, 1.0).is_ok());
+        }
+        check::<f32>();
+        check::<f64>();
+    }
+}

@@ -94,17 +94,12 @@ fn a_mount_point_beyond_the_kinematic_range_is_refused() {
     );
 }
 
-/// The strips' hinge axis is a direction: a finite axis whose squared norm overflows
-/// (`1e300`) is the same axis as its unit vector, not a zero one, so the strips' reaction
-/// pulse is the same.
+/// The strips' hinge axis is a direction: the reaction pulse is about the unit vector of the
+/// given axis, with the same magnitude as about the paper's `y` axis, also for a finite axis
+/// whose squared norm overflows (`1e300`), which must not become a zero axis.
 #[test]
-fn a_huge_hinge_axis_is_the_same_direction() {
-    let unit = MechanismParams::paper_mechanism();
-    let axis = unit.strip_hinge_axis;
-    let huge = MechanismParams {
-        strip_hinge_axis: axis.map(|a| a * 1e300),
-        ..unit
-    };
+fn the_hinge_axis_is_a_direction() {
+    let paper = MechanismParams::paper_mechanism();
     let far = perch_model::RelativeKinematics {
         perch: perch_model::Perch::horizontal_y(0.05).unwrap(),
         position: nalgebra::Vector3::new(0.0, 0.0, -1.0),
@@ -112,18 +107,39 @@ fn a_huge_hinge_axis_is_the_same_direction() {
         attitude: nalgebra::UnitQuaternion::identity(),
         angular_velocity: nalgebra::Vector3::zeros(),
     };
-    let mut a = perch_model::Mechanism::<f64>::new(&unit, PinchCapstan::paper()).unwrap();
-    let mut b = perch_model::Mechanism::<f64>::new(&huge, PinchCapstan::paper()).unwrap();
-    a.trigger().unwrap();
-    b.trigger().unwrap();
-    let mut largest = 0.0f64;
-    for _ in 0..40 {
-        let (wa, wb) = (a.step(1e-3, &far).unwrap(), b.step(1e-3, &far).unwrap());
-        assert!(
-            (wa.torque - wb.torque).norm() <= 1e-15,
-            "{wa:?} against {wb:?}"
-        );
-        largest = largest.max(wa.torque.norm());
+    let pulse = |axis: [f64; 3]| {
+        let params = MechanismParams {
+            strip_hinge_axis: axis,
+            ..paper
+        };
+        let mut m = perch_model::Mechanism::<f64>::new(&params, PinchCapstan::paper()).unwrap();
+        m.trigger().unwrap();
+        (0..40)
+            .map(|_| m.step(1e-3, &far).unwrap().torque)
+            .collect::<Vec<_>>()
+    };
+    let about_y = pulse([0.0, 1.0, 0.0]);
+    assert!(
+        about_y.iter().any(|t| t.norm() > 0.01),
+        "the pulse was felt"
+    );
+    // Each axis with its unit vector (3-4-5 triangles, so that the unit is exact), every
+    // component of some axis neither 0 nor the largest.
+    let cases = [
+        ([0.0, 0.6, 0.8], [0.0, 0.6, 0.8]),
+        ([0.0, 4.0, 3.0], [0.0, 0.8, 0.6]),
+        ([3.0, 4.0, 0.0], [0.6, 0.8, 0.0]),
+        ([0.0, 3e300, 4e300], [0.0, 0.6, 0.8]),
+        ([0.0, 1e300, 0.0], [0.0, 1.0, 0.0]),
+    ];
+    for (axis, unit) in cases {
+        let unit = nalgebra::Vector3::from(unit);
+        for (t, reference) in pulse(axis).iter().zip(&about_y) {
+            let want = unit * reference.y;
+            assert!(
+                (t - want).norm() <= 1e-12,
+                "{axis:?}: {t:?} against {want:?}"
+            );
+        }
     }
-    assert!(largest > 0.01, "the pulse was felt: {largest}");
 }
