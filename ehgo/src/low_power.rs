@@ -230,6 +230,9 @@ mod tests {
         // One real root (Cardano): (u² − u + 1)(1 − u) = 0 at u = 1, where h·L12 = 1.
         assert!(near(nearest_root(1.0, 1.0, 0.0, 7.0), 1.0));
         assert!(near(nearest_root(1.0, 1.0, 0.0, -7.0), 1.0));
+        // A triple root, −(u − 2)³ (`p = q = 0` exactly): Cardano's branch, where Viète's
+        // would divide 0 by 0. h·L12 = 1 there.
+        assert_eq!(nearest_root(3.0, 3.0, 1.0, 0.0), Some(2.0));
     }
 
     /// `d3, d2, target` of a design: the polynomial of `e^(hΛ/ε) − I`.
