@@ -125,11 +125,11 @@ steps! {
         f32 = Tick6<f32> => 1090, // measured 907 (1091 before issue 12)
         f64 = Tick6<f64> => 1050; // measured 875 (1094 before issue 12)
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => 4420, // measured 3677 (3677 before issue 12)
-        f64 = RigidBodyStep<f64> => 4590; // measured 3820 (3820 before issue 12)
+        f32 = RigidBodyStep<f32> => 4300, // measured 3587 (3677 before the truth model's pass)
+        f64 = RigidBodyStep<f64> => 4500; // measured 3750 (3820 before the truth model's pass)
     mechanism_step:
-        f32 = MechanismStep<f32> => 1280, // measured 1065 (1065 before issue 12)
-        f64 = MechanismStep<f64> => 1260; // measured 1044 (1044 before issue 12)
+        f32 = MechanismStep<f32> => 1180, // measured 986 (1065 before the truth model's pass)
+        f64 = MechanismStep<f64> => 1160; // measured 970 (1044 before the truth model's pass)
 }
 
 library_benchmark_group!(

@@ -58,14 +58,29 @@ pub(crate) fn bounded<T: RealField + Copy>(
     v: &Vector3<T>,
     name: &'static str,
 ) -> Result<(), Error> {
-    if !v.iter().all(|x| x.is_finite()) {
-        return Err(Error::NonFinite(name));
+    if within_kinematic_range(v) {
+        Ok(())
+    } else {
+        Err(kinematic_fault(v, name))
     }
+}
+
+/// Whether [`bounded`] accepts `v`, in one fold and no branch (`|x| ≤ limit` is false for
+/// NaN and ±∞ as well), for the checks that test several vectors at once.
+#[inline]
+pub(crate) fn within_kinematic_range<T: RealField + Copy>(v: &Vector3<T>) -> bool {
     let limit = conv::<T>(MAX_KINEMATIC);
-    if v.iter().any(|x| x.abs() > limit) {
-        return Err(Error::OutOfRange(name));
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
+}
+
+/// What [`bounded`] refuses `v` with, for a `v` it does not accept: a non-finite component
+/// first, else a component beyond the range.
+pub(crate) fn kinematic_fault<T: RealField + Copy>(v: &Vector3<T>, name: &'static str) -> Error {
+    if v.iter().all(|x| x.is_finite()) {
+        Error::OutOfRange(name)
+    } else {
+        Error::NonFinite(name)
     }
-    Ok(())
 }
 
 /// A unit vector or quaternion given by its coordinates: finite, with a squared norm within

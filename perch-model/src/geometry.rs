@@ -2,7 +2,7 @@
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
-use crate::checks::{bounded, unit_length};
+use crate::checks::{bounded, kinematic_fault, unit_length, within_kinematic_range};
 use crate::error::Error;
 
 /// A cylindrical perch (a bar): its diameter and the direction of its axis, world frame.
@@ -103,11 +103,35 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
     pub fn validate(&self) -> Result<(), Error> {
-        bounded(&self.position, "position")?;
-        bounded(&self.velocity, "velocity")?;
+        // The normal path is one test over all thirteen numbers, with one branch; the field
+        // to name is looked for only when that test fails.
+        let attitude_ok = unit_length(self.attitude.coords.iter(), "attitude").is_ok();
+        if within_kinematic_range(&self.position)
+            & within_kinematic_range(&self.velocity)
+            & attitude_ok
+            & within_kinematic_range(&self.angular_velocity)
+        {
+            Ok(())
+        } else {
+            Err(self.first_fault())
+        }
+    }
+
+    /// The first field, in the order position, velocity, attitude, angular velocity, that
+    /// [`validate`](Self::validate) refuses (called only when it does refuse one).
+    #[cold]
+    fn first_fault(&self) -> Error {
+        if let Err(e) = bounded(&self.position, "position") {
+            return e;
+        }
+        if let Err(e) = bounded(&self.velocity, "velocity") {
+            return e;
+        }
         // A finite non-unit quaternion ((1, 1e200, 0, 0) used to pass and gave a NaN torque).
-        unit_length(self.attitude.coords.iter(), "attitude")?;
-        bounded(&self.angular_velocity, "angular_velocity")
+        if let Err(e) = unit_length(self.attitude.coords.iter(), "attitude") {
+            return e;
+        }
+        kinematic_fault(&self.angular_velocity, "angular_velocity")
     }
 }
 

@@ -143,3 +143,75 @@ fn the_hinge_axis_is_a_direction() {
         }
     }
 }
+
+/// The kinematics' check names the first refused field in the order position, velocity,
+/// attitude, angular velocity, whatever comes after it, and tells a non-finite value from a
+/// finite one beyond the range; the edge of the range itself is accepted.
+#[test]
+fn kinematics_name_the_first_refused_field() {
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    let good = perch_model::RelativeKinematics {
+        perch: perch_model::Perch::horizontal_y(0.05).unwrap(),
+        position: Vector3::new(0.01, 0.0, -0.05),
+        velocity: Vector3::new(0.0, 0.1, 0.2),
+        attitude: UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3),
+        angular_velocity: Vector3::new(0.5, 0.0, -0.5),
+    };
+    assert_eq!(good.validate(), Ok(()));
+    let edge = perch_model::MAX_KINEMATIC;
+    let mut at_edge = good;
+    at_edge.position.x = -edge;
+    at_edge.velocity.y = edge;
+    at_edge.angular_velocity.z = edge;
+    assert_eq!(at_edge.validate(), Ok(()));
+
+    let beyond = 2.0 * edge;
+    let not_unit = UnitQuaternion::new_unchecked(Quaternion::new(1.0, 1.0, 0.0, 0.0));
+    let nan_attitude = UnitQuaternion::new_unchecked(Quaternion::new(f64::NAN, 0.0, 0.0, 0.0));
+    type Edit = fn(
+        &mut perch_model::RelativeKinematics<f64>,
+        f64,
+        UnitQuaternion<f64>,
+        UnitQuaternion<f64>,
+    );
+    let edits: [(Edit, Error, Error); 4] = [
+        (
+            |k, v, _, _| k.position.z = v,
+            Error::NonFinite("position"),
+            Error::OutOfRange("position"),
+        ),
+        (
+            |k, v, _, _| k.velocity.x = v,
+            Error::NonFinite("velocity"),
+            Error::OutOfRange("velocity"),
+        ),
+        (
+            |k, v, nan, unit| k.attitude = if v.is_finite() { unit } else { nan },
+            Error::NonFinite("attitude"),
+            Error::OutOfRange("attitude"),
+        ),
+        (
+            |k, v, _, _| k.angular_velocity.y = v,
+            Error::NonFinite("angular_velocity"),
+            Error::OutOfRange("angular_velocity"),
+        ),
+    ];
+    for (i, (edit, non_finite, out_of_range)) in edits.iter().enumerate() {
+        for (value, expected) in [
+            (f64::NAN, non_finite),
+            (f64::NEG_INFINITY, non_finite),
+            (beyond, out_of_range),
+            (-f64::MAX, out_of_range),
+        ] {
+            let mut k = good;
+            edit(&mut k, value, nan_attitude, not_unit);
+            assert_eq!(k.validate(), Err(*expected), "field {i}, {value}");
+            // Every later field refused too (the other kind of refusal): still this field.
+            for (later, _, _) in &edits[i + 1..] {
+                let other = if value.is_finite() { f64::NAN } else { beyond };
+                later(&mut k, other, nan_attitude, not_unit);
+            }
+            assert_eq!(k.validate(), Err(*expected), "field {i} first, {value}");
+        }
+    }
+}

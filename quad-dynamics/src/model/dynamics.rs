@@ -8,15 +8,19 @@ use crate::integrator::Integrable;
 use crate::params::ParasiticDragLaw;
 use crate::state::{Frame, RigidBodyState, Wrench};
 
-/// Validated external load, split by where each part enters.
+/// Validated external load, in the frame it was given in.
+///
+/// Kept in its own frame (rather than split into a world and a body part, one of them zero)
+/// so that each RK4 stage rotates only what is in world axes: a body-frame load costs no
+/// rotation at all. Adding the zero part would not change a bit of the result (`x + 0 = x`
+/// for every `x` but `−0`, whose sign washes out in the next sum), so the split form and this
+/// one integrate to the same states.
 #[derive(Clone, Copy)]
 pub(super) struct Load<T: RealField + Copy> {
-    pub(super) force_world: Vector3<T>,
-    pub(super) force_body: Vector3<T>,
-    /// Couple in world axes (rotated per stage).
-    pub(super) torque_world: Vector3<T>,
-    /// Couple in body axes.
-    pub(super) torque_body: Vector3<T>,
+    pub(super) force: Vector3<T>,
+    /// Pure couple.
+    pub(super) torque: Vector3<T>,
+    pub(super) frame: Frame,
     pub(super) point: Vector3<T>,
 }
 
@@ -70,23 +74,27 @@ impl<T: RealField + Copy> Quadrotor<T> {
         // so that rotating the vehicle is damped and the hub forces have a moment.
         let (rotor_force, rotor_moment) = self.rotor_drag_wrench(&va, &x.w, &x.r);
         let drag = parasitic + rotor_force;
-        let ext_body = load.force_body + rt * load.force_world;
-        let f_body = Vector3::new(T::zero(), T::zero(), thrust) + drag + ext_body;
-        // The world part of the external force is carried in body axes (R Rᵀ F = F).
-        let acc = rm * f_body * self.inv_mass - Vector3::new(T::zero(), T::zero(), self.gravity);
+        // A world-axes load is carried in body axes (R Rᵀ F = F).
+        let (ext_body, couple_body) = match load.frame {
+            Frame::Body => (load.force, load.torque),
+            Frame::World => (rt * load.force, rt * load.torque),
+        };
+        // `(0, 0, thrust) + drag + ext` and `R·f/m − (0, 0, g)` without their additions of
+        // zero, each sum in the same order (the same bits).
+        let f_body = Vector3::new(
+            drag.x + ext_body.x,
+            drag.y + ext_body.y,
+            (thrust + drag.z) + ext_body.z,
+        );
+        let mut acc = rm * f_body * self.inv_mass;
+        acc.z -= self.gravity;
         // Body torque: rotors + external couple + lever arm of the external force.
         let rotor_torque = self.mixer.torque_from_squares(&speed_sq);
-        let tau = rotor_torque
-            + rotor_moment
-            + load.torque_body
-            + rt * load.torque_world
-            + load.point.cross(&ext_body);
+        let tau = rotor_torque + rotor_moment + couple_body + load.point.cross(&ext_body);
         let w = x.w;
         let jw = self.inertia.component_mul(&w);
         let wdot = (tau - w.cross(&jw)).component_mul(&self.inv_inertia);
-        // q̇ = ½ q ⊗ (0, ω).
-        let qdot =
-            (Quaternion::from(x.q) * Quaternion::from_imag(w)).coords * convert::<f64, T>(0.5);
+        let qdot = half_rate_product(&x.q, &w);
         // Rotor lag: spin-up and spin-down time constants.
         let mut rdot = SVector::<T, 4>::zeros();
         for ((d, &wi), &ci) in rdot.iter_mut().zip(x.r.iter()).zip(cmd.iter()) {
@@ -133,23 +141,29 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 }
 
-pub(super) fn split_load<T: RealField + Copy>(w: &Wrench<T>) -> Load<T> {
-    match w.frame {
-        Frame::World => Load {
-            force_world: w.force,
-            force_body: Vector3::zeros(),
-            torque_world: w.torque,
-            torque_body: Vector3::zeros(),
-            point: w.point,
-        },
-        Frame::Body => Load {
-            force_world: Vector3::zeros(),
-            force_body: w.force,
-            torque_world: Vector3::zeros(),
-            torque_body: w.torque,
-            point: w.point,
-        },
+pub(super) fn load_of<T: RealField + Copy>(w: &Wrench<T>) -> Load<T> {
+    Load {
+        force: w.force,
+        torque: w.torque,
+        frame: w.frame,
+        point: w.point,
     }
+}
+
+/// `q̇ = ½ q ⊗ (0, ω)` (coordinates i, j, k, w), written out without the four products with
+/// the pure quaternion's zero real part that the general product makes; each component sums
+/// its remaining terms in the general product's order, so the result has the same bits
+/// (up to the sign of an exact zero).
+#[inline]
+fn half_rate_product<T: RealField + Copy>(q: &Vector4<T>, w: &Vector3<T>) -> Vector4<T> {
+    let half = convert::<f64, T>(0.5);
+    let (qi, qj, qk, qw) = (q[0], q[1], q[2], q[3]);
+    Vector4::new(
+        ((qw * w.x + qj * w.z) - qk * w.y) * half,
+        ((qw * w.y - qi * w.z) + qk * w.x) * half,
+        ((qw * w.z + qi * w.y) - qj * w.x) * half,
+        ((-(qi * w.x) - qj * w.y) - qk * w.z) * half,
+    )
 }
 
 pub(super) fn to_x<T: RealField + Copy>(s: &RigidBodyState<T>) -> X<T> {
@@ -160,5 +174,33 @@ pub(super) fn to_x<T: RealField + Copy>(s: &RigidBodyState<T>) -> X<T> {
         w: s.body_rate,
         r: s.rotor_speed,
         e: T::zero(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Quaternion, Vector3, Vector4};
+    use proptest::prelude::*;
+
+    use super::half_rate_product;
+
+    proptest! {
+        /// The written-out `½ q ⊗ (0, ω)` is the general product to the last bit (`==`, which
+        /// counts `−0` and `+0` as one), for attitudes off the unit sphere too (an RK4 stage's).
+        #[test]
+        fn the_rate_product_is_the_general_product(
+            q in proptest::array::uniform4(-2.0..2.0f64),
+            w in proptest::array::uniform3(-50.0..50.0f64),
+        ) {
+            let (q, w) = (Vector4::from(q), Vector3::from(w));
+            let general = (Quaternion::from(q) * Quaternion::from_imag(w)).coords * 0.5;
+            let written = half_rate_product(&q, &w);
+            prop_assert_eq!(written, general);
+            let single = half_rate_product(&q.cast::<f32>(), &w.cast::<f32>());
+            let general = (Quaternion::from(q.cast::<f32>()) * Quaternion::from_imag(w.cast::<f32>()))
+                .coords
+                * 0.5;
+            prop_assert_eq!(single, general);
+        }
     }
 }

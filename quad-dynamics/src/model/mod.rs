@@ -12,7 +12,7 @@ use crate::wind::WindField;
 
 mod dynamics;
 
-use dynamics::{Load, X, split_load, to_x};
+use dynamics::{Load, X, load_of, to_x};
 
 /// Upper bound on the sub-steps of one [`Quadrotor::step`]; a longer `dt` is rejected.
 pub const MAX_SUBSTEPS: u32 = 100_000;
@@ -296,7 +296,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         external: &Wrench<T>,
         wind_velocity: &Vector3<T>,
     ) -> (Vector3<T>, Vector3<T>) {
-        let load = split_load(external);
+        let load = load_of(external);
         let x = to_x(state);
         let d = self.derivative(&x, &state.rotor_speed, &load, wind_velocity);
         (d.v, d.w)
@@ -324,7 +324,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
             Some(l) => l,
             None => {
                 report.wrench_rejected = true;
-                split_load(&Wrench::zero())
+                load_of(&Wrench::zero())
             }
         };
         if !(dt.is_finite() && t.is_finite()) || dt <= T::zero() {
@@ -446,7 +446,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         if !moment.is_finite() || moment > mt {
             return None;
         }
-        Some(split_load(w))
+        Some(load_of(w))
     }
 
     fn stage<W: WindField<T> + ?Sized>(
