@@ -412,6 +412,49 @@ for_f32_f64! {
         assert!(r.is_clean() && s1.body_rate.y > c(0.0) && s1.velocity.y > c(0.0));
     }
 
+    /// Each component of an external force and couple, in either frame, at a lever arm, adds
+    /// exactly its own acceleration: `R·F_b/m` or `F_w/m`, and `J⁻¹(τ_b + r × F_b)` with
+    /// `F_b = Rᵀ F_w`, `τ_b = Rᵀ τ_w` for a world load, on a tilted, rotating airframe (where
+    /// the two frames differ on every axis).
+    #[test]
+    fn each_load_component_adds_its_own_acceleration() {
+        let p = QuadParams::paper_drone();
+        let q = quad(p);
+        let mut s = q.hover_state(v3(0.5, -0.2, 3.0), c(0.7));
+        s.attitude = UnitQuaternion::from_euler_angles(c(0.3), c(-0.2), c(0.7));
+        s.body_rate = v3(0.4, -0.3, 0.2);
+        let rot = s.attitude.to_rotation_matrix();
+        let (a0, alpha0) = q.accelerations(&s, &Wrench::zero(), &Vector3::zeros());
+        let lever = v3(0.02, -0.03, 0.09);
+        let inertia = Vector3::from(p.inertia.map(c));
+        for axis in 0..3 {
+            let mut unit = Vector3::<T>::zeros();
+            unit[axis] = c(1.5);
+            for body in [false, true] {
+                let (force_body, couple_body) = if body {
+                    (unit, unit * c(0.2))
+                } else {
+                    (rot.inverse() * unit, rot.inverse() * (unit * c(0.2)))
+                };
+                let wrench = if body {
+                    Wrench::body(unit, unit * c(0.2))
+                } else {
+                    Wrench::world(unit, unit * c(0.2))
+                }
+                .at_point(lever);
+                let (a, alpha) = q.accelerations(&s, &wrench, &Vector3::zeros());
+                let expected_a = rot * force_body / c(p.mass);
+                let expected_alpha = (couple_body + lever.cross(&force_body)).component_div(&inertia);
+                let tolerance = c(tol(1e-12, 2e-5));
+                assert!(((a - a0) - expected_a).amax() < tolerance, "axis {axis}, body {body}: {a:?}");
+                assert!(
+                    ((alpha - alpha0) - expected_alpha).amax() < tolerance,
+                    "axis {axis}, body {body}: {alpha:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn torque_free_body_conserves_energy_and_momentum() {
         let p = no_drag();
