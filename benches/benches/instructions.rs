@@ -128,8 +128,8 @@ steps! {
         f32 = RigidBodyStep<f32> => 4300, // measured 3587 (3677 before the truth model's pass)
         f64 = RigidBodyStep<f64> => 4500; // measured 3750 (3820 before the truth model's pass)
     mechanism_step:
-        f32 = MechanismStep<f32> => 1180, // measured 986 (1065 before the truth model's pass)
-        f64 = MechanismStep<f64> => 1160; // measured 970 (1044 before the truth model's pass)
+        f32 = MechanismStep<f32> => 900, // measured 746 (1065 before the truth model's pass)
+        f64 = MechanismStep<f64> => 860; // measured 712 (1044 before the truth model's pass)
 }
 
 library_benchmark_group!(

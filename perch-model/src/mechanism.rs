@@ -294,6 +294,12 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     }
 
     /// One RK4 sub-step of s̈ = ω²(1 − s) − 2ζω ṡ, with the contact event placed inside it.
+    ///
+    /// Never inlined: inlined into `step`, its wrap test's geometry (loop-invariant in
+    /// `step`'s chunk loop, and free of traps) was hoisted out of the loop and computed on
+    /// every step in every state, ≈ 230 of a 600-instruction step that closes only for a
+    /// few tens of milliseconds per perching.
+    #[inline(never)]
     fn advance_closing(&mut self, h: T, kin: &RelativeKinematics<T>) -> T {
         let hs = min(h, self.k.closure_substep);
         let (s0, v0) = (self.s, self.s_dot);
