@@ -125,8 +125,8 @@ steps! {
         f32 = Tick6<f32> => 1090, // measured 907 (1091 before issue 12)
         f64 = Tick6<f64> => 1050; // measured 875 (1094 before issue 12)
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => 4300, // measured 3587 (3677 before the truth model's pass)
-        f64 = RigidBodyStep<f64> => 4500; // measured 3750 (3820 before the truth model's pass)
+        f32 = RigidBodyStep<f32> => 3940, // measured 3276 (3677 before the truth model's pass)
+        f64 = RigidBodyStep<f64> => 4150; // measured 3452 (3820 before the truth model's pass)
     mechanism_step:
         f32 = MechanismStep<f32> => 900, // measured 746 (1065 before the truth model's pass)
         f64 = MechanismStep<f64> => 860; // measured 712 (1044 before the truth model's pass)

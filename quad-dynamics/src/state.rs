@@ -39,11 +39,13 @@ impl<T: RealField + Copy> RigidBodyState<T> {
     /// `true` when every component is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
+        // `&`, not `&&`: one branch for the seventeen numbers.
+        let finite = |ok: bool, x: &T| ok & x.is_finite();
         finite3(&self.position)
-            && finite3(&self.velocity)
-            && self.attitude.coords.iter().all(|x| x.is_finite())
-            && finite3(&self.body_rate)
-            && self.rotor_speed.iter().all(|x| x.is_finite())
+            & finite3(&self.velocity)
+            & self.attitude.coords.iter().fold(true, finite)
+            & finite3(&self.body_rate)
+            & self.rotor_speed.iter().fold(true, finite)
     }
 }
 

@@ -194,21 +194,18 @@ impl<T: RealField + Copy> Quadrotor<T> {
         let q2 = state.attitude.coords.norm_squared();
         let quarter: T = convert(0.25);
         let four: T = convert(4.0);
-        state
-            .position
-            .iter()
-            .all(|x| x.abs() <= self.position_limit)
-            && state
-                .velocity
-                .iter()
-                .all(|x| x.abs() <= self.velocity_limit)
-            && state.body_rate.iter().all(|x| x.abs() <= self.rate_limit)
-            && state
-                .rotor_speed
-                .iter()
-                .all(|w| *w >= self.speed_min && *w <= self.speed_max)
-            && q2 >= quarter
-            && q2 <= four
+        // Folded with `&`, not `&&`: one branch for the seventeen numbers on the normal path
+        // (NaN fails every comparison, so it is refused too).
+        let within =
+            |v: &Vector3<T>, limit: T| v.iter().fold(true, |ok, x| ok & (x.abs() <= limit));
+        within(&state.position, self.position_limit)
+            & within(&state.velocity, self.velocity_limit)
+            & within(&state.body_rate, self.rate_limit)
+            & state.rotor_speed.iter().fold(true, |ok, w| {
+                ok & (*w >= self.speed_min) & (*w <= self.speed_max)
+            })
+            & (q2 >= quarter)
+            & (q2 <= four)
     }
 
     /// The parameters the model was built from.
@@ -410,19 +407,19 @@ impl<T: RealField + Copy> Quadrotor<T> {
         command: &SVector<T, 4>,
         report: &mut StepReport<T>,
     ) -> SVector<T, 4> {
+        // Every rotor's flags written and its speed selected without a branch (the report
+        // arrives with every flag down): a non-finite command holds the minimum speed.
         let mut out = SVector::<T, 4>::repeat(self.speed_min);
-        for (i, (o, &c)) in out.iter_mut().zip(command.iter()).enumerate() {
-            if !c.is_finite() {
-                if let Some(flag) = report.command_nonfinite.get_mut(i) {
-                    *flag = true;
-                }
-            } else {
-                let cl = clamp(c, self.speed_min, self.speed_max);
-                if cl != c
-                    && let Some(flag) = report.command_clamped.get_mut(i)
-                {
-                    *flag = true;
-                }
+        let flags = report
+            .command_nonfinite
+            .iter_mut()
+            .zip(report.command_clamped.iter_mut());
+        for ((o, &c), (nonfinite, clamped)) in out.iter_mut().zip(command.iter()).zip(flags) {
+            let finite = c.is_finite();
+            let cl = clamp(c, self.speed_min, self.speed_max);
+            *nonfinite = !finite;
+            *clamped = finite & (cl != c);
+            if finite {
                 *o = cl;
             }
         }
@@ -430,7 +427,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 
     fn validate_wrench(&self, w: &Wrench<T>) -> Option<Load<T>> {
-        if !(finite3(&w.force) && finite3(&w.torque) && finite3(&w.point)) {
+        if !(finite3(&w.force) & finite3(&w.torque) & finite3(&w.point)) {
             return None;
         }
         // Compare squared norms (no overflow for the limits' range in f32: 1e4² = 1e8).
@@ -465,8 +462,11 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 }
 
+/// Every component finite; folded with `&`, so that a caller testing several vectors at once
+/// compiles to one branch.
+#[inline]
 pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 pub(crate) fn clamp<T: RealField + Copy>(x: T, lo: T, hi: T) -> T {
