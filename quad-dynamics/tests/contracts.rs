@@ -7,28 +7,125 @@ use quad_dynamics::{
     Turbulence, WindField,
 };
 
+/// The seventeen numbers of a state, in the order position, velocity, attitude (i, j, k, w),
+/// body rate, rotor speeds.
+fn component(s: &RigidBodyState<f64>, k: usize) -> f64 {
+    match k {
+        0..3 => s.position[k],
+        3..6 => s.velocity[k - 3],
+        6..10 => s.attitude.coords[k - 6],
+        10..13 => s.body_rate[k - 10],
+        _ => s.rotor_speed[k - 13],
+    }
+}
+
+/// `s` with component `k` (as in [`component`]) set to `v`.
+fn with(s: &RigidBodyState<f64>, k: usize, v: f64) -> RigidBodyState<f64> {
+    let mut s = *s;
+    match k {
+        0..3 => s.position[k] = v,
+        3..6 => s.velocity[k - 3] = v,
+        6..10 => {
+            let mut coords = s.attitude.coords;
+            coords[k - 6] = v;
+            s.attitude =
+                nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::from(coords));
+        }
+        10..13 => s.body_rate[k - 10] = v,
+        _ => s.rotor_speed[k - 13] = v,
+    }
+    s
+}
+
+/// Every component and every pair of components (a check folded over a vector must not
+/// let two bad entries cancel).
+fn spoilt(
+    good: &RigidBodyState<f64>,
+    bad: impl Fn(usize) -> f64,
+) -> Vec<(String, RigidBodyState<f64>)> {
+    let mut out = Vec::new();
+    for a in 0..17 {
+        out.push((format!("{a}"), with(good, a, bad(a))));
+        for b in a + 1..17 {
+            out.push((format!("{a}, {b}"), with(&with(good, a, bad(a)), b, bad(b))));
+        }
+    }
+    out
+}
+
 #[test]
 fn a_state_is_finite_only_when_every_component_is() {
     let good = RigidBodyState::<f64>::at_rest(Vector3::new(1.0, 2.0, 3.0));
     assert!(good.is_finite());
-    let spoilt: [fn(&mut RigidBodyState<f64>); 5] = [
-        |s| s.position.y = f64::NAN,
-        |s| s.velocity.z = f64::INFINITY,
-        |s| {
-            s.attitude = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
-                f64::NAN,
-                0.0,
-                0.0,
-                0.0,
-            ))
-        },
-        |s| s.body_rate.x = f64::NEG_INFINITY,
-        |s| s.rotor_speed[3] = f64::NAN,
-    ];
-    for (k, spoil) in spoilt.iter().enumerate() {
-        let mut s = good;
-        spoil(&mut s);
-        assert!(!s.is_finite(), "component {k}");
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for (which, s) in spoilt(&good, |_| bad) {
+            assert!(!s.is_finite(), "components {which} = {bad}");
+        }
+    }
+}
+
+/// `accepts` takes a state exactly when each of its seventeen numbers is in its stated range,
+/// the edges included, and refuses it when any one or any two are not (NaN, or just beyond).
+#[test]
+fn a_state_is_accepted_only_when_every_component_is_in_range() {
+    let p = QuadParams::paper_drone();
+    let q = Quadrotor::<f64>::new(p).unwrap();
+    let mut good = q.hover_state(Vector3::new(1.0, -2.0, 3.0), 0.4);
+    good.velocity = Vector3::new(0.5, -0.25, 0.125);
+    good.body_rate = Vector3::new(0.1, -0.2, 0.3);
+    assert!(q.accepts(&good));
+    // Each component's bound (the attitude's coordinates are judged by the norm, [0.5, 2]).
+    let bound = |k: usize| match k {
+        0..3 => 1e6,
+        3..6 => q.velocity_limit(),
+        6..10 => 2.0,
+        10..13 => q.rate_limit(),
+        _ => p.rotor_speed_max,
+    };
+    // An attitude whose only non-zero coordinate is `k`: its norm is that coordinate.
+    let mut unit = good;
+    unit.attitude =
+        nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
+    for k in 0..17 {
+        // At the edge: accepted (for the attitude, a quaternion of norm exactly 2 or ½).
+        let edge = if (6..10).contains(&k) {
+            with(&unit, k, bound(k))
+        } else {
+            with(&good, k, bound(k))
+        };
+        assert!(q.accepts(&edge), "component {k} at its bound");
+        if (6..10).contains(&k) {
+            assert!(q.accepts(&with(&unit, k, 0.5)), "component {k} at ½");
+            assert!(!q.accepts(&with(&unit, k, 0.49)), "component {k} below ½");
+        } else if k >= 13 {
+            assert!(
+                q.accepts(&with(&good, k, p.rotor_speed_min)),
+                "rotor {k} at its minimum"
+            );
+            assert!(
+                !q.accepts(&with(&good, k, p.rotor_speed_min - 1.0)),
+                "rotor {k} below"
+            );
+        } else {
+            assert!(
+                q.accepts(&with(&good, k, -bound(k))),
+                "component {k} at minus its bound"
+            );
+        }
+        assert!(component(&edge, k) == bound(k));
+    }
+    let beyond = |k: usize| {
+        if (6..10).contains(&k) {
+            3.0
+        } else {
+            bound(k) * (1.0 + 1e-9)
+        }
+    };
+    for (which, s) in spoilt(&good, beyond)
+        .into_iter()
+        .chain(spoilt(&good, |_| f64::NAN))
+    {
+        assert!(!q.accepts(&s), "components {which}: {s:?}");
     }
 }
 
