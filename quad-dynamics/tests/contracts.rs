@@ -475,6 +475,68 @@ fn an_external_wrench_beyond_either_limit_is_refused() {
     }
 }
 
+/// A wrench is refused for a NaN or ±∞ in any of its nine numbers (an infinite lever with no
+/// force too, and a lever whose norm overflows), and for a moment of its force about the centre of mass beyond the torque
+/// limit; the limits themselves are accepted.
+#[test]
+fn a_wrench_with_a_non_finite_number_or_too_large_a_moment_is_refused() {
+    use quad_dynamics::{Inputs, Wrench};
+    let params = QuadParams::paper_drone();
+    let quad = Quadrotor::<f64>::new(params).unwrap();
+    let start = quad.hover_state(Vector3::zeros(), 0.0);
+    let refused = |external: Wrench<f64>| {
+        let inputs = Inputs {
+            external,
+            ..quad.hover_inputs()
+        };
+        quad.step(&start, &inputs, &quad_dynamics::Calm, 0.0, 1e-3)
+            .1
+            .wrench_rejected
+    };
+    let (mf, mt) = (params.max_external_force, params.max_external_torque);
+    let base = Wrench::body(Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.1, 0.0, -0.2))
+        .at_point(Vector3::new(0.0, 0.01, 0.09));
+    assert!(!refused(base));
+    for k in 0..9 {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut w = base;
+            match k {
+                0..3 => w.force[k] = bad,
+                3..6 => w.torque[k - 3] = bad,
+                _ => w.point[k - 6] = bad,
+            }
+            assert!(refused(w), "number {k} = {bad}");
+        }
+    }
+    let no_force = Wrench::body(Vector3::zeros(), Vector3::zeros());
+    assert!(refused(no_force.at_point(Vector3::new(
+        f64::INFINITY,
+        0.0,
+        0.0
+    ))));
+    // A finite lever whose norm overflows is as unusable (∞·0 again).
+    assert!(refused(no_force.at_point(Vector3::new(1e300, 0.0, 0.0))));
+    // The force's moment: |r|·|F| against the torque limit.
+    let unit_force = Wrench::body(Vector3::new(0.0, 1.0, 0.0), Vector3::zeros());
+    assert!(!refused(unit_force.at_point(Vector3::new(
+        0.0,
+        0.0,
+        0.99 * mt
+    ))));
+    assert!(refused(unit_force.at_point(Vector3::new(
+        0.0,
+        0.0,
+        1.01 * mt
+    ))));
+    // The limits themselves (powers of two, so that the squares are exact).
+    let at_force_limit = Wrench::body(Vector3::new(0.0, 0.0, mf), Vector3::zeros());
+    let at_torque_limit = Wrench::body(Vector3::zeros(), Vector3::new(mt, 0.0, 0.0));
+    assert!(
+        !refused(at_force_limit) && !refused(at_torque_limit),
+        "{mf} {mt}"
+    );
+}
+
 /// A motor efficiency of exactly one is allowed; an inertia that breaks the triangle
 /// inequality on any axis is refused.
 #[test]

@@ -427,23 +427,19 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 
     fn validate_wrench(&self, w: &Wrench<T>) -> Option<Load<T>> {
-        if !(finite3(&w.force) & finite3(&w.torque) & finite3(&w.point)) {
-            return None;
-        }
-        // Compare squared norms (no overflow for the limits' range in f32: 1e4² = 1e8).
+        // Squared norms (no overflow for the limits' range in f32: 1e4² = 1e8), each compared
+        // with `≤`, which NaN fails: a NaN or ±∞ anywhere in the wrench makes a squared norm
+        // or the moment NaN or ∞ (an infinite lever with no force gives ∞·0 = NaN), so these
+        // three tests are also its finiteness check.
         let f2 = w.force.norm_squared();
         let t2 = w.torque.norm_squared();
-        let lever = w.point.norm();
-        let mf = self.max_force;
+        let moment = w.point.norm() * f2.sqrt();
         let mt = self.max_torque;
-        if !(f2.is_finite() && t2.is_finite()) || f2 > mf * mf || t2 > mt * mt {
-            return None;
+        if (f2 <= self.max_force * self.max_force) & (t2 <= mt * mt) & (moment <= mt) {
+            Some(load_of(w))
+        } else {
+            None
         }
-        let moment = lever * f2.sqrt();
-        if !moment.is_finite() || moment > mt {
-            return None;
-        }
-        Some(load_of(w))
     }
 
     fn stage<W: WindField<T> + ?Sized>(
