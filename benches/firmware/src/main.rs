@@ -219,7 +219,7 @@ mod budget {
     pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00; 385.00 before issue 12
     pub(crate) const TICK6: u64 = 1_250; // measured 1041.44; 1241.44 before issue 12
     pub(crate) const TICK6_F64: u64 = 28_610; // measured 23838.40; 19723.28 before issue 12
-    pub(crate) const RIGID_BODY: u64 = 5_250; // measured 4374.60; 4357.58 before the truth model's pass
+    pub(crate) const RIGID_BODY: u64 = 5_240; // measured 4366.58; 4357.58 before the truth model's pass
     pub(crate) const MECHANISM: u64 = 980; // measured 813.10; 990.08 before the truth model's pass
 }
 
@@ -253,7 +253,7 @@ mod budget {
     pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.25; 5427.21 before issue 12
     pub(crate) const TICK6: u64 = 29_950; // measured 24956.50; 21466.93 before issue 12
     pub(crate) const TICK6_F64: u64 = 62_610; // measured 52166.68; 46033.56 before issue 12
-    pub(crate) const RIGID_BODY: u64 = 216_760; // measured 180631.46; 183610.87 before the truth model's pass
+    pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180621.50; 183610.87 before the truth model's pass
     pub(crate) const MECHANISM: u64 = 24_990; // measured 20822.71; 22738.50 before the truth model's pass
 }
 
