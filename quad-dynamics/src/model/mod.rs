@@ -407,8 +407,8 @@ impl<T: RealField + Copy> Quadrotor<T> {
         command: &SVector<T, 4>,
         report: &mut StepReport<T>,
     ) -> SVector<T, 4> {
-        // Every rotor's flags written and its speed selected without a branch (the report
-        // arrives with every flag down): a non-finite command holds the minimum speed.
+        // Every rotor's flags are written, not branched on (the report arrives with every
+        // flag down); a non-finite command holds the minimum speed.
         let mut out = SVector::<T, 4>::repeat(self.speed_min);
         let flags = report
             .command_nonfinite
@@ -459,7 +459,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
 }
 
 /// Every component finite; folded with `&`, so that a caller testing several vectors at once
-/// compiles to one branch.
+/// can compile the whole test to one branch.
 #[inline]
 pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
     v.iter().fold(true, |ok, x| ok & x.is_finite())
