@@ -294,11 +294,50 @@ for_f32_f64! {
                 prop_assert!(a.achieved.torque.z * d.torque.z >= -tol_t * d.torque.z.abs());
                 prop_assert!(a.achieved.torque.z.abs() < d.torque.z.abs());
             }
-            // Yaw never costs thrust or roll/pitch: with yaw removed, the same thrust and roll/pitch.
+            // Yaw gives way first, so a yaw demand never costs thrust or roll/pitch. Two cases:
             let no_yaw = m.allocate(&ThrustTorque::new(d.thrust, Vector3::new(d.torque.x, d.torque.y, c(0.0))));
-            prop_assert!((no_yaw.achieved.thrust - a.achieved.thrust).abs() <= tol_f);
-            prop_assert!((no_yaw.achieved.torque.xy() - a.achieved.torque.xy()).amax() <= tol_t);
+            let (lo, hi) = m.thrust_limits();
+            let exact = m.thrusts_for(&d);
+            let margin = c(tol(1e-9, 1e-3));
+            if exact.iter().any(|&t| t < lo - margin || t > hi + margin) {
+                // The cascade ran: thrust and roll/pitch are settled before yaw is looked at, so
+                // they are the same as without yaw.
+                prop_assert!((no_yaw.achieved.thrust - a.achieved.thrust).abs() <= tol_f);
+                prop_assert!((no_yaw.achieved.torque.xy() - a.achieved.torque.xy()).amax() <= tol_t);
+            } else if exact.iter().all(|&t| t > lo + margin && t < hi - margin) {
+                // Feasible with its yaw: met exactly, although without the yaw it may not be (a
+                // yaw demand can relieve a saturated rotor; `a_yaw_demand_can_relieve_a_saturated_rotor`).
+                prop_assert!(!a.clipped.any(), "{:?}", a.clipped);
+                prop_assert!((a.achieved.thrust - d.thrust).abs() <= tol_f);
+                prop_assert!((a.achieved.torque - d.torque).amax() <= tol_t);
+            }
+            // Either way, never farther from the thrust and roll/pitch demand than without yaw.
+            prop_assert!((a.achieved.thrust - d.thrust).abs() <= (no_yaw.achieved.thrust - d.thrust).abs() + tol_f);
+            prop_assert!(
+                (a.achieved.torque.xy() - d.torque.xy()).amax()
+                    <= (no_yaw.achieved.torque.xy() - d.torque.xy()).amax() + tol_t
+            );
         }
+    }
+
+    /// Found by the property above in CI: the exact inverse of this demand is within the rotor
+    /// limits, but without its yaw rotor 0 would need 10.68 N of its 10.45 N. The yaw demand is met
+    /// exactly, and so is the thrust that the yaw-free demand could not get.
+    #[test]
+    fn a_yaw_demand_can_relieve_a_saturated_rotor() {
+        let m = mixer();
+        let roll_pitch = Vector3::new(c(-0.326_304_828_220_199_85), c(-1.876_343_198_988_913_9), c(0.0));
+        let with_yaw = ThrustTorque::new(c(24.001_929_207_233_484), roll_pitch + Vector3::z() * c(0.049_271_531_712_022_75));
+        let without = ThrustTorque::new(with_yaw.thrust, roll_pitch);
+        let (_, hi) = m.thrust_limits();
+        assert!(m.thrusts_for(&with_yaw).max() < hi && m.thrusts_for(&without).max() > hi);
+        let a = m.allocate(&with_yaw);
+        assert!(!a.clipped.any(), "{:?}", a.clipped);
+        assert!((a.achieved.thrust - with_yaw.thrust).abs() <= c(tol(1e-12, 1e-4)));
+        assert!((a.achieved.torque - with_yaw.torque).amax() <= c(tol(1e-12, 1e-5)));
+        let b = m.allocate(&without);
+        assert!(b.clipped.thrust && !b.clipped.roll_pitch, "{:?}", b.clipped);
+        assert!(b.achieved.thrust < with_yaw.thrust - c(0.5));
     }
 
     #[test]
