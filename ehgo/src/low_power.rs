@@ -159,16 +159,22 @@ fn newton_root(d3: f64, d2: f64, target: f64, start: f64) -> Option<f64> {
             break;
         }
     }
+    is_root(d3, d2, target, u).then_some(u)
+}
+
+/// `u` is finite and leaves a residual of [`matching_cubic`] below `10⁻⁹` of the cubic's scale.
+fn is_root(d3: f64, d2: f64, target: f64, u: f64) -> bool {
     let scale = (d3.abs() * d3.abs() * d3.abs())
         .max(target.abs())
         .max(1e-300);
-    (u.is_finite() && f(u).abs() <= 1e-9 * scale).then_some(u)
+    u.is_finite() && matching_cubic(d3, d2, target, u).abs() <= 1e-9 * scale
 }
 
 /// The admissible real root of [`matching_cubic`] nearest `guess`, or `None`: the roots in
 /// closed form, of `u³ + a·u² + b·u + c` with `a = −2d3`, `b = d3² + d2`,
 /// `c = target − d2·d3`, through `u = t − a/3` and `t³ + p·t + q = 0` (three real roots by
-/// Viète's cosines where `4p³ + 27q² < 0`, else the one real root by Cardano).
+/// Viète's cosines where `4p³ + 27q² < 0`, else the one real root by Cardano, and the double
+/// root `−∛(−q/2)` where the discriminant is zero; a candidate that leaves a residual is no root).
 fn nearest_root(d3: f64, d2: f64, target: f64, guess: f64) -> Option<f64> {
     let (a, b, c) = (-2.0 * d3, d3 * d3 + d2, target - d2 * d3);
     let p = b - a * a / 3.0;
@@ -188,10 +194,15 @@ fn nearest_root(d3: f64, d2: f64, target: f64, guess: f64) -> Option<f64> {
         let centre = -q / 2.0;
         let spread = Float::sqrt(q * q / 4.0 + p * p * p / 27.0);
         roots[0] = shift + Float::cbrt(centre + spread) + Float::cbrt(centre - spread);
+        // Where the discriminant is zero the other two roots meet at −∛(−q/2). Rounding
+        // leaves such a cubic's discriminant a few ulps either side of zero, so the double
+        // root is a candidate on this side too; where the discriminant really is positive it
+        // is no root, and the residual test drops it.
+        roots[1] = shift - Float::cbrt(centre);
     }
     roots
         .into_iter()
-        .filter(|&r| r.is_finite() && admissible(d3, d2, r))
+        .filter(|&r| is_root(d3, d2, target, r) && admissible(d3, d2, r))
         .min_by(|x, y| (x - guess).abs().total_cmp(&(y - guess).abs()))
 }
 
@@ -233,6 +244,26 @@ mod tests {
         // A triple root, −(u − 2)³ (`p = q = 0` exactly): Cardano's branch, where Viète's
         // would divide 0 by 0. h·L12 = 1 there.
         assert_eq!(nearest_root(3.0, 3.0, 1.0, 0.0), Some(2.0));
+        // Double roots: roots 1 and 2 (twice), and 0.25 and 1.5 (twice), all admissible. The
+        // rounded discriminants are 5·10⁻¹⁶ and 4·10⁻¹⁶, not 0, so this is Cardano's branch,
+        // whose formula gives only the simple root.
+        let double = [
+            (2.5, 1.75, 0.375, 2.0, 1.0),
+            (1.625, 0.359_375, 0.021_484_375, 1.5, 0.25),
+        ];
+        for (d3, d2, target, twice, once) in double {
+            let (a, b) = (-2.0 * d3, d3 * d3 + d2);
+            let p = b - a * a / 3.0;
+            let q = 2.0 * a * a * a / 27.0 - a * b / 3.0 + target - d2 * d3;
+            assert!(4.0 * p * p * p + 27.0 * q * q > 0.0);
+            for guess in [twice + 0.2, twice * 10.0] {
+                assert!(near(nearest_root(d3, d2, target, guess), twice), "{guess}");
+            }
+            assert!(near(nearest_root(d3, d2, target, once - 0.1), once));
+        }
+        // Where the discriminant is clearly positive the double-root formula is no root (it
+        // leaves a residual), and Cardano's one real root is the answer from any side.
+        assert!(near(nearest_root(1.0, 1.0, 0.0, 0.3), 1.0));
     }
 
     /// `d3, d2, target` of a design: the polynomial of `e^(hΛ/ε) − I`.
