@@ -8,22 +8,6 @@ use crate::integrator::Integrable;
 use crate::params::ParasiticDragLaw;
 use crate::state::{Frame, RigidBodyState, Wrench};
 
-/// Validated external load, in the frame it was given in.
-///
-/// Kept in its own frame (rather than split into a world and a body part, one of them zero)
-/// so that each RK4 stage rotates only what is in world axes: a body-frame load costs no
-/// rotation at all. Adding the zero part would not change a bit of the result (`x + 0 = x`
-/// for every `x` but `−0`, whose sign washes out in the next sum), so the split form and this
-/// one integrate to the same states.
-#[derive(Clone, Copy)]
-pub(super) struct Load<T: RealField + Copy> {
-    pub(super) force: Vector3<T>,
-    /// Pure couple.
-    pub(super) torque: Vector3<T>,
-    pub(super) frame: Frame,
-    pub(super) point: Vector3<T>,
-}
-
 /// Integration vector: p, v, q (coords i, j, k, w), ω, rotor speeds, energy.
 #[derive(Clone, Copy)]
 pub(super) struct X<T: RealField + Copy> {
@@ -49,11 +33,19 @@ impl<T: RealField + Copy> Integrable<T> for X<T> {
 }
 
 impl<T: RealField + Copy> Quadrotor<T> {
+    /// The state's time derivative for the rotor command `cmd`, the external `load`
+    /// (already validated, or used as given by `accelerations`) and the wind.
+    ///
+    /// The load stays in the frame it was given in (rather than split into a world and a body
+    /// part, one of them zero), so each RK4 stage rotates only what is in world axes: a
+    /// body-frame load costs no rotation at all. Adding the zero part would not change a bit
+    /// of the result (`x + 0 = x` for every `x` but `−0`, whose sign washes out in the next
+    /// sum), so the split form and this one integrate to the same states.
     pub(super) fn derivative(
         &self,
         x: &X<T>,
         cmd: &SVector<T, 4>,
-        load: &Load<T>,
+        load: &Wrench<T>,
         wind_velocity: &Vector3<T>,
     ) -> X<T> {
         let q = UnitQuaternion::new_normalize(Quaternion::from(x.q));
@@ -138,15 +130,6 @@ impl<T: RealField + Copy> Quadrotor<T> {
             moment += hub.cross(&f);
         }
         (force, moment)
-    }
-}
-
-pub(super) fn load_of<T: RealField + Copy>(w: &Wrench<T>) -> Load<T> {
-    Load {
-        force: w.force,
-        torque: w.torque,
-        frame: w.frame,
-        point: w.point,
     }
 }
 

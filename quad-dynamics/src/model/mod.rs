@@ -12,7 +12,7 @@ use crate::wind::WindField;
 
 mod dynamics;
 
-use dynamics::{Load, X, load_of, to_x};
+use dynamics::{X, to_x};
 
 /// Upper bound on the sub-steps of one [`Quadrotor::step`]; a longer `dt` is rejected.
 pub const MAX_SUBSTEPS: u32 = 100_000;
@@ -293,9 +293,8 @@ impl<T: RealField + Copy> Quadrotor<T> {
         external: &Wrench<T>,
         wind_velocity: &Vector3<T>,
     ) -> (Vector3<T>, Vector3<T>) {
-        let load = load_of(external);
         let x = to_x(state);
-        let d = self.derivative(&x, &state.rotor_speed, &load, wind_velocity);
+        let d = self.derivative(&x, &state.rotor_speed, external, wind_velocity);
         (d.v, d.w)
     }
 
@@ -317,12 +316,11 @@ impl<T: RealField + Copy> Quadrotor<T> {
     ) -> (RigidBodyState<T>, StepReport<T>) {
         let mut report = StepReport::new();
         let cmd = self.sanitize_command(&inputs.rotor_command, &mut report);
-        let load = match self.validate_wrench(&inputs.external) {
-            Some(l) => l,
-            None => {
-                report.wrench_rejected = true;
-                load_of(&Wrench::zero())
-            }
+        let load = if self.accepts_wrench(&inputs.external) {
+            inputs.external
+        } else {
+            report.wrench_rejected = true;
+            Wrench::zero()
         };
         if !(dt.is_finite() && t.is_finite()) || dt <= T::zero() {
             report.dt_rejected = true;
@@ -426,7 +424,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         out
     }
 
-    fn validate_wrench(&self, w: &Wrench<T>) -> Option<Load<T>> {
+    fn accepts_wrench(&self, w: &Wrench<T>) -> bool {
         // Squared norms (no overflow for the limits' range in f32: 1e4² = 1e8), each compared
         // with `≤`, which NaN fails: a NaN or ±∞ anywhere in the wrench makes a squared norm
         // or the moment NaN or ∞ (an infinite lever with no force gives ∞·0 = NaN), so these
@@ -435,18 +433,14 @@ impl<T: RealField + Copy> Quadrotor<T> {
         let t2 = w.torque.norm_squared();
         let moment = w.point.norm() * f2.sqrt();
         let mt = self.max_torque;
-        if (f2 <= self.max_force * self.max_force) & (t2 <= mt * mt) & (moment <= mt) {
-            Some(load_of(w))
-        } else {
-            None
-        }
+        (f2 <= self.max_force * self.max_force) & (t2 <= mt * mt) & (moment <= mt)
     }
 
     fn stage<W: WindField<T> + ?Sized>(
         &self,
         x: &X<T>,
         cmd: &SVector<T, 4>,
-        load: &Load<T>,
+        load: &Wrench<T>,
         wind: &W,
         t: T,
     ) -> (X<T>, bool) {
