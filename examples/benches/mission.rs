@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use perching_mission::sweep::{self, Shard};
+use perching_mission::study::sweep::{self, Shard};
 use perching_mission::{Family, Scenario, Tuning, mission};
 
 fn one_mission(c: &mut Criterion) {

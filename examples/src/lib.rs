@@ -1,28 +1,29 @@
-//! The perching mission of the cascaded-EHGO paper, as a tested library: the truth model
-//! (`quad-dynamics`) and the mechanism (`perch-model`) stepped together at 1 kHz, sensors with
-//! seeded noise and latency, the position loop at 100 Hz and the attitude loop at 500 Hz, and
-//! three controller families (`sat-control` + `ehgo`) tuned by one procedure.
+//! The perching mission of the cascaded-EHGO paper, as a tested library: the simulated
+//! [`world`] (the truth model of `quad-dynamics` and the mechanism of `perch-model`, stepped
+//! together at 1 kHz, with sensors of seeded noise and latency), the [`flight`] computer that
+//! sees only those sensors (the sequence, the position loop at 100 Hz, the attitude loop at
+//! 500 Hz, five controller families from `sat-control` + `ehgo` tuned by one procedure), one
+//! [`mission`] loop between them, the [`record`] it keeps, the [`study`] runs built on it and
+//! the [`report`] a reader sees.
 //!
 //! ```no_run
 //! use perching_mission::{Family, Scenario, Tuning, mission};
 //! let result = mission::run(Family::CascadedEhgo, &Scenario::nominal(1), &Tuning::default())?;
 //! assert!(result.outcome.success);
-//! # Ok::<(), String>(())
+//! # Ok::<(), perching_mission::Error>(())
 //! ```
 
-pub mod controllers;
+pub mod config;
+pub mod error;
 pub mod flight;
 pub mod mechanism_lab;
-pub mod metrics;
 pub mod mission;
-pub mod output;
-pub mod pid;
-pub mod plots;
+pub mod record;
 pub mod report;
 pub mod scenario;
-pub mod sensors;
 pub mod study;
-pub mod sweep;
+pub mod world;
 
-pub use controllers::{Family, FlightController, Tuning};
+pub use error::{Error, Result};
+pub use flight::{Family, FlightController, Tuning};
 pub use scenario::Scenario;

@@ -75,25 +75,46 @@ fn the_comparison_flags_refuse_bad_values_naming_the_flag() {
 
 #[test]
 fn bad_values_are_refused_with_a_clear_message() {
-    assert_refused(&["--perch-diameter", "-5"], &["perch diameter"]);
-    assert_refused(&["--perch-diameter=-5"], &["perch diameter"]);
-    assert_refused(&["--perch-diameter", "0"], &["perch diameter"]);
+    assert_refused(
+        &["--perch-diameter", "-5"],
+        &["--perch-diameter", "perch_diameter"],
+    );
+    assert_refused(
+        &["--perch-diameter=-5"],
+        &["--perch-diameter", "perch_diameter"],
+    );
+    assert_refused(
+        &["--perch-diameter", "0"],
+        &["--perch-diameter", "perch_diameter"],
+    );
     assert_refused(&["--perch-diameter", "abc"], &["--perch-diameter", "abc"]);
-    assert_refused(&["--controllers", "foo"], &["unknown controller `foo`"]);
+    assert_refused(
+        &["--controllers", "foo"],
+        &["invalid value 'foo'", "low-power-ehgo"],
+    );
     assert_refused(&["--controllers", "pid,foo"], &["foo"]);
     assert_refused(&["--dropout", "x"], &["--dropout", "START:DURATION"]);
-    assert_refused(&["--dropout", "1:y"], &["dropout duration `y`"]);
-    assert_refused(&["--dropout", "1:-2"], &["dropout duration"]);
-    assert_refused(&["--fan-speed", "50"], &["fan speed"]);
-    assert_refused(&["--fan-speed", "-1"], &["fan speed"]);
-    assert_refused(&["--mass-error", "nan"], &["mass error"]);
-    assert_refused(&["--inertia-error", "2"], &["inertia error"]);
-    assert_refused(&["--noise-scale", "inf"], &["noise scale"]);
+    assert_refused(&["--dropout", "1:y"], &["dropout duration", "`y`"]);
+    assert_refused(
+        &["--dropout", "1:-2"],
+        &["--dropout 1:-2", "position_dropout"],
+    );
+    assert_refused(
+        &["--fan-speed", "50"],
+        &["--fan-speed", "fan_speed", "[0, 40] m/s"],
+    );
+    assert_refused(
+        &["--fan-speed", "-1"],
+        &["--fan-speed", "fan_speed", "[0, 40] m/s"],
+    );
+    assert_refused(&["--mass-error", "nan"], &["mass_error"]);
+    assert_refused(&["--inertia-error", "2"], &["inertia_error"]);
+    assert_refused(&["--noise-scale", "inf"], &["noise_scale"]);
     assert_refused(&["--seed", "-1"], &["--seed"]);
     assert_refused(&["sweep", "--shard", "3/2"], &["--shard", "3/2"]);
     assert_refused(&["sweep", "--shard", "x"], &["--shard", "i/n"]);
     assert_refused(&["sweep", "--missions", "0"], &["--missions"]);
-    assert_refused(&["sweep", "--controllers", "foo"], &["unknown controller"]);
+    assert_refused(&["sweep", "--controllers", "foo"], &["invalid value 'foo'"]);
     assert_refused(
         &["merge", "/nonexistent/records-0-of-2.csv"],
         &["/nonexistent/records-0-of-2.csv"],
@@ -229,4 +250,109 @@ fn cli_shards_merge_to_the_unsharded_report() {
         text(&refused.stderr)
     );
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn every_command_that_flies_lists_the_five_families_in_its_help() {
+    for command in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["sweep", "--help"],
+        &["tune", "--help"],
+        &["pareto", "--help"],
+        &["robustness", "--help"],
+        &["faults", "--help"],
+    ] {
+        let help = text(&mission(command).stdout);
+        for family in [
+            "pid",
+            "standard-ehgo",
+            "cascaded-ehgo",
+            "filtered-cascaded-ehgo",
+            "low-power-ehgo",
+        ] {
+            assert!(help.contains(family), "{command:?} does not list {family}");
+        }
+        assert!(help.contains("--config"), "{command:?} lacks --config");
+    }
+}
+
+#[test]
+fn the_printed_configuration_reads_back_to_the_same_run() {
+    let dir = temp_out("config");
+    std::fs::create_dir_all(&dir).unwrap();
+    let printed = mission(&["--print-config", "--seed", "4", "--controllers", "pid"]);
+    assert!(printed.status.success(), "{}", text(&printed.stderr));
+    let file = dir.join("a.toml");
+    std::fs::write(&file, &printed.stdout).unwrap();
+    let toml = text(&printed.stdout);
+    assert!(
+        toml.contains("seed = 4") && toml.contains("[scenario.rates]"),
+        "{toml}"
+    );
+    // The file read back prints itself.
+    let again = mission(&["--config", file.to_str().unwrap(), "--print-config"]);
+    assert_eq!(text(&again.stdout), toml);
+    // The file and the flags fly the same mission, byte for byte.
+    let by_file = dir.join("by-file");
+    let by_flags = dir.join("by-flags");
+    let a = mission(&[
+        "--config",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--out",
+        by_file.to_str().unwrap(),
+    ]);
+    let b = mission(&[
+        "--seed",
+        "4",
+        "--controllers",
+        "pid",
+        "--no-plots",
+        "--out",
+        by_flags.to_str().unwrap(),
+    ]);
+    assert!(a.status.success() && b.status.success());
+    let strip =
+        |out: &Output, dir: &PathBuf| text(&out.stdout).replace(dir.to_str().unwrap(), "OUT");
+    assert_eq!(strip(&a, &by_file), strip(&b, &by_flags));
+    assert_eq!(
+        std::fs::read(by_file.join("trace-pid.csv")).unwrap(),
+        std::fs::read(by_flags.join("trace-pid.csv")).unwrap()
+    );
+    // A flag overrides the file.
+    let over = mission(&[
+        "--config",
+        file.to_str().unwrap(),
+        "--seed",
+        "9",
+        "--print-config",
+    ]);
+    assert!(text(&over.stdout).contains("seed = 9"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bad_value_in_a_configuration_file_names_the_file_the_field_and_the_range() {
+    let dir = temp_out("bad-config");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, "[scenario]\napproach_speed = 3.0\n").unwrap();
+    let path = file.to_str().unwrap();
+    assert_refused(
+        &["--config", path],
+        &["bad.toml", "scenario.approach_speed", "3", "[0.05, 1] m/s"],
+    );
+    std::fs::write(&file, "[scenario]\napproach_sped = 0.3\n").unwrap();
+    assert_refused(
+        &["--config", path],
+        &["bad.toml", "unknown field `approach_sped`"],
+    );
+    std::fs::write(&file, "[sweep]\nmissions = 0\n").unwrap();
+    assert_refused(&["sweep", "--config", path], &["sweep.missions"]);
+    assert_refused(
+        &["--config", "/nonexistent/a.toml"],
+        &["/nonexistent/a.toml"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

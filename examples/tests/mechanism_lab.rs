@@ -214,14 +214,14 @@ fn bad_configs_are_refused_by_name() {
                 gauge_speed: -1.0,
                 ..base.clone()
             },
-            "gauge speed",
+            "gauge_speed",
         ),
         (
             PullTestConfig {
                 gauge_speed: f64::NAN,
                 ..base.clone()
             },
-            "gauge speed",
+            "gauge_speed",
         ),
         (
             PullTestConfig {
@@ -242,7 +242,7 @@ fn bad_configs_are_refused_by_name() {
                 gauge_stiffness: f64::INFINITY,
                 ..base.clone()
             },
-            "gauge stiffness",
+            "gauge_stiffness",
         ),
         (
             PullTestConfig {
@@ -264,7 +264,10 @@ fn bad_configs_are_refused_by_name() {
     ];
     for (config, name) in cases {
         let e = pull_test::run_study(&config, false).unwrap_err();
-        assert!(e.contains(name), "`{e}` should name {name}");
+        assert!(
+            matches!(e, perching_mission::Error::Field { field, .. } if field.starts_with(name)),
+            "`{e}` should be a field error naming {name}"
+        );
     }
     assert!(closure::run_study(0, 1, &ClosureRanges::default(), false).is_err());
 }
@@ -510,7 +513,7 @@ mod cli {
             dir.to_str().unwrap(),
         ]);
         assert!(!out.status.success());
-        assert!(String::from_utf8_lossy(&out.stderr).contains("gauge speed"));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--gauge-speed"));
         let out = mission(&["closure", "--samples", "0", "--out", dir.to_str().unwrap()]);
         assert!(!out.status.success());
         assert!(String::from_utf8_lossy(&out.stderr).contains("--samples"));

@@ -14,7 +14,6 @@
 //! **slip**.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use perch_model::{MechanismParams, Perch, State};
 use rayon::prelude::*;
@@ -22,7 +21,7 @@ use rayon::prelude::*;
 use super::{
     RIG_STEP, RigBody, WOOD_FRICTION, item_rng, mechanism_for, progress, quantile, uniform_in,
 };
-use crate::output;
+use crate::error::{Error, Result};
 
 /// The sampled ranges (uniform), \[est\] unless marked.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,17 +142,18 @@ pub fn draw(seed: u64, index: u64, ranges: &ClosureRanges) -> ClosureSetup {
 ///
 /// # Errors
 /// Invalid parameters (none expected from [`draw`]).
-pub fn run_sample(setup: &ClosureSetup) -> Result<ClosureSample, String> {
-    let perch = Perch::horizontal_y(setup.diameter).map_err(|e| e.to_string())?;
+pub fn run_sample(setup: &ClosureSetup) -> Result<ClosureSample> {
+    let perch = Perch::horizontal_y(setup.diameter).map_err(|e| Error::model("perch", e))?;
     let mut mech = mechanism_for(&setup.params, WOOD_FRICTION)?;
     let weight = setup.params.weight();
     let mut body = RigBody::below(setup.params.drone_mass, &perch, setup.trigger_gap, 0.0);
     body.velocity.z = setup.approach_speed;
-    mech.trigger().map_err(|e| e.to_string())?;
+    mech.trigger()
+        .map_err(|e| Error::model("mechanism trigger", e))?;
     let dt = RIG_STEP;
     let mut wrench = mech
         .wrench(&body.kinematics(perch))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::model("mechanism", e))?;
     let mut t = 0.0;
     let mut impact = None;
     let mut locked = None;
@@ -164,7 +164,7 @@ pub fn run_sample(setup: &ClosureSetup) -> Result<ClosureSample, String> {
         t += dt;
         wrench = mech
             .step(dt, &body.kinematics(perch))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| Error::model("mechanism step", e))?;
         if impact.is_none() && body.gap(&perch) <= 0.0 {
             impact = Some(t);
         }
@@ -214,9 +214,9 @@ pub fn run_study(
     seed: u64,
     ranges: &ClosureRanges,
     show_progress: bool,
-) -> Result<ClosureStudy, String> {
+) -> Result<ClosureStudy> {
     if count == 0 {
-        return Err("--samples must be at least 1".into());
+        return Err(Error::field("samples", count, "[1, ∞)"));
     }
     let bar = progress(count, show_progress, "closures");
     let samples: Vec<ClosureSample> = (0..count)
@@ -354,51 +354,4 @@ pub fn report(study: &ClosureStudy) -> String {
         count(ClosureOutcome::NotLocked)
     );
     out
-}
-
-/// Command-line arguments of `mission closure`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct ClosureArgs {
-    /// Number of sampled triggers.
-    #[arg(long, default_value_t = 2000)]
-    pub samples: u64,
-    /// Seed of the sampling.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Also sample the mechanism's ω_n, ζ and pinch time over their plausible ranges.
-    #[arg(long)]
-    pub mechanism_ranges: bool,
-    /// Output folder for the CSV file and the figure.
-    #[arg(long, default_value = "out/closure")]
-    pub out: PathBuf,
-    /// Skip the PNG figure.
-    #[arg(long)]
-    pub no_plots: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
-}
-
-/// `mission closure`: samples, prints the report, writes `closure_samples.csv` and
-/// `closure_times.png`.
-///
-/// # Errors
-/// Bad arguments or an I/O error.
-pub fn run(args: &ClosureArgs) -> Result<(), String> {
-    let ranges = ClosureRanges {
-        mechanism_ranges: args.mechanism_ranges,
-        ..ClosureRanges::default()
-    };
-    let study = run_study(args.samples, args.seed, &ranges, !args.quiet)?;
-    print!("{}", report(&study));
-    output::write(&args.out, "closure_samples.csv", &samples_csv(&study))?;
-    println!("\nCSV: {}/closure_samples.csv", args.out.display());
-    if !args.no_plots {
-        let path = args.out.join("closure_times.png");
-        match super::plot::closure_times(&path, &study) {
-            Ok(()) => println!("Figure: {}", path.display()),
-            Err(e) => eprintln!("figure skipped: {e}"),
-        }
-    }
-    Ok(())
 }

@@ -4,28 +4,30 @@
 
 use perch_model::{GripCapacity, SplitLogNormal};
 
+use crate::error::{Error, Result};
+
 /// Least-squares fit of the split log-normal F_p·exp(−ln²(d/d*)/(2σ²)) to `points` (diameter
 /// \[m\], force \[N\]): Nelder–Mead on (ln F_p, ln d*, ln σ_L, ln σ_R), started from the largest
 /// point. Zero forces (a specimen the strips did not grip) count as data. Deterministic.
 ///
 /// # Errors
 /// Fewer than four points with a positive force, or a fit that does not give a valid curve.
-pub fn split_log_normal(points: &[(f64, f64)]) -> Result<SplitLogNormal<f64>, String> {
+pub fn split_log_normal(points: &[(f64, f64)]) -> Result<SplitLogNormal<f64>> {
     let usable: Vec<(f64, f64)> = points
         .iter()
         .copied()
         .filter(|&(d, f)| d > 0.0 && f >= 0.0 && d.is_finite() && f.is_finite())
         .collect();
     if usable.iter().filter(|p| p.1 > 0.0).count() < 4 {
-        return Err(format!(
+        return Err(Error::Study(format!(
             "a split log-normal needs at least 4 points with a positive force, got {}",
             usable.len()
-        ));
+        )));
     }
     let &(d_peak, f_peak) = usable
         .iter()
         .max_by(|a, b| a.1.total_cmp(&b.1))
-        .ok_or("no points")?;
+        .ok_or_else(|| Error::Study("no points to fit".into()))?;
     let cost = |x: &[f64; 4]| -> f64 {
         let (fp, dp, sl, sr) = (x[0].exp(), x[1].exp(), x[2].exp(), x[3].exp());
         usable
@@ -41,7 +43,7 @@ pub fn split_log_normal(points: &[(f64, f64)]) -> Result<SplitLogNormal<f64>, St
     let start = [f_peak.ln(), d_peak.ln(), 0.3_f64.ln(), 0.6_f64.ln()];
     let best = nelder_mead(&cost, start, 0.2, 4000);
     let [fp, dp, sl, sr] = best.map(f64::exp);
-    SplitLogNormal::new(fp, dp, sl, sr).map_err(|e| format!("fit: {e}"))
+    SplitLogNormal::new(fp, dp, sl, sr).map_err(|e| Error::model("split log-normal fit", e))
 }
 
 /// Nelder–Mead minimisation of `f` from `start` with an initial simplex of edge `step`.

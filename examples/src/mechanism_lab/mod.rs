@@ -12,7 +12,7 @@
 //! use perching_mission::mechanism_lab::pull_test::{self, PullTestConfig};
 //! let study = pull_test::run_study(&PullTestConfig::default(), false)?;
 //! println!("operational range {:?} m", study.operational_range);
-//! # Ok::<(), String>(())
+//! # Ok::<(), perching_mission::Error>(())
 //! ```
 //!
 //! **The test rig.** Every experiment moves one rigid body, the airframe reduced to a point mass
@@ -35,6 +35,8 @@ use perch_model::{
     GripCapacity, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics,
 };
 use quad_dynamics::SplitMix64;
+
+use crate::error::{Error, Result};
 
 /// The rig's integration step \[s\]. The stiffest loop is the mount point on the Kelvin–Voigt
 /// contact (2·10⁴ N/m on 2.7 kg, ω ≈ 86 rad/s) or between the joint and the gauge string
@@ -109,11 +111,9 @@ impl RigBody {
 ///
 /// # Errors
 /// A non-positive or non-finite `mu`.
-pub fn capacity_for_friction(mu: f64) -> Result<PinchCapstan<f64>, String> {
+pub fn capacity_for_friction(mu: f64) -> Result<PinchCapstan<f64>> {
     if !(mu.is_finite() && mu > 0.0) {
-        return Err(format!(
-            "friction coefficient {mu} must be positive and finite"
-        ));
+        return Err(Error::field("friction", mu, "(0, ∞)"));
     }
     let paper = PinchCapstan::<f64>::paper();
     PinchCapstan::new(
@@ -121,7 +121,7 @@ pub fn capacity_for_friction(mu: f64) -> Result<PinchCapstan<f64>, String> {
         paper.coil_diameter(),
         paper.beta() * mu / WOOD_FRICTION,
     )
-    .map_err(|e| e.to_string())
+    .map_err(|e| Error::model("grip capacity", e))
 }
 
 /// The paper's mechanism with `params` and the capacity for friction `mu`.
@@ -131,9 +131,9 @@ pub fn capacity_for_friction(mu: f64) -> Result<PinchCapstan<f64>, String> {
 pub fn mechanism_for(
     params: &MechanismParams,
     mu: f64,
-) -> Result<Mechanism<f64, PinchCapstan<f64>>, String> {
+) -> Result<Mechanism<f64, PinchCapstan<f64>>> {
     let capacity = capacity_for_friction(mu)?;
-    Mechanism::new(params, capacity).map_err(|e| e.to_string())
+    Mechanism::new(params, capacity).map_err(|e| Error::model("mechanism", e))
 }
 
 /// The static capacity F(d) \[N\] of the paper's model on a perch of `diameter` \[m\] at friction
@@ -160,7 +160,7 @@ pub fn uniform_in(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
 /// A progress bar when `show` (and the work is long enough to want one), else a hidden one.
 #[must_use]
 pub fn progress(len: u64, show: bool, what: &str) -> indicatif::ProgressBar {
-    crate::output::progress_bar(
+    crate::report::progress_bar(
         len,
         show,
         &format!("{{bar:40}} {{pos}}/{{len}} {what}, eta {{eta}}"),

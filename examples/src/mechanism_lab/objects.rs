@@ -20,7 +20,6 @@
 //! or forces for Fig. 4(b, c); the diameters and the other objects here are \[est\] stand-ins.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use nalgebra::Vector3;
 use perch_model::{GripCapacity, MechanismParams, Perch, State};
@@ -28,7 +27,7 @@ use rayon::prelude::*;
 
 use super::pull_test::{TrialOutcome, TrialSetup, run_trial};
 use super::{RIG_STEP, RigBody, WOOD_FRICTION, capacity_for_friction, mechanism_for};
-use crate::output;
+use crate::error::{Error, Result};
 
 /// An object's cross-section.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,17 +297,18 @@ pub const HANG: f64 = 2.0;
 ///
 /// # Errors
 /// An invalid object (friction, diameter) or mechanism error.
-pub fn run_object(object: &PerchObject, params: &MechanismParams) -> Result<ObjectResult, String> {
+pub fn run_object(object: &PerchObject, params: &MechanismParams) -> Result<ObjectResult> {
     let d = object.section.equivalent_diameter();
-    let perch = Perch::horizontal_y(d).map_err(|e| e.to_string())?;
+    let perch = Perch::horizontal_y(d).map_err(|e| Error::model("perch", e))?;
     let mut mech = mechanism_for(params, object.friction)?;
     let weight = params.weight();
     let dt = RIG_STEP;
     let mut body = RigBody::below(params.drone_mass, &perch, 0.010, 0.0);
-    mech.trigger().map_err(|e| e.to_string())?;
+    mech.trigger()
+        .map_err(|e| Error::model("mechanism trigger", e))?;
     let mut wrench = mech
         .wrench(&body.kinematics(perch))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::model("mechanism trigger", e))?;
     let mut t = 0.0;
     let mut peak_load: f64 = 0.0;
     // Hover until the strips have closed and pinched, then spin down and hang.
@@ -321,7 +321,7 @@ pub fn run_object(object: &PerchObject, params: &MechanismParams) -> Result<Obje
         t += dt;
         wrench = mech
             .step(dt, &body.kinematics(perch))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| Error::model("mechanism step", e))?;
         peak_load = peak_load.max(mech.load());
         match mech.state() {
             State::FreeClosed => break PerchOutcome::NotClosed,
@@ -362,10 +362,7 @@ pub fn run_object(object: &PerchObject, params: &MechanismParams) -> Result<Obje
 ///
 /// # Errors
 /// The first object's error.
-pub fn run_all(
-    objects: &[PerchObject],
-    params: &MechanismParams,
-) -> Result<Vec<ObjectResult>, String> {
+pub fn run_all(objects: &[PerchObject], params: &MechanismParams) -> Result<Vec<ObjectResult>> {
     objects.par_iter().map(|o| run_object(o, params)).collect()
 }
 
@@ -427,30 +424,4 @@ pub fn table_markdown(results: &[ObjectResult], weight: f64) -> String {
         );
     }
     out
-}
-
-/// Command-line arguments of `mission objects`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct ObjectsArgs {
-    /// Output folder for the CSV and Markdown table.
-    #[arg(long, default_value = "out/objects")]
-    pub out: PathBuf,
-}
-
-/// `mission objects`: prints the table and writes `objects.csv` and `objects.md`.
-///
-/// # Errors
-/// An I/O error.
-pub fn run(args: &ObjectsArgs) -> Result<(), String> {
-    let params = MechanismParams::paper_mechanism();
-    let results = run_all(&catalogue(), &params)?;
-    let md = table_markdown(&results, params.weight());
-    print!("{md}");
-    output::write(&args.out, "objects.csv", &table_csv(&results))?;
-    output::write(&args.out, "objects.md", &md)?;
-    println!(
-        "\nCSV: {0}/objects.csv, Markdown: {0}/objects.md",
-        args.out.display()
-    );
-    Ok(())
 }

@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::closure::ClosureStudy;
 use super::pull_test::{PullStudy, TrialOutcome};
-use crate::plots::{err, font};
+use crate::report::figures::{Plot, err, font};
 
 const TRIAL: RGBColor = RGBColor(150, 150, 150);
 const MEAN: RGBColor = RGBColor(40, 110, 200);
@@ -21,10 +21,10 @@ const WEIGHT: RGBColor = RGBColor(30, 150, 60);
 ///
 /// # Errors
 /// No font, or the file could not be written.
-pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), String> {
+pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
     font()?;
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| Plot(format!("{}: {e}", dir.display())))?;
     }
     let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
@@ -151,10 +151,10 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), String> {
 ///
 /// # Errors
 /// No font, or the file could not be written.
-pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), String> {
+pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), Plot> {
     font()?;
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| Plot(format!("{}: {e}", dir.display())))?;
     }
     let root = BitMapBackend::new(path, (1000, 550)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;

@@ -1,7 +1,7 @@
 //! The comparison's instrument: the tuning protocol, the robustness grid's identity cell,
 //! one impact for every family, and the new flags' refusals.
 
-use perching_mission::controllers::TUNED_RATIOS;
+use perching_mission::flight::TUNED_RATIOS;
 use perching_mission::mission;
 use perching_mission::study::{self, Conditions, HELD_OUT_SEEDS, TUNING_SEEDS};
 use perching_mission::{Family, Scenario, Tuning};
@@ -179,6 +179,9 @@ fn the_scenario_refuses_bad_new_values() {
         let mut s = base.clone();
         change(&mut s);
         let err = s.validate().expect_err(name);
-        assert!(err.contains(name), "{err}");
+        assert!(
+            matches!(err, perching_mission::Error::Field { field, .. } if field.ends_with(&name.replace(" ", "_"))),
+            "{err}"
+        );
     }
 }

@@ -1,8 +1,8 @@
 //! The failure paths: a perch the mechanism cannot hold, a position-sensor dropout, a gust
 //! beyond the vehicle's authority. None of them may end in a crash or a NaN.
 
-use perching_mission::mission::{AbortReason, Phase};
-use perching_mission::scenario::layout;
+use perching_mission::flight::{AbortReason, Phase};
+use perching_mission::scenario::{RotorLoss, Window, layout};
 use perching_mission::{Family, Scenario, Tuning};
 
 use crate::{assert_finite, assert_landed_safely, assert_never_hung, fly};
@@ -64,7 +64,10 @@ fn thick_perch_slips_and_the_drone_lands() {
 fn position_dropout_does_not_crash_the_run() {
     for start in [7.0, 16.5, 17.6] {
         let mut scenario = Scenario::nominal(1);
-        scenario.position_dropout = Some((start, 0.05));
+        scenario.position_dropout = Some(Window {
+            start,
+            duration: 0.05,
+        });
         for family in Family::ALL {
             let label = format!("dropout at {start} s");
             let r = fly(family, &scenario);
@@ -170,9 +173,13 @@ fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
 /// cell) strikes the ground and is neither flown on nor counted as landed.
 #[test]
 fn a_hard_touchdown_is_a_crash_that_ends_the_mission() {
-    use perching_mission::mission::HARD_TOUCHDOWN_SPEED;
+    use perching_mission::world::HARD_TOUCHDOWN_SPEED;
     let mut scenario = Scenario::nominal(202);
-    scenario.faults.rotor_loss = Some((8.0, 0, 0.5));
+    scenario.faults.rotor_loss = Some(RotorLoss {
+        start: 8.0,
+        rotor: 0,
+        fraction: 0.5,
+    });
     let r = perching_mission::mission::run(Family::LowPowerEhgo, &scenario, &Tuning::default())
         .expect("mission");
     assert!(

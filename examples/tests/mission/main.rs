@@ -13,7 +13,8 @@ mod sweep;
 
 use std::sync::OnceLock;
 
-use perching_mission::mission::{self, MissionResult, Phase};
+use perching_mission::flight::Phase;
+use perching_mission::mission::{self, MissionResult};
 use perching_mission::{Family, Scenario, Tuning};
 
 /// Runs one mission with the default tuning.

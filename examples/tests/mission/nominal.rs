@@ -1,8 +1,8 @@
 //! The paper's experiment: every family perches, hangs with the propellers off, escapes and
 //! lands; the strips close in under 100 ms; the same seed gives the same bytes.
 
-use perching_mission::mission::Phase;
-use perching_mission::output::trace_csv;
+use perching_mission::flight::Phase;
+use perching_mission::record::trace_csv;
 use perching_mission::scenario::layout;
 use perching_mission::{Family, Scenario};
 

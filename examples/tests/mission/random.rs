@@ -1,7 +1,7 @@
 //! Randomised scenarios of the sweep: whatever happens, never a non-finite trace, never a
 //! crash, always on the ground at the end (perched-then-landed, or aborted-then-landed).
 
-use perching_mission::sweep::scenario_for;
+use perching_mission::study::sweep::scenario_for;
 use perching_mission::{Family, Scenario};
 
 use crate::{assert_finite, assert_landed_safely, fly};

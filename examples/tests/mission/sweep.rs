@@ -1,9 +1,20 @@
 //! The Monte Carlo sweep: shards merge into the unsharded report byte for byte; overlapping
 //! shards and malformed shard specifications are refused.
 
-use perching_mission::sweep::{self, Shard};
+use std::path::Path;
+
+use perching_mission::study::sweep::{self, Shard};
 use perching_mission::{Family, Tuning};
 use proptest::prelude::*;
+
+/// Merges record texts, each under the name `shard.csv`.
+fn merge(texts: &[String]) -> perching_mission::Result<Vec<sweep::Record>> {
+    let named: Vec<(&Path, String)> = texts
+        .iter()
+        .map(|t| (Path::new("shard.csv"), t.clone()))
+        .collect();
+    sweep::merge(&named)
+}
 
 const MISSIONS: u64 = 6;
 const FIRST_SEED: u64 = 11;
@@ -29,7 +40,7 @@ fn shards_merge_to_the_unsharded_report() {
         .collect();
     // The merge order of the files does not matter.
     let reversed: Vec<String> = files.iter().rev().cloned().collect();
-    let merged = sweep::merge(&reversed).expect("merge");
+    let merged = merge(&reversed).expect("merge");
     assert_eq!(
         sweep::to_file(&merged),
         sweep::to_file(&whole),
@@ -38,14 +49,16 @@ fn shards_merge_to_the_unsharded_report() {
     let report = sweep::report(&whole);
     assert_eq!(sweep::report(&merged), report, "reports differ");
     assert!(
-        report.contains("6 missions per controller (seeds 11–16)"),
+        report
+            .to_string()
+            .contains("6 missions per controller (seeds 11–16)"),
         "{report}"
     );
     for family in Family::ALL {
         assert!(report.contains(&family.to_string()), "{report}");
     }
     // The whole file survives a round trip through text.
-    let reread = sweep::merge(&[sweep::to_file(&whole)]).expect("reread");
+    let reread = merge(&[sweep::to_file(&whole)]).expect("reread");
     assert_eq!(sweep::to_file(&reread), sweep::to_file(&whole));
 }
 
@@ -53,34 +66,38 @@ fn shards_merge_to_the_unsharded_report() {
 fn overlapping_or_malformed_shard_files_are_refused() {
     let half = sweep::to_file(&run(Shard { index: 0, count: 2 }));
     let third = sweep::to_file(&run(Shard { index: 0, count: 3 }));
-    let twice = sweep::merge(&[half.clone(), half.clone()]).expect_err("the same shard twice");
-    assert!(twice.contains("twice"), "{twice}");
-    let overlap = sweep::merge(&[half.clone(), third]).expect_err("0/2 and 0/3 overlap");
-    assert!(overlap.contains("twice"), "{overlap}");
-    let headless = sweep::merge(&[half.lines().skip(1).collect::<Vec<_>>().join("\n")])
-        .expect_err("no header");
-    assert!(headless.contains("header"), "{headless}");
+    let twice = merge(&[half.clone(), half.clone()]).expect_err("the same shard twice");
+    assert!(twice.to_string().contains("twice"), "{twice}");
+    let overlap = merge(&[half.clone(), third]).expect_err("0/2 and 0/3 overlap");
+    assert!(overlap.to_string().contains("twice"), "{overlap}");
+    let headless =
+        merge(&[half.lines().skip(1).collect::<Vec<_>>().join("\n")]).expect_err("no header");
+    assert!(headless.to_string().contains("header"), "{headless}");
     let truncated = format!("{}\n1,pid,1,1,0\n", sweep::HEADER);
-    assert!(sweep::merge(&[truncated]).is_err());
+    assert!(merge(&[truncated]).is_err());
     let unknown = half.replacen("pid", "pd", 1);
     assert!(
-        sweep::merge(&[unknown])
+        merge(&[unknown])
             .expect_err("unknown controller")
+            .to_string()
             .contains("pd")
     );
 }
 
 #[test]
 fn shard_parse_accepts_i_of_n_and_rejects_the_rest() {
-    assert_eq!(Shard::parse("0/1"), Ok(Shard::WHOLE));
-    assert_eq!(Shard::parse("2/8"), Ok(Shard { index: 2, count: 8 }));
-    assert_eq!(Shard::parse(" 1 / 3 "), Ok(Shard { index: 1, count: 3 }));
+    assert_eq!(Shard::parse("0/1").ok(), Some(Shard::WHOLE));
+    assert_eq!(Shard::parse("2/8").ok(), Some(Shard { index: 2, count: 8 }));
+    assert_eq!(
+        Shard::parse(" 1 / 3 ").ok(),
+        Some(Shard { index: 1, count: 3 })
+    );
     for bad in [
         "3/2", "2/2", "0/0", "a/2", "1/b", "-1/2", "1", "", "/", "1/2/3", "1.5/3",
     ] {
         assert!(Shard::parse(bad).is_err(), "`{bad}` was accepted");
     }
-    assert!(Shard::parse("3/2").unwrap_err().contains("3/2"));
+    assert!(Shard::parse("3/2").unwrap_err().to_string().contains("3/2"));
 }
 
 proptest! {

@@ -1,186 +1,43 @@
-//! What a mission is judged by: the paper's Table I statistics, closure time, time spent
-//! saturated, energy; and the 100 Hz trace.
+//! The recorder: it watches every physics step of a mission ([`Recorder::record`] of one
+//! [`Tick`]) and never steers it; [`Recorder::finish`] turns what it saw into [`Metrics`]
+//! and the trace.
+
+mod metrics;
+mod trace;
 
 use nalgebra::{SVector, UnitQuaternion, Vector3};
-use perch_model::{Mechanism, State as Grip};
+use perch_model::State as Grip;
 use quad_dynamics::RigidBodyState;
 
-use crate::mission::Phase;
+pub use metrics::{
+    FREEZE_AVERAGE, IMPACT_PULSE, Impact, Metrics, Stat, TraceRow, difference_noise,
+};
+pub use trace::trace_csv;
+
+use crate::flight::{FlightComputer, FlightTick, Phase};
 use crate::scenario::{Reference, layout};
+use crate::world::{StepReport, World};
 
-/// Statistics of an error signal `e` over a window: what each number is, since papers differ.
-///
-/// The paper's Table I reports "mean" and "STD" of the error; its STD exceeds its mean in
-/// every position row, which the standard deviation of `|e|` can hardly do and the signed
-/// standard deviation of `e` does whenever the error swings about zero. The mission's
-/// Table I therefore prints `mean_abs` / `std`; both standard deviations are kept.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Stat {
-    /// Mean of |e| (the paper's "mean").
-    pub mean_abs: f64,
-    /// Signed mean of e.
-    pub mean: f64,
-    /// Standard deviation of e (signed; what the paper's "STD" most likely is).
-    pub std: f64,
-    /// Standard deviation of |e|.
-    pub std_abs: f64,
-    /// Root mean square of e.
-    pub rms: f64,
-    /// Largest |e|.
-    pub max_abs: f64,
-    /// How many samples.
-    pub count: usize,
-    /// The window the samples cover \[s\] (count × sample period).
-    pub window_s: f64,
-}
+/// Trace rows are taken every this many physics steps (100 Hz at 1 kHz).
+const TRACE_EVERY: u64 = 10;
 
-impl Stat {
-    /// Statistics of `samples`, taken every `period` seconds. An empty window gives NaNs.
-    #[must_use]
-    pub fn of(samples: impl Iterator<Item = f64> + Clone, period: f64) -> Self {
-        let count = samples.clone().count();
-        if count == 0 {
-            return Stat {
-                mean_abs: f64::NAN,
-                mean: f64::NAN,
-                std: f64::NAN,
-                std_abs: f64::NAN,
-                rms: f64::NAN,
-                max_abs: f64::NAN,
-                count,
-                window_s: 0.0,
-            };
-        }
-        let n = count as f64;
-        let mean_abs = samples.clone().map(f64::abs).sum::<f64>() / n;
-        let mean = samples.clone().sum::<f64>() / n;
-        let square = samples.clone().map(|x| x * x).sum::<f64>() / n;
-        let variance_abs = samples
-            .clone()
-            .map(|x| (x.abs() - mean_abs).powi(2))
-            .sum::<f64>()
-            / n;
-        let variance = samples.clone().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-        let max_abs = samples.map(f64::abs).fold(0.0, f64::max);
-        Stat {
-            mean_abs,
-            mean,
-            std: variance.sqrt(),
-            std_abs: variance_abs.sqrt(),
-            rms: square.sqrt(),
-            max_abs,
-            count,
-            window_s: n * period,
-        }
-    }
-}
-
-/// The noise a signal carries, from its sample-to-sample differences: `√(mean(Δx²)/2)`, the
-/// standard deviation of white noise on `x`, insensitive to its slow content (the gust, the
-/// reference).
-#[must_use]
-pub fn difference_noise(samples: &[f64]) -> f64 {
-    if samples.len() < 2 {
-        return f64::NAN;
-    }
-    let sum: f64 = samples.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum();
-    (sum / (2.0 * (samples.len() - 1) as f64)).sqrt()
-}
-
-/// The perch impact of the first attempt, as the mechanism delivered it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Impact {
-    /// When the mechanism first pushed on the airframe \[s\].
-    pub first_touch: f64,
-    /// Largest mechanism force on the airframe in the 150 ms after the first touch \[N\].
-    pub peak_force: f64,
-    /// Its impulse over those 150 ms \[N·s\].
-    pub impulse: f64,
-    /// The strips' mount point relative to the bar's axis at the first touch, world x and z \[m\].
-    pub contact_point: [f64; 2],
-}
-
-/// A frozen set-point is the mean of the set-points over this long before the freeze \[s\].
-pub const FREEZE_AVERAGE: f64 = 0.1;
-
-/// How long the impact is integrated after the first touch \[s\].
-pub const IMPACT_PULSE: f64 = 0.15;
-
-/// The numbers of one mission.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Metrics {
-    /// Position − reference per world axis over the gust window \[cm\] (Table I, lower half).
-    pub position_error_cm: [Stat; 3],
-    /// Attitude − live set-point per Euler axis over the paper-style window around contact
-    /// ([`layout::IMPACT_WINDOW`]) \[deg\] (Table I, upper half).
-    pub attitude_error_deg: [Stat; 3],
-    /// The rejection of the impact itself: attitude − the set-point frozen at contact (its
-    /// mean over the [`FREEZE_AVERAGE`] before), over
-    /// the [`layout::REJECTION_WINDOW`] after contact \[deg\]. `None` without a first-attempt grip.
-    pub impact_rejection_deg: Option<[Stat; 3]>,
-    /// The same measure over a quiet window of the same length ending
-    /// [`layout::QUIET_GAP`] before contact: what noise and tracking alone give \[deg\].
-    pub quiet_rejection_deg: Option<[Stat; 3]>,
-    /// The first attempt's impact (`None` when it never touched the bar).
-    pub impact: Option<Impact>,
-    /// The first attempt gripped (an impact comparable across controllers).
-    pub first_attempt_gripped: bool,
-    /// Noise of the tilt set-point (roll and pitch pooled) over the gust window, from its
-    /// differences \[deg\]: how much sensor noise the position loop passes on.
-    pub tilt_setpoint_noise_deg: f64,
-    /// Noise of the horizontal force command per unit nominal mass over the gust window \[m/s²\].
-    pub command_noise: f64,
-    /// When the strips closed on the bar \[s\].
-    pub contact_time: Option<f64>,
-    /// Trigger command to contact, servo latency included \[ms\].
-    pub closure_time_ms: Option<f64>,
-    /// Largest force the mechanism put on the airframe \[N\].
-    pub peak_grip_force: f64,
-    /// Time the position law was saturated (or the tilt limit active) \[s\].
-    pub position_saturated_s: f64,
-    /// Time the attitude law was saturated \[s\].
-    pub attitude_saturated_s: f64,
-    /// Time the mixer clipped a request \[s\].
-    pub mixer_clipped_s: f64,
-    /// Time a loop held its command because a sample was rejected \[s\].
-    pub held_s: f64,
-    /// Electrical energy drawn over the mission \[J\].
-    pub energy_j: f64,
-    /// Time hanging with the propellers off \[s\].
-    pub perched_s: f64,
-    /// Energy drawn while hanging \[J\].
-    pub perched_energy_j: f64,
-    /// Hovering for the same time would have drawn this much more \[J\].
-    pub energy_saved_j: f64,
-    /// Electrical power at hover \[W\].
-    pub hover_power_w: f64,
-    /// Simulated time \[s\].
-    pub duration_s: f64,
-}
-
-/// One row of the 100 Hz trace.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TraceRow {
-    /// Time \[s\].
+/// Everything one physics step offers the recorder.
+#[derive(Debug, Clone, Copy)]
+pub struct Tick<'a> {
+    /// Physics step index.
+    pub k: u64,
+    /// Mission time at the start of the step \[s\].
     pub t: f64,
-    /// Mission phase.
-    pub phase: Phase,
-    /// True position \[m\].
-    pub position: Vector3<f64>,
-    /// Reference position \[m\].
-    pub reference: Vector3<f64>,
-    /// True ZYX Euler angles \[deg\].
-    pub euler_deg: Vector3<f64>,
-    /// Attitude set-point \[deg\].
-    pub euler_setpoint_deg: Vector3<f64>,
-    /// Rotor speed commands \[rad/s\].
-    pub rotor_command: SVector<f64, 4>,
-    /// Wind at the drone \[m/s\].
-    pub wind: Vector3<f64>,
-    /// Mechanism state.
-    pub grip: Grip,
-    /// Closure fraction of the strips.
-    pub closure: f64,
+    /// The physics step \[s\].
+    pub dt: f64,
+    /// What the flight computer decided.
+    pub flight: &'a FlightTick,
+    /// What the world's step did.
+    pub step: &'a StepReport,
+    /// The flight computer after its tick.
+    pub computer: &'a FlightComputer,
+    /// The world after its step.
+    pub world: &'a World,
 }
 
 /// Collects a mission's metrics as it runs.
@@ -243,8 +100,63 @@ impl Recorder {
         }
     }
 
+    /// Watches one physics step.
+    pub fn record(&mut self, tick: &Tick<'_>) {
+        let (t, step, computer) = (tick.t, tick.step, tick.computer);
+        let sequence = computer.sequence();
+        if tick.flight.contact {
+            self.mark_contact(t, step.closure_time, sequence.attempts());
+        }
+        if let Some(perched) = tick.flight.perched {
+            self.mark_perched(t, perched);
+        }
+        if let Some(p) = tick.flight.position {
+            self.position_command(t, &p.force, &p.euler_setpoint);
+            self.position_tick(
+                t,
+                &step.before.position,
+                sequence.reference(),
+                p.saturated,
+                p.held,
+            );
+        }
+        if let Some(a) = tick.flight.attitude {
+            self.attitude_tick(
+                t,
+                &step.before.attitude,
+                computer.euler_setpoint(),
+                a.saturated,
+                a.clipped,
+            );
+        }
+        self.mechanism_force(
+            t,
+            tick.dt,
+            &step.grip_force,
+            sequence.attempts(),
+            &step.mount_from_bar,
+        );
+        self.energy += step.energy;
+        if sequence.phase() == Phase::Perched {
+            self.perched_energy += step.energy;
+        }
+        self.peak_grip_force = self.peak_grip_force.max(step.grip_force.norm());
+        if tick.k.is_multiple_of(TRACE_EVERY) {
+            self.trace(
+                t,
+                sequence.phase(),
+                &step.before,
+                sequence.reference(),
+                computer.euler_setpoint(),
+                computer.rotor_command(),
+                &tick.world.wind(&step.before.position, t),
+                (step.grip, step.closure),
+            );
+        }
+    }
+
     /// The strips closed on the bar on perch attempt `attempt` (1 = the first).
-    pub fn mark_contact(&mut self, t: f64, closure_time: Option<f64>, attempt: u32) {
+    fn mark_contact(&mut self, t: f64, closure_time: Option<f64>, attempt: u32) {
         if self.contact.is_none() {
             self.first_attempt_gripped = attempt == 1;
         }
@@ -253,7 +165,7 @@ impl Recorder {
 
     /// The mechanism pushes on the airframe with `force` at `t`, on perch attempt `attempt`,
     /// with the mount point at `mount_from_bar` (world, from the bar's axis) \[N, s, m\].
-    pub fn mechanism_force(
+    fn mechanism_force(
         &mut self,
         t: f64,
         dt: f64,
@@ -280,7 +192,7 @@ impl Recorder {
     }
 
     /// The propellers stopped (`true`) or are about to restart (`false`).
-    pub fn mark_perched(&mut self, t: f64, perched: bool) {
+    fn mark_perched(&mut self, t: f64, perched: bool) {
         match (perched, self.perched_since) {
             (true, None) => self.perched_since = Some(t),
             (false, Some(since)) => {
@@ -292,10 +204,9 @@ impl Recorder {
     }
 
     /// A position-loop tick.
-    pub fn position_tick(
+    fn position_tick(
         &mut self,
         t: f64,
-        period: f64,
         truth: &Vector3<f64>,
         reference: &Reference,
         saturated: bool,
@@ -307,21 +218,16 @@ impl Recorder {
             self.wind_errors.push([e.x, e.y, e.z]);
         }
         if saturated {
-            self.position_saturated += period;
+            self.position_saturated += self.position_period;
         }
         if held {
-            self.held += period;
+            self.held += self.position_period;
         }
     }
 
     /// The position loop's command at `t`: its world force \[N\] and the tilt set-point
     /// (roll, pitch) it asked for \[rad\].
-    pub fn position_command(
-        &mut self,
-        t: f64,
-        force: &Vector3<f64>,
-        euler_setpoint: &Vector3<f64>,
-    ) {
+    fn position_command(&mut self, t: f64, force: &Vector3<f64>, euler_setpoint: &Vector3<f64>) {
         let (lo, hi) = layout::WIND_WINDOW;
         if t >= lo && t < hi {
             self.wind_commands.push((
@@ -332,10 +238,9 @@ impl Recorder {
     }
 
     /// An attitude-loop tick.
-    pub fn attitude_tick(
+    fn attitude_tick(
         &mut self,
         t: f64,
-        period: f64,
         truth: &UnitQuaternion<f64>,
         setpoint: &Vector3<f64>,
         saturated: bool,
@@ -348,35 +253,16 @@ impl Recorder {
             [setpoint.x, setpoint.y, setpoint.z],
         ));
         if saturated {
-            self.attitude_saturated += period;
+            self.attitude_saturated += self.attitude_period;
         }
         if clipped {
-            self.mixer_clipped += period;
+            self.mixer_clipped += self.attitude_period;
         }
-    }
-
-    /// A physics step.
-    #[allow(clippy::too_many_arguments)]
-    pub fn physics_step(
-        &mut self,
-        _t: f64,
-        _dt: f64,
-        energy: f64,
-        _state: &RigidBodyState<f64>,
-        grip_force: &Vector3<f64>,
-        _grip: Grip,
-        phase: Phase,
-    ) {
-        self.energy += energy;
-        if phase == Phase::Perched {
-            self.perched_energy += energy;
-        }
-        self.peak_grip_force = self.peak_grip_force.max(grip_force.norm());
     }
 
     /// A trace row.
     #[allow(clippy::too_many_arguments)]
-    pub fn trace(
+    fn trace(
         &mut self,
         t: f64,
         phase: Phase,
@@ -385,7 +271,7 @@ impl Recorder {
         euler_setpoint: &Vector3<f64>,
         rotor_command: &SVector<f64, 4>,
         wind: &Vector3<f64>,
-        mechanism: &Mechanism<f64>,
+        (grip, closure): (Grip, f64),
     ) {
         self.trace.push(TraceRow {
             t,
@@ -396,8 +282,8 @@ impl Recorder {
             euler_setpoint_deg: euler_setpoint.map(f64::to_degrees),
             rotor_command: *rotor_command,
             wind: *wind,
-            grip: mechanism.state(),
-            closure: mechanism.closure_fraction(),
+            grip,
+            closure,
         });
     }
 

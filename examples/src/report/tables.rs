@@ -3,9 +3,9 @@
 
 use std::fmt::Write as _;
 
-use crate::controllers::{Family, Tuning};
-use crate::metrics::Stat;
+use crate::flight::{Family, Tuning};
 use crate::mission::MissionResult;
+use crate::record::Stat;
 
 /// The paper's Table I: mean / std of |error| per axis for PID, standard EHGO, cascaded EHGO.
 /// Attitude in degrees (around the perch impact), position in centimetres (under the wind).

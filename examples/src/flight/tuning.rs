@@ -1,4 +1,4 @@
-//! The three controller families on one structure, tuned by one procedure.
+//! The controller families and the one procedure that tunes them.
 //!
 //! **The procedure.** Each loop (position, attitude) gets the same nominal closed-loop poles
 //! for all three families: a double pole at `−ω` (`ζ = 1`), `ω_p` for position and `ω_a` for
@@ -19,31 +19,36 @@
 
 use std::fmt;
 
-use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, FilteredCascadedEhgo, FilteredCascadedEhgoParams, InputGain,
-    LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo, StandardEhgoParams,
-};
-use nalgebra::SVector;
+use clap::ValueEnum;
 use quad_dynamics::QuadParams;
-use sat_control::{
-    ControlOutput, Controller, LawParams, NominalGain, OutputFeedbackLoop, SaturatedLaw, SmoothSat,
-    tuning,
-};
+use sat_control::tuning;
+use serde::{Deserialize, Serialize};
 
 /// Which controller family flies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum Family {
     /// Classical PID (the paper's "well-tuned" baseline).
     Pid,
     /// Khalil's extended high-gain observer with the saturated law.
+    #[value(alias = "standard", alias = "std")]
+    #[serde(alias = "standard")]
     StandardEhgo,
     /// The paper's cascaded extended high-gain observer with the saturated law.
+    #[value(alias = "cascaded", alias = "casc")]
+    #[serde(alias = "cascaded")]
     CascadedEhgo,
     /// The cascaded EHGO behind a first-order low-pass filter of the measurement (and of the
     /// known input), `τ_f = ε/l1`: `ehgo`'s noise-robust variant of the paper's observer.
+    #[value(alias = "filtered", alias = "filtered-cascaded")]
+    #[serde(alias = "filtered")]
     FilteredCascadedEhgo,
     /// The Astolfi–Marconi limited-gain-power observer (`ehgo::LowPowerEhgo`, binomial gains,
     /// `ε = 1/(ρω)`), with the saturated law.
+    #[value(alias = "low-power", alias = "lowpower")]
+    #[serde(alias = "low-power")]
     LowPowerEhgo,
 }
 
@@ -93,7 +98,8 @@ impl fmt::Display for Family {
 
 /// A family's free parameters: the observer-to-loop bandwidth ratio `ρ` of each loop
 /// (`ε = l2/(ρω)`; for the PID, the derivative filter `ε/l1`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LoopRatios {
     /// Position loop `ρ_p`.
     pub position: f64,
@@ -239,13 +245,11 @@ impl Tuning {
     /// `ε = l2/(ρω)` (`epsilon_from_bandwidth`).
     ///
     /// # Errors
-    /// A non-positive or non-finite tuning input.
-    pub fn gains(&self, omega: f64, rho: f64) -> Result<LoopGains, BuildError> {
-        let pd = tuning::pd_from_bandwidth(omega, 1.0).map_err(|e| format!("tuning: {e}"))?;
-        let pid = tuning::pid_from_bandwidth(1.0, omega, 1.0, 1.0 / self.integral_ratio)
-            .map_err(|e| format!("tuning: {e}"))?;
-        let epsilon = tuning::epsilon_from_bandwidth(self.l2, rho, omega)
-            .map_err(|e| format!("tuning: {e}"))?;
+    /// A non-positive or non-finite tuning input, as `sat-control`'s tuning helpers refuse it.
+    pub fn gains(&self, omega: f64, rho: f64) -> Result<LoopGains, sat_control::Error> {
+        let pd = tuning::pd_from_bandwidth(omega, 1.0)?;
+        let pid = tuning::pid_from_bandwidth(1.0, omega, 1.0, 1.0 / self.integral_ratio)?;
+        let epsilon = tuning::epsilon_from_bandwidth(self.l2, rho, omega)?;
         Ok(LoopGains {
             bandwidth: omega,
             kp: pd.kp,
@@ -282,155 +286,4 @@ impl Tuning {
         let j = self.nominal_inertia;
         [[j[0], 0.0, 0.0], [0.0, j[1], 0.0], [0.0, 0.0, j[2]]]
     }
-}
-
-/// A 3-channel controller of any family, driven through `sat-control`'s one shape.
-pub type Loop = Box<dyn Controller<f64, 3> + Send>;
-
-/// Position and attitude loops of one family.
-pub struct FlightController {
-    /// The family.
-    pub family: Family,
-    /// The bandwidth ratios it was built with.
-    pub ratios: LoopRatios,
-    /// World-frame position loop: measures position \[m\], commands a force \[N\].
-    pub position: Loop,
-    /// Attitude loop: measures ZYX Euler angles \[rad\], commands a generalised torque \[N·m\].
-    pub attitude: Loop,
-}
-
-impl fmt::Debug for FlightController {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("FlightController")
-            .field("family", &self.family)
-            .finish_non_exhaustive()
-    }
-}
-
-/// Why a controller could not be built.
-pub type BuildError = String;
-
-impl FlightController {
-    /// Builds the family's two loops for the given loop periods \[s\].
-    ///
-    /// # Errors
-    /// A parameter the libraries refused, with the library's message.
-    pub fn new(
-        family: Family,
-        tuning: &Tuning,
-        position_period: f64,
-        attitude_period: f64,
-    ) -> Result<Self, BuildError> {
-        let position = build_loop(family, tuning, true, position_period)?;
-        let attitude = build_loop(family, tuning, false, attitude_period)?;
-        Ok(FlightController {
-            family,
-            ratios: tuning.ratios_of(family),
-            position,
-            attitude,
-        })
-    }
-}
-
-fn build_loop(
-    family: Family,
-    tuning: &Tuning,
-    position: bool,
-    period: f64,
-) -> Result<Loop, BuildError> {
-    let ratios = tuning.ratios_of(family);
-    let (omega, rho) = if position {
-        (tuning.position_bandwidth, ratios.position)
-    } else {
-        (tuning.attitude_bandwidth, ratios.attitude)
-    };
-    let g = tuning.gains(omega, rho)?;
-    let (bound, nominal, input_gain, kappa) = if position {
-        let m0 = tuning.nominal_mass;
-        (
-            tuning.force_bound,
-            NominalGain::Mass([m0; 3]),
-            InputGain::NominalMass([m0; 3]),
-            [0.0, 0.0, -tuning.gravity],
-        )
-    } else {
-        let rows = tuning.inertia_rows();
-        (
-            tuning.torque_bound,
-            NominalGain::Inertia(rows),
-            InputGain::InverseOf(rows),
-            [0.0; 3],
-        )
-    };
-    let err = |e: &dyn fmt::Display| {
-        format!(
-            "{family} {} loop: {e}",
-            if position { "position" } else { "attitude" }
-        )
-    };
-    match family {
-        Family::Pid => crate::pid::build(tuning, &g, position, period, bound, kappa),
-        _ => {
-            let mut law_params = LawParams::<3>::uniform(g.kp, g.kd, 1.0, 1.0)
-                .with_nominal_gain(nominal)
-                .with_known_acceleration(kappa);
-            law_params.bound = bound;
-            let law = SaturatedLaw::new(
-                &law_params,
-                SmoothSat::new(tuning.overshoot).map_err(|e| err(&e))?,
-            )
-            .map_err(|e| err(&e))?;
-            let kappa_v = SVector::<f64, 3>::from(kappa);
-            let cascaded =
-                CascadedEhgoParams::<3>::uniform(tuning.l1, tuning.l2, g.epsilon, period)
-                    .with_input_gain(input_gain);
-            match family {
-                Family::CascadedEhgo => {
-                    let mut observer =
-                        CascadedEhgo::<f64, 3>::new(&cascaded).map_err(|e| err(&e))?;
-                    observer
-                        .set_known_acceleration(&kappa_v)
-                        .map_err(|e| err(&e))?;
-                    Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
-                }
-                Family::FilteredCascadedEhgo => {
-                    let params = FilteredCascadedEhgoParams::new(cascaded, g.epsilon / tuning.l1);
-                    let mut observer =
-                        FilteredCascadedEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
-                    observer
-                        .set_known_acceleration(&kappa_v)
-                        .map_err(|e| err(&e))?;
-                    Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
-                }
-                Family::LowPowerEhgo => {
-                    let params = LowPowerEhgoParams::<3>::binomial(g.epsilon, period)
-                        .with_input_gain(input_gain);
-                    let mut observer = LowPowerEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
-                    observer
-                        .set_known_acceleration(&kappa_v)
-                        .map_err(|e| err(&e))?;
-                    Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
-                }
-                _ => {
-                    let params = StandardEhgoParams::<3>::binomial(g.epsilon, period)
-                        .with_filtered_estimate()
-                        .with_input_gain(input_gain);
-                    let mut observer = StandardEhgo::<f64, 3>::new(&params).map_err(|e| err(&e))?;
-                    observer
-                        .set_known_acceleration(&kappa_v)
-                        .map_err(|e| err(&e))?;
-                    Ok(Box::new(OutputFeedbackLoop::new(observer, law)))
-                }
-            }
-        }
-    }
-}
-
-/// The command of a loop as a plain vector and a saturation flag.
-#[must_use]
-pub fn split(command: &ControlOutput<f64, 3>) -> (SVector<f64, 3>, bool) {
-    (
-        command.u,
-        matches!(command.status, sat_control::Status::Saturated),
-    )
 }

@@ -8,6 +8,7 @@ use plotters::prelude::*;
 
 use crate::mission::MissionResult;
 use crate::scenario::layout;
+use crate::study::{Cell, ParetoPoint};
 
 pub(crate) const COLORS: [RGBColor; 5] = [
     RGBColor(200, 60, 40),
@@ -18,8 +19,8 @@ pub(crate) const COLORS: [RGBColor; 5] = [
 ];
 
 /// Registers a system TrueType font for the figures' text (DejaVu Sans on Debian).
-pub(crate) fn font() -> Result<(), String> {
-    static READY: OnceLock<Result<(), String>> = OnceLock::new();
+pub(crate) fn font() -> Result<(), Plot> {
+    static READY: OnceLock<Result<(), Plot>> = OnceLock::new();
     READY
         .get_or_init(|| {
             let candidates = [
@@ -31,16 +32,28 @@ pub(crate) fn font() -> Result<(), String> {
             let bytes = candidates
                 .iter()
                 .find_map(|p| std::fs::read(p).ok())
-                .ok_or_else(|| "no TrueType font found (install fonts-dejavu-core)".to_string())?;
+                .ok_or_else(|| Plot("no TrueType font found (install fonts-dejavu-core)".into()))?;
             let leaked: &'static [u8] = Box::leak(bytes.into_boxed_slice());
             plotters::style::register_font("sans-serif", FontStyle::Normal, leaked)
-                .map_err(|_| "the font file could not be parsed".to_string())
+                .map_err(|_| Plot("the font file could not be parsed".into()))
         })
         .clone()
 }
 
-pub(crate) fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
+/// A plotting failure, in the plotting library's words.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Plot(pub String);
+
+impl std::fmt::Display for Plot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Plot {}
+
+pub(crate) fn err(e: impl std::fmt::Display) -> Plot {
+    Plot(e.to_string())
 }
 
 /// A figure of `rows` stacked panels: for each panel, one line per result over `window`.
@@ -53,8 +66,8 @@ fn panels(
     offsets: &[f64],
     x_label: &str,
     labels: &[&str],
-    value: &dyn Fn(&crate::metrics::TraceRow, usize) -> f64,
-) -> Result<(), String> {
+    value: &dyn Fn(&crate::record::TraceRow, usize) -> f64,
+) -> Result<(), Plot> {
     font()?;
     let root = BitMapBackend::new(path, (1000, 300 * labels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
@@ -121,7 +134,7 @@ fn panels(
 ///
 /// # Errors
 /// No font, or the file could not be written.
-pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     // Each controller on its own contact time (a retry shifts it).
     let offsets: Vec<f64> = results
         .iter()
@@ -147,7 +160,7 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
 ///
 /// # Errors
 /// No font, or the file could not be written.
-pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     panels(
         &dir.join("fig8_position_wind.png"),
         "Position error under the fan gust (Fig. 8)",
@@ -164,7 +177,7 @@ pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), 
 ///
 /// # Errors
 /// No font, or the file could not be written.
-pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
+pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     font()?;
     let path = dir.join("fig9_trajectory.png");
     let root = BitMapBackend::new(&path, (1000, 800)).into_drawing_area();
@@ -222,8 +235,8 @@ pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
 ///
 /// # Errors
 /// The first figure that failed.
-pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
+    std::fs::create_dir_all(dir).map_err(|e| Plot(format!("{}: {e}", dir.display())))?;
     attitude_around_impact(dir, results)?;
     position_under_wind(dir, results)?;
     trajectory(dir, results)
@@ -234,13 +247,13 @@ pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), String> {
 ///
 /// # Errors
 /// A missing font or a drawing error.
-pub fn pareto(path: &Path, points: &[crate::study::ParetoPoint]) -> Result<(), String> {
+pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
     font()?;
     let root = BitMapBackend::new(path, (1300, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (left, right) = root.split_horizontally(700);
     let finite = |v: f64| v.is_finite();
-    let max_of = |f: &dyn Fn(&crate::study::ParetoPoint) -> f64| {
+    let max_of = |f: &dyn Fn(&ParetoPoint) -> f64| {
         points
             .iter()
             .map(f)
@@ -282,8 +295,7 @@ pub fn pareto(path: &Path, points: &[crate::study::ParetoPoint]) -> Result<(), S
     };
     for family in &families {
         let color = COLORS[family.index()];
-        let series: Vec<&crate::study::ParetoPoint> =
-            points.iter().filter(|p| p.family == *family).collect();
+        let series: Vec<&ParetoPoint> = points.iter().filter(|p| p.family == *family).collect();
         let line: Vec<(f64, f64)> = series
             .iter()
             .map(|p| (p.summary.tilt_noise_deg, p.summary.gust_error_cm))
@@ -369,11 +381,7 @@ pub fn pareto(path: &Path, points: &[crate::study::ParetoPoint]) -> Result<(), S
 ///
 /// # Errors
 /// A missing font or a drawing error.
-pub fn robustness(
-    path: &Path,
-    cells: &[crate::study::Cell],
-    families: &[crate::Family],
-) -> Result<(), String> {
+pub fn robustness(path: &Path, cells: &[Cell], families: &[crate::Family]) -> Result<(), Plot> {
     font()?;
     let mut mass: Vec<f64> = cells.iter().map(|c| c.mass_ratio).collect();
     mass.sort_by(f64::total_cmp);

@@ -23,18 +23,19 @@
 //! misalignment α makes the strips' plane cut the cylinder in an ellipse (axes d and d/cos α),
 //! represented by the circle of equal perimeter.
 
-use std::fmt::Write as _;
-use std::path::PathBuf;
-
 use nalgebra::{UnitQuaternion, Vector3};
-use perch_model::{GripCapacity, MechanismParams, Perch, PinchCapstan, SplitLogNormal, State};
+use perch_model::{MechanismParams, Perch, PinchCapstan, SplitLogNormal, State};
 use rayon::prelude::*;
 
 use super::{
     RIG_STEP, RigBody, WOOD_FRICTION, fit, item_rng, mean_std, mechanism_for, progress,
     static_capacity, uniform_in,
 };
-use crate::output;
+use crate::error::{Error, Result};
+
+mod report;
+
+pub use report::{report, summary_csv, trials_csv};
 
 /// How long the gauge keeps pulling (and its peak hold keeps sampling) after the detachment \[s\].
 pub const POST_DETACH_HOLD: f64 = 0.05;
@@ -131,37 +132,35 @@ impl PullTestConfig {
     ///
     /// # Errors
     /// The first bad entry, named.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         if self.diameters.is_empty() {
-            return Err("no diameters".into());
+            return Err(Error::field("diameters", "[]", "at least one diameter"));
         }
         if let Some(d) = self
             .diameters
             .iter()
             .find(|d| !(d.is_finite() && **d > 0.005 && **d < 1.0))
         {
-            return Err(format!("diameter {d} m must lie in (5 mm, 1 m)"));
+            return Err(Error::field("diameters", d, "(0.005, 1) m"));
         }
         if self.trials == 0 {
-            return Err("trials must be at least 1".into());
+            return Err(Error::field("trials", self.trials, "[1, ∞)"));
         }
         if !(self.gauge_speed.is_finite() && self.gauge_speed > 0.0 && self.gauge_speed <= 10.0) {
-            return Err(format!(
-                "gauge speed {} m/s must lie in (0, 10] m/s",
-                self.gauge_speed
-            ));
+            return Err(Error::field("gauge_speed", self.gauge_speed, "(0, 10] m/s"));
         }
         if !(self.gauge_stiffness.is_finite()
             && self.gauge_stiffness >= 1.0e2
             && self.gauge_stiffness <= 1.0e6)
         {
-            return Err(format!(
-                "gauge stiffness {} N/m must lie in [1e2, 1e6] N/m",
-                self.gauge_stiffness
+            return Err(Error::field(
+                "gauge_stiffness",
+                self.gauge_stiffness,
+                "[1e2, 1e6] N/m",
             ));
         }
         if !(self.friction.is_finite() && self.friction > 0.0 && self.friction < 5.0) {
-            return Err(format!("friction {} must lie in (0, 5)", self.friction));
+            return Err(Error::field("friction", self.friction, "(0, 5)"));
         }
         let v = &self.variation;
         for (name, x, max) in [
@@ -171,10 +170,12 @@ impl PullTestConfig {
             ("pull_angle_std", v.pull_angle_std, 0.5),
         ] {
             if !(x.is_finite() && (0.0..=max).contains(&x)) {
-                return Err(format!("variation {name} = {x} must lie in [0, {max}]"));
+                return Err(Error::field(name, x, format!("[0, {max}]")));
             }
         }
-        self.params.validate().map_err(|e| e.to_string())
+        self.params
+            .validate()
+            .map_err(|e| Error::model("mechanism parameters", e))
     }
 }
 
@@ -307,20 +308,21 @@ pub fn run_trial(
     gauge_speed: f64,
     gauge_stiffness: f64,
     params: &MechanismParams,
-) -> Result<TrialResult, String> {
+) -> Result<TrialResult> {
     let d_model = setup.effective_diameter();
-    let perch = Perch::horizontal_y(d_model).map_err(|e| e.to_string())?;
+    let perch = Perch::horizontal_y(d_model).map_err(|e| Error::model("perch", e))?;
     let mut mech = mechanism_for(params, setup.friction)?;
     let capacity = mech.capacity(d_model);
     let dt = RIG_STEP;
     // Attach: the mechanism is placed on the specimen (mount point touching it, at rest) and
     // triggered; the body is held while the strips close and the pinch builds, as on the bench.
     let mut body = RigBody::below(params.drone_mass, &perch, 0.0, setup.misalignment);
-    mech.trigger().map_err(|e| e.to_string())?;
+    mech.trigger()
+        .map_err(|e| Error::model("mechanism trigger", e))?;
     let mut t = 0.0;
     while matches!(mech.state(), State::Triggered | State::Closing) && t < 1.0 {
         mech.step(dt, &body.kinematics(perch))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| Error::model("mechanism step", e))?;
         t += dt;
     }
     let not_gripped = TrialResult {
@@ -339,7 +341,7 @@ pub fn run_trial(
     let attach = params.pinch_time + 0.02;
     let mut wrench = mech
         .step(attach, &body.kinematics(perch))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::model("mechanism step", e))?;
     // The pull: the string's far end starts where the body is (string just taut) and moves
     // along the pull direction at the gauge speed.
     let u = setup.pull_direction;
@@ -358,7 +360,7 @@ pub fn run_trial(
         body.advance(&(wrench.force + u * tension), dt);
         wrench = mech
             .step(dt, &body.kinematics(perch))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| Error::model("mechanism step", e))?;
         if detached_at.is_none() && mech.state() == State::Slipped {
             detached_at = Some(pull_time);
         }
@@ -429,7 +431,7 @@ pub struct PullStudy {
 ///
 /// # Errors
 /// An invalid config, or a trial's error.
-pub fn run_study(config: &PullTestConfig, show_progress: bool) -> Result<PullStudy, String> {
+pub fn run_study(config: &PullTestConfig, show_progress: bool) -> Result<PullStudy> {
     config.validate()?;
     let setups: Vec<TrialSetup> = (0..config.diameters.len())
         .flat_map(|i| (0..config.trials).map(move |k| (i, k)))
@@ -501,67 +503,6 @@ pub fn run_study(config: &PullTestConfig, show_progress: bool) -> Result<PullStu
     })
 }
 
-/// Every trial as CSV (fixed formatting: the same seed gives the same bytes).
-#[must_use]
-pub fn trials_csv(study: &PullStudy) -> String {
-    let mut out = String::from(
-        "diameter_mm,trial,friction,actual_diameter_mm,misalignment_deg,pull_angle_deg,effective_diameter_mm,gauge_speed_mm_s,peak_n,static_capacity_n,peak_over_capacity,travel_at_detach_mm,outcome\n",
-    );
-    for t in &study.trials {
-        let s = &t.setup;
-        let pull_angle = s.pull_direction.dot(&-Vector3::z()).clamp(-1.0, 1.0).acos();
-        let _ = writeln!(
-            out,
-            "{:.1},{},{:.5},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{},{},{}",
-            s.nominal_diameter * 1e3,
-            s.trial,
-            s.friction,
-            s.diameter * 1e3,
-            s.misalignment.to_degrees(),
-            pull_angle.to_degrees(),
-            s.effective_diameter() * 1e3,
-            t.gauge_speed * 1e3,
-            t.peak_force,
-            t.static_capacity,
-            t.peak_over_capacity()
-                .map_or_else(String::new, |r| format!("{r:.5}")),
-            t.travel_at_detach
-                .map_or_else(String::new, |x| format!("{:.4}", x * 1e3)),
-            t.outcome.slug()
-        );
-    }
-    out
-}
-
-/// Per-diameter statistics and the fit as CSV.
-#[must_use]
-pub fn summary_csv(study: &PullStudy) -> String {
-    let mut out = String::from(
-        "diameter_mm,mean_n,std_n,min_n,max_n,gripped,fit_n,model_capacity_n,mean_peak_over_capacity\n",
-    );
-    for s in &study.summaries {
-        let fit = study
-            .fit
-            .as_ref()
-            .map_or_else(String::new, |f| format!("{:.4}", f.capacity(s.diameter)));
-        let _ = writeln!(
-            out,
-            "{:.1},{:.4},{:.4},{:.4},{:.4},{},{},{:.4},{}",
-            s.diameter * 1e3,
-            s.mean,
-            s.std,
-            s.min,
-            s.max,
-            s.gripped,
-            fit,
-            s.nominal_capacity,
-            s.mean_peak_over_capacity
-                .map_or_else(String::new, |r| format!("{r:.5}"))
-        );
-    }
-    out
-}
-
 /// The peak-hold force over the static capacity for a nominal trial (no variation) at each gauge
 /// speed: where the simulated gauge stops reading the static capacity.
 ///
@@ -571,7 +512,7 @@ pub fn speed_sweep(
     config: &PullTestConfig,
     diameter: f64,
     speeds: &[f64],
-) -> Result<Vec<TrialResult>, String> {
+) -> Result<Vec<TrialResult>> {
     speeds
         .par_iter()
         .map(|&v| {
@@ -585,171 +526,8 @@ pub fn speed_sweep(
         .collect()
 }
 
-fn mm(range: Option<(f64, f64)>) -> String {
-    range.map_or_else(
-        || "not bracketed (no crossing of the weight on one side within the data)".to_string(),
-        |(a, b)| format!("{:.1}–{:.1} mm", a * 1e3, b * 1e3),
-    )
-}
-
-/// The printed report.
-#[must_use]
-pub fn report(study: &PullStudy, sweep: &[TrialResult]) -> String {
-    let c = &study.config;
-    let v = &c.variation;
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "Static pull test (Fig. 4a): {} diameters × {} trials, gauge {:.1} mm/s, gauge stiffness {:.0} N/m [est], seed {}",
-        c.diameters.len(),
-        c.trials,
-        c.gauge_speed * 1e3,
-        c.gauge_stiffness,
-        c.seed
-    );
-    let _ = writeln!(
-        out,
-        "Variation [est]: friction ±{:.0} % (1σ) about μ = {:.2}, diameter ±{:.1} mm, alignment ±{:.1}°, pull direction ±{:.1}°",
-        v.friction_rel_std * 100.0,
-        c.friction,
-        v.diameter_std * 1e3,
-        v.misalignment_std.to_degrees(),
-        v.pull_angle_std.to_degrees()
-    );
-    let _ = writeln!(
-        out,
-        "\n  d [mm]  mean [N]  sd [N]  min–max [N]    gripped  fit [N]  F(d) model [N]  peak/F(d)"
-    );
-    for s in &study.summaries {
-        let fit = study.fit.as_ref().map_or_else(
-            || "   —".to_string(),
-            |f| format!("{:6.2}", f.capacity(s.diameter)),
-        );
-        let ratio = s
-            .mean_peak_over_capacity
-            .map_or_else(|| "   —".to_string(), |r| format!("{r:.4}"));
-        let _ = writeln!(
-            out,
-            "  {:5.1}  {:8.2}  {:6.2}  {:5.2}–{:5.2}  {:>4}/{}  {}  {:14.2}  {}",
-            s.diameter * 1e3,
-            s.mean,
-            s.std,
-            s.min,
-            s.max,
-            s.gripped,
-            c.trials,
-            fit,
-            s.nominal_capacity,
-            ratio
-        );
-    }
-    if let Some(f) = &study.fit {
-        let _ = writeln!(
-            out,
-            "\nFit (split log-normal, least squares on all {} readings, zeros included): peak {:.2} N at {:.1} mm, σ_L {:.3}, σ_R {:.3}",
-            study
-                .trials
-                .iter()
-                .filter(|t| t.outcome != TrialOutcome::NoDetachment)
-                .count(),
-            f.peak_force(),
-            f.peak_diameter() * 1e3,
-            f.sigma_left(),
-            f.sigma_right()
-        );
-    }
-    let _ = writeln!(
-        out,
-        "Operational range at the weight {:.2} N: fit {}, means {}; paper 35–85 mm",
-        study.weight,
-        mm(study.operational_range),
-        mm(study.range_from_means)
-    );
-    if !sweep.is_empty() {
-        let _ = writeln!(
-            out,
-            "\nPeak hold vs static capacity, nominal trial at {:.0} mm, by gauge speed:",
-            sweep[0].setup.nominal_diameter * 1e3
-        );
-        for t in sweep {
-            let _ = writeln!(
-                out,
-                "  {:8.1} mm/s  peak {:7.3} N  F(d) {:7.3} N  ratio {}",
-                t.gauge_speed * 1e3,
-                t.peak_force,
-                t.static_capacity,
-                t.peak_over_capacity()
-                    .map_or_else(|| "—".to_string(), |r| format!("{r:.4}"))
-            );
-        }
-    }
-    out
-}
-
-/// Command-line arguments of `mission pull-test`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct PullTestArgs {
-    /// Seed of the trial-to-trial variation.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Trials per diameter.
-    #[arg(long, default_value_t = 5)]
-    pub trials: u32,
-    /// Gauge speed in mm/s.
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
-    pub gauge_speed: f64,
-    /// No trial-to-trial variation (every trial nominal).
-    #[arg(long)]
-    pub no_variation: bool,
-    /// Output folder for the CSV files and the figure.
-    #[arg(long, default_value = "out/pull-test")]
-    pub out: PathBuf,
-    /// Skip the PNG figure.
-    #[arg(long)]
-    pub no_plots: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
-}
-
 /// Gauge speeds of the rate check \[m/s\].
 pub const SWEEP_SPEEDS: [f64; 6] = [0.001, 0.005, 0.05, 0.2, 0.5, 2.0];
-
-/// `mission pull-test`: runs the study, prints the report, writes
-/// `pull_test_trials.csv`, `pull_test_summary.csv` and `fig4a_pull_test.png`.
-///
-/// # Errors
-/// Bad arguments or an I/O error.
-pub fn run(args: &PullTestArgs) -> Result<(), String> {
-    let config = PullTestConfig {
-        seed: args.seed,
-        trials: args.trials,
-        gauge_speed: args.gauge_speed / 1e3,
-        variation: if args.no_variation {
-            Variation::none()
-        } else {
-            Variation::estimated()
-        },
-        ..PullTestConfig::default()
-    };
-    let study = run_study(&config, !args.quiet)?;
-    let sweep = speed_sweep(&config, 0.050, &SWEEP_SPEEDS)?;
-    print!("{}", report(&study, &sweep));
-    output::write(&args.out, "pull_test_trials.csv", &trials_csv(&study))?;
-    output::write(&args.out, "pull_test_summary.csv", &summary_csv(&study))?;
-    println!(
-        "\nCSV: {0}/pull_test_trials.csv, {0}/pull_test_summary.csv",
-        args.out.display()
-    );
-    if !args.no_plots {
-        let path = args.out.join("fig4a_pull_test.png");
-        match super::plot::pull_test(&path, &study) {
-            Ok(()) => println!("Figure: {}", path.display()),
-            Err(e) => eprintln!("figure skipped: {e}"),
-        }
-    }
-    Ok(())
-}
 
 /// The nominal capacity model (reference friction), for plotting.
 #[must_use]

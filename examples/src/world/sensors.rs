@@ -6,6 +6,8 @@ use std::collections::VecDeque;
 use nalgebra::{UnitQuaternion, Vector3};
 use quad_dynamics::SplitMix64;
 
+use crate::scenario::{Faults, Window};
+
 /// A measurement that becomes available `latency` after it was taken.
 #[derive(Debug, Clone)]
 pub struct Delayed<V: Copy> {
@@ -214,21 +216,16 @@ pub struct Sensors {
     attitude: Delayed<Vector3<f64>>,
     camera: Delayed<Vector3<f64>>,
     next_frame: f64,
-    dropout: Option<(f64, f64)>,
-    faults: crate::scenario::Faults,
+    dropout: Option<Window>,
+    faults: Faults,
     last_output: Vector3<f64>,
 }
 
 impl Sensors {
-    /// A suite seeded with `seed`; `dropout` blanks the position sensor over `(start, length)`;
+    /// A suite seeded with `seed`; `dropout` blanks the position sensor over its window;
     /// `lio` replaces the white-noise position fix by the LiDAR-inertial estimate.
     #[must_use]
-    pub fn new(
-        spec: SensorSpec,
-        lio: Option<LioSpec>,
-        seed: u64,
-        dropout: Option<(f64, f64)>,
-    ) -> Self {
+    pub fn new(spec: SensorSpec, lio: Option<LioSpec>, seed: u64, dropout: Option<Window>) -> Self {
         let rng = SplitMix64::new(seed ^ 0x5e45_0a5e);
         // The LIO's own draws come from a separate stream, so that switching the sensor model
         // leaves the attitude and camera noise of a seed unchanged.
@@ -243,14 +240,14 @@ impl Sensors {
             camera: Delayed::new(spec.camera_latency),
             next_frame: 0.0,
             dropout,
-            faults: crate::scenario::Faults::default(),
+            faults: Faults::default(),
             last_output: Vector3::repeat(f64::NAN),
         }
     }
 
     /// The same suite with sensor faults injected (a frozen or biased position sensor).
     #[must_use]
-    pub fn with_faults(mut self, faults: crate::scenario::Faults) -> Self {
+    pub fn with_faults(mut self, faults: Faults) -> Self {
         self.faults = faults;
         self
     }
@@ -274,9 +271,7 @@ impl Sensors {
         truth_velocity: &Vector3<f64>,
     ) -> Vector3<f64> {
         let noise = self.noise(self.spec.position_noise);
-        let blanked = self
-            .dropout
-            .is_some_and(|(start, length)| t >= start && t < start + length);
+        let blanked = self.dropout.is_some_and(|w| w.contains(t));
         let sample = match self.lio.as_mut() {
             None if blanked => Vector3::repeat(f64::NAN),
             None => truth + noise,
@@ -298,15 +293,12 @@ impl Sensors {
             }
         };
         let sample = match self.faults.position_bias {
-            Some((start, bias)) if t >= start => sample + Vector3::from(bias),
+            Some(jump) if t >= jump.start => sample + Vector3::from(jump.bias),
             _ => sample,
         };
         self.position.push(t, sample);
         let out = self.position.read(t).unwrap_or(Vector3::repeat(f64::NAN));
-        let frozen = self
-            .faults
-            .frozen_position
-            .is_some_and(|(start, length)| t >= start && t < start + length);
+        let frozen = self.faults.frozen_position.is_some_and(|w| w.contains(t));
         if frozen {
             return self.last_output;
         }

@@ -8,7 +8,10 @@ use std::fmt::Write as _;
 use quad_dynamics::SplitMix64;
 use rayon::prelude::*;
 
-use crate::controllers::{Family, Tuning};
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::flight::{Family, Tuning};
 use crate::mission;
 use crate::scenario::Scenario;
 
@@ -28,21 +31,22 @@ impl Shard {
     /// Parses `i/n`.
     ///
     /// # Errors
-    /// A message saying what is wrong.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    /// [`Error::Field`] saying what is wrong.
+    pub fn parse(text: &str) -> Result<Self> {
+        let refused = |why: &str| Error::field("shard", text, why.to_string());
         let (i, n) = text
             .split_once('/')
-            .ok_or_else(|| format!("shard `{text}` is not of the form i/n"))?;
+            .ok_or_else(|| refused("the form i/n"))?;
         let index: u64 = i
             .trim()
             .parse()
-            .map_err(|_| format!("shard index `{i}` is not a number"))?;
+            .map_err(|_| refused("i/n with whole numbers i and n"))?;
         let count: u64 = n
             .trim()
             .parse()
-            .map_err(|_| format!("shard count `{n}` is not a number"))?;
+            .map_err(|_| refused("i/n with whole numbers i and n"))?;
         if count == 0 || index >= count {
-            return Err(format!("shard {index}/{count}: need 0 ≤ i < n"));
+            return Err(refused("i/n with 0 ≤ i < n"));
         }
         Ok(Shard { index, count })
     }
@@ -178,32 +182,37 @@ impl Record {
     /// Parses a CSV line.
     ///
     /// # Errors
-    /// What is malformed.
-    pub fn parse(line: &str) -> Result<Self, String> {
+    /// [`Error::Parse`] saying what is malformed (without a file name: [`merge`] adds it).
+    pub fn parse(line: &str) -> Result<Self> {
+        let bad = |message: String| Error::Parse {
+            path: PathBuf::from("<record>"),
+            line: None,
+            message,
+        };
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != FIELDS {
-            return Err(format!(
+            return Err(bad(format!(
                 "expected {FIELDS} fields, found {}: `{line}`",
                 f.len()
-            ));
+            )));
         }
         let num = |i: usize| {
             f[i].parse::<f64>()
-                .map_err(|_| format!("field {} `{}` is not a number", i + 1, f[i]))
+                .map_err(|_| bad(format!("field {} `{}` is not a number", i + 1, f[i])))
         };
         let flag = |i: usize| match f[i] {
             "0" => Ok(false),
             "1" => Ok(true),
-            other => Err(format!("field {} `{other}` is not 0 or 1", i + 1)),
+            other => Err(bad(format!("field {} `{other}` is not 0 or 1", i + 1))),
         };
         let family = Family::EVERY
             .into_iter()
             .find(|fam| fam.slug() == f[1])
-            .ok_or_else(|| format!("unknown controller `{}`", f[1]))?;
+            .ok_or_else(|| bad(format!("unknown controller `{}`", f[1])))?;
         Ok(Record {
             seed: f[0]
                 .parse()
-                .map_err(|_| format!("seed `{}` is not a number", f[0]))?,
+                .map_err(|_| bad(format!("seed `{}` is not a number", f[0])))?,
             family,
             success: flag(2)?,
             landed: flag(3)?,
@@ -254,17 +263,17 @@ pub fn run(
     families: &[Family],
     tuning: &Tuning,
     progress: bool,
-) -> Result<Vec<Record>, String> {
+) -> Result<Vec<Record>> {
     let jobs: Vec<(u64, Family)> = shard
         .range(total)
         .flat_map(|i| families.iter().map(move |&f| (first_seed + i, f)))
         .collect();
-    let bar = crate::output::progress_bar(
+    let bar = crate::report::progress_bar(
         jobs.len() as u64,
         progress,
         "{bar:40} {pos}/{len} missions, {per_sec}, eta {eta}",
     );
-    let results: Result<Vec<Record>, String> = jobs
+    let results: Result<Vec<Record>> = jobs
         .par_iter()
         .map(|&(seed, family)| {
             let result =
@@ -291,22 +300,30 @@ pub fn to_file(records: &[Record]) -> String {
     out
 }
 
-/// Reads and merges record files; refuses duplicates.
+/// Reads and merges record files, each given as its path (for messages) and its text;
+/// refuses duplicates.
 ///
 /// # Errors
-/// A malformed file or a mission present twice.
-pub fn merge(files: &[String]) -> Result<Vec<Record>, String> {
+/// [`Error::Parse`] naming the file and line of a malformed record, or a mission present
+/// twice.
+pub fn merge(files: &[(&Path, String)]) -> Result<Vec<Record>> {
     let mut all = Vec::new();
-    for (n, text) in files.iter().enumerate() {
+    for (path, text) in files {
+        let at = |line: Option<usize>, message: String| Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
         let mut lines = text.lines();
         if lines.next() != Some(HEADER) {
-            return Err(format!(
-                "file {} does not start with the record header",
-                n + 1
-            ));
+            return Err(at(Some(1), "not the record header".into()));
         }
-        for line in lines.filter(|l| !l.is_empty()) {
-            all.push(Record::parse(line)?);
+        for (n, line) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
+            let record = Record::parse(line).map_err(|e| match e {
+                Error::Parse { message, .. } => at(Some(n + 2), message),
+                other => other,
+            })?;
+            all.push(record);
         }
     }
     all.sort_by_key(|r| (r.seed, r.family));
@@ -314,10 +331,10 @@ pub fn merge(files: &[String]) -> Result<Vec<Record>, String> {
         .windows(2)
         .find(|w| (w[0].seed, w[0].family) == (w[1].seed, w[1].family))
     {
-        return Err(format!(
+        return Err(Error::Study(format!(
             "mission seed {} / {} appears twice (overlapping shards?)",
             w[0].seed, w[0].family
-        ));
+        )));
     }
     Ok(all)
 }

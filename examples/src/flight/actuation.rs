@@ -3,7 +3,7 @@
 //! attitude loop's generalised torque through the mixer to rotor commands, with what was
 //! actually achieved reported back.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 use quad_dynamics::{Allocation, Mixer, ThrustTorque, euler_to_quaternion};
 
 /// The attitude set-point and thrust the position loop's force asks for.
@@ -66,7 +66,7 @@ pub fn attitude_from_force(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuation {
     /// Rotor speed commands \[rad/s\].
-    pub rotor_command: nalgebra::SVector<f64, 4>,
+    pub rotor_command: SVector<f64, 4>,
     /// The generalised torque actually achieved (what the attitude loop is told) \[N·m\].
     pub achieved_generalized_torque: Vector3<f64>,
     /// The collective thrust actually achieved \[N\].
@@ -104,4 +104,34 @@ pub fn actuate(
 #[must_use]
 pub fn thrust_force(thrust: f64, euler: &Vector3<f64>) -> Vector3<f64> {
     euler_to_quaternion(euler) * Vector3::new(0.0, 0.0, thrust)
+}
+
+/// The flight computer's model of its four motors: each rotor speed follows its command
+/// through the nominal first-order lag, spinning up and down with their own time constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorModel {
+    pole_up: f64,
+    pole_down: f64,
+    /// The modelled rotor speeds \[rad/s\].
+    pub speed: SVector<f64, 4>,
+}
+
+impl RotorModel {
+    /// Time constants `up` and `down` \[s\], updated every `period` \[s\], at rest.
+    #[must_use]
+    pub fn new(up: f64, down: f64, period: f64) -> Self {
+        RotorModel {
+            pole_up: (-period / up).exp(),
+            pole_down: (-period / down).exp(),
+            speed: SVector::zeros(),
+        }
+    }
+
+    /// Holds `command` for one period.
+    pub fn update(&mut self, command: &SVector<f64, 4>) {
+        for (w, &c) in self.speed.iter_mut().zip(command.iter()) {
+            let pole = if c > *w { self.pole_up } else { self.pole_down };
+            *w = c + (*w - c) * pole;
+        }
+    }
 }

@@ -1,0 +1,300 @@
+//! What several commands share: the family list, the scenario flags, the thread pool, and the
+//! record of which flag set which configuration field (so that a refused value is reported as
+//! the flag the user typed).
+
+use std::fmt::Display;
+
+use clap::Args;
+use perching_mission::config::Config;
+use perching_mission::flight::{Family, LoopRatios};
+use perching_mission::scenario::{ObserverInput, PositionSensor, TurbulenceModel, Window};
+use perching_mission::{Error, Result};
+
+/// Which configuration field each given flag set, in the order given.
+#[derive(Debug, Default)]
+pub(crate) struct Given {
+    flags: Vec<(&'static str, String)>,
+    file: Option<String>,
+}
+
+impl Given {
+    /// Records that `flag` (shown as `shown`) set `field`.
+    pub(crate) fn set(&mut self, field: &'static str, shown: String) {
+        self.flags.push((field, shown));
+    }
+
+    /// Records the configuration file the values not set by a flag came from.
+    pub(crate) fn file(&mut self, path: &std::path::Path) {
+        self.file = Some(path.display().to_string());
+    }
+
+    /// Writes `value` into `target` if the flag was given, and records it.
+    pub(crate) fn put<T: Copy + Display>(
+        &mut self,
+        target: &mut T,
+        value: Option<T>,
+        field: &'static str,
+        flag: &'static str,
+    ) {
+        if let Some(v) = value {
+            *target = v;
+            self.set(field, format!("{flag} {v}"));
+        }
+    }
+
+    /// The error as the user should read it: a refused field names the flag that set it.
+    pub(crate) fn explain(&self, e: &Error) -> String {
+        if let Error::Field { field, .. } = e
+            && let Some((_, shown)) = self.flags.iter().rev().find(|(f, _)| f == field)
+        {
+            return format!("{shown}: {e}");
+        }
+        match (e, &self.file) {
+            (Error::Field { .. }, Some(file)) => format!("{file}: {e}"),
+            _ => e.to_string(),
+        }
+    }
+}
+
+/// Builds the global thread pool once, when a size is asked for.
+pub(crate) fn build_thread_pool(threads: Option<usize>) -> Result<()> {
+    if let Some(threads) = threads {
+        if threads == 0 {
+            return Err(Error::field("threads", 0, "[1, ∞)"));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()
+            .map_err(|e| Error::Study(format!("thread pool: {e}")))?;
+    }
+    Ok(())
+}
+
+/// `--controllers`.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct FamilyArgs {
+    /// Controllers, comma separated (default: all five).
+    #[arg(long, value_delimiter = ',', ignore_case = true)]
+    pub(crate) controllers: Option<Vec<Family>>,
+}
+
+impl FamilyArgs {
+    pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) {
+        if let Some(families) = &self.controllers {
+            config.controllers.clone_from(families);
+            given.set("controllers", "--controllers".into());
+        }
+    }
+}
+
+/// The scenario's flags (every one optional: unset, the configuration's value stands).
+#[derive(Args, Debug, Clone)]
+pub(crate) struct ScenarioArgs {
+    /// Seed of the sensor noise and the turbulence (`run`; the studies fly their own seeds).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) seed: Option<u64>,
+    /// Fan speed at the fan exit [m/s] (default 10).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) fan_speed: Option<f64>,
+    /// Turbulence standard deviation inside the gust [m/s] (default 0.6).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) turbulence: Option<f64>,
+    /// Perch diameter [mm] (the mechanism grips 35–85 mm; default 50).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) perch_diameter: Option<f64>,
+    /// True mass relative to the nominal 2.7 kg, as a fraction (0.1 = 10 % heavier).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) mass_error: Option<f64>,
+    /// True inertia relative to the nominal, as a fraction.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) inertia_error: Option<f64>,
+    /// Error of the planned approach point along x [m] (the camera corrects it; default 0.02).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) approach_offset: Option<f64>,
+    /// Multiplies every sensor noise (default 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) noise_scale: Option<f64>,
+    /// Blank the position sensor: START:DURATION in seconds.
+    #[arg(long, value_parser = parse_window)]
+    pub(crate) dropout: Option<Window>,
+    /// The controllers' nominal mass over the true one, m0/m (the truth stays the paper's drone).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) nominal_mass_ratio: Option<f64>,
+    /// The controllers' nominal inertia over the true one, M0/M.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) nominal_inertia_ratio: Option<f64>,
+    /// Override a family's bandwidth ratio rho (eps = l2/(rho w)): FAMILY=RHO or
+    /// FAMILY=RHO_POSITION:RHO_ATTITUDE, comma separated (default: the tuned values).
+    #[arg(long, value_delimiter = ',', value_parser = parse_rho, allow_negative_numbers = true)]
+    pub(crate) rho: Vec<(Family, LoopRatios)>,
+    /// What the observers are told the applied input was: commanded (the paper's controller)
+    /// or achieved (rotor telemetry).
+    #[arg(long, ignore_case = true)]
+    pub(crate) observer_input: Option<ObserverInput>,
+    /// Contact point off the bar's axis along x [mm] (within the mechanism's reach).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) contact_offset: Option<f64>,
+    /// Speed of the final rise into the bar [m/s] (default 0.25).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) approach_speed: Option<f64>,
+    /// Asymmetry of the two strips' release reactions, 0 to 1 (default 0.1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) strip_asymmetry: Option<f64>,
+    /// Position sensor: white (3 mm white noise) or lio (LiDAR fixes at 10 Hz fused with the IMU).
+    #[arg(long, ignore_case = true)]
+    pub(crate) position_sensor: Option<PositionSensor>,
+    /// Turbulence model inside the gust: gauss-markov or dryden (MIL-F-8785C low altitude).
+    #[arg(long, ignore_case = true)]
+    pub(crate) turbulence_model: Option<TurbulenceModel>,
+}
+
+impl ScenarioArgs {
+    /// Writes the given flags onto `config`; the values are checked by `Config::validate`.
+    pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) {
+        let s = &mut config.scenario;
+        given.put(&mut s.seed, self.seed, "scenario.seed", "--seed");
+        given.put(
+            &mut s.fan_speed,
+            self.fan_speed,
+            "scenario.fan_speed",
+            "--fan-speed",
+        );
+        given.put(
+            &mut s.turbulence,
+            self.turbulence,
+            "scenario.turbulence",
+            "--turbulence",
+        );
+        if let Some(mm) = self.perch_diameter {
+            s.perch_diameter = mm / 1000.0;
+            given.set(
+                "scenario.perch_diameter",
+                format!("--perch-diameter {mm} (mm)"),
+            );
+        }
+        given.put(
+            &mut s.mass_error,
+            self.mass_error,
+            "scenario.mass_error",
+            "--mass-error",
+        );
+        given.put(
+            &mut s.inertia_error,
+            self.inertia_error,
+            "scenario.inertia_error",
+            "--inertia-error",
+        );
+        given.put(
+            &mut s.approach_offset,
+            self.approach_offset,
+            "scenario.approach_offset",
+            "--approach-offset",
+        );
+        given.put(
+            &mut s.noise_scale,
+            self.noise_scale,
+            "scenario.noise_scale",
+            "--noise-scale",
+        );
+        if let Some(w) = self.dropout {
+            s.position_dropout = Some(w);
+            given.set(
+                "scenario.position_dropout",
+                format!("--dropout {}:{}", w.start, w.duration),
+            );
+        }
+        given.put(
+            &mut s.nominal_mass_ratio,
+            self.nominal_mass_ratio,
+            "scenario.nominal_mass_ratio",
+            "--nominal-mass-ratio",
+        );
+        given.put(
+            &mut s.nominal_inertia_ratio,
+            self.nominal_inertia_ratio,
+            "scenario.nominal_inertia_ratio",
+            "--nominal-inertia-ratio",
+        );
+        if let Some(o) = self.observer_input {
+            s.observer_input = o;
+        }
+        if let Some(mm) = self.contact_offset {
+            s.contact_offset = mm / 1000.0;
+            given.set(
+                "scenario.contact_offset",
+                format!("--contact-offset {mm} (mm)"),
+            );
+        }
+        given.put(
+            &mut s.approach_speed,
+            self.approach_speed,
+            "scenario.approach_speed",
+            "--approach-speed",
+        );
+        given.put(
+            &mut s.strip_asymmetry,
+            self.strip_asymmetry,
+            "scenario.strip_asymmetry",
+            "--strip-asymmetry",
+        );
+        if let Some(p) = self.position_sensor {
+            s.position_sensor = p;
+        }
+        if let Some(t) = self.turbulence_model {
+            s.turbulence_model = t;
+        }
+        for &(family, ratios) in &self.rho {
+            *config.ratios.get_mut(family) = ratios;
+            let shown = format!(
+                "--rho {}={}:{}",
+                family.slug(),
+                ratios.position,
+                ratios.attitude
+            );
+            given.set("ratios.*.position", shown.clone());
+            given.set("ratios.*.attitude", shown);
+        }
+    }
+}
+
+fn finite(text: &str) -> std::result::Result<f64, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not finite"))
+    }
+}
+
+/// `START:DURATION` in seconds (ranges checked by the scenario).
+fn parse_window(text: &str) -> std::result::Result<Window, String> {
+    let (a, b) = text
+        .split_once(':')
+        .ok_or("dropout must be START:DURATION")?;
+    Ok(Window {
+        start: finite(a).map_err(|e| format!("dropout start: {e}"))?,
+        duration: finite(b).map_err(|e| format!("dropout duration: {e}"))?,
+    })
+}
+
+/// `FAMILY=RHO` or `FAMILY=RHO_P:RHO_A` (ranges checked by the configuration).
+fn parse_rho(text: &str) -> std::result::Result<(Family, LoopRatios), String> {
+    use clap::ValueEnum;
+    let (family, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}` is not FAMILY=RHO or FAMILY=RHO_P:RHO_A"))?;
+    let family = Family::from_str(family.trim(), true).map_err(|_| {
+        format!("unknown controller `{family}` (use pid, standard, cascaded, filtered, low-power)")
+    })?;
+    let ratios = match value.split_once(':') {
+        Some((p, a)) => LoopRatios {
+            position: finite(p)?,
+            attitude: finite(a)?,
+        },
+        None => LoopRatios::both(finite(value)?),
+    };
+    Ok((family, ratios))
+}

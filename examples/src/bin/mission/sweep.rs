@@ -1,0 +1,111 @@
+//! `mission sweep` (randomised missions, whole or one shard) and `mission merge`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use perching_mission::config::Config;
+use perching_mission::report;
+use perching_mission::study::sweep::{self, Shard};
+use perching_mission::{Error, Result};
+
+use crate::options::{FamilyArgs, Given};
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct SweepArgs {
+    #[command(flatten)]
+    pub(crate) families: FamilyArgs,
+    /// Missions per controller (default 100).
+    #[arg(long)]
+    pub(crate) missions: Option<u64>,
+    /// Seed of the first mission (default 1).
+    #[arg(long)]
+    pub(crate) first_seed: Option<u64>,
+    /// Run only shard i of n (0-based), e.g. 2/8.
+    #[arg(long, value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
+    /// Output folder for the record file and the report.
+    #[arg(long, default_value = "out/sweep")]
+    pub(crate) out: PathBuf,
+}
+
+fn parse_shard(text: &str) -> std::result::Result<Shard, String> {
+    Shard::parse(text).map_err(|e| e.to_string())
+}
+
+impl SweepArgs {
+    pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
+        self.families.apply(config, given);
+        let s = &mut config.sweep;
+        given.put(
+            &mut s.missions,
+            self.missions,
+            "sweep.missions",
+            "--missions",
+        );
+        given.put(
+            &mut s.first_seed,
+            self.first_seed,
+            "sweep.first_seed",
+            "--first-seed",
+        );
+        Ok(())
+    }
+}
+
+pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let started = std::time::Instant::now();
+    let records = sweep::run(
+        config.sweep.missions,
+        config.sweep.first_seed,
+        shard,
+        &config.families(),
+        &config.tuning(),
+        true,
+    )?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let name = format!("records-{}-of-{}.csv", shard.index, shard.count);
+    report::write(&args.out, &name, &sweep::to_file(&records))?;
+    let text = sweep::report(&records);
+    if shard.count == 1 {
+        report::write(&args.out, "report.txt", &text)?;
+    }
+    print!("{text}");
+    println!(
+        "{} missions in {:.2} s ({:.0} missions/s); records: {}/{}",
+        records.len(),
+        elapsed,
+        records.len() as f64 / elapsed,
+        args.out.display(),
+        name
+    );
+    Ok(())
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct MergeArgs {
+    /// Shard record files (`records-*.csv`).
+    #[arg(required = true)]
+    pub(crate) files: Vec<PathBuf>,
+    /// Output folder for the merged records and report.
+    #[arg(long, default_value = "out/sweep")]
+    pub(crate) out: PathBuf,
+}
+
+pub(crate) fn exec_merge(args: &MergeArgs) -> Result<()> {
+    let texts = args
+        .files
+        .iter()
+        .map(|p| {
+            std::fs::read_to_string(p)
+                .map(|t| (p.as_path(), t))
+                .map_err(|e| Error::io(p, e))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let records = sweep::merge(&texts)?;
+    report::write(&args.out, "records-merged.csv", &sweep::to_file(&records))?;
+    let text = sweep::report(&records);
+    report::write(&args.out, "report.txt", &text)?;
+    print!("{text}");
+    Ok(())
+}

@@ -1,0 +1,454 @@
+//! The configuration file: every setting of every `mission` command in one TOML document.
+//!
+//! `mission --print-config` prints the fully resolved [`Config`] (defaults included) and
+//! `mission --config FILE` reads one back; flags given on the command line override the file.
+//! The file holds values, never rules: [`Config::validate`] checks them through
+//! [`Scenario::validate`] and the study options' own ranges, so a bad value in a file is
+//! refused exactly like the same value given as a flag, with the field, the value and the range.
+//!
+//! ```
+//! use perching_mission::config::Config;
+//! let config = Config::default();
+//! let text = config.to_toml()?;
+//! assert_eq!(Config::from_toml(&text)?, config);
+//! # Ok::<(), perching_mission::Error>(())
+//! ```
+//!
+//! Units are the scenario's own, SI throughout (the perch diameter in metres, where the
+//! `--perch-diameter` flag takes millimetres).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::flight::{Family, LoopRatios, Tuning};
+use crate::scenario::Scenario;
+use crate::study::ROBUSTNESS_RATIOS;
+
+/// Everything a `mission` command reads besides where it writes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// The families flown, in any order (each once; every command flies them in
+    /// [`Family::EVERY`]'s order). Default: all five.
+    pub controllers: Vec<Family>,
+    /// The observer-to-loop bandwidth ratios per family (default: the tuned values).
+    pub ratios: Ratios,
+    /// The mission `mission run` flies; the studies fly it with their own seeds.
+    pub scenario: Scenario,
+    /// `mission sweep`.
+    pub sweep: SweepOptions,
+    /// `mission pareto`.
+    pub pareto: ParetoOptions,
+    /// `mission robustness`.
+    pub robustness: RobustnessOptions,
+    /// `mission faults`.
+    pub faults: FaultsOptions,
+    /// `mission pull-test`.
+    pub pull_test: PullTestOptions,
+    /// `mission closure`.
+    pub closure: ClosureOptions,
+}
+
+/// The bandwidth ratios `ρ` of every family, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Ratios {
+    /// Classical PID.
+    pub pid: LoopRatios,
+    /// Standard EHGO.
+    pub standard_ehgo: LoopRatios,
+    /// Cascaded EHGO.
+    pub cascaded_ehgo: LoopRatios,
+    /// Filtered cascaded EHGO.
+    pub filtered_cascaded_ehgo: LoopRatios,
+    /// Low-power EHGO.
+    pub low_power_ehgo: LoopRatios,
+}
+
+impl Default for Ratios {
+    fn default() -> Self {
+        Ratios::of(&Tuning::default())
+    }
+}
+
+impl Ratios {
+    /// The ratios of `tuning`.
+    #[must_use]
+    pub fn of(tuning: &Tuning) -> Self {
+        Ratios {
+            pid: tuning.ratios_of(Family::Pid),
+            standard_ehgo: tuning.ratios_of(Family::StandardEhgo),
+            cascaded_ehgo: tuning.ratios_of(Family::CascadedEhgo),
+            filtered_cascaded_ehgo: tuning.ratios_of(Family::FilteredCascadedEhgo),
+            low_power_ehgo: tuning.ratios_of(Family::LowPowerEhgo),
+        }
+    }
+
+    /// `family`'s ratios.
+    pub fn get_mut(&mut self, family: Family) -> &mut LoopRatios {
+        match family {
+            Family::Pid => &mut self.pid,
+            Family::StandardEhgo => &mut self.standard_ehgo,
+            Family::CascadedEhgo => &mut self.cascaded_ehgo,
+            Family::FilteredCascadedEhgo => &mut self.filtered_cascaded_ehgo,
+            Family::LowPowerEhgo => &mut self.low_power_ehgo,
+        }
+    }
+}
+
+/// `mission sweep`'s options.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SweepOptions {
+    /// Missions per family.
+    pub missions: u64,
+    /// Seed of the first mission.
+    pub first_seed: u64,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            missions: 100,
+            first_seed: 1,
+        }
+    }
+}
+
+/// `mission pareto`'s options.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ParetoOptions {
+    /// Ratios per family (geometric from 1 to 12), 2–64.
+    pub points: u64,
+    /// Seeds per point (the held-out seeds first), 1–256.
+    pub seeds: u64,
+}
+
+impl Default for ParetoOptions {
+    fn default() -> Self {
+        ParetoOptions {
+            points: 12,
+            seeds: 8,
+        }
+    }
+}
+
+/// `mission robustness`'s options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobustnessOptions {
+    /// Seeds per cell, 1–256.
+    pub seeds: u64,
+    /// Nominal/true mass ratios `m0/m`, each 0.05–20.
+    pub mass_ratios: Vec<f64>,
+    /// Nominal/true inertia ratios `M0/M`, each 0.05–20.
+    pub inertia_ratios: Vec<f64>,
+}
+
+impl Default for RobustnessOptions {
+    fn default() -> Self {
+        RobustnessOptions {
+            seeds: 4,
+            mass_ratios: ROBUSTNESS_RATIOS.to_vec(),
+            inertia_ratios: ROBUSTNESS_RATIOS.to_vec(),
+        }
+    }
+}
+
+/// `mission faults`' options.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaultsOptions {
+    /// Seeds per fault and family, 1–256.
+    pub seeds: u64,
+}
+
+impl Default for FaultsOptions {
+    fn default() -> Self {
+        FaultsOptions { seeds: 3 }
+    }
+}
+
+/// `mission pull-test`'s options.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PullTestOptions {
+    /// Seed of the trial-to-trial variation.
+    pub seed: u64,
+    /// Trials per diameter.
+    pub trials: u32,
+    /// Gauge speed \[m/s\].
+    pub gauge_speed: f64,
+    /// Every trial nominal (no trial-to-trial variation).
+    pub no_variation: bool,
+}
+
+impl Default for PullTestOptions {
+    fn default() -> Self {
+        PullTestOptions {
+            seed: 1,
+            trials: 5,
+            gauge_speed: 0.005,
+            no_variation: false,
+        }
+    }
+}
+
+/// `mission closure`'s options.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClosureOptions {
+    /// Sampled triggers.
+    pub samples: u64,
+    /// Seed of the sampling.
+    pub seed: u64,
+    /// Also sample the mechanism's ω_n, ζ and pinch time over their plausible ranges.
+    pub mechanism_ranges: bool,
+}
+
+impl Default for ClosureOptions {
+    fn default() -> Self {
+        ClosureOptions {
+            samples: 2000,
+            seed: 1,
+            mechanism_ranges: false,
+        }
+    }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            controllers: Family::EVERY.to_vec(),
+            ratios: Ratios::default(),
+            scenario: Scenario::default(),
+            sweep: SweepOptions::default(),
+            pareto: ParetoOptions::default(),
+            robustness: RobustnessOptions::default(),
+            faults: FaultsOptions::default(),
+            pull_test: PullTestOptions::default(),
+            closure: ClosureOptions::default(),
+        }
+    }
+}
+
+/// Smallest and largest accepted `ρ`.
+pub const RHO: (f64, f64) = (0.1, 100.0);
+/// Smallest and largest accepted robustness ratio.
+pub const MODEL_RATIO: (f64, f64) = (0.05, 20.0);
+
+fn within(field: &'static str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::field(field, value, format!("[{lo}, {hi}]{unit}")))
+    }
+}
+
+fn count(field: &'static str, value: u64, lo: u64, hi: u64) -> Result<()> {
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::field(field, value, format!("{lo}–{hi}")))
+    }
+}
+
+impl Config {
+    /// Reads a configuration from TOML; missing fields take their defaults.
+    ///
+    /// # Errors
+    /// [`Error::Parse`] for a malformed document or an unknown field, or the first value
+    /// [`Config::validate`] refuses.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let config: Config = toml::from_str(text).map_err(|e| Error::Parse {
+            path: "configuration".into(),
+            line: None,
+            message: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Reads and validates the configuration file at `path`.
+    ///
+    /// # Errors
+    /// [`Error::Io`], or the errors of [`Config::from_toml`] with the path.
+    pub fn load(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Config::from_toml(&text).map_err(|e| match e {
+            Error::Parse { line, message, .. } => Error::Parse {
+                path: path.into(),
+                line,
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// The configuration as TOML, every field present.
+    ///
+    /// # Errors
+    /// [`Error::Study`] if a value has no TOML form (a seed above `i64::MAX`).
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string(self).map_err(|e| Error::Study(format!("configuration: {e}")))
+    }
+
+    /// Checks every value: the scenario through [`Scenario::validate`], the rest here.
+    ///
+    /// # Errors
+    /// [`Error::Field`] naming the first field outside its range.
+    pub fn validate(&self) -> Result<()> {
+        if self.controllers.is_empty() {
+            return Err(Error::field("controllers", "[]", "at least one family"));
+        }
+        self.scenario.validate()?;
+        for family in Family::EVERY {
+            let r = self.tuning().ratios_of(family);
+            within("ratios.*.position", r.position, RHO, "")?;
+            within("ratios.*.attitude", r.attitude, RHO, "")?;
+        }
+        if self.sweep.missions == 0 {
+            return Err(Error::field("sweep.missions", 0, "[1, ∞)"));
+        }
+        count("pareto.points", self.pareto.points, 2, 64)?;
+        count("pareto.seeds", self.pareto.seeds, 1, 256)?;
+        count("robustness.seeds", self.robustness.seeds, 1, 256)?;
+        count("faults.seeds", self.faults.seeds, 1, 256)?;
+        for &m in &self.robustness.mass_ratios {
+            within("robustness.mass_ratios", m, MODEL_RATIO, "")?;
+        }
+        for &m in &self.robustness.inertia_ratios {
+            within("robustness.inertia_ratios", m, MODEL_RATIO, "")?;
+        }
+        within(
+            "pull_test.gauge_speed",
+            self.pull_test.gauge_speed,
+            (1e-6, 10.0),
+            " m/s",
+        )?;
+        if self.pull_test.trials == 0 {
+            return Err(Error::field("pull_test.trials", 0, "[1, ∞)"));
+        }
+        if self.closure.samples == 0 {
+            return Err(Error::field("closure.samples", 0, "[1, ∞)"));
+        }
+        Ok(())
+    }
+
+    /// The families to fly, each once, in [`Family::EVERY`]'s order.
+    #[must_use]
+    pub fn families(&self) -> Vec<Family> {
+        Family::EVERY
+            .into_iter()
+            .filter(|f| self.controllers.contains(f))
+            .collect()
+    }
+
+    /// The tuning: the tuned defaults with [`Config::ratios`].
+    #[must_use]
+    pub fn tuning(&self) -> Tuning {
+        let r = self.ratios;
+        Tuning::default()
+            .with_ratios(Family::Pid, r.pid)
+            .with_ratios(Family::StandardEhgo, r.standard_ehgo)
+            .with_ratios(Family::CascadedEhgo, r.cascaded_ehgo)
+            .with_ratios(Family::FilteredCascadedEhgo, r.filtered_cascaded_ehgo)
+            .with_ratios(Family::LowPowerEhgo, r.low_power_ehgo)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_round_trips_through_toml() {
+        let config = Config::default();
+        let text = config.to_toml().unwrap();
+        assert_eq!(Config::from_toml(&text).unwrap(), config);
+    }
+
+    #[test]
+    fn an_empty_document_is_the_default() {
+        assert_eq!(Config::from_toml("").unwrap(), Config::default());
+    }
+
+    #[test]
+    fn a_changed_field_survives_the_round_trip_bit_for_bit() {
+        let mut config = Config::default();
+        config.scenario.fan_speed = 0.1 + 0.2;
+        config.scenario.seed = 77;
+        config.ratios.pid = LoopRatios {
+            position: 1.0 / 3.0,
+            attitude: 7.25,
+        };
+        config.controllers = vec![Family::LowPowerEhgo, Family::Pid];
+        let back = Config::from_toml(&config.to_toml().unwrap()).unwrap();
+        assert_eq!(back.scenario.fan_speed.to_bits(), (0.1_f64 + 0.2).to_bits());
+        assert_eq!(back, config);
+        assert_eq!(back.families(), vec![Family::Pid, Family::LowPowerEhgo]);
+    }
+
+    #[test]
+    fn a_bad_value_names_the_field_the_value_and_the_range() {
+        let err = Config::from_toml("[scenario]\nfan_speed = 400.0\n").unwrap_err();
+        let text = err.to_string();
+        assert!(
+            matches!(
+                err,
+                Error::Field {
+                    field: "scenario.fan_speed",
+                    ..
+                }
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains("400") && text.contains("[0, 40] m/s"),
+            "{text}"
+        );
+        let err = Config::from_toml("[pareto]\npoints = 1\n").unwrap_err();
+        assert!(matches!(
+            err,
+            Error::Field {
+                field: "pareto.points",
+                ..
+            }
+        ));
+        let err = Config::from_toml("[ratios.pid]\nposition = 0.0\nattitude = 1.0\n").unwrap_err();
+        assert!(matches!(
+            err,
+            Error::Field {
+                field: "ratios.*.position",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn an_unknown_field_or_a_malformed_document_is_refused() {
+        for text in [
+            "[scenario]\nfan_sped = 1.0\n",
+            "speed = ",
+            "controllers = [\"pidd\"]",
+        ] {
+            assert!(
+                matches!(Config::from_toml(text), Err(Error::Parse { .. })),
+                "{text}"
+            );
+        }
+    }
+
+    #[test]
+    fn no_family_is_refused() {
+        let err = Config::from_toml("controllers = []\n").unwrap_err();
+        assert!(matches!(
+            err,
+            Error::Field {
+                field: "controllers",
+                ..
+            }
+        ));
+    }
+}

@@ -1,0 +1,171 @@
+//! The pull test's published forms: the per-trial and per-diameter CSV files and the text
+//! report (with the rate check against gauge speed).
+
+use std::fmt::Write as _;
+
+use nalgebra::Vector3;
+use perch_model::GripCapacity;
+
+use super::{PullStudy, TrialOutcome, TrialResult};
+
+/// Every trial as CSV (fixed formatting: the same seed gives the same bytes).
+#[must_use]
+pub fn trials_csv(study: &PullStudy) -> String {
+    let mut out = String::from(
+        "diameter_mm,trial,friction,actual_diameter_mm,misalignment_deg,pull_angle_deg,effective_diameter_mm,gauge_speed_mm_s,peak_n,static_capacity_n,peak_over_capacity,travel_at_detach_mm,outcome\n",
+    );
+    for t in &study.trials {
+        let s = &t.setup;
+        let pull_angle = s.pull_direction.dot(&-Vector3::z()).clamp(-1.0, 1.0).acos();
+        let _ = writeln!(
+            out,
+            "{:.1},{},{:.5},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{},{},{}",
+            s.nominal_diameter * 1e3,
+            s.trial,
+            s.friction,
+            s.diameter * 1e3,
+            s.misalignment.to_degrees(),
+            pull_angle.to_degrees(),
+            s.effective_diameter() * 1e3,
+            t.gauge_speed * 1e3,
+            t.peak_force,
+            t.static_capacity,
+            t.peak_over_capacity()
+                .map_or_else(String::new, |r| format!("{r:.5}")),
+            t.travel_at_detach
+                .map_or_else(String::new, |x| format!("{:.4}", x * 1e3)),
+            t.outcome.slug()
+        );
+    }
+    out
+}
+
+/// Per-diameter statistics and the fit as CSV.
+#[must_use]
+pub fn summary_csv(study: &PullStudy) -> String {
+    let mut out = String::from(
+        "diameter_mm,mean_n,std_n,min_n,max_n,gripped,fit_n,model_capacity_n,mean_peak_over_capacity\n",
+    );
+    for s in &study.summaries {
+        let fit = study
+            .fit
+            .as_ref()
+            .map_or_else(String::new, |f| format!("{:.4}", f.capacity(s.diameter)));
+        let _ = writeln!(
+            out,
+            "{:.1},{:.4},{:.4},{:.4},{:.4},{},{},{:.4},{}",
+            s.diameter * 1e3,
+            s.mean,
+            s.std,
+            s.min,
+            s.max,
+            s.gripped,
+            fit,
+            s.nominal_capacity,
+            s.mean_peak_over_capacity
+                .map_or_else(String::new, |r| format!("{r:.5}"))
+        );
+    }
+    out
+}
+
+fn mm(range: Option<(f64, f64)>) -> String {
+    range.map_or_else(
+        || "not bracketed (no crossing of the weight on one side within the data)".to_string(),
+        |(a, b)| format!("{:.1}–{:.1} mm", a * 1e3, b * 1e3),
+    )
+}
+
+/// The printed report.
+#[must_use]
+pub fn report(study: &PullStudy, sweep: &[TrialResult]) -> String {
+    let c = &study.config;
+    let v = &c.variation;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Static pull test (Fig. 4a): {} diameters × {} trials, gauge {:.1} mm/s, gauge stiffness {:.0} N/m [est], seed {}",
+        c.diameters.len(),
+        c.trials,
+        c.gauge_speed * 1e3,
+        c.gauge_stiffness,
+        c.seed
+    );
+    let _ = writeln!(
+        out,
+        "Variation [est]: friction ±{:.0} % (1σ) about μ = {:.2}, diameter ±{:.1} mm, alignment ±{:.1}°, pull direction ±{:.1}°",
+        v.friction_rel_std * 100.0,
+        c.friction,
+        v.diameter_std * 1e3,
+        v.misalignment_std.to_degrees(),
+        v.pull_angle_std.to_degrees()
+    );
+    let _ = writeln!(
+        out,
+        "\n  d [mm]  mean [N]  sd [N]  min–max [N]    gripped  fit [N]  F(d) model [N]  peak/F(d)"
+    );
+    for s in &study.summaries {
+        let fit = study.fit.as_ref().map_or_else(
+            || "   —".to_string(),
+            |f| format!("{:6.2}", f.capacity(s.diameter)),
+        );
+        let ratio = s
+            .mean_peak_over_capacity
+            .map_or_else(|| "   —".to_string(), |r| format!("{r:.4}"));
+        let _ = writeln!(
+            out,
+            "  {:5.1}  {:8.2}  {:6.2}  {:5.2}–{:5.2}  {:>4}/{}  {}  {:14.2}  {}",
+            s.diameter * 1e3,
+            s.mean,
+            s.std,
+            s.min,
+            s.max,
+            s.gripped,
+            c.trials,
+            fit,
+            s.nominal_capacity,
+            ratio
+        );
+    }
+    if let Some(f) = &study.fit {
+        let _ = writeln!(
+            out,
+            "\nFit (split log-normal, least squares on all {} readings, zeros included): peak {:.2} N at {:.1} mm, σ_L {:.3}, σ_R {:.3}",
+            study
+                .trials
+                .iter()
+                .filter(|t| t.outcome != TrialOutcome::NoDetachment)
+                .count(),
+            f.peak_force(),
+            f.peak_diameter() * 1e3,
+            f.sigma_left(),
+            f.sigma_right()
+        );
+    }
+    let _ = writeln!(
+        out,
+        "Operational range at the weight {:.2} N: fit {}, means {}; paper 35–85 mm",
+        study.weight,
+        mm(study.operational_range),
+        mm(study.range_from_means)
+    );
+    if !sweep.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nPeak hold vs static capacity, nominal trial at {:.0} mm, by gauge speed:",
+            sweep[0].setup.nominal_diameter * 1e3
+        );
+        for t in sweep {
+            let _ = writeln!(
+                out,
+                "  {:8.1} mm/s  peak {:7.3} N  F(d) {:7.3} N  ratio {}",
+                t.gauge_speed * 1e3,
+                t.peak_force,
+                t.static_capacity,
+                t.peak_over_capacity()
+                    .map_or_else(|| "—".to_string(), |r| format!("{r:.4}"))
+            );
+        }
+    }
+    out
+}
