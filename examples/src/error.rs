@@ -4,7 +4,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use crate::flight::Family;
+use crate::family::Family;
 
 /// Which of a family's two loops.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

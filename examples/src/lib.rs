@@ -15,12 +15,14 @@
 
 pub mod config;
 pub mod error;
+pub mod family;
 pub mod flight;
 pub mod mechanism_lab;
 pub mod mission;
 pub mod record;
 pub mod report;
 pub mod scenario;
+pub mod signals;
 pub mod study;
 pub mod world;
 

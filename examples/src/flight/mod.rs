@@ -17,7 +17,7 @@ pub use tuning::{Family, LoopGains, LoopRatios, TUNED_RATIOS, Tuning};
 
 use crate::error::{Error, Result};
 use crate::scenario::{ObserverInput, Reference, layout};
-use crate::world::{Commands, MechanismRequests, Readings};
+use crate::signals::{Commands, MechanismRequests, Readings};
 use actuation::{RotorModel, actuate, attitude_from_force, thrust_force};
 
 /// The largest tilt the position loop may ask for \[deg\].

@@ -10,91 +10,18 @@
 //! `x̂2` is exactly that dirty derivative) and adds an integral pole at `−ω/4`. The same `ρ`
 //! is *not* the same design across families (at one ε the cascaded EHGO's disturbance
 //! estimate is about 4× faster and its noise gain an order of magnitude larger), so `ρ` is
-//! chosen per family by [`crate::study::tune`]'s one protocol, and [`Tuning::default`] holds what
+//! chosen per family by one protocol (`mission tune`, the `study::tune` module), and [`Tuning::default`] holds what
 //! `mission tune` found. Each law is saturated at the same bound `B` per axis, fixed in
 //! newtons (newton-metres) by the actuators, whatever the nominal model; the PID's output
 //! limits are the saturated laws' ceilings `B(1 + h_s)`, its anti-windup is back-calculation
 //! on the applied output. The observers and the laws know a nominal mass and inertia (the
 //! paper drone's, times the scenario's nominal ratios), never the true ones.
 
-use std::fmt;
-
-use clap::ValueEnum;
 use quad_dynamics::QuadParams;
 use sat_control::tuning;
 use serde::{Deserialize, Serialize};
 
-/// Which controller family flies.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, ValueEnum,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum Family {
-    /// Classical PID (the paper's "well-tuned" baseline).
-    Pid,
-    /// Khalil's extended high-gain observer with the saturated law.
-    #[value(alias = "standard", alias = "std")]
-    #[serde(alias = "standard")]
-    StandardEhgo,
-    /// The paper's cascaded extended high-gain observer with the saturated law.
-    #[value(alias = "cascaded", alias = "casc")]
-    #[serde(alias = "cascaded")]
-    CascadedEhgo,
-    /// The cascaded EHGO behind a first-order low-pass filter of the measurement (and of the
-    /// known input), `τ_f = ε/l1`: `ehgo`'s noise-robust variant of the paper's observer.
-    #[value(alias = "filtered", alias = "filtered-cascaded")]
-    #[serde(alias = "filtered")]
-    FilteredCascadedEhgo,
-    /// The Astolfi–Marconi limited-gain-power observer (`ehgo::LowPowerEhgo`, binomial gains,
-    /// `ε = 1/(ρω)`), with the saturated law.
-    #[value(alias = "low-power", alias = "lowpower")]
-    #[serde(alias = "low-power")]
-    LowPowerEhgo,
-}
-
-impl Family {
-    /// The paper's three, in its column order (Table I, the mission's default).
-    pub const ALL: [Family; 3] = [Family::Pid, Family::StandardEhgo, Family::CascadedEhgo];
-    /// Every family the harness can fly: the paper's three and `ehgo`'s noise-robust
-    /// observers (the studies' default).
-    pub const EVERY: [Family; 5] = [
-        Family::Pid,
-        Family::StandardEhgo,
-        Family::CascadedEhgo,
-        Family::FilteredCascadedEhgo,
-        Family::LowPowerEhgo,
-    ];
-
-    /// Position in [`Family::EVERY`].
-    #[must_use]
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// A short name for files and columns.
-    #[must_use]
-    pub fn slug(self) -> &'static str {
-        match self {
-            Family::Pid => "pid",
-            Family::StandardEhgo => "standard-ehgo",
-            Family::CascadedEhgo => "cascaded-ehgo",
-            Family::FilteredCascadedEhgo => "filtered-cascaded-ehgo",
-            Family::LowPowerEhgo => "low-power-ehgo",
-        }
-    }
-}
-
-impl fmt::Display for Family {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Family::Pid => "PID",
-            Family::StandardEhgo => "standard EHGO",
-            Family::CascadedEhgo => "cascaded EHGO",
-            Family::FilteredCascadedEhgo => "filtered casc.",
-            Family::LowPowerEhgo => "low-power EHGO",
-        })
-    }
-}
+pub use crate::family::Family;
 
 /// A family's free parameters: the observer-to-loop bandwidth ratio `ρ` of each loop
 /// (`ε = l2/(ρω)`; for the PID, the derivative filter `ε/l1`).
@@ -118,7 +45,7 @@ impl LoopRatios {
     }
 }
 
-/// The ratios `mission tune` chose on the tuning seeds (see [`crate::study::tune`]); the test
+/// The ratios `mission tune` chose on the tuning seeds (the `study::tune` module); the test
 /// `tuned_defaults_are_what_the_protocol_finds` re-runs the protocol and compares.
 pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
     (

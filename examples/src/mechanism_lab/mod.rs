@@ -160,7 +160,7 @@ pub fn uniform_in(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
 /// A progress bar when `show` (and the work is long enough to want one), else a hidden one.
 #[must_use]
 pub fn progress(len: u64, show: bool, what: &str) -> indicatif::ProgressBar {
-    crate::report::progress_bar(
+    crate::study::progress_bar(
         len,
         show,
         &format!("{{bar:40}} {{pos}}/{{len}} {what}, eta {{eta}}"),

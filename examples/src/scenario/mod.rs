@@ -84,7 +84,7 @@ pub enum PositionSensor {
     /// observer whose high-frequency gain is flat.
     White,
     /// A LiDAR-inertial odometry estimate: 10 Hz LiDAR fixes fused with IMU propagation by a
-    /// per-axis Kalman filter. The error is coloured and bounded (see [`crate::sensors::Lio`]).
+    /// per-axis Kalman filter. The error is coloured and bounded (`world::sensors::Lio`).
     Lio,
 }
 

@@ -6,10 +6,10 @@ use std::fmt::Write as _;
 use rayon::prelude::*;
 
 use super::Conditions;
+use super::progress_bar;
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
 use crate::mission;
-use crate::report::progress_bar;
 use crate::scenario::{BiasJump, RotorLoss, Scenario, Window};
 
 /// One fault of the fault matrix: its name and how it changes a scenario.

@@ -29,7 +29,6 @@ use crate::error::Result;
 use crate::flight::{Family, Tuning};
 use crate::mission::{self, MissionResult};
 use crate::record::Stat;
-use crate::report::progress_bar;
 use crate::scenario::Scenario;
 
 /// Seeds the protocol tunes on.
@@ -257,4 +256,19 @@ impl Default for Conditions {
             base: Scenario::nominal(0),
         }
     }
+}
+
+/// A progress bar of `len` steps drawn with the indicatif `template` when `show`, else a hidden
+/// one (every study and the mechanism experiments share it).
+#[must_use]
+pub fn progress_bar(len: u64, show: bool, template: &str) -> indicatif::ProgressBar {
+    let bar = if show {
+        indicatif::ProgressBar::new(len)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
+        bar.set_style(style);
+    }
+    bar
 }

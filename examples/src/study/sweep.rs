@@ -268,7 +268,7 @@ pub fn run(
         .range(total)
         .flat_map(|i| families.iter().map(move |&f| (first_seed + i, f)))
         .collect();
-    let bar = crate::report::progress_bar(
+    let bar = super::progress_bar(
         jobs.len() as u64,
         progress,
         "{bar:40} {pos}/{len} missions, {per_sec}, eta {eta}",

@@ -257,44 +257,44 @@ impl ScenarioArgs {
     }
 }
 
-fn finite(text: &str) -> std::result::Result<f64, String> {
-    let v: f64 = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a number"))?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("{v} is not finite"))
+/// A finite number, or the refusal of `what` (clap names the flag).
+fn finite(text: &str, what: &'static str) -> Result<f64> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(Error::field(what, format!("`{text}`"), "a finite number")),
     }
 }
 
 /// `START:DURATION` in seconds (ranges checked by the scenario).
-fn parse_window(text: &str) -> std::result::Result<Window, String> {
+fn parse_window(text: &str) -> Result<Window> {
     let (a, b) = text
         .split_once(':')
-        .ok_or("dropout must be START:DURATION")?;
+        .ok_or_else(|| Error::field("dropout", text, "START:DURATION in seconds"))?;
     Ok(Window {
-        start: finite(a).map_err(|e| format!("dropout start: {e}"))?,
-        duration: finite(b).map_err(|e| format!("dropout duration: {e}"))?,
+        start: finite(a, "dropout start")?,
+        duration: finite(b, "dropout duration")?,
     })
 }
 
 /// `FAMILY=RHO` or `FAMILY=RHO_P:RHO_A` (ranges checked by the configuration).
-fn parse_rho(text: &str) -> std::result::Result<(Family, LoopRatios), String> {
+fn parse_rho(text: &str) -> Result<(Family, LoopRatios)> {
     use clap::ValueEnum;
     let (family, value) = text
         .split_once('=')
-        .ok_or_else(|| format!("`{text}` is not FAMILY=RHO or FAMILY=RHO_P:RHO_A"))?;
+        .ok_or_else(|| Error::field("rho", text, "FAMILY=RHO or FAMILY=RHO_P:RHO_A"))?;
     let family = Family::from_str(family.trim(), true).map_err(|_| {
-        format!("unknown controller `{family}` (use pid, standard, cascaded, filtered, low-power)")
+        Error::field(
+            "rho family",
+            family,
+            "pid, standard-ehgo, cascaded-ehgo, filtered-cascaded-ehgo, low-power-ehgo",
+        )
     })?;
     let ratios = match value.split_once(':') {
         Some((p, a)) => LoopRatios {
-            position: finite(p)?,
-            attitude: finite(a)?,
+            position: finite(p, "rho")?,
+            attitude: finite(a, "rho")?,
         },
-        None => LoopRatios::both(finite(value)?),
+        None => LoopRatios::both(finite(value, "rho")?),
     };
     Ok((family, ratios))
 }

@@ -21,15 +21,11 @@ pub(crate) struct SweepArgs {
     #[arg(long)]
     pub(crate) first_seed: Option<u64>,
     /// Run only shard i of n (0-based), e.g. 2/8.
-    #[arg(long, value_parser = parse_shard)]
+    #[arg(long, value_parser = Shard::parse)]
     pub(crate) shard: Option<Shard>,
     /// Output folder for the record file and the report.
     #[arg(long, default_value = "out/sweep")]
     pub(crate) out: PathBuf,
-}
-
-fn parse_shard(text: &str) -> std::result::Result<Shard, String> {
-    Shard::parse(text).map_err(|e| e.to_string())
 }
 
 impl SweepArgs {
