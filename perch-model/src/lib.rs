@@ -67,18 +67,25 @@
 // `!(x <= limit)` is the range check that NaN fails too (issue 16): deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod branch;
 mod capacity;
 mod checks;
 mod coefficients;
+pub mod contact;
 mod error;
 mod geometry;
+pub mod grip;
 #[cfg(instantiate)]
 pub mod instantiate;
 pub mod laws;
+mod materials;
 mod mechanism;
 mod params;
+mod physics;
 mod state;
+pub mod tip;
 
+pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
 pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
 pub use error::Error;
 pub use geometry::{
@@ -89,7 +96,12 @@ pub use mechanism::{MAX_STEP, Mechanism};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
+pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
+pub use grip::SlippingGrip;
+pub use materials::Material;
+pub use physics::{CaptureRule, ContactLaw, DEFAULT_CAPTURE_REACH, GripJoint, PerchPhysics};
 pub use state::{MechanismCommand, State};
+pub use tip::{MAX_TIP_LOAD, PerchBody, PerchKind, TipPose, TipState};
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.
 #[cfg(doctest)]

@@ -1,15 +1,19 @@
 //! The mechanism: state machine, closure dynamics, grip and the wrench on the airframe.
 
-use nalgebra::{RealField, UnitQuaternion, Vector3};
+use nalgebra::{RealField, Vector3};
 
 use crate::capacity::{GripCapacity, PinchCapstan};
 use crate::checks::conv;
 use crate::coefficients::Coeffs;
 use crate::error::Error;
-use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
+use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::{self, GripPoint, radial};
 use crate::params::MechanismParams;
+use crate::physics::{PerchPhysics, PhysicsCoeffs};
 use crate::state::{MechanismCommand, State};
+use crate::{contact, grip};
+
+mod queries;
 
 /// The longest `dt` one [`Mechanism::step`] accepts \[s\].
 pub const MAX_STEP: f64 = 1.0;
@@ -46,6 +50,9 @@ pub struct Mechanism<T: RealField + Copy, C = PinchCapstan<T>> {
     closure_time: Option<T>,
     grip: Option<Grip<T>>,
     load: T,
+    physics: PhysicsCoeffs<T>,
+    capture_gap: Option<T>,
+    slip_angle: T,
 }
 
 fn min<T: RealField + Copy>(a: T, b: T) -> T {
@@ -62,6 +69,20 @@ impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
     /// parameters' `coil_diameter` is the calibration's d₀ (a test checks it).
     pub fn paper() -> Self {
         Self::build(&MechanismParams::paper_mechanism(), PinchCapstan::paper())
+    }
+
+    /// The paper's mechanism with the physical contact, capture and grip
+    /// ([`PerchPhysics::physical`]) on a perch of `material`, `Armed`.
+    ///
+    /// # Errors
+    /// What [`PerchPhysics::validate`] refuses (a [`Material::Custom`](crate::Material::Custom)
+    /// friction outside \[0, 2\]).
+    pub fn physical(material: crate::Material) -> Result<Self, Error> {
+        Self::with_physics(
+            &MechanismParams::paper_mechanism(),
+            PinchCapstan::paper(),
+            &PerchPhysics::physical(material),
+        )
     }
 }
 
@@ -94,6 +115,28 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         Ok(mech)
     }
 
+    /// A mechanism as [`Mechanism::new`] with the given contact, capture and grip physics
+    /// ([`PerchPhysics`]; [`PerchPhysics::today`] gives exactly [`Mechanism::new`]).
+    ///
+    /// With [`CaptureRule::OnSurface`](crate::CaptureRule::OnSurface) its reach replaces
+    /// `params.capture_reach`.
+    ///
+    /// # Errors
+    /// As [`Mechanism::new`]; what [`PerchPhysics::validate`] refuses.
+    pub fn with_physics(
+        params: &MechanismParams,
+        capacity: C,
+        physics: &PerchPhysics,
+    ) -> Result<Self, Error> {
+        physics.validate()?;
+        let mut mech = Self::new(params, capacity)?;
+        mech.physics = physics.coefficients();
+        if let Some(reach) = mech.physics.surface_reach {
+            mech.k.reach = reach;
+        }
+        Ok(mech)
+    }
+
     fn build(p: &MechanismParams, model: C) -> Self {
         let k = Coeffs::from_params(p);
         Self {
@@ -108,6 +151,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             closure_time: None,
             grip: None,
             load: T::zero(),
+            physics: PerchPhysics::today().coefficients(),
+            capture_gap: None,
+            slip_angle: T::zero(),
         }
     }
 
@@ -134,6 +180,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 self.s_dot = zero;
                 self.missed = false;
                 self.closure_time = None;
+                self.capture_gap = None;
             }
             MechanismCommand::Escape => self.state = State::Opening,
             MechanismCommand::Tension => {
@@ -224,6 +271,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             remaining = left;
             chunks += 1;
         }
+        self.slide(kin);
         self.check_grip(kin);
         Ok(self.wrench_unchecked(kin))
     }
@@ -337,7 +385,12 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let r = radial(&kin.position, &axis);
         let normal = laws::raw::surface_normal(&axis, &kin.position);
         let half: T = conv(0.5);
-        let radius = max(r.norm(), half * d);
+        let radius = match self.physics.surface_reach {
+            Some(_) => half * d,
+            None => max(r.norm(), half * d),
+        };
+        self.capture_gap = Some(r.norm() - half * d);
+        self.slip_angle = T::zero();
         let anchor = axis.as_ref() * axis.dot(&kin.position) + normal.as_ref() * radius;
         let f = self.model.capacity(d);
         let full_capacity = if f.is_finite() && f > T::zero() {
@@ -360,6 +413,38 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         });
         self.state = State::Gripped;
         self.phase_time = T::zero();
+    }
+
+    /// A slipping grip slides about the perch axis where its spring exceeds the slip torque:
+    /// the grip point turns by the excess.
+    fn slide(&mut self, kin: &RelativeKinematics<T>) {
+        let (Some(gains), Some(g)) = (self.physics.slip, self.grip.filter(|g| g.holding)) else {
+            return;
+        };
+        let excess =
+            grip::raw::excess(kin, &g.point, &gains, self.build_up(), self.slip_torque_of(&g));
+        if excess != T::zero() {
+            self.grip = Some(Grip {
+                point: g.point.rotated_about_axis(excess),
+                ..g
+            });
+            self.slip_angle += excess;
+        }
+    }
+
+    /// The slip torque μ·F·d/2 of the grip `g` with the capacity available now \[N·m\].
+    fn slip_torque_of(&self, g: &Grip<T>) -> T {
+        let half: T = conv(0.5);
+        self.physics.friction * self.capacity_now() * g.diameter * half
+    }
+
+    /// The pinch build-up of the joint: the fraction of the pinch time since contact while
+    /// `Gripped`, 1 otherwise.
+    fn build_up(&self) -> T {
+        match self.state {
+            State::Gripped => min(T::one(), self.phase_time / self.k.pinch_time),
+            _ => T::one(),
+        }
     }
 
     fn check_grip(&mut self, kin: &RelativeKinematics<T>) {
@@ -400,15 +485,18 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     }
 
     fn wrench_unchecked(&self, kin: &RelativeKinematics<T>) -> MechanismWrench<T> {
-        let mut w = MechanismWrench {
-            force: laws::raw::contact_force(
-                &kin.perch,
-                &kin.position,
-                &kin.velocity,
-                self.k.contact_stiffness,
-                self.k.contact_damping,
-            ),
-            torque: Vector3::zeros(),
+        let mut w = match self.physics.contact {
+            None => MechanismWrench {
+                force: laws::raw::contact_force(
+                    &kin.perch,
+                    &kin.position,
+                    &kin.velocity,
+                    self.k.contact_stiffness,
+                    self.k.contact_damping,
+                ),
+                torque: Vector3::zeros(),
+            },
+            Some(gains) => contact::raw::wrench(kin, &gains),
         };
         if let Some(t) = self.pulse_time {
             let shape = laws::raw::release_pulse(t / self.k.reaction_time);
@@ -422,117 +510,17 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
 
     /// The held grip's wrench, scaled by the pinch build-up while `Gripped`.
     fn joint(&self, kin: &RelativeKinematics<T>, g: &Grip<T>) -> MechanismWrench<T> {
-        let build_up = match self.state {
-            State::Gripped => min(T::one(), self.phase_time / self.k.pinch_time),
-            _ => T::one(),
-        };
-        laws::raw::joint_wrench(kin, &g.point, &self.k.joint, build_up)
-    }
-
-    // ----------------------------------------------------------------------------- helpers, queries
-
-    /// The mount point's kinematics from the centre-of-mass state: p_m = p + R r,
-    /// v_m = v + R(ω × r), with r the mount point in the body frame. `com_position` is measured
-    /// from a fixed point on the perch axis and, like `com_velocity`, in the world frame;
-    /// `angular_velocity` is in the body frame.
-    pub fn kinematics(
-        &self,
-        perch: Perch<T>,
-        com_position: Vector3<T>,
-        com_velocity: Vector3<T>,
-        attitude: UnitQuaternion<T>,
-        angular_velocity: Vector3<T>,
-    ) -> RelativeKinematics<T> {
-        let r = self.k.mount;
-        RelativeKinematics {
-            perch,
-            position: com_position + attitude * r,
-            velocity: com_velocity + attitude * angular_velocity.cross(&r),
-            attitude,
-            angular_velocity,
+        let build_up = self.build_up();
+        match self.physics.slip {
+            None => laws::raw::joint_wrench(kin, &g.point, &self.k.joint, build_up),
+            Some(gains) => grip::raw::wrench(
+                kin,
+                &g.point,
+                &self.k.joint,
+                &gains,
+                build_up,
+                self.slip_torque_of(g),
+            ),
         }
-    }
-
-    /// Current state.
-    pub fn state(&self) -> State {
-        self.state
-    }
-
-    /// Closure fraction s ∈ \[0, 1\] (0 open, d₀/d on a perch of diameter d, 1 fully coiled).
-    pub fn closure_fraction(&self) -> T {
-        self.s
-    }
-
-    /// Time from the last `trigger()` to contact with the perch \[s\] (latency included); `None`
-    /// before a contact and after a miss.
-    pub fn closure_time(&self) -> Option<T> {
-        self.closure_time
-    }
-
-    /// The grip capacity available now \[N\]: F(d) scaled by the pinch build-up in `Gripped`,
-    /// ramping linearly to 0 over the reel time in `Opening`, 0 when not holding.
-    pub fn capacity_now(&self) -> T {
-        match self.grip.filter(|g| g.holding) {
-            Some(g) => match self.state {
-                State::Gripped => {
-                    g.full_capacity * min(T::one(), self.phase_time / self.k.pinch_time)
-                }
-                State::Opening => {
-                    g.full_capacity * max(T::zero(), T::one() - self.phase_time / self.k.reel_time)
-                }
-                _ => T::zero(),
-            },
-            None => T::zero(),
-        }
-    }
-
-    /// The capacity model's F(d) \[N\] for a perch of `diameter` \[m\].
-    pub fn capacity(&self, diameter: T) -> T {
-        self.model.capacity(diameter)
-    }
-
-    /// The capacity model.
-    pub fn capacity_model(&self) -> &C {
-        &self.model
-    }
-
-    /// Whether the joint holds the airframe (`Gripped`, or `Opening` before the grip let go).
-    pub fn is_holding(&self) -> bool {
-        self.grip.is_some_and(|g| g.holding)
-    }
-
-    /// Diameter of the gripped perch \[m\] while the strips are around it.
-    pub fn grip_diameter(&self) -> Option<T> {
-        self.grip.map(|g| g.diameter)
-    }
-
-    /// Magnitude of the joint force at the end of the last step \[N\] (0 when not holding).
-    pub fn load(&self) -> T {
-        self.load
-    }
-
-    /// Time spent in the current state \[s\] (in `Gripped`: since contact).
-    pub fn time_in_state(&self) -> T {
-        self.phase_time
-    }
-
-    /// Time the reel takes to open the strips \[s\].
-    pub fn reel_time(&self) -> T {
-        self.k.reel_time
-    }
-
-    /// The drone's weight m g \[N\].
-    pub fn weight(&self) -> T {
-        self.k.weight
-    }
-
-    /// Mount point in the body frame \[m\].
-    pub fn mount_point(&self) -> Vector3<T> {
-        self.k.mount
-    }
-
-    /// Kelvin–Voigt contact damping solved from the restitution \[N·s/m\].
-    pub fn contact_damping(&self) -> T {
-        self.k.contact_damping
     }
 }

@@ -1,0 +1,269 @@
+//! A grip that can slip about the perch: a torsional spring up to the friction slip torque,
+//! Coulomb sliding beyond it, and the strips' bending stiffness about the two normal axes.
+//!
+//! About the perch axis the wrapped strips hold by friction: the elastic twist θ of the airframe
+//! from the grip's reference attitude meets a spring–damper `−(k_t θ + c_t θ̇)`, and the torque
+//! transmitted is that, limited to the slip torque `τ_s = μ·F·d/2` (F the grip's current
+//! capacity, d the perch's diameter). When the spring's torque would exceed τ_s the strips slide:
+//! the grip's reference (its anchor on the surface, its normal and its attitude) rotates about
+//! the perch axis by the excess, so that the spring sits at the slip limit, and the work of the
+//! Coulomb torque on the slid angle is dissipated (a Jenkins element: spring in series with a
+//! Coulomb slider). About the two axes normal to the perch the two thin strips bend
+//! (`−(k_b θₙ + c_b θ̇ₙ)`, ≈ 2–5 N·m/rad \[est\]) instead of the old 30 N·m/rad clamp. The
+//! translational part is the joint's of [`laws::joint_wrench`](crate::laws::joint_wrench).
+
+use nalgebra::{Quaternion, RealField, Unit, UnitQuaternion};
+
+use crate::checks::{conv, finite};
+use crate::error::Error;
+use crate::geometry::{MAX_KINEMATIC, MechanismWrench, RelativeKinematics};
+use crate::laws::{GripPoint, JointGains};
+
+/// The slipping grip's torsion and bending parameters (plain data; SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlippingGrip {
+    /// Torsional stiffness about the perch axis below the slip torque \[N·m/rad\], in \[0, 1e4\].
+    /// 10 \[est\].
+    pub torsion_stiffness: f64,
+    /// Torsional damping about the perch axis \[N·m·s/rad\], in \[0, 1e3\]. 0.2 \[est\].
+    pub torsion_damping: f64,
+    /// Bending stiffness of the strips about the two axes normal to the perch \[N·m/rad\], in
+    /// \[0, 1e4\]. 3 \[est\] (two 0.1 mm steel strips: 2–5).
+    pub bending_stiffness: f64,
+    /// Bending damping about the two normal axes \[N·m·s/rad\], in \[0, 1e3\]. 0.1 \[est\].
+    pub bending_damping: f64,
+}
+
+fn within<T: RealField + Copy>(x: T, name: &'static str, hi: f64) -> Result<T, Error> {
+    if finite(x, name)? >= T::zero() && x <= conv(hi) {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}
+
+impl SlippingGrip {
+    /// The spec's estimates: 10 N·m/rad and 0.2 N·m·s/rad about the perch axis, 3 N·m/rad and
+    /// 0.1 N·m·s/rad about the normal axes (all \[est\]).
+    pub fn paper() -> Self {
+        Self {
+            torsion_stiffness: 10.0,
+            torsion_damping: 0.2,
+            bending_stiffness: 3.0,
+            bending_damping: 0.1,
+        }
+    }
+
+    /// Checks every field against its range.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field (`grip_torsion_stiffness`,
+    /// `grip_torsion_damping`, `grip_bending_stiffness`, `grip_bending_damping`).
+    pub fn validate(&self) -> Result<(), Error> {
+        self.gains::<f64>().validate()
+    }
+
+    /// The coefficients in `T`.
+    pub(crate) fn gains<T: RealField + Copy>(&self) -> SlipGains<T> {
+        SlipGains {
+            torsion_stiffness: conv(self.torsion_stiffness),
+            torsion_damping: conv(self.torsion_damping),
+            bending_stiffness: conv(self.bending_stiffness),
+            bending_damping: conv(self.bending_damping),
+        }
+    }
+}
+
+/// The slipping grip's rotational coefficients in `T` (units and ranges of [`SlippingGrip`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipGains<T: RealField + Copy> {
+    /// Torsional stiffness \[N·m/rad\].
+    pub torsion_stiffness: T,
+    /// Torsional damping \[N·m·s/rad\].
+    pub torsion_damping: T,
+    /// Bending stiffness \[N·m/rad\].
+    pub bending_stiffness: T,
+    /// Bending damping \[N·m·s/rad\].
+    pub bending_damping: T,
+}
+
+impl<T: RealField + Copy> SlipGains<T> {
+    /// Refuses, naming the field, a coefficient outside the ranges of [`SlippingGrip`].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        within(self.torsion_stiffness, "grip_torsion_stiffness", 1e4)?;
+        within(self.torsion_damping, "grip_torsion_damping", 1e3)?;
+        within(self.bending_stiffness, "grip_bending_stiffness", 1e4)?;
+        within(self.bending_damping, "grip_bending_damping", 1e3)?;
+        Ok(())
+    }
+}
+
+fn check_fraction<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
+    if finite(x, name)? >= T::zero() && x <= T::one() {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}
+
+fn check_torque<T: RealField + Copy>(x: T) -> Result<T, Error> {
+    within(x, "slip_torque", MAX_KINEMATIC)
+}
+
+/// The slipping grip's wrench on the airframe (world frame; force at the mount point, torque a
+/// couple): the translational joint of [`laws::joint_wrench`](crate::laws::joint_wrench)
+/// (`translation`'s stiffness and damping; its torsion and clamp gains are not used) scaled by
+/// `build_up`, the torsion `clamp(−(k_t θ + c_t θ̇)·build_up, ±slip_torque)` about the perch axis
+/// and the bending `−(k_b θₙ + c_b θ̇ₙ)·build_up` about the normal axes, with θ and θₙ the
+/// rotation from the grip's reference attitude (as the joint measures it) and the rates the
+/// world-frame angular velocity's components.
+///
+/// # Errors
+/// What [`RelativeKinematics::validate`], [`GripPoint::validate`], [`JointGains::validate`] and
+/// [`SlipGains::validate`] refuse; [`Error::NonFinite`] or [`Error::OutOfRange`] for a
+/// `build_up` outside \[0, 1\] or a `slip_torque` outside \[0, `MAX_KINEMATIC`\] \[N·m\].
+pub fn slipping_joint_wrench<T: RealField + Copy>(
+    kin: &RelativeKinematics<T>,
+    grip: &GripPoint<T>,
+    translation: &JointGains<T>,
+    gains: &SlipGains<T>,
+    build_up: T,
+    slip_torque: T,
+) -> Result<MechanismWrench<T>, Error> {
+    kin.validate()?;
+    grip.validate()?;
+    translation.validate()?;
+    gains.validate()?;
+    check_fraction(build_up, "build_up")?;
+    check_torque(slip_torque)?;
+    Ok(raw::wrench(
+        kin,
+        grip,
+        translation,
+        gains,
+        build_up,
+        slip_torque,
+    ))
+}
+
+/// The angle \[rad\] by which the grip slides about the perch axis now: the elastic twist θ
+/// less the slip limit `sign(θ)·slip_torque/(k_t·build_up)` where the spring's torque
+/// `k_t·θ·build_up` exceeds `slip_torque`, else 0 (and 0 when `k_t·build_up` is 0: nothing to
+/// transmit). Positive about the perch axis as [`GripPoint::axis`] points.
+///
+/// # Errors
+/// As [`slipping_joint_wrench`] for `kin`, `grip`, `gains`, `build_up` and `slip_torque`.
+pub fn slip_excess<T: RealField + Copy>(
+    kin: &RelativeKinematics<T>,
+    grip: &GripPoint<T>,
+    gains: &SlipGains<T>,
+    build_up: T,
+    slip_torque: T,
+) -> Result<T, Error> {
+    kin.validate()?;
+    grip.validate()?;
+    gains.validate()?;
+    check_fraction(build_up, "build_up")?;
+    check_torque(slip_torque)?;
+    Ok(raw::excess(kin, grip, gains, build_up, slip_torque))
+}
+
+impl<T: RealField + Copy> GripPoint<T> {
+    /// The grip point turned about its perch axis (through the axis point) by `angle` \[rad\]:
+    /// anchor, normal and reference attitude rotated together by the unit quaternion
+    /// `(1, axis·angle/2)` normalised (its angle is 2·atan(angle/2) = angle − angle³/12 + …:
+    /// exact to third order, for the small angles one step slides).
+    pub fn rotated_about_axis(&self, angle: T) -> Self {
+        let half: T = conv(0.5);
+        let turn = UnitQuaternion::new_normalize(Quaternion::from_parts(
+            T::one(),
+            self.axis.into_inner() * (angle * half),
+        ));
+        Self {
+            anchor: turn * self.anchor,
+            normal: Unit::new_normalize(turn * self.normal.into_inner()),
+            axis: self.axis,
+            attitude: UnitQuaternion::new_normalize((turn * self.attitude).into_inner()),
+        }
+    }
+}
+
+/// The laws without their checks.
+pub(crate) mod raw {
+    use nalgebra::{RealField, Vector3};
+
+    use super::{GripPoint, JointGains, MechanismWrench, RelativeKinematics, SlipGains, conv};
+
+    /// The rotation since the reference (2·sign(w)·q_rel.v, as the joint measures it) and the
+    /// world-frame angular velocity, split along the perch axis and normal to it.
+    fn rotation<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+    ) -> (T, Vector3<T>, T, Vector3<T>) {
+        let rel = kin.attitude * grip.attitude.inverse();
+        let twice_sign: T = if rel.w < T::zero() {
+            conv(-2.0)
+        } else {
+            conv(2.0)
+        };
+        let rotation = rel.imag() * twice_sign;
+        let omega = kin.attitude * kin.angular_velocity;
+        let axis = grip.axis.as_ref();
+        let theta = rotation.dot(axis);
+        let rate = omega.dot(axis);
+        (theta, rotation - axis * theta, rate, omega - axis * rate)
+    }
+
+    pub(crate) fn wrench<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+        translation: &JointGains<T>,
+        gains: &SlipGains<T>,
+        build_up: T,
+        slip_torque: T,
+    ) -> MechanismWrench<T> {
+        let translational = JointGains {
+            torsion_stiffness: T::zero(),
+            torsion_damping: T::zero(),
+            clamp_stiffness: T::zero(),
+            clamp_damping: T::zero(),
+            ..*translation
+        };
+        let force = crate::laws::raw::joint_wrench(kin, grip, &translational, build_up).force;
+        let (theta, theta_normal, rate, rate_normal) = rotation(kin, grip);
+        let torsion = (-(gains.torsion_stiffness * theta + gains.torsion_damping * rate)
+            * build_up)
+            .min(slip_torque)
+            .max(-slip_torque);
+        let bending = -(theta_normal * gains.bending_stiffness
+            + rate_normal * gains.bending_damping)
+            * build_up;
+        MechanismWrench {
+            force,
+            torque: grip.axis.as_ref() * torsion + bending,
+        }
+    }
+
+    pub(crate) fn excess<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+        gains: &SlipGains<T>,
+        build_up: T,
+        slip_torque: T,
+    ) -> T {
+        let spring = gains.torsion_stiffness * build_up;
+        let (theta, _, _, _) = rotation(kin, grip);
+        if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
+            return T::zero();
+        }
+        let limit = slip_torque / spring;
+        if theta > T::zero() {
+            theta - limit
+        } else {
+            theta + limit
+        }
+    }
+}
