@@ -144,14 +144,16 @@ impl HuntCrossley {
     /// The physical default \[est\]: a linear pad (n = 1) calibrated with
     /// [`HuntCrossley::calibrated`] so that a 0.3 m/s touch of the 2.7 kg drone on the rigid
     /// perch peaks at 67.5 N (the middle of the spec's 50–85 N) with restitution 0.25:
-    /// k = 1.0447e4 N/m, α = 22.006 s/m (α·v₀ = 6.60; Hunt and Crossley's approximation
-    /// 3(1 − e)/2 = 1.125 would rebound with e ≈ 0.6). The pulse lasts ≈ 50 ms. Friction
-    /// regularised at 0.05 m/s, pad friction radius 5 mm.
+    /// k = 1.0970e4 N/m, α = 12.803 s/m (α·v₀ = 3.84; Hunt and Crossley's approximation
+    /// 3(1 − e)/(2v₀) = 3.75 s/m would rebound with e ≈ 0.56). The pulse lasts ≈ 59 ms (the
+    /// spec's first estimate: 30–50 ms) and transmits (1 + e)·m·v₀ = 1.01 N·s. Slower touches
+    /// rebound more (0.1 m/s: e ≈ 0.53, 17 N), faster ones less (0.5 m/s: e ≈ 0.16, 135 N).
+    /// Friction regularised at 0.05 m/s, pad friction radius 5 mm.
     pub fn paper() -> Self {
         Self {
-            stiffness: 10_447.0,
+            stiffness: 10_969.992_833,
             exponent: ContactExponent::Linear,
-            damping_factor: 22.006,
+            damping_factor: 12.802_686_8,
             friction_speed: 0.05,
             spin_radius: 0.005,
         }
