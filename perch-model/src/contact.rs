@@ -194,7 +194,8 @@ impl HuntCrossley {
     /// # Errors
     /// [`Error::NonFinite`], [`Error::NonPositive`] or [`Error::OutOfRange`] naming the
     /// argument; [`Error::NoSolution`]`("hunt_crossley")` when the restitution cannot be
-    /// reached; what [`validate`](Self::validate) refuses of the result.
+    /// reached; [`Error::OutOfRange`]`("peak_force")` when the stiffness it needs is beyond
+    /// [`MAX_CONTACT_STIFFNESS`]; what [`validate`](Self::validate) refuses of the result.
     pub fn calibrated(
         exponent: ContactExponent,
         mass: f64,
@@ -225,6 +226,10 @@ impl HuntCrossley {
         let energy = mass * touch_speed * touch_speed;
         let n = exponent.value();
         let stiffness = Float::powf(peak_force / (unit_peak * energy), n + 1.0) * energy;
+        // (An overflow to ∞ is out of range too.)
+        if !(stiffness <= MAX_CONTACT_STIFFNESS) {
+            return Err(Error::OutOfRange("peak_force"));
+        }
         let hc = Self {
             stiffness,
             exponent,
