@@ -271,8 +271,18 @@ impl HuntCrossley {
     /// (`contact_stiffness`, `damping_factor`, `friction_speed`, `spin_radius`).
     pub fn validate(&self) -> Result<(), Error> {
         positive(self.stiffness, "contact_stiffness")?;
-        within(self.stiffness, "contact_stiffness", 0.0, MAX_CONTACT_STIFFNESS)?;
-        within(self.damping_factor, "damping_factor", 0.0, MAX_DAMPING_FACTOR)?;
+        within(
+            self.stiffness,
+            "contact_stiffness",
+            0.0,
+            MAX_CONTACT_STIFFNESS,
+        )?;
+        within(
+            self.damping_factor,
+            "damping_factor",
+            0.0,
+            MAX_DAMPING_FACTOR,
+        )?;
         within(self.friction_speed, "friction_speed", 1e-6, 10.0)?;
         within(self.spin_radius, "spin_radius", 0.0, 1.0)?;
         Ok(())
@@ -316,8 +326,18 @@ impl<T: RealField + Copy> ContactGains<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
     pub fn validate(&self) -> Result<(), Error> {
-        within(self.stiffness, "contact_stiffness", 0.0, MAX_CONTACT_STIFFNESS)?;
-        within(self.damping_factor, "damping_factor", 0.0, MAX_DAMPING_FACTOR)?;
+        within(
+            self.stiffness,
+            "contact_stiffness",
+            0.0,
+            MAX_CONTACT_STIFFNESS,
+        )?;
+        within(
+            self.damping_factor,
+            "damping_factor",
+            0.0,
+            MAX_DAMPING_FACTOR,
+        )?;
         within(self.friction, "friction", 0.0, 2.0)?;
         within(self.friction_speed, "friction_speed", 1e-6, 10.0)?;
         within(self.spin_radius, "spin_radius", 0.0, 1.0)?;
@@ -364,11 +384,7 @@ pub(crate) mod raw {
 
     use super::{ContactGains, MechanismWrench, RelativeKinematics, conv, radial};
 
-    pub(crate) fn normal_force<T: RealField + Copy>(
-        depth: T,
-        rate: T,
-        g: &ContactGains<T>,
-    ) -> T {
+    pub(crate) fn normal_force<T: RealField + Copy>(depth: T, rate: T, g: &ContactGains<T>) -> T {
         if depth > T::zero() {
             let f = g.stiffness * g.exponent.power(depth) * (T::one() + g.damping_factor * rate);
             f.max(T::zero())
@@ -400,8 +416,8 @@ pub(crate) mod raw {
         let slip = kin.velocity - n.as_ref() * along;
         let friction = regularised_coulomb(slip, fn_, g);
         let spin = (kin.attitude * kin.angular_velocity).dot(&n) * g.spin_radius;
-        let couple = regularised_coulomb(Vector3::new(spin, T::zero(), T::zero()), fn_, g).x
-            * g.spin_radius;
+        let couple =
+            regularised_coulomb(Vector3::new(spin, T::zero(), T::zero()), fn_, g).x * g.spin_radius;
         MechanismWrench {
             force: n.as_ref() * fn_ + friction,
             torque: n.as_ref() * couple,

@@ -87,18 +87,18 @@ pub mod tip;
 
 pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
 pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
+pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
 pub use error::Error;
 pub use geometry::{
     ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, MechanismWrench, Perch,
     RelativeKinematics,
 };
+pub use grip::SlippingGrip;
+pub use materials::Material;
 pub use mechanism::{MAX_STEP, Mechanism};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
-pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
-pub use grip::SlippingGrip;
-pub use materials::Material;
 pub use physics::{CaptureRule, ContactLaw, DEFAULT_CAPTURE_REACH, GripJoint, PerchPhysics};
 pub use state::{MechanismCommand, State};
 pub use tip::{MAX_TIP_LOAD, PerchBody, PerchKind, TipPose, TipState};

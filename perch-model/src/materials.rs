@@ -57,7 +57,9 @@ impl Material {
     /// Where the friction coefficient comes from.
     pub fn provenance(self) -> &'static str {
         match self {
-            Material::Wood | Material::SteelPipe => "[est] vehicle-perch-mission.md: silicone on wood/steel",
+            Material::Wood | Material::SteelPipe => {
+                "[est] vehicle-perch-mission.md: silicone on wood/steel"
+            }
             Material::SteelWireRope => "[est] steel on the strands' crowns; grooves not modelled",
             Material::Pvc => "[est] smooth polymer, below steel",
             Material::Aluminium => "[est] between PVC and steel",
@@ -71,7 +73,7 @@ impl Material {
     /// [`Error::NonFinite`] or [`Error::OutOfRange`]`("friction")`.
     pub fn validate(self) -> Result<(), Error> {
         let mu = finite(self.friction(), "friction")?;
-        if mu >= 0.0 && mu <= 2.0 {
+        if (0.0..=2.0).contains(&mu) {
             Ok(())
         } else {
             Err(Error::OutOfRange("friction"))

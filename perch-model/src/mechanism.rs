@@ -421,8 +421,13 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let (Some(gains), Some(g)) = (self.physics.slip, self.grip.filter(|g| g.holding)) else {
             return;
         };
-        let excess =
-            grip::raw::excess(kin, &g.point, &gains, self.build_up(), self.slip_torque_of(&g));
+        let excess = grip::raw::excess(
+            kin,
+            &g.point,
+            &gains,
+            self.build_up(),
+            self.slip_torque_of(&g),
+        );
         if excess != T::zero() {
             self.grip = Some(Grip {
                 point: g.point.rotated_about_axis(excess),

@@ -107,10 +107,10 @@ impl PerchPhysics {
         if let ContactLaw::HuntCrossley(hc) = self.contact {
             hc.validate()?;
         }
-        if let CaptureRule::OnSurface { reach } = self.capture {
-            if !(finite(reach, "capture_reach")? >= 0.002 && reach <= 0.010) {
-                return Err(Error::OutOfRange("capture_reach"));
-            }
+        if let CaptureRule::OnSurface { reach } = self.capture
+            && !(finite(reach, "capture_reach")? >= 0.002 && reach <= 0.010)
+        {
+            return Err(Error::OutOfRange("capture_reach"));
         }
         if let GripJoint::Slipping(grip) = self.grip {
             grip.validate()?;

@@ -294,14 +294,14 @@ impl<T: RealField + Copy> PerchBody<T> {
             let b = self.bend[i].into_inner();
             // The moment's share of the condensed load, (3/2L)·Mᵢ: the same 3/2L as the slope's.
             let load = force.dot(&b) + moment.dot(&a.cross(&b)) * k.slope_per_deflection;
-            acc[i] = (load - k.stiffness * state.deflection[i] - k.damping * state.deflection_rate[i])
-                / k.mass;
+            acc[i] =
+                (load - k.stiffness * state.deflection[i] - k.damping * state.deflection_rate[i])
+                    / k.mass;
         }
         let torque = moment.dot(&a);
-        let twist_acc = (torque
-            - k.torsion_stiffness * state.twist
-            - k.torsion_damping * state.twist_rate)
-            / k.torsion_inertia;
+        let twist_acc =
+            (torque - k.torsion_stiffness * state.twist - k.torsion_damping * state.twist_rate)
+                / k.torsion_inertia;
         Ok(TipState {
             deflection: state.deflection_rate,
             twist: state.twist_rate,
@@ -330,8 +330,8 @@ impl<T: RealField + Copy> PerchBody<T> {
         let mut angular_velocity = a * state.twist_rate;
         for (i, b) in [b1, b2].iter().enumerate() {
             let n = a.cross(b);
-            let slope = k.slope_per_deflection * state.deflection[i]
-                + k.slope_per_moment * moment.dot(&n);
+            let slope =
+                k.slope_per_deflection * state.deflection[i] + k.slope_per_moment * moment.dot(&n);
             rotation += n * slope;
             angular_velocity += n * (k.slope_per_deflection * state.deflection_rate[i]);
         }
@@ -397,10 +397,7 @@ impl<T: RealField + Copy> TipPose<T> {
     ///
     /// # Errors
     /// What [`RelativeKinematics::validate`] refuses of `world`, and of the result.
-    pub fn relative(
-        &self,
-        world: &RelativeKinematics<T>,
-    ) -> Result<RelativeKinematics<T>, Error> {
+    pub fn relative(&self, world: &RelativeKinematics<T>) -> Result<RelativeKinematics<T>, Error> {
         world.validate()?;
         let r = world.position - self.position;
         let v = world.velocity - self.velocity - self.angular_velocity.cross(&r);
@@ -411,7 +408,9 @@ impl<T: RealField + Copy> TipPose<T> {
             velocity: self.attitude.inverse_transform_vector(&v),
             attitude: UnitQuaternion::new_normalize(attitude.into_inner()),
             angular_velocity: world.angular_velocity
-                - world.attitude.inverse_transform_vector(&self.angular_velocity),
+                - world
+                    .attitude
+                    .inverse_transform_vector(&self.angular_velocity),
         };
         kin.validate()?;
         Ok(kin)

@@ -16,7 +16,19 @@ const WEIGHT: f64 = 2.7 * 9.81;
 
 /// The spec's table: d, L, k \[N/m\], m_eff \[kg\], f alone, f with the 2.7 kg drone \[Hz\],
 /// sag \[mm\], tip slope \[°\], each as printed.
-const TABLE: [(f64, f64, &str, &str, &str, &str, &str, &str); 5] = [
+type Row = (
+    f64,
+    f64,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+);
+
+/// The spec's rows.
+const TABLE: [Row; 5] = [
     (0.035, 0.8, "4316", "0.145", "27.4", "6.2", "6.1", "0.66"),
     (0.035, 1.2, "1279", "0.218", "12.2", "3.3", "20.7", "1.48"),
     (0.050, 1.0, "9204", "0.370", "25.1", "8.7", "2.9", "0.25"),
@@ -81,13 +93,21 @@ fn the_figures_are_the_closed_forms() {
     close(stiff[1][0], -6.0 * a * l, "K21");
     close(stiff[1][1], 4.0 * a * l * l, "K22");
     let k = b.bending_stiffness();
-    close(b.natural_frequency(), (k / b.tip_mass()).sqrt() / (2.0 * pi), "f");
+    close(
+        b.natural_frequency(),
+        (k / b.tip_mass()).sqrt() / (2.0 * pi),
+        "f",
+    );
     close(
         b.natural_frequency_with(1.3).unwrap(),
         (k / (b.tip_mass() + 1.3)).sqrt() / (2.0 * pi),
         "f with 1.3 kg",
     );
-    close(b.bending_damping(), 2.0 * 0.07 * (k * b.tip_mass()).sqrt(), "c");
+    close(
+        b.bending_damping(),
+        2.0 * 0.07 * (k * b.tip_mass()).sqrt(),
+        "c",
+    );
     let kt = b.torsion_stiffness();
     close(
         b.torsion_damping(),
@@ -100,13 +120,18 @@ fn the_figures_are_the_closed_forms() {
         "ω_t",
     );
     let (delta, theta) = b.static_tip(10.0, 2.0).unwrap();
-    close(delta, 10.0 * l.powi(3) / (3.0 * ei) + 2.0 * l * l / (2.0 * ei), "δ");
+    close(
+        delta,
+        10.0 * l.powi(3) / (3.0 * ei) + 2.0 * l * l / (2.0 * ei),
+        "δ",
+    );
     close(theta, 10.0 * l * l / (2.0 * ei) + 2.0 * l / ei, "θ");
     close(b.sag(-4.0).unwrap(), -4.0 / k, "sag");
     close(b.tip_slope(4.0).unwrap(), 4.0 * l * l / (2.0 * ei), "slope");
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // a matrix product reads best indexed
 fn the_stiffness_matrix_inverts_the_flexibility() {
     let b = Branch::wooden(0.05, 1.5).figures().unwrap();
     let (c, k) = (b.flexibility(), b.tip_stiffness());
@@ -145,7 +170,11 @@ fn branch_parameters_are_refused_by_name_at_their_edges() {
             assert_eq!(b.validate(), Err(Error::NonFinite(name)), "{name} = {v}");
             assert_eq!(b.figures(), Err(Error::NonFinite(name)));
         }
-        let below = if lo == 0.0 { -1e-12 } else { lo * (1.0 - 1e-12) };
+        let below = if lo == 0.0 {
+            -1e-12
+        } else {
+            lo * (1.0 - 1e-12)
+        };
         for v in [below, hi * (1.0 + 1e-12), -1.0, 1e300, f64::MAX, -f64::MAX] {
             let mut b = good;
             edit(&mut b, v);
@@ -153,8 +182,14 @@ fn branch_parameters_are_refused_by_name_at_their_edges() {
         }
     }
     let b = good.figures().unwrap();
-    assert_eq!(b.natural_frequency_with(-1.0), Err(Error::Negative("attached_mass")));
-    assert_eq!(b.natural_frequency_with(f64::NAN), Err(Error::NonFinite("attached_mass")));
+    assert_eq!(
+        b.natural_frequency_with(-1.0),
+        Err(Error::Negative("attached_mass"))
+    );
+    assert_eq!(
+        b.natural_frequency_with(f64::NAN),
+        Err(Error::NonFinite("attached_mass"))
+    );
     assert!(b.natural_frequency_with(0.0).unwrap() == b.natural_frequency());
     assert_eq!(b.sag(f64::NAN), Err(Error::NonFinite("load")));
     assert_eq!(b.tip_slope(f64::INFINITY), Err(Error::NonFinite("load")));
@@ -172,9 +207,18 @@ fn perch_bodies_refuse_bad_kinds_and_axes_by_name() {
     assert_eq!(rigid(100.0001).err(), Some(Error::OutOfRange("diameter")));
     let branch = PerchKind::Branch(Branch::wooden(0.035, 0.8));
     let axis = |a: [f64; 3]| PerchBody::<f32>::new(branch, a);
-    assert_eq!(axis([0.0, 0.0, 0.0]).err(), Some(Error::ZeroVector("perch_axis")));
-    assert_eq!(axis([0.0, f64::NAN, 0.0]).err(), Some(Error::NonFinite("perch_axis")));
-    assert_eq!(axis([0.0, f64::INFINITY, 0.0]).err(), Some(Error::NonFinite("perch_axis")));
+    assert_eq!(
+        axis([0.0, 0.0, 0.0]).err(),
+        Some(Error::ZeroVector("perch_axis"))
+    );
+    assert_eq!(
+        axis([0.0, f64::NAN, 0.0]).err(),
+        Some(Error::NonFinite("perch_axis"))
+    );
+    assert_eq!(
+        axis([0.0, f64::INFINITY, 0.0]).err(),
+        Some(Error::NonFinite("perch_axis"))
+    );
     let huge = axis([0.0, 3e300, 4e300]).unwrap();
     assert!((huge.axis().into_inner() - Vector3::new(0.0, 0.6, 0.8)).norm() < 1e-6);
     let bad = PerchKind::Branch(Branch::wooden(0.6, 0.8));

@@ -7,9 +7,7 @@ mod common;
 use common::{Rng, c, f};
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::contact::{ContactGains, hunt_crossley_force, hunt_crossley_wrench};
-use perch_model::{
-    ContactExponent, Error, HuntCrossley, MAX_KINEMATIC, Perch, RelativeKinematics,
-};
+use perch_model::{ContactExponent, Error, HuntCrossley, MAX_KINEMATIC, Perch, RelativeKinematics};
 
 /// The restitution of Hunt–Crossley in closed form: `z(1 + e) = ln((1 + z)/(1 − z e))` with
 /// `z = α v₀`, for any exponent (from `v dv/(1 + z v) = −xⁿ dx` integrated over the impact),
@@ -27,12 +25,28 @@ fn closed_form_restitution(z: f64) -> f64 {
 #[test]
 fn the_calibration_reaches_its_peak_and_restitution() {
     for exponent in [ContactExponent::Linear, ContactExponent::Hertz] {
-        for (v0, e, peak) in [(0.3, 0.25, 67.5), (0.3, 0.25, 50.0), (0.5, 0.6, 85.0), (0.1, 0.1, 20.0)] {
+        for (v0, e, peak) in [
+            (0.3, 0.25, 67.5),
+            (0.3, 0.25, 50.0),
+            (0.5, 0.6, 85.0),
+            (0.1, 0.1, 20.0),
+        ] {
             let hc = HuntCrossley::calibrated(exponent, 2.7, v0, e, peak).unwrap();
             let touch = hc.impact(2.7, v0).unwrap();
-            assert!((touch.peak_force - peak).abs() < 1e-6 * peak, "{exponent:?} {touch:?}");
-            assert!((touch.restitution - e).abs() < 1e-6, "{exponent:?} {touch:?}");
-            assert!((hc.damping_factor * v0 * (1.0 + e) - ((1.0 + hc.damping_factor * v0) / (1.0 - hc.damping_factor * v0 * e)).ln()).abs() < 1e-4);
+            assert!(
+                (touch.peak_force - peak).abs() < 1e-6 * peak,
+                "{exponent:?} {touch:?}"
+            );
+            assert!(
+                (touch.restitution - e).abs() < 1e-6,
+                "{exponent:?} {touch:?}"
+            );
+            assert!(
+                (hc.damping_factor * v0 * (1.0 + e)
+                    - ((1.0 + hc.damping_factor * v0) / (1.0 - hc.damping_factor * v0 * e)).ln())
+                .abs()
+                    < 1e-4
+            );
             assert_eq!(hc.exponent, exponent);
             assert_eq!((hc.friction_speed, hc.spin_radius), (0.05, 0.005));
         }
@@ -43,7 +57,10 @@ fn the_calibration_reaches_its_peak_and_restitution() {
 fn the_paper_contact_is_the_calibration_of_the_spec_touch() {
     let hc = HuntCrossley::calibrated(ContactExponent::Linear, 2.7, 0.3, 0.25, 67.5).unwrap();
     let paper = HuntCrossley::paper();
-    assert!((paper.stiffness - hc.stiffness).abs() < 1e-6 * hc.stiffness, "{hc:?}");
+    assert!(
+        (paper.stiffness - hc.stiffness).abs() < 1e-6 * hc.stiffness,
+        "{hc:?}"
+    );
     assert!((paper.damping_factor - hc.damping_factor).abs() < 1e-6 * hc.damping_factor);
     let touch = paper.impact(2.7, 0.3).unwrap();
     assert!((touch.peak_force - 67.5).abs() < 1e-3);
@@ -56,9 +73,16 @@ fn the_simulated_restitution_is_the_closed_form_for_either_exponent() {
     for z in [0.1, 1.0, 3.84, 10.0, 50.0] {
         let want = closed_form_restitution(z);
         for exponent in [ContactExponent::Linear, ContactExponent::Hertz] {
-            let hc = HuntCrossley { damping_factor: z / 0.4, exponent, ..HuntCrossley::paper() };
+            let hc = HuntCrossley {
+                damping_factor: z / 0.4,
+                exponent,
+                ..HuntCrossley::paper()
+            };
             let e = hc.impact(1.3, 0.4).unwrap().restitution;
-            assert!((e - want).abs() < 1e-5, "z = {z}, {exponent:?}: {e} vs {want}");
+            assert!(
+                (e - want).abs() < 1e-5,
+                "z = {z}, {exponent:?}: {e} vs {want}"
+            );
         }
     }
 }
@@ -67,15 +91,31 @@ fn the_simulated_restitution_is_the_closed_form_for_either_exponent() {
 fn the_impact_scales_with_mass_speed_and_stiffness() {
     // Undamped linear contact: a half sine of peak v₀√(km) lasting π√(m/k); Hertz: the peak
     // from energy, k x^{5/2}·2/5 = m v₀²/2.
-    let linear = HuntCrossley { damping_factor: 0.0, stiffness: 2e4, ..HuntCrossley::paper() };
+    let linear = HuntCrossley {
+        damping_factor: 0.0,
+        stiffness: 2e4,
+        ..HuntCrossley::paper()
+    };
     let t = linear.impact(2.0, 0.5).unwrap();
-    assert!((t.peak_force - 0.5 * (2e4f64 * 2.0).sqrt()).abs() < 1e-3, "{t:?}");
-    assert!((t.duration - std::f64::consts::PI * (2.0f64 / 2e4).sqrt()).abs() < 1e-5, "{t:?}");
+    assert!(
+        (t.peak_force - 0.5 * (2e4f64 * 2.0).sqrt()).abs() < 1e-3,
+        "{t:?}"
+    );
+    assert!(
+        (t.duration - std::f64::consts::PI * (2.0f64 / 2e4).sqrt()).abs() < 1e-5,
+        "{t:?}"
+    );
     assert!((t.restitution - 1.0).abs() < 1e-6);
-    let hertz = HuntCrossley { exponent: ContactExponent::Hertz, ..linear };
+    let hertz = HuntCrossley {
+        exponent: ContactExponent::Hertz,
+        ..linear
+    };
     let t = hertz.impact(2.0, 0.5).unwrap();
     let x = (2.0f64 * 0.25 / 2.0 * 2.5 / 2e4).powf(0.4);
-    assert!((t.peak_force - 2e4 * x.powf(1.5)).abs() < 1e-4 * t.peak_force, "{t:?}");
+    assert!(
+        (t.peak_force - 2e4 * x.powf(1.5)).abs() < 1e-4 * t.peak_force,
+        "{t:?}"
+    );
 }
 
 #[test]
@@ -137,27 +177,57 @@ fn contact_parameters_are_refused_by_name() {
     }
     let mut zero = good;
     zero.stiffness = 0.0;
-    assert_eq!(zero.validate(), Err(Error::NonPositive("contact_stiffness")));
-    let lo = HuntCrossley { friction_speed: 0.99e-6, ..good };
+    assert_eq!(
+        zero.validate(),
+        Err(Error::NonPositive("contact_stiffness"))
+    );
+    let lo = HuntCrossley {
+        friction_speed: 0.99e-6,
+        ..good
+    };
     assert_eq!(lo.validate(), Err(Error::OutOfRange("friction_speed")));
     // The calibration's and the impact's arguments.
     let cal = |m: f64, v: f64, e: f64, p: f64| {
         HuntCrossley::calibrated(ContactExponent::Linear, m, v, e, p).err()
     };
     assert_eq!(cal(0.0, 0.3, 0.25, 67.5), Some(Error::NonPositive("mass")));
-    assert_eq!(cal(2.7, f64::NAN, 0.25, 67.5), Some(Error::NonFinite("touch_speed")));
-    assert_eq!(cal(2.7, 0.3, 0.04, 67.5), Some(Error::OutOfRange("restitution")));
-    assert_eq!(cal(2.7, 0.3, 0.96, 67.5), Some(Error::OutOfRange("restitution")));
-    assert_eq!(cal(2.7, 0.3, 0.25, -1.0), Some(Error::NonPositive("peak_force")));
-    assert_eq!(cal(2.7, 0.3, 0.25, 1e300), Some(Error::OutOfRange("peak_force")));
-    assert_eq!(cal(1e-300, 0.3, 0.25, 1e6), Some(Error::OutOfRange("peak_force")));
+    assert_eq!(
+        cal(2.7, f64::NAN, 0.25, 67.5),
+        Some(Error::NonFinite("touch_speed"))
+    );
+    assert_eq!(
+        cal(2.7, 0.3, 0.04, 67.5),
+        Some(Error::OutOfRange("restitution"))
+    );
+    assert_eq!(
+        cal(2.7, 0.3, 0.96, 67.5),
+        Some(Error::OutOfRange("restitution"))
+    );
+    assert_eq!(
+        cal(2.7, 0.3, 0.25, -1.0),
+        Some(Error::NonPositive("peak_force"))
+    );
+    assert_eq!(
+        cal(2.7, 0.3, 0.25, 1e300),
+        Some(Error::OutOfRange("peak_force"))
+    );
+    assert_eq!(
+        cal(1e-300, 0.3, 0.25, 1e6),
+        Some(Error::OutOfRange("peak_force"))
+    );
     assert!(HuntCrossley::calibrated(ContactExponent::Linear, 2.7, 0.3, 0.05, 67.5).is_ok());
     assert!(HuntCrossley::calibrated(ContactExponent::Linear, 2.7, 0.3, 0.95, 67.5).is_ok());
     assert_eq!(good.impact(-1.0, 0.3), Err(Error::NonPositive("mass")));
-    assert_eq!(good.impact(2.7, f64::INFINITY), Err(Error::NonFinite("touch_speed")));
+    assert_eq!(
+        good.impact(2.7, f64::INFINITY),
+        Err(Error::NonFinite("touch_speed"))
+    );
     let mut bad = good;
     bad.damping_factor = f64::NAN;
-    assert_eq!(bad.impact(2.7, 0.3), Err(Error::NonFinite("damping_factor")));
+    assert_eq!(
+        bad.impact(2.7, 0.3),
+        Err(Error::NonFinite("damping_factor"))
+    );
 }
 
 for_f32_f64! {
@@ -307,7 +377,7 @@ for_f32_f64! {
         assert!(hunt_crossley_force::<T>(-edge, -edge, &g).is_ok());
         assert_eq!(hunt_crossley_force::<T>(c(f64::NAN), T::zero(), &g), Err(Error::NonFinite("depth")));
         assert_eq!(hunt_crossley_force::<T>(T::zero(), c(1e30), &g), Err(Error::OutOfRange("rate")));
-        assert_eq!(hunt_crossley_force::<T>(T::zero(), c(-1e39), &g).is_err(), true);
+        assert!(hunt_crossley_force::<T>(T::zero(), c(-1e39), &g).is_err());
         assert_eq!(hunt_crossley_force::<T>(edge * c::<T>(1.001), T::zero(), &g), Err(Error::OutOfRange("depth")));
         type Edit<T> = fn(&mut ContactGains<T>, T);
         let fields: [(Edit<T>, &str, f64); 5] = [

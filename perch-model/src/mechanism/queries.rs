@@ -5,6 +5,7 @@ use nalgebra::{RealField, UnitQuaternion, Vector3};
 use super::{Mechanism, max, min};
 use crate::capacity::GripCapacity;
 use crate::geometry::{Perch, RelativeKinematics};
+use crate::laws::GripPoint;
 use crate::state::State;
 
 impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
@@ -143,5 +144,12 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             Some(g) => self.slip_torque_of(&g),
             None => T::zero(),
         }
+    }
+
+    /// Where the grip holds while the strips are around the perch: its anchor (on the perch
+    /// surface with [`CaptureRule::OnSurface`](crate::CaptureRule::OnSurface)), normal, axis and
+    /// reference attitude (turned about the axis as a slipping grip slides).
+    pub fn grip_point(&self) -> Option<GripPoint<T>> {
+        self.grip.map(|g| g.point)
     }
 }
