@@ -80,9 +80,11 @@ pub mod instantiate;
 pub mod laws;
 mod materials;
 mod mechanism;
+mod outcome;
 mod params;
 mod physics;
 mod state;
+mod system;
 pub mod tip;
 
 pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
@@ -94,13 +96,15 @@ pub use geometry::{
     RelativeKinematics,
 };
 pub use grip::SlippingGrip;
-pub use materials::Material;
+pub use materials::{Material, REFERENCE_FRICTION};
 pub use mechanism::{MAX_STEP, Mechanism};
+pub use outcome::{CaptureOutcome, MissReason};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
 pub use physics::{CaptureRule, ContactLaw, DEFAULT_CAPTURE_REACH, GripJoint, PerchPhysics};
 pub use state::{MechanismCommand, State};
+pub use system::{Coupling, PerchSystem, StepReport, VehicleState};
 pub use tip::{MAX_TIP_LOAD, PerchBody, PerchKind, TipPose, TipState};
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.

@@ -8,6 +8,7 @@ use crate::coefficients::Coeffs;
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::{self, GripPoint, radial};
+use crate::outcome::{self, CaptureOutcome, MissReason};
 use crate::params::MechanismParams;
 use crate::physics::{PerchPhysics, PhysicsCoeffs};
 use crate::state::{MechanismCommand, State};
@@ -53,6 +54,7 @@ pub struct Mechanism<T: RealField + Copy, C = PinchCapstan<T>> {
     physics: PhysicsCoeffs<T>,
     capture_gap: Option<T>,
     slip_angle: T,
+    outcome: Option<CaptureOutcome<T>>,
 }
 
 fn min<T: RealField + Copy>(a: T, b: T) -> T {
@@ -80,7 +82,7 @@ impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
     pub fn physical(material: crate::Material) -> Result<Self, Error> {
         Self::with_physics(
             &MechanismParams::paper_mechanism(),
-            PinchCapstan::paper(),
+            material.capacity()?,
             &PerchPhysics::physical(material),
         )
     }
@@ -154,6 +156,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             physics: PerchPhysics::today().coefficients(),
             capture_gap: None,
             slip_angle: T::zero(),
+            outcome: None,
         }
     }
 
@@ -181,6 +184,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 self.missed = false;
                 self.closure_time = None;
                 self.capture_gap = None;
+                self.outcome = None;
             }
             MechanismCommand::Escape => self.state = State::Opening,
             MechanismCommand::Tension => {
@@ -365,9 +369,26 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 return h - t_hit;
             }
             self.missed = true;
+            self.outcome = Some(CaptureOutcome::Missed {
+                gap: outcome::gap(kin),
+                reason: outcome::miss_reason(
+                    kin,
+                    &self.k.hinge,
+                    self.k.reach,
+                    self.k.cos_misalignment,
+                )
+                .unwrap_or(MissReason::OutOfReach),
+            });
         }
         self.phase_time += hs;
         if s1 >= T::one() {
+            if self.outcome.is_none() {
+                // (`missed` stays as it was: `missed_perch` keeps its meaning.)
+                self.outcome = Some(CaptureOutcome::Missed {
+                    gap: outcome::gap(kin),
+                    reason: MissReason::TooThin,
+                });
+            }
             self.state = State::FreeClosed;
             self.phase_time = T::zero();
             self.s = T::one();
@@ -390,6 +411,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             None => max(r.norm(), half * d),
         };
         self.capture_gap = Some(r.norm() - half * d);
+        self.outcome = Some(CaptureOutcome::Captured {
+            gap: r.norm() - half * d,
+        });
         self.slip_angle = T::zero();
         let anchor = axis.as_ref() * axis.dot(&kin.position) + normal.as_ref() * radius;
         let f = self.model.capacity(d);

@@ -6,6 +6,7 @@ use super::{Mechanism, max, min};
 use crate::capacity::GripCapacity;
 use crate::geometry::{Perch, RelativeKinematics};
 use crate::laws::GripPoint;
+use crate::outcome::CaptureOutcome;
 use crate::state::State;
 
 impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
@@ -151,5 +152,14 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// reference attitude (turned about the axis as a slipping grip slides).
     pub fn grip_point(&self) -> Option<GripPoint<T>> {
         self.grip.map(|g| g.point)
+    }
+
+    /// How the last closure ended: [`CaptureOutcome::Captured`] with the gap at arrival, or
+    /// [`CaptureOutcome::Missed`] (the strips closed on air) with the gap and the
+    /// [`MissReason`](crate::MissReason); `None` while closing and before the first trigger
+    /// (cleared by `trigger()`). Unlike [`missed_perch`](Self::missed_perch) it also reports
+    /// a perch too thin to pinch ([`MissReason::TooThin`](crate::MissReason::TooThin)).
+    pub fn capture_outcome(&self) -> Option<CaptureOutcome<T>> {
+        self.outcome
     }
 }
