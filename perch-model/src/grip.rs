@@ -171,6 +171,30 @@ pub fn slip_excess<T: RealField + Copy>(
     Ok(raw::excess(kin, grip, gains, build_up, slip_torque))
 }
 
+/// The grip after the strips slide about the perch axis: where the spring's torque
+/// `k_t·θ·build_up` exceeds `slip_torque`, the grip point (anchor, normal, reference attitude)
+/// turned about the perch axis so that the measured twist θ = 2 sin(φ/2) sits exactly at the
+/// slip limit `slip_torque/(k_t·build_up)` (the turn's quaternion from the half-angles' sines
+/// and cosines: square roots only), and the angle slid, 2 sin(Δφ/2) \[rad\] (Δφ to third
+/// order); otherwise the grip unchanged and 0.
+///
+/// # Errors
+/// As [`slip_excess`].
+pub fn slide<T: RealField + Copy>(
+    kin: &RelativeKinematics<T>,
+    grip: &GripPoint<T>,
+    gains: &SlipGains<T>,
+    build_up: T,
+    slip_torque: T,
+) -> Result<(GripPoint<T>, T), Error> {
+    kin.validate()?;
+    grip.validate()?;
+    gains.validate()?;
+    check_fraction(build_up, "build_up")?;
+    check_torque(slip_torque)?;
+    Ok(raw::slide(kin, grip, gains, build_up, slip_torque))
+}
+
 impl<T: RealField + Copy> GripPoint<T> {
     /// The grip point turned about its perch axis (through the axis point) by `angle` \[rad\]:
     /// anchor, normal and reference attitude rotated together by the unit quaternion
@@ -182,11 +206,16 @@ impl<T: RealField + Copy> GripPoint<T> {
             T::one(),
             self.axis.into_inner() * (angle * half),
         ));
+        self.turned(&turn)
+    }
+
+    /// The grip point turned by `turn` (a rotation about its axis).
+    pub(crate) fn turned(&self, turn: &UnitQuaternion<T>) -> Self {
         Self {
-            anchor: turn * self.anchor,
-            normal: Unit::new_normalize(turn * self.normal.into_inner()),
+            anchor: *turn * self.anchor,
+            normal: Unit::new_normalize(*turn * self.normal.into_inner()),
             axis: self.axis,
-            attitude: UnitQuaternion::new_normalize((turn * self.attitude).into_inner()),
+            attitude: UnitQuaternion::new_normalize((*turn * self.attitude).into_inner()),
         }
     }
 }
@@ -194,6 +223,8 @@ impl<T: RealField + Copy> GripPoint<T> {
 /// The laws without their checks.
 pub(crate) mod raw {
     use nalgebra::{RealField, Vector3};
+
+    use nalgebra::{Quaternion, UnitQuaternion};
 
     use super::{GripPoint, JointGains, MechanismWrench, RelativeKinematics, SlipGains, conv};
 
@@ -265,5 +296,37 @@ pub(crate) mod raw {
         } else {
             theta + limit
         }
+    }
+
+    pub(crate) fn slide<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+        gains: &SlipGains<T>,
+        build_up: T,
+        slip_torque: T,
+    ) -> (GripPoint<T>, T) {
+        let spring = gains.torsion_stiffness * build_up;
+        let (theta, _, _, _) = rotation(kin, grip);
+        if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
+            return (*grip, T::zero());
+        }
+        let half: T = conv(0.5);
+        let one = T::one();
+        let limit = if theta > T::zero() {
+            slip_torque / spring
+        } else {
+            -slip_torque / spring
+        };
+        // sin and cos of the half-angles now (φ) and at the limit (φ'), |sin| ≤ 1.
+        let s = (theta * half).min(one).max(-one);
+        let s_to = (limit * half).min(one).max(-one);
+        let c = (one - s * s).max(T::zero()).sqrt();
+        let c_to = (one - s_to * s_to).max(T::zero()).sqrt();
+        // The turn by φ − φ': cos and sin of its half-angle.
+        let w = c * c_to + s * s_to;
+        let v = s * c_to - c * s_to;
+        let turn =
+            UnitQuaternion::new_normalize(Quaternion::from_parts(w, grip.axis.into_inner() * v));
+        (grip.turned(&turn), v * conv(2.0))
     }
 }

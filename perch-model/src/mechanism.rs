@@ -440,24 +440,21 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     }
 
     /// A slipping grip slides about the perch axis where its spring exceeds the slip torque:
-    /// the grip point turns by the excess.
+    /// the grip point turns so that the spring sits at the limit ([`grip::slide`]).
     fn slide(&mut self, kin: &RelativeKinematics<T>) {
         let (Some(gains), Some(g)) = (self.physics.slip, self.grip.filter(|g| g.holding)) else {
             return;
         };
-        let excess = grip::raw::excess(
+        let (point, slid) = grip::raw::slide(
             kin,
             &g.point,
             &gains,
             self.build_up(),
             self.slip_torque_of(&g),
         );
-        if excess != T::zero() {
-            self.grip = Some(Grip {
-                point: g.point.rotated_about_axis(excess),
-                ..g
-            });
-            self.slip_angle += excess;
+        if slid != T::zero() {
+            self.grip = Some(Grip { point, ..g });
+            self.slip_angle += slid;
         }
     }
 

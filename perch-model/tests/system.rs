@@ -114,6 +114,11 @@ proptest! {
                     _ => missed_at.unwrap(),
                 };
                 prop_assert!((o.gap() - seen).abs() < 1e-12);
+                if let (CaptureOutcome::Captured { .. }, Some(g)) = (o, sim.sys.mechanism().grip_point()) {
+                    // The anchor is on the surface.
+                    let a = g.anchor;
+                    prop_assert!((Vector3::new(a.x, 0.0, a.z).norm() - 0.5 * d).abs() < 1e-12);
+                }
                 closure = Some(o);
             }
             prop_assert!(r.coupling.on_vehicle.is_finite());
@@ -125,8 +130,6 @@ proptest! {
             CaptureOutcome::Captured { gap } => {
                 prop_assert!(gap <= DEFAULT_CAPTURE_REACH, "captured {gap} m from the surface");
                 prop_assert!(d > m.capacity_model().coil_diameter());
-                let anchor = m.grip_point().unwrap().anchor;
-                prop_assert!((Vector3::new(anchor.x, 0.0, anchor.z).norm() - 0.5 * d).abs() < 1e-12);
                 prop_assert!(matches!(m.state(), State::Gripped | State::Slipped));
             }
             CaptureOutcome::Missed { gap, reason } => {
