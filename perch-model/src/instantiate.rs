@@ -1,11 +1,12 @@
 //! Concrete `f32` and `f64` instantiations, compiled only with `--cfg instantiate` (CI's
 //! `no_std` builds for the Cortex-M targets), so that those builds code-generate the mechanism
-//! for both scalars; CI checks the symbols with `nm`. Not part of the API.
+//! and the perch system for both scalars; CI checks the symbols with `nm`. Not part of the API.
 
 use nalgebra::{RealField, UnitQuaternion, Vector3, convert};
 
 use crate::{
-    Error, Mechanism, MechanismParams, MechanismWrench, Perch, PinchCapstan, SplitLogNormal,
+    Branch, Error, Material, Mechanism, MechanismParams, MechanismWrench, Perch, PerchKind,
+    PerchSystem, PinchCapstan, SplitLogNormal, TipState, VehicleState,
 };
 
 fn one<T: RealField + Copy>() -> Result<(MechanismWrench<T>, MechanismWrench<T>), Error> {
@@ -27,6 +28,21 @@ fn one<T: RealField + Copy>() -> Result<(MechanismWrench<T>, MechanismWrench<T>)
     Ok((w + m.wrench(&kin)?, fitted_w))
 }
 
+fn system<T: RealField + Copy>() -> Result<MechanismWrench<T>, Error> {
+    let kind = PerchKind::Branch(Branch::wooden(0.035, 1.2));
+    let mut sys = PerchSystem::<T>::physical(kind, [0.0, 1.0, 0.0], Material::Wood)?;
+    let vehicle = VehicleState {
+        position: Vector3::new(T::zero(), T::zero(), convert(-0.11)),
+        velocity: Vector3::zeros(),
+        attitude: UnitQuaternion::identity(),
+        angular_velocity: Vector3::zeros(),
+    };
+    sys.mechanism_mut().trigger()?;
+    let c = sys.coupling(&TipState::rest(), &vehicle)?;
+    let tip = TipState::rest().add_scaled(&c.tip_rate, convert(1e-3));
+    Ok(sys.step(convert(1e-3), &tip, &vehicle)?.coupling.on_vehicle)
+}
+
 /// Trigger and one step of the paper's mechanism (both capacity models) in `f32`.
 ///
 /// # Errors
@@ -41,4 +57,20 @@ pub fn mechanism_f32() -> Result<(MechanismWrench<f32>, MechanismWrench<f32>), E
 /// None in practice (the paper's parameters); the `Result` keeps the work observable.
 pub fn mechanism_f64() -> Result<(MechanismWrench<f64>, MechanismWrench<f64>), Error> {
     one::<f64>()
+}
+
+/// One coupled step of the physical mechanism on a 35 mm × 1.2 m branch in `f32`.
+///
+/// # Errors
+/// None in practice; the `Result` keeps the work observable.
+pub fn system_f32() -> Result<MechanismWrench<f32>, Error> {
+    system::<f32>()
+}
+
+/// One coupled step of the physical mechanism on a 35 mm × 1.2 m branch in `f64`.
+///
+/// # Errors
+/// None in practice; the `Result` keeps the work observable.
+pub fn system_f64() -> Result<MechanismWrench<f64>, Error> {
+    system::<f64>()
 }

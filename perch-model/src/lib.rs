@@ -54,6 +54,17 @@
 //! let go early). Each of these laws is a pure function in [`laws`], tested alone against
 //! closed forms and hand-derived vectors; [`Mechanism`] only sequences them.
 //!
+//! **The physical model (opt-in, issue 27).** [`Mechanism::new`] and [`Mechanism::paper`] build
+//! the model above, unchanged bit for bit. [`Mechanism::physical`] (or [`Mechanism::with_physics`]
+//! with a [`PerchPhysics`]) replaces the Kelvin–Voigt contact by Hunt–Crossley with regularised
+//! Coulomb friction ([`contact`]: no force step at touch), captures only within a 5 mm reach with
+//! the anchor on the surface (otherwise a reported miss: [`CaptureOutcome`], [`MissReason`]), and
+//! holds with a grip that slips about the perch axis beyond μ·F(d)·d/2 and bends about the other
+//! two ([`grip`]); the perch [`Material`] sets μ for all three and scales the capacity. A
+//! [`PerchSystem`] couples the mechanism to a [`PerchBody`] (a rigid bar or a [`Branch`]'s
+//! compliant tip, [`tip`]) for a simulator that integrates the tip with the vehicle: see
+//! [`system`] and the README.
+//!
 //! **Frames, units, signs.** SI units. [`RelativeKinematics`]: the world frame is any inertial
 //! frame in which the perch is at rest; `position` and `velocity` are the mount point's,
 //! relative to a fixed point on the perch axis, in the world frame; `attitude` maps body vectors
@@ -78,13 +89,13 @@ pub mod grip;
 #[cfg(instantiate)]
 pub mod instantiate;
 pub mod laws;
-mod materials;
+pub mod materials;
 mod mechanism;
 mod outcome;
 mod params;
 mod physics;
 mod state;
-mod system;
+pub mod system;
 pub mod tip;
 
 pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
