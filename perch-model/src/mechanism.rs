@@ -74,7 +74,8 @@ impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
     }
 
     /// The paper's mechanism with the physical contact, capture and grip
-    /// ([`PerchPhysics::physical`]) on a perch of `material`, `Armed`.
+    /// ([`PerchPhysics::physical`]) on a perch of `material`, with the material's capacity
+    /// ([`Material::capacity`](crate::Material::capacity)), `Armed`.
     ///
     /// # Errors
     /// What [`PerchPhysics::validate`] refuses (a [`Material::Custom`](crate::Material::Custom)
@@ -121,7 +122,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// ([`PerchPhysics`]; [`PerchPhysics::today`] gives exactly [`Mechanism::new`]).
     ///
     /// With [`CaptureRule::OnSurface`](crate::CaptureRule::OnSurface) its reach replaces
-    /// `params.capture_reach`.
+    /// `params.capture_reach`. The capacity model is used as given: for the material's
+    /// capacity pass `physics.material.capacity()?` ([`Material::capacity`](crate::Material::capacity)),
+    /// as [`Mechanism::physical`] does.
     ///
     /// # Errors
     /// As [`Mechanism::new`]; what [`PerchPhysics::validate`] refuses.
