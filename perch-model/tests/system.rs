@@ -345,7 +345,10 @@ for_f32_f64! {
                     let mut tip = *sim.sys.tip();
                     let mut dt = 1e-4;
                     let bad = poison[(rng.next() % 6) as usize];
-                    match rng.next() % 7 {
+                    match rng.next() % 8 {
+                        7 => {
+                            v.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c(bad), T::zero(), T::zero(), T::zero()))
+                        }
                         0 => v.position.x = c(bad),
                         1 => v.velocity.z = c(bad),
                         2 => v.angular_velocity.y = c(bad),
