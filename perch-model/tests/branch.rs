@@ -324,6 +324,21 @@ for_f32_f64! {
         let rot = pose.attitude().scaled_axis();
         assert!((common::f(rot.x) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
         assert!(common::f(pose.position().z) == common::f(state.deflection.x));
+        // The other plane: b₂ = a × b₁ = x, the moment turning the tip toward +b₂ along
+        // a × b₂ = −z; the same flexibility (a round section).
+        let state = TipState {
+            deflection: Vector2::new(T::zero(), c(delta)),
+            ..TipState::rest()
+        };
+        let force = Vector3::new(c(p), T::zero(), T::zero());
+        let moment = Vector3::new(T::zero(), T::zero(), c(-m));
+        let rate = body.derivative(&state, &force, &moment).unwrap();
+        assert!(common::f(rate.deflection_rate.y).abs() < 1e3 * REL * scale, "{rate:?}");
+        assert!(common::f(rate.deflection_rate.x).abs() < 1e3 * REL * scale, "{rate:?}");
+        let pose = body.pose(&state, &moment).unwrap();
+        let rot = pose.attitude().scaled_axis();
+        assert!((common::f(-rot.z) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
+        assert!(common::f(pose.position().x) == common::f(state.deflection.y));
     }
 
     #[test]
