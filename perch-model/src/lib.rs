@@ -54,6 +54,17 @@
 //! let go early). Each of these laws is a pure function in [`laws`], tested alone against
 //! closed forms and hand-derived vectors; [`Mechanism`] only sequences them.
 //!
+//! **The physical model (opt-in, issue 27).** [`Mechanism::new`] and [`Mechanism::paper`] build
+//! the model above, unchanged bit for bit. [`Mechanism::physical`] (or [`Mechanism::with_physics`]
+//! with a [`PerchPhysics`]) replaces the Kelvin–Voigt contact by Hunt–Crossley with regularised
+//! Coulomb friction ([`contact`]: no force step at touch), captures only within a 5 mm reach with
+//! the anchor on the surface (otherwise a reported miss: [`CaptureOutcome`], [`MissReason`]), and
+//! holds with a grip that slips about the perch axis beyond μ·F(d)·d/2 and bends about the other
+//! two ([`grip`]); the perch [`Material`] sets μ for all three and scales the capacity. A
+//! [`PerchSystem`] couples the mechanism to a [`PerchBody`] (a rigid bar or a [`Branch`]'s
+//! compliant tip, [`tip`]) for a simulator that integrates the tip with the vehicle: see
+//! [`system`] and the README.
+//!
 //! **Frames, units, signs.** SI units. [`RelativeKinematics`]: the world frame is any inertial
 //! frame in which the perch is at rest; `position` and `velocity` are the mount point's,
 //! relative to a fixed point on the perch axis, in the world frame; `attitude` maps body vectors
@@ -67,29 +78,45 @@
 // `!(x <= limit)` is the range check that NaN fails too (issue 16): deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod branch;
 mod capacity;
 mod checks;
 mod coefficients;
+pub mod contact;
 mod error;
 mod geometry;
+pub mod grip;
 #[cfg(instantiate)]
 pub mod instantiate;
 pub mod laws;
+pub mod materials;
 mod mechanism;
+mod outcome;
 mod params;
+mod physics;
 mod state;
+pub mod system;
+pub mod tip;
 
+pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
 pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
+pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
 pub use error::Error;
 pub use geometry::{
     ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, MechanismWrench, Perch,
     RelativeKinematics,
 };
+pub use grip::SlippingGrip;
+pub use materials::{Material, REFERENCE_FRICTION};
 pub use mechanism::{MAX_STEP, Mechanism};
+pub use outcome::{CaptureOutcome, MissReason};
 pub use params::{
     MAX_CLOSURE_FREQUENCY, MIN_RESTITUTION, MechanismParams, PAPER_DRONE_MASS, PAPER_GRAVITY,
 };
+pub use physics::{CaptureRule, ContactLaw, DEFAULT_CAPTURE_REACH, GripJoint, PerchPhysics};
 pub use state::{MechanismCommand, State};
+pub use system::{Coupling, PerchSystem, StepReport, VehicleState};
+pub use tip::{MAX_TIP_LOAD, PerchBody, PerchKind, TipPose, TipState};
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.
 #[cfg(doctest)]
