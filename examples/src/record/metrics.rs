@@ -92,10 +92,15 @@ pub struct Impact {
     pub first_touch: f64,
     /// Largest mechanism force on the airframe in the 150 ms after the first touch \[N\].
     pub peak_force: f64,
-    /// Its impulse over those 150 ms \[N·s\].
-    pub impulse: f64,
+    /// `∫|F| dt` over those 150 ms \[N·s\]: the contact's push and the joint's pull added (not
+    /// an impulse).
+    pub force_integral: f64,
+    /// The net impulse `|∫F dt|` over those 150 ms \[N·s\].
+    pub net_impulse: f64,
     /// The strips' mount point relative to the bar's axis at the first touch, world x and z \[m\].
     pub contact_point: [f64; 2],
+    /// The vehicle's climb speed at the first touch \[m/s\].
+    pub touch_speed: f64,
 }
 
 /// A frozen set-point is the mean of the set-points over this long before the freeze \[s\].
@@ -130,6 +135,13 @@ pub struct Metrics {
     pub command_noise: f64,
     /// When the strips closed on the bar \[s\].
     pub contact_time: Option<f64>,
+    /// The gap between the mount and the perch surface when the strips arrived, on the first
+    /// capture \[m\] (within the reach by construction).
+    pub capture_gap: Option<f64>,
+    /// Closures that missed the perch (closed on air).
+    pub misses: u32,
+    /// Grips that broke under overload.
+    pub slips: u32,
     /// Trigger command to contact, servo latency included \[ms\].
     pub closure_time_ms: Option<f64>,
     /// Largest force the mechanism put on the airframe \[N\].

@@ -6,7 +6,7 @@ mod metrics;
 mod trace;
 
 use nalgebra::{SVector, UnitQuaternion, Vector3};
-use perch_model::State as Grip;
+use perch_model::{CaptureOutcome, State as Grip};
 use quad_dynamics::RigidBodyState;
 
 pub use metrics::{
@@ -54,6 +54,11 @@ pub struct Recorder {
     contact: Option<(f64, Option<f64>)>,
     first_attempt_gripped: bool,
     impact: Option<Impact>,
+    /// `∫F dt` of the first impact so far (world) \[N·s\].
+    impulse: Vector3<f64>,
+    capture_gap: Option<f64>,
+    misses: u32,
+    slips: u32,
     perched_since: Option<f64>,
     perched_s: f64,
     perched_energy: f64,
@@ -87,6 +92,10 @@ impl Recorder {
             contact: None,
             first_attempt_gripped: false,
             impact: None,
+            impulse: Vector3::zeros(),
+            capture_gap: None,
+            misses: 0,
+            slips: 0,
             perched_since: None,
             perched_s: 0.0,
             perched_energy: 0.0,
@@ -135,7 +144,16 @@ impl Recorder {
             &step.grip_force,
             sequence.attempts(),
             &step.mount_from_bar,
+            step.before.velocity.z,
         );
+        match step.capture {
+            Some(CaptureOutcome::Captured { gap }) => {
+                self.capture_gap.get_or_insert(gap);
+            }
+            Some(CaptureOutcome::Missed { .. }) => self.misses += 1,
+            _ => {}
+        }
+        self.slips += u32::from(step.slipped);
         self.energy += step.energy;
         if sequence.phase() == Phase::Perched {
             self.perched_energy += step.energy;
@@ -172,20 +190,26 @@ impl Recorder {
         force: &Vector3<f64>,
         attempt: u32,
         mount_from_bar: &Vector3<f64>,
+        climb_speed: f64,
     ) {
         let magnitude = force.norm();
         match self.impact.as_mut() {
             None if attempt == 1 && magnitude > 0.0 => {
+                self.impulse = force * dt;
                 self.impact = Some(Impact {
                     first_touch: t,
                     peak_force: magnitude,
-                    impulse: magnitude * dt,
+                    force_integral: magnitude * dt,
+                    net_impulse: self.impulse.norm(),
                     contact_point: [mount_from_bar.x, mount_from_bar.z],
+                    touch_speed: climb_speed,
                 });
             }
             Some(impact) if t < impact.first_touch + IMPACT_PULSE => {
                 impact.peak_force = impact.peak_force.max(magnitude);
-                impact.impulse += magnitude * dt;
+                impact.force_integral += magnitude * dt;
+                self.impulse += force * dt;
+                impact.net_impulse = self.impulse.norm();
             }
             _ => {}
         }
@@ -364,6 +388,9 @@ impl Recorder {
             tilt_setpoint_noise_deg: pooled(difference_noise(&tilt), difference_noise(&pitch)),
             command_noise: pooled(difference_noise(&fx), difference_noise(&fy)),
             contact_time: contact,
+            capture_gap: self.capture_gap,
+            misses: self.misses,
+            slips: self.slips,
             closure_time_ms: self.contact.and_then(|c| c.1).map(|s| s * 1e3),
             peak_grip_force: self.peak_grip_force,
             position_saturated_s: self.position_saturated,

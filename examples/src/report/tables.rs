@@ -113,10 +113,13 @@ pub fn impact_table(results: &[MissionResult]) -> String {
     );
     let _ = writeln!(
         out,
-        "{:<14} | {:>8} | {:>8} | {:>10} | {:>19} | {:>19} | {:>19} | {:>19}",
+        "{:<14} | {:>8} | {:>8} | {:>8} | {:>8} | {:>7} | {:>10} | {:>19} | {:>19} | {:>19} | {:>19}",
         "controller",
         "peak [N]",
-        "imp [N·s]",
+        "J [N·s]",
+        "∫|F|dt",
+        "v [m/s]",
+        "gap[mm]",
         "at x [mm]",
         "roll after",
         "roll before",
@@ -130,10 +133,13 @@ pub fn impact_table(results: &[MissionResult]) -> String {
                 let c = |s: &Stat| format!("{:6.3} / {:6.3}", s.mean_abs, s.std);
                 let _ = writeln!(
                     out,
-                    "{:<14} | {:>8.1} | {:>9.3} | {:>10.1} | {:>19} | {:>19} | {:>19} | {:>19}",
+                    "{:<14} | {:>8.1} | {:>8.3} | {:>8.3} | {:>8.3} | {:>7.1} | {:>10.1} | {:>19} | {:>19} | {:>19} | {:>19}",
                     r.family.to_string(),
                     i.peak_force,
-                    i.impulse,
+                    i.net_impulse,
+                    i.force_integral,
+                    i.touch_speed,
+                    m.capture_gap.map_or(f64::NAN, |g| g * 1e3),
                     i.contact_point[0] * 1e3,
                     c(&after[0]),
                     c(&before[0]),
@@ -151,6 +157,11 @@ pub fn impact_table(results: &[MissionResult]) -> String {
             }
         }
     }
+    let _ = writeln!(
+        out,
+        "J: the net impulse |∫F dt| and ∫|F|dt over the {:.0} ms after the first touch; v: the climb speed at touch; gap: mount to perch surface when the strips arrived.",
+        crate::record::IMPACT_PULSE * 1e3
+    );
     let _ = writeln!(
         out,
         "Table I's columns: the paper's \"mean\" is mean |e|; its \"STD\" exceeds its mean in every position row, so it is read as the signed std of e (printed). Windows: attitude {:.2} s before to {:.2} s after contact ({} samples at 500 Hz), position over {:.0}–{:.0} s (400 samples at 100 Hz).",

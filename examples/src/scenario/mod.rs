@@ -58,6 +58,110 @@ pub struct Scenario {
     pub turbulence_model: TurbulenceModel,
     /// Injected faults (none by default); `mission faults` flies each of them.
     pub faults: Faults,
+    /// What the perch is: a rigid pipe or a compliant branch, and its material.
+    pub perch: PerchSpec,
+    /// How the final climb aims at the bar: with the camera's estimate (its error makes the
+    /// contact offset a random variable) or exactly at `contact_offset`.
+    pub aim: Aim,
+}
+
+/// The perch as a body: its kind, free length and material.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PerchSpec {
+    /// Rigid (the paper's steel pipe, fixed) or a wooden branch.
+    pub kind: PerchKind,
+    /// A branch's free length from the trunk to the grip \[m\] (unused on a rigid perch).
+    pub length: f64,
+    /// The perch's material (its friction sets the contact friction, the slip torque and the
+    /// grip's capacity); `None`: steel pipe on a rigid perch, bark-covered wood on a branch.
+    pub material: Option<PerchMaterial>,
+}
+
+impl Default for PerchSpec {
+    fn default() -> Self {
+        PerchSpec {
+            kind: PerchKind::Rigid,
+            length: 1.2,
+            material: None,
+        }
+    }
+}
+
+impl PerchSpec {
+    /// The material the perch is made of.
+    #[must_use]
+    pub fn material(&self) -> perch_model::Material {
+        match (self.material, self.kind) {
+            (Some(m), _) => m.into(),
+            (None, PerchKind::Rigid) => perch_model::Material::SteelPipe,
+            (None, PerchKind::Branch) => perch_model::Material::Wood,
+        }
+    }
+
+    /// The `perch-model` kind of a perch of `diameter` \[m\].
+    #[must_use]
+    pub fn body(&self, diameter: f64) -> perch_model::PerchKind {
+        match self.kind {
+            PerchKind::Rigid => perch_model::PerchKind::Rigid { diameter },
+            PerchKind::Branch => {
+                perch_model::PerchKind::Branch(perch_model::Branch::wooden(diameter, self.length))
+            }
+        }
+    }
+}
+
+/// The perch's kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerchKind {
+    /// A fixed rigid pipe (the paper's construction steel pipe).
+    Rigid,
+    /// A round wooden cantilever (the paper's tree branches): its tip bends, twists and rings.
+    Branch,
+}
+
+/// A perch's material (`perch-model`'s table; every friction value is an estimate).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerchMaterial {
+    /// Wood with its bark, μ 0.60.
+    Wood,
+    /// Planed wood, μ 0.50 (the pull test's reference).
+    PlanedWood,
+    /// Galvanised steel pipe, μ 0.45.
+    SteelPipe,
+    /// Lubricated steel wire rope, μ 0.35.
+    SteelWireRope,
+    /// PVC pipe, μ 0.40.
+    Pvc,
+    /// Aluminium tube, μ 0.45.
+    Aluminium,
+}
+
+impl From<PerchMaterial> for perch_model::Material {
+    fn from(m: PerchMaterial) -> Self {
+        use perch_model::Material as M;
+        match m {
+            PerchMaterial::Wood => M::Wood,
+            PerchMaterial::PlanedWood => M::PlanedWood,
+            PerchMaterial::SteelPipe => M::SteelPipe,
+            PerchMaterial::SteelWireRope => M::SteelWireRope,
+            PerchMaterial::Pvc => M::Pvc,
+            PerchMaterial::Aluminium => M::Aluminium,
+        }
+    }
+}
+
+/// How the final climb aims at the bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Aim {
+    /// At the camera's estimate of the bar: the camera's per-mission lateral error (≈ 4 mm,
+    /// seeded) and its noise make the contact offset a random variable (the default).
+    Camera,
+    /// Exactly at `contact_offset` from the bar's axis (the controlled impact: like for like).
+    Exact,
 }
 
 /// Faults a mission can be flown with. Every time is mission time \[s\].
@@ -247,9 +351,12 @@ const FAULT_START: Range = range("scenario.faults.*.start", 0.0, 1e3, "s");
 /// The mechanism's trigger delay.
 pub const TRIGGER_DELAY: Range = range("scenario.faults.trigger_delay", 0.0, 1.0, "s");
 
+/// A branch's free length.
+pub const PERCH_LENGTH: Range = range("scenario.perch.length", 0.3, 3.0, "m");
+
 /// Every fixed range rule of a scenario (the contact offset's depends on the perch: see
 /// [`Scenario::max_contact_offset`]).
-pub const RANGES: [Range; 12] = [
+pub const RANGES: [Range; 13] = [
     FAN_SPEED,
     TURBULENCE,
     PERCH_DIAMETER,
@@ -262,6 +369,7 @@ pub const RANGES: [Range; 12] = [
     APPROACH_SPEED,
     STRIP_ASYMMETRY,
     TRIGGER_DELAY,
+    PERCH_LENGTH,
 ];
 
 impl Default for Scenario {
@@ -295,6 +403,8 @@ impl Scenario {
             observer_input: ObserverInput::Commanded,
             turbulence_model: TurbulenceModel::GaussMarkov,
             faults: Faults::default(),
+            perch: PerchSpec::default(),
+            aim: Aim::Camera,
         }
     }
 
@@ -370,6 +480,9 @@ impl Scenario {
             range("scenario.faults.rotor_loss.fraction", 0.0, 1.0, "").check(loss.fraction)?;
         }
         TRIGGER_DELAY.check(f.trigger_delay)?;
+        if self.perch.kind == PerchKind::Branch {
+            PERCH_LENGTH.check(self.perch.length)?;
+        }
         window(self.position_dropout, "scenario.position_dropout", 10.0)?;
         let r = self.rates;
         if !(1000..=2000).contains(&r.physics) {

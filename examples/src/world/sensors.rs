@@ -215,11 +215,19 @@ pub struct Sensors {
     position: Delayed<Vector3<f64>>,
     attitude: Delayed<Vector3<f64>>,
     camera: Delayed<Vector3<f64>>,
+    /// The camera's per-mission error: lateral offset (world x) \[m\] and depth scale \[-\].
+    camera_error: (f64, f64),
     next_frame: f64,
     dropout: Option<Window>,
     faults: Faults,
     last_output: Vector3<f64>,
 }
+
+/// The camera's lateral error of the bar's position, per mission (1σ) \[m\]: 3–5 mm at 0.3 m
+/// (`vehicle-perch-mission.md`, "Alignment") \[est\].
+pub const CAMERA_LATERAL_ERROR: f64 = 0.004;
+/// The camera's depth error as a fraction of range, per mission (1σ): ≈ 2 % \[est\].
+pub const CAMERA_DEPTH_ERROR: f64 = 0.02;
 
 impl Sensors {
     /// A suite seeded with `seed`; `dropout` blanks the position sensor over its window;
@@ -238,6 +246,7 @@ impl Sensors {
             position: Delayed::new(spec.position_latency),
             attitude: Delayed::new(spec.attitude_latency),
             camera: Delayed::new(spec.camera_latency),
+            camera_error: (0.0, 0.0),
             next_frame: 0.0,
             dropout,
             faults: Faults::default(),
@@ -249,6 +258,20 @@ impl Sensors {
     #[must_use]
     pub fn with_faults(mut self, faults: Faults) -> Self {
         self.faults = faults;
+        self
+    }
+
+    /// The same suite with the camera's per-mission error drawn from `seed` (its own stream, so
+    /// the other sensors' noise is unchanged): a lateral offset of [`CAMERA_LATERAL_ERROR`] and
+    /// a depth scale error of [`CAMERA_DEPTH_ERROR`] of range (standard deviations), times
+    /// `scale`. The final climb aims with this estimate, so the contact offset is its error.
+    #[must_use]
+    pub fn with_camera_error(mut self, seed: u64, scale: f64) -> Self {
+        let mut rng = SplitMix64::new(seed ^ 0xca3e_7a00);
+        self.camera_error = (
+            rng.normal::<f64>() * CAMERA_LATERAL_ERROR * scale,
+            rng.normal::<f64>() * CAMERA_DEPTH_ERROR * scale,
+        );
         self
     }
 
@@ -337,7 +360,9 @@ impl Sensors {
                 && (to_bar.dot(&up) / distance) >= self.spec.camera_half_angle.cos();
             if distance <= self.spec.camera_range && in_cone {
                 let noise = self.noise(self.spec.camera_noise);
-                self.camera.push(t, to_bar + noise);
+                // The mission's own error: a lateral offset and a depth scale, fixed per mission.
+                let error = Vector3::new(self.camera_error.0, 0.0, to_bar.z * self.camera_error.1);
+                self.camera.push(t, to_bar + noise + error);
             }
         }
         self.camera.read(t)

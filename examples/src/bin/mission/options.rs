@@ -7,7 +7,9 @@ use std::fmt::Display;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::flight::{Family, LoopRatios};
-use perching_mission::scenario::{ObserverInput, PositionSensor, TurbulenceModel, Window};
+use perching_mission::scenario::{
+    Aim, ObserverInput, PerchKind, PerchMaterial, PositionSensor, TurbulenceModel, Window,
+};
 use perching_mission::{Error, Result};
 
 /// Which configuration field each given flag set, in the order given.
@@ -146,6 +148,19 @@ pub(crate) struct ScenarioArgs {
     /// Turbulence model inside the gust: gauss-markov or dryden (MIL-F-8785C low altitude).
     #[arg(long, ignore_case = true)]
     pub(crate) turbulence_model: Option<TurbulenceModel>,
+    /// The perch: rigid (the paper's steel pipe, fixed) or branch (a wooden cantilever).
+    #[arg(long, ignore_case = true)]
+    pub(crate) perch: Option<PerchKind>,
+    /// A branch's free length from the trunk to the grip [m] (default 1.2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) perch_length: Option<f64>,
+    /// The perch's material (default: steel pipe on a rigid perch, wood on a branch).
+    #[arg(long, ignore_case = true)]
+    pub(crate) perch_material: Option<PerchMaterial>,
+    /// How the final climb aims: camera (its per-mission error makes the contact offset random;
+    /// the default) or exact (at --contact-offset from the bar's axis: the controlled impact).
+    #[arg(long, ignore_case = true)]
+    pub(crate) aim: Option<Aim>,
 }
 
 impl ScenarioArgs {
@@ -242,6 +257,21 @@ impl ScenarioArgs {
         }
         if let Some(t) = self.turbulence_model {
             s.turbulence_model = t;
+        }
+        if let Some(kind) = self.perch {
+            s.perch.kind = kind;
+        }
+        given.put(
+            &mut s.perch.length,
+            self.perch_length,
+            "scenario.perch.length",
+            "--perch-length",
+        );
+        if let Some(m) = self.perch_material {
+            s.perch.material = Some(m);
+        }
+        if let Some(aim) = self.aim {
+            s.aim = aim;
         }
         for &(family, ratios) in &self.rho {
             *config.ratios.get_mut(family) = ratios;

@@ -8,6 +8,12 @@ use perch_model::State as Grip;
 
 use crate::scenario::{Leg, Reference, layout, layout::v};
 
+/// The time from the trigger command to the strips' arrival at a perch that the sequence
+/// plans with \[s\]: the servo latency (≈ 25 ms nominal) and the strips' travel (≈ 20 ms), a
+/// little short of the 44 ms the mission measures, so the strips arrive just after the touch
+/// rather than before it.
+pub const TRIGGER_LEAD: f64 = 0.040;
+
 /// Where the mission is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Phase {
@@ -396,10 +402,11 @@ impl Sequencer {
                 }
             }
             Phase::Approach => {
-                // Trigger when the camera puts the bar within a closure's travel: the strips
-                // need the servo latency plus about 20 ms to reach a perch, i.e. about 45 ms of
-                // the climb; 3 cm at 0.25 m/s leaves margin, and faster climbs trigger earlier.
-                let lead = (0.03_f64).max(0.12 * self.plan.approach_speed);
+                // Trigger when the strips, fired now, arrive as the mount meets the bar: they
+                // reach a perch [`TRIGGER_LEAD`] after the command (servo latency plus their
+                // travel), and they grip only within a few millimetres of the surface, so the
+                // lead is that time at the climb speed (11 mm at 0.25 m/s).
+                let lead = TRIGGER_LEAD * self.plan.approach_speed;
                 let gap = obs.bar.filter(|_| measured_ok).map(|b| {
                     b.z - self.plan.perch_radius - (obs.measured.z + self.plan.mount_height)
                 });
