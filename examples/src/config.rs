@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::flight::{Family, LoopRatios, Tuning};
 use crate::scenario::Scenario;
-use crate::study::ROBUSTNESS_RATIOS;
+use crate::study::{IMPACT_OFFSETS, IMPACT_SPEEDS, ROBUSTNESS_RATIOS};
 
 /// Everything a `mission` command reads besides where it writes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -43,6 +43,8 @@ pub struct Config {
     pub robustness: RobustnessOptions,
     /// `mission faults`.
     pub faults: FaultsOptions,
+    /// `mission impact`.
+    pub impact: ImpactOptions,
     /// `mission pull-test`.
     pub pull_test: PullTestOptions,
     /// `mission closure`.
@@ -170,6 +172,25 @@ impl Default for FaultsOptions {
     }
 }
 
+/// `mission impact`'s options (the perches are [`crate::study::IMPACT_PERCHES`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ImpactOptions {
+    /// Contact offsets off the bar's axis \[m\], each within the mechanism's reach.
+    pub offsets: Vec<f64>,
+    /// Approach speeds \[m/s\], each 0.05–1.
+    pub speeds: Vec<f64>,
+}
+
+impl Default for ImpactOptions {
+    fn default() -> Self {
+        ImpactOptions {
+            offsets: IMPACT_OFFSETS.to_vec(),
+            speeds: IMPACT_SPEEDS.to_vec(),
+        }
+    }
+}
+
 /// `mission pull-test`'s options.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -227,6 +248,7 @@ impl Default for Config {
             pareto: ParetoOptions::default(),
             robustness: RobustnessOptions::default(),
             faults: FaultsOptions::default(),
+            impact: ImpactOptions::default(),
             pull_test: PullTestOptions::default(),
             closure: ClosureOptions::default(),
         }
@@ -329,6 +351,26 @@ impl Config {
         )?;
         if self.pull_test.trials == 0 {
             return Err(Error::field("pull_test.trials", 0, "[1, ∞)"));
+        }
+        if self.impact.offsets.is_empty() || self.impact.speeds.is_empty() {
+            return Err(Error::field(
+                "impact",
+                "[]",
+                "at least one offset and one speed",
+            ));
+        }
+        for &v in &self.impact.speeds {
+            crate::scenario::APPROACH_SPEED.check(v).map_err(|_| {
+                Error::field(
+                    "impact.speeds",
+                    v,
+                    crate::scenario::APPROACH_SPEED.describe(),
+                )
+            })?;
+        }
+        for &x in &self.impact.offsets {
+            // A cell beyond the reach on its perch is skipped by the study (and said so).
+            within("impact.offsets", x, (-0.05, 0.05), " m")?;
         }
         if self.closure.samples == 0 {
             return Err(Error::field("closure.samples", 0, "[1, ∞)"));

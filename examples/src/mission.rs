@@ -282,3 +282,21 @@ pub fn run(family: Family, scenario: &Scenario, tuning: &Tuning) -> Result<Missi
     mission.fly()?;
     Ok(mission.finish())
 }
+
+/// Runs one mission up to the spin-down after its grip (the second after contact is then
+/// recorded) or to its end: what an impact study needs, in about half a mission's time. The
+/// outcome is that of an unfinished mission (not landed).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_through_impact(
+    family: Family,
+    scenario: &Scenario,
+    tuning: &Tuning,
+) -> Result<MissionResult> {
+    let mut mission = Mission::new(family, scenario, tuning)?;
+    while !mission.is_done() && mission.flight().sequence().phase() != Phase::SpinDown {
+        mission.step()?;
+    }
+    Ok(mission.finish())
+}

@@ -72,8 +72,8 @@ pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
     (
         Family::FilteredCascadedEhgo,
         LoopRatios {
-            position: 4.0,
-            attitude: 6.0,
+            position: 6.0,
+            attitude: 8.0,
         },
     ),
     (

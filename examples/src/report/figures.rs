@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use crate::mission::MissionResult;
 use crate::scenario::layout;
-use crate::study::{Cell, ParetoPoint};
+use crate::study::{Cell, ImpactCell, ParetoPoint};
 
 pub(crate) const COLORS: [RGBColor; 5] = [
     RGBColor(200, 60, 40),
@@ -452,4 +452,93 @@ fn segment_label(value: &SegmentValue<usize>, labels: &[f64]) -> String {
         SegmentValue::CenterOf(i) => labels.get(*i).map_or(String::new(), |v| format!("{v}")),
         _ => String::new(),
     }
+}
+
+/// `mission impact`'s figure: the tilt excursion in the second after contact (attitude − the
+/// set-point frozen at contact, max of roll and pitch, mean over offsets) against the approach
+/// speed, per family: thick on the rigid perch, thin for the mean over the branches; the quiet
+/// second before as crosses.
+///
+/// # Errors
+/// No font, or the file could not be written.
+pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> Result<(), Plot> {
+    font()?;
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut speeds: Vec<f64> = cells.iter().map(|c| c.speed).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mean_of = |family: crate::Family, rigid: bool, speed: f64, after: bool| {
+        let v: Vec<f64> = cells
+            .iter()
+            .filter(|c| {
+                c.family == family
+                    && c.speed == speed
+                    && c.first_attempt
+                    && (c.perch.kind == crate::scenario::PerchKind::Rigid) == rigid
+            })
+            .map(|c| {
+                let (a, b) = c.tilt_excursion();
+                if after { a } else { b }
+            })
+            .filter(|v| v.is_finite())
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let y_hi = cells
+        .iter()
+        .map(|c| c.tilt_excursion().0)
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, f64::max)
+        * 1.15
+        + 1e-3;
+    let x_hi = speeds.last().copied().unwrap_or(0.5) * 1.1;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Perch impact: tilt excursion in the 1 s after contact (thick: rigid, thin: branches)",
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("approach speed asked [m/s]")
+        .y_desc("max(roll, pitch) mean |e| vs frozen set-point [deg]")
+        .draw()
+        .map_err(err)?;
+    for &family in families {
+        let color = COLORS[family.index()];
+        for rigid in [true, false] {
+            let line: Vec<(f64, f64)> = speeds
+                .iter()
+                .filter_map(|&s| mean_of(family, rigid, s, true).map(|y| (s, y)))
+                .collect();
+            let width = if rigid { 3 } else { 1 };
+            let series = chart
+                .draw_series(LineSeries::new(line, color.stroke_width(width)))
+                .map_err(err)?;
+            if rigid {
+                series
+                    .label(family.to_string())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            }
+            let quiet: Vec<(f64, f64)> = speeds
+                .iter()
+                .filter_map(|&s| mean_of(family, rigid, s, false).map(|y| (s, y)))
+                .collect();
+            chart
+                .draw_series(quiet.into_iter().map(|p| Cross::new(p, 4, color)))
+                .map_err(err)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
 }

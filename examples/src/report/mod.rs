@@ -18,3 +18,5 @@ pub fn write(dir: &Path, name: &str, contents: &str) -> Result<()> {
     let path = dir.join(name);
     std::fs::write(&path, contents).map_err(|e| Error::io(path, e))
 }
+
+pub mod summary;

@@ -11,6 +11,7 @@
 //! any tuning seed being excluded; the result is reported on the disjoint [`HELD_OUT_SEEDS`].
 
 pub mod faults;
+pub mod impact;
 pub mod pareto;
 pub mod robustness;
 pub mod sweep;
@@ -19,6 +20,10 @@ pub mod tune;
 use rayon::prelude::*;
 
 pub use faults::{FAULTS, Fault, FaultCell, faults, faults_report};
+pub use impact::{
+    IMPACT_OFFSETS, IMPACT_PERCHES, IMPACT_SPEEDS, ImpactCell, PerchCase, impact, impact_csv,
+    impact_report,
+};
 pub use pareto::{ParetoPoint, pareto, pareto_csv, pareto_ratios, pareto_report};
 pub use robustness::{
     Cell, ROBUSTNESS_RATIOS, limits, robustness, robustness_csv, robustness_report,

@@ -118,6 +118,10 @@ pub struct Record {
     pub energy_j: f64,
     /// Time the position law was saturated \[s\].
     pub saturated_s: f64,
+    /// Mount to perch surface when the strips arrived, first capture \[mm\] (NaN: none).
+    pub capture_gap_mm: f64,
+    /// Climb speed at the first touch \[m/s\] (NaN: no touch).
+    pub touch_speed: f64,
     /// How it ended: perched, missed, slipped, lost-tracking, tilt, crashed, incomplete.
     pub cause: String,
     /// Every drawn parameter, in [`PARAMETERS`]' order (perch diameter in mm).
@@ -125,10 +129,10 @@ pub struct Record {
 }
 
 /// The record file's header line.
-pub const HEADER: &str = "seed,controller,success,landed,crashed,att_x_deg,att_y_deg,att_z_deg,pos_x_cm,pos_y_cm,pos_z_cm,closure_ms,energy_j,pos_saturated_s,cause,fan_speed,turbulence,perch_mm,approach_offset,mass_error,inertia_error,nominal_mass_ratio,nominal_inertia_ratio,noise_scale";
+pub const HEADER: &str = "seed,controller,success,landed,crashed,att_x_deg,att_y_deg,att_z_deg,pos_x_cm,pos_y_cm,pos_z_cm,closure_ms,energy_j,pos_saturated_s,capture_gap_mm,touch_speed_m_s,cause,fan_speed,turbulence,perch_mm,approach_offset,mass_error,inertia_error,nominal_mass_ratio,nominal_inertia_ratio,noise_scale";
 
 /// Fields per record line.
-const FIELDS: usize = 24;
+const FIELDS: usize = 26;
 
 impl Record {
     fn from_result(r: &mission::MissionResult) -> Self {
@@ -144,6 +148,8 @@ impl Record {
             closure_ms: m.closure_time_ms.unwrap_or(f64::NAN),
             energy_j: m.energy_j,
             saturated_s: m.position_saturated_s,
+            capture_gap_mm: m.capture_gap.map_or(f64::NAN, |g| g * 1e3),
+            touch_speed: m.impact.map_or(f64::NAN, |i| i.touch_speed),
             cause: r.outcome.cause().to_string(),
             drawn: drawn(&r.scenario),
         }
@@ -155,7 +161,7 @@ impl Record {
         let a = self.attitude_deg;
         let p = self.position_cm;
         let mut line = format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.seed,
             self.family.slug(),
             u8::from(self.success),
@@ -170,6 +176,8 @@ impl Record {
             self.closure_ms,
             self.energy_j,
             self.saturated_s,
+            self.capture_gap_mm,
+            self.touch_speed,
             self.cause
         );
         for v in self.drawn {
@@ -222,10 +230,10 @@ impl Record {
             closure_ms: num(11)?,
             energy_j: num(12)?,
             saturated_s: num(13)?,
-            cause: f[14].to_string(),
+            capture_gap_mm: num(14)?,
+            touch_speed: num(15)?,
+            cause: f[16].to_string(),
             drawn: [
-                num(15)?,
-                num(16)?,
                 num(17)?,
                 num(18)?,
                 num(19)?,
@@ -233,6 +241,8 @@ impl Record {
                 num(21)?,
                 num(22)?,
                 num(23)?,
+                num(24)?,
+                num(25)?,
             ],
         })
     }
@@ -408,6 +418,26 @@ pub fn report(records: &[Record]) -> String {
         let (closure, _, _) = mean_std(rs.iter().map(|r| r.closure_ms));
         let (sat, _, _) = mean_std(rs.iter().map(|r| r.saturated_s));
         let _ = writeln!(out, " | {closure:>8.1}ms | {sat:>9.2}");
+    }
+    let _ = writeln!(
+        out,
+        "\nThe perch impact: capture gap (mount to surface when the strips arrived) and touch speed"
+    );
+    for (family, rs) in &by_family {
+        let gaps: Vec<f64> = rs
+            .iter()
+            .map(|r| r.capture_gap_mm)
+            .filter(|g| g.is_finite())
+            .collect();
+        let largest = gaps.iter().copied().fold(f64::NAN, f64::max);
+        let (gap, _, _) = mean_std(gaps.iter().copied());
+        let (v, v_std, _) = mean_std(rs.iter().map(|r| r.touch_speed));
+        let _ = writeln!(
+            out,
+            "  {:<14} gap mean {gap:.2} mm, largest {largest:.2} mm ({} captures); touch speed {v:.3} ± {v_std:.3} m/s",
+            family.to_string(),
+            gaps.len()
+        );
     }
     let _ = writeln!(out, "\nOutcomes by cause:");
     for (family, rs) in &by_family {

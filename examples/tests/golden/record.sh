@@ -55,6 +55,8 @@ robustness|robustness --seeds 1 --mass-ratios 1,2.5 --inertia-ratios 1,0.4
 pull-test|pull-test
 objects|objects
 closure|closure
+run-branch|run --controllers pid,standard,cascaded --perch branch --perch-diameter 35 --perch-length 1.2 --noise-scale 0 --turbulence 0 --no-plots
+impact|impact --controllers pid,cascaded --offsets 0,10 --speeds 0.25 --noise-scale 0 --turbulence 0
 LIST
 echo "golden outputs in $dest:"
 ls "$dest" | wc -l

@@ -132,7 +132,9 @@ fn the_loops_fly_a_second_after_contact_and_the_impact_is_measured() {
     let r = mission::run(Family::StandardEhgo, &scenario, &Tuning::default()).expect("mission");
     let impact = r.metrics.impact.expect("first-attempt impact");
     assert!(
-        impact.peak_force > 1.0 && impact.impulse > 0.0,
+        impact.peak_force > 1.0
+            && impact.net_impulse > 0.0
+            && impact.net_impulse <= impact.force_integral + 1e-12,
         "{impact:?}"
     );
     let rejection = r.metrics.impact_rejection_deg.expect("rejection window");

@@ -65,6 +65,8 @@ enum Action {
     Robustness(studies::RobustnessArgs),
     /// The fault matrix: every fault x family x seed, with the outcome and whether it ended safe.
     Faults(studies::FaultsArgs),
+    /// The perch impact as a controlled experiment: perch kind x contact offset x approach speed.
+    Impact(studies::ImpactArgs),
     /// The static pull test of the paper's Fig. 4(a), simulated through the mechanism.
     PullTest(lab::PullTestArgs),
     /// Perching on the objects of Fig. 4(b, c): held / slipped / not closed, and the margin.
@@ -84,6 +86,7 @@ impl Action {
             Action::Pareto(a) => a.apply(config, given),
             Action::Robustness(a) => a.apply(config, given),
             Action::Faults(a) => a.apply(config, given),
+            Action::Impact(a) => a.apply(config, given),
             Action::PullTest(a) => a.apply(config, given),
             Action::Closure(a) => a.apply(config, given),
         }
@@ -98,6 +101,7 @@ impl Action {
             Action::Pareto(a) => studies::exec_pareto(a, config),
             Action::Robustness(a) => studies::exec_robustness(a, config),
             Action::Faults(a) => studies::exec_faults(a, config),
+            Action::Impact(a) => studies::exec_impact(a, config),
             Action::PullTest(a) => lab::exec_pull_test(a, config),
             Action::Objects(a) => lab::exec_objects(a),
             Action::Closure(a) => lab::exec_closure(a, config),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::record::trace_csv;
-use perching_mission::report::{self, figures, tables};
+use perching_mission::report::{self, figures, summary, tables};
 use perching_mission::{Result, mission};
 
 use crate::options::{FamilyArgs, Given, ScenarioArgs};
@@ -65,7 +65,11 @@ pub(crate) fn exec(args: &RunArgs, config: &Config) -> Result<()> {
             &trace_csv(&r.trace),
         )?;
     }
-    println!("\nCSV traces: {}/trace-*.csv", args.out.display());
+    report::write(&args.out, "summary.json", &summary::summary_json(&results))?;
+    println!(
+        "\nCSV traces: {0}/trace-*.csv; summary: {0}/summary.json",
+        args.out.display()
+    );
     if !args.no_plots {
         match figures::all(&args.out, &results) {
             Ok(()) => println!(

@@ -264,3 +264,63 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     );
     Ok(())
 }
+
+/// `mission impact`.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct ImpactArgs {
+    #[command(flatten)]
+    pub(crate) study: StudyArgs,
+    /// Contact offsets off the bar's axis [mm], comma separated (default 0,10,20).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub(crate) offsets: Option<Vec<f64>>,
+    /// Approach speeds [m/s], comma separated (default 0.1,0.25,0.5).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub(crate) speeds: Option<Vec<f64>>,
+}
+
+impl ImpactArgs {
+    pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
+        self.study.apply(config, given);
+        if let Some(mm) = &self.offsets {
+            config.impact.offsets = mm.iter().map(|x| x / 1e3).collect();
+            given.set("impact.offsets", "--offsets (mm)".into());
+        }
+        if let Some(v) = &self.speeds {
+            config.impact.speeds.clone_from(v);
+            given.set("impact.speeds", "--speeds".into());
+        }
+        Ok(())
+    }
+}
+
+/// Flies the grid, prints the report, writes `impact.csv`, `impact.txt` and `impact.png`.
+pub(crate) fn exec_impact(args: &ImpactArgs, config: &Config) -> Result<()> {
+    let out = &args.study.out;
+    let families = config.families();
+    let started = Instant::now();
+    let cells = study::impact(
+        &families,
+        &study::IMPACT_PERCHES,
+        &config.impact.offsets,
+        &config.impact.speeds,
+        &conditions(config),
+        &config.tuning(),
+        true,
+    )?;
+    let text = study::impact_report(&cells, &families);
+    print!("{text}");
+    report::write(out, "impact.csv", &study::impact_csv(&cells))?;
+    report::write(out, "impact.txt", &text)?;
+    let path = out.join("impact.png");
+    match figures::impact(&path, &cells, &families) {
+        Ok(()) => println!("figure: {}", path.display()),
+        Err(e) => eprintln!("figure skipped: {e}"),
+    }
+    println!(
+        "{} missions in {:.1} s; {}/impact.csv",
+        cells.len(),
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}

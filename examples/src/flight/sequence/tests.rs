@@ -194,11 +194,12 @@ fn a_trigger_in_progress_is_waited_for_past_the_overshoot() {
 
 #[test]
 fn the_trigger_tick_never_starts_a_retry() {
-    // The drone trails its climb by 18 cm: when the camera range asks for the trigger the
-    // reference is already past the overshoot height; the closure is waited for.
+    // The drone trails its climb by 16 cm: when the camera range asks for the trigger (the
+    // strips' lead, 1 cm at 0.25 m/s) the reference is already past the overshoot height; the
+    // closure is waited for.
     let mut seq = Sequencer::new(plan());
     let mut t = fly_to_phase(&mut seq, Phase::Approach);
-    let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.18);
+    let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.1625);
     let mut triggered = false;
     for _ in 0..1000 {
         let req = seq.advance(&observe(t, trailing(&seq), Grip::Armed));
@@ -233,7 +234,10 @@ fn the_trigger_waits_for_the_camera_range() {
     let t = fly_to_phase(&mut seq, Phase::Approach);
     let far = Vector3::new(7.0, 0.0, plan().contact_height - 0.2);
     assert!(!seq.advance(&observe(t, far, Grip::Armed)).trigger);
-    let near = Vector3::new(7.0, 0.0, plan().contact_height - 0.02);
+    // The strips lead the touch by `TRIGGER_LEAD` at the climb speed (1 cm at 0.25 m/s).
+    let early = Vector3::new(7.0, 0.0, plan().contact_height - 0.02);
+    assert!(!seq.advance(&observe(t + 0.005, early, Grip::Armed)).trigger);
+    let near = Vector3::new(7.0, 0.0, plan().contact_height - 0.008);
     assert!(seq.advance(&observe(t + 0.01, near, Grip::Armed)).trigger);
     // In a dropout the gap cannot be formed: no trigger.
     let blind = Vector3::repeat(f64::NAN);
