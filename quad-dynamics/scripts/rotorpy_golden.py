@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Golden open-loop traces of the paper drone from RotorPy, for quad-dynamics/tests/rotorpy.rs.
+"""Golden open-loop traces of the paper drone from RotorPy, for quad-dynamics/tests/quad_dynamics/rotorpy_golden_traces.rs.
 
 Run by hand (not part of any build), from anywhere:
 

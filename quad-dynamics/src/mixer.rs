@@ -305,7 +305,7 @@ impl<T: RealField + Copy> Mixer<T> {
     /// the cascade's answer is not continuous with the exact one (yaw is given up first by
     /// design). Non-finite demand components, and finite ones beyond
     /// [`demand_limit`](Self::demand_limit), are treated as zero and flagged. The output is
-    /// finite for every input (`tests/garbage.rs`).
+    /// finite for every input (`tests/quad_dynamics/hostile_inputs.rs`).
     #[must_use]
     pub fn allocate(&self, demand: &ThrustTorque<T>) -> Allocation<T> {
         let mut clipped = Clipping::default();

@@ -36,7 +36,7 @@ pub enum ParasiticDragLaw {
 /// mass ([`parasitic_drag`](Self::parasitic_drag), law [`ParasiticDragLaw`]). With
 /// `motor_time_constant_down = motor_time_constant_up` this is RotorPy 3.0's `Multirotor` with
 /// `k_eta = k_T`, `k_m = k_Q`, `k_d = rotor_drag`, `k_z = rotor_inflow_drag`, `c_D = parasitic_drag`,
-/// `k_h = k_flap = 0`; `tests/rotorpy.rs` replays RotorPy traces to 1e-9 (drag off) and 1e-6
+/// `k_h = k_flap = 0`; `tests/quad_dynamics/rotorpy_golden_traces.rs` replays RotorPy traces to 1e-9 (drag off) and 1e-6
 /// (drag on).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuadParams {
@@ -71,7 +71,7 @@ pub struct QuadParams {
     /// `tau_m` for both directions, so the paper drone with this default does not match RotorPy
     /// whenever a rotor slows down; set this equal to
     /// [`motor_time_constant_up`](Self::motor_time_constant_up) (40 ms) to compare with it, as
-    /// the golden-trace test `tests/rotorpy.rs` does.
+    /// the golden-trace test `tests/quad_dynamics/rotorpy_golden_traces.rs` does.
     pub motor_time_constant_down: f64,
     /// Parasitic (airframe) drag coefficients c per body axis \[N/(m/s)²\], acting at the centre
     /// of mass on the body-frame airspeed v_a by [`parasitic_drag_law`](Self::parasitic_drag_law).

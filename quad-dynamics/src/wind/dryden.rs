@@ -305,7 +305,7 @@ impl<T: RealField + Copy> Dryden<T> {
         // e^{−x}, √(1 − e^{−2x}), e^{−x}(1 ± x), e^{−x}x and the square roots of the
         // regularised gammas all lie in [−1, 1] (x = Δt/T is 0 or +∞ at worst, never NaN), and
         // the outputs are σ/2 and σ√3/2, below the 8σ checked here
-        // (tests/dryden.rs, `absurd_draws_never_enter_the_state`).
+        // (tests/quad_dynamics/dryden_turbulence.rs, `absurd_draws_never_enter_the_state`).
         let mean_ok = gust.mean.iter().all(|x| x.is_finite());
         let sigma_ok = axes.iter().all(|a| cv(8.0 * a.sigma).is_finite());
         if !mean_ok {

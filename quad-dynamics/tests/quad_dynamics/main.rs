@@ -1,0 +1,16 @@
+//! The integration tests of `quad-dynamics`, one binary with one module per behaviour:
+//! `cargo test -p quad-dynamics --test quad_dynamics <module>` runs one of them.
+//!
+//! Property tests keep their regression seeds in `tests/proptest-regressions/<module>.txt`
+//! (proptest's default place for a module of a binary whose `main.rs` is in
+//! `tests/quad_dynamics/`).
+
+#[macro_use]
+mod common;
+
+mod contracts;
+mod dryden_turbulence;
+mod hostile_inputs;
+mod laws;
+mod rotorpy_golden_traces;
+mod truth_model;

@@ -1,0 +1,613 @@
+//! Hostile inputs at every public hot-path entry point: the cases that once broke a
+//! controller, then the seeded campaigns. Optimised (`--profile ci-test`, `--release`) a
+//! campaign runs 1e5 hostile inputs per entry point and scalar, unoptimised (debug
+//! assertions on) 2e3; `-- --ignored` runs 1e6 (the `_full` tests).
+
+use crate::common;
+
+use common::{Scalar, to};
+use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
+use nalgebra::{SVector, Vector1, Vector3};
+use sat_control::{
+    AntiWindup, BoxLimit, Controller, Error, LawParams, NominalGain, NormBall, OutputFeedbackLoop,
+    Pid, PidParams, Reference, SaturatedLaw, Saturation, SmoothSat, Status, tuning,
+};
+
+/// SplitMix64 and a hostile-value generator: NaN, ±∞, ±f64::MAX, ±1e300, ±1e39, ±1e38,
+/// subnormals, −0.0, random magnitudes 1e-320 … 1e308, and good values (half the draws).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn sign(&mut self) -> f64 {
+        if self.next() & 1 == 0 { 1.0 } else { -1.0 }
+    }
+    fn hostile(&mut self, good: f64) -> f64 {
+        let s = self.sign();
+        match self.next() % 24 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => s * f64::MAX,
+            4 => s * 1e300,
+            5 => s * 1e306,
+            6 => s * 1e39,
+            7 => s * 1e38,
+            8 => s * 5e-324 * (1 + self.next() % 1000) as f64,
+            9 => -0.0,
+            10 => s * 10f64.powf(-320.0 + 628.0 * self.unit()),
+            11 => s * 1e30,
+            _ => good * (2.0 * self.unit() - 1.0),
+        }
+    }
+    fn vector<const N: usize>(&mut self, good: f64) -> [f64; N] {
+        core::array::from_fn(|_| self.hostile(good))
+    }
+}
+
+fn v3<T: Scalar>(a: [f64; 3]) -> SVector<T, 3> {
+    Vector3::new(to(a[0]), to(a[1]), to(a[2]))
+}
+
+fn finite<T: Scalar, const N: usize>(v: &SVector<T, N>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// The number of hostile inputs per entry point: 1e5, or 1e6 for the `_full` tests.
+/// Hostile inputs per entry point in the default campaigns: 1e5 optimised (and in the
+/// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised).
+fn quick() -> usize {
+    if cfg!(debug_assertions) {
+        2_000
+    } else {
+        100_000
+    }
+}
+const FULL: usize = 1_000_000;
+
+// ------------------------------------------------------------------------ reproducers
+
+const M: f64 = 1.3;
+const H: f64 = 2e-3;
+
+fn pid_params() -> PidParams<1> {
+    let g = tuning::pid_triple_pole(M, 3.0).unwrap();
+    PidParams::<1>::uniform(g.kp, g.ki, g.kd, 10.0, H)
+        .with_derivative_filter(0.01)
+        .with_anti_windup(AntiWindup::BackCalculation { tracking_time: 0.3 })
+}
+
+/// Flies a PID on `m ẍ = u` from `x0` for `seconds`; returns (x, v, last output).
+fn fly_pid<T: Scalar>(pid: &mut Pid<T, 1>, x0: f64, seconds: f64) -> (f64, f64, f64) {
+    let (mut x, mut v, mut u) = (x0, 0.0, 0.0);
+    for _ in 0..(seconds / H) as usize {
+        let cmd = pid.update(&Vector1::new(to(x)), &Reference::zero(), to(H));
+        assert!(finite(&cmd.u));
+        u = cmd.u[0].into();
+        let a = u / M;
+        x += v * H + 0.5 * a * H * H;
+        v += a * H;
+    }
+    (x, v, u)
+}
+
+/// Reproducer 3: `set_gains(1e300)`, one update, back to nominal gains used to leave the
+/// integral at 1e299 and the output at its limit for good.
+fn pid_gain_detour_recovers<T: Scalar>() {
+    let p = pid_params();
+    let mut pid = Pid::<T, 1>::new(&p).unwrap();
+    pid.reset(&Vector1::new(to(0.1))).unwrap();
+    pid.update(&Vector1::new(to(0.1)), &Reference::zero(), to(H));
+    let huge: f64 = if core::mem::size_of::<T>() == 4 {
+        1e30
+    } else {
+        1e300
+    };
+    match pid.set_gains([huge], p.ki, p.kd) {
+        Ok(()) => {
+            pid.update(&Vector1::new(to(0.1)), &Reference::zero(), to(H));
+        }
+        Err(e) => assert_eq!(e, Error::OutOfRange("input_limit")),
+    }
+    pid.set_gains(p.kp, p.ki, p.kd).unwrap();
+    let i: f64 = pid.integral()[0].into();
+    assert!(
+        i.abs() <= 10.0,
+        "integral {i} outside [min − bias, max − bias]"
+    );
+    // Closed loop: back within 1 mm and 1e-3 of the limit of a clean twin in 15 s.
+    let (x, _, u) = fly_pid(&mut pid, 0.1, 15.0);
+    let mut twin = Pid::<T, 1>::new(&p).unwrap();
+    twin.reset(&Vector1::new(to(0.1))).unwrap();
+    let (xt, _, ut) = fly_pid(&mut twin, 0.1, 15.0);
+    assert!(
+        (x - xt).abs() < 1e-3 && (u - ut).abs() < 1e-2,
+        "{x} vs {xt}, {u} vs {ut}"
+    );
+}
+for_f32_f64!(reproducer_3_pid_gain_detour, pid_gain_detour_recovers);
+
+/// Reproducer 3 (second half): repeated accepted outliers (1e30 in f64, 1e20 in f32) drive
+/// the derivative filter; recovery within the stated bound `T_f·ln(kd·|Δy|/(h·tol))` plus
+/// the loop's settling.
+fn pid_recovers_from_outliers<T: Scalar>() {
+    let p = pid_params();
+    let mut pid = Pid::<T, 1>::new(&p).unwrap();
+    pid.reset(&Vector1::new(to(0.2))).unwrap();
+    let outlier = if core::mem::size_of::<T>() == 4 {
+        1e20
+    } else {
+        1e30
+    };
+    for k in 0..50 {
+        let y = if k % 2 == 0 { outlier } else { -outlier };
+        let cmd = pid.update(&Vector1::new(to(y)), &Reference::zero(), to(H));
+        assert!(finite(&cmd.u) && cmd.u[0].abs() <= to(10.0));
+        assert!(
+            cmd.status.is_fresh(),
+            "an in-range outlier is a legal sample"
+        );
+    }
+    // T_f·ln(kd·2·outlier/(h·1e-3)) ≈ 0.01·ln(4e37) ≈ 0.9 s, plus 10 s of settling.
+    let (x, v, _) = fly_pid(&mut pid, 0.2, 12.0);
+    assert!(x.abs() < 1e-3 && v.abs() < 1e-2, "x {x} v {v}");
+}
+for_f32_f64!(reproducer_3_pid_outliers, pid_recovers_from_outliers);
+
+/// Reproducer 10: a `dt` of 1e-310 is blamed on the time step, not the measurement.
+#[test]
+fn reproducer_10_pid_blames_the_time_step() {
+    let mut pid = Pid::<f64, 1>::new(&pid_params()).unwrap();
+    pid.reset(&Vector1::new(0.0)).unwrap();
+    let cmd = pid.update(&Vector1::new(1.0), &Reference::zero(), 1e-310);
+    assert_eq!(cmd.status, Status::HeldInvalidTimeStep);
+    let (lo, hi) = pid.time_step_range();
+    assert!(lo > 0.0 && lo < 1e-15 && hi > 1e10);
+    let cmd = pid.update(&Vector1::new(1.0), &Reference::zero(), lo);
+    assert!(cmd.status.is_fresh());
+    let cmd = pid.update(&Vector1::new(f64::MAX), &Reference::zero(), H);
+    assert_eq!(cmd.status, Status::HeldMeasurementRejected);
+    let cmd = pid.update(
+        &Vector1::new(0.0),
+        &Reference::hold(Vector1::new(-1.7e308)),
+        H,
+    );
+    assert_eq!(cmd.status, Status::HeldReferenceRejected);
+}
+
+fn cascaded_loop<T: Scalar>() -> OutputFeedbackLoop<CascadedEhgo<T, 3>, T, 3> {
+    let observer = CascadedEhgo::<T, 3>::new(
+        &CascadedEhgoParams::uniform(4.0, 1.0, 0.05, H)
+            .with_input_gain(InputGain::NominalMass([M; 3])),
+    )
+    .unwrap();
+    let law = SaturatedLaw::new(
+        &LawParams::uniform(9.0, 6.0, 15.0, M),
+        SmoothSat::new(0.5).unwrap(),
+    )
+    .unwrap();
+    OutputFeedbackLoop::new(observer, law)
+}
+
+fn standard_loop<T: Scalar>() -> OutputFeedbackLoop<StandardEhgo<T, 3>, T, 3> {
+    let observer = StandardEhgo::<T, 3>::new(
+        &StandardEhgoParams::binomial(0.05, H).with_input_gain(InputGain::NominalMass([M; 3])),
+    )
+    .unwrap();
+    let law = SaturatedLaw::new(
+        &LawParams::uniform(9.0, 6.0, 15.0, M),
+        SmoothSat::new(0.5).unwrap(),
+    )
+    .unwrap();
+    OutputFeedbackLoop::new(observer, law)
+}
+
+/// Reproducer 10: the loop blames the measurement for a measurement of −1.7e308.
+fn loop_blames_the_measurement<T: Scalar>() {
+    let mut control = cascaded_loop::<T>();
+    control.tick(&Vector3::zeros(), &Reference::zero());
+    let big: f64 = if core::mem::size_of::<T>() == 4 {
+        -3e38
+    } else {
+        -1.7e308
+    };
+    let cmd = control.tick(&v3([big, 0.0, 0.0]), &Reference::zero());
+    assert_eq!(cmd.status, Status::HeldMeasurementRejected);
+    let cmd = control.tick(&Vector3::zeros(), &Reference::hold(v3([big, 0.0, 0.0])));
+    assert_eq!(cmd.status, Status::HeldReferenceRejected);
+    // Beyond the stated range but representable: refused like NaN, and reset says why.
+    let beyond: f64 = control.input_limit().into();
+    let beyond = beyond * 4.0;
+    assert_eq!(
+        control
+            .tick(&v3([beyond, 0.0, 0.0]), &Reference::zero())
+            .status,
+        Status::HeldMeasurementRejected
+    );
+    assert_eq!(
+        control.reset(&v3([beyond, 0.0, 0.0])),
+        Err(Error::InputOutOfRange("measurement"))
+    );
+}
+for_f32_f64!(
+    reproducer_10_loop_blames_the_measurement,
+    loop_blames_the_measurement
+);
+
+/// Reproducer 2 (the loop's part): `reset(&[1e306])` used to be accepted and hold u = 0 for
+/// ever; now refused, and the loop keeps controlling.
+#[test]
+fn reproducer_2_loop_reset_is_not_a_trap() {
+    let mut control = cascaded_loop::<f64>();
+    assert_eq!(
+        control.reset(&Vector3::new(1e306, 0.0, 0.0)),
+        Err(Error::InputOutOfRange("measurement"))
+    );
+    let (x, _) = fly_loop(&mut control, 0.3, 10.0);
+    assert!(x.abs() < 1e-3, "x {x}");
+}
+
+/// Flies a loop on three disturbed double integrators from `x0` for `seconds`.
+fn fly_loop<T: Scalar, C: Controller<T, 3>>(control: &mut C, x0: f64, seconds: f64) -> (f64, f64) {
+    let mut x = [x0, -x0, 0.5 * x0];
+    let mut v = [0.0; 3];
+    let mut u0 = 0.0;
+    for _ in 0..(seconds / H) as usize {
+        let cmd = control.tick(&v3(x), &Reference::zero());
+        assert!(finite(&cmd.u));
+        for i in 0..3 {
+            let u: f64 = cmd.u[i].into();
+            assert!(u.abs() <= 15.0 * 1.5 + 1e-3);
+            let a = (u + 2.0) / M;
+            x[i] += v[i] * H + 0.5 * a * H * H;
+            v[i] += a * H;
+        }
+        u0 = cmd.u[0].into();
+    }
+    (x.iter().fold(0.0_f64, |m, c| m.max(c.abs())), u0)
+}
+
+/// Reproducer 11: `report_applied(1e300)` is refused (it used to take ≈ 23 s of full
+/// authority in the wrong direction to forget); a report at the limit is forgotten at the
+/// observer's speed.
+fn loop_report_applied_is_bounded<T: Scalar>() {
+    let mut control = cascaded_loop::<T>();
+    let (x, _) = fly_loop(&mut control, 0.3, 6.0);
+    assert!(x < 1e-3);
+    let huge: f64 = if core::mem::size_of::<T>() == 4 {
+        1e30
+    } else {
+        1e300
+    };
+    assert_eq!(
+        control.report_applied(&v3([huge, 0.0, 0.0])),
+        Err(Error::InputOutOfRange("applied"))
+    );
+    control.report_applied(&v3([150.0, -150.0, 150.0])).unwrap();
+    // One 10·B impulse over 2 ms: the vehicle is back within 1 mm in 3 s.
+    let (x, _) = fly_loop(&mut control, 0.0, 3.0);
+    assert!(x < 1e-3, "x {x}");
+}
+for_f32_f64!(
+    reproducer_11_loop_report_applied,
+    loop_report_applied_is_bounded
+);
+
+#[test]
+fn reproducer_11_pid_report_applied_is_bounded() {
+    let mut pid = Pid::<f64, 1>::new(&pid_params()).unwrap();
+    pid.reset(&Vector1::new(0.0)).unwrap();
+    assert_eq!(
+        pid.applied_range(),
+        (Vector1::new(-30.0), Vector1::new(30.0))
+    );
+    assert_eq!(
+        pid.report_applied(&Vector1::new(1e300)),
+        Err(Error::InputOutOfRange("applied"))
+    );
+    assert_eq!(
+        pid.report_applied(&Vector1::new(f64::NAN)),
+        Err(Error::NonFiniteInput)
+    );
+    pid.report_applied(&Vector1::new(30.0)).unwrap();
+}
+
+/// Reproducer 9, this crate's constructors, in the chosen float type.
+#[test]
+fn reproducer_9_constructors_refuse_what_they_cannot_represent() {
+    assert_eq!(SmoothSat::<f32>::new(1e-46), Err(Error::OutOfRange("h_s")));
+    assert!(SmoothSat::<f64>::new(1e-46).is_ok());
+    assert_eq!(
+        BoxLimit::<f32, 3>::new([1e39; 3]),
+        Err(Error::OutOfRange("limits"))
+    );
+    assert_eq!(
+        BoxLimit::<f32, 3>::new([1e-46; 3]),
+        Err(Error::OutOfRange("limits"))
+    );
+    assert_eq!(
+        NormBall::<f32, 3>::new(1e39),
+        Err(Error::OutOfRange("radius"))
+    );
+    let ball = NormBall::<f32, 3>::new(3e38).unwrap();
+    assert!(finite(&ball.saturate(&Vector3::new(
+        f32::MAX,
+        f32::MAX,
+        1.0
+    ))));
+    // Tuning helpers never return Ok(∞).
+    assert_eq!(
+        tuning::pd_from_bandwidth(1e300, 1.0),
+        Err(Error::NonFinite("kp"))
+    );
+    assert_eq!(
+        tuning::pid_from_bandwidth(1e200, 1e100, 1.0, 1.0),
+        Err(Error::NonFinite("kp"))
+    );
+    assert_eq!(
+        tuning::pd_from_poles(-1e200, -1e200),
+        Err(Error::NonFinite("kp"))
+    );
+    assert_eq!(
+        tuning::pd_from_bandwidth(1e-200, 1.0),
+        Err(Error::OutOfRange("kp"))
+    );
+    assert_eq!(
+        tuning::min_bound(
+            1e300,
+            tuning::PdGains { kp: 1e300, kd: 1.0 },
+            1.0,
+            0.0,
+            0.0,
+            0.0
+        ),
+        Err(Error::NonFinite("bound"))
+    );
+    // A PID bias outside the output limits.
+    let p = PidParams::<1>::uniform(1.0, 0.0, 0.0, 5.0, H).with_bias([6.0]);
+    assert_eq!(
+        Pid::<f64, 1>::new(&p).err(),
+        Some(Error::OutOfRange("bias"))
+    );
+    // Limits the request arithmetic cannot carry.
+    let p = PidParams::<1>::uniform(1.0, 0.0, 0.0, 1e37, H);
+    assert_eq!(
+        Pid::<f32, 1>::new(&p).err(),
+        Some(Error::OutOfRange("output_min"))
+    );
+    // Gains so large that not even a unit measurement fits.
+    let p = PidParams::<1>::uniform(1e36, 0.0, 0.0, 1.0, H);
+    assert_eq!(
+        Pid::<f32, 1>::new(&p).err(),
+        Some(Error::OutOfRange("input_limit"))
+    );
+    // Inertia: non-symmetric and indefinite nominal inertias are refused.
+    let law = |rows: [[f64; 3]; 3]| {
+        SaturatedLaw::<f64, 3>::new(
+            &LawParams::uniform(1.0, 1.0, 1.0, 1.0).with_nominal_gain(NominalGain::Inertia(rows)),
+            SmoothSat::closed_loop_test(),
+        )
+        .err()
+    };
+    assert_eq!(
+        law([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+        Some(Error::OutOfRange("M0"))
+    );
+    assert_eq!(
+        law([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]]),
+        Some(Error::OutOfRange("M0"))
+    );
+    assert_eq!(
+        law([[0.02, 0.0, 0.0], [0.0, 0.03, 0.0], [0.0, 0.0, 0.04]]),
+        None
+    );
+    // A known acceleration the law's arithmetic cannot carry.
+    assert_eq!(
+        SaturatedLaw::<f32, 3>::new(
+            &LawParams::uniform(1.0, 1.0, 1.0, 1.0).with_known_acceleration([1e37, 0.0, 0.0]),
+            SmoothSat::closed_loop_test(),
+        )
+        .err(),
+        Some(Error::OutOfRange("known_acceleration"))
+    );
+}
+
+// ------------------------------------------------------------------------ campaigns
+
+/// `Pid::update`, `report_applied`, `reset`, `set_gains` under hostile inputs: no panic, the
+/// output always finite and within the limits, the integral within its range, refusals
+/// naming the right input; after each episode of 1000 inputs, recovery to a clean twin.
+fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
+    let mut rng = Rng(seed);
+    let p = pid_params();
+    let mut pid = Pid::<T, 1>::new(&p).unwrap();
+    pid.reset(&Vector1::new(to(0.0))).unwrap();
+    let limit: f64 = pid.input_limit().into();
+    let episodes = inputs / 1000;
+    let mut recoveries = 0;
+    for episode in 0..episodes {
+        for _ in 0..1000 {
+            let choice = rng.next() % 8;
+            match choice {
+                0..=4 => {
+                    let y = rng.hostile(1.0);
+                    let r = rng.hostile(1.0);
+                    let dt = if rng.next().is_multiple_of(4) {
+                        rng.hostile(1.0)
+                    } else {
+                        H
+                    };
+                    let cmd = pid.update(
+                        &Vector1::new(to(y)),
+                        &Reference::hold(Vector1::new(to(r))),
+                        to(dt),
+                    );
+                    let u: f64 = cmd.u[0].into();
+                    assert!(u.is_finite() && u.abs() <= 10.0, "u {u}");
+                    let yt: f64 = to::<T>(y).into();
+                    if cmd.status.is_fresh() {
+                        assert!(yt.abs() <= limit);
+                    }
+                }
+                5 => {
+                    let a = rng.hostile(40.0);
+                    let res = pid.report_applied(&Vector1::new(to(a)));
+                    let at: f64 = to::<T>(a).into();
+                    assert_eq!(res.is_ok(), at.abs() <= 30.0, "{a}: {res:?}");
+                }
+                6 => {
+                    let y = rng.hostile(1.0);
+                    let _ = pid.reset(&Vector1::new(to(y)));
+                }
+                _ => {
+                    let k = rng.hostile(100.0);
+                    if pid.set_gains([k], p.ki, p.kd).is_err() {
+                        pid.set_gains(p.kp, p.ki, p.kd).unwrap();
+                    }
+                }
+            }
+            let i: f64 = pid.integral()[0].into();
+            assert!(i.is_finite() && i.abs() <= 10.0, "integral {i}");
+        }
+        pid.set_gains(p.kp, p.ki, p.kd).unwrap();
+        if episode.is_multiple_of(10) {
+            // Recovery bound: T_f·ln(kd·2·input_limit/(h·1e-3)) ≤ 0.01·700 s, plus settling.
+            let (x, v, _) = fly_pid(&mut pid, 0.2, 15.0);
+            assert!(
+                x.abs() < 1e-3 && v.abs() < 1e-2,
+                "episode {episode}: x {x} v {v}"
+            );
+            recoveries += 1;
+        }
+    }
+    assert!(recoveries > 0);
+}
+
+fn pid_campaign_quick<T: Scalar>() {
+    pid_campaign::<T>(quick(), 16);
+}
+for_f32_f64!(campaign_pid, pid_campaign_quick);
+
+#[test]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+fn campaign_pid_full() {
+    pid_campaign::<f32>(FULL, 1616);
+    pid_campaign::<f64>(FULL, 1617);
+}
+
+/// `OutputFeedbackLoop::tick`, `report_applied`, `reset` with both observers: no panic, every
+/// command finite and within `B(1 + h_s)`; after each episode, recovery within 10 s.
+fn loop_campaign<T: Scalar, O>(mut control: OutputFeedbackLoop<O, T, 3>, inputs: usize, seed: u64)
+where
+    O: ehgo::Observer<
+            Measurement = SVector<T, 3>,
+            Input = SVector<T, 3>,
+            Estimate = ehgo::Estimate<T, 3>,
+        >,
+    Error: From<O::Error>,
+{
+    let mut rng = Rng(seed);
+    let episodes = inputs / 500;
+    for episode in 0..episodes {
+        for _ in 0..500 {
+            match rng.next() % 6 {
+                0..=2 => {
+                    let y = rng.vector::<3>(1.0);
+                    let cmd = control.tick(&v3(y), &Reference::zero());
+                    assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
+                }
+                3 => {
+                    let r = rng.vector::<3>(1.0);
+                    let cmd = control.tick(&Vector3::zeros(), &Reference::hold(v3(r)));
+                    assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
+                }
+                4 => {
+                    let a = rng.vector::<3>(200.0);
+                    let _ = control.report_applied(&v3(a));
+                }
+                _ => {
+                    let y = rng.vector::<3>(1.0);
+                    let _ = control.reset(&v3(y));
+                }
+            }
+        }
+        if episode.is_multiple_of(20) {
+            let (x, _) = fly_loop(&mut control, 0.3, 10.0);
+            assert!(x < 2e-3, "episode {episode}: x {x}");
+        }
+    }
+}
+
+fn loop_campaign_quick<T: Scalar>() {
+    loop_campaign(cascaded_loop::<T>(), quick(), 26);
+    loop_campaign(standard_loop::<T>(), quick(), 27);
+}
+for_f32_f64!(campaign_loop, loop_campaign_quick);
+
+#[test]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+fn campaign_loop_full() {
+    loop_campaign(cascaded_loop::<f32>(), FULL, 2626);
+    loop_campaign(cascaded_loop::<f64>(), FULL, 2627);
+    loop_campaign(standard_loop::<f32>(), FULL, 2628);
+    loop_campaign(standard_loop::<f64>(), FULL, 2629);
+}
+
+/// The saturations and the law's `command` on hostile vectors and estimates: always finite
+/// and bounded.
+fn pure_campaign<T: Scalar>(inputs: usize, seed: u64) {
+    let mut rng = Rng(seed);
+    let smooth = SmoothSat::<T>::new(0.5).unwrap();
+    let boxed = BoxLimit::<T, 3>::new([1.0, 2.0, 3.0]).unwrap();
+    let ball = NormBall::<T, 3>::new(2.0).unwrap();
+    let law = SaturatedLaw::<T, 3>::new(&LawParams::uniform(9.0, 6.0, 15.0, M), smooth).unwrap();
+    for _ in 0..inputs {
+        let v = v3::<T>(rng.vector::<3>(3.0));
+        assert!(
+            smooth
+                .saturate(&v)
+                .iter()
+                .all(|x| x.is_finite() && x.abs() <= to(1.5))
+        );
+        assert!(
+            boxed
+                .saturate(&v)
+                .iter()
+                .all(|x| x.is_finite() && x.abs() <= to(3.0))
+        );
+        let b = ball.saturate(&v);
+        assert!(finite(&b) && b.norm() <= to(2.0 + 1e-5));
+        let estimate = ehgo::Estimate {
+            rate: v3(rng.vector::<3>(1.0)),
+            disturbance: v3(rng.vector::<3>(1.0)),
+        };
+        let reference = Reference::new(
+            v3(rng.vector::<3>(1.0)),
+            v3(rng.vector::<3>(1.0)),
+            v3(rng.vector::<3>(1.0)),
+        );
+        let cmd = law.command(&v, &estimate, &reference);
+        assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
+    }
+}
+
+fn pure_campaign_quick<T: Scalar>() {
+    pure_campaign::<T>(quick(), 36);
+}
+for_f32_f64!(campaign_saturations_and_law, pure_campaign_quick);
+
+#[test]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+fn campaign_saturations_and_law_full() {
+    pure_campaign::<f32>(FULL, 3636);
+    pure_campaign::<f64>(FULL, 3637);
+}

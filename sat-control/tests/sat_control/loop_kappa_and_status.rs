@@ -1,0 +1,278 @@
+//! The output-feedback loop has one known acceleration, the law's; a refused observer
+//! propagation is reported; the law's coefficients are checked in the loop's scalar.
+
+use crate::common;
+
+use common::{Scalar, step, to};
+use ehgo::{
+    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
+};
+use nalgebra::{SVector, Vector3};
+use sat_control::{
+    Controller, Error, HardClamp, LawParams, NominalGain, OutputFeedbackLoop, Reference,
+    SaturatedLaw, SmoothSat, Status,
+};
+
+const G: f64 = 9.81;
+const M: f64 = 1.5;
+const H: f64 = 1e-3;
+
+fn hover_law<T: Scalar>() -> SaturatedLaw<T, 3> {
+    let mut p = LawParams::<3>::uniform(9.0, 6.0, 10.0, M).with_known_acceleration([0.0, 0.0, -G]);
+    p.bound = [10.0, 10.0, 1.3 * M * G + 10.0];
+    SaturatedLaw::new(&p, SmoothSat::new(0.5).unwrap()).unwrap()
+}
+
+/// Hovers a point mass under gravity (`ẍ = u/m − g ẑ`) from an offset; returns the final
+/// position.
+fn hover<T: Scalar, O>(mut control: OutputFeedbackLoop<O, T, 3>) -> [f64; 3]
+where
+    O: Observer<
+            Measurement = SVector<T, 3>,
+            Input = SVector<T, 3>,
+            Estimate = ehgo::Estimate<T, 3>,
+        >,
+    Error: From<O::Error>,
+{
+    let mut x = [[0.2, 0.0], [-0.1, 0.0], [0.3, 0.0]];
+    for _ in 0..(8.0 / H) as usize {
+        let y = Vector3::new(to::<T>(x[0][0]), to(x[1][0]), to(x[2][0]));
+        let cmd = control.tick(&y, &Reference::zero());
+        assert!(cmd.status.is_fresh());
+        for (axis, state) in x.iter_mut().enumerate() {
+            let u: f64 = cmd.u[axis].into();
+            let gravity = if axis == 2 { -G } else { 0.0 };
+            step(state, u / M + gravity, H);
+        }
+    }
+    [x[0][0], x[1][0], x[2][0]]
+}
+
+/// An observer built **without** κ inside a loop whose law has κ = −g on z hovers with zero
+/// steady error: `new` hands the law's κ to the observer. (Before, the observer's `x̂3`
+/// absorbed −g as well and the law cancelled gravity twice: a steady offset g/kp ≈ 1.1 m.)
+fn loop_has_one_known_acceleration<T: Scalar>() {
+    let gain = InputGain::NominalMass([M; 3]);
+    let cascaded = CascadedEhgo::<T, 3>::new(
+        &CascadedEhgoParams::uniform(4.0, 1.0, 0.02, H).with_input_gain(gain),
+    )
+    .unwrap();
+    let standard =
+        StandardEhgo::<T, 3>::new(&StandardEhgoParams::binomial(0.02, H).with_input_gain(gain))
+            .unwrap();
+    let law = hover_law::<T>();
+    assert_eq!(
+        law.known_acceleration(),
+        Vector3::new(T::zero(), T::zero(), to(-G))
+    );
+    let a = hover(OutputFeedbackLoop::new(cascaded, law));
+    let b = hover(OutputFeedbackLoop::try_new(standard, law).unwrap());
+    for x in [a, b] {
+        assert!(x.iter().all(|v| v.abs() < 1e-3), "steady error {x:?}");
+    }
+    // The observer's own κ is replaced, not added to: one built with the wrong κ also hovers.
+    let mut wrong = cascaded;
+    wrong
+        .set_known_acceleration(&Vector3::new(to(1.0), to(2.0), to(3.0)))
+        .unwrap();
+    let c = hover(OutputFeedbackLoop::new(wrong, law));
+    assert!(c.iter().all(|v| v.abs() < 1e-3), "steady error {c:?}");
+}
+for_f32_f64!(
+    loop_has_one_known_acceleration,
+    loop_has_one_known_acceleration
+);
+
+/// A finite applied input so large that the observer's state would overflow is refused by
+/// the observer at the next tick; the loop reports it instead of dropping it silently, and
+/// the following tick is normal again.
+#[test]
+fn refused_propagation_is_reported() {
+    // f32, m0 = 0.1: ν = u/m0 overflows for u = 3e38.
+    let law = SaturatedLaw::<f32, 3>::new(
+        &LawParams::uniform(6.0, 5.0, 2.0, 0.1),
+        SmoothSat::new(0.5).unwrap(),
+    )
+    .unwrap();
+    let observer = CascadedEhgo::<f32, 3>::new(
+        &CascadedEhgoParams::uniform(4.0, 1.0, 0.02, H)
+            .with_input_gain(InputGain::NominalMass([0.1; 3])),
+    )
+    .unwrap();
+    let mut control = OutputFeedbackLoop::new(observer, law);
+    let y = Vector3::new(0.1_f32, 0.0, -0.1);
+    for _ in 0..10 {
+        assert!(control.tick(&y, &Reference::zero()).status.is_fresh());
+    }
+    // Since issue 16 a report beyond 10·B is refused at the door (it used to reach the
+    // observer, which refused to propagate it: `Status::ObserverRejectedInput`).
+    assert_eq!(control.applied_limit(), Vector3::repeat(20.0_f32));
+    assert_eq!(
+        Controller::report_applied(&mut control, &Vector3::new(3e38_f32, 0.0, 0.0)),
+        Err(Error::InputOutOfRange("applied"))
+    );
+    assert_eq!(
+        Controller::report_applied(&mut control, &Vector3::new(20.5_f32, 0.0, 0.0)),
+        Err(Error::InputOutOfRange("applied"))
+    );
+    // The refused report left the command as the applied input: the loop goes on fresh.
+    let cmd = control.tick(&y, &Reference::zero());
+    assert!(matches!(cmd.status, Status::Ok | Status::Saturated));
+    assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= 3.0));
+    // A report at the limit is accepted.
+    Controller::report_applied(&mut control, &Vector3::new(20.0_f32, 0.0, 0.0)).unwrap();
+    let next = control.tick(&y, &Reference::zero());
+    assert!(next.status.is_fresh());
+}
+
+/// Law coefficients valid in `f64` but not representable in `f32` are typed errors.
+#[test]
+fn law_coefficients_are_checked_after_conversion() {
+    let ok = LawParams::<3>::uniform(6.0, 5.0, 6.0, 1.0);
+    let f32_only = |p: LawParams<3>, e: Error| {
+        assert!(
+            SaturatedLaw::<f64, 3, HardClamp>::new(&p, HardClamp).is_ok(),
+            "{p:?}"
+        );
+        assert_eq!(
+            SaturatedLaw::<f32, 3, HardClamp>::new(&p, HardClamp).err(),
+            Some(e)
+        );
+    };
+    // m0/B = 1e-40 is subnormal in f32: every command would be ~0.
+    f32_only(
+        ok.with_nominal_gain(NominalGain::Mass([1.0, 1e-40, 1.0])),
+        Error::OutOfRange("m0/bound"),
+    );
+    // B = 1e-40: m0/B overflows f32 (and B itself is subnormal).
+    f32_only(
+        LawParams {
+            bound: [6.0, 6.0, 1e-40],
+            ..ok
+        },
+        Error::OutOfRange("bound"),
+    );
+    f32_only(
+        LawParams {
+            bound: [1e-5; 3],
+            ..ok.with_nominal_gain(NominalGain::Mass([1e35; 3]))
+        },
+        Error::OutOfRange("m0/bound"),
+    );
+    f32_only(
+        LawParams {
+            bound: [1e39, 6.0, 6.0],
+            ..ok
+        },
+        Error::OutOfRange("bound"),
+    );
+    f32_only(
+        LawParams {
+            kp: [1e39; 3],
+            ..ok
+        },
+        Error::OutOfRange("kp"),
+    );
+    f32_only(
+        LawParams {
+            kd: [1e-50; 3],
+            ..ok
+        },
+        Error::OutOfRange("kd"),
+    );
+    f32_only(
+        ok.with_known_acceleration([0.0, 0.0, -1e39]),
+        Error::OutOfRange("known_acceleration"),
+    );
+    let tiny = [[1e-41, 0.0, 0.0], [0.0, 1e-41, 0.0], [0.0, 0.0, 1e-41]];
+    f32_only(
+        ok.with_nominal_gain(NominalGain::Inertia(tiny)),
+        Error::OutOfRange("M0/bound"),
+    );
+    let huge = [[1e40, 0.0, 0.0], [0.0, 1e40, 0.0], [0.0, 0.0, 1e40]];
+    f32_only(
+        ok.with_nominal_gain(NominalGain::Inertia(huge)),
+        Error::OutOfRange("M0/bound"),
+    );
+}
+
+/// An observer that restarts itself once (as `ehgo`'s observers do when their state becomes
+/// unusable: `Err(Restarted)`, state reset at rest on the measurement) is carried on by the loop
+/// in the same tick, reported as `ObserverReset`, not as a rejected measurement.
+#[test]
+fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
+    use ehgo::{Estimate, Observer};
+    use nalgebra::SVector;
+    use sat_control::{LawParams, OutputFeedbackLoop, Reference, SaturatedLaw, SmoothSat, Status};
+
+    #[derive(Debug, Clone, Copy)]
+    struct RestartsOnce {
+        armed: bool,
+        at: f64,
+    }
+    impl Observer for RestartsOnce {
+        type Measurement = SVector<f64, 1>;
+        type Input = SVector<f64, 1>;
+        type Estimate = Estimate<f64, 1>;
+        type Error = ehgo::Error;
+        fn observe(&mut self, y: &SVector<f64, 1>) -> Result<Estimate<f64, 1>, ehgo::Error> {
+            if self.armed {
+                self.armed = false;
+                self.at = y[0];
+                return Err(ehgo::Error::Restarted);
+            }
+            Ok(self.estimate())
+        }
+        fn propagate(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+            Ok(())
+        }
+        fn propagate_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+            Ok(())
+        }
+        fn estimate(&self) -> Estimate<f64, 1> {
+            // A velocity proportional to the output, so that the command depends on it.
+            Estimate {
+                rate: SVector::repeat(self.at),
+                disturbance: SVector::zeros(),
+            }
+        }
+        fn reset_at_rest(&mut self, y: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+            self.at = y[0];
+            Ok(())
+        }
+        fn set_known_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
+            Ok(())
+        }
+        fn reset_to(
+            &mut self,
+            y: &SVector<f64, 1>,
+            _: &Estimate<f64, 1>,
+        ) -> Result<(), ehgo::Error> {
+            self.at = y[0];
+            Ok(())
+        }
+    }
+
+    let law = SaturatedLaw::new(
+        &LawParams::<1>::uniform(4.0, 4.0, 10.0, 1.0),
+        SmoothSat::new(0.5).expect("h_s"),
+    )
+    .expect("law");
+    let observer = RestartsOnce {
+        armed: false,
+        at: 0.0,
+    };
+    let mut control = OutputFeedbackLoop::new(observer, law);
+    let reference = Reference::hold(SVector::repeat(0.0));
+    let first = control.tick(&SVector::repeat(0.1), &reference);
+    assert!(first.status.is_fresh(), "{first:?}");
+    control.observer_mut().armed = true;
+    let restarted = control.tick(&SVector::repeat(0.2), &reference);
+    assert_eq!(restarted.status, Status::ObserverReset, "{restarted:?}");
+    assert!(restarted.u[0] < 0.0 && restarted.u.iter().all(|u| u.is_finite()));
+    let next = control.tick(&SVector::repeat(0.2), &reference);
+    assert!(
+        next.status.is_fresh() && next.status != Status::ObserverReset,
+        "{next:?}"
+    );
+}
