@@ -438,28 +438,34 @@ fn cascade_transfer_functions_have_the_closed_form() {
 
 /// White-noise RMS gains against 400 000-sample runs of the real observers (f64). The
 /// run is ≥ 1000 correlation times long, so the sample standard deviation is within 1 % of
-/// the true one at about one standard error; 4 % is a > 4σ bound.
+/// the true one at about one standard error; 4 % is a > 4σ bound. Every matched-pole design
+/// optimised; every fifth unoptimised (each of the eight kinds but one, over the four
+/// sampling periods).
 #[test]
 fn noise_gains_match_long_noise_runs() {
     let n = 400_000;
     let mut rng = Gaussian::new(11);
     let noise: Vec<f64> = (0..n).map(|_| rng.sample()).collect();
     let zero = vec![0.0; n];
-    for design in designs().into_iter().filter(|d| {
-        !matches!(
-            d,
-            Design::Cascaded {
-                d: Discretization::ForwardEuler,
-                ..
-            } | Design::Standard {
-                d: Discretization::ForwardEuler,
-                ..
-            } | Design::Filtered {
-                d: Discretization::ForwardEuler,
-                ..
-            }
-        )
-    }) {
+    for design in designs()
+        .into_iter()
+        .filter(|d| {
+            !matches!(
+                d,
+                Design::Cascaded {
+                    d: Discretization::ForwardEuler,
+                    ..
+                } | Design::Standard {
+                    d: Discretization::ForwardEuler,
+                    ..
+                } | Design::Filtered {
+                    d: Discretization::ForwardEuler,
+                    ..
+                }
+            )
+        })
+        .step_by(test_support::by_profile(1, 5))
+    {
         let model = design.model();
         let sim = design.simulate::<f64>(&noise, &zero);
         let skip = 5000;
@@ -655,11 +661,12 @@ fn simulated_error(design: Design, sigma: f64, rate: f64, seed: u64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: test_support::by_profile(16, 2), .. ProptestConfig::default() })]
 
     /// For every observer family, the ε the analysis picks gives a simulated error within 10 % of the best one a
     /// brute-force search over 25 ε on the simulated observer finds, and its predicted error
-    /// is within 10 % of its simulated one.
+    /// is within 10 % of its simulated one. 16 cases optimised, 2 unoptimised (each case runs
+    /// 26 simulations of 60 000 samples).
     #[test]
     fn optimal_epsilon_is_near_the_brute_force_optimum(
         log_sigma in -4.0f64..-2.0,

@@ -12,7 +12,7 @@
 //!
 //! The campaign's size depends on the profile: optimised (the README's test command,
 //! `--profile ci-test` or `--release`) it runs ≥ 10⁵ hostile inputs per entry point and
-//! observer and scalar; unoptimised (`cargo test -p ehgo`, debug assertions on) 2·10³, so
+//! observer and scalar; unoptimised (`cargo test -p ehgo`, debug assertions on) 500, so
 //! that a developer's loop takes minutes. `GARBAGE_INPUTS=n` sets the size in either (the
 //! mutation runs, `.ci/mutants-in-diff`, use 10⁴, which keeps a mutant's test run to
 //! seconds); `cargo test --profile ci-test -p ehgo --test ehgo hostile_inputs -- --ignored`
@@ -22,18 +22,14 @@
 
 use crate::common;
 
-/// Hostile inputs per entry point in the default campaign: 10⁵ optimised, 2·10³ with debug
-/// assertions (unoptimised), or `GARBAGE_INPUTS`.
+/// Hostile inputs per entry point in the default campaign: 10⁵ optimised, 500 unoptimised
+/// (each refused input is followed by a recovery of up to 800 τ, which dominates), or
+/// `GARBAGE_INPUTS`.
 fn campaign_size() -> usize {
-    let default = if cfg!(debug_assertions) {
-        2_000
-    } else {
-        100_000
-    };
     std::env::var("GARBAGE_INPUTS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+        .unwrap_or(test_support::by_profile(100_000, 500))
 }
 
 use common::*;
@@ -516,7 +512,7 @@ macro_rules! for_scalars {
             use super::*;
             type T = $t;
 
-            /// ≥ 10⁵ hostile inputs per entry point, per observer (2·10³ unoptimised).
+            /// ≥ 10⁵ hostile inputs per entry point, per observer (500 unoptimised).
             #[test]
             fn hostile_campaign() {
                 subjects_campaign::<T>(campaign_size(), 0x16);

@@ -1,0 +1,42 @@
+//! Dev-only support for the integration tests of the workspace's libraries (`publish = false`;
+//! the libraries name it only as a path `[dev-dependencies]` entry, which `cargo publish`
+//! strips):
+//!
+//! - [`SplitMix64`], the one seeded generator of the tests (also a [`rand_core`] generator);
+//! - [`hostile`] and [`mixed`], the one hostile-value generator (NaN, ±∞, ±0, subnormals,
+//!   `MAX` of the scalar and of `f64`, values that overflow only in `f32`, values at and just
+//!   beyond a stated range);
+//! - [`for_f32_f64!`], which runs a test body for `f32` and for `f64`;
+//! - [`Scalar`], the scalars under test with their rounding and the tolerances built on it;
+//! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one.
+//!
+//! ```
+//! use test_support::{SplitMix64, hostile};
+//! let mut rng = SplitMix64::new(16);
+//! let v = hostile(&mut rng, 1.0, f64::from(f32::MAX));
+//! assert!(v.is_nan() || v.abs() >= 0.0);
+//! ```
+
+#![forbid(unsafe_code)]
+
+mod hostile;
+mod macros;
+mod rng;
+mod scalar;
+
+pub use hostile::{hostile, mixed};
+pub use rng::SplitMix64;
+pub use scalar::{Scalar, to};
+
+/// A campaign's size by build profile: `optimised` where debug assertions are off (the README's
+/// `--profile ci-test`, `--release`, and the `mutants` profile), `unoptimised` where they are on
+/// (`cargo test -p <crate>`, so that a developer's loop takes minutes). This crate is built
+/// with the profile of the tests that call it.
+#[must_use]
+pub const fn by_profile<T: Copy>(optimised: T, unoptimised: T) -> T {
+    if cfg!(debug_assertions) {
+        unoptimised
+    } else {
+        optimised
+    }
+}
