@@ -16,28 +16,9 @@ use ehgo::{
 use nalgebra::Vector1;
 use proptest::prelude::*;
 
-/// A small deterministic Gaussian source (splitmix64 + Box–Muller), so that the noise runs
-/// are reproducible.
-#[derive(Debug)]
-struct Gaussian(u64);
-
-impl Gaussian {
-    fn new(seed: u64) -> Self {
-        Gaussian(seed)
-    }
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn sample(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * core::f64::consts::PI * u2).cos()
-    }
-}
+// The noise runs draw from the seeded generator (`SplitMix64::normal`, Box–Muller), so that
+// they are reproducible.
+use test_support::SplitMix64;
 
 /// The observers under test, as one kind of value.
 #[derive(Debug, Clone, Copy)]
@@ -265,7 +246,7 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     /// Impulse responses from y and from ν of the real observer equal the analysis's.
     #[test]
     fn impulse_responses_match_the_real_observers() {
@@ -444,8 +425,8 @@ fn cascade_transfer_functions_have_the_closed_form() {
 #[test]
 fn noise_gains_match_long_noise_runs() {
     let n = 400_000;
-    let mut rng = Gaussian::new(11);
-    let noise: Vec<f64> = (0..n).map(|_| rng.sample()).collect();
+    let mut rng = SplitMix64::new(11);
+    let noise: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
     let zero = vec![0.0; n];
     for design in designs()
         .into_iter()
@@ -643,11 +624,11 @@ fn garbage_is_refused() {
 fn simulated_error(design: Design, sigma: f64, rate: f64, seed: u64) -> f64 {
     let h = design.h();
     let n = 60_000;
-    let mut rng = Gaussian::new(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut plant = ExactPlant { x1: 0.0, x2: 0.0 };
     let (mut y, mut x3) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for k in 0..n {
-        y.push(plant.x1 + sigma * rng.sample());
+        y.push(plant.x1 + sigma * rng.normal());
         let d = rate * k as f64 * h;
         x3.push(d);
         plant.step(d, h);

@@ -288,7 +288,7 @@ fn steady_state<T: Scalar>(
     errors
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 

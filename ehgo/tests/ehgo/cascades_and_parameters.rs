@@ -97,7 +97,7 @@ mod depth_three {
     }
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     #[test]
     fn every_parameter_is_validated_with_its_name() {
         let ok = CascadedEhgoParams::<3>::uniform(4.0, 1.0, 0.02, 1e-3);

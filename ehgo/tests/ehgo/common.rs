@@ -2,34 +2,12 @@
 //! piecewise-constant signals, the exact constants of §6.2 and the tolerances of §6.6.
 #![allow(dead_code, unreachable_pub)]
 
-use nalgebra::{RealField, SVector, convert};
+use nalgebra::{SVector, convert};
 use proptest::prelude::*;
 
-/// The scalars under test, with what their rounding costs (`observer-math` §6.6).
-pub trait Scalar: RealField + Copy + Into<f64> {
-    /// Unit roundoff.
-    const UNIT: f64;
-    /// Multiplier of the measurement-rounding term (0 for f64, where §6.6 has none).
-    const KAPPA: f64;
-    /// Relative slack on tight bounds.
-    const RELATIVE: f64;
-}
-
-impl Scalar for f32 {
-    const UNIT: f64 = 5.960_464_477_539_063e-8; // 2^-24
-    const KAPPA: f64 = 8.0;
-    const RELATIVE: f64 = 1e-5;
-}
-
-impl Scalar for f64 {
-    const UNIT: f64 = 1.110_223_024_625_156_5e-16; // 2^-53
-    const KAPPA: f64 = 0.0;
-    const RELATIVE: f64 = 1e-9;
-}
-
-pub fn to<T: Scalar>(v: f64) -> T {
-    convert(v)
-}
+/// The scalars under test, with what their rounding costs (`observer-math` §6.6), and an
+/// `f64` in one of them.
+pub use test_support::{Scalar, to};
 
 pub fn vec_to<T: Scalar, const N: usize>(v: &[f64; N]) -> SVector<T, N> {
     SVector::from_fn(|i, _| convert(v[i]))
@@ -148,25 +126,4 @@ pub fn tolerance<T: Scalar>(
     bound * T::RELATIVE
         + 64.0 * 1.110_223_024_625_156_5e-16 * (max_y * gain + max_estimate)
         + T::KAPPA * T::UNIT * (max_y * gain + max_estimate + max_nu)
-}
-
-/// Runs a test body once with `T = f32` and once with `T = f64`.
-#[macro_export]
-macro_rules! for_f32_and_f64 {
-    ($($body:tt)*) => {
-        mod with_f32 {
-            #[allow(unused_imports)]
-            use super::*;
-            #[allow(dead_code)]
-            type T = f32;
-            $($body)*
-        }
-        mod with_f64 {
-            #[allow(unused_imports)]
-            use super::*;
-            #[allow(dead_code)]
-            type T = f64;
-            $($body)*
-        }
-    };
 }

@@ -89,7 +89,7 @@ fn low_power_error_gains(l: [f64; 4], h: f64) -> (f64, f64) {
     (g2, g3)
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 

@@ -45,7 +45,7 @@ fn lcg(seed: u64) -> impl FnMut() -> f64 {
     }
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 

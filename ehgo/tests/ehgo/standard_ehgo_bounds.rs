@@ -157,7 +157,7 @@ fn invalid_designs_are_refused_with_the_parameter_named() {
     );
 }
 
-for_f32_and_f64! {
+test_support::for_f32_f64! {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
