@@ -46,6 +46,18 @@ impl SplitMix64 {
         if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
     }
 
+    /// A good value `good·u` or, with probability ½, a hostile one aimed at the range `good`:
+    /// [`mixed`](crate::mixed) for a scalar whose largest value is `f64::MAX` (in `f32` the
+    /// `f64`-sized kinds become ±∞ on conversion, and ±1e39 overflows).
+    pub fn mixed(&mut self, good: f64) -> f64 {
+        crate::mixed(self, good, f64::MAX)
+    }
+
+    /// `N` independent [`mixed`](Self::mixed) values.
+    pub fn mixed_array<const N: usize>(&mut self, good: f64) -> [f64; N] {
+        core::array::from_fn(|_| self.mixed(good))
+    }
+
     /// A standard normal sample (Box–Muller on two [`open_unit`](Self::open_unit) draws, the
     /// cosine half).
     pub fn normal(&mut self) -> f64 {

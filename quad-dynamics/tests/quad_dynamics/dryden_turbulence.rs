@@ -76,7 +76,7 @@ fn welch(x: &[f64], n: usize, dt: f64) -> Vec<f64> {
     psd.iter().map(|p| p * scale).collect()
 }
 
-crate::for_f32_f64! {
+for_f32_f64! {
     use super::welch;
 
     /// Sample period, airspeed and the (u, v, w) axes of the spectral test: T = L/V of 2, 2 and

@@ -11,44 +11,11 @@ use quad_dynamics::{
     ThrustTorque, WindField,
 };
 
-struct Rng(u64);
+use test_support::SplitMix64 as Rng;
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn hostile(&mut self, good: f64) -> f64 {
-        let s = if self.next() & 1 == 0 { 1.0 } else { -1.0 };
-        match self.next() % 24 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => f64::NEG_INFINITY,
-            3 => s * f64::MAX,
-            4 => s * 1e300,
-            5 => s * 1e307,
-            6 => s * 1e39,
-            7 => s * 1e38,
-            8 => s * 5e-324 * (1 + self.next() % 1000) as f64,
-            9 => -0.0,
-            10 => s * 10f64.powf(-320.0 + 628.0 * self.unit()),
-            11 => s * 1e6,
-            _ => good * (2.0 * self.unit() - 1.0),
-        }
-    }
-    fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T> {
-        Vector3::new(
-            convert(self.hostile(good)),
-            convert(self.hostile(good)),
-            convert(self.hostile(good)),
-        )
-    }
+/// Three [`Rng::mixed`] values in `T`.
+fn v3<T: RealField + Copy>(rng: &mut Rng, good: f64) -> Vector3<T> {
+    Vector3::from(rng.mixed_array::<3>(good).map(convert::<f64, T>))
 }
 
 fn finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
@@ -66,22 +33,7 @@ fn quick() -> usize {
 }
 const FULL: usize = 1_000_000;
 
-macro_rules! for_f32_f64 {
-    ($name:ident, $body:ident) => {
-        mod $name {
-            #[test]
-            fn f32() {
-                super::$body::<f32>();
-            }
-            #[test]
-            fn f64() {
-                super::$body::<f64>();
-            }
-        }
-    };
-}
-
-/// Reproducer 4: `allocate(26 N, yaw 1e307)` used to return NaN thrusts.
+/// `allocate(26 N, yaw 1e307)` gives finite thrusts and flags the demand out of range.
 fn mixer_is_finite<T: RealField + Copy>() {
     let mixer = Mixer::<T>::new(&QuadParams::paper_drone()).unwrap();
     let big: T = convert(if core::mem::size_of::<T>() == 4 {
@@ -103,12 +55,12 @@ fn mixer_is_finite<T: RealField + Copy>() {
     ));
     assert!(a.clipped.yaw && !a.clipped.out_of_range && finite(&a.rotor_thrust));
 }
-for_f32_f64!(reproducer_4_mixer, mixer_is_finite);
+for_f32_f64!(mixer_is_finite, mixer_is_finite);
 
-/// Reproducer 5: a huge torque with a tiny step used to be `Ok` with an infinite rate; an
-/// infinite yaw was `Ok`; an overflow was blamed on `M(eta)`.
+/// A huge torque with a tiny step is refused (not `Ok` with an infinite rate), an infinite
+/// yaw is refused, and an overflow is blamed on the input that caused it, not on `M(eta)`.
 #[test]
-fn reproducer_5_euler_model() {
+fn euler_model_refuses_what_it_cannot_step() {
     let model = EulerModel::<f64>::from_params(&QuadParams::paper_drone()).unwrap();
     let rest = EulerState {
         angles: Vector3::zeros(),
@@ -139,15 +91,15 @@ fn reproducer_5_euler_model() {
         Err(Error::OutOfRange("rates"))
     );
     // Every Ok is finite, for hostile inputs.
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..quick() {
         let s = EulerState {
-            angles: rng.v3(1.0),
-            rates: rng.v3(10.0),
+            angles: v3(&mut rng, 1.0),
+            rates: v3(&mut rng, 10.0),
         };
-        let tau = rng.v3(1.0);
-        let dt = if rng.next().is_multiple_of(3) {
-            rng.hostile(1e-3)
+        let tau = v3(&mut rng, 1.0);
+        let dt = if rng.next_u64().is_multiple_of(3) {
+            rng.mixed(1e-3)
         } else {
             1e-3
         };
@@ -162,22 +114,22 @@ fn reproducer_5_euler_model() {
     }
 }
 
-/// Reproducer 6: a finite point on the jet axis used to give NaN.
+/// A finite point on the jet axis (and any hostile point) gives a finite velocity.
 fn fan_jet_axis<T: RealField + Copy>() {
     let jet =
         FanJet::<T>::new(Vector3::zeros(), Vector3::x(), convert(10.0), convert(3.0)).unwrap();
     let tiny: T = convert(5e-324);
     let v = jet.velocity(&Vector3::new(tiny, T::zero(), T::zero()), T::zero());
     assert!(finite(&v));
-    let mut rng = Rng(6);
+    let mut rng = Rng::new(6);
     for _ in 0..quick() {
-        assert!(finite(&jet.velocity(&rng.v3(5.0), T::zero())));
+        assert!(finite(&jet.velocity(&v3(&mut rng, 5.0), T::zero())));
     }
 }
-for_f32_f64!(reproducer_6_fan_jet, fan_jet_axis);
+for_f32_f64!(fan_jet_axis, fan_jet_axis);
 
-/// Reproducer 8: a 1e6 m/s wind used to give |v| ≈ 1e150 with a clean report; a body rate of
-/// 1e200 a zero quaternion.
+/// A 1e6 m/s wind is refused and reported (not |v| ≈ 1e150 with a clean report); a body rate
+/// of 1e200 is refused and the state kept (not a zero quaternion).
 fn quadrotor_ranges<T: RealField + Copy>() {
     let quad = Quadrotor::<T>::new(QuadParams::paper_drone()).unwrap();
     let hover = quad.hover_state(Vector3::zeros(), T::zero());
@@ -203,25 +155,25 @@ fn quadrotor_ranges<T: RealField + Copy>() {
     assert!(report.state_rejected && next == spinning);
     // Hostile states, inputs, winds: the result is always finite and a good state is never
     // frozen for good (the hover state steps cleanly after any garbage).
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     for _ in 0..quick() / 10 {
         let mut s = hover;
-        match rng.next() % 4 {
-            0 => s.velocity = rng.v3(10.0),
-            1 => s.body_rate = rng.v3(10.0),
-            2 => s.position = rng.v3(10.0),
+        match rng.next_u64() % 4 {
+            0 => s.velocity = v3(&mut rng, 10.0),
+            1 => s.body_rate = v3(&mut rng, 10.0),
+            2 => s.position = v3(&mut rng, 10.0),
             _ => {
                 let q = Vector4::new(
-                    convert(rng.hostile(1.0)),
-                    convert(rng.hostile(1.0)),
-                    convert(rng.hostile(1.0)),
+                    convert(rng.mixed(1.0)),
+                    convert(rng.mixed(1.0)),
+                    convert(rng.mixed(1.0)),
                     convert(1.0),
                 );
                 s.attitude = UnitQuaternion::new_unchecked(Quaternion::from(q));
             }
         }
-        let cmd = SVector::<T, 4>::from_fn(|_, _| convert(rng.hostile(1200.0)));
-        let wind = rng.v3::<T>(5.0);
+        let cmd = SVector::<T, 4>::from_fn(|_, _| convert(rng.mixed(1200.0)));
+        let wind = v3::<T>(&mut rng, 5.0);
         let (next, _) = quad.step(&s, &Inputs::rotors(cmd), &wind, T::zero(), convert(2e-3));
         if s.is_finite() {
             assert!(next.is_finite());
@@ -236,11 +188,11 @@ fn quadrotor_ranges<T: RealField + Copy>() {
     );
     assert!(report.is_clean());
 }
-for_f32_f64!(reproducer_8_quadrotor, quadrotor_ranges);
+for_f32_f64!(quadrotor_ranges, quadrotor_ranges);
 
-/// Reproducer 9, this crate's constructors.
+/// This crate's constructors refuse parameters the float type cannot represent.
 #[test]
-fn reproducer_9_constructors() {
+fn constructors_refuse_what_they_cannot_represent() {
     let p = QuadParams::paper_drone();
     assert_eq!(
         Quadrotor::<f32>::new(QuadParams { mass: 1e39, ..p }).err(),
@@ -297,9 +249,9 @@ fn reproducer_9_constructors() {
 fn mixer_campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
     let mixer = Mixer::<T>::new(&QuadParams::paper_drone()).unwrap();
     let (lo, hi) = mixer.thrust_limits();
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     for _ in 0..inputs {
-        let d = ThrustTorque::new(convert(rng.hostile(40.0)), rng.v3(2.0));
+        let d = ThrustTorque::new(convert(rng.mixed(40.0)), v3(&mut rng, 2.0));
         let a = mixer.allocate(&d);
         assert!(a.rotor_thrust.iter().all(|t| *t >= lo && *t <= hi));
         assert!(

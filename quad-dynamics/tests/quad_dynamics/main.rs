@@ -6,7 +6,7 @@
 //! `tests/quad_dynamics/`).
 
 #[macro_use]
-mod common;
+extern crate test_support;
 
 mod contracts;
 mod dryden_turbulence;

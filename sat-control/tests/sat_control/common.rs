@@ -1,35 +1,9 @@
-//! Shared test machinery: the f32/f64 macro, the reference disturbance and the exact
-//! sampled double integrator (`observer-math` §6.1).
+//! Shared test machinery: the reference disturbance, the exact sampled double integrator
+//! (`observer-math` §6.1), a log-log slope and a proptest runner.
 #![allow(dead_code, unreachable_pub)]
 
-use nalgebra::{RealField, convert};
-
-/// Runs a generic test body for both `f32` and `f64`: `for_f32_f64!(name, body_fn)` defines
-/// `name_f32` and `name_f64` calling `body_fn::<f32>()` and `body_fn::<f64>()`.
-#[macro_export]
-macro_rules! for_f32_f64 {
-    ($name:ident, $body:ident) => {
-        mod $name {
-            #[test]
-            fn f32() {
-                super::$body::<f32>();
-            }
-            #[test]
-            fn f64() {
-                super::$body::<f64>();
-            }
-        }
-    };
-}
-
-/// The scalars under test.
-pub trait Scalar: RealField + Copy + Into<f64> + core::fmt::Debug {}
-impl Scalar for f32 {}
-impl Scalar for f64 {}
-
-pub fn to<T: Scalar>(v: f64) -> T {
-    convert(v)
-}
+/// The scalars under test and an `f64` in one of them.
+pub use test_support::{Scalar, to};
 
 /// The reference disturbance of `observer-math` §3.3/§6.5 \[m/s²\].
 pub fn reference_disturbance(t: f64) -> f64 {

@@ -13,46 +13,7 @@ use sat_control::{
     Pid, PidParams, Reference, SaturatedLaw, Saturation, SmoothSat, Status, tuning,
 };
 
-/// SplitMix64 and a hostile-value generator: NaN, ±∞, ±f64::MAX, ±1e300, ±1e39, ±1e38,
-/// subnormals, −0.0, random magnitudes 1e-320 … 1e308, and good values (half the draws).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn sign(&mut self) -> f64 {
-        if self.next() & 1 == 0 { 1.0 } else { -1.0 }
-    }
-    fn hostile(&mut self, good: f64) -> f64 {
-        let s = self.sign();
-        match self.next() % 24 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => f64::NEG_INFINITY,
-            3 => s * f64::MAX,
-            4 => s * 1e300,
-            5 => s * 1e306,
-            6 => s * 1e39,
-            7 => s * 1e38,
-            8 => s * 5e-324 * (1 + self.next() % 1000) as f64,
-            9 => -0.0,
-            10 => s * 10f64.powf(-320.0 + 628.0 * self.unit()),
-            11 => s * 1e30,
-            _ => good * (2.0 * self.unit() - 1.0),
-        }
-    }
-    fn vector<const N: usize>(&mut self, good: f64) -> [f64; N] {
-        core::array::from_fn(|_| self.hostile(good))
-    }
-}
+use test_support::SplitMix64 as Rng;
 
 fn v3<T: Scalar>(a: [f64; 3]) -> SVector<T, 3> {
     Vector3::new(to(a[0]), to(a[1]), to(a[2]))
@@ -74,7 +35,7 @@ fn quick() -> usize {
 }
 const FULL: usize = 1_000_000;
 
-// ------------------------------------------------------------------------ reproducers
+// ------------------------------------------------------- inputs that once broke a controller
 
 const M: f64 = 1.3;
 const H: f64 = 2e-3;
@@ -100,8 +61,8 @@ fn fly_pid<T: Scalar>(pid: &mut Pid<T, 1>, x0: f64, seconds: f64) -> (f64, f64, 
     (x, v, u)
 }
 
-/// Reproducer 3: `set_gains(1e300)`, one update, back to nominal gains used to leave the
-/// integral at 1e299 and the output at its limit for good.
+/// `set_gains(1e300)`, one update, back to nominal gains: the integral and the output come
+/// back (the integral is clamped to its range, not left at 1e299 with the output at its limit).
 fn pid_gain_detour_recovers<T: Scalar>() {
     let p = pid_params();
     let mut pid = Pid::<T, 1>::new(&p).unwrap();
@@ -134,9 +95,9 @@ fn pid_gain_detour_recovers<T: Scalar>() {
         "{x} vs {xt}, {u} vs {ut}"
     );
 }
-for_f32_f64!(reproducer_3_pid_gain_detour, pid_gain_detour_recovers);
+for_f32_f64!(pid_gain_detour_recovers, pid_gain_detour_recovers);
 
-/// Reproducer 3 (second half): repeated accepted outliers (1e30 in f64, 1e20 in f32) drive
+/// Repeated accepted outliers (1e30 in f64, 1e20 in f32) drive
 /// the derivative filter; recovery within the stated bound `T_f·ln(kd·|Δy|/(h·tol))` plus
 /// the loop's settling.
 fn pid_recovers_from_outliers<T: Scalar>() {
@@ -161,11 +122,11 @@ fn pid_recovers_from_outliers<T: Scalar>() {
     let (x, v, _) = fly_pid(&mut pid, 0.2, 12.0);
     assert!(x.abs() < 1e-3 && v.abs() < 1e-2, "x {x} v {v}");
 }
-for_f32_f64!(reproducer_3_pid_outliers, pid_recovers_from_outliers);
+for_f32_f64!(pid_recovers_from_outliers, pid_recovers_from_outliers);
 
-/// Reproducer 10: a `dt` of 1e-310 is blamed on the time step, not the measurement.
+/// A `dt` of 1e-310 is blamed on the time step, not the measurement.
 #[test]
-fn reproducer_10_pid_blames_the_time_step() {
+fn pid_blames_the_time_step() {
     let mut pid = Pid::<f64, 1>::new(&pid_params()).unwrap();
     pid.reset(&Vector1::new(0.0)).unwrap();
     let cmd = pid.update(&Vector1::new(1.0), &Reference::zero(), 1e-310);
@@ -211,7 +172,7 @@ fn standard_loop<T: Scalar>() -> OutputFeedbackLoop<StandardEhgo<T, 3>, T, 3> {
     OutputFeedbackLoop::new(observer, law)
 }
 
-/// Reproducer 10: the loop blames the measurement for a measurement of −1.7e308.
+/// The loop blames the measurement for a measurement of −1.7e308.
 fn loop_blames_the_measurement<T: Scalar>() {
     let mut control = cascaded_loop::<T>();
     control.tick(&Vector3::zeros(), &Reference::zero());
@@ -238,15 +199,12 @@ fn loop_blames_the_measurement<T: Scalar>() {
         Err(Error::InputOutOfRange("measurement"))
     );
 }
-for_f32_f64!(
-    reproducer_10_loop_blames_the_measurement,
-    loop_blames_the_measurement
-);
+for_f32_f64!(loop_blames_the_measurement, loop_blames_the_measurement);
 
-/// Reproducer 2 (the loop's part): `reset(&[1e306])` used to be accepted and hold u = 0 for
-/// ever; now refused, and the loop keeps controlling.
+/// `reset(&[1e306])` is refused (accepted, it would hold u = 0 for ever), and the loop keeps
+/// controlling.
 #[test]
-fn reproducer_2_loop_reset_is_not_a_trap() {
+fn loop_reset_is_not_a_trap() {
     let mut control = cascaded_loop::<f64>();
     assert_eq!(
         control.reset(&Vector3::new(1e306, 0.0, 0.0)),
@@ -276,8 +234,8 @@ fn fly_loop<T: Scalar, C: Controller<T, 3>>(control: &mut C, x0: f64, seconds: f
     (x.iter().fold(0.0_f64, |m, c| m.max(c.abs())), u0)
 }
 
-/// Reproducer 11: `report_applied(1e300)` is refused (it used to take ≈ 23 s of full
-/// authority in the wrong direction to forget); a report at the limit is forgotten at the
+/// `report_applied(1e300)` is refused (accepted, it would take ≈ 23 s of full authority in
+/// the wrong direction to forget); a report at the limit is forgotten at the
 /// observer's speed.
 fn loop_report_applied_is_bounded<T: Scalar>() {
     let mut control = cascaded_loop::<T>();
@@ -298,12 +256,13 @@ fn loop_report_applied_is_bounded<T: Scalar>() {
     assert!(x < 1e-3, "x {x}");
 }
 for_f32_f64!(
-    reproducer_11_loop_report_applied,
+    loop_report_applied_is_bounded,
     loop_report_applied_is_bounded
 );
 
+/// The PID's `report_applied` refuses what is beyond its applied range or not finite.
 #[test]
-fn reproducer_11_pid_report_applied_is_bounded() {
+fn pid_report_applied_is_bounded() {
     let mut pid = Pid::<f64, 1>::new(&pid_params()).unwrap();
     pid.reset(&Vector1::new(0.0)).unwrap();
     assert_eq!(
@@ -321,9 +280,9 @@ fn reproducer_11_pid_report_applied_is_bounded() {
     pid.report_applied(&Vector1::new(30.0)).unwrap();
 }
 
-/// Reproducer 9, this crate's constructors, in the chosen float type.
+/// This crate's constructors refuse parameters the chosen float type cannot represent.
 #[test]
-fn reproducer_9_constructors_refuse_what_they_cannot_represent() {
+fn constructors_refuse_what_they_cannot_represent() {
     assert_eq!(SmoothSat::<f32>::new(1e-46), Err(Error::OutOfRange("h_s")));
     assert!(SmoothSat::<f64>::new(1e-46).is_ok());
     assert_eq!(
@@ -427,7 +386,7 @@ fn reproducer_9_constructors_refuse_what_they_cannot_represent() {
 /// output always finite and within the limits, the integral within its range, refusals
 /// naming the right input; after each episode of 1000 inputs, recovery to a clean twin.
 fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let p = pid_params();
     let mut pid = Pid::<T, 1>::new(&p).unwrap();
     pid.reset(&Vector1::new(to(0.0))).unwrap();
@@ -436,13 +395,13 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
     let mut recoveries = 0;
     for episode in 0..episodes {
         for _ in 0..1000 {
-            let choice = rng.next() % 8;
+            let choice = rng.next_u64() % 8;
             match choice {
                 0..=4 => {
-                    let y = rng.hostile(1.0);
-                    let r = rng.hostile(1.0);
-                    let dt = if rng.next().is_multiple_of(4) {
-                        rng.hostile(1.0)
+                    let y = rng.mixed(1.0);
+                    let r = rng.mixed(1.0);
+                    let dt = if rng.next_u64().is_multiple_of(4) {
+                        rng.mixed(1.0)
                     } else {
                         H
                     };
@@ -459,17 +418,17 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
                     }
                 }
                 5 => {
-                    let a = rng.hostile(40.0);
+                    let a = rng.mixed(40.0);
                     let res = pid.report_applied(&Vector1::new(to(a)));
                     let at: f64 = to::<T>(a).into();
                     assert_eq!(res.is_ok(), at.abs() <= 30.0, "{a}: {res:?}");
                 }
                 6 => {
-                    let y = rng.hostile(1.0);
+                    let y = rng.mixed(1.0);
                     let _ = pid.reset(&Vector1::new(to(y)));
                 }
                 _ => {
-                    let k = rng.hostile(100.0);
+                    let k = rng.mixed(100.0);
                     if pid.set_gains([k], p.ki, p.kd).is_err() {
                         pid.set_gains(p.kp, p.ki, p.kd).unwrap();
                     }
@@ -515,27 +474,27 @@ where
         >,
     Error: From<O::Error>,
 {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let episodes = inputs / 500;
     for episode in 0..episodes {
         for _ in 0..500 {
-            match rng.next() % 6 {
+            match rng.next_u64() % 6 {
                 0..=2 => {
-                    let y = rng.vector::<3>(1.0);
+                    let y = rng.mixed_array::<3>(1.0);
                     let cmd = control.tick(&v3(y), &Reference::zero());
                     assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
                 }
                 3 => {
-                    let r = rng.vector::<3>(1.0);
+                    let r = rng.mixed_array::<3>(1.0);
                     let cmd = control.tick(&Vector3::zeros(), &Reference::hold(v3(r)));
                     assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
                 }
                 4 => {
-                    let a = rng.vector::<3>(200.0);
+                    let a = rng.mixed_array::<3>(200.0);
                     let _ = control.report_applied(&v3(a));
                 }
                 _ => {
-                    let y = rng.vector::<3>(1.0);
+                    let y = rng.mixed_array::<3>(1.0);
                     let _ = control.reset(&v3(y));
                 }
             }
@@ -565,13 +524,13 @@ fn campaign_loop_full() {
 /// The saturations and the law's `command` on hostile vectors and estimates: always finite
 /// and bounded.
 fn pure_campaign<T: Scalar>(inputs: usize, seed: u64) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let smooth = SmoothSat::<T>::new(0.5).unwrap();
     let boxed = BoxLimit::<T, 3>::new([1.0, 2.0, 3.0]).unwrap();
     let ball = NormBall::<T, 3>::new(2.0).unwrap();
     let law = SaturatedLaw::<T, 3>::new(&LawParams::uniform(9.0, 6.0, 15.0, M), smooth).unwrap();
     for _ in 0..inputs {
-        let v = v3::<T>(rng.vector::<3>(3.0));
+        let v = v3::<T>(rng.mixed_array::<3>(3.0));
         assert!(
             smooth
                 .saturate(&v)
@@ -587,13 +546,13 @@ fn pure_campaign<T: Scalar>(inputs: usize, seed: u64) {
         let b = ball.saturate(&v);
         assert!(finite(&b) && b.norm() <= to(2.0 + 1e-5));
         let estimate = ehgo::Estimate {
-            rate: v3(rng.vector::<3>(1.0)),
-            disturbance: v3(rng.vector::<3>(1.0)),
+            rate: v3(rng.mixed_array::<3>(1.0)),
+            disturbance: v3(rng.mixed_array::<3>(1.0)),
         };
         let reference = Reference::new(
-            v3(rng.vector::<3>(1.0)),
-            v3(rng.vector::<3>(1.0)),
-            v3(rng.vector::<3>(1.0)),
+            v3(rng.mixed_array::<3>(1.0)),
+            v3(rng.mixed_array::<3>(1.0)),
+            v3(rng.mixed_array::<3>(1.0)),
         );
         let cmd = law.command(&v, &estimate, &reference);
         assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));

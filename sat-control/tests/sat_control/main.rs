@@ -2,6 +2,8 @@
 //! `cargo test -p sat-control --test sat_control <module>` runs one of them.
 
 #[macro_use]
+extern crate test_support;
+
 mod common;
 
 mod closed_loop;
