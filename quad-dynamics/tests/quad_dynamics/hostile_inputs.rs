@@ -25,11 +25,7 @@ fn finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 /// Hostile inputs per entry point in the default campaigns: 1e5 optimised (and in the
 /// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised).
 fn quick() -> usize {
-    if cfg!(debug_assertions) {
-        2_000
-    } else {
-        100_000
-    }
+    test_support::by_profile(100_000, 2_000)
 }
 const FULL: usize = 1_000_000;
 

@@ -23,15 +23,11 @@ fn finite<T: Scalar, const N: usize>(v: &SVector<T, N>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// The number of hostile inputs per entry point: 1e5, or 1e6 for the `_full` tests.
 /// Hostile inputs per entry point in the default campaigns: 1e5 optimised (and in the
-/// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised).
+/// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised);
+/// the `_full` tests run [`FULL`].
 fn quick() -> usize {
-    if cfg!(debug_assertions) {
-        2_000
-    } else {
-        100_000
-    }
+    test_support::by_profile(100_000, 2_000)
 }
 const FULL: usize = 1_000_000;
 
@@ -439,7 +435,14 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
         }
         pid.set_gains(p.kp, p.ki, p.kd).unwrap();
         if episode.is_multiple_of(10) {
-            // Recovery bound: T_f·ln(kd·2·input_limit/(h·1e-3)) ≤ 0.01·700 s, plus settling.
+            // Recovery bound of the PID's state: T_f·ln(kd·2·input_limit/(h·1e-3)) ≤ 0.01·700 s
+            // (an accepted measurement near ±1e229 leaves a derivative near 1e231, which holds
+            // the output at a limit until it has decayed). The plant is held at x0 meanwhile:
+            // flown, 7 s of full authority would carry it further than the loop can bring it
+            // back in the settling time. Then the closed loop settles.
+            for _ in 0..(7.0 / H) as usize {
+                pid.update(&Vector1::new(to(0.2)), &Reference::zero(), to(H));
+            }
             let (x, v, _) = fly_pid(&mut pid, 0.2, 15.0);
             assert!(
                 x.abs() < 1e-3 && v.abs() < 1e-2,
