@@ -295,8 +295,8 @@ mod tests {
     }
 
     /// Two designs whose cubic has a flat stretch where Newton from the continuous value
-    /// cycles (found by a scan in Python; each has one real root). They used to be refused
-    /// as having no real design.
+    /// cycles (found by a scan in Python; each has one real root). Both have a real design,
+    /// which the closed form finds where Newton would stall.
     const CYCLING: [([f64; 4], f64); 2] = [
         (
             [

@@ -14,7 +14,7 @@ pub enum ParasiticDragLaw {
     /// the per-axis law.
     #[default]
     SpeedScaled,
-    /// F = −c ∘ |v_a| ∘ v_a, each axis on its own component (the crate's law before issue 15):
+    /// F = −c ∘ |v_a| ∘ v_a, each axis on its own component (the crate's earlier law):
     /// up to √2–√3 smaller than [`SpeedScaled`](Self::SpeedScaled) for oblique airspeed and tilted
     /// toward the dominant axis.
     PerAxis,

@@ -111,7 +111,7 @@
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-// `!(x <= limit)` is the range check that NaN fails too (issue 16): deliberate, not a typo.
+// `!(x <= limit)` is the range check that NaN fails too: deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod checks;

@@ -276,8 +276,8 @@ where
     ///
     /// # Errors
     /// [`Error::NonFiniteInput`], [`Error::InputOutOfRange`]`("measurement")` beyond
-    /// [`input_limit`](Self::input_limit) (`reset(&[1e306])` used to be accepted and trap
-    /// the loop), or the observer's refusal; nothing changes.
+    /// [`input_limit`](Self::input_limit) (accepted, `reset(&[1e306])` would trap the
+    /// loop), or the observer's refusal; nothing changes.
     pub fn reset(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
         if !within(measurement, self.law.input_limit()) {
             return Err(refusal(measurement, "measurement"));

@@ -40,7 +40,7 @@ const ITERATIONS: u32 = 2000;
 /// number of counts on both machines).
 const CALIBRATION: u32 = 5_000_000;
 
-/// The aims of the hot-path issue (reported, not gated): the 6-channel tick within 300
+/// The hot paths' aims (reported, not gated): the 6-channel tick within 300
 /// instructions, the cascaded EHGO within 1.5× the hand-written one of `benches` (1500 ‰).
 const AIM_TICK6: u64 = 300;
 const AIM_RATIO_PER_MILLE: u64 = 1500;
@@ -187,38 +187,37 @@ impl Meter {
 }
 
 /// Committed budgets \[instructions per step\]: the measured count plus about 20 % headroom
-/// (measured × 1.2, rounded up to 10; rustc 1.95, QEMU 7.2), rebased to the figures after the
-/// hot-path issue (12), up or down; the figures before it are in the comments and in
-/// `benches/README.md`.
+/// (measured × 1.2, rounded up to 10; rustc 1.95, QEMU 7.2), with the measured count in each
+/// comment (earlier counts: the root `CHANGELOG.md`).
 #[cfg(not(cortex_m0))]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
-    pub(crate) const STAGE_1: u64 = 30; // measured 24.02; 22.00 before issue 12
-    pub(crate) const STAGE_3: u64 = 110; // measured 90.00; 102.02 before issue 12
-    pub(crate) const CASCADED_1: u64 = 90; // measured 72.00; 84.02 before issue 12
-    pub(crate) const CASCADED_3: u64 = 260; // measured 215.02; 259.02 before issue 12
-    pub(crate) const CASCADED_HOVER_1: u64 = 80; // measured 66.02; new in issue 12
-    pub(crate) const HAND_1: u64 = 30; // measured 20.00; new in issue 12
-    pub(crate) const HAND_3: u64 = 70; // measured 58.02; new in issue 12
-    pub(crate) const CASCADED_F64_3: u64 = 7_810; // measured 6500.88; 4452.88 before issue 12
-    pub(crate) const STANDARD_1: u64 = 130; // measured 102.02; 124.02 before issue 12
-    pub(crate) const STANDARD_3: u64 = 330; // measured 271.02; 329.02 before issue 12
-    pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.02; new in issue 12
-    pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.00; new in issue 12
-    pub(crate) const FILTERED_1: u64 = 120; // measured 99.02; 107.02 before issue 12
-    pub(crate) const FILTERED_3: u64 = 340; // measured 279.02; 336.02 before issue 12
-    pub(crate) const LOW_POWER_1: u64 = 140; // measured 113.02; 121.02 before issue 12
-    pub(crate) const LOW_POWER_3: u64 = 360; // measured 295.00; 376.00 before issue 12
-    pub(crate) const LADRC_1: u64 = 120; // measured 95.62; 95.62 before issue 12
-    pub(crate) const LADRC_3: u64 = 380; // measured 312.04; 312.02 before issue 12
-    pub(crate) const LOOP_1: u64 = 220; // measured 176.54; 208.52 before issue 12
-    pub(crate) const LOOP_3: u64 = 600; // measured 492.78; 592.78 before issue 12
-    pub(crate) const SATURATION_3: u64 = 50; // measured 38.82; 38.82 before issue 12
-    pub(crate) const LAW_3: u64 = 140; // measured 110.02; 123.00 before issue 12
-    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.12; 499.44 before issue 12
-    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00; 385.00 before issue 12
-    pub(crate) const TICK6: u64 = 1_250; // measured 1041.44; 1241.44 before issue 12
-    pub(crate) const TICK6_F64: u64 = 28_610; // measured 23838.40; 19723.28 before issue 12
+    pub(crate) const STAGE_1: u64 = 30; // measured 24.02
+    pub(crate) const STAGE_3: u64 = 110; // measured 90.00
+    pub(crate) const CASCADED_1: u64 = 90; // measured 72.00
+    pub(crate) const CASCADED_3: u64 = 260; // measured 215.02
+    pub(crate) const CASCADED_HOVER_1: u64 = 80; // measured 66.02
+    pub(crate) const HAND_1: u64 = 30; // measured 20.00
+    pub(crate) const HAND_3: u64 = 70; // measured 58.02
+    pub(crate) const CASCADED_F64_3: u64 = 7_810; // measured 6500.88
+    pub(crate) const STANDARD_1: u64 = 130; // measured 102.02
+    pub(crate) const STANDARD_3: u64 = 330; // measured 271.02
+    pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.02
+    pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.00
+    pub(crate) const FILTERED_1: u64 = 120; // measured 99.02
+    pub(crate) const FILTERED_3: u64 = 340; // measured 279.02
+    pub(crate) const LOW_POWER_1: u64 = 140; // measured 113.02
+    pub(crate) const LOW_POWER_3: u64 = 360; // measured 295.00
+    pub(crate) const LADRC_1: u64 = 120; // measured 95.62
+    pub(crate) const LADRC_3: u64 = 380; // measured 312.04
+    pub(crate) const LOOP_1: u64 = 220; // measured 176.54
+    pub(crate) const LOOP_3: u64 = 600; // measured 492.78
+    pub(crate) const SATURATION_3: u64 = 50; // measured 38.82
+    pub(crate) const LAW_3: u64 = 140; // measured 110.02
+    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.12
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00
+    pub(crate) const TICK6: u64 = 1_250; // measured 1041.44
+    pub(crate) const TICK6_F64: u64 = 28_610; // measured 23838.40
     pub(crate) const RIGID_BODY: u64 = 5_240; // measured 4366.58; 4357.58 before the truth model's pass
     pub(crate) const MECHANISM: u64 = 980; // measured 813.10; 990.08 before the truth model's pass
 }
@@ -227,32 +226,32 @@ mod budget {
 #[cfg(cortex_m0)]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M0 (QEMU microbit), soft float";
-    pub(crate) const STAGE_1: u64 = 1_340; // measured 1116.15; 735.56 before issue 12
-    pub(crate) const STAGE_3: u64 = 4_040; // measured 3365.68; 2227.65 before issue 12
-    pub(crate) const CASCADED_1: u64 = 2_720; // measured 2260.25; 1621.25 before issue 12
-    pub(crate) const CASCADED_3: u64 = 8_150; // measured 6785.31; 4911.93 before issue 12
-    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1992.96; new in issue 12
-    pub(crate) const HAND_1: u64 = 1_410; // measured 1173.37; new in issue 12
-    pub(crate) const HAND_3: u64 = 4_220; // measured 3511.56; new in issue 12
-    pub(crate) const CASCADED_F64_3: u64 = 16_630; // measured 13857.06; 10696.06 before issue 12
-    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2967.53; 2052.53 before issue 12
-    pub(crate) const STANDARD_3: u64 = 10_780; // measured 8975.31; 6153.96 before issue 12
-    pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03; new in issue 12
-    pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.53; new in issue 12
-    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3477.46; 2473.15 before issue 12
-    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10429.09; 7486.06 before issue 12
-    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3730.25; 2517.25 before issue 12
-    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11204.25; 7553.93 before issue 12
-    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68; 2762.68 before issue 12
-    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.81; 8359.84 before issue 12
-    pub(crate) const LOOP_1: u64 = 5_120; // measured 4261.46; 3687.68 before issue 12
-    pub(crate) const LOOP_3: u64 = 13_550; // measured 11285.81; 9538.43 before issue 12
-    pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00; 954.00 before issue 12
-    pub(crate) const LAW_3: u64 = 4_150; // measured 3454.37; 3467.37 before issue 12
-    pub(crate) const SAT_PID_3: u64 = 7_450; // measured 6205.90; 7346.59 before issue 12
-    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.25; 5427.21 before issue 12
-    pub(crate) const TICK6: u64 = 29_950; // measured 24956.50; 21466.93 before issue 12
-    pub(crate) const TICK6_F64: u64 = 62_610; // measured 52166.68; 46033.56 before issue 12
+    pub(crate) const STAGE_1: u64 = 1_340; // measured 1116.15
+    pub(crate) const STAGE_3: u64 = 4_040; // measured 3365.68
+    pub(crate) const CASCADED_1: u64 = 2_720; // measured 2260.25
+    pub(crate) const CASCADED_3: u64 = 8_150; // measured 6785.31
+    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1992.96
+    pub(crate) const HAND_1: u64 = 1_410; // measured 1173.37
+    pub(crate) const HAND_3: u64 = 4_220; // measured 3511.56
+    pub(crate) const CASCADED_F64_3: u64 = 16_630; // measured 13857.06
+    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2967.53
+    pub(crate) const STANDARD_3: u64 = 10_780; // measured 8975.31
+    pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03
+    pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.53
+    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3477.46
+    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10429.09
+    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3730.25
+    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11204.25
+    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68
+    pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.81
+    pub(crate) const LOOP_1: u64 = 5_120; // measured 4261.46
+    pub(crate) const LOOP_3: u64 = 13_550; // measured 11285.81
+    pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00
+    pub(crate) const LAW_3: u64 = 4_150; // measured 3454.37
+    pub(crate) const SAT_PID_3: u64 = 7_450; // measured 6205.90
+    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.25
+    pub(crate) const TICK6: u64 = 29_950; // measured 24956.50
+    pub(crate) const TICK6_F64: u64 = 62_610; // measured 52166.68
     pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180621.50; 183610.87 before the truth model's pass
     pub(crate) const MECHANISM: u64 = 24_990; // measured 20822.71; 22738.50 before the truth model's pass
 }

@@ -1,5 +1,4 @@
-//! Issue 16, items 9 and 10 for ehgo, and the public paths the mutants showed untested:
-//! constructors refuse what they cannot represent (zero channels, singular input gains,
+//! Constructors and the public paths around them: constructors refuse what they cannot represent (zero channels, singular input gains,
 //! values that vanish or overflow in `T`), errors name their input, and
 //! `propagate_acceleration`, κ on the standard EHGO, `output_estimate`, left-nested
 //! cascades, the Jury test and the Hurwitz/advisory thresholds are pinned down.

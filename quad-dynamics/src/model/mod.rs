@@ -136,7 +136,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
             rate_limit: c(rate_limit, "max_step")?,
         };
         // The largest forces and powers of the stated ranges must be finite in T with
-        // margin (mass f64::MAX or inertia 1e-46 in f32 used to be accepted).
+        // margin (this refuses mass f64::MAX, or inertia 1e-46 in f32).
         let (t_max, _) = crate::error::float_limits::<T>();
         let speed2 = params.rotor_speed_max * params.rotor_speed_max;
         let airspeed = 2.0 * velocity_limit;

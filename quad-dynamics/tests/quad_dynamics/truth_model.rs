@@ -651,9 +651,9 @@ fn euler_state_from_body_is_w_inverse() {
 fn golden_trace_of_a_fixed_manoeuvre() {
     // Regression: 1 s of a fixed, slightly asymmetric command from hover in a crosswind, paper
     // drone, f64 (values recorded from this implementation; a change means the dynamics changed).
-    // Re-recorded for issue 15 (rotor drag at the hubs, ‖v‖ C v parasitic law): the heading moved
-    // from 0.0030 to 0.0057 rad, the hub forces of the unequal rotors having a yaw moment; the
-    // agreement with a peer is `rotorpy_golden_traces`.
+    // With rotor drag at the hubs and the ‖v‖ C v parasitic law the heading reaches 0.0057 rad,
+    // the hub forces of the unequal rotors having a yaw moment; the agreement with a peer is
+    // `rotorpy_golden_traces`.
     let q = Quadrotor::<f64>::new(QuadParams::paper_drone()).unwrap();
     let mut s = q.hover_state(Vector3::new(0.0, 0.0, 2.0), 0.0);
     let u = Inputs::rotors(SVector::from([1068.0, 1066.0, 1067.5, 1066.5]));

@@ -226,8 +226,8 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
 
     /// Integrator clamping: the integral is kept in `[output_min − bias, output_max − bias]`
     /// per channel (beyond it the integral alone would hold the output at a limit, so one
-    /// wild sample would wind it up for good), and a value outside that range (left by a
-    /// [`set_gains`](Self::set_gains) before issue 16) is pulled back at the next update.
+    /// wild sample would wind it up for good); [`set_gains`](Self::set_gains) clamps the
+    /// absorbed integral the same way, and any value outside the range is pulled back here.
     /// Under [`AntiWindup::None`] the range is `±T::MAX/512`: no protection, only finite.
     #[inline]
     fn clamp_integral(&self, integral: &SVector<T, N>) -> SVector<T, N> {

@@ -104,8 +104,8 @@ fn refused_propagation_is_reported() {
     for _ in 0..10 {
         assert!(control.tick(&y, &Reference::zero()).status.is_fresh());
     }
-    // Since issue 16 a report beyond 10·B is refused at the door (it used to reach the
-    // observer, which refused to propagate it: `Status::ObserverRejectedInput`).
+    // A report beyond 10·B is refused at the door (not passed on to the observer, whose
+    // refusal to propagate it would be `Status::ObserverRejectedInput`).
     assert_eq!(control.applied_limit(), Vector3::repeat(20.0_f32));
     assert_eq!(
         Controller::report_applied(&mut control, &Vector3::new(3e38_f32, 0.0, 0.0)),

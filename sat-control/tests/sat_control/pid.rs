@@ -382,7 +382,7 @@ fn pid_coefficients_are_checked_after_conversion() {
         ok.with_limits([-1.0], [1e39]),
         Error::OutOfRange("output_max"),
     );
-    // A bias outside the output limits is refused in every type (issue 16), one that
+    // A bias outside the output limits is refused in every type, one that
     // overflows f32 as out of range for the type.
     assert_eq!(
         Pid::<f64, 1>::new(&ok.with_bias([1e39])).err(),
