@@ -1,5 +1,5 @@
 //! Every observer, every hot-path entry point, arbitrary bytes as f32/f64 values: no panic,
-//! no non-finite `Ok`, refusals change nothing, and after the garbage a run of good samples
+//! no non-finite `Ok`, refusals change nothing, and after the hostile bytes a run of good samples
 //! is never refused (no trapped state).
 #![no_main]
 
