@@ -182,7 +182,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             (SVector::zeros(), self.state.integral)
         };
         // No finiteness check here: the ranges above keep every term below T::MAX/64
-        // (`ranges`), and the hostile-input campaign (tests/sat_control/hostile_inputs.rs) checks it.
+        // (`ranges`), and the hostile-input campaign (tests/sat_control/hostile_inputs/values.rs) checks it.
         let rate_error = reference.velocity - rate;
         let requested = g.kp.component_mul(&error)
             + integral

@@ -9,7 +9,6 @@ mod common;
 mod closed_loop;
 mod errors_and_reference;
 mod golden_traces;
-mod hostile_input_campaigns;
 mod hostile_inputs;
 mod law_command;
 mod loop_kappa_and_status;

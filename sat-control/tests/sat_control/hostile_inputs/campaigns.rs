@@ -460,7 +460,7 @@ fn pid_campaign_quick<T: Scalar>() {
 for_f32_f64!(campaign_pid, pid_campaign_quick);
 
 #[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
 fn campaign_pid_full() {
     pid_campaign::<f32>(FULL, 1616);
     pid_campaign::<f64>(FULL, 1617);
@@ -516,7 +516,7 @@ fn loop_campaign_quick<T: Scalar>() {
 for_f32_f64!(campaign_loop, loop_campaign_quick);
 
 #[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
 fn campaign_loop_full() {
     loop_campaign(cascaded_loop::<f32>(), FULL, 2626);
     loop_campaign(cascaded_loop::<f64>(), FULL, 2627);
@@ -568,7 +568,7 @@ fn pure_campaign_quick<T: Scalar>() {
 for_f32_f64!(campaign_saturations_and_law, pure_campaign_quick);
 
 #[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_input_campaigns"]
+#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
 fn campaign_saturations_and_law_full() {
     pure_campaign::<f32>(FULL, 3636);
     pure_campaign::<f64>(FULL, 3637);

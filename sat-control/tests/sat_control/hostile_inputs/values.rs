@@ -1,4 +1,4 @@
-//! Garbage at every public entry point: NaN, ±∞ and absurd magnitudes in measurements,
+//! Hostile values at every public entry point: NaN, ±∞ and absurd magnitudes in measurements,
 //! references, applied inputs, time steps, estimates and parameters. The command stays
 //! finite and within its bound, state is never poisoned, and the loops recover.
 
