@@ -1,5 +1,4 @@
-//! The gain design of the [`LowPowerEhgo`](super::LowPowerEhgo): the matched-pole discrete
-//! gains of one channel, from the continuous gains, `ε` and the sample period.
+//! The matched-pole gain design of one channel of the [`LowPowerEhgo`](super::LowPowerEhgo).
 
 use nalgebra::Matrix4;
 use num_traits::Float;
@@ -7,9 +6,10 @@ use num_traits::Float;
 use crate::Error;
 use crate::discretization::positive;
 
-/// The discrete gains `[L11, L12, L21, L22]` of one channel of the [`LowPowerEhgo`]: the
-/// poles of the sampled error system sit at `e^(hσ_i/ε)`, `σ_i` the roots of the continuous
-/// error polynomial (the matched-pole rule of the standard EHGO's discrete design).
+/// The discrete gains `[L11, L12, L21, L22]` of one channel of the
+/// [`LowPowerEhgo`](super::LowPowerEhgo): the poles of the sampled error system sit at
+/// `e^(hσ_i/ε)`, `σ_i` the roots of the continuous error polynomial (the matched-pole rule of
+/// the standard EHGO's discrete design).
 ///
 /// In `w = z − 1` the error matrix has the polynomial
 /// `w⁴ + (L11+L21)w³ + (L11L21 + hL12)w² + hL12(L21 + hL22/2)·w + h²L12L22`; matching it to
