@@ -199,7 +199,7 @@ fn the_trigger_tick_never_starts_a_retry() {
     // closure is waited for.
     let mut seq = Sequencer::new(plan());
     let mut t = fly_to_phase(&mut seq, Phase::Approach);
-    let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.1625);
+    let trailing = |seq: &Sequencer| seq.reference().position - Vector3::new(0.0, 0.0, 0.16);
     let mut triggered = false;
     for _ in 0..1000 {
         let req = seq.advance(&observe(t, trailing(&seq), Grip::Armed));
