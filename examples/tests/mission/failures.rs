@@ -126,7 +126,7 @@ fn gust_beyond_authority_aborts_to_a_safe_landing() {
     }
 }
 
-/// The fault matrix (issue 16): every fault, every family, one seed: each mission ends safe
+/// The fault matrix: every fault, every family, one seed: each mission ends safe
 /// (landed, never crashed) with every trace value finite.
 #[test]
 fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {

@@ -31,10 +31,10 @@ fn random_scenarios_end_on_the_ground_with_finite_traces() {
     }
 }
 
-/// Seeds that found two holes in the mission sequence (now fixed): seed 40 (PID needs three
-/// attempts, and the landing used to be cut off by the old 45 s horizon), seeds 44 and 82 (the
-/// grip slips within milliseconds of contact, in `Settle`, where the sequence used to hover
-/// under the bar until the end instead of aborting and landing), seed 8 (+15 % mass on a 77 mm
+/// Seeds that exercise the sequence's hard paths: seed 40 (the PID needs three attempts and
+/// still has time to land within the 70 s horizon), seeds 44 and 82 (the grip slips within
+/// milliseconds of contact, in `Settle`: the sequence aborts and lands instead of hovering
+/// under the bar), seed 8 (+15 % mass on a 77 mm
 /// perch: the weight exceeds F(d) and the grip slips as the rotors wind down).
 #[test]
 fn regression_seeds_end_on_the_ground() {
