@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Smoke run of the perching mission, called by .ci/run from the repository root: the three
-# controllers fly the paper's experiment (Table I printed, three CSV traces and three PNG
-# figures written), then a 4-mission sweep run whole and as two shards whose merge must give
+# Smoke run of the perching mission, called by .ci/run from the repository root: the five
+# families fly the paper's experiment (Table I printed, five CSV traces, summary.json and three
+# PNG figures written), a configuration file printed and read back to the same run, then a
+# 4-mission sweep run whole and as two shards whose merge must give
 # the unsharded report byte for byte. About 10 s once the release build is warm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +13,7 @@ trap 'rm -rf "$tmp"' EXIT
 cargo build --release -p perching-mission --bin mission
 mission=(cargo run --quiet --release -p perching-mission --bin mission --)
 
-echo "--- mission (all three controllers) into $tmp/run"
+echo "--- mission (all five families) into $tmp/run"
 "${mission[@]}" --out "$tmp/run" 2>&1 | tee "$tmp/run.txt"
 grep -q "Table I" "$tmp/run.txt" || { echo "smoke: no Table I in the output" >&2; exit 1; }
 if grep -q "figures skipped" "$tmp/run.txt"; then
@@ -20,9 +21,17 @@ if grep -q "figures skipped" "$tmp/run.txt"; then
   exit 1
 fi
 for f in trace-pid.csv trace-standard-ehgo.csv trace-cascaded-ehgo.csv \
+  trace-filtered-cascaded-ehgo.csv trace-low-power-ehgo.csv summary.json \
   fig7_attitude_impact.png fig8_position_wind.png fig9_trajectory.png; do
   [ -s "$tmp/run/$f" ] || { echo "smoke: $tmp/run/$f is missing or empty" >&2; exit 1; }
 done
+
+echo "--- --print-config read back by --config flies the same mission"
+"${mission[@]}" --print-config --seed 3 --controllers pid > "$tmp/a.toml"
+"${mission[@]}" --config "$tmp/a.toml" --no-plots --out "$tmp/by-file" > "$tmp/by-file.txt"
+"${mission[@]}" --seed 3 --controllers pid --no-plots --out "$tmp/by-flags" > "$tmp/by-flags.txt"
+cmp "$tmp/by-file/trace-pid.csv" "$tmp/by-flags/trace-pid.csv"
+cmp "$tmp/by-file/summary.json" "$tmp/by-flags/summary.json"
 
 echo "--- sweep: 4 missions whole, then as shards 0/2 and 1/2, merged"
 "${mission[@]}" sweep --missions 4 --out "$tmp/whole" >/dev/null
@@ -45,4 +54,9 @@ done
 "${mission[@]}" pull-test --out "$tmp/lab" >/dev/null
 "${mission[@]}" objects --out "$tmp/lab" >/dev/null
 "${mission[@]}" closure --out "$tmp/lab" >/dev/null
-echo "smoke: mission, sharded sweep, pareto, robustness and the mechanism experiments OK"
+echo "--- impact (2 families x rigid and four branches x 1 offset x 1 speed)"
+"${mission[@]}" impact --controllers pid,cascaded --offsets 0 --speeds 0.25 --out "$tmp/impact" | tail -3
+for f in impact.csv impact.txt impact.png; do
+  [ -s "$tmp/impact/$f" ] || { echo "smoke: $tmp/impact/$f is missing or empty" >&2; exit 1; }
+done
+echo "smoke: mission, configuration round trip, sharded sweep, pareto, robustness, impact and the mechanism experiments OK"
