@@ -73,7 +73,7 @@ impl<T: RealField + Copy> Coeffs<T> {
     }
 
     /// Every coefficient finite and usable in `T`, and the largest forces of the stated
-    /// kinematic ranges finite with margin (stiffness 1e39 in `f32` used to be accepted).
+    /// kinematic ranges finite with margin (a stiffness of 1e39 does not fit an `f32`).
     pub(crate) fn check_representable(&self) -> Result<(), Error> {
         let k = self;
         let (t_max, eps) = float_limits::<T>();

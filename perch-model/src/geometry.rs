@@ -29,7 +29,7 @@ impl<T: RealField + Copy> Perch<T> {
         if diameter <= T::zero() {
             return Err(Error::NonPositive("diameter"));
         }
-        // A bar of a kilometre is no perch; 1e305 used to be accepted and gave a NaN force.
+        // A bar of a kilometre is no perch (and 1e305 would give a NaN force).
         if diameter > nalgebra::convert::<f64, T>(MAX_DIAMETER) {
             return Err(Error::OutOfRange("diameter"));
         }

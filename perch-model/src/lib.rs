@@ -54,7 +54,7 @@
 //! let go early). Each of these laws is a pure function in [`laws`], tested alone against
 //! closed forms and hand-derived vectors; [`Mechanism`] only sequences them.
 //!
-//! **The physical model (opt-in, issue 27).** [`Mechanism::new`] and [`Mechanism::paper`] build
+//! **The physical model (opt-in).** [`Mechanism::new`] and [`Mechanism::paper`] build
 //! the model above, unchanged bit for bit. [`Mechanism::physical`] (or [`Mechanism::with_physics`]
 //! with a [`PerchPhysics`]) replaces the Kelvin–Voigt contact by Hunt–Crossley with regularised
 //! Coulomb friction ([`contact`]: no force step at touch), captures only within a 5 mm reach with
@@ -75,7 +75,7 @@
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-// `!(x <= limit)` is the range check that NaN fails too (issue 16): deliberate, not a typo.
+// `!(x <= limit)` is the range check that NaN fails too: deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod branch;
