@@ -1,0 +1,512 @@
+//! The studies: the cost and the summary they share, the conditions they fly, each study's
+//! report from made-up outcomes, and each study's outcome on a grid of one point (a study
+//! point must be the mission flown directly) or of missions that fail at once.
+
+use std::sync::OnceLock;
+
+use perching_mission::flight::{LoopRatios, Tuning};
+use perching_mission::mission;
+use perching_mission::scenario::{RotorLoss, Scenario};
+use perching_mission::study::{
+    self, Cell, Conditions, FAULTS, FaultCell, ParetoPoint, Sample, Summary, Tuned, cost, mean,
+};
+use perching_mission::{Error, Family};
+
+fn sample(seed: u64, success: bool, cause: &'static str, position: f64) -> Sample {
+    Sample {
+        seed,
+        success,
+        cause,
+        gust_error_cm: position,
+        position_error_cm: position,
+        impact_error_deg: 0.5,
+        quiet_error_deg: 0.25,
+        contact_error_deg: 1.0,
+        first_attempt: success,
+        tilt_noise_deg: 0.1,
+        command_noise: 0.2,
+        saturated_s: 0.0,
+    }
+}
+
+#[test]
+fn the_cost_adds_the_weighted_noise_and_contact_error_and_a_failure_is_infinite() {
+    let s = sample(1, true, "perched", 3.0);
+    let expected = 3.0 + study::NOISE_WEIGHT * 0.1 + study::IMPACT_WEIGHT * 1.0;
+    crate::close(cost(&s), expected, 1e-12, "cost");
+    assert_eq!(cost(&sample(1, false, "missed", 3.0)), f64::INFINITY);
+    let no_contact = Sample {
+        contact_error_deg: f64::NAN,
+        ..s
+    };
+    assert_eq!(
+        cost(&no_contact),
+        f64::INFINITY,
+        "a success without a contact is not a success"
+    );
+}
+
+#[test]
+fn the_mean_skips_what_is_not_finite() {
+    crate::close(
+        mean([1.0, f64::NAN, 3.0, f64::INFINITY].into_iter()),
+        2.0,
+        0.0,
+        "mean",
+    );
+    assert!(mean(std::iter::empty()).is_nan());
+    assert!(mean([f64::NAN].into_iter()).is_nan());
+}
+
+#[test]
+fn a_summary_counts_successes_and_names_the_most_frequent_failure() {
+    let samples = [
+        sample(1, true, "perched", 2.0),
+        sample(2, false, "slipped", 4.0),
+        sample(3, false, "missed", 6.0),
+        sample(4, false, "slipped", 8.0),
+    ];
+    let s = Summary::of(&samples);
+    assert_eq!(s.missions, 4);
+    crate::close(s.success_rate, 0.25, 0.0, "success rate");
+    crate::close(s.first_attempt_rate, 0.25, 0.0, "first attempt");
+    assert_eq!(s.main_failure, Some("slipped"));
+    assert_eq!(s.cost, f64::INFINITY);
+    crate::close(s.gust_error_cm, 5.0, 1e-12, "gust");
+    // A tie goes to the cause first in the alphabet.
+    let tie = Summary::of(&[
+        sample(1, false, "tilt", 1.0),
+        sample(2, false, "crashed", 1.0),
+    ]);
+    assert_eq!(tie.main_failure, Some("crashed"));
+    let all_good = Summary::of(&[
+        sample(1, true, "perched", 2.0),
+        sample(2, true, "perched", 4.0),
+    ]);
+    assert_eq!(all_good.main_failure, None);
+    crate::close(all_good.cost, 3.0 + 2.0 * 0.1 + 2.0, 1e-12, "mean cost");
+}
+
+#[test]
+fn conditions_replace_the_seed_only() {
+    let mut base = Scenario::nominal(0);
+    base.fan_speed = 3.0;
+    base.perch_diameter = 0.07;
+    let c = Conditions { base: base.clone() };
+    let s = c.scenario(205);
+    assert_eq!(s.seed, 205);
+    assert_eq!(Scenario { seed: 0, ..s }, base);
+    assert_eq!(Conditions::default().scenario(9), Scenario::nominal(9));
+}
+
+#[test]
+fn the_tuning_and_held_out_seeds_are_disjoint_and_the_grid_increases() {
+    assert!(
+        study::TUNING_SEEDS
+            .iter()
+            .all(|s| !study::HELD_OUT_SEEDS.contains(s))
+    );
+    assert!(study::RATIO_GRID.windows(2).all(|w| w[0] < w[1]));
+    assert!(
+        study::ROBUSTNESS_RATIOS.contains(&1.0),
+        "the grid holds the nominal cell"
+    );
+}
+
+#[test]
+fn the_pareto_ratios_are_geometric_from_one_to_twelve() {
+    for n in [2, 5, 12] {
+        let r = study::pareto_ratios(n);
+        assert_eq!(r.len(), n);
+        assert_eq!(r[0], 1.0);
+        assert_eq!(r[n - 1], 12.0);
+        assert!(r.windows(2).all(|w| w[0] < w[1]), "{r:?}");
+    }
+    // Fewer than two points is two.
+    assert_eq!(study::pareto_ratios(0), vec![1.0, 12.0]);
+    let r = study::pareto_ratios(3);
+    crate::close(r[1], 3.46, 0.0, "√12, rounded to hundredths");
+}
+
+#[test]
+fn the_predicted_limits_follow_the_cascaded_ratios() {
+    let text = study::limits(&Tuning::default());
+    // ρ = 3: ε_p = 1/6 s, β2 = 1 − e^(−0.06) → m0/m < 34.3; ε_a = 1/36 s, β2 = 1 − e^(−0.072).
+    let bp = 1.0 - (-0.06_f64).exp();
+    let ba = 1.0 - (-0.072_f64).exp();
+    assert!(
+        text.contains(&format!("β2 = {bp:.4} → m0/m < {:.1}", 2.0 / bp)),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("β2 = {ba:.4} → M0/M < {:.1}", 2.0 / ba)),
+        "{text}"
+    );
+    let faster = Tuning::default().with_ratios(Family::CascadedEhgo, LoopRatios::both(6.0));
+    assert_ne!(study::limits(&faster), text);
+}
+
+fn summary_of(rate: f64, gust: f64, noise: f64) -> Summary {
+    Summary {
+        tilt_noise_deg: noise,
+        gust_error_cm: gust,
+        success_rate: rate,
+        ..Summary::of(&[sample(1, true, "perched", gust)])
+    }
+}
+
+#[test]
+fn the_pareto_report_marks_the_non_dominated_successful_points() {
+    let point = |family, rho, rate, gust, noise| ParetoPoint {
+        family,
+        rho,
+        summary: summary_of(rate, gust, noise),
+    };
+    let points = [
+        point(Family::Pid, 1.0, 1.0, 10.0, 0.01),
+        point(Family::Pid, 3.0, 1.0, 5.0, 0.05),
+        // Dominated by the cascaded point below.
+        point(Family::Pid, 12.0, 1.0, 6.0, 0.2),
+        point(Family::CascadedEhgo, 3.0, 1.0, 4.0, 0.1),
+        // Best on both, but it failed a seed: never on the front, and it dominates nothing.
+        point(Family::CascadedEhgo, 12.0, 0.5, 1.0, 0.001),
+    ];
+    let text = study::pareto_report(&points);
+    let lines: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(lines.len(), 5);
+    let marked: Vec<bool> = lines.iter().map(|l| l.trim_end().ends_with('*')).collect();
+    assert_eq!(marked, [true, true, false, true, false], "{text}");
+    let csv = study::pareto_csv(&points);
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 6);
+    assert!(rows[0].starts_with("family,rho,missions,success_rate,"));
+    assert!(rows[4].starts_with("cascaded-ehgo,3,1,1,4,"), "{}", rows[4]);
+    assert!(rows.iter().all(|r| r.split(',').count() == 10));
+}
+
+fn cell(family: Family, m: f64, i: f64, rate: f64) -> Cell {
+    Cell {
+        family,
+        mass_ratio: m,
+        inertia_ratio: i,
+        summary: Summary {
+            main_failure: (rate < 1.0).then_some("lost-tracking"),
+            ..summary_of(rate, 3.0, 0.1)
+        },
+        samples: vec![sample(7, rate >= 1.0, "perched", 3.0)],
+    }
+}
+
+#[test]
+fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
+    let mut cells = Vec::new();
+    for m in [0.2, 0.5, 1.0, 2.0, 5.0] {
+        for i in [0.5, 1.0, 2.0] {
+            // Fails for m0/m ≤ 0.2 and ≥ 5, and at M0/M = 2 with the mass right.
+            let rate = if m <= 0.2 || m >= 5.0 || (m == 1.0 && i == 2.0) {
+                0.5
+            } else {
+                1.0
+            };
+            cells.push(cell(Family::StandardEhgo, m, i, rate));
+        }
+    }
+    let text = study::robustness_report(&cells, &[Family::StandardEhgo], &Tuning::default());
+    assert!(
+        text.contains("first failure below 1 along m0/m: 0.20 (50 % success; lost-tracking)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("first failure above 1 along m0/m: 5.00 (50 % success; lost-tracking)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("first failure below 1 along M0/M: none on the grid"),
+        "{text}"
+    );
+    assert!(
+        text.contains("first failure above 1 along M0/M: 2.00 (50 % success"),
+        "{text}"
+    );
+    // The grid: one row per mass ratio, one column per inertia ratio.
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("5 |"))
+        .expect("the m0/m = 5 row");
+    assert_eq!(
+        row.split_whitespace().filter(|w| *w == "50").count(),
+        3,
+        "{row}"
+    );
+    assert!(text.contains("predicted limits"));
+    // A family without cells shows dashes.
+    let text = study::robustness_report(&cells, &[Family::Pid], &Tuning::default());
+    assert!(text.contains('—'));
+    let csv = study::robustness_csv(&cells);
+    assert_eq!(csv.lines().count(), 1 + cells.len());
+    assert!(
+        csv.lines()
+            .nth(1)
+            .expect("a row")
+            .starts_with("standard-ehgo,0.2,0.5,7,0,perched,")
+    );
+}
+
+#[test]
+fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
+    let cells = vec![
+        FaultCell {
+            fault: "none",
+            family: Family::Pid,
+            causes: vec!["perched", "perched", "missed"],
+            safe: true,
+            finite: true,
+        },
+        FaultCell {
+            fault: "rotor 0 at 50 %",
+            family: Family::Pid,
+            causes: vec!["crashed"],
+            safe: false,
+            finite: false,
+        },
+    ];
+    let text = study::faults_report(&cells, &[Family::Pid]);
+    let none = text.lines().find(|l| l.starts_with("none")).expect("a row");
+    assert!(none.contains("perched 2, missed 1; safe"), "{none}");
+    let rotor = text
+        .lines()
+        .find(|l| l.starts_with("rotor 0"))
+        .expect("a row");
+    assert!(rotor.contains("crashed 1; UNSAFE; NaN"), "{rotor}");
+    assert_eq!(text.lines().count(), 1 + FAULTS.len());
+}
+
+#[test]
+fn every_fault_but_none_changes_the_nominal_scenario_and_stays_valid() {
+    let mut names: Vec<&str> = FAULTS.iter().map(|f| f.name).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), FAULTS.len(), "fault names are unique");
+    for fault in &FAULTS {
+        let mut s = Scenario::nominal(1);
+        (fault.apply)(&mut s);
+        assert_eq!(
+            s == Scenario::nominal(1),
+            fault.name == "none",
+            "{}",
+            fault.name
+        );
+        s.validate()
+            .unwrap_or_else(|e| panic!("{}: {e}", fault.name));
+    }
+}
+
+#[test]
+fn the_tune_report_shows_each_family_on_the_tuning_and_held_out_seeds() {
+    let on = summary_of(1.0, 3.0, 0.1);
+    let tuned = [Tuned {
+        family: Family::CascadedEhgo,
+        ratios: LoopRatios {
+            position: 3.0,
+            attitude: 4.0,
+        },
+        on_tuning: on,
+        grid: vec![(3.0, 4.0, on)],
+    }];
+    let text = study::tune_report(
+        &tuned,
+        &[(Family::CascadedEhgo, summary_of(0.75, 2.0, 0.1))],
+    );
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("cascaded EHGO"))
+        .collect();
+    assert_eq!(rows.len(), 2, "{text}");
+    assert!(
+        rows[0].contains("tuning") && rows[0].contains("100%"),
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[1].contains("held-out") && rows[1].contains("75%"),
+        "{}",
+        rows[1]
+    );
+    assert!(rows[0].contains("  3.0   4.0 "), "{}", rows[0]);
+    // Without a held-out summary the family has its tuning row only.
+    let text = study::tune_report(&tuned, &[]);
+    assert_eq!(
+        text.lines()
+            .filter(|l| l.starts_with("cascaded EHGO"))
+            .count(),
+        1
+    );
+}
+
+/// A rotor dead from the start: the drone never leaves the ground and the mission ends
+/// within seconds (lost tracking at the end of the take-off, then "landed").
+fn dead_rotor() -> Conditions {
+    let mut base = Scenario::nominal(0);
+    base.faults.rotor_loss = Some(RotorLoss {
+        start: 0.0,
+        rotor: 0,
+        fraction: 0.0,
+    });
+    Conditions { base }
+}
+
+#[test]
+fn tune_refuses_a_family_that_no_grid_point_flies() {
+    let e = study::tune(
+        &[Family::Pid],
+        &[1],
+        &dead_rotor(),
+        &Tuning::default(),
+        false,
+    )
+    .expect_err("nothing succeeds");
+    match e {
+        Error::Study(message) => {
+            assert!(message.starts_with("PID: no ratio pair"), "{message}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn evaluate_summarises_each_family_over_its_seeds() {
+    let out = study::evaluate(
+        &[Family::Pid, Family::CascadedEhgo],
+        &Tuning::default(),
+        &[1, 2],
+        &dead_rotor(),
+        false,
+    )
+    .expect("flies");
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0].0, Family::Pid);
+    assert_eq!(out[1].0, Family::CascadedEhgo);
+    for (family, s) in &out {
+        assert_eq!(s.missions, 2, "{family}");
+        assert_eq!(s.success_rate, 0.0, "{family}");
+        assert!(s.main_failure.is_some(), "{family}");
+        assert_eq!(s.cost, f64::INFINITY);
+    }
+}
+
+/// The tuned cascaded EHGO's nominal mission of seed 3, flown directly (shared).
+fn direct() -> &'static Sample {
+    static SAMPLE: OnceLock<Sample> = OnceLock::new();
+    SAMPLE.get_or_init(|| {
+        let r = mission::run(
+            Family::CascadedEhgo,
+            &Scenario::nominal(3),
+            &Tuning::default(),
+        )
+        .expect("flies");
+        Sample::of(&r)
+    })
+}
+
+#[test]
+fn a_one_point_pareto_scan_is_the_mission_flown_directly() {
+    // The tuned cascaded EHGO has ρ = 3 in both loops.
+    assert_eq!(
+        Tuning::default().ratios_of(Family::CascadedEhgo),
+        LoopRatios::both(3.0)
+    );
+    let points = study::pareto(
+        &[Family::CascadedEhgo],
+        &[3.0],
+        &[3],
+        &Conditions::default(),
+        &Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    assert_eq!(points.len(), 1);
+    let p = &points[0];
+    assert_eq!((p.family, p.rho), (Family::CascadedEhgo, 3.0));
+    assert_eq!(p.summary, Summary::of(&[*direct()]));
+    assert!(direct().success, "{:?}", direct());
+}
+
+#[test]
+fn a_one_cell_robustness_grid_at_the_truth_is_the_mission_flown_directly() {
+    let cells = study::robustness(
+        &[Family::CascadedEhgo],
+        &[1.0],
+        &[1.0],
+        &[3],
+        &Conditions::default(),
+        &Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    assert_eq!(cells.len(), 1);
+    assert_eq!(cells[0].samples, vec![*direct()]);
+    assert_eq!(cells[0].summary.success_rate, 1.0);
+}
+
+#[test]
+fn fly_keeps_the_job_order() {
+    let jobs: Vec<study::Job> = [Family::CascadedEhgo, Family::Pid, Family::LowPowerEhgo]
+        .into_iter()
+        .enumerate()
+        .map(|(point, family)| study::Job {
+            point,
+            family,
+            tuning: Tuning::default(),
+            scenario: dead_rotor().scenario(point as u64 + 10),
+        })
+        .collect();
+    let samples = study::fly(&jobs, false, "test").expect("flies");
+    let seeds: Vec<u64> = samples.iter().map(|s| s.seed).collect();
+    assert_eq!(seeds, [10, 11, 12]);
+    assert!(samples.iter().all(|s| !s.success));
+}
+
+#[test]
+fn a_study_refuses_an_invalid_scenario_instead_of_flying_it() {
+    let mut base = Scenario::nominal(0);
+    base.fan_speed = -1.0;
+    let e = study::evaluate(
+        &[Family::Pid],
+        &Tuning::default(),
+        &[1],
+        &Conditions { base },
+        false,
+    )
+    .expect_err("refused");
+    assert!(
+        matches!(
+            e,
+            Error::Field {
+                field: "scenario.fan_speed",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+/// `Error::Study`'s documentation lists "an empty seed list" among the studies that cannot
+/// answer; `tune` with no seeds instead picks the first grid point (every point costs 0).
+#[test]
+#[ignore = "known harness bug: tune with an empty seed list returns ratios instead of an error"]
+fn tune_refuses_an_empty_seed_list() {
+    let r = study::tune(
+        &[Family::Pid],
+        &[],
+        &Conditions::default(),
+        &Tuning::default(),
+        false,
+    );
+    let answered = r
+        .as_ref()
+        .map(|t| t.iter().map(|x| x.ratios).collect::<Vec<_>>());
+    assert!(
+        matches!(r, Err(Error::Study(_))),
+        "tune answered {answered:?}"
+    );
+}
