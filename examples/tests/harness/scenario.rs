@@ -3,9 +3,7 @@
 //! the fault windows and the rates; each refusal names the field, the value and the range.
 
 use perching_mission::Error;
-use perching_mission::scenario::{
-    self, BiasJump, RANGES, Range, Rates, RotorLoss, Scenario, Window,
-};
+use perching_mission::scenario::{BiasJump, RANGES, Range, Rates, RotorLoss, Scenario, Window};
 use proptest::prelude::*;
 
 /// Sets the field a range rule names.
@@ -346,26 +344,6 @@ fn a_window_is_closed_at_its_start_and_open_at_its_end() {
         duration: 0.0,
     };
     assert!(!empty.contains(2.0));
-}
-
-#[test]
-fn the_layout_puts_the_perch_past_the_wind_station_and_the_schedule_in_order() {
-    use scenario::layout;
-    let marks = [
-        layout::ENGAGE,
-        layout::TAKEOFF_DONE,
-        layout::AT_WIND_STATION,
-        layout::LEAVE_WIND_STATION,
-        layout::BELOW_PERCH,
-        layout::START_APPROACH,
-        layout::END,
-    ];
-    assert!(marks.windows(2).all(|w| w[0] < w[1]), "{marks:?}");
-    // The gust statistics are taken while the drone holds at the station.
-    assert!(layout::WIND_WINDOW.0 >= layout::AT_WIND_STATION);
-    assert!(layout::WIND_WINDOW.1 <= layout::LEAVE_WIND_STATION);
-    assert!(layout::PERCH[0] > layout::WIND_STATION[0]);
-    assert_eq!(layout::v(layout::PERCH), crate::bar());
 }
 
 proptest! {

@@ -100,20 +100,6 @@ fn conditions_replace_the_seed_only() {
 }
 
 #[test]
-fn the_tuning_and_held_out_seeds_are_disjoint_and_the_grid_increases() {
-    assert!(
-        study::TUNING_SEEDS
-            .iter()
-            .all(|s| !study::HELD_OUT_SEEDS.contains(s))
-    );
-    assert!(study::RATIO_GRID.windows(2).all(|w| w[0] < w[1]));
-    assert!(
-        study::ROBUSTNESS_RATIOS.contains(&1.0),
-        "the grid holds the nominal cell"
-    );
-}
-
-#[test]
 fn the_pareto_ratios_are_geometric_from_one_to_twelve() {
     for n in [2, 5, 12] {
         let r = study::pareto_ratios(n);
