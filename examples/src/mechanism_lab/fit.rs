@@ -18,10 +18,10 @@ pub fn split_log_normal(points: &[(f64, f64)]) -> Result<SplitLogNormal<f64>> {
         .copied()
         .filter(|&(d, f)| d > 0.0 && f >= 0.0 && d.is_finite() && f.is_finite())
         .collect();
-    if usable.iter().filter(|p| p.1 > 0.0).count() < 4 {
+    let gripped = usable.iter().filter(|p| p.1 > 0.0).count();
+    if gripped < 4 {
         return Err(Error::Study(format!(
-            "a split log-normal needs at least 4 points with a positive force, got {}",
-            usable.len()
+            "a split log-normal needs at least 4 points with a positive force, got {gripped}"
         )));
     }
     let &(d_peak, f_peak) = usable
