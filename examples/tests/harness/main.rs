@@ -11,6 +11,8 @@ mod config;
 mod controllers;
 mod errors;
 mod flight_computer;
+mod mechanism_helpers;
+mod mission_loop;
 mod record;
 mod report;
 mod scenario;
