@@ -496,3 +496,58 @@ fn tune_refuses_an_empty_seed_list() {
         "tune answered {answered:?}"
     );
 }
+
+#[test]
+fn pareto_points_come_family_by_family_in_ratio_order() {
+    let points = study::pareto(
+        &[Family::CascadedEhgo, Family::Pid],
+        &[2.0, 5.0],
+        &[4],
+        &dead_rotor(),
+        &Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    let order: Vec<(Family, f64)> = points.iter().map(|p| (p.family, p.rho)).collect();
+    assert_eq!(
+        order,
+        [
+            (Family::CascadedEhgo, 2.0),
+            (Family::CascadedEhgo, 5.0),
+            (Family::Pid, 2.0),
+            (Family::Pid, 5.0)
+        ]
+    );
+    assert!(
+        points
+            .iter()
+            .all(|p| p.summary.missions == 1 && p.summary.success_rate == 0.0)
+    );
+}
+
+#[test]
+fn robustness_cells_cover_the_grid_and_fly_each_seed_once() {
+    let cells = study::robustness(
+        &[Family::LowPowerEhgo],
+        &[0.5, 2.0],
+        &[1.0, 3.0],
+        &[5, 6],
+        &dead_rotor(),
+        &Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    let grid: Vec<(f64, f64)> = cells
+        .iter()
+        .map(|c| (c.mass_ratio, c.inertia_ratio))
+        .collect();
+    assert_eq!(grid, [(0.5, 1.0), (0.5, 3.0), (2.0, 1.0), (2.0, 3.0)]);
+    for c in &cells {
+        let seeds: Vec<u64> = c.samples.iter().map(|s| s.seed).collect();
+        assert_eq!(seeds, [5, 6]);
+        assert_eq!(c.summary.missions, 2);
+    }
+    let csv = study::robustness_csv(&cells);
+    assert_eq!(csv.lines().count(), 1 + 8);
+    assert!(csv.contains("low-power-ehgo,2,3,6,0,"), "{csv}");
+}

@@ -240,3 +240,32 @@ proptest! {
         prop_assert_eq!(back.to_line(), line);
     }
 }
+
+#[test]
+fn a_sweep_record_is_the_mission_of_its_drawn_scenario() {
+    let records = sweep::run(
+        2,
+        40,
+        sweep::Shard { index: 1, count: 2 },
+        &[Family::CascadedEhgo],
+        &perching_mission::Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    // Shard 1 of 2 of two missions is the second: seed 41.
+    assert_eq!(records.len(), 1);
+    let r = &records[0];
+    assert_eq!((r.seed, r.family), (41, Family::CascadedEhgo));
+    let flown = perching_mission::mission::run(
+        Family::CascadedEhgo,
+        &sweep::scenario_for(41),
+        &perching_mission::Tuning::default(),
+    )
+    .expect("flies");
+    assert_eq!(r.success, flown.outcome.success);
+    assert_eq!(r.cause, flown.outcome.cause());
+    assert_eq!(r.energy_j.to_bits(), flown.metrics.energy_j.to_bits());
+    let s = sweep::scenario_for(41);
+    assert_eq!(r.drawn[0], s.fan_speed);
+    assert_eq!(r.drawn[2], s.perch_diameter * 1e3);
+}

@@ -331,3 +331,30 @@ fn a_world_can_be_built_for_every_turbulence_model_and_position_sensor() {
         }
     }
 }
+
+/// The trigger-delay fault promises that the mechanism fires "this long after the sequence
+/// asks"; the pending trigger is only looked at when mechanism requests arrive (position
+/// ticks, 100 Hz), so a delay that is not a multiple of 10 ms fires up to 10 ms late.
+#[test]
+#[ignore = "known harness inaccuracy: a delayed trigger fires at the next position tick"]
+fn a_delayed_trigger_fires_at_its_own_step() {
+    let mut s = Scenario::nominal(1);
+    s.faults.trigger_delay = 0.105;
+    let mut w = world(&s);
+    let fire = Commands {
+        rotor_command: SVector::zeros(),
+        mechanism: Some(MechanismRequests {
+            trigger: true,
+            ..MechanismRequests::default()
+        }),
+    };
+    w.step(100, &fire).expect("a step");
+    for k in 101..=205 {
+        w.step(k, &idle(k)).expect("a step");
+    }
+    assert_ne!(
+        w.mechanism().state(),
+        Grip::Armed,
+        "not fired 105 ms after the request"
+    );
+}
