@@ -238,7 +238,7 @@ fn merge_refuses_a_file_that_is_not_a_record_file() {
     let stderr = text(&out.stderr);
     assert!(!out.status.success());
     assert!(
-        stderr.contains("records-0-of-1.csv:2: expected 24 fields"),
+        stderr.contains("records-0-of-1.csv:2: expected 26 fields"),
         "{stderr}"
     );
     assert!(

@@ -232,11 +232,12 @@ fn the_trigger_is_forwarded_to_the_world_when_the_camera_puts_the_bar_in_range()
     let last = ticks.last().expect("a tick");
     assert!(last.commands.mechanism.is_some_and(|m| m.trigger));
     assert_eq!(fc.sequence().phase(), Phase::Approach);
-    // The gap the camera measured was within the 3 cm lead, and not much less.
+    // The gap the camera measured was within the strips' lead (40 ms at 0.25 m/s: 1 cm), and
+    // not much less (one 100 Hz tick of the climb is 2.5 mm).
     let z = fc.reference().position.z;
     let gap = bar().z - plan().perch_radius - (z + MOUNT);
     assert!(
-        gap <= 0.03 + 1e-9 && gap > 0.02,
+        gap <= 0.01 + 1e-9 && gap > 0.01 - 0.003,
         "triggered with {gap} m to go"
     );
     assert_eq!(

@@ -21,6 +21,11 @@ fn set(s: &mut Scenario, field: &str, v: f64) {
         "scenario.approach_speed" => s.approach_speed = v,
         "scenario.strip_asymmetry" => s.strip_asymmetry = v,
         "scenario.faults.trigger_delay" => s.faults.trigger_delay = v,
+        "scenario.perch.length" => {
+            // A branch's length is checked only on a branch.
+            s.perch.kind = perching_mission::scenario::PerchKind::Branch;
+            s.perch.length = v;
+        }
         other => panic!("no setter for {other}"),
     }
 }

@@ -465,24 +465,24 @@ fn three_missed_attempts_are_the_most_and_then_it_lands() {
 
 #[test]
 fn the_trigger_comes_earlier_on_a_faster_climb() {
-    // The lead is max(3 cm, 0.12 s × speed): at 0.5 m/s, 6 cm.
-    for (speed, lead) in [(0.25, 0.03), (0.5, 0.06)] {
+    // The lead is the strips' 40 ms at the climb speed: 1 cm at 0.25 m/s, 2 cm at 0.5 m/s.
+    for (speed, lead) in [(0.25, 0.01), (0.5, 0.02)] {
         let mut p = plan();
         p.approach_speed = speed;
         let (mut seq, t) = at_approach(p);
         let gap_below =
             |gap: f64| Vector3::new(7.0, 0.0, bar().z - p.perch_radius - p.mount_height - gap);
-        let outside = seq.advance(&observe(t, gap_below(lead + 0.002), Grip::Armed));
+        let outside = seq.advance(&observe(t, gap_below(lead + 0.001), Grip::Armed));
         assert!(
             !outside.trigger,
             "{speed} m/s: triggered {} cm early",
-            lead + 0.002
+            lead + 0.001
         );
-        let inside = seq.advance(&observe(t + 0.01, gap_below(lead - 0.002), Grip::Armed));
+        let inside = seq.advance(&observe(t + 0.01, gap_below(lead - 0.001), Grip::Armed));
         assert!(
             inside.trigger,
             "{speed} m/s: no trigger {} cm out",
-            lead - 0.002
+            lead - 0.001
         );
     }
 }

@@ -22,6 +22,8 @@ fn record(seed: u64, family: Family, success: bool) -> Record {
         closure_ms: if success { 61.25 } else { f64::NAN },
         energy_j: 24_321.5,
         saturated_s: 0.0,
+        capture_gap_mm: if success { 1.5 } else { f64::NAN },
+        touch_speed: 0.25,
         cause: if success { "perched" } else { "missed" }.to_string(),
         drawn: [
             s.fan_speed,
@@ -55,7 +57,7 @@ fn a_record_line_has_the_headers_fields_and_reads_back_to_the_same_line() {
     assert_eq!(back.position_cm[2].to_bits(), (0.1_f64 + 0.2).to_bits());
     assert_eq!(back.family, r.family);
     assert_eq!(back.drawn, r.drawn);
-    assert_eq!(HEADER.split(',').skip(15).collect::<Vec<_>>(), PARAMETERS);
+    assert_eq!(HEADER.split(',').skip(17).collect::<Vec<_>>(), PARAMETERS);
 }
 
 #[test]
@@ -68,7 +70,7 @@ fn a_malformed_record_says_what_is_wrong() {
         f.join(",")
     };
     for (line, needle) in [
-        (fields[..23].join(","), "expected 24 fields, found 23"),
+        (fields[..25].join(","), "expected 26 fields, found 25"),
         (with(0, "x"), "seed `x`"),
         (with(1, "pidd"), "unknown controller `pidd`"),
         (with(2, "2"), "field 3 `2` is not 0 or 1"),
@@ -112,7 +114,7 @@ fn merge_names_the_file_and_the_line_of_a_bad_record() {
             let shown = e.to_string();
             // Header on line 1, two records, an empty line, then the bad one on line 5.
             assert!(
-                shown.starts_with("out/records-1-of-2.csv:5: expected 24 fields"),
+                shown.starts_with("out/records-1-of-2.csv:5: expected 26 fields"),
                 "{shown}"
             );
         }
@@ -218,7 +220,7 @@ proptest! {
         seed in any::<u64>(),
         family in 0usize..5,
         flags in any::<[bool; 3]>(),
-        numbers in any::<[f64; 9]>(),
+        numbers in any::<[f64; 11]>(),
         drawn in any::<[f64; 9]>(),
     ) {
         let r = Record {
@@ -232,6 +234,8 @@ proptest! {
             closure_ms: numbers[6],
             energy_j: numbers[7],
             saturated_s: numbers[8],
+            capture_gap_mm: numbers[9],
+            touch_speed: numbers[10],
             cause: "lost-tracking".to_string(),
             drawn,
         };
