@@ -283,22 +283,32 @@ impl Config {
     /// [`Error::Parse`] for a malformed document or an unknown field, or the first value
     /// [`Config::validate`] refuses.
     pub fn from_toml(text: &str) -> Result<Self> {
-        let config: Config = toml::from_str(text).map_err(|e| Error::Parse {
-            path: "configuration".into(),
-            line: None,
-            message: e.to_string(),
-        })?;
+        let config = Config::parse_toml(text)?;
         config.validate()?;
         Ok(config)
     }
 
-    /// Reads and validates the configuration file at `path`.
+    /// Reads a configuration from TOML without checking its values (the command line checks
+    /// them once its flags are applied, so that a flag can override a bad value in a file).
     ///
     /// # Errors
-    /// [`Error::Io`], or the errors of [`Config::from_toml`] with the path.
+    /// [`Error::Parse`] for a malformed document or an unknown field.
+    pub fn parse_toml(text: &str) -> Result<Self> {
+        toml::from_str(text).map_err(|e| Error::Parse {
+            path: "configuration".into(),
+            line: None,
+            message: e.to_string(),
+        })
+    }
+
+    /// Reads the configuration file at `path` (its values unchecked: see
+    /// [`Config::parse_toml`]; call [`Config::validate`] once everything is applied).
+    ///
+    /// # Errors
+    /// [`Error::Io`], or the errors of [`Config::parse_toml`] with the path.
     pub fn load(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Config::from_toml(&text).map_err(|e| match e {
+        Config::parse_toml(&text).map_err(|e| match e {
             Error::Parse { line, message, .. } => Error::Parse {
                 path: path.into(),
                 line,
@@ -311,7 +321,7 @@ impl Config {
     /// The configuration as TOML, every field present.
     ///
     /// # Errors
-    /// [`Error::Study`] if a value has no TOML form (a seed above `i64::MAX`).
+    /// [`Error::Study`] if a value has no TOML form.
     pub fn to_toml(&self) -> Result<String> {
         toml::to_string(self).map_err(|e| Error::Study(format!("configuration: {e}")))
     }

@@ -27,8 +27,8 @@ pub struct Tuned {
 /// `seeds` (normally [`TUNING_SEEDS`]); ties go to the smaller ratios (the quieter design).
 ///
 /// # Errors
-/// A mission that could not be set up, or a family with no grid point that succeeds on every
-/// tuning seed.
+/// No seeds, a mission that could not be set up, or a family with no grid point that
+/// succeeds on every tuning seed.
 pub fn tune(
     families: &[Family],
     seeds: &[u64],
@@ -36,6 +36,11 @@ pub fn tune(
     base: &Tuning,
     progress: bool,
 ) -> Result<Vec<Tuned>> {
+    if seeds.is_empty() {
+        return Err(crate::error::Error::Study(
+            "the tuning protocol needs at least one tuning seed".into(),
+        ));
+    }
     let mut points = Vec::new();
     for &family in families {
         for &rp in &RATIO_GRID {

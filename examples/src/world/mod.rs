@@ -241,9 +241,8 @@ impl World {
     /// bug, not a flight event.
     pub fn step(&mut self, k: u64, commands: &Commands) -> Result<StepReport> {
         let (t, dt) = (k as f64 * self.dt, self.dt);
-        if let Some(requests) = commands.mechanism {
-            self.command_mechanism(t, requests)?;
-        }
+        // Every step: a pending (late) trigger fires at its own step, not at the next request.
+        self.command_mechanism(t, commands.mechanism.unwrap_or_default())?;
         let closure_time = self.system.mechanism().closure_time();
         let before = self.state;
         let h = dt / f64::from(self.substeps);

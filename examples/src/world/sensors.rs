@@ -212,6 +212,8 @@ pub struct Sensors {
     spec: SensorSpec,
     lio: Option<Lio>,
     rng: SplitMix64,
+    /// The LIO's own stream (its initial state and its accelerometer noise).
+    lio_rng: SplitMix64,
     position: Delayed<Vector3<f64>>,
     attitude: Delayed<Vector3<f64>>,
     camera: Delayed<Vector3<f64>>,
@@ -243,6 +245,7 @@ impl Sensors {
             spec,
             lio,
             rng,
+            lio_rng,
             position: Delayed::new(spec.position_latency),
             attitude: Delayed::new(spec.attitude_latency),
             camera: Delayed::new(spec.camera_latency),
@@ -302,9 +305,9 @@ impl Sensors {
                 let unit = noise / self.spec.position_noise.max(f64::MIN_POSITIVE);
                 let lidar_noise = unit * lio.spec.lidar_noise;
                 let accel_noise = Vector3::new(
-                    self.rng.normal::<f64>(),
-                    self.rng.normal::<f64>(),
-                    self.rng.normal::<f64>(),
+                    self.lio_rng.normal::<f64>(),
+                    self.lio_rng.normal::<f64>(),
+                    self.lio_rng.normal::<f64>(),
                 ) * lio.spec.accel_noise;
                 let fix = (!blanked).then(|| truth + lidar_noise);
                 let estimate = lio.step(t, h, truth_velocity, fix, accel_noise);

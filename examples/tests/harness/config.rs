@@ -247,10 +247,12 @@ fn load_names_the_file_in_its_errors() {
     c.pareto.points = 5;
     std::fs::write(&good, c.to_toml().expect("toml")).expect("written");
     assert_eq!(Config::load(&good).expect("valid"), c);
-    // A range error from a file stays a field error (the CLI adds the file's name).
+    // A value out of range loads (a flag may still override it) and is refused by
+    // `validate`, as a field error (the CLI adds the file's name).
     std::fs::write(&bad, "[faults]\nseeds = 0\n").expect("written");
+    let loaded = Config::load(&bad).expect("parsed");
     assert!(matches!(
-        Config::load(&bad),
+        loaded.validate(),
         Err(Error::Field {
             field: "faults.seeds",
             ..

@@ -349,7 +349,7 @@ fn attitude_noise(lio: Option<LioSpec>) -> Vec<u64> {
 /// from the shared stream, so the claim does not hold (reported, not fixed: fixing it moves
 /// the golden LIO outputs).
 #[test]
-#[ignore = "known harness bug: the LIO's accelerometer noise comes from the shared stream"]
+
 fn switching_to_the_lio_leaves_the_attitude_noise_of_a_seed_unchanged() {
     assert_eq!(
         attitude_noise(None),

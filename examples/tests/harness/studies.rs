@@ -479,7 +479,7 @@ fn a_study_refuses_an_invalid_scenario_instead_of_flying_it() {
 /// `Error::Study`'s documentation lists "an empty seed list" among the studies that cannot
 /// answer; `tune` with no seeds instead picks the first grid point (every point costs 0).
 #[test]
-#[ignore = "known harness bug: tune with an empty seed list returns ratios instead of an error"]
+
 fn tune_refuses_an_empty_seed_list() {
     let r = study::tune(
         &[Family::Pid],

@@ -336,7 +336,7 @@ fn a_world_can_be_built_for_every_turbulence_model_and_position_sensor() {
 /// asks"; the pending trigger is only looked at when mechanism requests arrive (position
 /// ticks, 100 Hz), so a delay that is not a multiple of 10 ms fires up to 10 ms late.
 #[test]
-#[ignore = "known harness inaccuracy: a delayed trigger fires at the next position tick"]
+
 fn a_delayed_trigger_fires_at_its_own_step() {
     let mut s = Scenario::nominal(1);
     s.faults.trigger_delay = 0.105;
