@@ -331,4 +331,15 @@ mod tests {
             }
         }
     }
+
+    /// The residual test is relative to the cubic's scale `max(|d3|³, |target|)`: at `d3 = 4`
+    /// (scale 64) a residual of `10⁻⁸` is a root, where a scale of `|d3|` would refuse it.
+    #[test]
+    fn a_root_is_judged_against_the_cube_of_d3() {
+        let (d3, d2, target, u) = (4.0, 0.0, 1e-8, 0.0);
+        assert_eq!(matching_cubic(d3, d2, target, u), -1e-8);
+        assert!(is_root(d3, d2, target, u));
+        // Beyond 10⁻⁹ of the scale it is not.
+        assert!(!is_root(d3, d2, 1e-7, u));
+    }
 }
