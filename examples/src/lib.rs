@@ -14,6 +14,7 @@
 //! ```
 
 pub mod config;
+pub mod csv;
 pub mod error;
 pub mod family;
 pub mod flight;

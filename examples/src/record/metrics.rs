@@ -115,14 +115,14 @@ pub struct Metrics {
     /// Position − reference per world axis over the gust window \[cm\] (Table I, lower half).
     pub position_error_cm: [Stat; 3],
     /// Attitude − live set-point per Euler axis over the paper-style window around contact
-    /// ([`layout::IMPACT_WINDOW`]) \[deg\] (Table I, upper half).
+    /// ([`layout::IMPACT_WINDOW`](crate::scenario::layout::IMPACT_WINDOW)) \[deg\] (Table I, upper half).
     pub attitude_error_deg: [Stat; 3],
     /// The rejection of the impact itself: attitude − the set-point frozen at contact (its
     /// mean over the [`FREEZE_AVERAGE`] before), over
-    /// the [`layout::REJECTION_WINDOW`] after contact \[deg\]. `None` without a first-attempt grip.
+    /// the [`layout::REJECTION_WINDOW`](crate::scenario::layout::REJECTION_WINDOW) after contact \[deg\]. `None` without a first-attempt grip.
     pub impact_rejection_deg: Option<[Stat; 3]>,
     /// The same measure over a quiet window of the same length ending
-    /// [`layout::QUIET_GAP`] before contact: what noise and tracking alone give \[deg\].
+    /// [`layout::QUIET_GAP`](crate::scenario::layout::QUIET_GAP) before contact: what noise and tracking alone give \[deg\].
     pub quiet_rejection_deg: Option<[Stat; 3]>,
     /// The first attempt's impact (`None` when it never touched the bar).
     pub impact: Option<Impact>,

@@ -1,7 +1,6 @@
 //! What the harness shows a reader: the tables of a mission ([`tables`]), the figures
-//! ([`figures`]), one CSV writer ([`csv`]) and the files they go to.
+//! ([`figures`]), `summary.json` ([`summary`]) and the files they go to.
 
-pub mod csv;
 pub mod figures;
 pub mod tables;
 

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use rayon::prelude::*;
 
 use super::{Conditions, progress_bar};
+use crate::csv::Csv;
 use crate::error::Result;
 use crate::family::Family;
 use crate::flight::Tuning;
@@ -220,40 +221,68 @@ pub fn impact(
     cells
 }
 
-/// Every cell as CSV.
+/// Every cell as CSV (the harness's [`Csv`] writer).
 #[must_use]
 pub fn impact_csv(cells: &[ImpactCell]) -> String {
-    let mut out = String::from(
-        "family,perch,diameter_mm,length_m,offset_mm,speed_m_s,perched,first_attempt,peak_n,net_impulse_n_s,force_integral_n_s,touch_speed_m_s,touch_as_asked,capture_gap_mm,roll_after_deg,pitch_after_deg,yaw_after_deg,roll_before_deg,pitch_before_deg,yaw_before_deg,roll_live_deg,pitch_live_deg,yaw_live_deg,misses,slips\n",
-    );
+    let mut csv = Csv::new(&[
+        "family",
+        "perch",
+        "diameter_mm",
+        "length_m",
+        "offset_mm",
+        "speed_m_s",
+        "perched",
+        "first_attempt",
+        "peak_n",
+        "net_impulse_n_s",
+        "force_integral_n_s",
+        "touch_speed_m_s",
+        "touch_as_asked",
+        "capture_gap_mm",
+        "roll_after_deg",
+        "pitch_after_deg",
+        "yaw_after_deg",
+        "roll_before_deg",
+        "pitch_before_deg",
+        "yaw_before_deg",
+        "roll_live_deg",
+        "pitch_live_deg",
+        "yaw_live_deg",
+        "misses",
+        "slips",
+    ]);
     for c in cells {
-        let _ = write!(
-            out,
-            "{},{},{:.1},{:.2},{:.1},{:.3},{},{},{:.3},{:.4},{:.4},{:.4},{},{:.2}",
-            c.family.slug(),
+        let mut row = vec![
+            c.family.slug().to_string(),
             match c.perch.kind {
                 PerchKind::Rigid => "rigid",
                 PerchKind::Branch => "branch",
-            },
-            c.perch.diameter * 1e3,
-            c.perch.length,
-            c.offset * 1e3,
-            c.speed,
-            c.perched,
-            c.first_attempt,
-            c.peak_force,
-            c.net_impulse,
-            c.force_integral,
-            c.touch_speed,
-            c.touch_as_asked(),
-            c.capture_gap * 1e3
+            }
+            .to_string(),
+            format!("{:.1}", c.perch.diameter * 1e3),
+            format!("{:.2}", c.perch.length),
+            format!("{:.1}", c.offset * 1e3),
+            format!("{:.3}", c.speed),
+            c.perched.to_string(),
+            c.first_attempt.to_string(),
+            format!("{:.3}", c.peak_force),
+            format!("{:.4}", c.net_impulse),
+            format!("{:.4}", c.force_integral),
+            format!("{:.4}", c.touch_speed),
+            c.touch_as_asked().to_string(),
+            format!("{:.2}", c.capture_gap * 1e3),
+        ];
+        row.extend(
+            c.after_frozen
+                .iter()
+                .chain(&c.before_frozen)
+                .chain(&c.live)
+                .map(|v| format!("{v:.4}")),
         );
-        for v in c.after_frozen.iter().chain(&c.before_frozen).chain(&c.live) {
-            let _ = write!(out, ",{v:.4}");
-        }
-        let _ = writeln!(out, ",{},{}", c.misses, c.slips);
+        row.extend([c.misses.to_string(), c.slips.to_string()]);
+        csv.row(row);
     }
-    out
+    csv.finish()
 }
 
 /// Mean of the finite values, NaN when none.

@@ -1,6 +1,6 @@
-//! The comparison as an instrument: one tuning protocol for every family ([`tune`]), the
-//! trade-off each family spans ([`pareto`]), where each breaks as the nominal model drifts
-//! from the truth ([`robustness`]), the fault matrix ([`faults`]) and the Monte Carlo
+//! The comparison as an instrument: one tuning protocol for every family ([`tune`](mod@tune)), the
+//! trade-off each family spans ([`pareto`](mod@pareto)), where each breaks as the nominal model drifts
+//! from the truth ([`robustness`](mod@robustness)), the fault matrix ([`faults`](mod@faults)) and the Monte Carlo
 //! [`sweep`]. Every study flies the same [`crate::mission::Mission`] in parallel; this module
 //! holds what they share: a mission's [`Sample`], a set's [`Summary`], the [`Job`]s and [`fly`].
 //!

@@ -23,7 +23,7 @@ pub struct Tuned {
     pub grid: Vec<(f64, f64, Summary)>,
 }
 
-/// The protocol: for each family, the [`RATIO_GRID`]² pair of least mean [`cost`] over
+/// The protocol: for each family, the [`RATIO_GRID`]² pair of least mean [`cost`](super::cost) over
 /// `seeds` (normally [`TUNING_SEEDS`]); ties go to the smaller ratios (the quieter design).
 ///
 /// # Errors

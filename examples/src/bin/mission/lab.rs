@@ -22,7 +22,7 @@ pub(crate) struct PullTestArgs {
     /// Trials per diameter (default 5).
     #[arg(long)]
     pub(crate) trials: Option<u32>,
-    /// Gauge speed [mm/s] (default 5).
+    /// Gauge speed (mm/s) (default 5).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) gauge_speed: Option<f64>,
     /// No trial-to-trial variation (every trial nominal).

@@ -95,13 +95,13 @@ pub(crate) struct ScenarioArgs {
     /// Seed of the sensor noise and the turbulence (`run`; the studies fly their own seeds).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) seed: Option<u64>,
-    /// Fan speed at the fan exit [m/s] (default 10).
+    /// Fan speed at the fan exit (m/s) (default 10).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) fan_speed: Option<f64>,
-    /// Turbulence standard deviation inside the gust [m/s] (default 0.6).
+    /// Turbulence standard deviation inside the gust (m/s) (default 0.6).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) turbulence: Option<f64>,
-    /// Perch diameter [mm] (the mechanism grips 35–85 mm; default 50).
+    /// Perch diameter (mm) (the mechanism grips 35–85 mm; default 50).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) perch_diameter: Option<f64>,
     /// True mass relative to the nominal 2.7 kg, as a fraction (0.1 = 10 % heavier).
@@ -110,7 +110,7 @@ pub(crate) struct ScenarioArgs {
     /// True inertia relative to the nominal, as a fraction.
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) inertia_error: Option<f64>,
-    /// Error of the planned approach point along x [m] (the camera corrects it; default 0.02).
+    /// Error of the planned approach point along x (m) (the camera corrects it; default 0.02).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) approach_offset: Option<f64>,
     /// Multiplies every sensor noise (default 1).
@@ -133,10 +133,10 @@ pub(crate) struct ScenarioArgs {
     /// or achieved (rotor telemetry).
     #[arg(long, ignore_case = true)]
     pub(crate) observer_input: Option<ObserverInput>,
-    /// Contact point off the bar's axis along x [mm] (within the mechanism's reach).
+    /// Contact point off the bar's axis along x (mm) (within the mechanism's reach).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) contact_offset: Option<f64>,
-    /// Speed of the final rise into the bar [m/s] (default 0.25).
+    /// Speed of the final rise into the bar (m/s) (default 0.25).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) approach_speed: Option<f64>,
     /// Asymmetry of the two strips' release reactions, 0 to 1 (default 0.1).
@@ -151,7 +151,7 @@ pub(crate) struct ScenarioArgs {
     /// The perch: rigid (the paper's steel pipe, fixed) or branch (a wooden cantilever).
     #[arg(long, ignore_case = true)]
     pub(crate) perch: Option<PerchKind>,
-    /// A branch's free length from the trunk to the grip [m] (default 1.2).
+    /// A branch's free length from the trunk to the grip (m) (default 1.2).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) perch_length: Option<f64>,
     /// The perch's material (default: steel pipe on a rigid perch, wood on a branch).

@@ -270,10 +270,10 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
 pub(crate) struct ImpactArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Contact offsets off the bar's axis [mm], comma separated (default 0,10,20).
+    /// Contact offsets off the bar's axis (mm), comma separated (default 0,10,20).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) offsets: Option<Vec<f64>>,
-    /// Approach speeds [m/s], comma separated (default 0.1,0.25,0.5).
+    /// Approach speeds (m/s), comma separated (default 0.1,0.25,0.5).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) speeds: Option<Vec<f64>>,
 }
