@@ -232,3 +232,138 @@ fn the_material_capacity_and_the_spec_slip_torques() {
     assert!(Mechanism::<f64>::physical(Material::Custom(2.5)).is_err());
     let _ = Perch::<f64>::horizontal_y(D).unwrap();
 }
+
+/// Each material's μ, its range and its provenance are the module table's, and a custom μ is
+/// its own range.
+#[test]
+fn the_material_table_is_the_documented_one() {
+    let table = [
+        (
+            Material::Wood,
+            0.60,
+            0.5,
+            0.8,
+            "[est] rubber on dry bark [1, 2]",
+        ),
+        (
+            Material::PlanedWood,
+            0.50,
+            0.4,
+            0.8,
+            "[est] planed wood, the reference [2]",
+        ),
+        (
+            Material::SteelPipe,
+            0.45,
+            0.4,
+            0.6,
+            "[est] rubber on dry galvanised steel [1, 2]",
+        ),
+        (
+            Material::SteelWireRope,
+            0.35,
+            0.25,
+            0.45,
+            "[est] rubber on lubricated steel wire [2]; grooves not modelled",
+        ),
+        (
+            Material::Pvc,
+            0.40,
+            0.3,
+            0.5,
+            "[est] rubber on smooth PVC [2]",
+        ),
+        (
+            Material::Aluminium,
+            0.45,
+            0.4,
+            0.6,
+            "[est] rubber on dry aluminium [2]",
+        ),
+        (
+            Material::Cardboard,
+            0.55,
+            0.5,
+            0.7,
+            "[est] rubber on dry cardboard [2]",
+        ),
+        (Material::Ptfe, 0.15, 0.1, 0.2, "[est] rubber on PTFE [2]"),
+    ];
+    assert_eq!(table.len(), Material::TABLE.len());
+    for ((m, mu, lo, hi, provenance), listed) in table.into_iter().zip(Material::TABLE) {
+        assert_eq!(m, listed);
+        assert_eq!(m.friction(), mu, "{m:?}");
+        assert_eq!(m.friction_range(), (lo, hi), "{m:?}");
+        assert_eq!(m.provenance(), provenance, "{m:?}");
+        assert_eq!(
+            m.capacity_scale(),
+            mu / perch_model::REFERENCE_FRICTION,
+            "{m:?}"
+        );
+    }
+    let custom = Material::Custom(0.7);
+    assert_eq!(custom.friction(), 0.7);
+    assert_eq!(custom.friction_range(), (0.7, 0.7));
+    assert_eq!(custom.provenance(), "given");
+}
+
+/// Half built up, the spring is half as stiff: it slips at twice the twist, and the slide
+/// leaves it at that limit (the spring is `k_t·build_up`, not `k_t/build_up`).
+#[test]
+fn half_built_up_the_grip_slips_at_twice_the_twist() {
+    let (build, slip, theta) = (0.5, 0.3, 0.2);
+    let kin = turned::<f64>(Vector3::new(0.0, theta, 0.0));
+    let measured = 2.0 * (0.5 * theta).sin();
+    // The limit twist: 0.3 N·m / (10 N·m/rad · 0.5) = 0.06 rad.
+    let limit = slip / (10.0 * build);
+    let excess = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
+    assert!(
+        (excess - (measured - limit)).abs() < 1e-12,
+        "excess {excess}"
+    );
+    let (slid, angle) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
+    let true_excess = 2.0 * (0.5 * (theta - 2.0 * (0.5 * limit).asin())).sin();
+    assert!(
+        (angle - true_excess).abs() < 1e-4,
+        "slid {angle}, want {true_excess}"
+    );
+    let w = slipping_joint_wrench(&kin, &slid, &translation(), &gains(), build, slip).unwrap();
+    assert!(
+        (w.torque.y + slip).abs() < 1e-9,
+        "after the slide: {}",
+        w.torque.y
+    );
+    assert!(
+        slip_excess(&kin, &slid, &gains(), build, slip)
+            .unwrap()
+            .abs()
+            < 1e-9
+    );
+    // Below the limit (half the stiffness, the same twist) it does not slide.
+    let small = turned::<f64>(Vector3::new(0.0, 0.05, 0.0));
+    assert_eq!(slip_excess(&small, &grip(), &gains(), build, slip), Ok(0.0));
+    let (same, none) = slide(&small, &grip(), &gains(), build, slip).unwrap();
+    assert_eq!((same, none), (grip(), 0.0));
+    let w = slipping_joint_wrench(&small, &grip(), &translation(), &gains(), build, slip).unwrap();
+    let m = 2.0 * 0.025f64.sin();
+    assert!(
+        (w.torque.y + 10.0 * build * m).abs() < 1e-12,
+        "{}",
+        w.torque.y
+    );
+    // The other sign slides the other way by the same excess.
+    let back = turned::<f64>(Vector3::new(0.0, -theta, 0.0));
+    let excess = slip_excess(&back, &grip(), &gains(), build, slip).unwrap();
+    assert!(
+        (excess + (measured - limit)).abs() < 1e-12,
+        "excess {excess}"
+    );
+    let (slid, angle) = slide(&back, &grip(), &gains(), build, slip).unwrap();
+    assert!((angle + true_excess).abs() < 1e-4, "slid {angle}");
+    let w = slipping_joint_wrench(&back, &slid, &translation(), &gains(), build, slip).unwrap();
+    assert!(
+        (w.torque.y - slip).abs() < 1e-9,
+        "after the slide: {}",
+        w.torque.y
+    );
+}

@@ -383,3 +383,85 @@ for_f32_f64! {
         }
     }
 }
+
+/// The step report's events come once each, in the step they happen: the closure's end, the
+/// overload that breaks the grip (`slipped`), the opening grip letting go (`let_go`), and the
+/// angle slid about the perch (`slid`, summing to the mechanism's slip angle); every other step
+/// reports none of them.
+#[test]
+fn the_step_report_flags_each_event_once_in_its_step() {
+    let weight = MASS * 9.81;
+    // Capture, then the weight onto the grip, then a turn about the perch axis, then an escape.
+    let mut sim = Sim::<f64>::new(physical(0.05, None), 0.0, 0.0, 0.0, 0.0);
+    sim.sys.mechanism_mut().trigger().unwrap();
+    let (mut closures, mut slid) = (0, 0.0);
+    for i in 0..3000 {
+        sim.extra = Vector3::new(0.0, 0.0, -weight * (i as f64 / 2000.0).min(1.0));
+        let r = sim.step(1e-4);
+        closures += usize::from(r.closure.is_some());
+        assert!(!r.slipped && !r.let_go, "step {i}: {r:?}");
+        assert_eq!(r.slid, 0.0, "step {i}");
+    }
+    assert_eq!(closures, 1);
+    assert_eq!(sim.sys.mechanism().state(), State::Gripped);
+    // Turning about the perch axis (+y) at 2 rad/s about the mount point (held where it hangs)
+    // slides the grip past the slip torque.
+    let r = Vector3::new(0.0, 0.0, MOUNT);
+    let mount = sim.vehicle.position + sim.vehicle.attitude * r;
+    let mut angle = 0.0;
+    for _ in 0..2000 {
+        angle += 2.0 * 1e-4;
+        let w = Vector3::new(0.0, 2.0, 0.0);
+        let attitude = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, angle, 0.0));
+        sim.vehicle = VehicleState {
+            position: mount - attitude * r,
+            velocity: -(attitude * w.cross(&r)),
+            attitude,
+            angular_velocity: w,
+        };
+        let rep = sim.sys.step(1e-4, &TipState::rest(), &sim.vehicle).unwrap();
+        assert!(!rep.slipped && !rep.let_go && rep.closure.is_none());
+        slid += rep.slid;
+    }
+    assert_eq!(sim.sys.mechanism().state(), State::Gripped);
+    let total = sim.sys.mechanism().slip_angle();
+    assert!(total > 0.1, "slid {total}");
+    assert!((slid - total).abs() < 1e-12, "{slid} against {total}");
+    sim.vehicle.velocity = Vector3::zeros();
+    sim.vehicle.angular_velocity = Vector3::zeros();
+    // The escape: the grip lets go of the hanging drone once, while opening.
+    sim.sys.mechanism_mut().escape().unwrap();
+    let mut let_go = 0;
+    let steps = (sim.sys.mechanism().reel_time() / 1e-4) as usize + 10;
+    for _ in 0..steps {
+        let r = sim.step(1e-4);
+        let_go += usize::from(r.let_go);
+        assert!(!r.slipped && r.closure.is_none());
+        if r.let_go {
+            assert_eq!(r.state, State::Opening);
+            assert!(!sim.sys.mechanism().is_holding());
+        }
+    }
+    assert_eq!(let_go, 1);
+    assert_eq!(sim.sys.mechanism().state(), State::Released);
+
+    // An overload breaks the grip once: `slipped` in that step only.
+    let mut sim = Sim::<f64>::new(physical(0.05, None), 0.0, 0.0, 0.0, 0.0);
+    sim.sys.mechanism_mut().trigger().unwrap();
+    for _ in 0..2000 {
+        sim.step(1e-4);
+    }
+    assert_eq!(sim.sys.mechanism().state(), State::Gripped);
+    sim.extra = Vector3::new(0.0, 0.0, -20.0 * weight);
+    let mut slipped = 0;
+    for _ in 0..2000 {
+        let r = sim.step(1e-4);
+        slipped += usize::from(r.slipped);
+        if r.slipped {
+            assert_eq!(r.state, State::Slipped);
+        }
+        assert!(!r.let_go && r.closure.is_none());
+    }
+    assert_eq!(slipped, 1);
+    assert_eq!(sim.sys.mechanism().state(), State::Slipped);
+}
