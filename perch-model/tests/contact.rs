@@ -433,3 +433,26 @@ for_f32_f64! {
         assert!(oks > 100, "{oks}");
     }
 }
+
+/// The undamped linear impact is the half sine to the integrator's accuracy: it lasts
+/// π√(m/k) (the separation placed inside the last step, not at its end), peaks at v₀√(km) and
+/// rebounds at the touch speed.
+#[test]
+fn the_undamped_impact_separates_at_the_half_period() {
+    for (k, m, v) in [(2e4, 2.0, 0.5), (1.1e4, 2.7, 0.3), (5e3, 0.7, 1.2)] {
+        let linear = HuntCrossley {
+            damping_factor: 0.0,
+            stiffness: k,
+            ..HuntCrossley::paper()
+        };
+        let t = linear.impact(m, v).unwrap();
+        let duration = std::f64::consts::PI * (m / k).sqrt();
+        assert!(
+            (t.duration - duration).abs() < 1e-9 * duration,
+            "{t:?} against {duration}"
+        );
+        let peak = v * (k * m).sqrt();
+        assert!((t.peak_force - peak).abs() < 1e-9 * peak, "{t:?}");
+        assert!((t.restitution - 1.0).abs() < 1e-7, "{t:?}");
+    }
+}

@@ -215,3 +215,110 @@ fn kinematics_name_the_first_refused_field() {
         }
     }
 }
+
+/// A closure that misses says why: the mount point above the bar (wrong side) or the hinge
+/// across it (misaligned), each within reach; beyond the 30 mm reach below it.
+#[test]
+fn a_miss_reports_its_reason() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use perch_model::{CaptureOutcome, Mechanism, MissReason, Perch, RelativeKinematics};
+    let d = 0.05;
+    let at = |z: f64, yaw: f64| RelativeKinematics {
+        perch: Perch::horizontal_y(d).unwrap(),
+        position: Vector3::new(0.0, 0.0, z),
+        velocity: Vector3::zeros(),
+        attitude: UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+        angular_velocity: Vector3::zeros(),
+    };
+    let cases = [
+        (at(0.5 * d + 0.002, 0.0), MissReason::WrongSide),
+        (
+            at(-(0.5 * d + 0.002), core::f64::consts::FRAC_PI_2),
+            MissReason::Misaligned,
+        ),
+        (at(-(0.5 * d + 0.04), 0.0), MissReason::OutOfReach),
+    ];
+    for (kin, reason) in cases {
+        let mut m = Mechanism::<f64>::paper();
+        m.trigger().unwrap();
+        for _ in 0..500 {
+            m.step(1e-3, &kin).unwrap();
+        }
+        assert_eq!(m.state(), State::FreeClosed, "{reason:?}");
+        match m.capture_outcome() {
+            Some(CaptureOutcome::Missed { reason: r, gap }) => {
+                assert_eq!(r, reason);
+                assert!((gap - ((kin.position.z.abs()) - 0.5 * d)).abs() < 1e-12);
+            }
+            other => panic!("{reason:?}: {other:?}"),
+        }
+        assert!(m.missed_perch());
+    }
+}
+
+/// `PerchPhysics::validate` refuses each part by name, and so does `Mechanism::with_physics`.
+#[test]
+fn perch_physics_refuses_each_part_by_name() {
+    use perch_model::{
+        CaptureRule, ContactLaw, GripJoint, HuntCrossley, Material, Mechanism, PerchPhysics,
+        SlippingGrip,
+    };
+    let good = PerchPhysics::physical(Material::Wood);
+    assert_eq!(good.validate(), Ok(()));
+    assert_eq!(PerchPhysics::today().validate(), Ok(()));
+    for reach in [0.002, 0.010] {
+        let edge = PerchPhysics {
+            capture: CaptureRule::OnSurface { reach },
+            ..good
+        };
+        assert_eq!(edge.validate(), Ok(()), "reach {reach}");
+    }
+    let bad_reach = |reach: f64| PerchPhysics {
+        capture: CaptureRule::OnSurface { reach },
+        ..good
+    };
+    let cases = [
+        (bad_reach(0.0019), Error::OutOfRange("capture_reach")),
+        (bad_reach(0.0101), Error::OutOfRange("capture_reach")),
+        (bad_reach(f64::NAN), Error::NonFinite("capture_reach")),
+        (
+            PerchPhysics {
+                contact: ContactLaw::HuntCrossley(HuntCrossley {
+                    stiffness: -1.0,
+                    ..HuntCrossley::paper()
+                }),
+                ..good
+            },
+            Error::NonPositive("contact_stiffness"),
+        ),
+        (
+            PerchPhysics {
+                grip: GripJoint::Slipping(SlippingGrip {
+                    torsion_stiffness: -1.0,
+                    ..SlippingGrip::paper()
+                }),
+                ..good
+            },
+            Error::OutOfRange("grip_torsion_stiffness"),
+        ),
+        (
+            PerchPhysics {
+                material: Material::Custom(3.0),
+                ..good
+            },
+            Error::OutOfRange("friction"),
+        ),
+    ];
+    for (physics, error) in cases {
+        assert_eq!(physics.validate(), Err(error), "{physics:?}");
+        assert_eq!(
+            Mechanism::<f64>::with_physics(
+                &MechanismParams::paper_mechanism(),
+                PinchCapstan::paper(),
+                &physics
+            )
+            .err(),
+            Some(error)
+        );
+    }
+}

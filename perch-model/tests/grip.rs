@@ -367,3 +367,30 @@ fn half_built_up_the_grip_slips_at_twice_the_twist() {
         w.torque.y
     );
 }
+
+/// Exactly a half turn about the perch (w = 0) is taken the way a turn just short of it goes
+/// (w → 0⁺, θ = +2): the slipping grip's torque is −slip_torque and it slides forward.
+#[test]
+fn a_half_turn_about_the_perch_is_taken_from_below() {
+    let slip = 0.3;
+    let mut kin = turned::<f64>(Vector3::zeros());
+    kin.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0));
+    let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!(
+        (w.torque - Vector3::new(0.0, -slip, 0.0)).norm() < 1e-12,
+        "{}",
+        w.torque
+    );
+    let excess = slip_excess(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!((excess - (2.0 - slip / 10.0)).abs() < 1e-12, "{excess}");
+    let (_, slid) = slide(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!(slid > 0.0, "{slid}");
+    let mut short = kin;
+    short.attitude =
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::PI - 1e-6);
+    let just_short =
+        slipping_joint_wrench(&short, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!((just_short.torque - w.torque).norm() < 1e-9);
+    let short_excess = slip_excess(&short, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!((short_excess - excess).abs() < 1e-6);
+}
