@@ -394,3 +394,42 @@ fn a_half_turn_about_the_perch_is_taken_from_below() {
     let short_excess = slip_excess(&short, &grip(), &gains(), 1.0, slip).unwrap();
     assert!((short_excess - excess).abs() < 1e-6);
 }
+
+/// A rotation and its negated quaternion (the same attitude, `w < 0`) give the same torque
+/// and the same slide: the twist is measured the short way round.
+#[test]
+fn a_negated_quaternion_is_the_same_twist() {
+    let slip = 0.3;
+    for theta in [0.02, -0.03, 0.2, -0.25] {
+        let kin = turned::<f64>(Vector3::new(0.0, theta, 0.0));
+        let mut neg = kin;
+        neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
+        assert!(neg.attitude.w < 0.0);
+        for build in [1.0, 0.5] {
+            let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), build, slip)
+                .unwrap();
+            let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), build, slip)
+                .unwrap();
+            assert!(
+                (a.torque - b.torque).norm() < 1e-12,
+                "θ {theta}: {} against {}",
+                a.torque,
+                b.torque
+            );
+            assert!(a.torque.y * theta < 0.0);
+            let ea = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
+            let eb = slip_excess(&neg, &grip(), &gains(), build, slip).unwrap();
+            assert!((ea - eb).abs() < 1e-12);
+            let (_, sa) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
+            let (_, sb) = slide(&neg, &grip(), &gains(), build, slip).unwrap();
+            assert!((sa - sb).abs() < 1e-12);
+        }
+    }
+    // About a normal axis too (the bending part).
+    let kin = turned::<f64>(Vector3::new(0.03, 0.0, 0.0));
+    let mut neg = kin;
+    neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
+    let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!((a.torque - b.torque).norm() < 1e-12 && a.torque.x < 0.0);
+}
