@@ -456,3 +456,24 @@ fn the_undamped_impact_separates_at_the_half_period() {
         assert!((t.restitution - 1.0).abs() < 1e-7, "{t:?}");
     }
 }
+
+/// The calibration's bracket reaches every restitution it accepts: at its largest normalised
+/// damping α·v₀ = 100 the impact rebounds below 0.05, the smallest restitution accepted (the
+/// argument of the `e_of(100) < restitution` exclusion in `.cargo/mutants.toml`).
+#[test]
+fn the_most_damped_calibration_rebounds_below_the_accepted_range() {
+    for exponent in [ContactExponent::Linear, ContactExponent::Hertz] {
+        let hc = HuntCrossley {
+            damping_factor: 100.0,
+            exponent,
+            ..HuntCrossley::paper()
+        };
+        let e = hc.impact(1.0, 1.0).unwrap().restitution;
+        eprintln!("{exponent:?}: e at α·v₀ = 100: {e}");
+        assert!(e < 0.05, "{exponent:?}: {e}");
+    }
+    // And the smallest accepted restitution is reached.
+    let hc = HuntCrossley::calibrated(ContactExponent::Linear, 2.7, 0.3, 0.05, 60.0).unwrap();
+    let e = hc.impact(2.7, 0.3).unwrap().restitution;
+    assert!((e - 0.05).abs() < 1e-6, "{e}");
+}

@@ -433,3 +433,23 @@ fn a_negated_quaternion_is_the_same_twist() {
     let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
     assert!((a.torque - b.torque).norm() < 1e-12 && a.torque.x < 0.0);
 }
+
+/// `rotated_about_axis(a)` turns the anchor, the normal and the reference attitude together
+/// about the perch axis by 2·atan(a/2) (the normalised quaternion `(1, axis·a/2)`).
+#[test]
+fn rotated_about_axis_turns_the_grip_by_twice_the_half_angle() {
+    let g = grip::<f64>();
+    for a in [0.1, -0.3, 1.0] {
+        let turned = g.rotated_about_axis(a);
+        let phi = 2.0 * (0.5 * a).atan();
+        let want = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), phi);
+        assert!(
+            (turned.anchor - want * g.anchor).norm() < 1e-12,
+            "{a}: {}",
+            turned.anchor
+        );
+        assert!((turned.normal.into_inner() - want * g.normal.into_inner()).norm() < 1e-12);
+        assert!(turned.attitude.angle_to(&(want * g.attitude)) < 1e-9);
+        assert_eq!(turned.axis, g.axis);
+    }
+}
