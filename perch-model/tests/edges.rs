@@ -322,3 +322,32 @@ fn perch_physics_refuses_each_part_by_name() {
         );
     }
 }
+
+/// `capture_gap` is the gap at the strips' arrival, as the outcome reports it.
+#[test]
+fn the_capture_gap_is_the_gap_at_arrival() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use perch_model::{CaptureOutcome, Mechanism, Perch, RelativeKinematics};
+    let d = 0.05;
+    for gap in [0.002, 0.01] {
+        let kin = RelativeKinematics {
+            perch: Perch::horizontal_y(d).unwrap(),
+            position: Vector3::new(0.0, 0.0, -(0.5 * d + gap)),
+            velocity: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            angular_velocity: Vector3::zeros(),
+        };
+        let mut m = Mechanism::<f64>::paper();
+        assert_eq!(m.capture_gap(), None);
+        m.trigger().unwrap();
+        for _ in 0..300 {
+            m.step(1e-3, &kin).unwrap();
+        }
+        let g = m.capture_gap().unwrap();
+        assert!((g - gap).abs() < 1e-12, "{g} against {gap}");
+        assert_eq!(
+            m.capture_outcome(),
+            Some(CaptureOutcome::Captured { gap: g })
+        );
+    }
+}
