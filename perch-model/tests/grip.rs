@@ -232,3 +232,224 @@ fn the_material_capacity_and_the_spec_slip_torques() {
     assert!(Mechanism::<f64>::physical(Material::Custom(2.5)).is_err());
     let _ = Perch::<f64>::horizontal_y(D).unwrap();
 }
+
+/// Each material's μ, its range and its provenance are the module table's, and a custom μ is
+/// its own range.
+#[test]
+fn the_material_table_is_the_documented_one() {
+    let table = [
+        (
+            Material::Wood,
+            0.60,
+            0.5,
+            0.8,
+            "[est] rubber on dry bark [1, 2]",
+        ),
+        (
+            Material::PlanedWood,
+            0.50,
+            0.4,
+            0.8,
+            "[est] planed wood, the reference [2]",
+        ),
+        (
+            Material::SteelPipe,
+            0.45,
+            0.4,
+            0.6,
+            "[est] rubber on dry galvanised steel [1, 2]",
+        ),
+        (
+            Material::SteelWireRope,
+            0.35,
+            0.25,
+            0.45,
+            "[est] rubber on lubricated steel wire [2]; grooves not modelled",
+        ),
+        (
+            Material::Pvc,
+            0.40,
+            0.3,
+            0.5,
+            "[est] rubber on smooth PVC [2]",
+        ),
+        (
+            Material::Aluminium,
+            0.45,
+            0.4,
+            0.6,
+            "[est] rubber on dry aluminium [2]",
+        ),
+        (
+            Material::Cardboard,
+            0.55,
+            0.5,
+            0.7,
+            "[est] rubber on dry cardboard [2]",
+        ),
+        (Material::Ptfe, 0.15, 0.1, 0.2, "[est] rubber on PTFE [2]"),
+    ];
+    assert_eq!(table.len(), Material::TABLE.len());
+    for ((m, mu, lo, hi, provenance), listed) in table.into_iter().zip(Material::TABLE) {
+        assert_eq!(m, listed);
+        assert_eq!(m.friction(), mu, "{m:?}");
+        assert_eq!(m.friction_range(), (lo, hi), "{m:?}");
+        assert_eq!(m.provenance(), provenance, "{m:?}");
+        assert_eq!(
+            m.capacity_scale(),
+            mu / perch_model::REFERENCE_FRICTION,
+            "{m:?}"
+        );
+    }
+    let custom = Material::Custom(0.7);
+    assert_eq!(custom.friction(), 0.7);
+    assert_eq!(custom.friction_range(), (0.7, 0.7));
+    assert_eq!(custom.provenance(), "given");
+}
+
+/// Half built up, the spring is half as stiff: it slips at twice the twist, and the slide
+/// leaves it at that limit (the spring is `k_t·build_up`, not `k_t/build_up`).
+#[test]
+fn half_built_up_the_grip_slips_at_twice_the_twist() {
+    let (build, slip, theta) = (0.5, 0.3, 0.2);
+    let kin = turned::<f64>(Vector3::new(0.0, theta, 0.0));
+    let measured = 2.0 * (0.5 * theta).sin();
+    // The limit twist: 0.3 N·m / (10 N·m/rad · 0.5) = 0.06 rad.
+    let limit = slip / (10.0 * build);
+    let excess = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
+    assert!(
+        (excess - (measured - limit)).abs() < 1e-12,
+        "excess {excess}"
+    );
+    let (slid, angle) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
+    let true_excess = 2.0 * (0.5 * (theta - 2.0 * (0.5 * limit).asin())).sin();
+    assert!(
+        (angle - true_excess).abs() < 1e-4,
+        "slid {angle}, want {true_excess}"
+    );
+    let w = slipping_joint_wrench(&kin, &slid, &translation(), &gains(), build, slip).unwrap();
+    assert!(
+        (w.torque.y + slip).abs() < 1e-9,
+        "after the slide: {}",
+        w.torque.y
+    );
+    assert!(
+        slip_excess(&kin, &slid, &gains(), build, slip)
+            .unwrap()
+            .abs()
+            < 1e-9
+    );
+    // Below the limit (half the stiffness, the same twist) it does not slide.
+    let small = turned::<f64>(Vector3::new(0.0, 0.05, 0.0));
+    assert_eq!(slip_excess(&small, &grip(), &gains(), build, slip), Ok(0.0));
+    let (same, none) = slide(&small, &grip(), &gains(), build, slip).unwrap();
+    assert_eq!((same, none), (grip(), 0.0));
+    let w = slipping_joint_wrench(&small, &grip(), &translation(), &gains(), build, slip).unwrap();
+    let m = 2.0 * 0.025f64.sin();
+    assert!(
+        (w.torque.y + 10.0 * build * m).abs() < 1e-12,
+        "{}",
+        w.torque.y
+    );
+    // The other sign slides the other way by the same excess.
+    let back = turned::<f64>(Vector3::new(0.0, -theta, 0.0));
+    let excess = slip_excess(&back, &grip(), &gains(), build, slip).unwrap();
+    assert!(
+        (excess + (measured - limit)).abs() < 1e-12,
+        "excess {excess}"
+    );
+    let (slid, angle) = slide(&back, &grip(), &gains(), build, slip).unwrap();
+    assert!((angle + true_excess).abs() < 1e-4, "slid {angle}");
+    let w = slipping_joint_wrench(&back, &slid, &translation(), &gains(), build, slip).unwrap();
+    assert!(
+        (w.torque.y - slip).abs() < 1e-9,
+        "after the slide: {}",
+        w.torque.y
+    );
+}
+
+/// Exactly a half turn about the perch (w = 0) is taken the way a turn just short of it goes
+/// (w → 0⁺, θ = +2): the slipping grip's torque is −slip_torque and it slides forward.
+#[test]
+fn a_half_turn_about_the_perch_is_taken_from_below() {
+    let slip = 0.3;
+    let mut kin = turned::<f64>(Vector3::zeros());
+    kin.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0));
+    let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!(
+        (w.torque - Vector3::new(0.0, -slip, 0.0)).norm() < 1e-12,
+        "{}",
+        w.torque
+    );
+    let excess = slip_excess(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!((excess - (2.0 - slip / 10.0)).abs() < 1e-12, "{excess}");
+    let (_, slid) = slide(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!(slid > 0.0, "{slid}");
+    let mut short = kin;
+    short.attitude =
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::PI - 1e-6);
+    let just_short =
+        slipping_joint_wrench(&short, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!((just_short.torque - w.torque).norm() < 1e-9);
+    let short_excess = slip_excess(&short, &grip(), &gains(), 1.0, slip).unwrap();
+    assert!((short_excess - excess).abs() < 1e-6);
+}
+
+/// A rotation and its negated quaternion (the same attitude, `w < 0`) give the same torque
+/// and the same slide: the twist is measured the short way round.
+#[test]
+fn a_negated_quaternion_is_the_same_twist() {
+    let slip = 0.3;
+    for theta in [0.02, -0.03, 0.2, -0.25] {
+        let kin = turned::<f64>(Vector3::new(0.0, theta, 0.0));
+        let mut neg = kin;
+        neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
+        assert!(neg.attitude.w < 0.0);
+        for build in [1.0, 0.5] {
+            let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), build, slip)
+                .unwrap();
+            let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), build, slip)
+                .unwrap();
+            assert!(
+                (a.torque - b.torque).norm() < 1e-12,
+                "θ {theta}: {} against {}",
+                a.torque,
+                b.torque
+            );
+            assert!(a.torque.y * theta < 0.0);
+            let ea = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
+            let eb = slip_excess(&neg, &grip(), &gains(), build, slip).unwrap();
+            assert!((ea - eb).abs() < 1e-12);
+            let (_, sa) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
+            let (_, sb) = slide(&neg, &grip(), &gains(), build, slip).unwrap();
+            assert!((sa - sb).abs() < 1e-12);
+        }
+    }
+    // About a normal axis too (the bending part).
+    let kin = turned::<f64>(Vector3::new(0.03, 0.0, 0.0));
+    let mut neg = kin;
+    neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
+    let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    assert!((a.torque - b.torque).norm() < 1e-12 && a.torque.x < 0.0);
+}
+
+/// `rotated_about_axis(a)` turns the anchor, the normal and the reference attitude together
+/// about the perch axis by 2·atan(a/2) (the normalised quaternion `(1, axis·a/2)`).
+#[test]
+fn rotated_about_axis_turns_the_grip_by_twice_the_half_angle() {
+    let g = grip::<f64>();
+    for a in [0.1, -0.3, 1.0] {
+        let turned = g.rotated_about_axis(a);
+        let phi = 2.0 * (0.5 * a).atan();
+        let want = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), phi);
+        assert!(
+            (turned.anchor - want * g.anchor).norm() < 1e-12,
+            "{a}: {}",
+            turned.anchor
+        );
+        assert!((turned.normal.into_inner() - want * g.normal.into_inner()).norm() < 1e-12);
+        assert!(turned.attitude.angle_to(&(want * g.attitude)) < 1e-9);
+        assert_eq!(turned.axis, g.axis);
+    }
+}
