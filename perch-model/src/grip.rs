@@ -257,11 +257,12 @@ pub(crate) mod raw {
         slip_torque: T,
     ) -> MechanismWrench<T> {
         let translational = JointGains {
+            stiffness: translation.stiffness,
+            damping: translation.damping,
             torsion_stiffness: T::zero(),
             torsion_damping: T::zero(),
             clamp_stiffness: T::zero(),
             clamp_damping: T::zero(),
-            ..*translation
         };
         let force = crate::laws::raw::joint_wrench(kin, grip, &translational, build_up).force;
         let (theta, theta_normal, rate, rate_normal) = rotation(kin, grip);

@@ -1,6 +1,6 @@
-//! Issue 16 (finite garbage): this crate's reproducers (7, 9) and the seeded garbage
-//! campaign of `Mechanism::step` / `wrench`. `cargo test --release -p perch-model --test
-//! issue16` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
+//! Hostile kinematics: finite absurd values (the cases that once produced non-finite forces)
+//! and the seeded campaign of `Mechanism::step` / `wrench`. `cargo test --release -p
+//! perch-model --test hostile_kinematics` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3, convert};
 mod common;
@@ -23,9 +23,9 @@ macro_rules! for_f32_f64 {
     };
 }
 
-/// Reproducer 7: `Perch::new(1e305)` and a finite non-unit attitude used to pass.
+/// A perch of 1e305 m and a finite non-unit attitude are refused.
 #[test]
-fn reproducer_7_perch_and_attitude() {
+fn an_absurd_perch_and_a_non_unit_attitude_are_refused() {
     assert_eq!(
         Perch::<f64>::horizontal_y(1e305).err(),
         Some(Error::OutOfRange("diameter"))
@@ -44,9 +44,9 @@ fn reproducer_7_perch_and_attitude() {
     assert_eq!(mech.wrench(&kin).err(), Some(Error::OutOfRange("attitude")));
 }
 
-/// Reproducer 9: constructors refuse what they cannot represent, in T.
+/// Constructors refuse what they cannot represent, in T.
 #[test]
-fn reproducer_9_mechanism_constructors() {
+fn mechanism_constructors_refuse_what_the_float_type_cannot_hold() {
     let p = MechanismParams::paper_mechanism();
     let stiff = MechanismParams {
         contact_stiffness: 1e39,
@@ -116,7 +116,7 @@ fn campaign_quick<T: RealField + Copy>() {
 for_f32_f64!(campaign_mechanism, campaign_quick);
 
 #[test]
-#[ignore = "1e6 hostile inputs: cargo test --release -p perch-model --test issue16 -- --ignored"]
+#[ignore = "1e6 hostile inputs: cargo test --release -p perch-model --test hostile_kinematics -- --ignored"]
 fn campaign_mechanism_full() {
     campaign::<f32>(1_000_000, 7777);
     campaign::<f64>(1_000_000, 7778);
