@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::flight::{Family, LoopRatios, Tuning};
-use crate::scenario::Scenario;
+use crate::scenario::{APPROACH_SPEED, Range, Scenario};
 use crate::study::{IMPACT_OFFSETS, IMPACT_SPEEDS, ROBUSTNESS_RATIOS};
 
 /// Everything a `mission` command reads besides where it writes.
@@ -260,12 +260,15 @@ pub const RHO: (f64, f64) = (0.1, 100.0);
 /// Smallest and largest accepted robustness ratio.
 pub const MODEL_RATIO: (f64, f64) = (0.05, 20.0);
 
-fn within(field: &'static str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()> {
-    if value.is_finite() && (lo..=hi).contains(&value) {
-        Ok(())
-    } else {
-        Err(Error::field(field, value, format!("[{lo}, {hi}]{unit}")))
+fn within(field: &'static str, value: f64, (lo, hi): (f64, f64), unit: &'static str) -> Result<()> {
+    Range {
+        field,
+        lo,
+        hi,
+        unit,
     }
+    .check(value)
+    .map(|_| ())
 }
 
 fn count(field: &'static str, value: u64, lo: u64, hi: u64) -> Result<()> {
@@ -357,7 +360,7 @@ impl Config {
             "pull_test.gauge_speed",
             self.pull_test.gauge_speed,
             (1e-6, 10.0),
-            " m/s",
+            "m/s",
         )?;
         if self.pull_test.trials == 0 {
             return Err(Error::field("pull_test.trials", 0, "[1, ∞)"));
@@ -370,17 +373,15 @@ impl Config {
             ));
         }
         for &v in &self.impact.speeds {
-            crate::scenario::APPROACH_SPEED.check(v).map_err(|_| {
-                Error::field(
-                    "impact.speeds",
-                    v,
-                    crate::scenario::APPROACH_SPEED.describe(),
-                )
-            })?;
+            Range {
+                field: "impact.speeds",
+                ..APPROACH_SPEED
+            }
+            .check(v)?;
         }
         for &x in &self.impact.offsets {
             // A cell beyond the reach on its perch is skipped by the study (and said so).
-            within("impact.offsets", x, (-0.05, 0.05), " m")?;
+            within("impact.offsets", x, (-0.05, 0.05), "m")?;
         }
         if self.closure.samples == 0 {
             return Err(Error::field("closure.samples", 0, "[1, ∞)"));

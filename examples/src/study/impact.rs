@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::{Conditions, progress_bar};
+use super::{Conditions, mean, progress_bar};
 use crate::csv::Csv;
 use crate::error::Result;
 use crate::family::Family;
@@ -285,14 +285,6 @@ pub fn impact_csv(cells: &[ImpactCell]) -> String {
     csv.finish()
 }
 
-/// Mean of the finite values, NaN when none.
-fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values
-        .filter(|v| v.is_finite())
-        .fold((0.0, 0_u32), |(s, n), v| (s + v, n + 1));
-    if n == 0 { f64::NAN } else { sum / f64::from(n) }
-}
-
 /// Per family and perch: the tilt excursion after contact against the quiet second before,
 /// the mechanism's figures, how many touches came at the asked speed, the largest capture gap,
 /// misses and slips; then the touch speed per asked speed.
@@ -336,9 +328,9 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 .filter(|c| c.family == family && c.perch == perch)
                 .collect();
             let gripped: Vec<&&ImpactCell> = group.iter().filter(|c| c.first_attempt).collect();
-            let after = finite_mean(gripped.iter().map(|c| c.tilt_excursion().0));
-            let before = finite_mean(gripped.iter().map(|c| c.tilt_excursion().1));
-            let live = finite_mean(gripped.iter().map(|c| c.live[0].max(c.live[1])));
+            let after = mean(gripped.iter().map(|c| c.tilt_excursion().0));
+            let before = mean(gripped.iter().map(|c| c.tilt_excursion().1));
+            let live = mean(gripped.iter().map(|c| c.live[0].max(c.live[1])));
             let gap = group
                 .iter()
                 .map(|c| c.capture_gap)
@@ -354,9 +346,9 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 after,
                 before,
                 live,
-                finite_mean(group.iter().map(|c| c.peak_force)),
-                finite_mean(group.iter().map(|c| c.net_impulse)),
-                finite_mean(group.iter().map(|c| c.force_integral)),
+                mean(group.iter().map(|c| c.peak_force)),
+                mean(group.iter().map(|c| c.net_impulse)),
+                mean(group.iter().map(|c| c.force_integral)),
                 group.iter().filter(|c| c.touch_as_asked()).count(),
                 group.len(),
                 gap * 1e3,
@@ -387,7 +379,7 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 out,
                 " | asked {:.2}: {:.3} ({}/{} ok)",
                 speed,
-                finite_mean(group.iter().map(|c| c.touch_speed)),
+                mean(group.iter().map(|c| c.touch_speed)),
                 group.iter().filter(|c| c.touch_as_asked()).count(),
                 group.len()
             );
