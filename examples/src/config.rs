@@ -20,9 +20,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::flight::{Family, LoopRatios, Tuning};
+use crate::flight::{Family, LoopRatios, PidScales, Tuning};
 use crate::scenario::{APPROACH_SPEED, Range, Scenario};
-use crate::study::{IMPACT_OFFSETS, IMPACT_SPEEDS, ROBUSTNESS_RATIOS};
+use crate::study::seeds::{self, Seeds, check_disjoint};
+use crate::study::{IMPACT_OFFSETS, IMPACT_SPEEDS, ROBUSTNESS_RATIOS, Settle, tune};
 
 /// Everything a `mission` command reads besides where it writes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,6 +34,16 @@ pub struct Config {
     pub controllers: Vec<Family>,
     /// The observer-to-loop bandwidth ratios per family (default: the tuned values).
     pub ratios: Ratios,
+    /// The PID's gains as multiples of the procedure's design, per loop (default: the tuned
+    /// values).
+    pub pid_gains: PidScales,
+    /// The seeds the tuning in use was chosen on: `mission tune` tunes on them, and every
+    /// study refuses to report on them unless [`Config::allow_tuning_seeds`].
+    pub tuning_seeds: Seeds,
+    /// Let a study report on tuning seeds.
+    pub allow_tuning_seeds: bool,
+    /// `mission tune`.
+    pub tune: TuneOptions,
     /// The mission `mission run` flies; the studies fly it with their own seeds.
     pub scenario: Scenario,
     /// `mission sweep`.
@@ -98,40 +109,60 @@ impl Ratios {
     }
 }
 
+/// `mission tune`'s options (the seeds it tunes on are [`Config::tuning_seeds`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TuneOptions {
+    /// Parameter vectors each family evaluates, 1–4096.
+    pub budget: u64,
+    /// The held-out seeds the result is reported on.
+    pub seeds: Seeds,
+    /// Seeds added per round until every family comparison is settled (0: all at once).
+    pub batch: u64,
+}
+
+impl Default for TuneOptions {
+    fn default() -> Self {
+        TuneOptions {
+            budget: tune::BUDGET as u64,
+            seeds: seeds::held_out_seeds(40),
+            batch: 8,
+        }
+    }
+}
+
 /// `mission sweep`'s options.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SweepOptions {
-    /// Missions per family.
-    pub missions: u64,
-    /// Seed of the first mission.
-    pub first_seed: u64,
+    /// The seeds, one randomised mission per seed and family (the sweep draws its own
+    /// scenario from each seed, so it is not checked against the tuning seeds).
+    pub seeds: Seeds,
 }
 
 impl Default for SweepOptions {
     fn default() -> Self {
         SweepOptions {
-            missions: 100,
-            first_seed: 1,
+            seeds: Seeds::range(1, 100).unwrap_or_else(|_| seeds::tuning_seeds()),
         }
     }
 }
 
 /// `mission pareto`'s options.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ParetoOptions {
     /// Ratios per family (geometric from 1 to 12), 2–64.
     pub points: u64,
-    /// Seeds per point (the held-out seeds first), 1–256.
-    pub seeds: u64,
+    /// The seeds every point flies.
+    pub seeds: Seeds,
 }
 
 impl Default for ParetoOptions {
     fn default() -> Self {
         ParetoOptions {
             points: 12,
-            seeds: 8,
+            seeds: seeds::held_out_seeds(8),
         }
     }
 }
@@ -140,8 +171,14 @@ impl Default for ParetoOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobustnessOptions {
-    /// Seeds per cell, 1–256.
-    pub seeds: u64,
+    /// The seeds a cell may fly, in order.
+    pub seeds: Seeds,
+    /// Seeds every cell flies first, and added per round to the cells of
+    /// [`RobustnessOptions::settle`] until their family comparisons are settled (0: all
+    /// seeds at once in every cell).
+    pub batch: u64,
+    /// Which cells add seeds.
+    pub settle: Settle,
     /// Nominal/true mass ratios `m0/m`, each 0.05–20.
     pub mass_ratios: Vec<f64>,
     /// Nominal/true inertia ratios `M0/M`, each 0.05–20.
@@ -151,7 +188,9 @@ pub struct RobustnessOptions {
 impl Default for RobustnessOptions {
     fn default() -> Self {
         RobustnessOptions {
-            seeds: 4,
+            seeds: seeds::held_out_seeds(40),
+            batch: 8,
+            settle: Settle::Axes,
             mass_ratios: ROBUSTNESS_RATIOS.to_vec(),
             inertia_ratios: ROBUSTNESS_RATIOS.to_vec(),
         }
@@ -159,16 +198,18 @@ impl Default for RobustnessOptions {
 }
 
 /// `mission faults`' options.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FaultsOptions {
-    /// Seeds per fault and family, 1–256.
-    pub seeds: u64,
+    /// The seeds every fault and family flies.
+    pub seeds: Seeds,
 }
 
 impl Default for FaultsOptions {
     fn default() -> Self {
-        FaultsOptions { seeds: 3 }
+        FaultsOptions {
+            seeds: seeds::held_out_seeds(3),
+        }
     }
 }
 
@@ -243,6 +284,10 @@ impl Default for Config {
         Config {
             controllers: Family::EVERY.to_vec(),
             ratios: Ratios::default(),
+            pid_gains: PidScales::default(),
+            tuning_seeds: seeds::tuning_seeds(),
+            allow_tuning_seeds: false,
+            tune: TuneOptions::default(),
             scenario: Scenario::default(),
             sweep: SweepOptions::default(),
             pareto: ParetoOptions::default(),
@@ -255,6 +300,8 @@ impl Default for Config {
     }
 }
 
+/// Smallest and largest accepted PID gain multiple.
+pub const PID_GAIN: (f64, f64) = (1e-3, 1e3);
 /// Smallest and largest accepted `ρ`.
 pub const RHO: (f64, f64) = (0.1, 100.0);
 /// Smallest and largest accepted robustness ratio.
@@ -343,13 +390,22 @@ impl Config {
             within("ratios.*.position", r.position, RHO, "")?;
             within("ratios.*.attitude", r.attitude, RHO, "")?;
         }
-        if self.sweep.missions == 0 {
-            return Err(Error::field("sweep.missions", 0, "[1, ∞)"));
+        for (field, s) in [
+            ("pid_gains.position", self.pid_gains.position),
+            ("pid_gains.attitude", self.pid_gains.attitude),
+        ] {
+            for x in [s.kp, s.ki, s.kd] {
+                within(field, x, PID_GAIN, "")?;
+            }
         }
+        count("tune.budget", self.tune.budget, 1, 4096)?;
         count("pareto.points", self.pareto.points, 2, 64)?;
-        count("pareto.seeds", self.pareto.seeds, 1, 256)?;
-        count("robustness.seeds", self.robustness.seeds, 1, 256)?;
-        count("faults.seeds", self.faults.seeds, 1, 256)?;
+        let allow = self.allow_tuning_seeds;
+        let tuning = &self.tuning_seeds;
+        check_disjoint("tune.seeds", &self.tune.seeds, tuning, allow)?;
+        check_disjoint("pareto.seeds", &self.pareto.seeds, tuning, allow)?;
+        check_disjoint("robustness.seeds", &self.robustness.seeds, tuning, allow)?;
+        check_disjoint("faults.seeds", &self.faults.seeds, tuning, allow)?;
         for &m in &self.robustness.mass_ratios {
             within("robustness.mass_ratios", m, MODEL_RATIO, "")?;
         }
@@ -408,6 +464,7 @@ impl Config {
             .with_ratios(Family::CascadedEhgo, r.cascaded_ehgo)
             .with_ratios(Family::FilteredCascadedEhgo, r.filtered_cascaded_ehgo)
             .with_ratios(Family::LowPowerEhgo, r.low_power_ehgo)
+            .with_pid(self.pid_gains)
     }
 }
 

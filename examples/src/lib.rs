@@ -24,6 +24,7 @@ pub mod record;
 pub mod report;
 pub mod scenario;
 pub mod signals;
+pub mod stats;
 pub mod study;
 pub mod world;
 

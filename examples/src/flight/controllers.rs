@@ -13,7 +13,7 @@ use sat_control::{
     PidParams, SaturatedLaw, SmoothSat,
 };
 
-use super::tuning::{Family, LoopGains, LoopRatios, Tuning};
+use super::tuning::{Family, LoopGains, LoopRatios, PidScale, Tuning};
 use crate::error::{Error, LibraryError, LoopKind, Result};
 
 /// A 3-channel controller of any family, driven through `sat-control`'s one shape.
@@ -76,6 +76,8 @@ struct LoopDesign {
     scale: [f64; 3],
     /// The known acceleration κ (gravity in the position loop).
     kappa: [f64; 3],
+    /// The PID's gain multiples of this loop.
+    pid: PidScale,
 }
 
 impl LoopDesign {
@@ -91,6 +93,7 @@ impl LoopDesign {
                     input_gain: InputGain::NominalMass([m0; 3]),
                     scale: [m0; 3],
                     kappa: [0.0, 0.0, -tuning.gravity],
+                    pid: tuning.pid.position,
                 }
             }
             LoopKind::Attitude => {
@@ -102,6 +105,7 @@ impl LoopDesign {
                     input_gain: InputGain::InverseOf(rows),
                     scale: tuning.nominal_inertia,
                     kappa: [0.0; 3],
+                    pid: tuning.pid.attitude,
                 }
             }
         })
@@ -172,12 +176,17 @@ where
 /// back-calculation with `T_t = √(T_i·T_d)`, the known acceleration `κ` (gravity) as a bias
 /// and the reference acceleration as feed-forward.
 fn pid(tuning: &Tuning, d: &LoopDesign, period: f64) -> Result<Loop, LibraryError> {
-    let (gains, scale) = (&d.gains, d.scale);
+    let scale = d.scale;
+    let (kp, ki, kd) = (
+        d.gains.pid_kp * d.pid.kp,
+        d.gains.pid_ki * d.pid.ki,
+        d.gains.pid_kd * d.pid.kd,
+    );
     let ceiling = d.bound.map(|b| b * (1.0 + tuning.overshoot));
-    let integral_time = gains.pid_kp / gains.pid_ki;
-    let derivative_time = gains.pid_kd / gains.pid_kp;
+    let integral_time = kp / ki;
+    let derivative_time = kd / kp;
     let mut params = PidParams::<3>::uniform(0.0, 0.0, 0.0, 1.0, period)
-        .with_derivative_filter(gains.epsilon / tuning.l1)
+        .with_derivative_filter(d.gains.epsilon / tuning.l1)
         .with_anti_windup(AntiWindup::BackCalculation {
             tracking_time: (integral_time * derivative_time).sqrt(),
         })
@@ -188,9 +197,9 @@ fn pid(tuning: &Tuning, d: &LoopDesign, period: f64) -> Result<Loop, LibraryErro
             (-scale[i] * d.kappa[i]).clamp(-ceiling[i], ceiling[i])
         }))
         .with_feed_forward(scale);
-    params.kp = scale.map(|m| m * gains.pid_kp);
-    params.ki = scale.map(|m| m * gains.pid_ki);
-    params.kd = scale.map(|m| m * gains.pid_kd);
+    params.kp = scale.map(|m| m * kp);
+    params.ki = scale.map(|m| m * ki);
+    params.kd = scale.map(|m| m * kd);
     Ok(Box::new(Pid::<f64, 3>::new(&params)?))
 }
 

@@ -13,7 +13,9 @@ use quad_dynamics::{Mixer, QuadParams, Quadrotor};
 
 pub use controllers::{FlightController, Loop, split};
 pub use sequence::{AbortReason, Observation, Phase, Plan, Requests, Sequencer};
-pub use tuning::{Family, LoopGains, LoopRatios, TUNED_RATIOS, Tuning};
+pub use tuning::{
+    Family, LoopGains, LoopRatios, PidScale, PidScales, TUNED_PID, TUNED_RATIOS, Tuning,
+};
 
 use crate::error::{Error, Result};
 use crate::scenario::{ObserverInput, Reference, layout};

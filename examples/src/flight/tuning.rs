@@ -1,17 +1,19 @@
 //! The controller families and the one procedure that tunes them.
 //!
 //! **The procedure.** Each loop (position, attitude) gets the same nominal closed-loop poles
-//! for all three families: a double pole at `−ω` (`ζ = 1`), `ω_p` for position and `ω_a` for
-//! attitude, giving `kp = ω²`, `kd = 2ω`. Each family then has **one free parameter per loop,
-//! the bandwidth ratio `ρ`**: the observers run at `ε = l2/(ρ·ω)` (the cascaded EHGO with
-//! `l1 = 2, l2 = 1`, closed-loop observer damping `ζ = ½√(l1/l2) ≈ 0.71`; the standard EHGO with
-//! the binomial `α = (3, 3, 1)` and its filtered estimate `x̂_k|k`), and the PID filters its
-//! derivative with `τ1 = ε/l1` (the time constant of the cascaded EHGO's velocity stage, whose
-//! `x̂2` is exactly that dirty derivative) and adds an integral pole at `−ω/4`. The same `ρ`
-//! is *not* the same design across families (at one ε the cascaded EHGO's disturbance
-//! estimate is about 4× faster and its noise gain an order of magnitude larger), so `ρ` is
-//! chosen per family by one protocol (`mission tune`, the `study::tune` module), and [`Tuning::default`] holds what
-//! `mission tune` found. Each law is saturated at the same bound `B` per axis, fixed in
+//! for all families: a double pole at `−ω` (`ζ = 1`), `ω_p` for position and `ω_a` for
+//! attitude, giving `kp = ω²`, `kd = 2ω`. The observer families then have **one free parameter
+//! per loop, the bandwidth ratio `ρ`**: the observers run at `ε = l2/(ρ·ω)` (the cascaded EHGO
+//! with `l1 = 2, l2 = 1`, closed-loop observer damping `ζ = ½√(l1/l2) ≈ 0.71`; the standard EHGO
+//! with the binomial `α = (3, 3, 1)` and its filtered estimate `x̂_k|k`). The PID starts from
+//! `(s + ω)²(s + ω/4)` and filters its derivative with `τ1 = ε/l1` (the time constant of the
+//! cascaded EHGO's velocity stage, whose `x̂2` is exactly that dirty derivative); its free
+//! parameters are that filter's `ρ` and its three gains per loop as multiples of the design
+//! ([`PidScales`]). The same `ρ` is *not* the same design across families (at one ε the
+//! cascaded EHGO's disturbance estimate is about 4× faster and its noise gain an order of
+//! magnitude larger), so every family's parameters are chosen by one protocol with one budget
+//! (`mission tune`, the `study::tune` module), and [`Tuning::default`] holds what `mission
+//! tune` found. Each law is saturated at the same bound `B` per axis, fixed in
 //! newtons (newton-metres) by the actuators, whatever the nominal model; the PID's output
 //! limits are the saturated laws' ceilings `B(1 + h_s)`, its anti-windup is back-calculation
 //! on the applied output. The observers and the laws know a nominal mass and inertia (the
@@ -45,45 +47,99 @@ impl LoopRatios {
     }
 }
 
-/// The ratios `mission tune` chose on the tuning seeds (the `study::tune` module); the test
-/// `tuned_defaults_are_what_the_protocol_finds` re-runs the protocol and compares.
+/// The ratios `mission tune` chose on the tuning seeds (the `study::tune` module; the values
+/// of its `tune-chosen.csv`, to the bit); the test `tuned_defaults_are_what_the_protocol_finds`
+/// re-runs the protocol and compares.
 pub const TUNED_RATIOS: [(Family, LoopRatios); 5] = [
     (
         Family::Pid,
         LoopRatios {
-            position: 2.0,
-            attitude: 3.0,
+            position: 2.324504947356318,
+            attitude: 4.01014272704198,
         },
     ),
     (
         Family::StandardEhgo,
         LoopRatios {
-            position: 6.0,
-            attitude: 1.0,
+            position: 5.996716894310848,
+            attitude: 9.197788707745843,
         },
     ),
     (
         Family::CascadedEhgo,
         LoopRatios {
-            position: 3.0,
-            attitude: 3.0,
+            position: 2.653634496412982,
+            attitude: 2.711949935128322,
         },
     ),
     (
         Family::FilteredCascadedEhgo,
         LoopRatios {
-            position: 6.0,
-            attitude: 8.0,
+            position: 5.606527746150989,
+            attitude: 6.727595717510625,
         },
     ),
     (
         Family::LowPowerEhgo,
         LoopRatios {
-            position: 8.0,
-            attitude: 1.0,
+            position: 7.229594473074675,
+            attitude: 2.013920020704608,
         },
     ),
 ];
+
+/// The PID's gains of one loop as multiples of the procedure's design, the gains
+/// [`Tuning::gains`] places at `(s + ω)²(s + aω)`: with the derivative filter's ratio, the
+/// PID's free parameters, which `mission tune` searches as it searches the observers' ratios.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PidScale {
+    /// Multiple of the proportional gain.
+    pub kp: f64,
+    /// Multiple of the integral gain.
+    pub ki: f64,
+    /// Multiple of the derivative gain.
+    pub kd: f64,
+}
+
+impl PidScale {
+    /// The procedure's design itself.
+    pub const UNIT: PidScale = PidScale {
+        kp: 1.0,
+        ki: 1.0,
+        kd: 1.0,
+    };
+}
+
+/// The PID's gain multiples, per loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PidScales {
+    /// The position loop.
+    pub position: PidScale,
+    /// The attitude loop.
+    pub attitude: PidScale,
+}
+
+impl Default for PidScales {
+    fn default() -> Self {
+        TUNED_PID
+    }
+}
+
+/// The PID gain multiples `mission tune` chose on the tuning seeds, with [`TUNED_RATIOS`].
+pub const TUNED_PID: PidScales = PidScales {
+    position: PidScale {
+        kp: 1.9679523094543874,
+        ki: 2.2054578585959796,
+        kd: 0.8560148430029882,
+    },
+    attitude: PidScale {
+        kp: 1.0605763310246172,
+        ki: 0.9139165017684809,
+        kd: 0.6576988651029197,
+    },
+};
 
 /// The tuning procedure's inputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,8 +154,10 @@ pub struct Tuning {
     pub l1: f64,
     /// Cascaded EHGO stage gains.
     pub l2: f64,
-    /// PID integral pole as a fraction of `ω`.
+    /// PID integral pole as a fraction of `ω` (of the design the [`PidScales`] multiply).
     pub integral_ratio: f64,
+    /// The PID's gains as multiples of the procedure's design, per loop.
+    pub pid: PidScales,
     /// Smooth-saturation overshoot `h_s`.
     pub overshoot: f64,
     /// Position-law bounds `B` per world axis \[N\].
@@ -131,6 +189,7 @@ impl Default for Tuning {
             l1: 2.0,
             l2: 1.0,
             integral_ratio: 0.25,
+            pid: TUNED_PID,
             overshoot: 0.5,
             // Linear up to 4 m/s² sideways and hover plus 3.5 m/s² vertically (B must exceed
             // hover thrust on z, `observer-math` §3.5 #13); beyond that the mixer clips at the
@@ -198,6 +257,13 @@ impl Tuning {
     #[must_use]
     pub fn with_ratios(mut self, family: Family, ratios: LoopRatios) -> Self {
         self.ratios[family.index()] = ratios;
+        self
+    }
+
+    /// A copy with the PID's gain multiples replaced.
+    #[must_use]
+    pub fn with_pid(mut self, pid: PidScales) -> Self {
+        self.pid = pid;
         self
     }
 

@@ -121,6 +121,9 @@ pub struct Metrics {
     /// mean over the [`FREEZE_AVERAGE`] before), over
     /// the [`layout::REJECTION_WINDOW`](crate::scenario::layout::REJECTION_WINDOW) after contact \[deg\]. `None` without a first-attempt grip.
     pub impact_rejection_deg: Option<[Stat; 3]>,
+    /// The same measure after the contact of whichever attempt gripped (the tuning cost's
+    /// impact term: every successful mission has one) \[deg\]. `None` without a grip.
+    pub grip_rejection_deg: Option<[Stat; 3]>,
     /// The same measure over a quiet window of the same length ending
     /// [`layout::QUIET_GAP`](crate::scenario::layout::QUIET_GAP) before contact: what noise and tracking alone give \[deg\].
     pub quiet_rejection_deg: Option<[Stat; 3]>,

@@ -358,13 +358,14 @@ impl Recorder {
             }
             None => Vec::new(),
         };
-        let comparable = contact.filter(|_| self.first_attempt_gripped);
-        let rejection = comparable.map(|tc| {
+        let grip_rejection = contact.map(|tc| {
             axes(
                 &self.attitude_errors(tc, tc + layout::REJECTION_WINDOW, Some(tc)),
                 attitude_period,
             )
         });
+        let comparable = contact.filter(|_| self.first_attempt_gripped);
+        let rejection = grip_rejection.filter(|_| self.first_attempt_gripped);
         let quiet = comparable.map(|tc| {
             let end = tc - layout::QUIET_GAP;
             let start = end - layout::REJECTION_WINDOW;
@@ -382,6 +383,7 @@ impl Recorder {
             position_error_cm: axes(&self.wind_errors, self.position_period),
             attitude_error_deg: axes(&around, attitude_period),
             impact_rejection_deg: rejection,
+            grip_rejection_deg: grip_rejection,
             quiet_rejection_deg: quiet,
             impact: self.impact,
             first_attempt_gripped: self.first_attempt_gripped,

@@ -262,16 +262,16 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
             * 1.1
             + 1e-3
     };
-    let x_hi = max_of(&|p| p.summary.tilt_noise_deg);
+    let x_hi = max_of(&|p| p.summary.tilt_noise_deg.estimate);
     let x_lo = points
         .iter()
-        .map(|p| p.summary.tilt_noise_deg)
+        .map(|p| p.summary.tilt_noise_deg.estimate)
         .filter(|v| finite(*v) && *v > 0.0)
         .fold(f64::INFINITY, f64::min)
         .min(x_hi / 10.0)
         * 0.8;
     // The slowest designs' gust errors dwarf the rest: the axis stops at 30 cm.
-    let y_hi = max_of(&|p| p.summary.gust_error_cm).min(30.0);
+    let y_hi = max_of(&|p| p.summary.gust_error_cm.estimate).min(30.0);
     let mut chart = ChartBuilder::on(&left)
         .caption(
             "gust-axis error vs tilt set-point noise (ρ labelled)",
@@ -298,7 +298,7 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         let series: Vec<&ParetoPoint> = points.iter().filter(|p| p.family == *family).collect();
         let line: Vec<(f64, f64)> = series
             .iter()
-            .map(|p| (p.summary.tilt_noise_deg, p.summary.gust_error_cm))
+            .map(|p| (p.summary.tilt_noise_deg.estimate, p.summary.gust_error_cm.estimate))
             .filter(|(x, y)| finite(*x) && finite(*y) && *y <= y_hi)
             .collect();
         chart
@@ -307,11 +307,11 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
             .label(family.to_string())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         for p in &series {
-            let (x, y) = (p.summary.tilt_noise_deg, p.summary.gust_error_cm);
+            let (x, y) = (p.summary.tilt_noise_deg.estimate, p.summary.gust_error_cm.estimate);
             if !(finite(x) && finite(y) && y <= y_hi && x > 0.0) {
                 continue;
             }
-            let style = if p.summary.success_rate >= 1.0 {
+            let style = if p.summary.all_succeeded() {
                 color.filled()
             } else {
                 color.stroke_width(1)
@@ -335,7 +335,7 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         .draw()
         .map_err(err)?;
     let r_hi = points.iter().map(|p| p.rho).fold(1.0_f64, f64::max) * 1.05;
-    let i_hi = max_of(&|p| p.summary.impact_error_deg.max(p.summary.quiet_error_deg));
+    let i_hi = max_of(&|p| p.summary.impact_error_deg.estimate.max(p.summary.quiet_error_deg.estimate));
     let mut chart = ChartBuilder::on(&right)
         .caption(
             "attitude error after contact (solid) and before (dashed)",
@@ -357,13 +357,13 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         let impact: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.family == *family)
-            .map(|p| (p.rho, p.summary.impact_error_deg))
+            .map(|p| (p.rho, p.summary.impact_error_deg.estimate))
             .filter(|(_, y)| finite(*y))
             .collect();
         let quiet: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.family == *family)
-            .map(|p| (p.rho, p.summary.quiet_error_deg))
+            .map(|p| (p.rho, p.summary.quiet_error_deg.estimate))
             .filter(|(_, y)| finite(*y))
             .collect();
         chart
@@ -423,7 +423,7 @@ pub fn robustness(path: &Path, cells: &[Cell], families: &[crate::Family]) -> Re
             ) else {
                 continue;
             };
-            let s = c.summary.success_rate;
+            let s = c.summary.success.estimate;
             let color = RGBColor((230.0 * (1.0 - s)) as u8 + 20, (200.0 * s) as u8 + 30, 60);
             chart
                 .draw_series([Rectangle::new(

@@ -181,13 +181,20 @@ pub fn faults(
     Ok(cells)
 }
 
-/// The fault matrix as a table: per fault and family, the outcomes, safe end, finite.
+/// The fault matrix as a table: per fault and family, the outcomes, the success rate with its
+/// Wilson 95 % interval, safe end, finite.
 #[must_use]
-pub fn faults_report(cells: &[FaultCell], families: &[Family]) -> String {
+pub fn faults_report(cells: &[FaultCell], families: &[Family], seeds: &[u64]) -> String {
     let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Fault matrix: {} seeds per fault and family ({}); success [%] with its Wilson 95 % interval",
+        seeds.len(),
+        super::Seeds::new(seeds.to_vec()).map_or_else(|_| "—".into(), |s| s.to_string())
+    );
     let _ = write!(out, "{:<22}", "fault");
     for f in families {
-        let _ = write!(out, " | {:<30}", f.to_string());
+        let _ = write!(out, " | {:<44}", f.to_string());
     }
     let _ = writeln!(out);
     for fault in FAULTS.iter().map(|f| f.name) {
@@ -207,13 +214,15 @@ pub fn faults_report(cells: &[FaultCell], families: &[Family]) -> String {
                 }
             }
             let text: Vec<String> = counts.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            let perched = c.causes.iter().filter(|k| **k == "perched").count();
+            let rate = crate::stats::wilson(perched, c.causes.len()).scaled(100.0);
             let cell = format!(
-                "{}{}{}",
+                "{}; {rate:.0}{}{}",
                 text.join(", "),
                 if c.safe { "; safe" } else { "; UNSAFE" },
                 if c.finite { "" } else { "; NaN" }
             );
-            let _ = write!(out, " | {cell:<30}");
+            let _ = write!(out, " | {cell:<44}");
         }
         let _ = writeln!(out);
     }

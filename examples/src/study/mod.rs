@@ -4,16 +4,27 @@
 //! [`sweep`]. Every study flies the same [`crate::mission::Mission`] in parallel; this module
 //! holds what they share: a mission's [`Sample`], a set's [`Summary`], the [`Job`]s and [`fly`].
 //!
-//! **The protocol.** Each family has one free parameter per loop, the bandwidth ratio `ρ`
-//! (observer `ε = l2/(ρω)`; the PID's derivative filter `ε/l1`). For every family alike, the
-//! ratio pair is chosen on a grid, [`RATIO_GRID`]² (position × attitude), by minimising
-//! [`cost`] averaged over the [`TUNING_SEEDS`] of the nominal scenario, a pair that fails on
-//! any tuning seed being excluded; the result is reported on the disjoint [`HELD_OUT_SEEDS`].
+//! **The protocol** ([`tune`](mod@tune)). Every family searches its own free parameters (an
+//! observer its bandwidth ratio `ρ` per loop; the PID its derivative filter ratio and its three
+//! gains per loop) with the same budget of parameter vectors and the same derivative-free
+//! [`search`](mod@search), minimising [`cost`] averaged over the tuning seeds ([`TUNING_SEEDS`]
+//! by default) of the nominal scenario, a vector that fails on any tuning seed being excluded;
+//! the result is reported on held-out seeds, which the configuration keeps disjoint from the
+//! tuning seeds.
+//!
+//! **The statistics.** Every rate carries its Wilson 95 % interval and every mean a seeded
+//! bootstrap 95 % interval ([`crate::stats`]); families are compared **paired**, on the same
+//! seeds: McNemar with Newcombe's interval of the difference for success, a paired bootstrap
+//! of the mean difference for errors. A comparison is *settled* when its interval excludes
+//! zero (an order) or lies within the equivalence margin ([`SUCCESS_MARGIN`],
+//! [`RELATIVE_MARGIN`]); the studies that add seeds in batches stop when every comparison is.
 
 pub mod faults;
 pub mod impact;
 pub mod pareto;
 pub mod robustness;
+pub mod search;
+pub mod seeds;
 pub mod sweep;
 pub mod tune;
 
@@ -26,26 +37,33 @@ pub use impact::{
 };
 pub use pareto::{ParetoPoint, pareto, pareto_csv, pareto_ratios, pareto_report};
 pub use robustness::{
-    Cell, ROBUSTNESS_RATIOS, limits, robustness, robustness_csv, robustness_report,
+    Cell, ROBUSTNESS_RATIOS, Settle, limits, robustness, robustness_cells_csv, robustness_csv,
+    robustness_report,
 };
-pub use tune::{Tuned, evaluate, tune, tune_report};
+pub use seeds::Seeds;
+pub use tune::{Evaluated, Tuned, evaluate, tune, tune_report};
 
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
 use crate::mission::{self, MissionResult};
 use crate::record::Stat;
 use crate::scenario::Scenario;
+use crate::stats::{self, Interval, PairedDifference, PairedSuccess};
 
-/// Seeds the protocol tunes on.
+/// Seeds the protocol tunes on by default.
 pub const TUNING_SEEDS: [u64; 6] = [101, 102, 103, 104, 105, 106];
-/// Seeds the tuned families are reported on; never used for tuning.
-pub const HELD_OUT_SEEDS: [u64; 8] = [201, 202, 203, 204, 205, 206, 207, 208];
-/// The ratio grid of the protocol, per loop.
-pub const RATIO_GRID: [f64; 8] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0];
 /// Weight of the tilt set-point noise in the cost \[cm per degree\].
 pub const NOISE_WEIGHT: f64 = 2.0;
 /// Weight of the impact-rejection error in the cost \[cm per degree\].
 pub const IMPACT_WEIGHT: f64 = 2.0;
+/// Two success rates are equivalent when the 95 % interval of their paired difference lies
+/// within ± this.
+pub const SUCCESS_MARGIN: f64 = 0.10;
+/// Two means are equivalent when the 95 % interval of their paired difference lies within ±
+/// this fraction of their mean.
+pub const RELATIVE_MARGIN: f64 = 0.10;
+/// Seed of every bootstrap (each figure's own stream is derived from it).
+pub const BOOTSTRAP_SEED: u64 = 0x5eed_b007;
 
 /// What one mission contributes to a study.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,6 +83,9 @@ pub struct Sample {
     pub impact_error_deg: f64,
     /// The same over the quiet window before contact \[deg\].
     pub quiet_error_deg: f64,
+    /// Mean |attitude − set-point frozen at contact| over roll and pitch in the 1 s after the
+    /// contact of whichever attempt gripped (the cost's impact term) \[deg\]; NaN without grip.
+    pub rejection_error_deg: f64,
     /// Mean |attitude − live set-point| over roll and pitch in the paper-style window around
     /// the contact of whichever attempt gripped \[deg\]; NaN without contact.
     pub contact_error_deg: f64,
@@ -94,6 +115,7 @@ impl Sample {
             position_error_cm: (p[0].mean_abs + p[1].mean_abs + p[2].mean_abs) / 3.0,
             impact_error_deg: roll_pitch(&m.impact_rejection_deg),
             quiet_error_deg: roll_pitch(&m.quiet_rejection_deg),
+            rejection_error_deg: roll_pitch(&m.grip_rejection_deg),
             contact_error_deg: if m.contact_time.is_some() {
                 roll_pitch(&Some(m.attitude_error_deg))
             } else {
@@ -109,15 +131,16 @@ impl Sample {
 
 /// The protocol's cost of one mission: position error \[cm\] (mean |e| over the three axes in
 /// the gust window: the gust axis, and the other two, where a poorly damped loop shows) +
-/// [`NOISE_WEIGHT`] × tilt
-/// set-point noise \[deg\] + [`IMPACT_WEIGHT`] × attitude error around the contact \[deg\]
-/// (the paper-style window, whichever attempt gripped: every successful mission has one). A
-/// failed mission costs infinity.
+/// [`NOISE_WEIGHT`] × tilt set-point noise \[deg\] + [`IMPACT_WEIGHT`] × the impact's own
+/// response \[deg\]: attitude against the set-point frozen at contact, over the second after
+/// the contact of whichever attempt gripped (every successful mission has one), so that the
+/// sensor noise the live set-point carries is counted once, by the noise term. A failed
+/// mission costs infinity.
 #[must_use]
 pub fn cost(sample: &Sample) -> f64 {
     let c = sample.position_error_cm
         + NOISE_WEIGHT * sample.tilt_noise_deg
-        + IMPACT_WEIGHT * sample.contact_error_deg;
+        + IMPACT_WEIGHT * sample.rejection_error_deg;
     if sample.success && c.is_finite() {
         c
     } else {
@@ -134,33 +157,45 @@ pub fn mean(values: impl Iterator<Item = f64>) -> f64 {
     if n == 0 { f64::NAN } else { sum / n as f64 }
 }
 
-/// Aggregate of a set of samples.
+/// Aggregate of a set of samples, every figure with its 95 % interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
     /// Missions.
     pub missions: usize,
-    /// Fraction that succeeded.
-    pub success_rate: f64,
+    /// Success rate (Wilson interval).
+    pub success: Interval,
     /// Mean cost (infinite when any failed).
     pub cost: f64,
+    /// Mean cost over the successful missions (NaN when none).
+    pub cost_of_successes: f64,
     /// Mean gust-axis error \[cm\].
-    pub gust_error_cm: f64,
+    pub gust_error_cm: Interval,
     /// Mean 3-axis position error \[cm\].
-    pub position_error_cm: f64,
-    /// Mean impact-rejection error \[deg\].
-    pub impact_error_deg: f64,
+    pub position_error_cm: Interval,
+    /// Mean impact-rejection error (first-attempt grips) \[deg\].
+    pub impact_error_deg: Interval,
     /// Mean quiet-window error \[deg\].
-    pub quiet_error_deg: f64,
-    /// Mean attitude error around the contact (paper-style window) \[deg\].
-    pub contact_error_deg: f64,
-    /// Fraction of missions whose first attempt gripped.
-    pub first_attempt_rate: f64,
+    pub quiet_error_deg: Interval,
+    /// Mean attitude error around the contact against the live set-point (paper-style
+    /// window) \[deg\].
+    pub contact_error_deg: Interval,
+    /// Mean impact response against the frozen set-point, any gripping attempt (the cost's
+    /// impact term) \[deg\].
+    pub rejection_error_deg: Interval,
+    /// Fraction of missions whose first attempt gripped (Wilson interval).
+    pub first_attempt: Interval,
     /// Mean tilt set-point noise \[deg\].
-    pub tilt_noise_deg: f64,
+    pub tilt_noise_deg: Interval,
     /// Mean command noise \[m/s²\].
-    pub command_noise: f64,
+    pub command_noise: Interval,
     /// The most frequent failure cause, if any failed.
     pub main_failure: Option<&'static str>,
+}
+
+/// The bootstrap interval of the mean of `figure` over `samples` (figure `k`'s own stream).
+fn mean_interval(samples: &[Sample], k: u64, figure: fn(&Sample) -> f64) -> Interval {
+    let values: Vec<f64> = samples.iter().map(figure).collect();
+    stats::bootstrap_mean(&values, BOOTSTRAP_SEED ^ k)
 }
 
 impl Summary {
@@ -177,20 +212,116 @@ impl Summary {
         }
         causes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
         let total: f64 = samples.iter().map(cost).sum();
+        let count = |f: fn(&Sample) -> bool| samples.iter().filter(|s| f(s)).count();
         Summary {
             missions: samples.len(),
-            success_rate: samples.iter().filter(|s| s.success).count() as f64 / n,
+            success: stats::wilson(count(|s| s.success), samples.len()),
             cost: total / n,
-            gust_error_cm: mean(samples.iter().map(|s| s.gust_error_cm)),
-            position_error_cm: mean(samples.iter().map(|s| s.position_error_cm)),
-            impact_error_deg: mean(samples.iter().map(|s| s.impact_error_deg)),
-            quiet_error_deg: mean(samples.iter().map(|s| s.quiet_error_deg)),
-            contact_error_deg: mean(samples.iter().map(|s| s.contact_error_deg)),
-            first_attempt_rate: samples.iter().filter(|s| s.first_attempt).count() as f64 / n,
-            tilt_noise_deg: mean(samples.iter().map(|s| s.tilt_noise_deg)),
-            command_noise: mean(samples.iter().map(|s| s.command_noise)),
+            cost_of_successes: mean(samples.iter().filter(|s| s.success).map(cost)),
+            gust_error_cm: mean_interval(samples, 1, |s| s.gust_error_cm),
+            position_error_cm: mean_interval(samples, 2, |s| s.position_error_cm),
+            impact_error_deg: mean_interval(samples, 3, |s| s.impact_error_deg),
+            quiet_error_deg: mean_interval(samples, 4, |s| s.quiet_error_deg),
+            contact_error_deg: mean_interval(samples, 5, |s| s.contact_error_deg),
+            rejection_error_deg: mean_interval(samples, 6, |s| s.rejection_error_deg),
+            first_attempt: stats::wilson(count(|s| s.first_attempt), samples.len()),
+            tilt_noise_deg: mean_interval(samples, 7, |s| s.tilt_noise_deg),
+            command_noise: mean_interval(samples, 8, |s| s.command_noise),
             main_failure: causes.first().map(|c| c.0),
         }
+    }
+
+    /// The bootstrap interval of the mean cost over the successful missions of `samples`.
+    #[must_use]
+    pub fn cost_interval_of_successes(&self, samples: &[Sample]) -> Interval {
+        mean_interval(samples, 9, |s| if s.success { cost(s) } else { f64::NAN })
+    }
+
+    /// Every mission succeeded.
+    #[must_use]
+    pub fn all_succeeded(&self) -> bool {
+        self.missions > 0 && self.success.estimate >= 1.0
+    }
+}
+
+/// The pairs of `a` and `b` flown on the same seed, in `a`'s order.
+fn pairs<'a>(a: &'a [Sample], b: &'a [Sample]) -> Vec<(&'a Sample, &'a Sample)> {
+    a.iter()
+        .filter_map(|x| b.iter().find(|y| y.seed == x.seed).map(|y| (x, y)))
+        .collect()
+}
+
+/// Success of `a` against `b`, paired on the seeds both flew.
+#[must_use]
+pub fn compare_success(a: &[Sample], b: &[Sample]) -> PairedSuccess {
+    let (x, y): (Vec<bool>, Vec<bool>) = pairs(a, b)
+        .into_iter()
+        .map(|(p, q)| (p.success, q.success))
+        .unzip();
+    stats::mcnemar(&x, &y)
+}
+
+/// `figure` of `a` minus that of `b`, paired on the seeds both flew (pairs where either is
+/// not finite are left out by [`stats::paired_difference`]).
+#[must_use]
+pub fn compare(a: &[Sample], b: &[Sample], figure: impl Fn(&Sample) -> f64) -> PairedDifference {
+    let (x, y): (Vec<f64>, Vec<f64>) = pairs(a, b)
+        .into_iter()
+        .map(|(p, q)| (figure(p), figure(q)))
+        .unzip();
+    stats::paired_difference(&x, &y, BOOTSTRAP_SEED)
+}
+
+/// What a paired comparison says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// The interval of the difference excludes zero: the order is established.
+    Ordered,
+    /// The interval lies within the equivalence margin: no difference that matters.
+    Equivalent,
+    /// Neither, at this N.
+    NotSettled,
+}
+
+impl Verdict {
+    /// The verdict on a difference interval with equivalence margin `margin`.
+    #[must_use]
+    pub fn of(difference: &Interval, margin: f64) -> Self {
+        if difference.excludes_zero() {
+            Verdict::Ordered
+        } else if difference.within(margin) {
+            Verdict::Equivalent
+        } else {
+            Verdict::NotSettled
+        }
+    }
+
+    /// The verdict on a paired success comparison ([`SUCCESS_MARGIN`]).
+    #[must_use]
+    pub fn of_success(c: &PairedSuccess) -> Self {
+        Verdict::of(&c.difference, SUCCESS_MARGIN)
+    }
+
+    /// The verdict on a paired mean difference, the margin [`RELATIVE_MARGIN`] of `scale`.
+    #[must_use]
+    pub fn of_difference(c: &PairedDifference, scale: f64) -> Self {
+        Verdict::of(&c.difference, RELATIVE_MARGIN * scale.abs())
+    }
+
+    /// Settled either way.
+    #[must_use]
+    pub fn settled(self) -> bool {
+        self != Verdict::NotSettled
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Verdict::Ordered => "ordered",
+            Verdict::Equivalent => "equivalent",
+            Verdict::NotSettled => "not settled",
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{Conditions, Job, Summary, fly, samples_of};
+use super::{Conditions, Job, Seeds, Summary, fly, samples_of};
 use crate::error::Result;
 use crate::flight::{Family, LoopRatios, Tuning};
 
@@ -72,61 +72,82 @@ pub fn pareto(
         .collect())
 }
 
-/// The Pareto scan as CSV.
+/// The Pareto scan as CSV: per point the missions, the seeds, and every figure with its 95 %
+/// interval (`_lo`, `_hi`).
 #[must_use]
-pub fn pareto_csv(points: &[ParetoPoint]) -> String {
-    let mut out = String::from(
-        "family,rho,missions,success_rate,gust_error_cm,position_error_cm,impact_error_deg,quiet_error_deg,tilt_noise_deg,command_noise_mps2\n",
-    );
+pub fn pareto_csv(points: &[ParetoPoint], seeds: &Seeds) -> String {
+    let mut out = String::from("family,rho,missions,seeds");
+    for name in [
+        "success_rate",
+        "gust_error_cm",
+        "position_error_cm",
+        "impact_error_deg",
+        "quiet_error_deg",
+        "tilt_noise_deg",
+        "command_noise_mps2",
+    ] {
+        let _ = write!(out, ",{name},{name}_lo,{name}_hi");
+    }
+    out.push('\n');
     for p in points {
         let s = &p.summary;
-        let _ = writeln!(
+        let _ = write!(
             out,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},\"{seeds}\"",
             p.family.slug(),
             p.rho,
-            s.missions,
-            s.success_rate,
+            s.missions
+        );
+        for i in [
+            s.success,
             s.gust_error_cm,
             s.position_error_cm,
             s.impact_error_deg,
             s.quiet_error_deg,
             s.tilt_noise_deg,
-            s.command_noise
-        );
+            s.command_noise,
+        ] {
+            let _ = write!(out, ",{},{},{}", i.estimate, i.lo, i.hi);
+        }
+        out.push('\n');
     }
     out
 }
 
-/// The Pareto scan as a table, with each family's non-dominated points marked (`*`: no
-/// other point of any family has both a smaller gust error and a smaller tilt noise).
+/// The Pareto scan as a table, every figure with its 95 % interval, each family's
+/// non-dominated points marked (`*`: every mission succeeded and no other such point of any
+/// family has both a smaller mean gust error and a smaller mean tilt noise; the marks compare
+/// means, the intervals say how firmly).
 #[must_use]
-pub fn pareto_report(points: &[ParetoPoint]) -> String {
+pub fn pareto_report(points: &[ParetoPoint], seeds: &Seeds) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<14} | {:>6} | {:>7} | {:>9} | {:>9} | {:>9} | {:>9} | {:>9} | front",
-        "family", "ρ", "success", "gust [cm]", "noise [°]", "cmd m/s²", "impact°", "quiet°"
+        "Pareto scan: the same ρ in both loops; {} seeds per point ({seeds}); mean [95 % interval]",
+        seeds.len()
+    );
+    let _ = writeln!(
+        out,
+        "{:<14} | {:>6} | {:>13} | {:>19} | {:>22} | {:>22} | front",
+        "family", "ρ", "success [%]", "gust [cm]", "tilt noise [°]", "impact [°]"
     );
     for p in points {
         let s = &p.summary;
         let dominated = points.iter().any(|q| {
-            q.summary.success_rate >= 1.0
-                && q.summary.gust_error_cm < s.gust_error_cm
-                && q.summary.tilt_noise_deg < s.tilt_noise_deg
+            q.summary.all_succeeded()
+                && q.summary.gust_error_cm.estimate < s.gust_error_cm.estimate
+                && q.summary.tilt_noise_deg.estimate < s.tilt_noise_deg.estimate
         });
         let _ = writeln!(
             out,
-            "{:<14} | {:>6.2} | {:>6.0}% | {:>9.2} | {:>9.3} | {:>9.3} | {:>9.3} | {:>9.3} | {}",
+            "{:<14} | {:>6.2} | {:>13.0} | {:>19.2} | {:>22.3} | {:>22.3} | {}",
             p.family.to_string(),
             p.rho,
-            100.0 * s.success_rate,
+            s.success.scaled(100.0),
             s.gust_error_cm,
             s.tilt_noise_deg,
-            s.command_noise,
             s.impact_error_deg,
-            s.quiet_error_deg,
-            if !dominated && s.success_rate >= 1.0 {
+            if !dominated && s.all_succeeded() {
                 "*"
             } else {
                 ""

@@ -3,12 +3,45 @@
 
 use std::fmt::Write as _;
 
-use super::{Conditions, Job, Sample, Summary, fly, samples_of};
+use super::{
+    Conditions, Job, Sample, Seeds, Summary, Verdict, compare_success, fly, samples_of,
+};
+use crate::stats::PairedSuccess;
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
 
 /// The nominal/true ratios a robustness grid visits, per axis (1 included).
 pub const ROBUSTNESS_RATIOS: [f64; 8] = [0.2, 0.4, 0.7, 1.0, 1.5, 2.5, 5.0, 10.0];
+
+/// Which cells add seeds until their family comparisons are settled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Settle {
+    /// The two axes through the nominal cell (`m0/m = 1` or `M0/M = 1`).
+    Axes,
+    /// Every cell.
+    All,
+}
+
+impl std::fmt::Display for Settle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Settle::Axes => "axes",
+            Settle::All => "all",
+        })
+    }
+}
+
+impl Settle {
+    /// Whether the cell `(m0/m, M0/M)` adds seeds.
+    #[must_use]
+    pub fn covers(self, mass_ratio: f64, inertia_ratio: f64) -> bool {
+        match self {
+            Settle::All => true,
+            Settle::Axes => mass_ratio == 1.0 || inertia_ratio == 1.0,
+        }
+    }
+}
 
 /// One cell of the robustness grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,60 +58,143 @@ pub struct Cell {
     pub samples: Vec<Sample>,
 }
 
-/// Every family × `mass_ratios` × `inertia_ratios`, the truth fixed, flown on `seeds` with
-/// the tuned ratios.
+/// The cells of `cells` at `(m, i)`, one per family, in family order.
+fn at(cells: &[Cell], m: f64, i: f64) -> Vec<&Cell> {
+    cells
+        .iter()
+        .filter(|c| c.mass_ratio == m && c.inertia_ratio == i)
+        .collect()
+}
+
+/// Every pair of families at one grid point, success compared on the same seeds.
+#[must_use]
+pub fn pair_verdicts(at_point: &[&Cell]) -> Vec<(Family, Family, PairedSuccess, Verdict)> {
+    let mut out = Vec::new();
+    for (k, a) in at_point.iter().enumerate() {
+        for b in &at_point[k + 1..] {
+            let c = compare_success(&a.samples, &b.samples);
+            out.push((a.family, b.family, c, Verdict::of_success(&c)));
+        }
+    }
+    out
+}
+
+/// Every family × `mass_ratios` × `inertia_ratios`, the truth fixed, flown with the tuned
+/// parameters: every cell flies the first `batch` of `seeds` (all of them when `batch` is 0),
+/// then the grid points `settle` covers add `batch` seeds per round, every family alike,
+/// while any paired success comparison between the families there is not settled and seeds
+/// remain.
 ///
 /// # Errors
-/// A mission that could not be set up.
+/// No seeds, or a mission that could not be set up.
+#[allow(clippy::too_many_arguments)]
 pub fn robustness(
     families: &[Family],
     mass_ratios: &[f64],
     inertia_ratios: &[f64],
     seeds: &[u64],
+    batch: usize,
+    settle: Settle,
     conditions: &Conditions,
     tuning: &Tuning,
     progress: bool,
 ) -> Result<Vec<Cell>> {
+    if seeds.is_empty() {
+        return Err(crate::error::Error::Study(
+            "a robustness grid needs at least one seed".into(),
+        ));
+    }
+    let batch = if batch == 0 { seeds.len() } else { batch };
     let mut cells = Vec::new();
     for &family in families {
         for &m in mass_ratios {
             for &i in inertia_ratios {
-                cells.push((family, m, i));
+                cells.push(Cell {
+                    family,
+                    mass_ratio: m,
+                    inertia_ratio: i,
+                    summary: Summary::of(&[]),
+                    samples: Vec::new(),
+                });
             }
         }
     }
-    let jobs: Vec<Job> = cells
-        .iter()
-        .enumerate()
-        .flat_map(|(point, &(family, m, i))| {
-            seeds.iter().map(move |&seed| {
-                let mut scenario = conditions.scenario(seed);
-                scenario.nominal_mass_ratio = m;
-                scenario.nominal_inertia_ratio = i;
-                Job {
-                    point,
-                    family,
-                    tuning: *tuning,
-                    scenario,
-                }
+    let mut round = 0;
+    loop {
+        let from = round * batch;
+        if from >= seeds.len() {
+            break;
+        }
+        let next = &seeds[from..(from + batch).min(seeds.len())];
+        let active: Vec<bool> = cells
+            .iter()
+            .map(|c| {
+                round == 0
+                    || (settle.covers(c.mass_ratio, c.inertia_ratio)
+                        && pair_verdicts(&at(&cells, c.mass_ratio, c.inertia_ratio))
+                            .iter()
+                            .any(|p| !p.3.settled()))
             })
-        })
-        .collect();
-    let samples = fly(&jobs, progress, "robustness")?;
-    Ok(cells
-        .iter()
-        .enumerate()
-        .map(|(point, &(family, m, i))| {
-            let of = samples_of(&jobs, &samples, point);
-            Cell {
-                family,
-                mass_ratio: m,
-                inertia_ratio: i,
-                summary: Summary::of(&of),
-                samples: of,
-            }
-        })
-        .collect())
+            .collect();
+        if !active.iter().any(|a| *a) {
+            break;
+        }
+        let jobs: Vec<Job> = cells
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| active[*k])
+            .flat_map(|(point, c)| {
+                next.iter().map(move |&seed| {
+                    let mut scenario = conditions.scenario(seed);
+                    scenario.nominal_mass_ratio = c.mass_ratio;
+                    scenario.nominal_inertia_ratio = c.inertia_ratio;
+                    Job {
+                        point,
+                        family: c.family,
+                        tuning: *tuning,
+                        scenario,
+                    }
+                })
+            })
+            .collect();
+        let samples = fly(&jobs, progress, "robustness")?;
+        for (point, c) in cells.iter_mut().enumerate().filter(|(k, _)| active[*k]) {
+            c.samples.extend(samples_of(&jobs, &samples, point));
+            c.summary = Summary::of(&c.samples);
+        }
+        round += 1;
+    }
+    Ok(cells)
+}
+
+/// The grid's cells as CSV, one line per family and cell: N, successes, the rate with its
+/// Wilson interval, and the seeds flown.
+#[must_use]
+pub fn robustness_cells_csv(cells: &[Cell]) -> String {
+    let mut out = String::from(
+        "family,mass_ratio,inertia_ratio,missions,successes,success_rate,success_lo,success_hi,gust_error_cm,gust_lo,gust_hi,seeds\n",
+    );
+    for c in cells {
+        let s = &c.summary;
+        let seeds = Seeds::new(c.samples.iter().map(|x| x.seed).collect())
+            .map_or_else(|_| String::new(), |s| s.to_string());
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},\"{seeds}\"",
+            c.family.slug(),
+            c.mass_ratio,
+            c.inertia_ratio,
+            s.missions,
+            c.samples.iter().filter(|x| x.success).count(),
+            s.success.estimate,
+            s.success.lo,
+            s.success.hi,
+            s.gust_error_cm.estimate,
+            s.gust_error_cm.lo,
+            s.gust_error_cm.hi,
+        );
+    }
+    out
 }
 
 /// The robustness grid as CSV, one line per mission.
@@ -143,10 +259,13 @@ fn first_failure(cells: &[Cell], family: Family, along_mass: bool, upward: bool)
     if !upward {
         line.reverse();
     }
-    line.into_iter().find(|c| c.summary.success_rate < 1.0)
+    line.into_iter().find(|c| !c.summary.all_succeeded())
 }
 
-/// The robustness report: success-rate grids per family and where each first fails.
+/// The robustness report: success-rate grids per family (with the seeds per cell), where each
+/// first fails, the grid points on the axes through the nominal cell with every rate's Wilson
+/// interval and every pair of families compared on the same seeds, and the points whose
+/// comparisons are not settled.
 #[must_use]
 pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -> String {
     let mut out = String::new();
@@ -159,11 +278,11 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
     for &family in families {
         let _ = writeln!(
             out,
-            "{family}: success rate [%], rows m0/m, columns M0/M (truth fixed)"
+            "{family}: success rate [%] (missions), rows m0/m, columns M0/M (truth fixed)"
         );
         let _ = write!(out, "{:>8} |", "m0/m");
         for i in &inertia {
-            let _ = write!(out, " {i:>5}");
+            let _ = write!(out, " {i:>9}");
         }
         let _ = writeln!(out);
         for m in &mass {
@@ -174,10 +293,15 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
                     .find(|c| c.family == family && c.mass_ratio == *m && c.inertia_ratio == *i);
                 match cell {
                     Some(c) => {
-                        let _ = write!(out, " {:>5.0}", 100.0 * c.summary.success_rate);
+                        let text = format!(
+                            "{:.0} ({})",
+                            100.0 * c.summary.success.estimate,
+                            c.summary.missions
+                        );
+                        let _ = write!(out, " {text:>9}");
                     }
                     None => {
-                        let _ = write!(out, " {:>5}", "—");
+                        let _ = write!(out, " {:>9}", "—");
                     }
                 }
             }
@@ -187,13 +311,15 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
             for upward in [false, true] {
                 let text = match first_failure(cells, family, along_mass, upward) {
                     Some(c) => format!(
-                        "{:.2} ({:.0} % success; {})",
+                        "{:.2} ({}/{} = {:.0} % success; {})",
                         if along_mass {
                             c.mass_ratio
                         } else {
                             c.inertia_ratio
                         },
-                        100.0 * c.summary.success_rate,
+                        c.samples.iter().filter(|x| x.success).count(),
+                        c.summary.missions,
+                        c.summary.success.scaled(100.0),
                         c.summary.main_failure.unwrap_or("—")
                     ),
                     None => "none on the grid".into(),
@@ -204,6 +330,84 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
                     if upward { "above" } else { "below" }
                 );
             }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\nThe axes through the nominal cell: success [%] with its Wilson 95 % interval, and each pair of families on the same seeds (row − column, percentage points, Newcombe 95 % interval; McNemar p):"
+    );
+    let mut unsettled = Vec::new();
+    let (mut off_axis, mut off_axis_open) = (0, 0);
+    for m in &mass {
+        for i in &inertia {
+            let point = at(cells, *m, *i);
+            let verdicts = pair_verdicts(&point);
+            let open: Vec<String> = verdicts
+                .iter()
+                .filter(|v| !v.3.settled())
+                .map(|v| format!("{}−{}", v.0.slug(), v.1.slug()))
+                .collect();
+            let on_axis = *m == 1.0 || *i == 1.0;
+            if !on_axis {
+                off_axis += 1;
+                off_axis_open += usize::from(!open.is_empty());
+            } else if !open.is_empty() {
+                unsettled.push(format!(
+                    "m0/m {m}, M0/M {i} at N = {}: {}",
+                    point.iter().map(|c| c.summary.missions).max().unwrap_or(0),
+                    open.join(", ")
+                ));
+            }
+            if !on_axis {
+                continue;
+            }
+            let rates: Vec<String> = point
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{} {}/{} {:.0}",
+                        c.family.slug(),
+                        c.samples.iter().filter(|x| x.success).count(),
+                        c.summary.missions,
+                        c.summary.success.scaled(100.0)
+                    )
+                })
+                .collect();
+            let _ = writeln!(out, "  m0/m {m}, M0/M {i}: {}", rates.join("; "));
+            let ordered: Vec<String> = verdicts
+                .iter()
+                .filter(|v| v.3 == Verdict::Ordered)
+                .map(|v| {
+                    format!(
+                        "{}−{} {:+.0} pp (p = {:.3})",
+                        v.0.slug(),
+                        v.1.slug(),
+                        v.2.difference.scaled(100.0),
+                        v.2.p_value
+                    )
+                })
+                .collect();
+            if !ordered.is_empty() {
+                let _ = writeln!(out, "    ordered: {}", ordered.join("; "));
+            }
+        }
+    }
+    if off_axis > 0 {
+        let _ = writeln!(
+            out,
+            "Off the axes: {off_axis_open} of {off_axis} grid points have a pair not settled at their N (`--settle all` adds seeds there too)."
+        );
+    }
+    if unsettled.is_empty() {
+        let _ = writeln!(out, "On the axes every pair of families is settled.");
+    } else {
+        let _ = writeln!(
+            out,
+            "On the axes, not settled (the interval of the difference neither excludes 0 nor lies within ±{:.0} pp):",
+            100.0 * super::SUCCESS_MARGIN
+        );
+        for u in &unsettled {
+            let _ = writeln!(out, "  {u}");
         }
     }
     let _ = writeln!(out, "{}", limits(tuning));

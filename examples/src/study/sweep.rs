@@ -262,21 +262,21 @@ fn drawn(s: &Scenario) -> [f64; 9] {
     ]
 }
 
-/// Runs the missions `first_seed + i` for `i` in the shard's range, every family, in parallel.
+/// Runs the missions of `seeds` in the shard's range of them, every family, in parallel.
 ///
 /// # Errors
 /// A mission that could not be set up.
 pub fn run(
-    total: u64,
-    first_seed: u64,
+    seeds: &[u64],
     shard: Shard,
     families: &[Family],
     tuning: &Tuning,
     progress: bool,
 ) -> Result<Vec<Record>> {
-    let jobs: Vec<(u64, Family)> = shard
-        .range(total)
-        .flat_map(|i| families.iter().map(move |&f| (first_seed + i, f)))
+    let range = shard.range(seeds.len() as u64);
+    let jobs: Vec<(u64, Family)> = seeds[range.start as usize..range.end as usize]
+        .iter()
+        .flat_map(|&seed| families.iter().map(move |&f| (seed, f)))
         .collect();
     let bar = super::progress_bar(
         jobs.len() as u64,

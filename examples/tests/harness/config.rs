@@ -18,7 +18,7 @@ fn refused_field(config: &Config) -> Option<&'static str> {
 #[test]
 fn each_option_outside_its_range_is_refused_by_its_name() {
     type Edit = fn(&mut Config);
-    let cases: [(Edit, &str); 16] = [
+    let cases: [(Edit, &str); 17] = [
         (
             |c| c.ratios.standard_ehgo.attitude = 0.05,
             "ratios.*.attitude",
@@ -27,12 +27,13 @@ fn each_option_outside_its_range_is_refused_by_its_name() {
             |c| c.ratios.low_power_ehgo.position = 101.0,
             "ratios.*.position",
         ),
-        (|c| c.sweep.missions = 0, "sweep.missions"),
+        (|c| c.tune.budget = 0, "tune.budget"),
         (|c| c.pareto.points = 65, "pareto.points"),
-        (|c| c.pareto.seeds = 0, "pareto.seeds"),
-        (|c| c.pareto.seeds = 257, "pareto.seeds"),
-        (|c| c.robustness.seeds = 0, "robustness.seeds"),
-        (|c| c.faults.seeds = 300, "faults.seeds"),
+        (|c| c.pareto.seeds = "100-110".parse().unwrap(), "pareto.seeds"),
+        (|c| c.tune.seeds = c.tuning_seeds.clone(), "tune.seeds"),
+        (|c| c.robustness.seeds = "106".parse().unwrap(), "robustness.seeds"),
+        (|c| c.faults.seeds = "1-200".parse().unwrap(), "faults.seeds"),
+        (|c| c.pid_gains.attitude.ki = 0.0, "pid_gains.attitude"),
         (
             |c| c.robustness.mass_ratios = vec![1.0, 0.01],
             "robustness.mass_ratios",
@@ -61,11 +62,15 @@ fn each_option_outside_its_range_is_refused_by_its_name() {
 #[test]
 fn the_bounds_of_each_option_are_accepted() {
     type Edit = fn(&mut Config);
-    let cases: [Edit; 9] = [
+    let cases: [Edit; 10] = [
         |c| c.pareto.points = 2,
         |c| c.pareto.points = 64,
-        |c| c.pareto.seeds = 256,
-        |c| c.faults.seeds = 1,
+        |c| c.pareto.seeds = "9001-9256".parse().unwrap(),
+        |c| c.faults.seeds = "1".parse().unwrap(),
+        |c| {
+            c.allow_tuning_seeds = true;
+            c.robustness.seeds = c.tuning_seeds.clone();
+        },
         |c| c.robustness.mass_ratios = vec![0.05, 20.0],
         |c| c.robustness.inertia_ratios = vec![],
         |c| {
@@ -75,7 +80,7 @@ fn the_bounds_of_each_option_are_accepted() {
             }
         },
         |c| c.pull_test.gauge_speed = 10.0,
-        |c| c.sweep.missions = 1,
+        |c| c.sweep.seeds = "101-106".parse().unwrap(),
     ];
     for (i, edit) in cases.into_iter().enumerate() {
         let mut c = Config::default();
@@ -153,10 +158,10 @@ fn the_families_are_read_by_their_slugs_and_aliases() {
 
 #[test]
 fn a_partial_document_keeps_every_other_default() {
-    let c = Config::from_toml("[scenario]\nseed = 9\n[sweep]\nmissions = 3\n").expect("valid");
+    let c = Config::from_toml("[scenario]\nseed = 9\n[sweep]\nseeds = \"1-3\"\n").expect("valid");
     let mut expected = Config::default();
     expected.scenario.seed = 9;
-    expected.sweep.missions = 3;
+    expected.sweep.seeds = "1-3".parse().unwrap();
     assert_eq!(c, expected);
     let c = Config::from_toml("[scenario.faults]\ntrigger_delay = 0.1\n").expect("valid");
     assert_eq!(c.scenario.faults.trigger_delay, 0.1);

@@ -1,5 +1,5 @@
-//! Each family's two loops: they build for every family and every ratio pair of the tuning
-//! grid, a refusal names the family and the loop, and the loops push the right way: a loop
+//! Each family's two loops: they build for every family and every ratio pair across the
+//! tuning search's range, a refusal names the family and the loop, and the loops push the right way: a loop
 //! at rest on its reference asks for the weight, an error is corrected, a refused measurement
 //! is held.
 
@@ -7,7 +7,7 @@ use nalgebra::{SVector, Vector3};
 use perching_mission::Family;
 use perching_mission::error::{Error, LoopKind};
 use perching_mission::flight::{FlightController, LoopRatios, Tuning, split};
-use perching_mission::study::RATIO_GRID;
+use perching_mission::study::tune::RATIO_BOUNDS;
 use sat_control::{ControlOutput, Reference, Status};
 
 fn build(family: Family, tuning: &Tuning) -> FlightController {
@@ -28,8 +28,9 @@ fn every_family_builds_with_the_default_tuning_and_keeps_its_ratios() {
 #[test]
 fn every_family_builds_at_every_ratio_pair_of_the_tuning_grid() {
     for family in Family::EVERY {
-        for &rp in &RATIO_GRID {
-            for &ra in &RATIO_GRID {
+        let grid = [RATIO_BOUNDS.lo, 1.0, 3.0, 8.0, RATIO_BOUNDS.hi];
+        for &rp in &grid {
+            for &ra in &grid {
                 let tuning = Tuning::default().with_ratios(
                     family,
                     LoopRatios {

@@ -99,6 +99,7 @@ pub fn synthetic_result(family: Family, scale: f64, outcome: Outcome) -> Mission
             position_error_cm: [s; 3],
             attitude_error_deg: [s; 3],
             impact_rejection_deg: Some([s; 3]),
+            grip_rejection_deg: Some([s; 3]),
             quiet_rejection_deg: Some([s; 3]),
             impact: Some(perching_mission::record::Impact {
                 first_touch: 17.5,

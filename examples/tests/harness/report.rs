@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use perching_mission::stats::Interval;
 use perching_mission::flight::{AbortReason, LoopRatios, Tuning};
 use perching_mission::mission::{MissionResult, Outcome};
 use perching_mission::report::{self, figures, tables};
@@ -241,23 +242,40 @@ fn a_figure_into_a_missing_folder_is_an_error_not_a_panic() {
     assert!(figures::pareto(&missing.join("p.png"), &[]).is_err());
 }
 
+/// An interval of width 10 % around `x`.
+fn about(x: f64) -> Interval {
+    Interval {
+        estimate: x,
+        lo: 0.95 * x,
+        hi: 1.05 * x,
+        n: 2,
+    }
+}
+
 fn summary(success_rate: f64, gust: f64, noise: f64) -> Summary {
     Summary {
         missions: 2,
-        success_rate,
+        success: Interval {
+            estimate: success_rate,
+            lo: 0.0,
+            hi: 1.0,
+            n: 2,
+        },
         cost: if success_rate >= 1.0 {
             gust
         } else {
             f64::INFINITY
         },
-        gust_error_cm: gust,
-        position_error_cm: gust,
-        impact_error_deg: 0.5,
-        quiet_error_deg: 0.2,
-        contact_error_deg: 0.4,
-        first_attempt_rate: 1.0,
-        tilt_noise_deg: noise,
-        command_noise: 0.1,
+        cost_of_successes: gust,
+        gust_error_cm: about(gust),
+        position_error_cm: about(gust),
+        impact_error_deg: about(0.5),
+        quiet_error_deg: about(0.2),
+        contact_error_deg: about(0.4),
+        rejection_error_deg: about(0.3),
+        first_attempt: about(1.0),
+        tilt_noise_deg: about(noise),
+        command_noise: about(0.1),
         main_failure: (success_rate < 1.0).then_some("missed"),
     }
 }

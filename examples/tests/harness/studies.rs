@@ -7,8 +7,10 @@ use std::sync::OnceLock;
 use perching_mission::flight::{LoopRatios, Tuning};
 use perching_mission::mission;
 use perching_mission::scenario::{RotorLoss, Scenario};
+use perching_mission::stats::Interval;
 use perching_mission::study::{
-    self, Cell, Conditions, FAULTS, FaultCell, ParetoPoint, Sample, Summary, Tuned, cost, mean,
+    self, Cell, Conditions, Evaluated, FAULTS, FaultCell, ParetoPoint, Sample, Seeds, Settle,
+    Summary, Tuned, cost, mean,
 };
 use perching_mission::{Error, Family};
 
@@ -21,7 +23,8 @@ fn sample(seed: u64, success: bool, cause: &'static str, position: f64) -> Sampl
         position_error_cm: position,
         impact_error_deg: 0.5,
         quiet_error_deg: 0.25,
-        contact_error_deg: 1.0,
+        contact_error_deg: 1.5,
+        rejection_error_deg: 1.0,
         first_attempt: success,
         tilt_noise_deg: 0.1,
         command_noise: 0.2,
@@ -30,13 +33,13 @@ fn sample(seed: u64, success: bool, cause: &'static str, position: f64) -> Sampl
 }
 
 #[test]
-fn the_cost_adds_the_weighted_noise_and_contact_error_and_a_failure_is_infinite() {
+fn the_cost_adds_the_weighted_noise_and_impact_response_and_a_failure_is_infinite() {
     let s = sample(1, true, "perched", 3.0);
     let expected = 3.0 + study::NOISE_WEIGHT * 0.1 + study::IMPACT_WEIGHT * 1.0;
     crate::close(cost(&s), expected, 1e-12, "cost");
     assert_eq!(cost(&sample(1, false, "missed", 3.0)), f64::INFINITY);
     let no_contact = Sample {
-        contact_error_deg: f64::NAN,
+        rejection_error_deg: f64::NAN,
         ..s
     };
     assert_eq!(
@@ -68,11 +71,14 @@ fn a_summary_counts_successes_and_names_the_most_frequent_failure() {
     ];
     let s = Summary::of(&samples);
     assert_eq!(s.missions, 4);
-    crate::close(s.success_rate, 0.25, 0.0, "success rate");
-    crate::close(s.first_attempt_rate, 0.25, 0.0, "first attempt");
+    crate::close(s.success.estimate, 0.25, 0.0, "success rate");
+    assert!(s.success.lo > 0.0 && s.success.hi < 1.0, "{}", s.success);
+    crate::close(s.first_attempt.estimate, 0.25, 0.0, "first attempt");
     assert_eq!(s.main_failure, Some("slipped"));
     assert_eq!(s.cost, f64::INFINITY);
-    crate::close(s.gust_error_cm, 5.0, 1e-12, "gust");
+    crate::close(s.gust_error_cm.estimate, 5.0, 1e-12, "gust");
+    assert!(s.gust_error_cm.lo < 5.0 && s.gust_error_cm.hi > 5.0);
+    assert_eq!(s.gust_error_cm.n, 4);
     // A tie goes to the cause first in the alphabet.
     let tie = Summary::of(&[
         sample(1, false, "tilt", 1.0),
@@ -132,11 +138,20 @@ fn the_predicted_limits_follow_the_cascaded_ratios() {
     assert_ne!(study::limits(&faster), text);
 }
 
+fn exactly(x: f64) -> Interval {
+    Interval {
+        estimate: x,
+        lo: x,
+        hi: x,
+        n: 4,
+    }
+}
+
 fn summary_of(rate: f64, gust: f64, noise: f64) -> Summary {
     Summary {
-        tilt_noise_deg: noise,
-        gust_error_cm: gust,
-        success_rate: rate,
+        tilt_noise_deg: exactly(noise),
+        gust_error_cm: exactly(gust),
+        success: exactly(rate),
         ..Summary::of(&[sample(1, true, "perched", gust)])
     }
 }
@@ -157,17 +172,26 @@ fn the_pareto_report_marks_the_non_dominated_successful_points() {
         // Best on both, but it failed a seed: never on the front, and it dominates nothing.
         point(Family::CascadedEhgo, 12.0, 0.5, 1.0, 0.001),
     ];
-    let text = study::pareto_report(&points);
-    let lines: Vec<&str> = text.lines().skip(1).collect();
+    let seeds: Seeds = "201-204".parse().expect("seeds");
+    let text = study::pareto_report(&points, &seeds);
+    assert!(text.starts_with("Pareto scan"), "{text}");
+    assert!(text.contains("4 seeds per point (201-204)"), "{text}");
+    let lines: Vec<&str> = text.lines().skip(2).collect();
     assert_eq!(lines.len(), 5);
     let marked: Vec<bool> = lines.iter().map(|l| l.trim_end().ends_with('*')).collect();
     assert_eq!(marked, [true, true, false, true, false], "{text}");
-    let csv = study::pareto_csv(&points);
+    let csv = study::pareto_csv(&points, &seeds);
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 6);
-    assert!(rows[0].starts_with("family,rho,missions,success_rate,"));
-    assert!(rows[4].starts_with("cascaded-ehgo,3,1,1,4,"), "{}", rows[4]);
-    assert!(rows.iter().all(|r| r.split(',').count() == 10));
+    assert!(rows[0].starts_with(
+        "family,rho,missions,seeds,success_rate,success_rate_lo,success_rate_hi,gust_error_cm,"
+    ));
+    assert!(
+        rows[4].starts_with("cascaded-ehgo,3,1,\"201-204\",1,1,1,4,4,4,"),
+        "{}",
+        rows[4]
+    );
+    assert!(rows.iter().all(|r| r.split(',').count() == 4 + 3 * 7));
 }
 
 fn cell(family: Family, m: f64, i: f64, rate: f64) -> Cell {
@@ -199,11 +223,11 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
     }
     let text = study::robustness_report(&cells, &[Family::StandardEhgo], &Tuning::default());
     assert!(
-        text.contains("first failure below 1 along m0/m: 0.20 (50 % success; lost-tracking)"),
+        text.contains("first failure below 1 along m0/m: 0.20 (0/1 = 50 [50, 50] % success; lost-tracking)"),
         "{text}"
     );
     assert!(
-        text.contains("first failure above 1 along m0/m: 5.00 (50 % success; lost-tracking)"),
+        text.contains("first failure above 1 along m0/m: 5.00 (0/1 = 50 [50, 50] % success; lost-tracking)"),
         "{text}"
     );
     assert!(
@@ -211,7 +235,7 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
         "{text}"
     );
     assert!(
-        text.contains("first failure above 1 along M0/M: 2.00 (50 % success"),
+        text.contains("first failure above 1 along M0/M: 2.00 (0/1 = 50 [50, 50] % success"),
         "{text}"
     );
     // The grid: one row per mass ratio, one column per inertia ratio.
@@ -224,6 +248,9 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
         3,
         "{row}"
     );
+    // Each cell's seeds are printed with its rate, and the axes are compared pairwise.
+    assert!(row.contains("50 (4)"), "{row}");
+    assert!(text.contains("The axes through the nominal cell"), "{text}");
     assert!(text.contains("predicted limits"));
     // A family without cells shows dashes.
     let text = study::robustness_report(&cells, &[Family::Pid], &Tuning::default());
@@ -256,15 +283,17 @@ fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
             finite: false,
         },
     ];
-    let text = study::faults_report(&cells, &[Family::Pid]);
+    let text = study::faults_report(&cells, &[Family::Pid], &[201, 202, 203]);
+    assert!(text.starts_with("Fault matrix: 3 seeds per fault and family (201-203)"), "{text}");
     let none = text.lines().find(|l| l.starts_with("none")).expect("a row");
-    assert!(none.contains("perched 2, missed 1; safe"), "{none}");
+    // 2 of 3: Wilson 20.8–93.9 %.
+    assert!(none.contains("perched 2, missed 1; 67 [21, 94]; safe"), "{none}");
     let rotor = text
         .lines()
         .find(|l| l.starts_with("rotor 0"))
         .expect("a row");
     assert!(rotor.contains("crashed 1; UNSAFE; NaN"), "{rotor}");
-    assert_eq!(text.lines().count(), 1 + FAULTS.len());
+    assert_eq!(text.lines().count(), 2 + FAULTS.len());
 }
 
 #[test]
@@ -288,45 +317,48 @@ fn every_fault_but_none_changes_the_nominal_scenario_and_stays_valid() {
 }
 
 #[test]
-fn the_tune_report_shows_each_family_on_the_tuning_and_held_out_seeds() {
+fn the_tune_report_shows_the_parameters_the_budget_and_paired_held_out_differences() {
     let on = summary_of(1.0, 3.0, 0.1);
     let tuned = [Tuned {
         family: Family::CascadedEhgo,
-        ratios: LoopRatios {
-            position: 3.0,
-            attitude: 4.0,
-        },
+        values: vec![3.0, 4.0],
         on_tuning: on,
-        grid: vec![(3.0, 4.0, on)],
+        evaluations: 48,
+        missions: 288,
+        trail: vec![(vec![3.0, 4.0], 5.0)],
     }];
-    let text = study::tune_report(
-        &tuned,
-        &[(Family::CascadedEhgo, summary_of(0.75, 2.0, 0.1))],
+    let evaluated = |family, success: [bool; 4], gust: f64| {
+        let samples: Vec<Sample> = success
+            .iter()
+            .enumerate()
+            .map(|(k, ok)| sample(201 + k as u64, *ok, "perched", gust + k as f64))
+            .collect();
+        Evaluated {
+            family,
+            summary: Summary::of(&samples),
+            samples,
+        }
+    };
+    let held_out = [
+        evaluated(Family::CascadedEhgo, [true; 4], 2.0),
+        evaluated(Family::Pid, [true, true, true, false], 8.0),
+    ];
+    let tuning_seeds: Seeds = "101-106".parse().expect("seeds");
+    let text = study::tune_report(&tuned, &held_out, &tuning_seeds, &[201, 202, 203, 204, 205]);
+    assert!(text.contains("× 6 tuning seeds 101-106"), "{text}");
+    assert!(
+        text.contains("cascaded EHGO  ρ_p = 3.000, ρ_a = 4.000 | evaluated 48 vectors, 288 missions"),
+        "{text}"
     );
-    let rows: Vec<&str> = text
+    assert!(text.contains("Held-out seeds (4 flown of 5: 201-204)"), "{text}");
+    // The pair: the cascaded EHGO minus the PID, 6 cm less gust error on every seed both flew.
+    let pair = text
         .lines()
-        .filter(|l| l.starts_with("cascaded EHGO"))
-        .collect();
-    assert_eq!(rows.len(), 2, "{text}");
-    assert!(
-        rows[0].contains("tuning") && rows[0].contains("100%"),
-        "{}",
-        rows[0]
-    );
-    assert!(
-        rows[1].contains("held-out") && rows[1].contains("75%"),
-        "{}",
-        rows[1]
-    );
-    assert!(rows[0].contains("  3.0   4.0 "), "{}", rows[0]);
-    // Without a held-out summary the family has its tuning row only.
-    let text = study::tune_report(&tuned, &[]);
-    assert_eq!(
-        text.lines()
-            .filter(|l| l.starts_with("cascaded EHGO"))
-            .count(),
-        1
-    );
+        .find(|l| l.contains("cascaded-ehgo − pid:"))
+        .expect("a paired line");
+    assert!(pair.contains("gust [cm] -6.00 [-6.00, -6.00] (ordered)"), "{pair}");
+    assert!(pair.contains("success 25 pp"), "{pair}");
+    assert!(text.contains("PID gust-axis error on the held-out seeds: 9.00"), "{text}");
 }
 
 /// A rotor dead from the start: the drone never leaves the ground and the mission ends
@@ -342,10 +374,11 @@ fn dead_rotor() -> Conditions {
 }
 
 #[test]
-fn tune_refuses_a_family_that_no_grid_point_flies() {
+fn tune_refuses_a_family_that_no_parameter_vector_flies() {
     let e = study::tune(
         &[Family::Pid],
         &[1],
+        4,
         &dead_rotor(),
         &Tuning::default(),
         false,
@@ -353,7 +386,10 @@ fn tune_refuses_a_family_that_no_grid_point_flies() {
     .expect_err("nothing succeeds");
     match e {
         Error::Study(message) => {
-            assert!(message.starts_with("PID: no ratio pair"), "{message}");
+            assert!(
+                message.starts_with("PID: no parameter vector in the budget of 4"),
+                "{message}"
+            );
         }
         other => panic!("{other}"),
     }
@@ -365,19 +401,44 @@ fn evaluate_summarises_each_family_over_its_seeds() {
         &[Family::Pid, Family::CascadedEhgo],
         &Tuning::default(),
         &[1, 2],
+        0,
         &dead_rotor(),
         false,
     )
     .expect("flies");
     assert_eq!(out.len(), 2);
-    assert_eq!(out[0].0, Family::Pid);
-    assert_eq!(out[1].0, Family::CascadedEhgo);
-    for (family, s) in &out {
-        assert_eq!(s.missions, 2, "{family}");
-        assert_eq!(s.success_rate, 0.0, "{family}");
-        assert!(s.main_failure.is_some(), "{family}");
+    assert_eq!(out[0].family, Family::Pid);
+    assert_eq!(out[1].family, Family::CascadedEhgo);
+    for e in &out {
+        let s = &e.summary;
+        assert_eq!(s.missions, 2, "{}", e.family);
+        assert_eq!(s.success.estimate, 0.0, "{}", e.family);
+        assert!(s.main_failure.is_some(), "{}", e.family);
         assert_eq!(s.cost, f64::INFINITY);
+        let seeds: Vec<u64> = e.samples.iter().map(|x| x.seed).collect();
+        assert_eq!(seeds, [1, 2]);
     }
+}
+
+/// Both families fail every mission: their success is equal on every seed, which one seed
+/// cannot settle but which the next batches do (the interval of the difference narrows into
+/// the margin); the evaluation stops there, before the seeds run out.
+#[test]
+fn evaluate_adds_batches_until_every_comparison_is_settled() {
+    let seeds: Vec<u64> = (1..=60).collect();
+    let out = study::evaluate(
+        &[Family::Pid, Family::CascadedEhgo],
+        &Tuning::default(),
+        &seeds,
+        8,
+        &dead_rotor(),
+        false,
+    )
+    .expect("flies");
+    let n = out[0].samples.len();
+    assert_eq!(n % 8, 0, "whole batches: {n}");
+    assert!(n > 8 && n < 60, "stopped at {n}");
+    assert_eq!(out[1].samples.len(), n, "every family flies the same seeds");
 }
 
 /// The tuned cascaded EHGO's nominal mission of seed 3, flown directly (shared).
@@ -396,14 +457,11 @@ fn direct() -> &'static Sample {
 
 #[test]
 fn a_one_point_pareto_scan_is_the_mission_flown_directly() {
-    // The tuned cascaded EHGO has ρ = 3 in both loops.
-    assert_eq!(
-        Tuning::default().ratios_of(Family::CascadedEhgo),
-        LoopRatios::both(3.0)
-    );
+    let rho = 3.0;
+    let tuning = Tuning::default().with_ratios(Family::CascadedEhgo, LoopRatios::both(rho));
     let points = study::pareto(
         &[Family::CascadedEhgo],
-        &[3.0],
+        &[rho],
         &[3],
         &Conditions::default(),
         &Tuning::default(),
@@ -413,8 +471,9 @@ fn a_one_point_pareto_scan_is_the_mission_flown_directly() {
     assert_eq!(points.len(), 1);
     let p = &points[0];
     assert_eq!((p.family, p.rho), (Family::CascadedEhgo, 3.0));
-    assert_eq!(p.summary, Summary::of(&[*direct()]));
-    assert!(direct().success, "{:?}", direct());
+    let flown = mission::run(Family::CascadedEhgo, &Scenario::nominal(3), &tuning).expect("flies");
+    assert_eq!(p.summary, Summary::of(&[Sample::of(&flown)]));
+    assert!(flown.outcome.success);
 }
 
 #[test]
@@ -424,6 +483,8 @@ fn a_one_cell_robustness_grid_at_the_truth_is_the_mission_flown_directly() {
         &[1.0],
         &[1.0],
         &[3],
+        0,
+        Settle::Axes,
         &Conditions::default(),
         &Tuning::default(),
         false,
@@ -431,7 +492,7 @@ fn a_one_cell_robustness_grid_at_the_truth_is_the_mission_flown_directly() {
     .expect("flies");
     assert_eq!(cells.len(), 1);
     assert_eq!(cells[0].samples, vec![*direct()]);
-    assert_eq!(cells[0].summary.success_rate, 1.0);
+    assert_eq!(cells[0].summary.success.estimate, 1.0);
 }
 
 #[test]
@@ -460,6 +521,7 @@ fn a_study_refuses_an_invalid_scenario_instead_of_flying_it() {
         &[Family::Pid],
         &Tuning::default(),
         &[1],
+        0,
         &Conditions { base },
         false,
     )
@@ -477,20 +539,29 @@ fn a_study_refuses_an_invalid_scenario_instead_of_flying_it() {
 }
 
 /// `Error::Study`'s documentation lists "an empty seed list" among the studies that cannot
-/// answer; `tune` with no seeds instead picks the first grid point (every point costs 0).
+/// answer: `tune` with no seeds must not pick a point (every point would cost 0).
 #[test]
-
-fn tune_refuses_an_empty_seed_list() {
+fn tune_refuses_an_empty_seed_list_and_a_zero_budget() {
+    let zero = study::tune(
+        &[Family::Pid],
+        &[1],
+        0,
+        &Conditions::default(),
+        &Tuning::default(),
+        false,
+    );
+    assert!(matches!(zero, Err(Error::Study(_))));
     let r = study::tune(
         &[Family::Pid],
         &[],
+        4,
         &Conditions::default(),
         &Tuning::default(),
         false,
     );
     let answered = r
         .as_ref()
-        .map(|t| t.iter().map(|x| x.ratios).collect::<Vec<_>>());
+        .map(|t| t.iter().map(|x| x.values.clone()).collect::<Vec<_>>());
     assert!(
         matches!(r, Err(Error::Study(_))),
         "tune answered {answered:?}"
@@ -521,7 +592,7 @@ fn pareto_points_come_family_by_family_in_ratio_order() {
     assert!(
         points
             .iter()
-            .all(|p| p.summary.missions == 1 && p.summary.success_rate == 0.0)
+            .all(|p| p.summary.missions == 1 && p.summary.success.estimate == 0.0)
     );
 }
 
@@ -532,6 +603,8 @@ fn robustness_cells_cover_the_grid_and_fly_each_seed_once() {
         &[0.5, 2.0],
         &[1.0, 3.0],
         &[5, 6],
+        0,
+        Settle::All,
         &dead_rotor(),
         &Tuning::default(),
         false,

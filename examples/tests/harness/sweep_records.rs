@@ -248,8 +248,7 @@ proptest! {
 #[test]
 fn a_sweep_record_is_the_mission_of_its_drawn_scenario() {
     let records = sweep::run(
-        2,
-        40,
+        &[40, 41],
         sweep::Shard { index: 1, count: 2 },
         &[Family::CascadedEhgo],
         &perching_mission::Tuning::default(),

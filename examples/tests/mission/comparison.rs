@@ -1,77 +1,81 @@
 //! The comparison's instrument: the tuning protocol, the robustness grid's identity cell,
 //! one impact for every family, and the new flags' refusals.
 
-use perching_mission::flight::TUNED_RATIOS;
+use perching_mission::config::Config;
+use perching_mission::flight::{LoopRatios, TUNED_PID, TUNED_RATIOS};
 use perching_mission::mission;
-use perching_mission::study::{self, Conditions, HELD_OUT_SEEDS, TUNING_SEEDS};
+use perching_mission::study::{self, Conditions, Settle, TUNING_SEEDS};
 use perching_mission::{Family, Scenario, Tuning};
 
 #[test]
-fn tuning_and_held_out_seeds_are_disjoint() {
-    for seed in TUNING_SEEDS {
+fn the_default_held_out_seeds_are_disjoint_from_the_tuning_seeds() {
+    let config = Config::default();
+    for seeds in [
+        &config.tune.seeds,
+        &config.pareto.seeds,
+        &config.robustness.seeds,
+        &config.faults.seeds,
+    ] {
         assert!(
-            !HELD_OUT_SEEDS.contains(&seed),
-            "seed {seed} is in both sets"
+            seeds.shared_with(&config.tuning_seeds).is_empty(),
+            "{seeds} meets the tuning seeds {}",
+            config.tuning_seeds
         );
     }
-    // The study commands' further seeds (past the held-out ones) never reach a tuning seed.
-    assert!(TUNING_SEEDS.iter().all(|s| *s < 1000));
+    assert_eq!(config.tuning_seeds.as_slice(), &TUNING_SEEDS);
 }
 
-/// The protocol is deterministic and its result is what `Tuning::default` holds: flying the
-/// whole grid on the tuning seeds again finds the same ratios for every family.
+/// The protocol is deterministic and its result is what `Tuning::default` holds: the search
+/// on the tuning seeds with the default budget finds the default parameters of every family,
+/// to the bit, whatever the parameters it starts from.
 #[test]
 fn tuned_defaults_are_what_the_protocol_finds() {
     let conditions = Conditions::default();
-    let first = study::tune(
+    // Start from a tuning far from the defaults: the search must not depend on them.
+    let far = study::tune::apply(
+        &Tuning::default().with_ratios(Family::CascadedEhgo, LoopRatios::both(20.0)),
+        Family::Pid,
+        &[1.0; 8],
+    );
+    let found = study::tune(
         &Family::EVERY,
         &TUNING_SEEDS,
+        study::tune::BUDGET,
         &conditions,
-        &Tuning::default(),
+        &far,
         false,
     )
     .expect("the protocol runs");
-    for (family, ratios) in TUNED_RATIOS {
-        let found = first
-            .iter()
-            .find(|t| t.family == family)
-            .expect("family tuned");
+    let defaults = Tuning::default();
+    for t in &found {
+        assert_eq!(t.evaluations, study::tune::BUDGET, "{}", t.family);
+        assert_eq!(t.missions, study::tune::BUDGET * TUNING_SEEDS.len());
         assert_eq!(
-            found.ratios, ratios,
-            "{family}: `mission tune` finds {:?}",
-            found.ratios
+            t.values,
+            study::tune::read(&defaults, t.family),
+            "{}: `mission tune` finds {:?}",
+            t.family,
+            t.values
         );
     }
-    // Determinism: one family again, same grid, same numbers to the bit.
-    let again = study::tune(
-        &[Family::CascadedEhgo],
-        &TUNING_SEEDS,
-        &conditions,
-        &Tuning::default(),
-        false,
-    )
-    .expect("the protocol runs");
-    let before = first
-        .iter()
-        .find(|t| t.family == Family::CascadedEhgo)
-        .expect("tuned");
-    assert_eq!(again[0].grid.len(), before.grid.len());
-    for (a, b) in again[0].grid.iter().zip(&before.grid) {
-        assert_eq!((a.0, a.1), (b.0, b.1));
-        assert_eq!(a.2.cost.to_bits(), b.2.cost.to_bits());
+    for (family, ratios) in TUNED_RATIOS {
+        assert_eq!(defaults.ratios_of(family), ratios);
     }
+    assert_eq!(defaults.pid, TUNED_PID);
 }
 
 /// A robustness cell at ratio 1 is the nominal mission of that seed, for every family.
 #[test]
 fn robustness_cells_at_ratio_one_reproduce_the_nominal_mission() {
     let tuning = Tuning::default();
-    let seeds = [HELD_OUT_SEEDS[0]];
+    let seeds = [201];
     let cells = study::robustness(
         &Family::ALL,
         &[1.0],
         &[1.0],
         &seeds,
+        0,
+        Settle::Axes,
         &Conditions::default(),
         &tuning,
         false,

@@ -130,11 +130,12 @@ fn gust_beyond_authority_aborts_to_a_safe_landing() {
 /// (landed, never crashed) with every trace value finite.
 #[test]
 fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
-    use perching_mission::study::{self, Conditions, HELD_OUT_SEEDS};
+    use perching_mission::config::Config;
+    use perching_mission::study::{self, Conditions};
     // The seeds `mission faults` flies by default.
     let cells = study::faults(
         &Family::EVERY,
-        &HELD_OUT_SEEDS[..3],
+        Config::default().faults.seeds.as_slice(),
         &Conditions::default(),
         &Tuning::default(),
         false,

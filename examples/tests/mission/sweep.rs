@@ -17,12 +17,12 @@ fn merge(texts: &[String]) -> perching_mission::Result<Vec<sweep::Record>> {
 }
 
 const MISSIONS: u64 = 6;
-const FIRST_SEED: u64 = 11;
+/// Not consecutive, so that a shard is a share of the list, not of a seed range.
+const SEEDS: [u64; 6] = [11, 12, 13, 40, 41, 9001];
 
 fn run(shard: Shard) -> Vec<sweep::Record> {
     sweep::run(
-        MISSIONS,
-        FIRST_SEED,
+        &SEEDS,
         shard,
         &Family::ALL,
         &Tuning::default(),

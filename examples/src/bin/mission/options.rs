@@ -44,6 +44,20 @@ impl Given {
         }
     }
 
+    /// Writes a clone of `value` into `target` if the flag was given, and records it.
+    pub(crate) fn put_clone<T: Clone + Display>(
+        &mut self,
+        target: &mut T,
+        value: Option<&T>,
+        field: &'static str,
+        flag: &'static str,
+    ) {
+        if let Some(v) = value {
+            target.clone_from(v);
+            self.set(field, format!("{flag} {v}"));
+        }
+    }
+
     /// The error as the user should read it: a refused field names the flag that set it.
     pub(crate) fn explain(&self, e: &Error) -> String {
         if let Error::Field { field, .. } = e
@@ -58,11 +72,14 @@ impl Given {
     }
 }
 
+/// The most worker threads `--threads` may ask for.
+pub(crate) const MAX_THREADS: usize = 1024;
+
 /// Builds the global thread pool once, when a size is asked for.
 pub(crate) fn build_thread_pool(threads: Option<usize>) -> Result<()> {
     if let Some(threads) = threads {
-        if threads == 0 {
-            return Err(Error::field("threads", 0, "[1, ∞)"));
+        if !(1..=MAX_THREADS).contains(&threads) {
+            return Err(Error::field("threads", threads, format!("1–{MAX_THREADS}")));
         }
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

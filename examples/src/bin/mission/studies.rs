@@ -7,7 +7,7 @@ use std::time::Instant;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report::{self, figures};
-use perching_mission::study::{self, Conditions};
+use perching_mission::study::{self, Conditions, Seeds, Settle};
 use perching_mission::{Result, Tuning};
 
 use crate::options::{FamilyArgs, Given, ScenarioArgs};
@@ -19,6 +19,13 @@ pub(crate) struct StudyArgs {
     pub(crate) families: FamilyArgs,
     #[command(flatten)]
     pub(crate) scenario: ScenarioArgs,
+    /// The seeds the tuning in use was chosen on, e.g. 101-106 (the default); `tune` tunes on
+    /// them and the other studies refuse to report on them.
+    #[arg(long)]
+    pub(crate) tuning_seeds: Option<Seeds>,
+    /// Let a study report on tuning seeds.
+    #[arg(long)]
+    pub(crate) allow_tuning_seeds: bool,
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub(crate) out: PathBuf,
@@ -28,6 +35,15 @@ impl StudyArgs {
     fn apply(&self, config: &mut Config, given: &mut Given) {
         self.families.apply(config, given);
         self.scenario.apply(config, given);
+        given.put_clone(
+            &mut config.tuning_seeds,
+            self.tuning_seeds.as_ref(),
+            "tuning_seeds",
+            "--tuning-seeds",
+        );
+        if self.allow_tuning_seeds {
+            config.allow_tuning_seeds = true;
+        }
     }
 }
 
@@ -37,28 +53,30 @@ fn conditions(config: &Config) -> Conditions {
     }
 }
 
-/// The held-out seeds, then further seeds past them, never a tuning seed.
-fn report_seeds(n: u64) -> Vec<u64> {
-    let mut seeds: Vec<u64> = study::HELD_OUT_SEEDS.to_vec();
-    let mut next = 1000;
-    while (seeds.len() as u64) < n {
-        seeds.push(next);
-        next += 1;
-    }
-    seeds.truncate(n as usize);
-    seeds
-}
-
 /// `mission tune`.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct TuneArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
+    /// Parameter vectors each family evaluates (default 48).
+    #[arg(long)]
+    pub(crate) budget: Option<u64>,
+    /// The held-out seeds the result is reported on, e.g. 9001-9040,9100 (default 201-240).
+    #[arg(long)]
+    pub(crate) seeds: Option<Seeds>,
+    /// Held-out seeds added per round until every family comparison is settled (default 8; 0:
+    /// all at once).
+    #[arg(long)]
+    pub(crate) batch: Option<u64>,
 }
 
 impl TuneArgs {
     pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
         self.study.apply(config, given);
+        let t = &mut config.tune;
+        given.put(&mut t.budget, self.budget, "tune.budget", "--budget");
+        given.put_clone(&mut t.seeds, self.seeds.as_ref(), "tune.seeds", "--seeds");
+        given.put(&mut t.batch, self.batch, "tune.batch", "--batch");
         Ok(())
     }
 }
@@ -69,26 +87,35 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
     let started = Instant::now();
     let tuned = study::tune(
         &families,
-        &study::TUNING_SEEDS,
+        config.tuning_seeds.as_slice(),
+        config.tune.budget as usize,
         &conditions(config),
         &config.tuning(),
         true,
     )?;
-    let tuning = tuned
-        .iter()
-        .fold(config.tuning(), |t, x| t.with_ratios(x.family, x.ratios));
+    let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
     let held_out = study::evaluate(
         &families,
         &tuning,
-        &study::HELD_OUT_SEEDS,
+        config.tune.seeds.as_slice(),
+        config.tune.batch as usize,
         &conditions(config),
         true,
     )?;
-    let text = study::tune_report(&tuned, &held_out);
+    let text = study::tune_report(
+        &tuned,
+        &held_out,
+        &config.tuning_seeds,
+        config.tune.seeds.as_slice(),
+    );
     print!("{text}");
     report::write(out, "tune.txt", &text)?;
+    report::write(out, "tune-held-out.csv", &study::tune::held_out_csv(&held_out))?;
+    report::write(out, "tune-chosen.csv", &study::tune::chosen_csv(&tuned))?;
+    let missions: usize = tuned.iter().map(|t| t.missions).sum::<usize>()
+        + held_out.iter().map(|e| e.samples.len()).sum::<usize>();
     println!(
-        "{:.1} s; report: {}/tune.txt",
+        "{missions} missions in {:.1} s; report: {}/tune.txt",
         started.elapsed().as_secs_f64(),
         out.display()
     );
@@ -103,9 +130,9 @@ pub(crate) struct ParetoArgs {
     /// Ratios per family, geometric from 1 to 12 (default 12).
     #[arg(long)]
     pub(crate) points: Option<u64>,
-    /// Seeds per point, the held-out seeds first, then further ones (default 8).
+    /// The seeds every point flies, e.g. 9001-9040 (default 201-208).
     #[arg(long)]
-    pub(crate) seeds: Option<u64>,
+    pub(crate) seeds: Option<Seeds>,
 }
 
 impl ParetoArgs {
@@ -113,7 +140,7 @@ impl ParetoArgs {
         self.study.apply(config, given);
         let p = &mut config.pareto;
         given.put(&mut p.points, self.points, "pareto.points", "--points");
-        given.put(&mut p.seeds, self.seeds, "pareto.seeds", "--seeds");
+        given.put_clone(&mut p.seeds, self.seeds.as_ref(), "pareto.seeds", "--seeds");
         Ok(())
     }
 }
@@ -121,19 +148,19 @@ impl ParetoArgs {
 pub(crate) fn exec_pareto(args: &ParetoArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let ratios = study::pareto_ratios(config.pareto.points as usize);
-    let seeds = report_seeds(config.pareto.seeds);
+    let seeds = &config.pareto.seeds;
     let started = Instant::now();
     let points = study::pareto(
         &config.families(),
         &ratios,
-        &seeds,
+        seeds.as_slice(),
         &conditions(config),
         &config.tuning(),
         true,
     )?;
-    let text = study::pareto_report(&points);
+    let text = study::pareto_report(&points, seeds);
     print!("{text}");
-    report::write(out, "pareto.csv", &study::pareto_csv(&points))?;
+    report::write(out, "pareto.csv", &study::pareto_csv(&points, seeds))?;
     report::write(out, "pareto.txt", &text)?;
     let path = out.join("pareto.png");
     match figures::pareto(&path, &points) {
@@ -154,9 +181,16 @@ pub(crate) fn exec_pareto(args: &ParetoArgs, config: &Config) -> Result<()> {
 pub(crate) struct RobustnessArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Seeds per cell (default 4).
+    /// The seeds a cell may fly, in order, e.g. 9001-9040 (default 201-240).
     #[arg(long)]
-    pub(crate) seeds: Option<u64>,
+    pub(crate) seeds: Option<Seeds>,
+    /// Seeds every cell flies first and then adds per round until settled (default 8; 0: all
+    /// seeds in every cell).
+    #[arg(long)]
+    pub(crate) batch: Option<u64>,
+    /// Which cells add seeds until their family comparisons are settled (default axes).
+    #[arg(long)]
+    pub(crate) settle: Option<Settle>,
     /// Nominal/true mass ratios m0/m, comma separated (default 0.2 … 10).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) mass_ratios: Option<Vec<f64>>,
@@ -169,7 +203,9 @@ impl RobustnessArgs {
     pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
         self.study.apply(config, given);
         let r = &mut config.robustness;
-        given.put(&mut r.seeds, self.seeds, "robustness.seeds", "--seeds");
+        given.put_clone(&mut r.seeds, self.seeds.as_ref(), "robustness.seeds", "--seeds");
+        given.put(&mut r.batch, self.batch, "robustness.batch", "--batch");
+        given.put(&mut r.settle, self.settle, "robustness.settle", "--settle");
         if let Some(m) = &self.mass_ratios {
             r.mass_ratios.clone_from(m);
             given.set("robustness.mass_ratios", "--mass-ratios".into());
@@ -186,21 +222,28 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
     let out = &args.study.out;
     let families = config.families();
     let r = &config.robustness;
-    let seeds = report_seeds(r.seeds);
     let tuning: Tuning = config.tuning();
     let started = Instant::now();
     let cells = study::robustness(
         &families,
         &r.mass_ratios,
         &r.inertia_ratios,
-        &seeds,
+        r.seeds.as_slice(),
+        r.batch as usize,
+        r.settle,
         &conditions(config),
         &tuning,
         true,
     )?;
-    let text = study::robustness_report(&cells, &families, &tuning);
+    let missions: usize = cells.iter().map(|c| c.samples.len()).sum();
+    let mut text = format!(
+        "Robustness: seeds {} in batches of {} (settling the {} cells)\n",
+        r.seeds, r.batch, r.settle
+    );
+    text.push_str(&study::robustness_report(&cells, &families, &tuning));
     print!("{text}");
     report::write(out, "robustness.csv", &study::robustness_csv(&cells))?;
+    report::write(out, "robustness-cells.csv", &study::robustness_cells_csv(&cells))?;
     report::write(out, "robustness.txt", &text)?;
     let path = out.join("robustness.png");
     match figures::robustness(&path, &cells, &families) {
@@ -208,8 +251,7 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
         Err(e) => eprintln!("figure skipped: {e}"),
     }
     println!(
-        "{} missions in {:.1} s; {}/robustness.csv",
-        cells.len() * seeds.len(),
+        "{missions} missions in {:.1} s; {}/robustness.csv",
         started.elapsed().as_secs_f64(),
         out.display()
     );
@@ -221,17 +263,17 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
 pub(crate) struct FaultsArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Seeds per fault and family (default 3).
+    /// The seeds every fault and family flies, e.g. 9001-9010 (default 201-203).
     #[arg(long)]
-    pub(crate) seeds: Option<u64>,
+    pub(crate) seeds: Option<Seeds>,
 }
 
 impl FaultsArgs {
     pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
         self.study.apply(config, given);
-        given.put(
+        given.put_clone(
             &mut config.faults.seeds,
-            self.seeds,
+            self.seeds.as_ref(),
             "faults.seeds",
             "--seeds",
         );
@@ -242,16 +284,16 @@ impl FaultsArgs {
 pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
-    let seeds = report_seeds(config.faults.seeds);
+    let seeds = config.faults.seeds.as_slice();
     let started = Instant::now();
     let cells = study::faults(
         &families,
-        &seeds,
+        seeds,
         &conditions(config),
         &config.tuning(),
         true,
     )?;
-    let text = study::faults_report(&cells, &families);
+    let text = study::faults_report(&cells, &families, seeds);
     print!("{text}");
     report::write(out, "faults.txt", &text)?;
     let unsafe_cells = cells.iter().filter(|c| !c.safe || !c.finite).count();

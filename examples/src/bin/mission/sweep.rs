@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report;
+use perching_mission::study::Seeds;
 use perching_mission::study::sweep::{self, Shard};
 use perching_mission::{Error, Result};
 
@@ -14,10 +15,14 @@ use crate::options::{FamilyArgs, Given};
 pub(crate) struct SweepArgs {
     #[command(flatten)]
     pub(crate) families: FamilyArgs,
-    /// Missions per controller (default 100).
+    /// The seeds, one randomised mission per seed and controller, e.g. 9001-9300 (default
+    /// 1-100).
+    #[arg(long, conflicts_with_all = ["missions", "first_seed"])]
+    pub(crate) seeds: Option<Seeds>,
+    /// Missions per controller: the seeds from `--first-seed` on (default 100).
     #[arg(long)]
     pub(crate) missions: Option<u64>,
-    /// Seed of the first mission (default 1).
+    /// Seed of the first mission, with `--missions` (default 1).
     #[arg(long)]
     pub(crate) first_seed: Option<u64>,
     /// Run only shard i of n (0-based), e.g. 2/8.
@@ -32,18 +37,23 @@ impl SweepArgs {
     pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
         self.families.apply(config, given);
         let s = &mut config.sweep;
-        given.put(
-            &mut s.missions,
-            self.missions,
-            "sweep.missions",
-            "--missions",
-        );
-        given.put(
-            &mut s.first_seed,
-            self.first_seed,
-            "sweep.first_seed",
-            "--first-seed",
-        );
+        given.put_clone(&mut s.seeds, self.seeds.as_ref(), "sweep.seeds", "--seeds");
+        if self.missions.is_some() || self.first_seed.is_some() {
+            let first = self
+                .first_seed
+                .unwrap_or_else(|| s.seeds.as_slice().first().copied().unwrap_or(1));
+            let count = self.missions.unwrap_or(s.seeds.len() as u64);
+            let shown = format!("--missions {count} --first-seed {first}");
+            s.seeds = Seeds::range(first, count).map_err(|e| match e {
+                Error::Field { value, range, .. } => Error::Field {
+                    field: "sweep.seeds",
+                    value,
+                    range,
+                },
+                other => other,
+            })?;
+            given.set("sweep.seeds", shown);
+        }
         Ok(())
     }
 }
@@ -52,8 +62,7 @@ pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let started = std::time::Instant::now();
     let records = sweep::run(
-        config.sweep.missions,
-        config.sweep.first_seed,
+        config.sweep.seeds.as_slice(),
         shard,
         &config.families(),
         &config.tuning(),
