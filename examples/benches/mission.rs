@@ -31,14 +31,14 @@ fn one_mission(c: &mut Criterion) {
 fn sweep_throughput(c: &mut Criterion) {
     const MISSIONS: u64 = 20;
     let tuning = Tuning::default();
+    let seeds: Vec<u64> = (1..=MISSIONS).collect();
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.throughput(Throughput::Elements(MISSIONS * Family::ALL.len() as u64));
     group.bench_function("20x3_missions", |b| {
         b.iter(|| {
             sweep::run(
-                MISSIONS,
-                black_box(1),
+                black_box(&seeds),
                 Shard::WHOLE,
                 &Family::ALL,
                 &tuning,

@@ -217,6 +217,8 @@ impl Default for FaultsOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImpactOptions {
+    /// The seeds every cell flies (sensor noise and turbulence).
+    pub seeds: Seeds,
     /// Contact offsets off the bar's axis \[m\], each within the mechanism's reach.
     pub offsets: Vec<f64>,
     /// Approach speeds \[m/s\], each 0.05–1.
@@ -226,6 +228,7 @@ pub struct ImpactOptions {
 impl Default for ImpactOptions {
     fn default() -> Self {
         ImpactOptions {
+            seeds: seeds::held_out_seeds(3),
             offsets: IMPACT_OFFSETS.to_vec(),
             speeds: IMPACT_SPEEDS.to_vec(),
         }
@@ -406,6 +409,7 @@ impl Config {
         check_disjoint("pareto.seeds", &self.pareto.seeds, tuning, allow)?;
         check_disjoint("robustness.seeds", &self.robustness.seeds, tuning, allow)?;
         check_disjoint("faults.seeds", &self.faults.seeds, tuning, allow)?;
+        check_disjoint("impact.seeds", &self.impact.seeds, tuning, allow)?;
         for &m in &self.robustness.mass_ratios {
             within("robustness.mass_ratios", m, MODEL_RATIO, "")?;
         }

@@ -348,8 +348,16 @@ fn a_bad_value_in_a_configuration_file_names_the_file_the_field_and_the_range() 
         &["--config", path],
         &["bad.toml", "unknown field `approach_sped`"],
     );
-    std::fs::write(&file, "[sweep]\nmissions = 0\n").unwrap();
-    assert_refused(&["sweep", "--config", path], &["sweep.missions"]);
+    std::fs::write(&file, "[pareto]\nseeds = \"100-101\"\n").unwrap();
+    assert_refused(
+        &["pareto", "--config", path],
+        &["bad.toml", "pareto.seeds", "shared: 101"],
+    );
+    std::fs::write(&file, "[sweep]\nseeds = \"4-1\"\n").unwrap();
+    assert_refused(
+        &["sweep", "--config", path],
+        &["bad.toml", "runs backwards"],
+    );
     assert_refused(
         &["--config", "/nonexistent/a.toml"],
         &["/nonexistent/a.toml"],

@@ -298,7 +298,12 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         let series: Vec<&ParetoPoint> = points.iter().filter(|p| p.family == *family).collect();
         let line: Vec<(f64, f64)> = series
             .iter()
-            .map(|p| (p.summary.tilt_noise_deg.estimate, p.summary.gust_error_cm.estimate))
+            .map(|p| {
+                (
+                    p.summary.tilt_noise_deg.estimate,
+                    p.summary.gust_error_cm.estimate,
+                )
+            })
             .filter(|(x, y)| finite(*x) && finite(*y) && *y <= y_hi)
             .collect();
         chart
@@ -307,7 +312,10 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
             .label(family.to_string())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         for p in &series {
-            let (x, y) = (p.summary.tilt_noise_deg.estimate, p.summary.gust_error_cm.estimate);
+            let (x, y) = (
+                p.summary.tilt_noise_deg.estimate,
+                p.summary.gust_error_cm.estimate,
+            );
             if !(finite(x) && finite(y) && y <= y_hi && x > 0.0) {
                 continue;
             }
@@ -335,7 +343,12 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         .draw()
         .map_err(err)?;
     let r_hi = points.iter().map(|p| p.rho).fold(1.0_f64, f64::max) * 1.05;
-    let i_hi = max_of(&|p| p.summary.impact_error_deg.estimate.max(p.summary.quiet_error_deg.estimate));
+    let i_hi = max_of(&|p| {
+        p.summary
+            .impact_error_deg
+            .estimate
+            .max(p.summary.quiet_error_deg.estimate)
+    });
     let mut chart = ChartBuilder::on(&right)
         .caption(
             "attitude error after contact (solid) and before (dashed)",

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::{Conditions, mean, progress_bar};
+use super::{Conditions, Seeds, mean, progress_bar};
 use crate::csv::Csv;
 use crate::error::Result;
 use crate::family::Family;
@@ -16,6 +16,7 @@ use crate::flight::Tuning;
 use crate::mission::{self, MissionResult};
 use crate::record::Stat;
 use crate::scenario::{Aim, PerchKind, PerchSpec};
+use crate::stats::Interval;
 
 /// One perch of the grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,6 +86,8 @@ pub const TOUCH_SPEED_TOLERANCE: f64 = 0.10;
 /// One cell: a family into one perch at one offset and speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImpactCell {
+    /// The seed flown (its sensor noise and turbulence).
+    pub seed: u64,
     /// The family.
     pub family: Family,
     /// The perch.
@@ -126,6 +129,7 @@ impl ImpactCell {
         let means = |s: Option<[Stat; 3]>| s.map_or([f64::NAN; 3], |a| a.map(|s| s.mean_abs));
         let impact = m.impact;
         ImpactCell {
+            seed: result.scenario.seed,
             family: result.family,
             perch,
             offset,
@@ -165,16 +169,19 @@ impl ImpactCell {
     }
 }
 
-/// Flies the grid: every family × perch × offset × speed, aimed exactly, in parallel; an
-/// offset beyond the mechanism's reach on a perch (half its diameter) is left out.
+/// Flies the grid: every family × perch × offset × speed × seed (the seed draws the sensor
+/// noise and the turbulence of the conditions), aimed exactly, in parallel; an offset beyond
+/// the mechanism's reach on a perch (half its diameter) is left out.
 ///
 /// # Errors
 /// A mission that could not be set up (a cell the scenario's ranges refuse).
+#[allow(clippy::too_many_arguments)]
 pub fn impact(
     families: &[Family],
     perches: &[PerchCase],
     offsets: &[f64],
     speeds: &[f64],
+    seeds: &[u64],
     conditions: &Conditions,
     tuning: &Tuning,
     progress: bool,
@@ -183,8 +190,11 @@ pub fn impact(
     for &family in families {
         for &perch in perches {
             for &offset in offsets {
-                for &speed in speeds {
-                    let mut s = conditions.base.clone();
+                for (&speed, &seed) in speeds
+                    .iter()
+                    .flat_map(|v| seeds.iter().map(move |seed| (v, seed)))
+                {
+                    let mut s = conditions.scenario(seed);
                     s.perch_diameter = perch.diameter;
                     s.perch = PerchSpec {
                         kind: perch.kind,
@@ -226,6 +236,7 @@ pub fn impact(
 pub fn impact_csv(cells: &[ImpactCell]) -> String {
     let mut csv = Csv::new(&[
         "family",
+        "seed",
         "perch",
         "diameter_mm",
         "length_m",
@@ -254,6 +265,7 @@ pub fn impact_csv(cells: &[ImpactCell]) -> String {
     for c in cells {
         let mut row = vec![
             c.family.slug().to_string(),
+            c.seed.to_string(),
             match c.perch.kind {
                 PerchKind::Rigid => "rigid",
                 PerchKind::Branch => "branch",
@@ -285,15 +297,40 @@ pub fn impact_csv(cells: &[ImpactCell]) -> String {
     csv.finish()
 }
 
+/// The mean of `figure` over `cells` with its 95 % interval over their seeds: the grid is the
+/// design and the seeds the sample, so each seed's mean over its cells is one observation and
+/// those are bootstrapped (figure `k`'s own stream); undefined with one seed.
+fn over_seeds(cells: &[&ImpactCell], k: u64, figure: impl Fn(&ImpactCell) -> f64) -> Interval {
+    let mut seeds: Vec<u64> = Vec::new();
+    for c in cells {
+        if !seeds.contains(&c.seed) {
+            seeds.push(c.seed);
+        }
+    }
+    let per_seed: Vec<f64> = seeds
+        .iter()
+        .map(|s| mean(cells.iter().filter(|c| c.seed == *s).map(|c| figure(c))))
+        .collect();
+    crate::stats::bootstrap_mean(&per_seed, super::BOOTSTRAP_SEED ^ k)
+}
+
 /// Per family and perch: the tilt excursion after contact against the quiet second before,
 /// the mechanism's figures, how many touches came at the asked speed, the largest capture gap,
 /// misses and slips; then the touch speed per asked speed.
 #[must_use]
 pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
     let mut out = String::new();
+    let mut seeds: Vec<u64> = Vec::new();
+    for c in cells {
+        if !seeds.contains(&c.seed) {
+            seeds.push(c.seed);
+        }
+    }
     let _ = writeln!(
         out,
-        "Perch impact, aimed exactly: per family and perch, means over offsets and speeds of the first-attempt grips"
+        "Perch impact, aimed exactly: per family and perch, means over offsets and speeds (the first-attempt grips for the attitude), with 95 % intervals over the {} seeds {} (a seeded bootstrap of the per-seed means; Wilson for the grips)",
+        seeds.len(),
+        Seeds::new(seeds.clone()).map_or_else(|_| "—".into(), |s| s.to_string())
     );
     let _ = writeln!(
         out,
@@ -301,15 +338,16 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
     );
     let _ = writeln!(
         out,
-        "{:<15} | {:<22} | {:>5} | {:>13} | {:>6} | {:>7} | {:>6} | {:>6} | {:>7} | {:>7} | {:>6} | {:>5}",
+        "{:<15} | {:<22} | {:>20} | {:>20} | {:>20} | {:>20} | {:>18} | {:>18} | {:>18} | {:>7} | {:>7} | {:>6} | {:>5}",
         "controller",
         "perch",
-        "grips",
-        "tilt aft/bef",
-        "live",
-        "peak N",
-        "J N·s",
-        "∫|F|dt",
+        "grips [%]",
+        "tilt after [°]",
+        "tilt before [°]",
+        "live [°]",
+        "peak [N]",
+        "J [N·s]",
+        "∫|F|dt [N·s]",
         "v ok",
         "gap max",
         "misses",
@@ -327,10 +365,11 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 .iter()
                 .filter(|c| c.family == family && c.perch == perch)
                 .collect();
-            let gripped: Vec<&&ImpactCell> = group.iter().filter(|c| c.first_attempt).collect();
-            let after = mean(gripped.iter().map(|c| c.tilt_excursion().0));
-            let before = mean(gripped.iter().map(|c| c.tilt_excursion().1));
-            let live = mean(gripped.iter().map(|c| c.live[0].max(c.live[1])));
+            let gripped: Vec<&ImpactCell> =
+                group.iter().copied().filter(|c| c.first_attempt).collect();
+            let after = over_seeds(&gripped, 1, |c| c.tilt_excursion().0);
+            let before = over_seeds(&gripped, 2, |c| c.tilt_excursion().1);
+            let live = over_seeds(&gripped, 3, |c| c.live[0].max(c.live[1]));
             let gap = group
                 .iter()
                 .map(|c| c.capture_gap)
@@ -338,17 +377,18 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 .fold(f64::NAN, f64::max);
             let _ = writeln!(
                 out,
-                "{:<15} | {:<22} | {:>2}/{:<2} | {:>6.3}/{:<6.3} | {:>6.3} | {:>7.1} | {:>6.3} | {:>6.3} | {:>3}/{:<3} | {:>5.1}mm | {:>6} | {:>5}",
+                "{:<15} | {:<22} | {:>3}/{:<3} {:>12.0} | {:>20.3} | {:>20.3} | {:>20.3} | {:>18.1} | {:>18.3} | {:>18.3} | {:>3}/{:<3} | {:>5.1}mm | {:>6} | {:>5}",
                 family.to_string(),
                 perch.label(),
                 gripped.len(),
                 group.len(),
+                crate::stats::wilson(gripped.len(), group.len()).scaled(100.0),
                 after,
                 before,
                 live,
-                mean(group.iter().map(|c| c.peak_force)),
-                mean(group.iter().map(|c| c.net_impulse)),
-                mean(group.iter().map(|c| c.force_integral)),
+                over_seeds(&group, 4, |c| c.peak_force),
+                over_seeds(&group, 5, |c| c.net_impulse),
+                over_seeds(&group, 6, |c| c.force_integral),
                 group.iter().filter(|c| c.touch_as_asked()).count(),
                 group.len(),
                 gap * 1e3,
@@ -365,7 +405,7 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
     }
     let _ = writeln!(
         out,
-        "\nTouch speed [m/s] per asked speed (mean over perches and offsets; ok: within ±{:.0} % of the asked)",
+        "\nTouch speed [m/s] per asked speed (mean over perches and offsets with its 95 % interval over seeds; ok: within ±{:.0} % of the asked)",
         TOUCH_SPEED_TOLERANCE * 100.0
     );
     for &family in families {
@@ -379,7 +419,7 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
                 out,
                 " | asked {:.2}: {:.3} ({}/{} ok)",
                 speed,
-                mean(group.iter().map(|c| c.touch_speed)),
+                over_seeds(&group, 7, |c| c.touch_speed),
                 group.iter().filter(|c| c.touch_as_asked()).count(),
                 group.len()
             );

@@ -3,18 +3,18 @@
 
 use std::fmt::Write as _;
 
-use super::{
-    Conditions, Job, Sample, Seeds, Summary, Verdict, compare_success, fly, samples_of,
-};
-use crate::stats::PairedSuccess;
+use super::{Conditions, Job, Sample, Seeds, Summary, Verdict, compare_success, fly, samples_of};
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
+use crate::stats::PairedSuccess;
 
 /// The nominal/true ratios a robustness grid visits, per axis (1 included).
 pub const ROBUSTNESS_RATIOS: [f64; 8] = [0.2, 0.4, 0.7, 1.0, 1.5, 2.5, 5.0, 10.0];
 
 /// Which cells add seeds until their family comparisons are settled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Settle {
     /// The two axes through the nominal cell (`m0/m = 1` or `M0/M = 1`).

@@ -41,7 +41,7 @@ fn primes(n: usize) -> Vec<u64> {
     let mut out = Vec::new();
     let mut k = 2u64;
     while out.len() < n {
-        if out.iter().all(|p| k % p != 0) {
+        if out.iter().all(|p| !k.is_multiple_of(*p)) {
             out.push(k);
         }
         k += 1;
@@ -214,7 +214,12 @@ where
                 let keep = simplex[0].0.clone();
                 let shrunk: Vec<Vec<f64>> = simplex[1..]
                     .iter()
-                    .map(|v| v.0.iter().zip(&keep).map(|(x, b)| b + 0.5 * (x - b)).collect())
+                    .map(|v| {
+                        v.0.iter()
+                            .zip(&keep)
+                            .map(|(x, b)| b + 0.5 * (x - b))
+                            .collect()
+                    })
                     .collect();
                 let evaluated = search.evaluate(shrunk);
                 if evaluated.len() < d {
@@ -227,9 +232,11 @@ where
         // A collapsed simplex has nothing left to learn.
         let spread = (0..d)
             .map(|k| {
-                let (a, b) = simplex.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, v| {
-                    (m.0.min(v.0[k]), m.1.max(v.0[k]))
-                });
+                let (a, b) = simplex
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |m, v| {
+                        (m.0.min(v.0[k]), m.1.max(v.0[k]))
+                    });
                 b - a
             })
             .fold(0.0, f64::max);

@@ -160,9 +160,13 @@ impl FromStr for Seeds {
                 Some((a, b)) => {
                     let (a, b) = (number(a)?, number(b)?);
                     if a > b {
-                        return Err(refused(format!("{form} (the range {a}-{b} runs backwards)")));
+                        return Err(refused(format!(
+                            "{form} (the range {a}-{b} runs backwards)"
+                        )));
                     }
-                    if (b - a) as usize >= Seeds::MAX || seeds.len() + ((b - a) as usize) >= Seeds::MAX {
+                    if (b - a) as usize >= Seeds::MAX
+                        || seeds.len() + ((b - a) as usize) >= Seeds::MAX
+                    {
                         return Err(refused(format!("at most {} seeds", Seeds::MAX)));
                     }
                     seeds.extend(a..=b);

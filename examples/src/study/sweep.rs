@@ -14,6 +14,7 @@ use crate::error::{Error, Result};
 use crate::flight::{Family, Tuning};
 use crate::mission;
 use crate::scenario::Scenario;
+use crate::stats::{self, Interval};
 
 /// Which part of a sweep to run: shard `index` of `count` (0-based), as contiguous seed ranges.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -349,41 +350,48 @@ pub fn merge(files: &[(&Path, String)]) -> Result<Vec<Record>> {
     Ok(all)
 }
 
-fn mean_std(values: impl Iterator<Item = f64>) -> (f64, f64, usize) {
-    let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN, 0);
-    }
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-    (mean, var.sqrt(), v.len())
+/// The bootstrap interval of the mean of `figure` over `rs` (figure `k`'s own stream).
+fn mean_of(rs: &[&Record], k: u64, figure: impl Fn(&Record) -> f64) -> Interval {
+    let values: Vec<f64> = rs.iter().map(|r| figure(r)).collect();
+    stats::bootstrap_mean(&values, super::BOOTSTRAP_SEED ^ k)
 }
 
-/// The sweep report: per controller the success rate and the mean (± std across missions) of
-/// each per-mission statistic. A pure function of the records.
+/// The Wilson interval of the records of `rs` for which `test` holds, in %.
+fn rate_of(rs: &[&Record], test: impl Fn(&Record) -> bool) -> Interval {
+    stats::wilson(rs.iter().filter(|r| test(r)).count(), rs.len()).scaled(100.0)
+}
+
+/// The sweep report: per controller the success, landing and crash rates with their Wilson
+/// 95 % intervals and the mean of each per-mission statistic with its bootstrap 95 % interval
+/// (across missions); every pair of controllers compared on the seeds both flew; the perch
+/// impact; the outcomes by cause; success by quarter of each drawn parameter. A pure
+/// function of the records.
 #[must_use]
 pub fn report(records: &[Record]) -> String {
     let mut by_family: BTreeMap<Family, Vec<&Record>> = BTreeMap::new();
     for r in records {
         by_family.entry(r.family).or_default().push(r);
     }
+    // Seed order, so that the bootstrap sees the same sequence whatever the records' order.
+    for rs in by_family.values_mut() {
+        rs.sort_by_key(|r| r.seed);
+    }
     let seeds: std::collections::BTreeSet<u64> = records.iter().map(|r| r.seed).collect();
+    let named = super::Seeds::new(seeds.iter().copied().collect())
+        .map_or_else(|_| "none".into(), |s| s.to_string());
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Monte Carlo sweep: {} missions per controller (seeds {}–{})",
+        "Monte Carlo sweep: {} missions per controller (seeds {named}); rates with Wilson, means (|e| over each mission's window, then across missions) with bootstrap 95 % intervals",
         seeds.len(),
-        seeds.first().copied().unwrap_or(0),
-        seeds.last().copied().unwrap_or(0)
     );
     let _ = writeln!(
         out,
-        "{:<14} | {:>8} | {:>6} | {:>7} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>17} | {:>11} | {:>9}",
+        "{:<14} | {:>15} | {:>15} | {:>13} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>11} | {:>19}",
         "controller",
-        "success",
-        "landed",
-        "crashed",
+        "success [%]",
+        "landed [%]",
+        "crashed [%]",
         "att X [deg]",
         "att Y [deg]",
         "att Z [deg]",
@@ -391,33 +399,59 @@ pub fn report(records: &[Record]) -> String {
         "pos Y [cm]",
         "pos Z [cm]",
         "closure",
-        "sat. [s]"
+        "saturated [s]"
     );
     for (family, rs) in &by_family {
-        let n = rs.len() as f64;
-        let rate =
-            |f: &dyn Fn(&Record) -> bool| 100.0 * rs.iter().filter(|r| f(r)).count() as f64 / n;
         let _ = write!(
             out,
-            "{:<14} | {:>7.1}% | {:>5.1}% | {:>6.1}%",
+            "{:<14} | {:>15.0} | {:>15.0} | {:>13.0}",
             family.to_string(),
-            rate(&|r| r.success),
-            rate(&|r| r.landed),
-            rate(&|r| r.crashed)
+            rate_of(rs, |r| r.success),
+            rate_of(rs, |r| r.landed),
+            rate_of(rs, |r| r.crashed)
         );
         for axis in 0..6 {
-            let (m, s, _) = mean_std(rs.iter().map(|r| {
+            let m = mean_of(rs, axis as u64, |r| {
                 if axis < 3 {
                     r.attitude_deg[axis]
                 } else {
                     r.position_cm[axis - 3]
                 }
-            }));
-            let _ = write!(out, " | {m:>7.2} ± {s:>7.2}");
+            });
+            let _ = write!(out, " | {m:>19.2}");
         }
-        let (closure, _, _) = mean_std(rs.iter().map(|r| r.closure_ms));
-        let (sat, _, _) = mean_std(rs.iter().map(|r| r.saturated_s));
-        let _ = writeln!(out, " | {closure:>8.1}ms | {sat:>9.2}");
+        let closure = mean_of(rs, 6, |r| r.closure_ms).estimate;
+        let sat = mean_of(rs, 7, |r| r.saturated_s);
+        let _ = writeln!(out, " | {closure:>9.1}ms | {sat:>19.2}");
+    }
+    let _ = writeln!(
+        out,
+        "\nPaired on the same seeds (row − column; success in percentage points, Newcombe 95 % interval, McNemar p; settled = the interval excludes 0 or lies within ±{:.0} pp):",
+        100.0 * super::SUCCESS_MARGIN
+    );
+    let families: Vec<(&Family, &Vec<&Record>)> = by_family.iter().collect();
+    for (k, (fa, ra)) in families.iter().enumerate() {
+        for (fb, rb) in &families[k + 1..] {
+            let (x, y): (Vec<bool>, Vec<bool>) = ra
+                .iter()
+                .filter_map(|a| {
+                    rb.iter()
+                        .find(|b| b.seed == a.seed)
+                        .map(|b| (a.success, b.success))
+                })
+                .unzip();
+            let c = stats::mcnemar(&x, &y);
+            let _ = writeln!(
+                out,
+                "  {} − {}: {:.1} pp (p = {:.3}; {}, N = {})",
+                fa.slug(),
+                fb.slug(),
+                c.difference.scaled(100.0),
+                c.p_value,
+                super::Verdict::of_success(&c),
+                x.len()
+            );
+        }
     }
     let _ = writeln!(
         out,
@@ -430,11 +464,11 @@ pub fn report(records: &[Record]) -> String {
             .filter(|g| g.is_finite())
             .collect();
         let largest = gaps.iter().copied().fold(f64::NAN, f64::max);
-        let (gap, _, _) = mean_std(gaps.iter().copied());
-        let (v, v_std, _) = mean_std(rs.iter().map(|r| r.touch_speed));
+        let gap = stats::bootstrap_mean(&gaps, super::BOOTSTRAP_SEED ^ 8);
+        let v = mean_of(rs, 9, |r| r.touch_speed);
         let _ = writeln!(
             out,
-            "  {:<14} gap mean {gap:.2} mm, largest {largest:.2} mm ({} captures); touch speed {v:.3} ± {v_std:.3} m/s",
+            "  {:<14} gap mean {gap:.2} mm, largest {largest:.2} mm ({} captures); touch speed mean {v:.3} m/s",
             family.to_string(),
             gaps.len()
         );
@@ -450,7 +484,7 @@ pub fn report(records: &[Record]) -> String {
     }
     let _ = writeln!(
         out,
-        "\nSuccess rate [%] by quarter of each drawn parameter's range (low → high):"
+        "\nSuccess rate [%] by quarter of each drawn parameter's range (low → high), with the quarter's missions and the Wilson 95 % interval:"
     );
     for (k, name) in PARAMETERS.iter().enumerate() {
         let values: Vec<f64> = records.iter().map(|r| r.drawn[k]).collect();
@@ -460,7 +494,7 @@ pub fn report(records: &[Record]) -> String {
             continue;
         }
         let bin = |v: f64| (((v - lo) / (hi - lo) * 4.0) as usize).min(3);
-        let _ = write!(out, "  {name:<22} [{lo:>8.3} … {hi:>8.3}]");
+        let _ = writeln!(out, "  {name} [{lo:.3} … {hi:.3}]");
         for (family, rs) in &by_family {
             let mut counts = [(0usize, 0usize); 4];
             for r in rs {
@@ -476,11 +510,11 @@ pub fn report(records: &[Record]) -> String {
                     if *n == 0 {
                         "  — ".into()
                     } else {
-                        format!("{:>4.0}", 100.0 * *ok as f64 / *n as f64)
+                        format!("{:>16.0} of {n:<4}", stats::wilson(*ok, *n).scaled(100.0))
                     }
                 })
                 .collect();
-            let _ = write!(out, " | {}: {}", family.slug(), cells.join(" "));
+            let _ = writeln!(out, "    {:<22} {}", family.slug(), cells.join(" | "));
         }
         let _ = writeln!(out);
     }

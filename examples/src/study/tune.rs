@@ -1,5 +1,5 @@
 //! The tuning protocol: every family searches its own free parameters with the same budget,
-//! the same derivative-free [`search`](super::search), the same cost and the same tuning
+//! the same derivative-free [`search`](mod@super::search), the same cost and the same tuning
 //! seeds; the result is then evaluated on held-out seeds.
 //!
 //! The free parameters ([`parameters`]): an observer family has its bandwidth ratio `ρ` per
@@ -17,20 +17,17 @@ use super::{
     Conditions, IMPACT_WEIGHT, Job, NOISE_WEIGHT, RELATIVE_MARGIN, SUCCESS_MARGIN, Sample, Seeds,
     Summary, Verdict, compare, compare_success, cost, fly, samples_of,
 };
-use crate::stats::Interval;
 use crate::error::{Error, Result};
 use crate::flight::{Family, LoopRatios, PidScale, PidScales, Tuning};
 use crate::mission;
+use crate::stats::Interval;
 
 /// Parameter vectors each family may evaluate, by default.
 pub const BUDGET: usize = 48;
 /// The range every bandwidth ratio `ρ` is searched over.
 pub const RATIO_BOUNDS: Bounds = Bounds { lo: 0.5, hi: 24.0 };
 /// The range every PID gain multiple is searched over.
-pub const GAIN_BOUNDS: Bounds = Bounds {
-    lo: 0.125,
-    hi: 8.0,
-};
+pub const GAIN_BOUNDS: Bounds = Bounds { lo: 0.125, hi: 8.0 };
 
 /// One free parameter of a family.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -272,15 +269,20 @@ pub fn comparisons(a: &Evaluated, b: &Evaluated) -> [(&'static str, Verdict, Int
     let figure = |name: &'static str, f: fn(&Sample) -> f64, sa: f64, sb: f64| {
         let both = |s: &Sample| if s.success { f(s) } else { f64::NAN };
         let d = compare(&a.samples, &b.samples, both);
-        (name, Verdict::of_difference(&d, scale(sa, sb)), d.difference)
+        (
+            name,
+            Verdict::of_difference(&d, scale(sa, sb)),
+            d.difference,
+        )
     };
     [
-        (
-            "success",
-            Verdict::of_success(&success),
-            success.difference,
+        ("success", Verdict::of_success(&success), success.difference),
+        figure(
+            "cost",
+            cost,
+            a.summary.cost_of_successes,
+            b.summary.cost_of_successes,
         ),
-        figure("cost", cost, a.summary.cost_of_successes, b.summary.cost_of_successes),
         figure(
             "gust [cm]",
             |s| s.gust_error_cm,
@@ -292,7 +294,9 @@ pub fn comparisons(a: &Evaluated, b: &Evaluated) -> [(&'static str, Verdict, Int
 
 /// The tuned families flown on `seeds` (normally held-out seeds), `batch` seeds at a time
 /// (0: all at once) until every pairwise comparison of [`comparisons`] is settled or the
-/// seeds run out. Every family flies the same seeds.
+/// seeds run out (a figure without an interval, fewer than two seeds that both families
+/// succeeded on, counts as settled once the success comparison is). Every family flies the
+/// same seeds.
 ///
 /// # Errors
 /// No seeds, or a mission that could not be set up.
@@ -338,9 +342,13 @@ pub fn evaluate(
         }
         flown += next.len();
         let settled = out.iter().enumerate().all(|(i, a)| {
-            out[i + 1..]
-                .iter()
-                .all(|b| comparisons(a, b).iter().all(|c| c.1.settled()))
+            out[i + 1..].iter().all(|b| {
+                let c = comparisons(a, b);
+                // A figure with fewer than two seeds both succeeded on has no interval: it
+                // waits for more seeds only while the success comparison does too.
+                let success_settled = c[0].1.settled();
+                success_settled && c[1..].iter().all(|x| x.1.settled() || !x.2.defined())
+            })
         });
         if settled {
             break;
@@ -389,7 +397,11 @@ pub fn tune_report(
             100.0 * t.on_tuning.success.estimate
         );
     }
-    let n = held_out.iter().map(|e| e.summary.missions).max().unwrap_or(0);
+    let n = held_out
+        .iter()
+        .map(|e| e.summary.missions)
+        .max()
+        .unwrap_or(0);
     let _ = writeln!(
         out,
         "\nHeld-out seeds ({n} flown of {}: {}), mean with 95 % interval (Wilson for rates, bootstrap for means):",

@@ -49,14 +49,14 @@ run|run --controllers pid,standard,cascaded --no-plots
 run-observers|run --controllers filtered,low-power --seed 3 --noise-scale 0 --turbulence 0 --contact-offset 10 --position-sensor lio --no-plots
 sweep|sweep --missions 5 --first-seed 9001 --controllers pid,standard,cascaded,filtered,low-power
 faults|faults --seeds 1
-tune|tune --controllers cascaded
-pareto|pareto --points 3 --seeds 1
-robustness|robustness --seeds 1 --mass-ratios 1,2.5 --inertia-ratios 1,0.4
+tune|tune --controllers pid,cascaded --budget 6 --seeds 201-206 --batch 3
+pareto|pareto --points 3 --seeds 1,2
+robustness|robustness --seeds 1-4 --batch 2 --mass-ratios 1,2.5 --inertia-ratios 1,0.4
 pull-test|pull-test
 objects|objects
 closure|closure
 run-branch|run --controllers pid,standard,cascaded --perch branch --perch-diameter 35 --perch-length 1.2 --noise-scale 0 --turbulence 0 --no-plots
-impact|impact --controllers pid,cascaded --offsets 0,10 --speeds 0.25 --noise-scale 0 --turbulence 0
+impact|impact --controllers pid,cascaded --offsets 0,10 --speeds 0.25 --seeds 201,202 --noise-scale 0 --turbulence 0
 LIST
 echo "golden outputs in $dest:"
 ls "$dest" | wc -l

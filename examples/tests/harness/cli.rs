@@ -93,15 +93,34 @@ fn the_perch_and_the_contact_offset_flags_are_in_millimetres() {
 #[test]
 fn the_study_options_are_refused_by_flag() {
     refused(
-        &["pareto", "--seeds", "0"],
-        &["--seeds 0", "pareto.seeds", "1–256"],
+        &["pareto", "--seeds", "101-110"],
+        &["--seeds 101-110", "pareto.seeds", "shared: 101-106"],
+    );
+    refused(
+        &["pareto", "--seeds", "9-3"],
+        &["--seeds", "runs backwards"],
     );
     refused(
         &["pareto", "--points", "65"],
         &["--points 65", "pareto.points", "2–64"],
     );
-    refused(&["faults", "--seeds", "300"], &["faults.seeds"]);
-    refused(&["robustness", "--seeds", "0"], &["robustness.seeds"]);
+    refused(&["faults", "--seeds", "106"], &["faults.seeds"]);
+    refused(
+        &["robustness", "--seeds", "1-200"],
+        &["robustness.seeds", "--allow-tuning-seeds"],
+    );
+    refused(
+        &["tune", "--tuning-seeds", "201", "--seeds", "200-202"],
+        &["tune.seeds", "shared: 201"],
+    );
+    refused(
+        &["tune", "--budget", "0"],
+        &["--budget 0", "tune.budget", "1–4096"],
+    );
+    refused(
+        &["sweep", "--missions", "0"],
+        &["--missions 0 --first-seed 1", "sweep.seeds"],
+    );
     refused(
         &["robustness", "--inertia-ratios", "1,30"],
         &["robustness.inertia_ratios", "30"],
@@ -130,7 +149,11 @@ fn a_bad_ratio_is_refused_naming_the_rho_flag() {
 
 #[test]
 fn zero_threads_is_refused() {
-    refused(&["--threads", "0"], &["threads = 0 is outside [1, ∞)"]);
+    refused(&["--threads", "0"], &["threads = 0 is outside 1–1024"]);
+    refused(
+        &["--threads", "5000"],
+        &["threads = 5000 is outside 1–1024"],
+    );
 }
 
 #[test]
@@ -163,13 +186,35 @@ fn the_flags_land_in_the_configuration_fields_they_name() {
     ] {
         assert!(toml.contains(needle), "no `{needle}` in:\n{toml}");
     }
-    let toml = printed(&["pareto", "--points", "5", "--seeds", "2"]);
-    assert!(toml.contains("[pareto]\npoints = 5\nseeds = 2\n"), "{toml}");
-    let toml = printed(&["sweep", "--missions", "7", "--first-seed", "100"]);
+    let toml = printed(&["pareto", "--points", "5", "--seeds", "9001-9003,9100"]);
     assert!(
-        toml.contains("[sweep]\nmissions = 7\nfirst_seed = 100\n"),
+        toml.contains("[pareto]\npoints = 5\nseeds = \"9001-9003,9100\"\n"),
         "{toml}"
     );
+    let toml = printed(&["sweep", "--missions", "7", "--first-seed", "100"]);
+    assert!(toml.contains("[sweep]\nseeds = \"100-106\"\n"), "{toml}");
+    let toml = printed(&["sweep", "--seeds", "5,9"]);
+    assert!(toml.contains("[sweep]\nseeds = \"5,9\"\n"), "{toml}");
+    let toml = printed(&[
+        "tune",
+        "--tuning-seeds",
+        "1-4",
+        "--seeds",
+        "9001-9040",
+        "--budget",
+        "12",
+        "--batch",
+        "0",
+    ]);
+    assert!(toml.contains("tuning_seeds = \"1-4\"\n"), "{toml}");
+    assert!(
+        toml.contains("[tune]\nbudget = 12\nseeds = \"9001-9040\"\nbatch = 0\n"),
+        "{toml}"
+    );
+    let toml = printed(&["robustness", "--batch", "4", "--settle", "all"]);
+    assert!(toml.contains("batch = 4\nsettle = \"all\"\n"), "{toml}");
+    let toml = printed(&["faults", "--allow-tuning-seeds", "--seeds", "101"]);
+    assert!(toml.contains("allow_tuning_seeds = true\n"), "{toml}");
     let toml = printed(&["robustness", "--mass-ratios", "0.5,2"]);
     assert!(toml.contains("mass_ratios = [0.5, 2.0]\n"), "{toml}");
 }

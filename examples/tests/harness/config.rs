@@ -29,10 +29,19 @@ fn each_option_outside_its_range_is_refused_by_its_name() {
         ),
         (|c| c.tune.budget = 0, "tune.budget"),
         (|c| c.pareto.points = 65, "pareto.points"),
-        (|c| c.pareto.seeds = "100-110".parse().unwrap(), "pareto.seeds"),
+        (
+            |c| c.pareto.seeds = "100-110".parse().unwrap(),
+            "pareto.seeds",
+        ),
         (|c| c.tune.seeds = c.tuning_seeds.clone(), "tune.seeds"),
-        (|c| c.robustness.seeds = "106".parse().unwrap(), "robustness.seeds"),
-        (|c| c.faults.seeds = "1-200".parse().unwrap(), "faults.seeds"),
+        (
+            |c| c.robustness.seeds = "106".parse().unwrap(),
+            "robustness.seeds",
+        ),
+        (
+            |c| c.faults.seeds = "1-200".parse().unwrap(),
+            "faults.seeds",
+        ),
         (|c| c.pid_gains.attitude.ki = 0.0, "pid_gains.attitude"),
         (
             |c| c.robustness.mass_ratios = vec![1.0, 0.01],
@@ -254,7 +263,7 @@ fn load_names_the_file_in_its_errors() {
     assert_eq!(Config::load(&good).expect("valid"), c);
     // A value out of range loads (a flag may still override it) and is refused by
     // `validate`, as a field error (the CLI adds the file's name).
-    std::fs::write(&bad, "[faults]\nseeds = 0\n").expect("written");
+    std::fs::write(&bad, "[faults]\nseeds = \"101\"\n").expect("written");
     let loaded = Config::load(&bad).expect("parsed");
     assert!(matches!(
         loaded.validate(),

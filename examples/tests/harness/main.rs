@@ -16,6 +16,8 @@ mod mission_loop;
 mod record;
 mod report;
 mod scenario;
+mod search;
+mod seed_sets;
 mod sensors;
 mod sequence;
 mod studies;

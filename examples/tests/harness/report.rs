@@ -4,10 +4,10 @@
 
 use std::path::PathBuf;
 
-use perching_mission::stats::Interval;
 use perching_mission::flight::{AbortReason, LoopRatios, Tuning};
 use perching_mission::mission::{MissionResult, Outcome};
 use perching_mission::report::{self, figures, tables};
+use perching_mission::stats::Interval;
 use perching_mission::study::{Cell, ParetoPoint, Summary};
 use perching_mission::{Error, Family};
 

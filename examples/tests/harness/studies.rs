@@ -122,7 +122,8 @@ fn the_pareto_ratios_are_geometric_from_one_to_twelve() {
 
 #[test]
 fn the_predicted_limits_follow_the_cascaded_ratios() {
-    let text = study::limits(&Tuning::default());
+    let tuning = Tuning::default().with_ratios(Family::CascadedEhgo, LoopRatios::both(3.0));
+    let text = study::limits(&tuning);
     // ρ = 3: ε_p = 1/6 s, β2 = 1 − e^(−0.06) → m0/m < 34.3; ε_a = 1/36 s, β2 = 1 − e^(−0.072).
     let bp = 1.0 - (-0.06_f64).exp();
     let ba = 1.0 - (-0.072_f64).exp();
@@ -223,11 +224,15 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
     }
     let text = study::robustness_report(&cells, &[Family::StandardEhgo], &Tuning::default());
     assert!(
-        text.contains("first failure below 1 along m0/m: 0.20 (0/1 = 50 [50, 50] % success; lost-tracking)"),
+        text.contains(
+            "first failure below 1 along m0/m: 0.20 (0/1 = 50 [50, 50] % success; lost-tracking)"
+        ),
         "{text}"
     );
     assert!(
-        text.contains("first failure above 1 along m0/m: 5.00 (0/1 = 50 [50, 50] % success; lost-tracking)"),
+        text.contains(
+            "first failure above 1 along m0/m: 5.00 (0/1 = 50 [50, 50] % success; lost-tracking)"
+        ),
         "{text}"
     );
     assert!(
@@ -249,7 +254,7 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
         "{row}"
     );
     // Each cell's seeds are printed with its rate, and the axes are compared pairwise.
-    assert!(row.contains("50 (4)"), "{row}");
+    assert!(row.contains("50 (1)"), "{row}");
     assert!(text.contains("The axes through the nominal cell"), "{text}");
     assert!(text.contains("predicted limits"));
     // A family without cells shows dashes.
@@ -284,15 +289,24 @@ fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
         },
     ];
     let text = study::faults_report(&cells, &[Family::Pid], &[201, 202, 203]);
-    assert!(text.starts_with("Fault matrix: 3 seeds per fault and family (201-203)"), "{text}");
+    assert!(
+        text.starts_with("Fault matrix: 3 seeds per fault and family (201-203)"),
+        "{text}"
+    );
     let none = text.lines().find(|l| l.starts_with("none")).expect("a row");
     // 2 of 3: Wilson 20.8–93.9 %.
-    assert!(none.contains("perched 2, missed 1; 67 [21, 94]; safe"), "{none}");
+    assert!(
+        none.contains("perched 2, missed 1; 67 [21, 94]; safe"),
+        "{none}"
+    );
     let rotor = text
         .lines()
         .find(|l| l.starts_with("rotor 0"))
         .expect("a row");
-    assert!(rotor.contains("crashed 1; UNSAFE; NaN"), "{rotor}");
+    assert!(
+        rotor.contains("crashed 1; 0 [0, 79]; UNSAFE; NaN"),
+        "{rotor}"
+    );
     assert_eq!(text.lines().count(), 2 + FAULTS.len());
 }
 
@@ -347,18 +361,33 @@ fn the_tune_report_shows_the_parameters_the_budget_and_paired_held_out_differenc
     let text = study::tune_report(&tuned, &held_out, &tuning_seeds, &[201, 202, 203, 204, 205]);
     assert!(text.contains("× 6 tuning seeds 101-106"), "{text}");
     assert!(
-        text.contains("cascaded EHGO  ρ_p = 3.000, ρ_a = 4.000 | evaluated 48 vectors, 288 missions"),
+        text.contains(
+            "cascaded EHGO  ρ_p = 3.000, ρ_a = 4.000 | evaluated 48 vectors, 288 missions"
+        ),
         "{text}"
     );
-    assert!(text.contains("Held-out seeds (4 flown of 5: 201-204)"), "{text}");
+    assert!(
+        text.contains("Held-out seeds (4 flown of 5: 201-204)"),
+        "{text}"
+    );
     // The pair: the cascaded EHGO minus the PID, 6 cm less gust error on every seed both flew.
     let pair = text
         .lines()
         .find(|l| l.contains("cascaded-ehgo − pid:"))
         .expect("a paired line");
-    assert!(pair.contains("gust [cm] -6.00 [-6.00, -6.00] (ordered)"), "{pair}");
-    assert!(pair.contains("success 25 pp"), "{pair}");
-    assert!(text.contains("PID gust-axis error on the held-out seeds: 9.00"), "{text}");
+    assert!(
+        pair.contains("gust [cm] -6.00 [-6.00, -6.00] (ordered)"),
+        "{pair}"
+    );
+    // Three successes against four: 25 pp, Newcombe [−28, 70], not settled at N = 4.
+    assert!(
+        pair.contains("success 25 [-28, 70] pp (not settled)"),
+        "{pair}"
+    );
+    assert!(
+        text.contains("PID gust-axis error on the held-out seeds: 9.50"),
+        "{text}"
+    );
 }
 
 /// A rotor dead from the start: the drone never leaves the ground and the mission ends
@@ -472,7 +501,11 @@ fn a_one_point_pareto_scan_is_the_mission_flown_directly() {
     let p = &points[0];
     assert_eq!((p.family, p.rho), (Family::CascadedEhgo, 3.0));
     let flown = mission::run(Family::CascadedEhgo, &Scenario::nominal(3), &tuning).expect("flies");
-    assert_eq!(p.summary, Summary::of(&[Sample::of(&flown)]));
+    // Debug form: a one-mission interval is undefined (NaN), which `==` never matches.
+    assert_eq!(
+        format!("{:?}", p.summary),
+        format!("{:?}", Summary::of(&[Sample::of(&flown)]))
+    );
     assert!(flown.outcome.success);
 }
 

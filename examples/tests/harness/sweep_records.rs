@@ -167,15 +167,20 @@ fn the_report_is_the_same_for_the_same_records_in_any_order() {
     assert_eq!(sweep::report(&records), sweep::report(&shuffled));
     let text = sweep::report(&records);
     assert!(
-        text.starts_with("Monte Carlo sweep: 8 missions per controller (seeds 1–8)"),
+        text.starts_with("Monte Carlo sweep: 8 missions per controller (seeds 1-8)"),
         "{text}"
     );
     let pid = text
         .lines()
         .find(|l| l.starts_with("PID "))
         .expect("a PID row");
-    // Seeds 3 and 6 missed: 6 of 8.
-    assert!(pid.contains("75.0%"), "{pid}");
+    // Seeds 3 and 6 missed: 6 of 8, Wilson 40.9–92.9 %.
+    assert!(pid.contains("75 [41, 93]"), "{pid}");
+    // Both families missed the same seeds: no discordant pair, McNemar p = 1.
+    assert!(
+        text.contains("pid − cascaded-ehgo: 0.0 [") && text.contains("(p = 1.000;"),
+        "{text}"
+    );
     assert!(
         text.contains("PID            missed 2, perched 6"),
         "{text}"

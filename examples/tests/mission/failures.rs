@@ -2,7 +2,7 @@
 //! beyond the vehicle's authority. None of them may end in a crash or a NaN.
 
 use perching_mission::flight::{AbortReason, Phase};
-use perching_mission::scenario::{RotorLoss, Window, layout};
+use perching_mission::scenario::{Window, layout};
 use perching_mission::{Family, Scenario, Tuning};
 
 use crate::{assert_finite, assert_landed_safely, assert_never_hung, fly};
@@ -129,7 +129,7 @@ fn gust_beyond_authority_aborts_to_a_safe_landing() {
 /// The fault matrix: every fault, every family, one seed: each mission ends safe
 /// (landed, never crashed) with every trace value finite.
 #[test]
-fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
+fn the_fault_matrix_ends_finite_and_safe_but_for_the_pid_under_a_bias_jump() {
     use perching_mission::config::Config;
     use perching_mission::study::{self, Conditions};
     // The seeds `mission faults` flies by default.
@@ -145,10 +145,10 @@ fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
     for c in &cells {
         // Never a NaN, whatever the fault.
         assert!(c.finite, "{} / {}: {:?}", c.fault, c.family, c.causes);
-        // Every cell ends safe except under a rotor at half thrust, a fault beyond what the
-        // controllers are built for: there the low-power EHGO's abort strikes the ground
-        // faster than 1.5 m/s on one seed of three (measured; see examples/README.md).
-        let known_unsafe = c.fault.starts_with("rotor") && c.family == Family::LowPowerEhgo;
+        // Every cell ends safe except the tuned PID after a 0.2 m jump of the position bias:
+        // its abort strikes the ground faster than 1.5 m/s on one seed of three (measured;
+        // see examples/README.md).
+        let known_unsafe = c.fault.starts_with("bias jump") && c.family == Family::Pid;
         let crashes = c.causes.iter().filter(|cause| **cause == "crashed").count();
         if known_unsafe {
             assert!(!c.safe && crashes == 1, "{}: {:?}", c.fault, c.causes);
@@ -170,19 +170,26 @@ fn the_fault_matrix_ends_finite_and_safe_but_for_a_rotor_failure() {
 }
 
 /// A touchdown faster than `HARD_TOUCHDOWN_SPEED` is a crash and ends the mission there: the
-/// low-power EHGO losing rotor 0 to half thrust at 8 s (seed 202, the fault matrix's unsafe
-/// cell) strikes the ground and is neither flown on nor counted as landed.
+/// tuned PID after a 0.2 m jump of the position bias at 12 s (the fault matrix's unsafe cell;
+/// one of its three seeds strikes the ground) is neither flown on nor counted as landed.
 #[test]
 fn a_hard_touchdown_is_a_crash_that_ends_the_mission() {
+    use perching_mission::scenario::BiasJump;
     use perching_mission::world::HARD_TOUCHDOWN_SPEED;
-    let mut scenario = Scenario::nominal(202);
-    scenario.faults.rotor_loss = Some(RotorLoss {
-        start: 8.0,
-        rotor: 0,
-        fraction: 0.5,
-    });
-    let r = perching_mission::mission::run(Family::LowPowerEhgo, &scenario, &Tuning::default())
-        .expect("mission");
+    let crashed: Vec<_> = (201..=203)
+        .filter_map(|seed| {
+            let mut scenario = Scenario::nominal(seed);
+            scenario.faults.position_bias = Some(BiasJump {
+                start: 12.0,
+                bias: [0.2, -0.2, 0.1],
+            });
+            let r = perching_mission::mission::run(Family::Pid, &scenario, &Tuning::default())
+                .expect("mission");
+            r.outcome.crashed.then_some(r)
+        })
+        .collect();
+    assert_eq!(crashed.len(), 1, "one seed of three strikes the ground");
+    let r = &crashed[0];
     assert!(
         r.outcome.crashed && !r.outcome.landed && !r.outcome.success,
         "{:?}",

@@ -21,14 +21,7 @@ const MISSIONS: u64 = 6;
 const SEEDS: [u64; 6] = [11, 12, 13, 40, 41, 9001];
 
 fn run(shard: Shard) -> Vec<sweep::Record> {
-    sweep::run(
-        &SEEDS,
-        shard,
-        &Family::ALL,
-        &Tuning::default(),
-        false,
-    )
-    .expect("sweep")
+    sweep::run(&SEEDS, shard, &Family::ALL, &Tuning::default(), false).expect("sweep")
 }
 
 #[test]
@@ -51,7 +44,7 @@ fn shards_merge_to_the_unsharded_report() {
     assert!(
         report
             .to_string()
-            .contains("6 missions per controller (seeds 11–16)"),
+            .contains("6 missions per controller (seeds 11-13,40-41,9001)"),
         "{report}"
     );
     for family in Family::ALL {

@@ -110,7 +110,11 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
     );
     print!("{text}");
     report::write(out, "tune.txt", &text)?;
-    report::write(out, "tune-held-out.csv", &study::tune::held_out_csv(&held_out))?;
+    report::write(
+        out,
+        "tune-held-out.csv",
+        &study::tune::held_out_csv(&held_out),
+    )?;
     report::write(out, "tune-chosen.csv", &study::tune::chosen_csv(&tuned))?;
     let missions: usize = tuned.iter().map(|t| t.missions).sum::<usize>()
         + held_out.iter().map(|e| e.samples.len()).sum::<usize>();
@@ -203,7 +207,12 @@ impl RobustnessArgs {
     pub(crate) fn apply(&self, config: &mut Config, given: &mut Given) -> Result<()> {
         self.study.apply(config, given);
         let r = &mut config.robustness;
-        given.put_clone(&mut r.seeds, self.seeds.as_ref(), "robustness.seeds", "--seeds");
+        given.put_clone(
+            &mut r.seeds,
+            self.seeds.as_ref(),
+            "robustness.seeds",
+            "--seeds",
+        );
         given.put(&mut r.batch, self.batch, "robustness.batch", "--batch");
         given.put(&mut r.settle, self.settle, "robustness.settle", "--settle");
         if let Some(m) = &self.mass_ratios {
@@ -243,7 +252,11 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
     text.push_str(&study::robustness_report(&cells, &families, &tuning));
     print!("{text}");
     report::write(out, "robustness.csv", &study::robustness_csv(&cells))?;
-    report::write(out, "robustness-cells.csv", &study::robustness_cells_csv(&cells))?;
+    report::write(
+        out,
+        "robustness-cells.csv",
+        &study::robustness_cells_csv(&cells),
+    )?;
     report::write(out, "robustness.txt", &text)?;
     let path = out.join("robustness.png");
     match figures::robustness(&path, &cells, &families) {
@@ -318,6 +331,9 @@ pub(crate) struct ImpactArgs {
     /// Approach speeds (m/s), comma separated (default 0.1,0.25,0.5).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) speeds: Option<Vec<f64>>,
+    /// The seeds every cell flies, e.g. 9001-9005 (default 201-203).
+    #[arg(long)]
+    pub(crate) seeds: Option<Seeds>,
 }
 
 impl ImpactArgs {
@@ -331,6 +347,12 @@ impl ImpactArgs {
             config.impact.speeds.clone_from(v);
             given.set("impact.speeds", "--speeds".into());
         }
+        given.put_clone(
+            &mut config.impact.seeds,
+            self.seeds.as_ref(),
+            "impact.seeds",
+            "--seeds",
+        );
         Ok(())
     }
 }
@@ -345,6 +367,7 @@ pub(crate) fn exec_impact(args: &ImpactArgs, config: &Config) -> Result<()> {
         &study::IMPACT_PERCHES,
         &config.impact.offsets,
         &config.impact.speeds,
+        config.impact.seeds.as_slice(),
         &conditions(config),
         &config.tuning(),
         true,

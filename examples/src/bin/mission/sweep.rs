@@ -43,7 +43,10 @@ impl SweepArgs {
                 .first_seed
                 .unwrap_or_else(|| s.seeds.as_slice().first().copied().unwrap_or(1));
             let count = self.missions.unwrap_or(s.seeds.len() as u64);
-            let shown = format!("--missions {count} --first-seed {first}");
+            given.set(
+                "sweep.seeds",
+                format!("--missions {count} --first-seed {first}"),
+            );
             s.seeds = Seeds::range(first, count).map_err(|e| match e {
                 Error::Field { value, range, .. } => Error::Field {
                     field: "sweep.seeds",
@@ -52,7 +55,6 @@ impl SweepArgs {
                 },
                 other => other,
             })?;
-            given.set("sweep.seeds", shown);
         }
         Ok(())
     }
