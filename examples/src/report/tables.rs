@@ -240,7 +240,7 @@ pub fn gains(tuning: &Tuning) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω); cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1), filtered estimate; PID adds a pole at −{}ω, derivative filter ε/l1; smooth sat h_s = {}",
+        "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω); cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1), filtered estimate; PID from (s + ω)²(s + {}ω) times its tuned gain multiples, derivative filter ε/l1; smooth sat h_s = {}",
         tuning.l1, tuning.l2, tuning.integral_ratio, tuning.overshoot
     );
     for family in Family::ALL {
@@ -255,25 +255,37 @@ pub fn gains(tuning: &Tuning) -> String {
             tuning.l2 / (r.attitude * tuning.attitude_bandwidth)
         );
     }
-    for (name, omega, bound, unit) in [
+    for (name, omega, bound, unit, pid) in [
         (
             "position",
             tuning.position_bandwidth,
             tuning.force_bound,
             "N",
+            tuning.pid.position,
         ),
         (
             "attitude",
             tuning.attitude_bandwidth,
             tuning.torque_bound,
             "N·m",
+            tuning.pid.attitude,
         ),
     ] {
         if let Ok(g) = tuning.gains(omega, 1.0) {
             let _ = writeln!(
                 out,
-                "  {name:<8} ω = {omega:5.2} rad/s: law kp = {:.2}, kd = {:.2}; PID (per unit mass/inertia) kp = {:.2}, ki = {:.2}, kd = {:.2}; B = [{:.2}, {:.2}, {:.2}] {unit}",
-                g.kp, g.kd, g.pid_kp, g.pid_ki, g.pid_kd, bound[0], bound[1], bound[2]
+                "  {name:<8} ω = {omega:5.2} rad/s: law kp = {:.2}, kd = {:.2}; PID (per unit mass/inertia) kp = {:.2}, ki = {:.2}, kd = {:.2} (×{:.3}, ×{:.3}, ×{:.3} the design); B = [{:.2}, {:.2}, {:.2}] {unit}",
+                g.kp,
+                g.kd,
+                g.pid_kp * pid.kp,
+                g.pid_ki * pid.ki,
+                g.pid_kd * pid.kd,
+                pid.kp,
+                pid.ki,
+                pid.kd,
+                bound[0],
+                bound[1],
+                bound[2]
             );
         }
     }

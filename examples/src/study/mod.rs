@@ -35,7 +35,7 @@ pub use impact::{
     IMPACT_OFFSETS, IMPACT_PERCHES, IMPACT_SPEEDS, ImpactCell, PerchCase, impact, impact_csv,
     impact_report,
 };
-pub use pareto::{ParetoPoint, pareto, pareto_csv, pareto_ratios, pareto_report};
+pub use pareto::{ParetoPoint, dominates, pareto, pareto_csv, pareto_ratios, pareto_report};
 pub use robustness::{
     Cell, ROBUSTNESS_RATIOS, Settle, limits, robustness, robustness_cells_csv, robustness_csv,
     robustness_report,

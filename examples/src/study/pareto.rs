@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{Conditions, Job, Seeds, Summary, fly, samples_of};
+use super::{Conditions, Job, Sample, Seeds, Summary, compare, fly, samples_of};
 use crate::error::Result;
 use crate::flight::{Family, LoopRatios, Tuning};
 
@@ -16,6 +16,20 @@ pub struct ParetoPoint {
     pub rho: f64,
     /// The summary over the scan's seeds.
     pub summary: Summary,
+    /// Every mission of the point, in seed order.
+    pub samples: Vec<Sample>,
+}
+
+/// Whether `q` beats `p` on both axes, paired on their seeds: the 95 % intervals of the
+/// differences `q − p` in gust-axis error and in tilt set-point noise both lie below zero, and
+/// `q` succeeded on every seed.
+#[must_use]
+pub fn dominates(q: &ParetoPoint, p: &ParetoPoint) -> bool {
+    let below = |f: fn(&Sample) -> f64| {
+        let d = compare(&q.samples, &p.samples, f).difference;
+        d.defined() && d.hi < 0.0
+    };
+    q.summary.all_succeeded() && below(|s| s.gust_error_cm) && below(|s| s.tilt_noise_deg)
 }
 
 /// The ratios a Pareto scan of `points` visits: geometric from 1 to 12.
@@ -67,6 +81,7 @@ pub fn pareto(
                 family,
                 rho,
                 summary: Summary::of(&of),
+                samples: of,
             }
         })
         .collect())
@@ -114,10 +129,10 @@ pub fn pareto_csv(points: &[ParetoPoint], seeds: &Seeds) -> String {
     out
 }
 
-/// The Pareto scan as a table, every figure with its 95 % interval, each family's
-/// non-dominated points marked (`*`: every mission succeeded and no other such point of any
-/// family has both a smaller mean gust error and a smaller mean tilt noise; the marks compare
-/// means, the intervals say how firmly).
+/// The Pareto scan as a table, every figure with its 95 % interval, the non-dominated points
+/// marked `*`: every mission succeeded and no other point [`dominates`] it (beats it on both
+/// axes with paired intervals that exclude zero). A point the means alone would dominate but
+/// the intervals do not is marked `(*)`: the order is not settled at this N.
 #[must_use]
 pub fn pareto_report(points: &[ParetoPoint], seeds: &Seeds) -> String {
     let mut out = String::new();
@@ -133,7 +148,8 @@ pub fn pareto_report(points: &[ParetoPoint], seeds: &Seeds) -> String {
     );
     for p in points {
         let s = &p.summary;
-        let dominated = points.iter().any(|q| {
+        let dominated = points.iter().any(|q| dominates(q, p));
+        let by_means = points.iter().any(|q| {
             q.summary.all_succeeded()
                 && q.summary.gust_error_cm.estimate < s.gust_error_cm.estimate
                 && q.summary.tilt_noise_deg.estimate < s.tilt_noise_deg.estimate
@@ -147,10 +163,10 @@ pub fn pareto_report(points: &[ParetoPoint], seeds: &Seeds) -> String {
             s.gust_error_cm,
             s.tilt_noise_deg,
             s.impact_error_deg,
-            if !dominated && s.all_succeeded() {
-                "*"
-            } else {
-                ""
+            match (s.all_succeeded(), dominated, by_means) {
+                (true, false, false) => "*",
+                (true, false, true) => "(*)",
+                _ => "",
             }
         );
     }

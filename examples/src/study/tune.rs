@@ -464,6 +464,23 @@ pub fn tune_report(
             );
         }
     }
+    let open: Vec<String> = held_out
+        .iter()
+        .enumerate()
+        .flat_map(|(i, a)| {
+            held_out[i + 1..].iter().flat_map(move |b| {
+                comparisons(a, b)
+                    .into_iter()
+                    .filter(|c| !c.1.settled() && c.2.defined())
+                    .map(move |c| format!("{} − {} {}", a.family.slug(), b.family.slug(), c.0))
+            })
+        })
+        .collect();
+    if open.is_empty() {
+        let _ = writeln!(out, "Every comparison is settled at N = {n}.");
+    } else {
+        let _ = writeln!(out, "Not settled at N = {n}: {}.", open.join("; "));
+    }
     if let Some(pid) = held_out.iter().find(|e| e.family == Family::Pid) {
         let _ = writeln!(
             out,

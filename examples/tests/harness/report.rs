@@ -291,6 +291,7 @@ fn the_study_figures_are_pngs() {
                 family,
                 rho,
                 summary: summary(if rho > 10.0 { 0.5 } else { 1.0 }, 10.0 / rho, 0.01 * rho),
+                samples: Vec::new(),
             })
         })
         .collect();

@@ -157,38 +157,81 @@ fn summary_of(rate: f64, gust: f64, noise: f64) -> Summary {
     }
 }
 
-#[test]
-fn the_pareto_report_marks_the_non_dominated_successful_points() {
-    let point = |family, rho, rate, gust, noise| ParetoPoint {
+/// A Pareto point flown on seeds 201–204: gust error `gust + wobble[k]` and tilt noise
+/// `noise` on seed `201 + k`, every mission a success when `rate` is 1 (else the first fails).
+fn pareto_point(
+    family: Family,
+    rho: f64,
+    rate: f64,
+    gust: f64,
+    noise: f64,
+    wobble: [f64; 4],
+) -> ParetoPoint {
+    let samples: Vec<Sample> = (0..4)
+        .map(|k| Sample {
+            tilt_noise_deg: noise,
+            ..sample(
+                201 + k as u64,
+                rate >= 1.0 || k > 0,
+                "perched",
+                gust + wobble[k],
+            )
+        })
+        .collect();
+    ParetoPoint {
         family,
         rho,
-        summary: summary_of(rate, gust, noise),
-    };
+        summary: Summary {
+            success: exactly(rate),
+            ..Summary::of(&samples)
+        },
+        samples,
+    }
+}
+
+#[test]
+fn the_pareto_report_marks_the_points_no_other_beats_on_both_axes_with_paired_intervals() {
+    let still = [0.0; 4];
+    let shaky = [2.0, -2.0, 2.0, -2.0];
+    let point =
+        |family, rho, rate, gust, noise| pareto_point(family, rho, rate, gust, noise, still);
     let points = [
         point(Family::Pid, 1.0, 1.0, 10.0, 0.01),
         point(Family::Pid, 3.0, 1.0, 5.0, 0.05),
-        // Dominated by the cascaded point below.
+        // Dominated by the cascaded point below, on every seed.
         point(Family::Pid, 12.0, 1.0, 6.0, 0.2),
         point(Family::CascadedEhgo, 3.0, 1.0, 4.0, 0.1),
         // Best on both, but it failed a seed: never on the front, and it dominates nothing.
         point(Family::CascadedEhgo, 12.0, 0.5, 1.0, 0.001),
+        // Beaten by the means of the point at ρ = 3 (4.0 cm, 0.1°) but not on every seed:
+        // the paired interval of the gust difference includes zero.
+        pareto_point(Family::CascadedEhgo, 6.0, 1.0, 4.2, 0.15, shaky),
     ];
     let seeds: Seeds = "201-204".parse().expect("seeds");
     let text = study::pareto_report(&points, &seeds);
     assert!(text.starts_with("Pareto scan"), "{text}");
     assert!(text.contains("4 seeds per point (201-204)"), "{text}");
     let lines: Vec<&str> = text.lines().skip(2).collect();
-    assert_eq!(lines.len(), 5);
-    let marked: Vec<bool> = lines.iter().map(|l| l.trim_end().ends_with('*')).collect();
-    assert_eq!(marked, [true, true, false, true, false], "{text}");
+    assert_eq!(lines.len(), 6);
+    let marks: Vec<&str> = lines
+        .iter()
+        .map(|l| l.rsplit('|').next().unwrap_or("").trim())
+        .collect();
+    assert_eq!(marks, ["*", "*", "", "*", "", "(*)"], "{text}");
+    assert!(study::dominates(&points[3], &points[2]));
+    assert!(!study::dominates(&points[3], &points[5]));
+    assert!(
+        !study::dominates(&points[4], &points[1]),
+        "a failed point dominates nothing"
+    );
     let csv = study::pareto_csv(&points, &seeds);
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows.len(), 6);
+    assert_eq!(rows.len(), 7);
     assert!(rows[0].starts_with(
         "family,rho,missions,seeds,success_rate,success_rate_lo,success_rate_hi,gust_error_cm,"
     ));
     assert!(
-        rows[4].starts_with("cascaded-ehgo,3,1,\"201-204\",1,1,1,4,4,4,"),
+        rows[4].starts_with("cascaded-ehgo,3,4,\"201-204\",1,1,1,4,"),
         "{}",
         rows[4]
     );
