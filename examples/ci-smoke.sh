@@ -51,6 +51,18 @@ done
 for f in robustness.csv robustness.txt robustness.png; do
   [ -s "$tmp/robustness/$f" ] || { echo "smoke: $tmp/robustness/$f is missing or empty" >&2; exit 1; }
 done
+echo "--- robustness on the user's own seeds: the report and the CSV name them"
+"${mission[@]}" robustness --seeds 9001-9040 --batch 0 --mass-ratios 1.5 --inertia-ratios 1 \
+  --out "$tmp/own-seeds" > "$tmp/own-seeds.txt"
+grep -q "seeds 9001-9040" "$tmp/own-seeds.txt"
+grep -q '"9001-9040"' "$tmp/own-seeds/robustness-cells.csv"
+tail -4 "$tmp/own-seeds.txt"
+echo "--- a held-out seed that was tuned on is refused"
+if "${mission[@]}" pareto --seeds 101-110 --out "$tmp/refused" 2> "$tmp/refused.txt"; then
+  echo "pareto --seeds 101-110 was accepted" >&2
+  exit 1
+fi
+grep -q "shared: 101-106" "$tmp/refused.txt"
 "${mission[@]}" pull-test --out "$tmp/lab" >/dev/null
 "${mission[@]}" objects --out "$tmp/lab" >/dev/null
 "${mission[@]}" closure --out "$tmp/lab" >/dev/null

@@ -345,7 +345,14 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
             let open: Vec<String> = verdicts
                 .iter()
                 .filter(|v| !v.3.settled())
-                .map(|v| format!("{}−{}", v.0.slug(), v.1.slug()))
+                .map(|v| {
+                    format!(
+                        "{}−{} {:.0} pp",
+                        v.0.slug(),
+                        v.1.slug(),
+                        v.2.difference.scaled(100.0)
+                    )
+                })
                 .collect();
             let on_axis = *m == 1.0 || *i == 1.0;
             if !on_axis {
