@@ -108,8 +108,12 @@ pub struct FaultCell {
     pub fault: &'static str,
     /// The family.
     pub family: Family,
+    /// The seeds flown, in order.
+    pub seeds: Vec<u64>,
     /// Outcome per seed (perched, missed, slipped, lost-tracking, tilt, crashed, incomplete).
     pub causes: Vec<&'static str>,
+    /// Per seed: ended safe (landed, never crashed).
+    pub safe_each: Vec<bool>,
     /// Every mission ended safe: perched and landed, or landed after an abort, never crashed.
     pub safe: bool,
     /// Every trace row and every defined metric of every mission was finite.
@@ -157,7 +161,14 @@ pub fn faults(
                         && row.rotor_command.iter().all(|v| v.is_finite())
                 }) && r.metrics.energy_j.is_finite();
                 let safe = !r.outcome.crashed && r.outcome.landed;
-                (*i, *family, r.outcome.cause(), safe, finite)
+                (
+                    *i,
+                    *family,
+                    r.outcome.cause(),
+                    safe,
+                    finite,
+                    r.scenario.seed,
+                )
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -172,7 +183,9 @@ pub fn faults(
             cells.push(FaultCell {
                 fault: fault.name,
                 family,
+                seeds: of.iter().map(|r| r.5).collect(),
                 causes: of.iter().map(|r| r.2).collect(),
+                safe_each: of.iter().map(|r| r.3).collect(),
                 safe: of.iter().all(|r| r.3),
                 finite: of.iter().all(|r| r.4),
             });
@@ -225,6 +238,25 @@ pub fn faults_report(cells: &[FaultCell], families: &[Family], seeds: &[u64]) ->
             let _ = write!(out, " | {cell:<44}");
         }
         let _ = writeln!(out);
+    }
+    out
+}
+
+/// The fault matrix as CSV, one line per mission: the fault, the family, the seed, the outcome
+/// and whether it ended safe.
+#[must_use]
+pub fn faults_csv(cells: &[FaultCell]) -> String {
+    let mut out = String::from("fault,family,seed,cause,safe\n");
+    for c in cells {
+        for ((seed, cause), safe) in c.seeds.iter().zip(&c.causes).zip(&c.safe_each) {
+            let _ = writeln!(
+                out,
+                "\"{}\",{},{seed},{cause},{}",
+                c.fault,
+                c.family.slug(),
+                u8::from(*safe)
+            );
+        }
     }
     out
 }

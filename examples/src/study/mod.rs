@@ -30,7 +30,7 @@ pub mod tune;
 
 use rayon::prelude::*;
 
-pub use faults::{FAULTS, Fault, FaultCell, faults, faults_report};
+pub use faults::{FAULTS, Fault, FaultCell, faults, faults_csv, faults_report};
 pub use impact::{
     IMPACT_OFFSETS, IMPACT_PERCHES, IMPACT_SPEEDS, ImpactCell, PerchCase, impact, impact_csv,
     impact_report,

@@ -278,11 +278,11 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
     for &family in families {
         let _ = writeln!(
             out,
-            "{family}: success rate [%] (missions), rows m0/m, columns M0/M (truth fixed)"
+            "{family}: successes/missions [Wilson 95 % interval, %], rows m0/m, columns M0/M (truth fixed)"
         );
         let _ = write!(out, "{:>8} |", "m0/m");
         for i in &inertia {
-            let _ = write!(out, " {i:>9}");
+            let _ = write!(out, " {i:>15}");
         }
         let _ = writeln!(out);
         for m in &mass {
@@ -293,15 +293,18 @@ pub fn robustness_report(cells: &[Cell], families: &[Family], tuning: &Tuning) -
                     .find(|c| c.family == family && c.mass_ratio == *m && c.inertia_ratio == *i);
                 match cell {
                     Some(c) => {
+                        let rate = c.summary.success.scaled(100.0);
                         let text = format!(
-                            "{:.0} ({})",
-                            100.0 * c.summary.success.estimate,
-                            c.summary.missions
+                            "{}/{} [{:.0},{:.0}]",
+                            c.samples.iter().filter(|x| x.success).count(),
+                            c.summary.missions,
+                            rate.lo,
+                            rate.hi
                         );
-                        let _ = write!(out, " {text:>9}");
+                        let _ = write!(out, " {text:>15}");
                     }
                     None => {
-                        let _ = write!(out, " {:>9}", "—");
+                        let _ = write!(out, " {:>15}", "—");
                     }
                 }
             }

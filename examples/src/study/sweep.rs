@@ -387,7 +387,7 @@ pub fn report(records: &[Record]) -> String {
     );
     let _ = writeln!(
         out,
-        "{:<14} | {:>15} | {:>15} | {:>13} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>11} | {:>19}",
+        "{:<14} | {:>15} | {:>15} | {:>13} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19} | {:>19}",
         "controller",
         "success [%]",
         "landed [%]",
@@ -398,7 +398,7 @@ pub fn report(records: &[Record]) -> String {
         "pos X [cm]",
         "pos Y [cm]",
         "pos Z [cm]",
-        "closure",
+        "closure [ms]",
         "saturated [s]"
     );
     for (family, rs) in &by_family {
@@ -420,9 +420,9 @@ pub fn report(records: &[Record]) -> String {
             });
             let _ = write!(out, " | {m:>19.2}");
         }
-        let closure = mean_of(rs, 6, |r| r.closure_ms).estimate;
+        let closure = mean_of(rs, 6, |r| r.closure_ms);
         let sat = mean_of(rs, 7, |r| r.saturated_s);
-        let _ = writeln!(out, " | {closure:>9.1}ms | {sat:>19.2}");
+        let _ = writeln!(out, " | {closure:>19.1} | {sat:>19.2}");
     }
     let _ = writeln!(
         out,

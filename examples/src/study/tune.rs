@@ -124,6 +124,8 @@ pub struct Tuned {
     pub values: Vec<f64>,
     /// Its summary on the tuning seeds.
     pub on_tuning: Summary,
+    /// Its missions on the tuning seeds.
+    pub on_tuning_samples: Vec<Sample>,
     /// Parameter vectors evaluated (the budget unless the search converged first).
     pub evaluations: usize,
     /// Missions flown: evaluations × tuning seeds.
@@ -218,14 +220,15 @@ pub fn tune(
                     })
                     .collect()
             });
-            let on_tuning = flown
+            let on_tuning_samples = flown
                 .iter()
                 .find(|(p, _)| *p == found.best)
-                .map(|(_, s)| Summary::of(s))?;
+                .map(|(_, s)| s.clone())?;
             found.cost.is_finite().then(|| Tuned {
                 family,
                 values: found.best.clone(),
-                on_tuning,
+                on_tuning: Summary::of(&on_tuning_samples),
+                on_tuning_samples,
                 evaluations: found.evaluations,
                 missions: found.evaluations * seeds.len(),
                 trail: found.trail,
@@ -393,8 +396,8 @@ pub fn tune_report(
             values.join(", "),
             t.evaluations,
             t.missions,
-            t.on_tuning.cost,
-            100.0 * t.on_tuning.success.estimate
+            t.on_tuning.cost_interval_of_successes(&t.on_tuning_samples),
+            t.on_tuning.success.scaled(100.0)
         );
     }
     let n = held_out

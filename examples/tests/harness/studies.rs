@@ -291,13 +291,8 @@ fn the_robustness_report_finds_the_first_failure_walking_away_from_one() {
         .lines()
         .find(|l| l.trim_start().starts_with("5 |"))
         .expect("the m0/m = 5 row");
-    assert_eq!(
-        row.split_whitespace().filter(|w| *w == "50").count(),
-        3,
-        "{row}"
-    );
-    // Each cell's seeds are printed with its rate, and the axes are compared pairwise.
-    assert!(row.contains("50 (1)"), "{row}");
+    // Each cell: successes/missions and the rate's interval (the made-up summaries say 50 %).
+    assert_eq!(row.matches("0/1 [50,50]").count(), 3, "{row}");
     assert!(text.contains("The axes through the nominal cell"), "{text}");
     assert!(text.contains("predicted limits"));
     // A family without cells shows dashes.
@@ -319,14 +314,18 @@ fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
         FaultCell {
             fault: "none",
             family: Family::Pid,
+            seeds: vec![201, 202, 203],
             causes: vec!["perched", "perched", "missed"],
+            safe_each: vec![true; 3],
             safe: true,
             finite: true,
         },
         FaultCell {
             fault: "rotor 0 at 50 %",
             family: Family::Pid,
+            seeds: vec![201],
             causes: vec!["crashed"],
+            safe_each: vec![false],
             safe: false,
             finite: false,
         },
@@ -351,6 +350,11 @@ fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
         "{rotor}"
     );
     assert_eq!(text.lines().count(), 2 + FAULTS.len());
+    let csv = study::faults_csv(&cells);
+    assert_eq!(
+        csv,
+        "fault,family,seed,cause,safe\n\"none\",pid,201,perched,1\n\"none\",pid,202,perched,1\n\"none\",pid,203,missed,1\n\"rotor 0 at 50 %\",pid,201,crashed,0\n"
+    );
 }
 
 #[test]
@@ -380,6 +384,7 @@ fn the_tune_report_shows_the_parameters_the_budget_and_paired_held_out_differenc
         family: Family::CascadedEhgo,
         values: vec![3.0, 4.0],
         on_tuning: on,
+        on_tuning_samples: vec![sample(101, true, "perched", 3.0)],
         evaluations: 48,
         missions: 288,
         trail: vec![(vec![3.0, 4.0], 5.0)],

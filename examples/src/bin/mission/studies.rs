@@ -309,6 +309,7 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     let text = study::faults_report(&cells, &families, seeds);
     print!("{text}");
     report::write(out, "faults.txt", &text)?;
+    report::write(out, "faults.csv", &study::faults_csv(&cells))?;
     let unsafe_cells = cells.iter().filter(|c| !c.safe || !c.finite).count();
     println!(
         "{} missions in {:.1} s; {} unsafe or non-finite cells; {}/faults.txt",
