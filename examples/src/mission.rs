@@ -32,6 +32,17 @@ pub struct Outcome {
     pub refusals: u32,
 }
 
+/// Every word [`Outcome::cause`] says.
+pub const CAUSES: [&str; 7] = [
+    "perched",
+    "missed",
+    "slipped",
+    "lost-tracking",
+    "tilt",
+    "crashed",
+    "incomplete",
+];
+
 impl Outcome {
     /// One word for tables: perched, missed, slipped, lost-tracking, tilt, crashed,
     /// incomplete.

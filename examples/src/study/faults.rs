@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::Conditions;
-use super::progress_bar;
+use super::records::FaultOutcome;
+use super::{Conditions, progress_bar};
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
 use crate::mission;
@@ -120,18 +120,15 @@ pub struct FaultCell {
     pub finite: bool,
 }
 
-/// Flies every fault × family × seed.
-///
-/// # Errors
-/// A mission that could not be set up.
-pub fn faults(
+/// The missions of the fault matrix: every fault × family × seed, in that order (the fault's
+/// index in [`FAULTS`], the family, the scenario).
+#[must_use]
+pub fn fault_plan(
     families: &[Family],
     seeds: &[u64],
     conditions: &Conditions,
-    tuning: &Tuning,
-    progress: bool,
-) -> Result<Vec<FaultCell>> {
-    let jobs: Vec<(usize, Family, Scenario)> = FAULTS
+) -> Vec<(usize, Family, Scenario)> {
+    FAULTS
         .iter()
         .enumerate()
         .flat_map(|(i, fault)| {
@@ -143,7 +140,18 @@ pub fn faults(
                 })
             })
         })
-        .collect();
+        .collect()
+}
+
+/// Flies `jobs` (a share of [`fault_plan`]'s) in parallel, in order.
+///
+/// # Errors
+/// A mission that could not be set up.
+pub fn fly_faults(
+    jobs: &[(usize, Family, Scenario)],
+    tuning: &Tuning,
+    progress: bool,
+) -> Result<Vec<FaultOutcome>> {
     let bar = progress_bar(
         jobs.len() as u64,
         progress,
@@ -151,7 +159,7 @@ pub fn faults(
     );
     let results = jobs
         .par_iter()
-        .map(|(i, family, scenario)| {
+        .map(|(_, family, scenario)| {
             let r = mission::run(*family, scenario, tuning);
             bar.inc(1);
             r.map(|r| {
@@ -160,38 +168,63 @@ pub fn faults(
                         && row.euler_deg.iter().all(|v| v.is_finite())
                         && row.rotor_command.iter().all(|v| v.is_finite())
                 }) && r.metrics.energy_j.is_finite();
-                let safe = !r.outcome.crashed && r.outcome.landed;
-                (
-                    *i,
-                    *family,
-                    r.outcome.cause(),
-                    safe,
+                FaultOutcome {
+                    seed: r.scenario.seed,
+                    cause: r.outcome.cause(),
+                    safe: !r.outcome.crashed && r.outcome.landed,
                     finite,
-                    r.scenario.seed,
-                )
+                }
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>();
     bar.finish_and_clear();
+    results
+}
+
+/// The matrix's cells from the outcomes of its plan's missions (flown whole or merged).
+#[must_use]
+pub fn fault_cells(
+    families: &[Family],
+    jobs: &[(usize, Family, Scenario)],
+    outcomes: &[FaultOutcome],
+) -> Vec<FaultCell> {
     let mut cells = Vec::new();
     for (i, fault) in FAULTS.iter().enumerate() {
         for &family in families {
-            let of: Vec<_> = results
+            let of: Vec<&FaultOutcome> = jobs
                 .iter()
-                .filter(|r| r.0 == i && r.1 == family)
+                .zip(outcomes)
+                .filter(|(j, _)| j.0 == i && j.1 == family)
+                .map(|(_, o)| o)
                 .collect();
             cells.push(FaultCell {
                 fault: fault.name,
                 family,
-                seeds: of.iter().map(|r| r.5).collect(),
-                causes: of.iter().map(|r| r.2).collect(),
-                safe_each: of.iter().map(|r| r.3).collect(),
-                safe: of.iter().all(|r| r.3),
-                finite: of.iter().all(|r| r.4),
+                seeds: of.iter().map(|o| o.seed).collect(),
+                causes: of.iter().map(|o| o.cause).collect(),
+                safe_each: of.iter().map(|o| o.safe).collect(),
+                safe: of.iter().all(|o| o.safe),
+                finite: of.iter().all(|o| o.finite),
             });
         }
     }
-    Ok(cells)
+    cells
+}
+
+/// Flies every fault × family × seed.
+///
+/// # Errors
+/// A mission that could not be set up.
+pub fn faults(
+    families: &[Family],
+    seeds: &[u64],
+    conditions: &Conditions,
+    tuning: &Tuning,
+    progress: bool,
+) -> Result<Vec<FaultCell>> {
+    let jobs = fault_plan(families, seeds, conditions);
+    let outcomes = fly_faults(&jobs, tuning, progress)?;
+    Ok(fault_cells(families, &jobs, &outcomes))
 }
 
 /// The fault matrix as a table: per fault and family, the outcomes, the success rate with its

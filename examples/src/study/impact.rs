@@ -169,23 +169,36 @@ impl ImpactCell {
     }
 }
 
-/// Flies the grid: every family × perch × offset × speed × seed (the seed draws the sensor
-/// noise and the turbulence of the conditions), aimed exactly, in parallel; an offset beyond
-/// the mechanism's reach on a perch (half its diameter) is left out.
+/// One mission of the impact grid: a family, the perch, the asked offset and speed, and the
+/// scenario that flies them.
+#[derive(Debug, Clone)]
+pub struct ImpactJob {
+    /// The family.
+    pub family: Family,
+    /// The perch.
+    pub perch: PerchCase,
+    /// The contact offset asked for \[m\].
+    pub offset: f64,
+    /// The approach speed asked for \[m/s\].
+    pub speed: f64,
+    /// The scenario (aimed exactly).
+    pub scenario: crate::scenario::Scenario,
+}
+
+/// The grid's missions: every family × perch × offset × speed × seed, in that order (the
+/// seed draws the sensor noise and the turbulence of the conditions), aimed exactly; an
+/// offset beyond the mechanism's reach on a perch (half its diameter) is left out.
 ///
 /// # Errors
-/// A mission that could not be set up (a cell the scenario's ranges refuse).
-#[allow(clippy::too_many_arguments)]
-pub fn impact(
+/// A cell the scenario's ranges refuse.
+pub fn impact_plan(
     families: &[Family],
     perches: &[PerchCase],
     offsets: &[f64],
     speeds: &[f64],
     seeds: &[u64],
     conditions: &Conditions,
-    tuning: &Tuning,
-    progress: bool,
-) -> Result<Vec<ImpactCell>> {
+) -> Result<Vec<ImpactJob>> {
     let mut jobs = Vec::new();
     for &family in families {
         for &perch in perches {
@@ -209,11 +222,25 @@ pub fn impact(
                         continue;
                     }
                     s.validate()?;
-                    jobs.push((family, perch, offset, speed, s));
+                    jobs.push(ImpactJob {
+                        family,
+                        perch,
+                        offset,
+                        speed,
+                        scenario: s,
+                    });
                 }
             }
         }
     }
+    Ok(jobs)
+}
+
+/// Flies `jobs` (a share of [`impact_plan`]'s) in parallel, each to its spin-down, in order.
+///
+/// # Errors
+/// A mission that could not be set up.
+pub fn fly_impact(jobs: &[ImpactJob], tuning: &Tuning, progress: bool) -> Result<Vec<ImpactCell>> {
     let bar = progress_bar(
         jobs.len() as u64,
         progress,
@@ -221,14 +248,33 @@ pub fn impact(
     );
     let cells = jobs
         .par_iter()
-        .map(|(family, perch, offset, speed, s)| {
-            let r = mission::run_through_impact(*family, s, tuning);
+        .map(|j| {
+            let r = mission::run_through_impact(j.family, &j.scenario, tuning);
             bar.inc(1);
-            r.map(|r| ImpactCell::of(&r, *perch, *offset, *speed))
+            r.map(|r| ImpactCell::of(&r, j.perch, j.offset, j.speed))
         })
         .collect::<Result<Vec<_>>>();
     bar.finish_and_clear();
     cells
+}
+
+/// Flies the grid of [`impact_plan`].
+///
+/// # Errors
+/// A mission that could not be set up (a cell the scenario's ranges refuse).
+#[allow(clippy::too_many_arguments)]
+pub fn impact(
+    families: &[Family],
+    perches: &[PerchCase],
+    offsets: &[f64],
+    speeds: &[f64],
+    seeds: &[u64],
+    conditions: &Conditions,
+    tuning: &Tuning,
+    progress: bool,
+) -> Result<Vec<ImpactCell>> {
+    let jobs = impact_plan(families, perches, offsets, speeds, seeds, conditions)?;
+    fly_impact(&jobs, tuning, progress)
 }
 
 /// Every cell as CSV (the harness's [`Csv`] writer).

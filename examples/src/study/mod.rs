@@ -22,23 +22,31 @@
 pub mod faults;
 pub mod impact;
 pub mod pareto;
+pub mod records;
 pub mod robustness;
 pub mod search;
 pub mod seeds;
+pub mod shard;
 pub mod sweep;
 pub mod tune;
 
 use rayon::prelude::*;
 
-pub use faults::{FAULTS, Fault, FaultCell, faults, faults_csv, faults_report};
-pub use impact::{
-    IMPACT_OFFSETS, IMPACT_PERCHES, IMPACT_SPEEDS, ImpactCell, PerchCase, impact, impact_csv,
-    impact_report,
+pub use faults::{
+    FAULTS, Fault, FaultCell, fault_cells, fault_plan, faults, faults_csv, faults_report,
+    fly_faults,
 };
-pub use pareto::{ParetoPoint, dominates, pareto, pareto_csv, pareto_ratios, pareto_report};
+pub use impact::{
+    IMPACT_OFFSETS, IMPACT_PERCHES, IMPACT_SPEEDS, ImpactCell, ImpactJob, PerchCase, fly_impact,
+    impact, impact_csv, impact_plan, impact_report,
+};
+pub use pareto::{
+    ParetoPoint, dominates, pareto, pareto_csv, pareto_plan, pareto_points, pareto_ratios,
+    pareto_report,
+};
 pub use robustness::{
-    Cell, ROBUSTNESS_RATIOS, Settle, limits, robustness, robustness_cells_csv, robustness_csv,
-    robustness_report,
+    Cell, ROBUSTNESS_RATIOS, Settle, limits, robustness, robustness_cells, robustness_cells_csv,
+    robustness_csv, robustness_plan, robustness_report,
 };
 pub use seeds::Seeds;
 pub use tune::{Evaluated, Tuned, evaluate, tune, tune_report};

@@ -42,18 +42,16 @@ pub fn pareto_ratios(points: usize) -> Vec<f64> {
         .collect()
 }
 
-/// For each family, the same ρ in both loops scanned over `ratios`, flown on `seeds`.
-///
-/// # Errors
-/// A mission that could not be set up.
-pub fn pareto(
+/// The points of a Pareto scan, family by family in ratio order, and its missions: every
+/// point on every seed, in that order.
+#[must_use]
+pub fn pareto_plan(
     families: &[Family],
     ratios: &[f64],
     seeds: &[u64],
     conditions: &Conditions,
     base: &Tuning,
-    progress: bool,
-) -> Result<Vec<ParetoPoint>> {
+) -> (Vec<(Family, f64)>, Vec<Job>) {
     let points: Vec<(Family, f64)> = families
         .iter()
         .flat_map(|&f| ratios.iter().map(move |&r| (f, r)))
@@ -71,12 +69,22 @@ pub fn pareto(
             })
         })
         .collect();
-    let samples = fly(&jobs, progress, "pareto")?;
-    Ok(points
+    (points, jobs)
+}
+
+/// The scan's points from the samples of its plan's missions (flown whole or merged from
+/// shards).
+#[must_use]
+pub fn pareto_points(
+    points: &[(Family, f64)],
+    jobs: &[Job],
+    samples: &[Sample],
+) -> Vec<ParetoPoint> {
+    points
         .iter()
         .enumerate()
         .map(|(point, &(family, rho))| {
-            let of = samples_of(&jobs, &samples, point);
+            let of = samples_of(jobs, samples, point);
             ParetoPoint {
                 family,
                 rho,
@@ -84,7 +92,24 @@ pub fn pareto(
                 samples: of,
             }
         })
-        .collect())
+        .collect()
+}
+
+/// For each family, the same ρ in both loops scanned over `ratios`, flown on `seeds`.
+///
+/// # Errors
+/// A mission that could not be set up.
+pub fn pareto(
+    families: &[Family],
+    ratios: &[f64],
+    seeds: &[u64],
+    conditions: &Conditions,
+    base: &Tuning,
+    progress: bool,
+) -> Result<Vec<ParetoPoint>> {
+    let (points, jobs) = pareto_plan(families, ratios, seeds, conditions, base);
+    let samples = fly(&jobs, progress, "pareto")?;
+    Ok(pareto_points(&points, &jobs, &samples))
 }
 
 /// The Pareto scan as CSV: per point the missions, the seeds, and every figure with its 95 %

@@ -79,6 +79,79 @@ pub fn pair_verdicts(at_point: &[&Cell]) -> Vec<(Family, Family, PairedSuccess, 
     out
 }
 
+/// The cells of a robustness grid, family by family, mass ratio by mass ratio, and its
+/// missions when every cell flies every seed (one round, as `batch` 0 flies them): every cell
+/// on every seed, in that order.
+#[must_use]
+pub fn robustness_plan(
+    families: &[Family],
+    mass_ratios: &[f64],
+    inertia_ratios: &[f64],
+    seeds: &[u64],
+    conditions: &Conditions,
+    tuning: &Tuning,
+) -> (Vec<Cell>, Vec<Job>) {
+    let cells = empty_cells(families, mass_ratios, inertia_ratios);
+    let jobs = cell_jobs(&cells, &vec![true; cells.len()], seeds, conditions, tuning);
+    (cells, jobs)
+}
+
+/// The grid's cells from the samples of its plan's missions (flown whole or merged).
+#[must_use]
+pub fn robustness_cells(mut cells: Vec<Cell>, jobs: &[Job], samples: &[Sample]) -> Vec<Cell> {
+    for (point, c) in cells.iter_mut().enumerate() {
+        c.samples.extend(samples_of(jobs, samples, point));
+        c.summary = Summary::of(&c.samples);
+    }
+    cells
+}
+
+fn empty_cells(families: &[Family], mass_ratios: &[f64], inertia_ratios: &[f64]) -> Vec<Cell> {
+    let mut cells = Vec::new();
+    for &family in families {
+        for &m in mass_ratios {
+            for &i in inertia_ratios {
+                cells.push(Cell {
+                    family,
+                    mass_ratio: m,
+                    inertia_ratio: i,
+                    summary: Summary::of(&[]),
+                    samples: Vec::new(),
+                });
+            }
+        }
+    }
+    cells
+}
+
+/// The missions of the `active` cells on `seeds`, cell by cell.
+fn cell_jobs(
+    cells: &[Cell],
+    active: &[bool],
+    seeds: &[u64],
+    conditions: &Conditions,
+    tuning: &Tuning,
+) -> Vec<Job> {
+    cells
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| active[*k])
+        .flat_map(|(point, c)| {
+            seeds.iter().map(move |&seed| {
+                let mut scenario = conditions.scenario(seed);
+                scenario.nominal_mass_ratio = c.mass_ratio;
+                scenario.nominal_inertia_ratio = c.inertia_ratio;
+                Job {
+                    point,
+                    family: c.family,
+                    tuning: *tuning,
+                    scenario,
+                }
+            })
+        })
+        .collect()
+}
+
 /// Every family × `mass_ratios` × `inertia_ratios`, the truth fixed, flown with the tuned
 /// parameters: every cell flies the first `batch` of `seeds` (all of them when `batch` is 0),
 /// then the grid points `settle` covers add `batch` seeds per round, every family alike,
@@ -105,20 +178,7 @@ pub fn robustness(
         ));
     }
     let batch = if batch == 0 { seeds.len() } else { batch };
-    let mut cells = Vec::new();
-    for &family in families {
-        for &m in mass_ratios {
-            for &i in inertia_ratios {
-                cells.push(Cell {
-                    family,
-                    mass_ratio: m,
-                    inertia_ratio: i,
-                    summary: Summary::of(&[]),
-                    samples: Vec::new(),
-                });
-            }
-        }
-    }
+    let mut cells = empty_cells(families, mass_ratios, inertia_ratios);
     let mut round = 0;
     loop {
         let from = round * batch;
@@ -139,24 +199,7 @@ pub fn robustness(
         if !active.iter().any(|a| *a) {
             break;
         }
-        let jobs: Vec<Job> = cells
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| active[*k])
-            .flat_map(|(point, c)| {
-                next.iter().map(move |&seed| {
-                    let mut scenario = conditions.scenario(seed);
-                    scenario.nominal_mass_ratio = c.mass_ratio;
-                    scenario.nominal_inertia_ratio = c.inertia_ratio;
-                    Job {
-                        point,
-                        family: c.family,
-                        tuning: *tuning,
-                        scenario,
-                    }
-                })
-            })
-            .collect();
+        let jobs = cell_jobs(&cells, &active, next, conditions, tuning);
         let samples = fly(&jobs, progress, "robustness")?;
         for (point, c) in cells.iter_mut().enumerate().filter(|(k, _)| active[*k]) {
             c.samples.extend(samples_of(&jobs, &samples, point));

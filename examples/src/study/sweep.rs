@@ -16,50 +16,7 @@ use crate::mission;
 use crate::scenario::Scenario;
 use crate::stats::{self, Interval};
 
-/// Which part of a sweep to run: shard `index` of `count` (0-based), as contiguous seed ranges.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// This shard, `0 ≤ index < count`.
-    pub index: u64,
-    /// How many shards.
-    pub count: u64,
-}
-
-impl Shard {
-    /// The whole sweep.
-    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
-
-    /// Parses `i/n`.
-    ///
-    /// # Errors
-    /// [`Error::Field`] saying what is wrong.
-    pub fn parse(text: &str) -> Result<Self> {
-        let refused = |why: &str| Error::field("shard", text, why.to_string());
-        let (i, n) = text
-            .split_once('/')
-            .ok_or_else(|| refused("the form i/n"))?;
-        let index: u64 = i
-            .trim()
-            .parse()
-            .map_err(|_| refused("i/n with whole numbers i and n"))?;
-        let count: u64 = n
-            .trim()
-            .parse()
-            .map_err(|_| refused("i/n with whole numbers i and n"))?;
-        if count == 0 || index >= count {
-            return Err(refused("i/n with 0 ≤ i < n"));
-        }
-        Ok(Shard { index, count })
-    }
-
-    /// The mission indices of this shard out of `total`.
-    #[must_use]
-    pub fn range(&self, total: u64) -> std::ops::Range<u64> {
-        let start = total * self.index / self.count;
-        let end = total * (self.index + 1) / self.count;
-        start..end
-    }
-}
+pub use super::shard::Shard;
 
 /// The randomised scenario of one seed: fan 4–12 m/s, turbulence 0.2–1 m/s, perch 35–85 mm,
 /// approach offset ±3 cm, true mass −10…+20 % and inertia −20…+30 % off the paper drone, the

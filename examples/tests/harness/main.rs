@@ -20,6 +20,7 @@ mod search;
 mod seed_sets;
 mod sensors;
 mod sequence;
+mod shard_records;
 mod studies;
 mod sweep_records;
 mod trajectory;

@@ -1,12 +1,14 @@
 //! The studies: `tune`, `pareto`, `robustness`, `faults`. Each flies the configuration's
 //! scenario with its own seeds (the tuning seeds, or the held-out seeds and further ones).
 
-use std::path::PathBuf;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report::{self, figures};
+use perching_mission::study::shard::{self, Record, ShardSpec, fingerprint};
 use perching_mission::study::{self, Conditions, Seeds, Settle};
 use perching_mission::{Result, Tuning};
 
@@ -45,6 +47,68 @@ impl StudyArgs {
             config.allow_tuning_seeds = true;
         }
     }
+}
+
+/// `--shard`, `--shard-count`, `--merge`: a study split over machines and merged back.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct ShardArgs {
+    /// Fly only shard i of n (0-based, e.g. 2/8) and write its record file; or `env`: the
+    /// shard of a Slurm job array (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN of
+    /// SLURM_ARRAY_TASK_COUNT) or of a Kubernetes indexed job (JOB_COMPLETION_INDEX of
+    /// --shard-count).
+    #[arg(long, value_parser = ShardSpec::parse)]
+    pub(crate) shard: Option<ShardSpec>,
+    /// How many shards, with `--shard env` where the scheduler does not say (Kubernetes).
+    #[arg(long)]
+    pub(crate) shard_count: Option<u64>,
+    /// Merge these shards' record files into the report instead of flying (the same
+    /// configuration and flags as the shards).
+    #[arg(long, num_args = 1.., conflicts_with = "shard")]
+    pub(crate) merge: Vec<PathBuf>,
+}
+
+impl ShardArgs {
+    fn active(&self) -> bool {
+        self.shard.is_some() || !self.merge.is_empty()
+    }
+}
+
+/// The outcomes of a study's `total` missions: flown here (`fly` of the whole range), or
+/// merged from `--merge`'s record files; `None` when `--shard` flew one shard and wrote its
+/// record file instead.
+pub(crate) fn sharded<R: Record>(
+    args: &ShardArgs,
+    out: &Path,
+    study: &str,
+    config: &Config,
+    total: usize,
+    fly: impl FnOnce(Range<usize>) -> Result<Vec<R>>,
+) -> Result<Option<Vec<R>>> {
+    let plan = fingerprint(&format!("{study}\n{}", config.to_toml()?));
+    if !args.merge.is_empty() {
+        let files = shard::read(&args.merge)?;
+        return shard::merge(study, plan, total, &files).map(Some);
+    }
+    let Some(spec) = args.shard else {
+        return fly(0..total).map(Some);
+    };
+    let this = spec.resolve(args.shard_count, |v| std::env::var(v).ok())?;
+    let range = this.range(total as u64);
+    let started = Instant::now();
+    let records = fly(range.start as usize..range.end as usize)?;
+    let name = this.file_name(study);
+    report::write(
+        out,
+        &name,
+        &shard::to_file(study, plan, this, total, &records)?,
+    )?;
+    println!(
+        "{study} shard {this}: {} of {total} missions in {:.1} s; records: {}/{name}",
+        records.len(),
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(None)
 }
 
 fn conditions(config: &Config) -> Conditions {
@@ -137,6 +201,8 @@ pub(crate) struct ParetoArgs {
     /// The seeds every point flies, e.g. 9001-9040 (default 201-208).
     #[arg(long)]
     pub(crate) seeds: Option<Seeds>,
+    #[command(flatten)]
+    pub(crate) shards: ShardArgs,
 }
 
 impl ParetoArgs {
@@ -154,14 +220,20 @@ pub(crate) fn exec_pareto(args: &ParetoArgs, config: &Config) -> Result<()> {
     let ratios = study::pareto_ratios(config.pareto.points as usize);
     let seeds = &config.pareto.seeds;
     let started = Instant::now();
-    let points = study::pareto(
+    let (plan, jobs) = study::pareto_plan(
         &config.families(),
         &ratios,
         seeds.as_slice(),
         &conditions(config),
         &config.tuning(),
-        true,
-    )?;
+    );
+    let Some(samples) = sharded(&args.shards, out, "pareto", config, jobs.len(), |r| {
+        study::fly(&jobs[r], true, "pareto")
+    })?
+    else {
+        return Ok(());
+    };
+    let points = study::pareto_points(&plan, &jobs, &samples);
     let text = study::pareto_report(&points, seeds);
     print!("{text}");
     report::write(out, "pareto.csv", &study::pareto_csv(&points, seeds))?;
@@ -201,6 +273,8 @@ pub(crate) struct RobustnessArgs {
     /// Nominal/true inertia ratios M0/M, comma separated (default 0.2 … 10).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) inertia_ratios: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub(crate) shards: ShardArgs,
 }
 
 impl RobustnessArgs {
@@ -233,17 +307,42 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
     let r = &config.robustness;
     let tuning: Tuning = config.tuning();
     let started = Instant::now();
-    let cells = study::robustness(
-        &families,
-        &r.mass_ratios,
-        &r.inertia_ratios,
-        r.seeds.as_slice(),
-        r.batch as usize,
-        r.settle,
-        &conditions(config),
-        &tuning,
-        true,
-    )?;
+    let cells = if r.batch == 0 || r.batch as usize >= r.seeds.len() {
+        // One round: every cell on every seed, the plan a shard flies a share of.
+        let (cells, jobs) = study::robustness_plan(
+            &families,
+            &r.mass_ratios,
+            &r.inertia_ratios,
+            r.seeds.as_slice(),
+            &conditions(config),
+            &tuning,
+        );
+        let Some(samples) = sharded(&args.shards, out, "robustness", config, jobs.len(), |k| {
+            study::fly(&jobs[k], true, "robustness")
+        })?
+        else {
+            return Ok(());
+        };
+        study::robustness_cells(cells, &jobs, &samples)
+    } else if args.shards.active() {
+        return Err(perching_mission::Error::field(
+            "robustness.batch",
+            r.batch,
+            "0 with --shard or --merge (settling rounds depend on the merged outcomes)",
+        ));
+    } else {
+        study::robustness(
+            &families,
+            &r.mass_ratios,
+            &r.inertia_ratios,
+            r.seeds.as_slice(),
+            r.batch as usize,
+            r.settle,
+            &conditions(config),
+            &tuning,
+            true,
+        )?
+    };
     let missions: usize = cells.iter().map(|c| c.samples.len()).sum();
     let mut text = format!(
         "Robustness: seeds {} in batches of {} (settling the {} cells)\n",
@@ -279,6 +378,8 @@ pub(crate) struct FaultsArgs {
     /// The seeds every fault and family flies, e.g. 9001-9010 (default 201-203).
     #[arg(long)]
     pub(crate) seeds: Option<Seeds>,
+    #[command(flatten)]
+    pub(crate) shards: ShardArgs,
 }
 
 impl FaultsArgs {
@@ -299,13 +400,15 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     let families = config.families();
     let seeds = config.faults.seeds.as_slice();
     let started = Instant::now();
-    let cells = study::faults(
-        &families,
-        seeds,
-        &conditions(config),
-        &config.tuning(),
-        true,
-    )?;
+    let jobs = study::fault_plan(&families, seeds, &conditions(config));
+    let tuning = config.tuning();
+    let Some(outcomes) = sharded(&args.shards, out, "faults", config, jobs.len(), |k| {
+        study::fly_faults(&jobs[k], &tuning, true)
+    })?
+    else {
+        return Ok(());
+    };
+    let cells = study::fault_cells(&families, &jobs, &outcomes);
     let text = study::faults_report(&cells, &families, seeds);
     print!("{text}");
     report::write(out, "faults.txt", &text)?;
@@ -335,6 +438,8 @@ pub(crate) struct ImpactArgs {
     /// The seeds every cell flies, e.g. 9001-9005 (default 201-203).
     #[arg(long)]
     pub(crate) seeds: Option<Seeds>,
+    #[command(flatten)]
+    pub(crate) shards: ShardArgs,
 }
 
 impl ImpactArgs {
@@ -363,16 +468,21 @@ pub(crate) fn exec_impact(args: &ImpactArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
     let started = Instant::now();
-    let cells = study::impact(
+    let jobs = study::impact_plan(
         &families,
         &study::IMPACT_PERCHES,
         &config.impact.offsets,
         &config.impact.speeds,
         config.impact.seeds.as_slice(),
         &conditions(config),
-        &config.tuning(),
-        true,
     )?;
+    let tuning = config.tuning();
+    let Some(cells) = sharded(&args.shards, out, "impact", config, jobs.len(), |k| {
+        study::fly_impact(&jobs[k], &tuning, true)
+    })?
+    else {
+        return Ok(());
+    };
     let text = study::impact_report(&cells, &families);
     print!("{text}");
     report::write(out, "impact.csv", &study::impact_csv(&cells))?;

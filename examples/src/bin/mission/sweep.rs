@@ -6,6 +6,7 @@ use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report;
 use perching_mission::study::Seeds;
+use perching_mission::study::shard::ShardSpec;
 use perching_mission::study::sweep::{self, Shard};
 use perching_mission::{Error, Result};
 
@@ -25,9 +26,14 @@ pub(crate) struct SweepArgs {
     /// Seed of the first mission, with `--missions` (default 1).
     #[arg(long)]
     pub(crate) first_seed: Option<u64>,
-    /// Run only shard i of n (0-based), e.g. 2/8.
-    #[arg(long, value_parser = Shard::parse)]
-    pub(crate) shard: Option<Shard>,
+    /// Run only shard i of n (0-based), e.g. 2/8; or `env`: the shard of a Slurm job array
+    /// (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT) or of a
+    /// Kubernetes indexed job (JOB_COMPLETION_INDEX of --shard-count).
+    #[arg(long, value_parser = ShardSpec::parse)]
+    pub(crate) shard: Option<ShardSpec>,
+    /// How many shards, with `--shard env` where the scheduler does not say (Kubernetes).
+    #[arg(long)]
+    pub(crate) shard_count: Option<u64>,
     /// Output folder for the record file and the report.
     #[arg(long, default_value = "out/sweep")]
     pub(crate) out: PathBuf,
@@ -61,7 +67,10 @@ impl SweepArgs {
 }
 
 pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let shard = match args.shard {
+        Some(spec) => spec.resolve(args.shard_count, |v| std::env::var(v).ok())?,
+        None => Shard::WHOLE,
+    };
     let started = std::time::Instant::now();
     let records = sweep::run(
         config.sweep.seeds.as_slice(),
