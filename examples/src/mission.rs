@@ -3,6 +3,8 @@
 //! [`Mission::new`] builds them from a scenario, [`Mission::step`] advances one physics step,
 //! [`Mission::finish`] closes the books; [`run`] does all three.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use nalgebra::{SVector, Vector3};
 use perch_model::Mechanism;
 use quad_dynamics::{QuadParams, Quadrotor, RigidBodyState};
@@ -252,9 +254,10 @@ impl Mission {
         Ok(())
     }
 
-    /// Closes the books.
+    /// Closes the books (and counts the mission's steps in [`steps_flown`]).
     #[must_use]
     pub fn finish(self) -> MissionResult {
+        STEPS_FLOWN.fetch_add(self.k, Ordering::Relaxed);
         let state = self.world.state();
         let upright = (state.attitude * Vector3::z()).z > 0.5;
         let crashed = self.crashed || (!upright && state.position.z < 0.2);
@@ -281,6 +284,17 @@ impl Mission {
             trace,
         }
     }
+}
+
+/// Closed-loop vehicle steps (1 kHz truth steps, each with the sensors, the flight computer,
+/// the mechanism and the perch) of every mission this process has finished.
+static STEPS_FLOWN: AtomicU64 = AtomicU64::new(0);
+
+/// The closed-loop vehicle steps of every mission this process has finished: a study reads it
+/// before and after to state its throughput.
+#[must_use]
+pub fn steps_flown() -> u64 {
+    STEPS_FLOWN.load(Ordering::Relaxed)
 }
 
 /// Runs one mission.

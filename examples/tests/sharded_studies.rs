@@ -103,7 +103,10 @@ fn shards_merge_to_the_whole(study: &str, args: &[&str]) {
         for i in 0..n {
             let spec = format!("{i}/{n}");
             let text = ok(&[&all[..], &["--shard", &spec, "--out", d]].concat(), &[]);
-            assert!(text.contains(&format!("{study} shard {i}/{n}:")), "{text}");
+            assert!(
+                text.contains(&format!("{study} shard {i}/{n} of ")),
+                "{text}"
+            );
         }
         let files = records(&dir, study);
         assert_eq!(files.len() as u64, n);
@@ -189,6 +192,23 @@ fn impact_shards_merge_to_the_unsharded_run() {
             "0.25",
             "--seeds",
             "201",
+        ],
+    );
+}
+
+#[test]
+fn tune_shards_by_family_and_merges_to_the_unsharded_run() {
+    shards_merge_to_the_whole(
+        "tune",
+        &[
+            "--controllers",
+            "pid,cascaded",
+            "--budget",
+            "3",
+            "--seeds",
+            "201-203",
+            "--batch",
+            "0",
         ],
     );
 }

@@ -416,3 +416,58 @@ pub fn progress_bar(len: u64, show: bool, template: &str) -> indicatif::Progress
     }
     bar
 }
+
+/// How fast a study flew: missions and closed-loop vehicle steps per second, per core.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Throughput {
+    /// Missions flown.
+    pub missions: usize,
+    /// Closed-loop vehicle steps (1 kHz truth steps with the sensors, the flight computer, the
+    /// mechanism and the perch) flown.
+    pub steps: u64,
+    /// Wall time \[s\].
+    pub seconds: f64,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl Throughput {
+    /// Starts a measurement: the steps flown so far and the time.
+    #[must_use]
+    pub fn start() -> (u64, std::time::Instant) {
+        (mission::steps_flown(), std::time::Instant::now())
+    }
+
+    /// The throughput since `start` for `missions` missions on rayon's threads.
+    #[must_use]
+    pub fn since(start: (u64, std::time::Instant), missions: usize) -> Self {
+        Throughput {
+            missions,
+            steps: mission::steps_flown().saturating_sub(start.0),
+            seconds: start.1.elapsed().as_secs_f64(),
+            threads: rayon::current_num_threads(),
+        }
+    }
+}
+
+impl std::fmt::Display for Throughput {
+    /// `N missions in T s: M missions/s, S vehicle-steps/s per core (C threads)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let per_s = |x: f64| {
+            if self.seconds > 0.0 {
+                x / self.seconds
+            } else {
+                f64::NAN
+            }
+        };
+        write!(
+            f,
+            "{} missions in {:.1} s: {:.1} missions/s, {:.0} vehicle-steps/s per core ({} threads)",
+            self.missions,
+            self.seconds,
+            per_s(self.missions as f64),
+            per_s(self.steps as f64) / self.threads.max(1) as f64,
+            self.threads
+        )
+    }
+}

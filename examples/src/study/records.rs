@@ -191,3 +191,88 @@ impl Record for ImpactCell {
         })
     }
 }
+
+/// One family's share of a tuning run: what the search chose and the held-out missions of
+/// its choice (a sharded `mission tune` splits by family).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedFamily {
+    /// What the search found.
+    pub tuned: super::Tuned,
+    /// Its held-out missions, in seed order.
+    pub held_out: Vec<Sample>,
+}
+
+fn samples_field(samples: &[Sample]) -> String {
+    samples
+        .iter()
+        .map(|s| s.fields().join(";"))
+        .collect::<Vec<_>>()
+        .join("|")
+}
+
+fn parse_samples(text: &str) -> Result<Vec<Sample>, String> {
+    if text.is_empty() {
+        return Ok(Vec::new());
+    }
+    text.split('|')
+        .map(|s| Sample::parse(&s.split(';').collect::<Vec<_>>()))
+        .collect()
+}
+
+fn floats(name: &str, text: &str) -> Result<Vec<f64>, String> {
+    text.split(';').map(|x| float(name, x)).collect()
+}
+
+impl Record for TunedFamily {
+    const FIELDS: &'static str = "family,evaluations,missions,values,trail,on_tuning,held_out";
+
+    fn fields(&self) -> Vec<String> {
+        let t = &self.tuned;
+        let join = |v: &[f64]| v.iter().map(f64::to_string).collect::<Vec<_>>().join(";");
+        vec![
+            t.family.slug().to_string(),
+            t.evaluations.to_string(),
+            t.missions.to_string(),
+            join(&t.values),
+            t.trail
+                .iter()
+                .map(|(v, c)| format!("{}:{c}", join(v)))
+                .collect::<Vec<_>>()
+                .join("|"),
+            samples_field(&t.on_tuning_samples),
+            samples_field(&self.held_out),
+        ]
+    }
+
+    fn parse(f: &[&str]) -> Result<Self, String> {
+        arity(f, 7)?;
+        let number = |name: &str, text: &str| -> Result<usize, String> {
+            text.parse()
+                .map_err(|_| format!("{name} `{text}` is not a count"))
+        };
+        let trail = f[4]
+            .split('|')
+            .filter(|e| !e.is_empty())
+            .map(|e| {
+                let (v, c) = e
+                    .split_once(':')
+                    .ok_or_else(|| format!("trail entry `{e}` is not values:cost"))?;
+                Ok((floats("trail", v)?, float("trail cost", c)?))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let on_tuning_samples = parse_samples(f[5])?;
+        let held_out = parse_samples(f[6])?;
+        Ok(TunedFamily {
+            tuned: super::Tuned {
+                family: family(f[0])?,
+                values: floats("values", f[3])?,
+                on_tuning: super::Summary::of(&on_tuning_samples),
+                on_tuning_samples,
+                evaluations: number("evaluations", f[1])?,
+                missions: number("missions", f[2])?,
+                trail,
+            },
+            held_out,
+        })
+    }
+}

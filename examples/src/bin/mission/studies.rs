@@ -8,8 +8,9 @@ use std::time::Instant;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report::{self, figures};
+use perching_mission::study::records::TunedFamily;
 use perching_mission::study::shard::{self, Record, ShardSpec, fingerprint};
-use perching_mission::study::{self, Conditions, Seeds, Settle};
+use perching_mission::study::{self, Conditions, Seeds, Settle, Throughput};
 use perching_mission::{Result, Tuning};
 
 use crate::options::{FamilyArgs, Given, ScenarioArgs};
@@ -94,7 +95,7 @@ pub(crate) fn sharded<R: Record>(
     };
     let this = spec.resolve(args.shard_count, |v| std::env::var(v).ok())?;
     let range = this.range(total as u64);
-    let started = Instant::now();
+    let started = Throughput::start();
     let records = fly(range.start as usize..range.end as usize)?;
     let name = this.file_name(study);
     report::write(
@@ -103,12 +104,23 @@ pub(crate) fn sharded<R: Record>(
         &shard::to_file(study, plan, this, total, &records)?,
     )?;
     println!(
-        "{study} shard {this}: {} of {total} missions in {:.1} s; records: {}/{name}",
-        records.len(),
-        started.elapsed().as_secs_f64(),
+        "{study} shard {this} of {total} missions: {}; records: {}/{name}",
+        Throughput::since(started, records.len()),
         out.display()
     );
     Ok(None)
+}
+
+/// The throughput line of a study, or what was merged.
+fn flown(args: &ShardArgs, started: (u64, Instant), missions: usize) -> String {
+    if args.merge.is_empty() {
+        Throughput::since(started, missions).to_string()
+    } else {
+        format!(
+            "{missions} missions merged from {} record files",
+            args.merge.len()
+        )
+    }
 }
 
 fn conditions(config: &Config) -> Conditions {
@@ -132,6 +144,8 @@ pub(crate) struct TuneArgs {
     /// all at once).
     #[arg(long)]
     pub(crate) batch: Option<u64>,
+    #[command(flatten)]
+    pub(crate) shards: ShardArgs,
 }
 
 impl TuneArgs {
@@ -148,30 +162,75 @@ impl TuneArgs {
 pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
-    let started = Instant::now();
-    let tuned = study::tune(
-        &families,
-        config.tuning_seeds.as_slice(),
-        config.tune.budget as usize,
-        &conditions(config),
-        &config.tuning(),
-        true,
-    )?;
-    let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
-    let held_out = study::evaluate(
-        &families,
-        &tuning,
-        config.tune.seeds.as_slice(),
-        config.tune.batch as usize,
-        &conditions(config),
-        true,
-    )?;
-    let text = study::tune_report(
-        &tuned,
-        &held_out,
-        &config.tuning_seeds,
-        config.tune.seeds.as_slice(),
-    );
+    let started = Throughput::start();
+    let seeds = config.tune.seeds.as_slice();
+    let one_round = config.tune.batch == 0 || config.tune.batch as usize >= seeds.len();
+    let (tuned, held_out) = if one_round {
+        // Every family independent of the others: a shard tunes and evaluates a share of the
+        // families, each on every held-out seed.
+        let Some(shares) = sharded(&args.shards, out, "tune", config, families.len(), |k| {
+            let share = &families[k];
+            let tuned = study::tune(
+                share,
+                config.tuning_seeds.as_slice(),
+                config.tune.budget as usize,
+                &conditions(config),
+                &config.tuning(),
+                true,
+            )?;
+            let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
+            let held_out = study::evaluate(share, &tuning, seeds, 0, &conditions(config), true)?;
+            Ok(tuned
+                .into_iter()
+                .zip(held_out)
+                .map(|(tuned, e)| TunedFamily {
+                    tuned,
+                    held_out: e.samples,
+                })
+                .collect::<Vec<_>>())
+        })?
+        else {
+            return Ok(());
+        };
+        let held_out: Vec<study::Evaluated> = shares
+            .iter()
+            .map(|s| study::Evaluated {
+                family: s.tuned.family,
+                summary: study::Summary::of(&s.held_out),
+                samples: s.held_out.clone(),
+            })
+            .collect();
+        (
+            shares.into_iter().map(|s| s.tuned).collect::<Vec<_>>(),
+            held_out,
+        )
+    } else if args.shards.active() {
+        return Err(perching_mission::Error::field(
+            "tune.batch",
+            config.tune.batch,
+            "0 with --shard or --merge (settling rounds compare the families)",
+        ));
+    } else {
+        let tuned = study::tune(
+            &families,
+            config.tuning_seeds.as_slice(),
+            config.tune.budget as usize,
+            &conditions(config),
+            &config.tuning(),
+            true,
+        )?;
+        let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
+        let held_out = study::evaluate(
+            &families,
+            &tuning,
+            seeds,
+            config.tune.batch as usize,
+            &conditions(config),
+            true,
+        )?;
+        (tuned, held_out)
+    };
+    let text = study::tune_report(&tuned, &held_out, &config.tuning_seeds, seeds);
     print!("{text}");
     report::write(out, "tune.txt", &text)?;
     report::write(
@@ -183,8 +242,8 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
     let missions: usize = tuned.iter().map(|t| t.missions).sum::<usize>()
         + held_out.iter().map(|e| e.samples.len()).sum::<usize>();
     println!(
-        "{missions} missions in {:.1} s; report: {}/tune.txt",
-        started.elapsed().as_secs_f64(),
+        "{}; report: {}/tune.txt",
+        flown(&args.shards, started, missions),
         out.display()
     );
     Ok(())
@@ -219,7 +278,7 @@ pub(crate) fn exec_pareto(args: &ParetoArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let ratios = study::pareto_ratios(config.pareto.points as usize);
     let seeds = &config.pareto.seeds;
-    let started = Instant::now();
+    let started = Throughput::start();
     let (plan, jobs) = study::pareto_plan(
         &config.families(),
         &ratios,
@@ -244,9 +303,8 @@ pub(crate) fn exec_pareto(args: &ParetoArgs, config: &Config) -> Result<()> {
         Err(e) => eprintln!("figure skipped: {e}"),
     }
     println!(
-        "{} missions in {:.1} s; {}/pareto.csv",
-        points.len() * seeds.len(),
-        started.elapsed().as_secs_f64(),
+        "{}; {}/pareto.csv",
+        flown(&args.shards, started, points.len() * seeds.len()),
         out.display()
     );
     Ok(())
@@ -306,7 +364,7 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
     let families = config.families();
     let r = &config.robustness;
     let tuning: Tuning = config.tuning();
-    let started = Instant::now();
+    let started = Throughput::start();
     let cells = if r.batch == 0 || r.batch as usize >= r.seeds.len() {
         // One round: every cell on every seed, the plan a shard flies a share of.
         let (cells, jobs) = study::robustness_plan(
@@ -363,8 +421,8 @@ pub(crate) fn exec_robustness(args: &RobustnessArgs, config: &Config) -> Result<
         Err(e) => eprintln!("figure skipped: {e}"),
     }
     println!(
-        "{missions} missions in {:.1} s; {}/robustness.csv",
-        started.elapsed().as_secs_f64(),
+        "{}; {}/robustness.csv",
+        flown(&args.shards, started, missions),
         out.display()
     );
     Ok(())
@@ -399,7 +457,7 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
     let seeds = config.faults.seeds.as_slice();
-    let started = Instant::now();
+    let started = Throughput::start();
     let jobs = study::fault_plan(&families, seeds, &conditions(config));
     let tuning = config.tuning();
     let Some(outcomes) = sharded(&args.shards, out, "faults", config, jobs.len(), |k| {
@@ -415,9 +473,8 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
     report::write(out, "faults.csv", &study::faults_csv(&cells))?;
     let unsafe_cells = cells.iter().filter(|c| !c.safe || !c.finite).count();
     println!(
-        "{} missions in {:.1} s; {} unsafe or non-finite cells; {}/faults.txt",
-        cells.len() * seeds.len(),
-        started.elapsed().as_secs_f64(),
+        "{}; {} unsafe or non-finite cells; {}/faults.txt",
+        flown(&args.shards, started, cells.len() * seeds.len()),
         unsafe_cells,
         out.display()
     );
@@ -467,7 +524,7 @@ impl ImpactArgs {
 pub(crate) fn exec_impact(args: &ImpactArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
-    let started = Instant::now();
+    let started = Throughput::start();
     let jobs = study::impact_plan(
         &families,
         &study::IMPACT_PERCHES,
@@ -493,9 +550,8 @@ pub(crate) fn exec_impact(args: &ImpactArgs, config: &Config) -> Result<()> {
         Err(e) => eprintln!("figure skipped: {e}"),
     }
     println!(
-        "{} missions in {:.1} s; {}/impact.csv",
-        cells.len(),
-        started.elapsed().as_secs_f64(),
+        "{}; {}/impact.csv",
+        flown(&args.shards, started, cells.len()),
         out.display()
     );
     Ok(())

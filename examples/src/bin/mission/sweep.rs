@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::report;
-use perching_mission::study::Seeds;
 use perching_mission::study::shard::ShardSpec;
 use perching_mission::study::sweep::{self, Shard};
+use perching_mission::study::{Seeds, Throughput};
 use perching_mission::{Error, Result};
 
 use crate::options::{FamilyArgs, Given};
@@ -71,7 +71,7 @@ pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
         Some(spec) => spec.resolve(args.shard_count, |v| std::env::var(v).ok())?,
         None => Shard::WHOLE,
     };
-    let started = std::time::Instant::now();
+    let started = Throughput::start();
     let records = sweep::run(
         config.sweep.seeds.as_slice(),
         shard,
@@ -79,7 +79,6 @@ pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
         &config.tuning(),
         true,
     )?;
-    let elapsed = started.elapsed().as_secs_f64();
     let name = format!("records-{}-of-{}.csv", shard.index, shard.count);
     report::write(&args.out, &name, &sweep::to_file(&records))?;
     let text = sweep::report(&records);
@@ -88,10 +87,8 @@ pub(crate) fn exec(args: &SweepArgs, config: &Config) -> Result<()> {
     }
     print!("{text}");
     println!(
-        "{} missions in {:.2} s ({:.0} missions/s); records: {}/{}",
-        records.len(),
-        elapsed,
-        records.len() as f64 / elapsed,
+        "{}; records: {}/{}",
+        Throughput::since(started, records.len()),
         args.out.display(),
         name
     );
