@@ -15,8 +15,8 @@ use proptest::prelude::*;
 fn sample(seed: u64) -> Sample {
     Sample {
         seed,
-        success: seed % 2 == 0,
-        cause: if seed % 2 == 0 {
+        success: seed.is_multiple_of(2),
+        cause: if seed.is_multiple_of(2) {
             "perched"
         } else {
             "lost-tracking"
@@ -188,10 +188,10 @@ fn a_shard_spec_is_i_of_n_or_env_and_env_needs_an_index() {
         ("SLURM_ARRAY_TASK_COUNT", "3"),
     ]);
     assert_eq!(
-        ShardSpec::Env.resolve(None, &slurm).expect("valid"),
+        ShardSpec::Env.resolve(None, slurm).expect("valid"),
         Shard { index: 2, count: 3 }
     );
-    assert!(ShardSpec::Env.resolve(Some(3), &slurm).is_ok());
+    assert!(ShardSpec::Env.resolve(Some(3), slurm).is_ok());
     let field = |e: Error| match e {
         Error::Field { field, .. } => field,
         other => panic!("{other}"),
@@ -199,7 +199,7 @@ fn a_shard_spec_is_i_of_n_or_env_and_env_needs_an_index() {
     assert_eq!(
         field(
             ShardSpec::Env
-                .resolve(Some(4), &slurm)
+                .resolve(Some(4), slurm)
                 .expect_err("disagrees")
         ),
         "--shard-count"
@@ -210,20 +210,20 @@ fn a_shard_spec_is_i_of_n_or_env_and_env_needs_an_index() {
         ("SLURM_ARRAY_TASK_COUNT", "3"),
     ]);
     assert_eq!(
-        field(ShardSpec::Env.resolve(None, &below).expect_err("below")),
+        field(ShardSpec::Env.resolve(None, below).expect_err("below")),
         "SLURM_ARRAY_TASK_ID"
     );
     let k8s = vars(&[("JOB_COMPLETION_INDEX", "3")]);
     assert_eq!(
-        ShardSpec::Env.resolve(Some(4), &k8s).expect("valid"),
+        ShardSpec::Env.resolve(Some(4), k8s).expect("valid"),
         Shard { index: 3, count: 4 }
     );
     assert_eq!(
-        field(ShardSpec::Env.resolve(None, &k8s).expect_err("no count")),
+        field(ShardSpec::Env.resolve(None, k8s).expect_err("no count")),
         "--shard-count"
     );
     assert_eq!(
-        field(ShardSpec::Env.resolve(Some(3), &k8s).expect_err("past")),
+        field(ShardSpec::Env.resolve(Some(3), k8s).expect_err("past")),
         "JOB_COMPLETION_INDEX"
     );
     assert_eq!(
@@ -233,7 +233,7 @@ fn a_shard_spec_is_i_of_n_or_env_and_env_needs_an_index() {
     // A fixed shard ignores the environment.
     assert_eq!(
         ShardSpec::Fixed(Shard { index: 0, count: 2 })
-            .resolve(None, &slurm)
+            .resolve(None, slurm)
             .expect("valid"),
         Shard { index: 0, count: 2 }
     );
