@@ -236,7 +236,7 @@ pub fn faults_report(cells: &[FaultCell], families: &[Family], seeds: &[u64]) ->
         out,
         "Fault matrix: {} seeds per fault and family ({}); success [%] with its Wilson 95 % interval",
         seeds.len(),
-        super::Seeds::new(seeds.to_vec()).map_or_else(|_| "—".into(), |s| s.to_string())
+        super::seeds::written(seeds, "—")
     );
     let _ = write!(out, "{:<22}", "fault");
     for f in families {

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::{Conditions, Seeds, mean, progress_bar};
+use super::{Conditions, mean, progress_bar};
 use crate::csv::Csv;
 use crate::error::Result;
 use crate::family::Family;
@@ -346,13 +346,19 @@ pub fn impact_csv(cells: &[ImpactCell]) -> String {
 /// The mean of `figure` over `cells` with its 95 % interval over their seeds: the grid is the
 /// design and the seeds the sample, so each seed's mean over its cells is one observation and
 /// those are bootstrapped (figure `k`'s own stream); undefined with one seed.
-fn over_seeds(cells: &[&ImpactCell], k: u64, figure: impl Fn(&ImpactCell) -> f64) -> Interval {
-    let mut seeds: Vec<u64> = Vec::new();
-    for c in cells {
-        if !seeds.contains(&c.seed) {
-            seeds.push(c.seed);
+/// The distinct seeds, in order of first appearance.
+fn seeds_of(seeds: impl Iterator<Item = u64>) -> Vec<u64> {
+    let mut out: Vec<u64> = Vec::new();
+    for s in seeds {
+        if !out.contains(&s) {
+            out.push(s);
         }
     }
+    out
+}
+
+fn over_seeds(cells: &[&ImpactCell], k: u64, figure: impl Fn(&ImpactCell) -> f64) -> Interval {
+    let seeds = seeds_of(cells.iter().map(|c| c.seed));
     let per_seed: Vec<f64> = seeds
         .iter()
         .map(|s| mean(cells.iter().filter(|c| c.seed == *s).map(|c| figure(c))))
@@ -366,17 +372,12 @@ fn over_seeds(cells: &[&ImpactCell], k: u64, figure: impl Fn(&ImpactCell) -> f64
 #[must_use]
 pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
     let mut out = String::new();
-    let mut seeds: Vec<u64> = Vec::new();
-    for c in cells {
-        if !seeds.contains(&c.seed) {
-            seeds.push(c.seed);
-        }
-    }
+    let seeds = seeds_of(cells.iter().map(|c| c.seed));
     let _ = writeln!(
         out,
         "Perch impact, aimed exactly: per family and perch, means over offsets and speeds (the first-attempt grips for the attitude), with 95 % intervals over the {} seeds {} (a seeded bootstrap of the per-seed means; Wilson for the grips)",
         seeds.len(),
-        Seeds::new(seeds.clone()).map_or_else(|_| "—".into(), |s| s.to_string())
+        super::seeds::written(&seeds, "—")
     );
     let _ = writeln!(
         out,

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::{Conditions, Job, Sample, Seeds, Summary, Verdict, compare_success, fly, samples_of};
+use super::{Conditions, Job, Sample, Summary, Verdict, compare_success, fly, samples_of};
 use crate::error::Result;
 use crate::flight::{Family, Tuning};
 use crate::stats::PairedSuccess;
@@ -177,7 +177,11 @@ pub fn robustness(
             "a robustness grid needs at least one seed".into(),
         ));
     }
-    let batch = if batch == 0 { seeds.len() } else { batch };
+    let batch = if batch == 0 {
+        seeds.len()
+    } else {
+        batch.min(seeds.len())
+    };
     let mut cells = empty_cells(families, mass_ratios, inertia_ratios);
     let mut round = 0;
     loop {
@@ -219,8 +223,8 @@ pub fn robustness_cells_csv(cells: &[Cell]) -> String {
     );
     for c in cells {
         let s = &c.summary;
-        let seeds = Seeds::new(c.samples.iter().map(|x| x.seed).collect())
-            .map_or_else(|_| String::new(), |s| s.to_string());
+        let seeds =
+            super::seeds::written(&c.samples.iter().map(|x| x.seed).collect::<Vec<_>>(), "");
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{},{},{},{},{},\"{seeds}\"",

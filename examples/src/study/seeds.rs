@@ -111,6 +111,17 @@ impl Seeds {
     }
 }
 
+/// Any list of seeds as a set is written (`9001-9040,9100`), `empty` for none: how the reports
+/// name the seeds they flew.
+#[must_use]
+pub fn written(seeds: &[u64], empty: &str) -> String {
+    if seeds.is_empty() {
+        empty.to_string()
+    } else {
+        compact(seeds)
+    }
+}
+
 /// `9001-9040,9100`: runs of consecutive seeds as ranges, in the set's order.
 fn compact(seeds: &[u64]) -> String {
     let mut parts: Vec<String> = Vec::new();

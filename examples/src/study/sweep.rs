@@ -334,8 +334,7 @@ pub fn report(records: &[Record]) -> String {
         rs.sort_by_key(|r| r.seed);
     }
     let seeds: std::collections::BTreeSet<u64> = records.iter().map(|r| r.seed).collect();
-    let named = super::Seeds::new(seeds.iter().copied().collect())
-        .map_or_else(|_| "none".into(), |s| s.to_string());
+    let named = super::seeds::written(&seeds.iter().copied().collect::<Vec<_>>(), "none");
     let mut out = String::new();
     let _ = writeln!(
         out,

@@ -314,7 +314,11 @@ pub fn evaluate(
     if seeds.is_empty() {
         return Err(Error::Study("an evaluation needs at least one seed".into()));
     }
-    let batch = if batch == 0 { seeds.len() } else { batch };
+    let batch = if batch == 0 {
+        seeds.len()
+    } else {
+        batch.min(seeds.len())
+    };
     let mut out: Vec<Evaluated> = families
         .iter()
         .map(|&family| Evaluated {
@@ -409,8 +413,7 @@ pub fn tune_report(
         out,
         "\nHeld-out seeds ({n} flown of {}: {}), mean with 95 % interval (Wilson for rates, bootstrap for means):",
         held_out_seeds.len(),
-        Seeds::new(held_out_seeds[..n.min(held_out_seeds.len())].to_vec())
-            .map_or_else(|_| "—".into(), |s| s.to_string())
+        super::seeds::written(&held_out_seeds[..n.min(held_out_seeds.len())], "—")
     );
     let _ = writeln!(
         out,

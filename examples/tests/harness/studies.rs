@@ -705,3 +705,31 @@ fn robustness_cells_cover_the_grid_and_fly_each_seed_once() {
     assert_eq!(csv.lines().count(), 1 + 8);
     assert!(csv.contains("low-power-ehgo,2,3,6,0,"), "{csv}");
 }
+
+/// A batch larger than the seed list, up to `usize::MAX`, is one round of every seed.
+#[test]
+fn an_absurd_batch_is_one_round() {
+    let out = study::evaluate(
+        &[Family::Pid, Family::CascadedEhgo],
+        &Tuning::default(),
+        &[1, 2],
+        usize::MAX,
+        &dead_rotor(),
+        false,
+    )
+    .expect("flies");
+    assert!(out.iter().all(|e| e.samples.len() == 2));
+    let cells = study::robustness(
+        &[Family::Pid],
+        &[1.0],
+        &[1.0, 2.0],
+        &[5, 6],
+        usize::MAX,
+        Settle::All,
+        &dead_rotor(),
+        &Tuning::default(),
+        false,
+    )
+    .expect("flies");
+    assert!(cells.iter().all(|c| c.samples.len() == 2));
+}
