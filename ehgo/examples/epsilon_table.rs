@@ -9,7 +9,7 @@
 //! Run: `cargo run --release -p ehgo --example epsilon_table`
 
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, InputGain, StandardEhgo, StandardEhgoParams,
 };
 use nalgebra::Vector1;
 
@@ -19,12 +19,7 @@ fn disturbance(t: f64) -> f64 {
 
 fn worst_errors<O>(mut observer: O, h: f64, mass: f64) -> Result<(f64, f64), ehgo::Error>
 where
-    O: Observer<
-            Measurement = Vector1<f64>,
-            Input = Vector1<f64>,
-            Estimate = ehgo::Estimate<f64, 1>,
-            Error = ehgo::Error,
-        >,
+    O: ChannelObserver<f64, 1>,
 {
     let (mut x1, mut x2) = (0.2, 0.0);
     observer.reset_at_rest(&Vector1::new(x1))?;

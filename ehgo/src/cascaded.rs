@@ -6,8 +6,8 @@ use crate::observer::InputMap;
 use crate::range::Gated;
 use crate::stage::chain::Chain;
 use crate::{
-    Advisories, Cascade, Discretization, Error, Estimate, HighGainStage, InputGain, InputRange,
-    Observer, Stage,
+    Advisories, Cascade, ChannelObserver, Discretization, Error, Estimate, HighGainStage,
+    InputGain, InputRange, Observer, Stage,
 };
 
 /// Parameters of a [`CascadedEhgo`] over `N` channels, in `f64`.
@@ -36,6 +36,18 @@ pub struct CascadedEhgoParams<const N: usize> {
     pub max_gain_ratio: Option<f64>,
 }
 
+/// One channel's gains of a [`CascadedEhgo`], named so that a per-channel design cannot
+/// swap them ([`CascadedEhgoParams::per_channel`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CascadedGains {
+    /// Stage-1 gain `l1` (velocity stage) \[-\].
+    pub l1: f64,
+    /// Stage-2 gain `l2` (disturbance stage) \[-\].
+    pub l2: f64,
+    /// High-gain parameter `ε` \[s\].
+    pub epsilon: f64,
+}
+
 impl<const N: usize> CascadedEhgoParams<N> {
     /// The same `l1`, `l2`, `ε` on every channel, matched-pole discretisation, `ν = u`.
     #[must_use]
@@ -51,26 +63,43 @@ impl<const N: usize> CascadedEhgoParams<N> {
         }
     }
 
-    /// Gains and `ε` per channel (matched poles, `ν = u`): e.g. a fast attitude channel and a
-    /// slower vertical one in one observer.
+    /// Gains and `ε` per channel, each channel's three numbers named (matched poles,
+    /// `ν = u`): e.g. a fast attitude channel and a slower vertical one in one observer.
     ///
     /// ```
-    /// use ehgo::{CascadedEhgo, CascadedEhgoParams};
+    /// use ehgo::{CascadedEhgo, CascadedEhgoParams, CascadedGains};
     ///
-    /// let params = CascadedEhgoParams::per_channel([4.0, 4.0], [1.0, 2.0], [0.02, 0.05], 1e-3);
+    /// let params = CascadedEhgoParams::per_channel(
+    ///     [
+    ///         CascadedGains { l1: 4.0, l2: 1.0, epsilon: 0.02 },
+    ///         CascadedGains { l1: 4.0, l2: 2.0, epsilon: 0.05 },
+    ///     ],
+    ///     1e-3,
+    /// );
     /// assert_eq!(params.l2, [1.0, 2.0]);
+    /// assert_eq!(params.channel(1), Some(CascadedGains { l1: 4.0, l2: 2.0, epsilon: 0.05 }));
     /// let observer = CascadedEhgo::<f32, 2>::new(&params)?;
     /// # let _ = observer;
     /// # Ok::<(), ehgo::Error>(())
     /// ```
     #[must_use]
-    pub fn per_channel(l1: [f64; N], l2: [f64; N], epsilon: [f64; N], sample_period: f64) -> Self {
+    pub fn per_channel(channels: [CascadedGains; N], sample_period: f64) -> Self {
         CascadedEhgoParams {
-            l1,
-            l2,
-            epsilon,
+            l1: channels.map(|c| c.l1),
+            l2: channels.map(|c| c.l2),
+            epsilon: channels.map(|c| c.epsilon),
             ..Self::uniform(1.0, 1.0, 1.0, sample_period)
         }
+    }
+
+    /// Channel `i`'s gains, `None` for `i ≥ N`.
+    #[must_use]
+    pub fn channel(&self, i: usize) -> Option<CascadedGains> {
+        Some(CascadedGains {
+            l1: *self.l1.get(i)?,
+            l2: *self.l2.get(i)?,
+            epsilon: *self.epsilon.get(i)?,
+        })
     }
 
     /// The same parameters with another input gain.
@@ -124,6 +153,8 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     /// measurement takes the cold path, which starts the observer at rest on it instead of
     /// on a zero it never saw. One comparison serves both checks.
     observe_limit: T,
+    /// Self-restarts so far ([`ChannelObserver::restarts`]).
+    restarts: u32,
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
@@ -164,6 +195,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             known_acceleration: SVector::zeros(),
             range,
             observe_limit: -T::one(),
+            restarts: 0,
         })
     }
 
@@ -198,6 +230,36 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     pub fn is_finite(&self) -> bool {
         self.stages.head().is_finite() && self.stages.tail().is_finite()
     }
+
+    /// `β_i = 1 − e^(−h·l_i/ε_i)` of the two stages (velocity, disturbance), per channel, in
+    /// `f64` ([`HighGainStage::beta`]): the fraction of the innovation each stage takes per
+    /// sample, from which the crate's error bounds are built (`C2 = h(1/β1 − 1/2)`,
+    /// `C3x = h/β2`).
+    #[must_use]
+    pub fn betas(&self) -> ([f64; N], [f64; N]) {
+        (self.stages.head().beta(), self.stages.tail().beta())
+    }
+
+    #[inline(always)]
+    fn count_restart(&mut self, restarted: bool) {
+        if restarted {
+            self.restarts = self.restarts.wrapping_add(1);
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> ChannelObserver<T, N> for CascadedEhgo<T, N> {
+    fn input_range(&self) -> InputRange<T> {
+        self.range
+    }
+
+    fn is_finite(&self) -> bool {
+        CascadedEhgo::is_finite(self)
+    }
+
+    fn restarts(&self) -> u32 {
+        self.restarts
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for CascadedEhgo<T, N> {
@@ -224,7 +286,9 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
             // and goes on below (cold).
             crate::range::first_measurement(self, measurement)?;
         }
-        let (rate, disturbance) = self.stages.observe(measurement)?;
+        let ((rate, disturbance), restarted) =
+            crate::stage::observe_or_restart(&mut self.stages, measurement)?;
+        self.count_restart(restarted);
         Ok(Estimate { rate, disturbance })
     }
 
@@ -236,7 +300,8 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
             return Err(crate::range::input_error(applied));
         }
         let nu = self.known_acceleration_for(applied);
-        self.stages.propagate(&nu)?;
+        let restarted = crate::stage::propagate_or_restart(&mut self.stages, &nu)?;
+        self.count_restart(restarted);
         // Propagated: from now on a second observation replaces a sample, never primes.
         self.observe_limit = self.range.measurement;
         Ok(())
@@ -244,7 +309,8 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
         self.range.check_acceleration(nu)?;
-        self.stages.propagate(nu)?;
+        let restarted = crate::stage::propagate_or_restart(&mut self.stages, nu)?;
+        self.count_restart(restarted);
         // Propagated: from now on a second observation replaces a sample, never primes.
         self.observe_limit = self.range.measurement;
         Ok(())

@@ -70,12 +70,40 @@ pub enum Error {
     /// ([`InputRange::rate`](crate::InputRange::rate),
     /// [`InputRange::acceleration`](crate::InputRange::acceleration)); nothing changed.
     EstimateOutOfRange,
-    /// The state had become unusable (the update with an in-range value would not have been
-    /// finite), so the observer **restarted** at rest on the measurement of this call (or on
-    /// the last one, from `propagate`): zero rate and disturbance estimates, no peaking. This
-    /// is the one error after which the state has changed; the next sample is processed
-    /// normally, and the estimates converge again within the recovery bound the README states.
-    Restarted,
+    /// A channel index beyond the observer's `N` channels (the analysis of one channel).
+    ChannelOutOfRange {
+        /// The channel asked for.
+        channel: usize,
+        /// How many channels there are (valid: `0..channels`).
+        channels: usize,
+    },
+    /// A model the analysis builds would need more states than it holds.
+    TooManyStates {
+        /// The states the model would need.
+        states: usize,
+        /// The most the analysis holds.
+        max: usize,
+    },
+    /// A search interval `[min, max]` that is empty (`max ≤ min`).
+    EmptyInterval {
+        /// What the interval is of (`"epsilon"`).
+        name: &'static str,
+        /// Its lower end.
+        min: f64,
+        /// Its upper end.
+        max: f64,
+    },
+    /// A parameter whose effect the scalar type cannot represent: its value, and the bound
+    /// it must stay on the right side of (a filter time constant so long that its retain
+    /// factor `e^(−h/τ)` rounds to 1 in `f32`, and the filter would never pass anything).
+    Unrepresentable {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The largest (or smallest) value the scalar type can represent the effect of.
+        bound: f64,
+    },
     /// `N = 0`: an observer or stage needs at least one channel.
     NoChannels,
 }
@@ -129,9 +157,22 @@ impl fmt::Display for Error {
                 f,
                 "estimate is not finite or beyond the observer's stated range; reset refused"
             ),
-            Error::Restarted => write!(
+            Error::ChannelOutOfRange { channel, channels } => write!(
                 f,
-                "observer state was unusable; restarted at rest on the measurement"
+                "channel {channel} does not exist: there are {channels} (0..{channels})"
+            ),
+            Error::TooManyStates { states, max } => write!(
+                f,
+                "the analysed model would need {states} states; the analysis holds at most {max}"
+            ),
+            Error::EmptyInterval { name, min, max } => write!(
+                f,
+                "the interval of `{name}` is empty: max {max} is not above min {min}"
+            ),
+            Error::Unrepresentable { name, value, bound } => write!(
+                f,
+                "parameter `{name}` = {value:e} is beyond what the scalar type represents \
+                 (bound {bound:e})"
             ),
             Error::NoChannels => write!(f, "an observer needs at least one channel (N > 0)"),
         }

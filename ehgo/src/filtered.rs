@@ -99,7 +99,10 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
     ///
     /// # Errors
     /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `filter_time_constant` or
-    /// `sample_period`; [`Error::UnstableStage`] for forward Euler with `h/τ ≥ 2`.
+    /// `sample_period`; [`Error::UnstableStage`] for forward Euler with `h/τ ≥ 2`;
+    /// [`Error::Unrepresentable`] for a `τ` so long against `h` that the retain factor
+    /// `1 − γ ≈ 1 − h/τ` rounds to 1 in `T` (`τ` beyond about `2h/ε_T`, `1.7·10⁷·h` in
+    /// `f32`): such a filter would never pass the measurement.
     pub fn new(
         tau: [f64; N],
         sample_period: f64,
@@ -108,8 +111,18 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
         let (gamma, advisories) = filter_gains(&tau, sample_period, discretization)?;
         let mut retain = SVector::<T, N>::zeros();
         let mut amplification = 1.0_f64;
-        for (r, &g) in retain.iter_mut().zip(gamma.iter()) {
+        for ((r, &g), &t) in retain.iter_mut().zip(gamma.iter()).zip(tau.iter()) {
             *r = to_scalar(1.0 - g, "filter_time_constant", false)?;
+            if *r >= T::one() {
+                let unit_roundoff = nalgebra::try_convert::<T, f64>(T::default_epsilon())
+                    .unwrap_or(f64::EPSILON)
+                    / 2.0;
+                return Err(Error::Unrepresentable {
+                    name: "filter_time_constant",
+                    value: t,
+                    bound: sample_period / unit_roundoff,
+                });
+            }
             amplification = amplification.max(crate::stage::ringing(g));
         }
         Ok(LowPassStage {
@@ -291,6 +304,8 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
     /// measurement takes the cold path, which starts the observer at rest on it instead of
     /// on a zero it never saw. One comparison serves both checks.
     observe_limit: T,
+    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
+    restarts: u32,
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
@@ -324,6 +339,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
             known_acceleration: SVector::zeros(),
             range,
             observe_limit: -T::one(),
+            restarts: 0,
         })
     }
 
@@ -361,7 +377,8 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         self.filtered_input = SVector::zeros();
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.try_advance(nu);
-        Err(Error::Restarted)
+        self.restarts = self.restarts.wrapping_add(1);
+        Ok(())
     }
 
     #[inline(always)]
@@ -402,6 +419,22 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N>
+    for FilteredCascadedEhgo<T, N>
+{
+    fn input_range(&self) -> InputRange<T> {
+        self.range
+    }
+
+    fn is_finite(&self) -> bool {
+        FilteredCascadedEhgo::is_finite(self)
+    }
+
+    fn restarts(&self) -> u32 {
+        self.restarts
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for FilteredCascadedEhgo<T, N> {
     fn stated_range(&self) -> &InputRange<T> {
         &self.range
@@ -427,15 +460,13 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
             // and goes on below (cold).
             crate::range::first_measurement(self, measurement)?;
         }
-        match self.stages.observe(measurement) {
-            Ok((_, (rate, disturbance))) => Ok(Estimate { rate, disturbance }),
-            Err(e) => {
-                if e == Error::Restarted {
-                    self.filtered_input = SVector::zeros();
-                }
-                Err(e)
-            }
+        let ((_, (rate, disturbance)), restarted) =
+            crate::stage::observe_or_restart(&mut self.stages, measurement)?;
+        if restarted {
+            self.filtered_input = SVector::zeros();
+            self.restarts = self.restarts.wrapping_add(1);
         }
+        Ok(Estimate { rate, disturbance })
     }
 
     #[inline(always)]
@@ -508,7 +539,10 @@ impl ChannelModel {
         let tau = *params
             .filter_time_constant
             .get(channel)
-            .ok_or(Error::NonPositive("channel"))?;
+            .ok_or(Error::ChannelOutOfRange {
+                channel,
+                channels: N,
+            })?;
         let c = &params.cascaded;
         let base = ChannelModel::cascaded(c, channel)?;
         let h = c.sample_period;

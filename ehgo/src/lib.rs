@@ -109,13 +109,13 @@ mod range;
 mod stage;
 mod standard;
 
-pub use cascaded::{CascadedEhgo, CascadedEhgoParams};
+pub use cascaded::{CascadedEhgo, CascadedEhgoParams, CascadedGains};
 pub use discretization::{Advisories, Discretization};
 pub use error::Error;
 pub use filtered::{FilteredCascadedEhgo, FilteredCascadedEhgoParams, LowPassStage};
 pub use inertia::{MAX_CONDITION, NominalInertia};
 pub use low_power::{LowPowerEhgo, LowPowerEhgoParams, low_power_gains};
-pub use observer::{Estimate, InputGain, Observer};
+pub use observer::{ChannelObserver, Estimate, InputGain, Observer};
 pub use range::InputRange;
 pub use stage::{Cascade, HighGainStage, Stage};
 pub use standard::{StandardEhgo, StandardEhgoParams, discrete_gains};

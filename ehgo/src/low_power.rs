@@ -109,6 +109,8 @@ pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
     /// measurement takes the cold path, which starts the observer at rest on it instead of
     /// on a zero it never saw. One comparison serves both checks.
     observe_limit: T,
+    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
+    restarts: u32,
 }
 
 /// The coefficients of a [`LowPowerEhgo`], fixed at construction.
@@ -203,6 +205,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             known_acceleration: SVector::zeros(),
             state: LowPowerEhgoState::default(),
             observe_limit: -T::one(),
+            restarts: 0,
         })
     }
 
@@ -242,7 +245,8 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
-        Err(Error::Restarted)
+        self.restarts = self.restarts.wrapping_add(1);
+        Ok(())
     }
 
     /// The discrete gains `[L11, L12, L21, L22]` per channel.
@@ -331,6 +335,20 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for LowPowerEhgo<T, N> {
+    fn input_range(&self) -> InputRange<T> {
+        LowPowerEhgo::input_range(self)
+    }
+
+    fn is_finite(&self) -> bool {
+        LowPowerEhgo::is_finite(self)
+    }
+
+    fn restarts(&self) -> u32 {
+        self.restarts
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for LowPowerEhgo<T, N> {
     fn stated_range(&self) -> &InputRange<T> {
         &self.design.range
@@ -359,7 +377,8 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
             self.restart(measurement, true);
-            return Err(Error::Restarted);
+            self.restarts = self.restarts.wrapping_add(1);
+            return Ok(self.estimate());
         }
         self.state.pending = Some((*measurement, innovation));
         Ok(self.estimate())
@@ -419,8 +438,7 @@ impl ChannelModel {
     /// `(ξ11, ξ12, ξ21, ξ22)`.
     ///
     /// # Errors
-    /// What [`low_power_gains`] refuses, and [`Error::NonPositive`] naming `channel` when it
-    /// is out of range.
+    /// What [`low_power_gains`] refuses, and [`Error::ChannelOutOfRange`] when `channel ≥ N`.
     pub fn low_power<const N: usize>(
         params: &LowPowerEhgoParams<N>,
         channel: usize,
@@ -428,7 +446,10 @@ impl ChannelModel {
         let eps = *params
             .epsilon
             .get(channel)
-            .ok_or(Error::NonPositive("channel"))?;
+            .ok_or(Error::ChannelOutOfRange {
+                channel,
+                channels: N,
+            })?;
         let h = params.sample_period;
         let [l11, l12, l21, l22] = low_power_gains(params.gains, eps, h)?;
         let mut a = crate::analysis::StateMatrix::zeros();

@@ -97,6 +97,51 @@ pub trait Observer {
     ) -> Result<(), Self::Error>;
 }
 
+/// An [`Observer`] of `N` channels of `x1' = x2`, `x2' = x3 + ν` (every observer of this
+/// crate): the one bound generic code needs, with what such an observer accepts and how
+/// often it restarted itself.
+///
+/// ```
+/// use ehgo::{CascadedEhgo, CascadedEhgoParams, ChannelObserver, StandardEhgo, StandardEhgoParams};
+/// use nalgebra::SVector;
+///
+/// // One function for every observer: refuse what it would refuse, before asking it.
+/// fn accepts<O: ChannelObserver<f64, N>, const N: usize>(o: &O, y: &SVector<f64, N>) -> bool {
+///     let limit = o.input_range().measurement;
+///     y.iter().all(|v| v.abs() <= limit)
+/// }
+/// let cascaded = CascadedEhgo::<f64, 1>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3))?;
+/// let standard = StandardEhgo::<f64, 1>::new(&StandardEhgoParams::binomial(0.02, 1e-3))?;
+/// assert!(accepts(&cascaded, &SVector::from([0.5])));
+/// assert!(!accepts(&standard, &SVector::from([f64::NAN])));
+/// assert_eq!(cascaded.restarts(), 0);
+/// # Ok::<(), ehgo::Error>(())
+/// ```
+pub trait ChannelObserver<T: RealField + Copy, const N: usize>:
+    Observer<
+        Measurement = SVector<T, N>,
+        Input = SVector<T, N>,
+        Estimate = Estimate<T, N>,
+        Error = Error,
+    >
+{
+    /// The magnitudes the observer accepts (see [`InputRange`](crate::InputRange)); a value
+    /// beyond them is refused like a NaN, with the state unchanged.
+    fn input_range(&self) -> crate::InputRange<T>;
+
+    /// `true` when every number in the state is finite: always, since every update that
+    /// would leave a non-finite number is refused or restarts; for tests and health monitors.
+    fn is_finite(&self) -> bool;
+
+    /// How many times the observer has restarted itself at rest (wrapping at `u32::MAX`)
+    /// because its state had become unusable: an in-range measurement or input that the
+    /// state could not take without overflowing. Such a call succeeds (it returns the
+    /// estimate at rest, zero rate and disturbance), and this count tells that the estimate
+    /// jumped, as PX4's estimator reset counters do. Resets asked for by the caller
+    /// (`reset_at_rest`, `reset_to`) and the start on the first measurement do not count.
+    fn restarts(&self) -> u32;
+}
+
 /// The estimate of an extended high-gain observer of a relative-degree-two plant
 /// `x1' = x2`, `x2' = x3 + ν`, per channel.
 #[derive(Debug, Clone, Copy, PartialEq)]

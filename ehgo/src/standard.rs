@@ -53,6 +53,25 @@ impl<const N: usize> StandardEhgoParams<N> {
         }
     }
 
+    /// Binomial gains `α = (3, 3, 1)` with its own `ε` per channel (a triple pole at
+    /// `−1/ε_i` on channel `i`), matched poles, `ν = u`, predictor estimate.
+    ///
+    /// ```
+    /// use ehgo::{StandardEhgo, StandardEhgoParams};
+    /// let params = StandardEhgoParams::binomial_per_channel([0.02, 0.05], 1e-3);
+    /// assert_eq!(params.alpha, [3.0, 3.0, 1.0]);
+    /// let observer = StandardEhgo::<f32, 2>::new(&params)?;
+    /// # let _ = observer;
+    /// # Ok::<(), ehgo::Error>(())
+    /// ```
+    #[must_use]
+    pub fn binomial_per_channel(epsilon: [f64; N], sample_period: f64) -> Self {
+        StandardEhgoParams {
+            epsilon,
+            ..Self::binomial(1.0, sample_period)
+        }
+    }
+
     /// The characteristic polynomial's `α` and `ε` per channel (matched poles, `ν = u`,
     /// predictor estimate).
     ///
@@ -118,6 +137,8 @@ pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
     /// measurement takes the cold path, which starts the observer at rest on it instead of
     /// on a zero it never saw. One comparison serves both checks.
     observe_limit: T,
+    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
+    restarts: u32,
 }
 
 /// The coefficients of a [`StandardEhgo`], fixed at construction.
@@ -328,6 +349,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             known_acceleration: SVector::zeros(),
             state: StandardEhgoState::default(),
             observe_limit: -T::one(),
+            restarts: 0,
         })
     }
 
@@ -366,7 +388,8 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
-        Err(Error::Restarted)
+        self.restarts = self.restarts.wrapping_add(1);
+        Ok(())
     }
 
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
@@ -449,6 +472,20 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     }
 }
 
+impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for StandardEhgo<T, N> {
+    fn input_range(&self) -> InputRange<T> {
+        StandardEhgo::input_range(self)
+    }
+
+    fn is_finite(&self) -> bool {
+        StandardEhgo::is_finite(self)
+    }
+
+    fn restarts(&self) -> u32 {
+        self.restarts
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for StandardEhgo<T, N> {
     fn stated_range(&self) -> &InputRange<T> {
         &self.design.range
@@ -486,7 +523,8 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
             Ok(estimate)
         } else {
             self.restart(measurement, true);
-            Err(Error::Restarted)
+            self.restarts = self.restarts.wrapping_add(1);
+            Ok(self.estimate())
         }
     }
 

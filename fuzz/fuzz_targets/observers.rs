@@ -4,9 +4,8 @@
 #![no_main]
 
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, Error, Estimate, FilteredCascadedEhgo,
-    FilteredCascadedEhgoParams, LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo,
-    StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, Estimate, FilteredCascadedEhgo,
+    FilteredCascadedEhgoParams, LowPowerEhgo, LowPowerEhgoParams, StandardEhgo, StandardEhgoParams,
 };
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{RealField, Vector2};
@@ -14,12 +13,14 @@ use nalgebra::{RealField, Vector2};
 fn drive<T, O>(mut o: O, data: &[u8], read: impl Fn(&[u8]) -> T, width: usize)
 where
     T: RealField + Copy,
-    O: Observer<Measurement = Vector2<T>, Input = Vector2<T>, Estimate = Estimate<T, 2>, Error = Error>
-        + Copy
-        + PartialEq
-        + core::fmt::Debug,
+    O: ChannelObserver<T, 2> + Copy + PartialEq + core::fmt::Debug,
 {
-    let finite = |e: &Estimate<T, 2>| e.rate.iter().chain(e.disturbance.iter()).all(|v| v.is_finite());
+    let finite = |e: &Estimate<T, 2>| {
+        e.rate
+            .iter()
+            .chain(e.disturbance.iter())
+            .all(|v| v.is_finite())
+    };
     for chunk in data.chunks_exact(1 + 4 * width) {
         let v = |i: usize| read(&chunk[1 + i * width..1 + (i + 1) * width]);
         let a = Vector2::new(v(0), v(1));
@@ -30,11 +31,17 @@ where
             1 => o.propagate(&a),
             2 => o.set_known_acceleration(&a),
             3 => o.reset_at_rest(&a),
-            4 => o.reset_to(&a, &Estimate { rate: b, disturbance: a }),
+            4 => o.reset_to(
+                &a,
+                &Estimate {
+                    rate: b,
+                    disturbance: a,
+                },
+            ),
             _ => o.observe(&a).map(|_| ()).and_then(|()| o.propagate(&b)),
         };
         if let Err(e) = result {
-            if e != Error::Restarted && chunk[0] % 6 != 5 {
+            if chunk[0] % 6 != 5 {
                 assert_eq!(before, o, "{e:?} changed the state");
             }
         }
@@ -59,7 +66,9 @@ fn f64_of(b: &[u8]) -> f64 {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let (Some(&selector), rest) = (data.first(), data.get(1..).unwrap_or(&[])) else { return };
+    let (Some(&selector), rest) = (data.first(), data.get(1..).unwrap_or(&[])) else {
+        return;
+    };
     let c = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3);
     let s = StandardEhgoParams::<2>::binomial(0.02, 1e-3);
     let f = FilteredCascadedEhgoParams::new(c, 0.005);
@@ -68,10 +77,30 @@ fuzz_target!(|data: &[u8]| {
         0 => drive(CascadedEhgo::<f32, 2>::new(&c).unwrap(), rest, f32_of, 4),
         1 => drive(CascadedEhgo::<f64, 2>::new(&c).unwrap(), rest, f64_of, 8),
         2 => drive(StandardEhgo::<f32, 2>::new(&s).unwrap(), rest, f32_of, 4),
-        3 => drive(StandardEhgo::<f64, 2>::new(&s.with_filtered_estimate()).unwrap(), rest, f64_of, 8),
-        4 => drive(StandardEhgo::<f32, 2>::new(&s.with_filtered_estimate()).unwrap(), rest, f32_of, 4),
-        5 => drive(FilteredCascadedEhgo::<f32, 2>::new(&f).unwrap(), rest, f32_of, 4),
-        6 => drive(FilteredCascadedEhgo::<f64, 2>::new(&f).unwrap(), rest, f64_of, 8),
+        3 => drive(
+            StandardEhgo::<f64, 2>::new(&s.with_filtered_estimate()).unwrap(),
+            rest,
+            f64_of,
+            8,
+        ),
+        4 => drive(
+            StandardEhgo::<f32, 2>::new(&s.with_filtered_estimate()).unwrap(),
+            rest,
+            f32_of,
+            4,
+        ),
+        5 => drive(
+            FilteredCascadedEhgo::<f32, 2>::new(&f).unwrap(),
+            rest,
+            f32_of,
+            4,
+        ),
+        6 => drive(
+            FilteredCascadedEhgo::<f64, 2>::new(&f).unwrap(),
+            rest,
+            f64_of,
+            8,
+        ),
         7 => drive(LowPowerEhgo::<f32, 2>::new(&l).unwrap(), rest, f32_of, 4),
         8 => drive(LowPowerEhgo::<f64, 2>::new(&l).unwrap(), rest, f64_of, 8),
         _ => drive(StandardEhgo::<f64, 2>::new(&s).unwrap(), rest, f64_of, 8),

@@ -1,6 +1,6 @@
 //! The output-feedback loop: an observer and the saturated law, fed the applied input.
 
-use ehgo::{Estimate, Observer};
+use ehgo::{ChannelObserver, Estimate};
 use nalgebra::{RealField, SVector};
 
 use crate::controller::{ControlOutput, Controller, Reference, Status};
@@ -68,8 +68,7 @@ impl<O, T, const N: usize, S> OutputFeedbackLoop<O, T, N, S>
 where
     T: RealField + Copy,
     S: Saturation<T, N>,
-    O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
-    Error: From<O::Error>,
+    O: ChannelObserver<T, N>,
 {
     /// Wraps an observer (built with the nominal gain matching the law's) and a law. The
     /// observer is restarted at rest on the first measurement.
@@ -116,10 +115,16 @@ where
         }
     }
 
-    /// The stated range of measurements and references: [`SaturatedLaw::input_limit`].
+    /// The stated range of measurements and references, per channel: the smaller of the
+    /// law's [`SaturatedLaw::input_limit`] and the observer's measurement range
+    /// ([`ChannelObserver::input_range`]), so that every measurement the loop accepts the
+    /// observer accepts too.
     #[must_use]
+    #[inline]
     pub fn input_limit(&self) -> T {
-        self.law.input_limit()
+        let observer = self.observer.input_range().measurement;
+        let law = self.law.input_limit();
+        if observer < law { observer } else { law }
     }
 
     /// The stated range of [`report_applied`](Self::report_applied) per channel:
@@ -160,39 +165,34 @@ where
     /// [`SELF_RESET_AFTER`] in-range measurements in a row, or its estimate leaves the law's
     /// [`SaturatedLaw::estimate_limit`] (or makes the law's arithmetic non-finite), the loop restarts it at rest on the measurement and returns a
     /// fresh command, reported as [`Status::ObserverReset`]; from there the loop is a clean
-    /// twin restarted at rest, and converges like one (`O(ε)` after a few `ε/l2`).
+    /// twin restarted at rest, and converges like one (`O(ε)` after a few `ε/l2`). An
+    /// observer that restarts itself during the tick ([`ChannelObserver::restarts`]) is
+    /// reported the same way.
     pub fn tick(
         &mut self,
         measurement: &SVector<T, N>,
         reference: &Reference<T, N>,
     ) -> ControlOutput<T, N> {
-        let limit = self.law.input_limit();
+        let limit = self.input_limit();
+        let restarts = self.observer.restarts();
         // The applied input was checked against its range when it was stored, but the
         // observer may still refuse it (its own range): it then does not advance, say so.
         let propagated = !self.pending || self.observer.propagate(&self.applied).is_ok();
         self.pending = false;
         let measurement_ok = within(measurement, limit);
-        let mut reset = false;
         let mut estimate = if !measurement_ok {
             None
         } else if self.started {
-            match self.observer.observe(measurement) {
-                Ok(e) => Some(e),
-                // A refused observation changes nothing, so observing again refuses again;
-                // unless the observer restarted itself on this measurement (`ehgo`'s
-                // `Error::Restarted`), when the second observation is its fresh estimate.
-                Err(_) => {
-                    let again = self.observer.observe(measurement).ok();
-                    reset = again.is_some();
-                    again
-                }
-            }
+            // A refused observation changes nothing; an observer that restarted itself on
+            // this measurement returns its estimate at rest, and its restart count says so.
+            self.observer.observe(measurement).ok()
         } else {
             self.observer
                 .reset_at_rest(measurement)
                 .and_then(|()| self.observer.observe(measurement))
                 .ok()
         };
+        let mut reset = self.observer.restarts() != restarts;
         if measurement_ok && estimate.is_none() {
             self.refused_in_range = self.refused_in_range.saturating_add(1);
             if self.refused_in_range >= SELF_RESET_AFTER {
@@ -253,7 +253,7 @@ where
     ///
     /// A report within [`applied_limit`](Self::applied_limit) is taken as it is, not
     /// clamped: a clipped value would feed the observer an input that was not applied. A
-    /// larger one is garbage and refused: one `1e300` report used to take ≈ 23 s of full
+    /// larger one is garbage and refused: one `1e300` report, taken, would cost ≈ 23 s of full
     /// authority in the wrong direction to forget; a report at the limit is a disturbance
     /// impulse of at most `10·B/m0` over one period, forgotten at the observer's speed.
     ///
@@ -276,10 +276,10 @@ where
     ///
     /// # Errors
     /// [`Error::NonFiniteInput`], [`Error::InputOutOfRange`]`("measurement")` beyond
-    /// [`input_limit`](Self::input_limit) (accepted, `reset(&[1e306])` would trap the
-    /// loop), or the observer's refusal; nothing changes.
+    /// [`input_limit`](Self::input_limit) (the law's and the observer's), or the observer's
+    /// refusal; nothing changes.
     pub fn reset(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        if !within(measurement, self.law.input_limit()) {
+        if !within(measurement, self.input_limit()) {
             return Err(refusal(measurement, "measurement"));
         }
         self.observer.reset_at_rest(measurement)?;
@@ -327,8 +327,7 @@ impl<O, T, const N: usize, S> Controller<T, N> for OutputFeedbackLoop<O, T, N, S
 where
     T: RealField + Copy,
     S: Saturation<T, N>,
-    O: Observer<Measurement = SVector<T, N>, Input = SVector<T, N>, Estimate = Estimate<T, N>>,
-    Error: From<O::Error>,
+    O: ChannelObserver<T, N>,
 {
     fn tick(
         &mut self,

@@ -50,7 +50,8 @@ pub struct EpsilonChoice {
 /// A logarithmic scan of 97 points, then a golden-section refinement around the best.
 ///
 /// # Errors
-/// [`Error::NonPositive`] / [`Error::NonFinite`] for the range, the noise or the rate; the
+/// [`Error::NonPositive`] / [`Error::NonFinite`] for the range, the noise or the rate,
+/// [`Error::EmptyInterval`] for `max ≤ min`; the
 /// first error `design` returns for every `ε` of the scan.
 pub fn optimal_epsilon<F>(
     design: F,
@@ -65,7 +66,11 @@ where
     let lo = crate::discretization::positive(min, "min epsilon")?;
     let hi = crate::discretization::positive(max, "max epsilon")?;
     if hi <= lo {
-        return Err(Error::NonPositive("max epsilon - min epsilon"));
+        return Err(Error::EmptyInterval {
+            name: "epsilon",
+            min: lo,
+            max: hi,
+        });
     }
     let rate = crate::discretization::finite(disturbance_rate, "disturbance rate")?.abs();
     let evaluate = |eps: f64| -> Result<EpsilonChoice, Error> {

@@ -163,7 +163,7 @@ impl ChannelModel {
     ///
     /// # Errors
     /// What [`CascadedEhgo::new`](crate::CascadedEhgo::new) refuses, and
-    /// [`Error::NonPositive`] naming `channel` when it is out of range.
+    /// [`Error::ChannelOutOfRange`] when `channel ≥ N`.
     pub fn cascaded<const N: usize>(
         params: &CascadedEhgoParams<N>,
         channel: usize,
@@ -174,7 +174,12 @@ impl ChannelModel {
             params.epsilon.get(channel),
         ) {
             (Some(&l1), Some(&l2), Some(&eps)) => (l1, l2, eps),
-            _ => return Err(Error::NonPositive("channel")),
+            _ => {
+                return Err(Error::ChannelOutOfRange {
+                    channel,
+                    channels: N,
+                });
+            }
         };
         let h = params.sample_period;
         let d = params.discretization;
@@ -187,8 +192,8 @@ impl ChannelModel {
     /// (predictor or filtered estimate, as `params.filtered` says).
     ///
     /// # Errors
-    /// What [`discrete_gains`](crate::discrete_gains) refuses, and [`Error::NonPositive`]
-    /// naming `channel` when it is out of range.
+    /// What [`discrete_gains`](crate::discrete_gains) refuses, and [`Error::ChannelOutOfRange`]
+    /// when `channel ≥ N`.
     pub fn standard<const N: usize>(
         params: &StandardEhgoParams<N>,
         channel: usize,
@@ -196,7 +201,10 @@ impl ChannelModel {
         let eps = *params
             .epsilon
             .get(channel)
-            .ok_or(Error::NonPositive("channel"))?;
+            .ok_or(Error::ChannelOutOfRange {
+                channel,
+                channels: N,
+            })?;
         let h = params.sample_period;
         let [l1, l2, l3] = crate::discrete_gains(params.alpha, eps, h, params.discretization)?;
         let half_h2 = match params.discretization {
@@ -504,7 +512,10 @@ impl ChannelModel {
         let p = 1.0 - gamma;
         let mut out = *self;
         if n + 2 > MAX_STATES {
-            return Err(Error::NonFinite("analysis: too many states"));
+            return Err(Error::TooManyStates {
+                states: n + 2,
+                max: MAX_STATES,
+            });
         }
         out.states = n + 2;
         for i in 0..n {

@@ -44,6 +44,8 @@ pub struct HighGainStage<T: RealField + Copy, const N: usize> {
 struct StageDesign<T: RealField + Copy, const N: usize> {
     /// Output gain `β/h` per channel \[1/s\].
     gain: SVector<T, N>,
+    /// `β` per channel, as computed in `f64`.
+    beta: [f64; N],
     /// Sampling period `h` \[s\].
     sample_period: T,
     /// Flushes decayed residuals (see `range::flush_constant`).
@@ -117,6 +119,7 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     ) -> Result<Self, Error> {
         crate::range::check_channels_and_period::<N>(sample_period)?;
         let mut gain = SVector::<T, N>::zeros();
+        let mut betas = [0.0_f64; N];
         let mut advisories = Advisories::default();
         let mut amplification = 1.0_f64;
         for (channel, ((g, &l_i), &eps_i)) in gain
@@ -128,12 +131,14 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
             let (x, beta) =
                 discretization.checked_beta(l_i, eps_i, sample_period, gain_name, channel)?;
             *g = to_scalar(beta / sample_period, "h*l/epsilon", true)?;
+            betas[channel] = beta;
             advisories = advisories.merge(Advisories::of(discretization, x));
             amplification = amplification.max((1.0 + beta / sample_period) * ringing(beta));
         }
         Ok(HighGainStage {
             design: StageDesign {
                 gain,
+                beta: betas,
                 sample_period: to_scalar(sample_period, "sample_period", true)?,
                 flush: flush_constant(),
                 advisories,
@@ -153,6 +158,14 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     #[must_use]
     pub fn gain(&self) -> SVector<T, N> {
         self.design.gain
+    }
+
+    /// `β_i = 1 − e^(−h·l_i/ε_i)` (forward Euler: `h·l_i/ε_i`) per channel, in `f64` as
+    /// computed at construction: the fraction of the innovation the stage takes per sample
+    /// ([`gain`](Self::gain) is `β/h` in `T`).
+    #[must_use]
+    pub fn beta(&self) -> [f64; N] {
+        self.design.beta
     }
 
     /// The sampling period `h` \[s\].

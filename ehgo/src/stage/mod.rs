@@ -128,8 +128,10 @@ use chain::{AllFinite, Chain};
 /// [`LowPassStage`](crate::LowPassStage) and every [`Cascade`] of them, and for nothing
 /// outside this crate, so that the guarantees below hold for every block.
 ///
-/// Every call leaves the state exactly as it was when it fails, except
-/// [`Error::Restarted`], which says that the block restarted at rest.
+/// Every call leaves the state exactly as it was when it fails. A finite signal or known
+/// input that only an unusable state cannot take is not a failure: the block restarts at
+/// rest and goes on (the observers count these restarts, see
+/// [`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
 ///
 /// ```
 /// use ehgo::{Cascade, Discretization, HighGainStage, Stage};
@@ -164,12 +166,11 @@ pub trait Stage: Chain {
     /// A bare stage or cascade has no stated input range (the observers do, see
     /// [`InputRange`](crate::InputRange)): a finite signal that overflows the chain means
     /// the state and the signal are too far apart to be differentiated, so the chain
-    /// **restarts at rest on the signal** and says so ([`Error::Restarted`]): it can never be
-    /// trapped by an absurd state, and the next sample is processed normally.
+    /// **restarts at rest on the signal** and returns its rates at rest (zero): it can never
+    /// be trapped by an absurd state, and the next sample is processed normally.
     ///
     /// # Errors
-    /// [`Error::NonFiniteMeasurement`] for a NaN or infinite signal (the state is unchanged);
-    /// [`Error::Restarted`] when a finite signal would overflow a stage.
+    /// [`Error::NonFiniteMeasurement`] for a NaN or infinite signal (the state is unchanged).
     fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error>;
 
     /// Advances to the next sample with the known input that was applied over it.
@@ -180,8 +181,7 @@ pub trait Stage: Chain {
     ///
     /// # Errors
     /// [`Error::NonFiniteInput`], or [`Error::Overflow`] for an input that even a chain at
-    /// rest cannot take, with the state unchanged; [`Error::Restarted`] when the state was
-    /// unusable and the chain restarted.
+    /// rest cannot take, with the state unchanged.
     fn propagate(&mut self, known: &Self::Known) -> Result<(), Error>;
 
     /// Every stage's last committed rate estimate.
@@ -221,26 +221,12 @@ impl<C: Chain> Stage for C {
 
     #[inline(always)]
     fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
-        let correction = self.correct(signal);
-        // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
-        // overflow in any stage) reaches the last stage's rate, because every stage multiplies
-        // its innovation by a positive finite gain and feeds the result on.
-        if !C::correction_output(&correction).all_finite() {
-            return Err(refused_signal(self, signal));
-        }
-        self.commit(&correction);
-        Ok(C::correction_rates(&correction))
+        observe_or_restart(self, signal).map(|(rates, _)| rates)
     }
 
     #[inline(always)]
     fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
-        // A non-finite input makes the last stage's residual non-finite, which `advance`
-        // refuses; only then is it worth finding out which it was (a cold path: the hot path
-        // is the one comparison).
-        if self.advance(known).is_ok() {
-            return Ok(());
-        }
-        refused_known(self, known)
+        propagate_or_restart(self, known).map(|_| ())
     }
 
     #[inline]
@@ -286,27 +272,66 @@ impl<C: Chain> Stage for C {
     }
 }
 
+/// Whether a call that succeeded restarted the chain at rest first (the observers count it).
+pub(crate) type Restarted = bool;
+
+/// [`Stage::observe`], saying whether the chain restarted on the signal.
+#[inline(always)]
+pub(crate) fn observe_or_restart<C: Chain>(
+    chain: &mut C,
+    signal: &C::Input,
+) -> Result<(C::AllRates, Restarted), Error> {
+    let correction = chain.correct(signal);
+    // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
+    // overflow in any stage) reaches the last stage's rate, because every stage multiplies
+    // its innovation by a positive finite gain and feeds the result on.
+    if !C::correction_output(&correction).all_finite() {
+        return refused_signal(chain, signal);
+    }
+    chain.commit(&correction);
+    Ok((C::correction_rates(&correction), false))
+}
+
+/// [`Stage::propagate`], saying whether the chain restarted on the last signal.
+#[inline(always)]
+pub(crate) fn propagate_or_restart<C: Chain>(
+    chain: &mut C,
+    known: &C::Forcing,
+) -> Result<Restarted, Error> {
+    // A non-finite input makes the last stage's residual non-finite, which `advance`
+    // refuses; only then is it worth finding out which it was (a cold path: the hot path
+    // is the one comparison).
+    if chain.advance(known).is_ok() {
+        return Ok(false);
+    }
+    refused_known(chain, known)
+}
+
 /// What [`Stage::observe`] does with a signal whose correction is not finite: refuse a
-/// non-finite signal, or restart at rest on a finite one. Cold, so that the compiler lays it
-/// out away from the hot path (the arithmetic and one branch); inlined, because a call would
-/// make the caller save registers on every update (measured: 5 instructions of a one-channel
-/// stage update on the Cortex-M4F).
+/// non-finite signal, or restart at rest on a finite one and return the rates at rest. Cold,
+/// so that the compiler lays it out away from the hot path (the arithmetic and one branch);
+/// inlined, because a call would make the caller save registers on every update (measured: 5
+/// instructions of a one-channel stage update on the Cortex-M4F).
 #[cold]
 #[inline(always)]
-fn refused_signal<C: Chain>(chain: &mut C, signal: &C::Input) -> Error {
+fn refused_signal<C: Chain>(
+    chain: &mut C,
+    signal: &C::Input,
+) -> Result<(C::AllRates, Restarted), Error> {
     if !signal.all_finite() {
-        return Error::NonFiniteMeasurement;
+        return Err(Error::NonFiniteMeasurement);
     }
     chain.set_at_rest(signal);
-    Error::Restarted
+    Ok((chain.committed_rates(), true))
 }
 
 /// What [`Stage::propagate`] does when `advance` refused: a non-finite input is refused; a
 /// finite one that a chain at rest on the last signal can take means the state was unusable,
-/// so the chain restarts there; otherwise the input itself was absurd and nothing changes.
+/// so the chain restarts there and advances; otherwise the input itself was absurd and
+/// nothing changes.
 #[cold]
 #[inline(always)]
-fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<(), Error> {
+fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<Restarted, Error> {
     if !known.all_finite() {
         return Err(Error::NonFiniteInput);
     }
@@ -314,7 +339,7 @@ fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<(), Erro
     let signal = chain.last_signal();
     chain.set_at_rest(&signal);
     match chain.advance(known) {
-        Ok(()) => Err(Error::Restarted),
+        Ok(()) => Ok(true),
         Err(refused) => {
             chain.restore(&saved);
             Err(refused)

@@ -15,7 +15,7 @@ use crate::common;
 
 use common::*;
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, InputGain, StandardEhgo, StandardEhgoParams,
 };
 use nalgebra::Vector1;
 
@@ -23,12 +23,7 @@ use nalgebra::Vector1;
 /// known input `u = 2 sin 3t` N; observers at rest on y(0) = 0.2 m.
 fn trace<T: Scalar, O>(mut observer: O) -> Vec<(usize, f64, f64)>
 where
-    O: Observer<
-            Measurement = Vector1<T>,
-            Input = Vector1<T>,
-            Estimate = ehgo::Estimate<T, 1>,
-            Error = ehgo::Error,
-        >,
+    O: ChannelObserver<T, 1>,
 {
     let (h, mass) = (1e-3, 2.7);
     let mut plant = ExactPlant { x1: 0.2, x2: 0.0 };

@@ -11,6 +11,7 @@ mod analysis;
 mod cascaded_error_bounds;
 mod cascades_and_parameters;
 mod constructors;
+mod generic_observer_api;
 mod golden_traces;
 mod hostile_inputs;
 mod noise_robust_observers;

@@ -9,8 +9,8 @@ use crate::common;
 use common::*;
 use ehgo::analysis::{ChannelModel, Quantity};
 use ehgo::{
-    CascadedEhgoParams, Discretization, Error, Estimate, FilteredCascadedEhgo,
-    FilteredCascadedEhgoParams, LowPassStage, LowPowerEhgo, LowPowerEhgoParams, Observer, Stage,
+    CascadedEhgoParams, ChannelObserver, Discretization, Error, FilteredCascadedEhgo,
+    FilteredCascadedEhgoParams, LowPassStage, LowPowerEhgo, LowPowerEhgoParams, Stage,
     low_power_gains,
 };
 use nalgebra::{Matrix4, Vector1, Vector4};
@@ -20,12 +20,7 @@ use proptest::prelude::*;
 /// (`x2 = 0`, `x3_0 = 0`, `ν_0 = 0`), and the largest |y| seen.
 fn errors<T: Scalar, O>(mut observer: O, h: f64, x3: &[f64], nu: &[f64]) -> (Vec<(f64, f64)>, f64)
 where
-    O: Observer<
-            Measurement = Vector1<T>,
-            Input = Vector1<T>,
-            Estimate = Estimate<T, 1>,
-            Error = Error,
-        >,
+    O: ChannelObserver<T, 1>,
 {
     let mut plant = ExactPlant { x1: 0.4, x2: 0.0 };
     observer
@@ -163,7 +158,7 @@ test_support::for_f32_f64! {
             CascadedEhgoParams::<1>::uniform(2.0, 1.0, 0.05, 1e-3), 0.01)).unwrap();
         let low_power = LowPowerEhgo::<T, 1>::new(&LowPowerEhgoParams::<1>::binomial(0.05, 1e-3)).unwrap();
         fn exercise<T: Scalar, O>(mut o: O, big: f64)
-        where O: Observer<Measurement = Vector1<T>, Input = Vector1<T>, Estimate = Estimate<T, 1>, Error = Error> + Copy + PartialEq + core::fmt::Debug {
+        where O: ChannelObserver<T, 1> + Copy + PartialEq + core::fmt::Debug {
             o.observe(&Vector1::new(to::<T>(0.1))).unwrap();
             o.propagate(&Vector1::new(to::<T>(0.5))).unwrap();
             let before = o;

@@ -4,8 +4,9 @@
 use std::fmt;
 
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, FilteredCascadedEhgo, FilteredCascadedEhgoParams, InputGain,
-    LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, FilteredCascadedEhgo,
+    FilteredCascadedEhgoParams, InputGain, LowPowerEhgo, LowPowerEhgoParams, StandardEhgo,
+    StandardEhgoParams,
 };
 use nalgebra::SVector;
 use sat_control::{
@@ -158,13 +159,7 @@ fn observed<O>(
     kappa: &SVector<f64, 3>,
 ) -> Result<Loop, LibraryError>
 where
-    O: Observer<
-            Measurement = SVector<f64, 3>,
-            Input = SVector<f64, 3>,
-            Estimate = ehgo::Estimate<f64, 3>,
-            Error = ehgo::Error,
-        > + Send
-        + 'static,
+    O: ChannelObserver<f64, 3> + Send + 'static,
 {
     observer.set_known_acceleration(kappa)?;
     Ok(Box::new(OutputFeedbackLoop::new(observer, law)))

@@ -5,10 +5,8 @@
 use crate::common;
 
 use common::{Scalar, log_slope, reference_disturbance, step, to};
-use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
-};
-use nalgebra::{SVector, Vector1};
+use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
+use nalgebra::Vector1;
 use proptest::prelude::*;
 use sat_control::{
     Controller, Error, LawParams, OutputFeedbackLoop, Reference, SaturatedLaw, SmoothSat, Status,
@@ -64,15 +62,7 @@ fn standard<T: Scalar>(eps: f64, h: f64) -> StandardEhgo<T, 1> {
 }
 
 /// Runs the loop on `x1' = x2, x2' = d(t) + u/m` (m0 = 1, m = 1/ratio), exact ZOH.
-fn run<T: Scalar, O>(observer: O, s: &Scenario) -> Outcome
-where
-    O: Observer<
-            Measurement = SVector<T, 1>,
-            Input = SVector<T, 1>,
-            Estimate = ehgo::Estimate<T, 1>,
-        >,
-    Error: From<O::Error>,
-{
+fn run<T: Scalar, O: ehgo::ChannelObserver<T, 1>>(observer: O, s: &Scenario) -> Outcome {
     let mut control = OutputFeedbackLoop::new(observer, law::<T>());
     let mut x = s.x0;
     let steps = (s.t_end / s.h).round() as usize;

@@ -7,7 +7,7 @@ use common::{Scalar, step, to};
 use ehgo::{
     CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
 };
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 use sat_control::{
     Controller, Error, HardClamp, LawParams, NominalGain, OutputFeedbackLoop, Reference,
     SaturatedLaw, SmoothSat, Status,
@@ -25,15 +25,9 @@ fn hover_law<T: Scalar>() -> SaturatedLaw<T, 3> {
 
 /// Hovers a point mass under gravity (`ẍ = u/m − g ẑ`) from an offset; returns the final
 /// position.
-fn hover<T: Scalar, O>(mut control: OutputFeedbackLoop<O, T, 3>) -> [f64; 3]
-where
-    O: Observer<
-            Measurement = SVector<T, 3>,
-            Input = SVector<T, 3>,
-            Estimate = ehgo::Estimate<T, 3>,
-        >,
-    Error: From<O::Error>,
-{
+fn hover<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
+    mut control: OutputFeedbackLoop<O, T, 3>,
+) -> [f64; 3] {
     let mut x = [[0.2, 0.0], [-0.1, 0.0], [0.3, 0.0]];
     for _ in 0..(8.0 / H) as usize {
         let y = Vector3::new(to::<T>(x[0][0]), to(x[1][0]), to(x[2][0]));
@@ -197,11 +191,11 @@ fn law_coefficients_are_checked_after_conversion() {
 }
 
 /// An observer that restarts itself once (as `ehgo`'s observers do when their state becomes
-/// unusable: `Err(Restarted)`, state reset at rest on the measurement) is carried on by the loop
-/// in the same tick, reported as `ObserverReset`, not as a rejected measurement.
+/// unusable: the call succeeds at rest on the measurement and the restart count goes up) is
+/// carried on by the loop in the same tick, observed once, and reported as `ObserverReset`.
 #[test]
 fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
-    use ehgo::{Estimate, Observer};
+    use ehgo::{ChannelObserver, Estimate, InputRange, Observer};
     use nalgebra::SVector;
     use sat_control::{LawParams, OutputFeedbackLoop, Reference, SaturatedLaw, SmoothSat, Status};
 
@@ -209,6 +203,24 @@ fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
     struct RestartsOnce {
         armed: bool,
         at: f64,
+        restarts: u32,
+        observed: u32,
+    }
+    impl ChannelObserver<f64, 1> for RestartsOnce {
+        fn input_range(&self) -> InputRange<f64> {
+            InputRange {
+                measurement: 1e9,
+                input: 1e9,
+                acceleration: 1e9,
+                rate: 1e9,
+            }
+        }
+        fn is_finite(&self) -> bool {
+            self.at.is_finite()
+        }
+        fn restarts(&self) -> u32 {
+            self.restarts
+        }
     }
     impl Observer for RestartsOnce {
         type Measurement = SVector<f64, 1>;
@@ -216,10 +228,11 @@ fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
         type Estimate = Estimate<f64, 1>;
         type Error = ehgo::Error;
         fn observe(&mut self, y: &SVector<f64, 1>) -> Result<Estimate<f64, 1>, ehgo::Error> {
+            self.observed += 1;
             if self.armed {
                 self.armed = false;
                 self.at = y[0];
-                return Err(ehgo::Error::Restarted);
+                self.restarts += 1;
             }
             Ok(self.estimate())
         }
@@ -261,14 +274,18 @@ fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
     let observer = RestartsOnce {
         armed: false,
         at: 0.0,
+        restarts: 0,
+        observed: 0,
     };
     let mut control = OutputFeedbackLoop::new(observer, law);
     let reference = Reference::hold(SVector::repeat(0.0));
     let first = control.tick(&SVector::repeat(0.1), &reference);
     assert!(first.status.is_fresh(), "{first:?}");
     control.observer_mut().armed = true;
+    let observed = control.observer().observed;
     let restarted = control.tick(&SVector::repeat(0.2), &reference);
     assert_eq!(restarted.status, Status::ObserverReset, "{restarted:?}");
+    assert_eq!(control.observer().observed, observed + 1, "observed once");
     assert!(restarted.u[0] < 0.0 && restarted.u.iter().all(|u| u.is_finite()));
     let next = control.tick(&SVector::repeat(0.2), &reference);
     assert!(

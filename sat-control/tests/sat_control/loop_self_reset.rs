@@ -2,7 +2,7 @@
 //! observer after exactly `SELF_RESET_AFTER` refused in-range measurements in a row, and as
 //! soon as either estimate (rate or disturbance) leaves the law's estimate limit.
 
-use ehgo::{Estimate, Observer};
+use ehgo::{ChannelObserver, Estimate, InputRange, Observer};
 use nalgebra::SVector;
 use sat_control::{
     Controller, LawParams, OutputFeedbackLoop, Reference, SELF_RESET_AFTER, SaturatedLaw,
@@ -17,6 +17,23 @@ struct Scripted {
     disturbance: f64,
     refuses: bool,
     resets: u32,
+}
+
+impl ChannelObserver<f64, 1> for Scripted {
+    fn input_range(&self) -> InputRange<f64> {
+        InputRange {
+            measurement: 1e9,
+            input: 1e9,
+            acceleration: 1e9,
+            rate: 1e9,
+        }
+    }
+    fn is_finite(&self) -> bool {
+        self.rate.is_finite() && self.disturbance.is_finite()
+    }
+    fn restarts(&self) -> u32 {
+        0
+    }
 }
 
 impl Observer for Scripted {

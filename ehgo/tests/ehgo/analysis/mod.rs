@@ -9,9 +9,8 @@ use crate::common;
 use common::*;
 use ehgo::analysis::{ChannelModel, Noise, Quantity, TransferFunction, optimal_epsilon};
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, Discretization, Estimate, FilteredCascadedEhgo,
-    FilteredCascadedEhgoParams, LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo,
-    StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, Discretization, FilteredCascadedEhgo,
+    FilteredCascadedEhgoParams, LowPowerEhgo, LowPowerEhgoParams, StandardEhgo, StandardEhgoParams,
 };
 use nalgebra::Vector1;
 use proptest::prelude::*;
@@ -155,12 +154,7 @@ impl Design {
 
 fn run_observer<T: Scalar, O>(mut observer: O, y: &[f64], nu: &[f64]) -> Vec<(f64, f64)>
 where
-    O: Observer<
-            Measurement = Vector1<T>,
-            Input = Vector1<T>,
-            Estimate = Estimate<T, 1>,
-            Error = ehgo::Error,
-        >,
+    O: ChannelObserver<T, 1>,
 {
     observer.reset_at_rest(&Vector1::new(to::<T>(0.0))).unwrap();
     let mut out = Vec::with_capacity(y.len());

@@ -127,7 +127,21 @@ fn advisory_thresholds() {
 /// uniform constructors do.
 #[test]
 fn per_channel_constructors_set_each_channel() {
-    let c = CascadedEhgoParams::per_channel([4.0, 3.0], [1.0, 2.0], [0.02, 0.05], 1e-3);
+    let c = CascadedEhgoParams::per_channel(
+        [
+            CascadedGains {
+                l1: 4.0,
+                l2: 1.0,
+                epsilon: 0.02,
+            },
+            CascadedGains {
+                l1: 3.0,
+                l2: 2.0,
+                epsilon: 0.05,
+            },
+        ],
+        1e-3,
+    );
     let expected = CascadedEhgoParams {
         l1: [4.0, 3.0],
         l2: [1.0, 2.0],
@@ -156,7 +170,14 @@ fn per_channel_constructors_set_each_channel() {
     // Equal channels: the same observer as the uniform constructor.
     let uniform = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3);
     assert_eq!(
-        CascadedEhgoParams::per_channel([4.0; 2], [1.0; 2], [0.02; 2], 1e-3),
+        CascadedEhgoParams::per_channel(
+            [CascadedGains {
+                l1: 4.0,
+                l2: 1.0,
+                epsilon: 0.02,
+            }; 2],
+            1e-3,
+        ),
         uniform
     );
 }
@@ -313,7 +334,7 @@ fn a_ringing_stage_narrows_the_measurement_range_by_its_peak_gain() {
 /// Every error says what went wrong, naming the parameter where it has one.
 #[test]
 fn errors_display_what_went_wrong() {
-    let cases: [(Error, &str); 17] = [
+    let cases: [(Error, &str); 20] = [
         (Error::NonPositive("l1"), "`l1` must be strictly positive"),
         (Error::NonFinite("epsilon"), "`epsilon` must be finite"),
         (Error::Zero("b0"), "`b0` must be non-zero"),
@@ -348,7 +369,33 @@ fn errors_display_what_went_wrong() {
         (Error::MeasurementOutOfRange, "measurement beyond"),
         (Error::InputOutOfRange, "beyond the observer's stated range"),
         (Error::EstimateOutOfRange, "reset refused"),
-        (Error::Restarted, "restarted at rest"),
+        (
+            Error::ChannelOutOfRange {
+                channel: 3,
+                channels: 2,
+            },
+            "channel 3 does not exist: there are 2",
+        ),
+        (
+            Error::TooManyStates { states: 9, max: 8 },
+            "would need 9 states; the analysis holds at most 8",
+        ),
+        (
+            Error::EmptyInterval {
+                name: "epsilon",
+                min: 0.5,
+                max: 0.1,
+            },
+            "interval of `epsilon` is empty: max 0.1 is not above min 0.5",
+        ),
+        (
+            Error::Unrepresentable {
+                name: "filter_time_constant",
+                value: 1e39,
+                bound: 1.6e4,
+            },
+            "`filter_time_constant` = 1e39 is beyond what the scalar type represents (bound 1.6e4)",
+        ),
         (Error::NoChannels, "at least one channel"),
     ];
     for (error, words) in cases {
@@ -387,14 +434,7 @@ fn the_nominal_inertia_tolerances_hold_at_their_exact_edges() {
 /// kept as the rest point.
 fn first_measurement_starts_at_rest<O>(fresh: O)
 where
-    O: Observer<
-            Measurement = Vector1<f64>,
-            Input = Vector1<f64>,
-            Estimate = Estimate<f64, 1>,
-            Error = Error,
-        > + Copy
-        + PartialEq
-        + core::fmt::Debug,
+    O: ChannelObserver<f64, 1> + Copy + PartialEq + core::fmt::Debug,
 {
     let y0 = Vector1::new(80.0);
     let mut o = fresh;

@@ -9,10 +9,10 @@ use crate::common;
 
 use common::*;
 use ehgo::{
-    Cascade, CascadedEhgo, CascadedEhgoParams, Discretization, Error, Estimate,
-    FilteredCascadedEhgo, FilteredCascadedEhgoParams, HighGainStage, InputGain, LowPassStage,
-    LowPowerEhgo, LowPowerEhgoParams, Observer, Stage, StandardEhgo, StandardEhgoParams,
-    discrete_gains,
+    Cascade, CascadedEhgo, CascadedEhgoParams, CascadedGains, ChannelObserver, Discretization,
+    Error, Estimate, FilteredCascadedEhgo, FilteredCascadedEhgoParams, HighGainStage, InputGain,
+    LowPassStage, LowPowerEhgo, LowPowerEhgoParams, Observer, Stage, StandardEhgo,
+    StandardEhgoParams, discrete_gains,
 };
 use nalgebra::{Matrix3, Vector1, Vector2};
 
@@ -199,9 +199,10 @@ fn errors_name_their_input() {
 
 /// A self-restart with in-range values: coasting (propagating without observing) a
 /// standard EHGO with a 1000 s sample period grows its prediction until it no longer fits;
-/// it restarts at rest on its last measurement and says so, and the next sample is good.
+/// it restarts at rest on its last measurement, counts the restart, and the next sample is
+/// good.
 #[test]
-fn coasting_until_unusable_restarts_with_a_status() {
+fn coasting_until_unusable_restarts_and_counts_it() {
     let mut s = StandardEhgo::<f32, 1>::new(&StandardEhgoParams::binomial(1e3, 1e3)).unwrap();
     let r = s.input_range();
     s.reset_to(
@@ -212,14 +213,16 @@ fn coasting_until_unusable_restarts_with_a_status() {
         },
     )
     .unwrap();
-    let mut outcome = Ok(());
     for _ in 0..1_000_000 {
-        outcome = s.propagate_acceleration(&Vector1::new(r.acceleration));
-        if outcome.is_err() {
+        assert_eq!(
+            s.propagate_acceleration(&Vector1::new(r.acceleration)),
+            Ok(())
+        );
+        if s.restarts() > 0 {
             break;
         }
     }
-    assert_eq!(outcome, Err(Error::Restarted));
+    assert_eq!(s.restarts(), 1);
     assert!(s.is_finite());
     assert_eq!(
         s.output_estimate(),
@@ -232,7 +235,12 @@ fn coasting_until_unusable_restarts_with_a_status() {
     twin.observe(&Vector1::new(2.0)).unwrap();
     twin.propagate_acceleration(&Vector1::new(r.acceleration))
         .unwrap();
-    assert_eq!(s, twin);
+    // The same state; only the restart count tells them apart.
+    assert_eq!(
+        (s.estimate(), s.output_estimate()),
+        (twin.estimate(), twin.output_estimate())
+    );
+    assert_eq!((s.restarts(), twin.restarts()), (1, 0));
     // `reset_to` sets exactly the estimate it is given.
     let given = Estimate {
         rate: Vector1::new(0.75),
@@ -247,9 +255,9 @@ fn coasting_until_unusable_restarts_with_a_status() {
 
 /// The same self-restart for the limited-gain-power EHGO: its prediction also grows until it
 /// no longer fits; it restarts at rest on its last measurement, advances from there with the
-/// same input (so its rate is exactly `ν·h` and its disturbance zero), and says so.
+/// same input (so its rate is exactly `ν·h` and its disturbance zero), and counts it.
 #[test]
-fn low_power_coasting_until_unusable_restarts_with_a_status() {
+fn low_power_coasting_until_unusable_restarts_and_counts_it() {
     let mut o = LowPowerEhgo::<f32, 1>::new(&LowPowerEhgoParams::binomial(1e3, 1e3)).unwrap();
     let r = o.input_range();
     o.reset_to(
@@ -261,13 +269,12 @@ fn low_power_coasting_until_unusable_restarts_with_a_status() {
     )
     .unwrap();
     let nu = Vector1::new(r.acceleration);
-    let mut outcome = Ok(());
     let mut steps = 0;
-    while outcome.is_ok() && steps < 1_000_000 {
-        outcome = o.propagate_acceleration(&nu);
+    while o.restarts() == 0 && steps < 1_000_000 {
+        assert_eq!(o.propagate_acceleration(&nu), Ok(()));
         steps += 1;
     }
-    assert_eq!(outcome, Err(Error::Restarted), "after {steps} steps");
+    assert_eq!(o.restarts(), 1, "after {steps} steps");
     assert!(o.is_finite());
     let e = o.estimate();
     assert_eq!(e.rate, nu * 1e3_f32);
@@ -278,13 +285,15 @@ fn low_power_coasting_until_unusable_restarts_with_a_status() {
     twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
     twin.observe(&Vector1::new(2.0)).unwrap();
     twin.propagate_acceleration(&nu).unwrap();
-    assert_eq!(o, twin);
+    // The same state (only the restart count tells them apart), and they stay the same.
+    assert_eq!(o.estimate(), twin.estimate());
     for y in [2.5, 1.0, -3.0] {
         assert_eq!(o.observe(&Vector1::new(y)), twin.observe(&Vector1::new(y)));
         o.propagate_acceleration(&Vector1::new(0.0)).unwrap();
         twin.propagate_acceleration(&Vector1::new(0.0)).unwrap();
-        assert_eq!(o, twin);
+        assert_eq!(o.estimate(), twin.estimate());
     }
+    assert_eq!((o.restarts(), twin.restarts()), (1, 0));
     // `reset_to` sets exactly the estimate it is given.
     let given = Estimate {
         rate: Vector1::new(0.75),

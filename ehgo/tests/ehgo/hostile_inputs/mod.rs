@@ -34,7 +34,7 @@ fn campaign_size() -> usize {
 
 use common::*;
 use ehgo::{
-    Cascade, CascadedEhgo, CascadedEhgoParams, Discretization, Error, Estimate,
+    Cascade, CascadedEhgo, CascadedEhgoParams, ChannelObserver, Discretization, Error, Estimate,
     FilteredCascadedEhgo, FilteredCascadedEhgoParams, HighGainStage, InputGain, InputRange,
     LowPassStage, LowPowerEhgo, LowPowerEhgoParams, Observer, Stage, StandardEhgo,
     StandardEhgoParams,
@@ -80,18 +80,15 @@ fn within<T: Scalar, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
 
 /// What the campaign needs of an observer beyond [`Observer`].
 trait Subject<T: Scalar, const N: usize>:
-    Observer<
-        Measurement = SVector<T, N>,
-        Input = SVector<T, N>,
-        Estimate = Estimate<T, N>,
-        Error = Error,
-    > + Copy
-    + PartialEq
-    + core::fmt::Debug
+    ChannelObserver<T, N> + Copy + PartialEq + core::fmt::Debug
 {
     fn accel(&mut self, nu: &SVector<T, N>) -> Result<(), Error>;
-    fn range(&self) -> InputRange<T>;
-    fn finite(&self) -> bool;
+    fn range(&self) -> InputRange<T> {
+        self.input_range()
+    }
+    fn finite(&self) -> bool {
+        ChannelObserver::is_finite(self)
+    }
 }
 
 macro_rules! subject {
@@ -99,12 +96,6 @@ macro_rules! subject {
         impl<T: Scalar, const N: usize> Subject<T, N> for $ty<T, N> {
             fn accel(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
                 self.propagate_acceleration(nu)
-            }
-            fn range(&self) -> InputRange<T> {
-                self.input_range()
-            }
-            fn finite(&self) -> bool {
-                self.is_finite()
             }
         }
     )*};
@@ -160,6 +151,11 @@ fn difference<T: Scalar, const N: usize>(a: &Estimate<T, N>, b: &Estimate<T, N>)
     worst
 }
 
+/// How many times `after` restarted itself since `before` (a copy taken before the call).
+fn restarts_between<T: Scalar, const N: usize, O: Subject<T, N>>(before: &O, after: &O) -> usize {
+    after.restarts().wrapping_sub(before.restarts()) as usize
+}
+
 /// Checks one call's result against the rules; returns whether it was refused.
 fn check<T: Scalar, const N: usize, O: Subject<T, N>>(
     before: &O,
@@ -190,9 +186,8 @@ fn check<T: Scalar, const N: usize, O: Subject<T, N>>(
             tally.refused += 1;
         }
         (Some(e), Ok(())) => panic!("accepted {argument:?}, expected {e:?}"),
-        (None, Err(Error::Restarted)) => tally.restarted += 1,
         (None, Err(e)) => panic!("in-range {argument:?} refused with {e:?}"),
-        (None, Ok(())) => {}
+        (None, Ok(())) => tally.restarted += restarts_between(before, after),
     }
 }
 
@@ -257,11 +252,12 @@ fn campaign<T: Scalar, const N: usize, O: Subject<T, N>>(
                 );
                 tally.hostile += 1;
             } else {
+                let before = subject;
                 match subject.observe(&y) {
                     Ok(e) => assert!(e.all_finite_test()),
-                    Err(Error::Restarted) => tally.restarted += 1,
                     Err(e) => panic!("good sample refused: {e:?}"),
                 }
+                tally.restarted += restarts_between(&before, &subject);
             }
             twin.observe(&y).unwrap();
             // Propagate, or one of the other entry points in its place.
@@ -363,11 +359,12 @@ fn campaign<T: Scalar, const N: usize, O: Subject<T, N>>(
                     }
                     tally.hostile += 1;
                 }
-                _ => match subject.propagate(&u) {
-                    Ok(()) => {}
-                    Err(Error::Restarted) => tally.restarted += 1,
-                    Err(e) => panic!("good input refused: {e:?}"),
-                },
+                _ => {
+                    if let Err(e) = subject.propagate(&u) {
+                        panic!("good input refused: {e:?}");
+                    }
+                    tally.restarted += restarts_between(&before, &subject);
+                }
             }
             twin.propagate(&u).unwrap();
             assert!(subject.estimate().all_finite_test());

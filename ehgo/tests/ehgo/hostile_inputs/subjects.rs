@@ -123,9 +123,9 @@ test_support::for_f32_f64! {
             for k in 0..1000 {
                 let s = if k % 2 == 0 { <T as nalgebra::ComplexField>::from_real(to(1.0)) } else { -<T as nalgebra::ComplexField>::from_real(to(1.0)) };
                 let result = o.observe(&Vector1::new(r.measurement * s));
-                assert!(matches!(result, Ok(e) if e.all_finite_test()) || result == Err(Error::Restarted), "{name}: {result:?}");
+                assert!(matches!(result, Ok(e) if e.all_finite_test()), "{name}: {result:?}");
                 let result = o.propagate(&Vector1::new(r.input * s));
-                assert!(result.is_ok() || result == Err(Error::Restarted), "{name}: {result:?}");
+                assert!(result.is_ok(), "{name}: {result:?}");
             }
             let mut refused = 0;
             for _ in 0..10_000 {
@@ -145,8 +145,8 @@ test_support::for_f32_f64! {
     }
 
     /// The same for bare stages and cascades of every depth, nested either way:
-    /// they have no stated range, so a near-maximum state restarts (and says so)
-    /// instead of trapping.
+    /// they have no stated range, so a near-maximum state restarts at rest instead
+    /// of trapping.
     #[test]
     fn cascades_of_every_depth_restart_instead_of_trapping() {
         let stage = || HighGainStage::<T, 1>::new([2.0], [0.02], 1e-3, Discretization::MatchedPole).unwrap();
@@ -154,9 +154,13 @@ test_support::for_f32_f64! {
         fn run<S: Stage<Signal = Vector1<T>> + Copy>(mut s: S, huge: T, name: &str)
         where
             S::Known: Default,
+            S::Rates: PartialEq + core::fmt::Debug,
         {
             s.reset_at_rest(&Vector1::new(huge)).unwrap();
-            assert_eq!(s.observe(&Vector1::new(to(0.0))).err(), Some(Error::Restarted), "{name}");
+            // Restarted at rest on the new signal: the rates of a twin reset there.
+            let mut twin = s;
+            twin.reset_at_rest(&Vector1::new(to(0.0))).unwrap();
+            assert_eq!(s.observe(&Vector1::new(to(0.0))), Ok(twin.rates()), "{name}");
             let mut refused = 0;
             for k in 0..10_000 {
                 refused += usize::from(s.observe(&Vector1::new(to(0.001 * (k % 7) as f64))).is_err());
@@ -168,7 +172,7 @@ test_support::for_f32_f64! {
             for k in 0..20 {
                 let v = if k % 2 == 0 { huge } else { -huge };
                 let r = s.observe(&Vector1::new(v));
-                assert!(matches!(r, Ok(_) | Err(Error::Restarted)), "{name}: {:?}", r.err());
+                assert!(r.is_ok(), "{name}: {:?}", r.err());
                 assert!(s.state_is_finite());
                 let _ = s.propagate(&S::Known::default());
             }
@@ -211,7 +215,7 @@ test_support::for_f32_f64! {
         // A state at the edge of the scalar: rate + ν overflows, ν from rest fits.
         s.reset_to(&signal, &Vector1::new(max * to::<T>(0.9))).unwrap();
         let known = Vector1::new(max * to::<T>(0.2));
-        assert_eq!(s.propagate(&known), Err(Error::Restarted));
+        assert_eq!(s.propagate(&known), Ok(()));
         assert!(s.is_finite());
         assert_eq!(s.last_rate(), Vector1::new(to(0.0)));
         // Exactly a twin restarted at rest on the last signal and advanced with ν.

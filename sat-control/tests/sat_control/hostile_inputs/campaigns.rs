@@ -468,15 +468,11 @@ fn campaign_pid_full() {
 
 /// `OutputFeedbackLoop::tick`, `report_applied`, `reset` with both observers: no panic, every
 /// command finite and within `B(1 + h_s)`; after each episode, recovery within 10 s.
-fn loop_campaign<T: Scalar, O>(mut control: OutputFeedbackLoop<O, T, 3>, inputs: usize, seed: u64)
-where
-    O: ehgo::Observer<
-            Measurement = SVector<T, 3>,
-            Input = SVector<T, 3>,
-            Estimate = ehgo::Estimate<T, 3>,
-        >,
-    Error: From<O::Error>,
-{
+fn loop_campaign<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
+    mut control: OutputFeedbackLoop<O, T, 3>,
+    inputs: usize,
+    seed: u64,
+) {
     let mut rng = Rng::new(seed);
     let episodes = inputs / 500;
     for episode in 0..episodes {
