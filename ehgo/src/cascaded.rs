@@ -16,13 +16,17 @@ use crate::{
 /// `−l1/ε` and `−l2/ε`; in the unsaturated closed loop the stage-2 self-feedback cancels and
 /// the fast poles become the roots of `ε²s² + ε·l1·s + (1+Δ)·l1·l2` (`observer-math` §3.4),
 /// so `l1 = 4·l2` gives a critically damped pair at nominal mass, `l1 = l2` a 16 % overshoot.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadedEhgoParams<const N: usize> {
     /// Stage-1 gain `l1` per channel (velocity stage) \[-\].
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub l1: [f64; N],
     /// Stage-2 gain `l2` per channel (disturbance stage) \[-\].
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub l2: [f64; N],
     /// High-gain parameter `ε` per channel \[s\] (with `l` dimensionless).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub epsilon: [f64; N],
     /// Sampling period `h` \[s\].
     pub sample_period: f64,
@@ -38,6 +42,7 @@ pub struct CascadedEhgoParams<const N: usize> {
 
 /// One channel's gains of a [`CascadedEhgo`], named so that a per-channel design cannot
 /// swap them ([`CascadedEhgoParams::per_channel`]).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadedGains {
     /// Stage-1 gain `l1` (velocity stage) \[-\].

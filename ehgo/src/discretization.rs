@@ -17,6 +17,8 @@ use crate::Error;
 ///
 /// The matched-pole output gain `β/h` never exceeds `1/h`, so the stage degrades to a plain
 /// backward difference as `ε → 0` instead of overflowing.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Discretization {
     /// Pole at `e^(−h·l/ε)`, the exact pole of the continuous stage. Stable and monotone for
@@ -76,6 +78,8 @@ impl Discretization {
 
 /// Warnings about a design that is valid but outside the regime the continuous-time
 /// tuning rules describe. Never an error: the observer works, but look at it again.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Advisories {
     /// Forward Euler with `1 < h·l/ε < 2` on some channel: stable, but the stage pole

@@ -8,6 +8,8 @@ use core::fmt;
 /// sample errors come from [`Observer::observe`](crate::Observer::observe) and
 /// [`Observer::propagate`](crate::Observer::propagate), which leave the observer's state
 /// exactly as it was when they fail.
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Error {

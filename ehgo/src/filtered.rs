@@ -239,11 +239,13 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
 
 /// Parameters of a [`FilteredCascadedEhgo`]: the cascaded EHGO's, plus the time constant
 /// `τ_f` of the measurement filter per channel \[s\].
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilteredCascadedEhgoParams<const N: usize> {
     /// The cascade behind the filter (its discretisation is also the filter's).
     pub cascaded: CascadedEhgoParams<N>,
     /// `τ_f` per channel \[s\].
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub filter_time_constant: [f64; N],
 }
 

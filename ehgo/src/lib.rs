@@ -106,6 +106,9 @@ pub mod instantiate;
 mod low_power;
 mod observer;
 mod range;
+#[cfg(feature = "serde")]
+#[doc(hidden)]
+pub mod serde_arrays;
 mod stage;
 mod standard;
 

@@ -14,6 +14,7 @@ mod design;
 pub use design::low_power_gains;
 
 /// Parameters of a [`LowPowerEhgo`] over `N` channels, in `f64`.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPowerEhgoParams<const N: usize> {
     /// The block gains `(k11, k12, k21, k22)` of the continuous design, all positive, with
@@ -21,6 +22,7 @@ pub struct LowPowerEhgoParams<const N: usize> {
     /// [`binomial`](Self::binomial) uses `(2, 2, 2, ½)`: `(s + 1)⁴`.
     pub gains: [f64; 4],
     /// High-gain parameter `ε = 1/ℓ` per channel \[s\].
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub epsilon: [f64; N],
     /// Sampling period `h` \[s\].
     pub sample_period: f64,

@@ -144,6 +144,7 @@ pub trait ChannelObserver<T: RealField + Copy, const N: usize>:
 
 /// The estimate of an extended high-gain observer of a relative-degree-two plant
 /// `x1' = x2`, `x2' = x3 + ν`, per channel.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate<T: RealField + Copy, const N: usize> {
     /// `x̂2`: the rate of the measured output (a velocity, or an angular rate) \[unit/s\].
@@ -173,20 +174,25 @@ impl<T: RealField + Copy, const N: usize> Estimate<T, N> {
 
 /// How the applied input `u` becomes the known acceleration `ν = b0·u` the observer's
 /// model predicts (`observer-math` §3.6), given in `f64` and converted once.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum InputGain<const N: usize> {
     /// The input already is an acceleration: `ν = u`.
     Acceleration,
     /// A nominal mass per channel: `ν_i = u_i/m0_i` (the position loop, `u` a force).
-    NominalMass([f64; N]),
+    NominalMass(#[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))] [f64; N]),
     /// A signed gain per channel: `ν_i = b0_i·u_i`, `b0_i ≠ 0`. Use a negative gain when the
     /// measured output is defined with the opposite sign to the input.
-    PerChannel([f64; N]),
+    PerChannel(#[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))] [f64; N]),
     /// A nominal inertia matrix (row-major): `ν = M0⁻¹u` (the attitude loop, `u` a torque).
     /// Inverted once, in `f64`, at construction.
-    InverseOf([[f64; N]; N]),
+    InverseOf(
+        #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays::matrix"))] [[f64; N]; N],
+    ),
     /// A matrix applied as given (row-major): `ν = G·u`, for `G = M0⁻¹` computed elsewhere.
-    Matrix([[f64; N]; N]),
+    Matrix(
+        #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays::matrix"))] [[f64; N]; N],
+    ),
 }
 
 /// [`InputGain`] converted to the observer's scalar.

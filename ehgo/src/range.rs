@@ -29,6 +29,7 @@ pub(crate) const HEADROOM: f64 = 2.328_306_436_538_696_3e-10; // 2^-32
 /// assert!(observer.observe(&Vector1::new(0.5)).is_ok());
 /// # Ok::<(), ehgo::Error>(())
 /// ```
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InputRange<T> {
     /// `|y_i|` accepted by `observe`, `reset_at_rest` and `reset_to`.

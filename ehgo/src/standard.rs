@@ -9,12 +9,14 @@ use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, Observer};
 
 /// Parameters of a [`StandardEhgo`] over `N` channels, in `f64`.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardEhgoParams<const N: usize> {
     /// `α = (α1, α2, α3)`: `s³ + α1 s² + α2 s + α3` must be Hurwitz. The binomial
     /// `(3, 3, 1)` puts a triple pole at `−1/ε`.
     pub alpha: [f64; 3],
     /// High-gain parameter `ε` per channel \[s\].
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_arrays"))]
     pub epsilon: [f64; N],
     /// Sampling period `h` \[s\].
     pub sample_period: f64,

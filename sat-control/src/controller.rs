@@ -11,6 +11,7 @@ use crate::Error;
 ///
 /// The velocity and acceleration are given, never differentiated from the position, so a
 /// step in `position` is a step and nothing else (no derivative kick in any controller).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference<T: RealField + Copy, const N: usize> {
     /// Desired output `s_d`.
@@ -76,6 +77,8 @@ impl<T: RealField + Copy, const N: usize> Reference<T, N> {
 }
 
 /// What happened in a tick.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Status {
@@ -120,6 +123,7 @@ impl Status {
 
 /// The command to apply over the next sampling period, and how it was obtained. `u` is
 /// always finite and within the controller's bound.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput<T: RealField + Copy, const N: usize> {
     /// The input to apply (a force \[N\], a torque \[N·m\], per channel).

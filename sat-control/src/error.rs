@@ -7,6 +7,8 @@ use core::fmt;
 /// Parameter errors come from constructors and setters and name the offending field; the
 /// others come from the few fallible per-sample calls, which leave the state unchanged when
 /// they fail.
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Error {

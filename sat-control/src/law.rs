@@ -12,14 +12,17 @@ use crate::saturation::{Saturation, SmoothSat};
 pub const ESTIMATE_LIMIT_FACTOR: f64 = 1e4;
 
 /// The nominal input gain of a loop: what turns a desired acceleration into an input.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NominalGain<const N: usize> {
     /// A nominal mass per channel, `m0_i` \[kg\] (position loop: `u_i = m0_i·a_i`).
-    Mass([f64; N]),
+    Mass(#[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))] [f64; N]),
     /// A nominal inertia matrix `M0`, row-major \[kg·m²\] (attitude loop: `u = M0·a`).
     /// Must be non-singular; the observer of the same loop uses
     /// `ehgo::InputGain::InverseOf` with the same rows.
-    Inertia([[f64; N]; N]),
+    Inertia(
+        #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays::matrix"))] [[f64; N]; N],
+    ),
 }
 
 /// Parameters of a [`SaturatedLaw`], in `f64`.
@@ -31,15 +34,19 @@ pub enum NominalGain<const N: usize> {
 /// `k1 = −kp`, `k2 = −kd`, and `E` Hurwitz ⇔ `s² + kd·s + kp` Hurwitz ⇔ `kp > 0`, `kd > 0`,
 /// which the constructor checks ([`from_paper_gains`](Self::from_paper_gains) takes the
 /// paper's signs).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LawParams<const N: usize> {
     /// Position gain `kp` per channel \[1/s²\] (`= −k1`), `> 0`.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub kp: [f64; N],
     /// Rate gain `kd` per channel \[1/s\] (`= −k2`), `> 0`.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub kd: [f64; N],
     /// Saturation level `B` per channel \[N\] or \[N·m\], `> 0`: `|u_i| ≤ B_i·(1 + h_s)`.
     /// Must exceed `max|m0(kp e + kd ė + x3)|` over the operating set, hover thrust included
     /// on a vertical channel (`observer-math` §3.5 #13); see [`tuning`](crate::tuning).
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub bound: [f64; N],
     /// The nominal input gain.
     pub nominal_gain: NominalGain<N>,
@@ -49,6 +56,7 @@ pub struct LawParams<const N: usize> {
     /// `−g` on a vertical channel); default zero. The observer must use the same `κ` so that
     /// its `x̂3` excludes it (a mismatch `δκ` leaves a steady offset `δκ/kp`):
     /// [`OutputFeedbackLoop::new`](crate::OutputFeedbackLoop::new) sets it for you.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub known_acceleration: [f64; N],
 }
 

@@ -40,6 +40,7 @@ fn derived_positive(value: f64, name: &'static str) -> Result<f64, Error> {
 }
 
 /// PD (state-feedback) gains of the saturated law, acceleration units.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PdGains {
     /// `kp` \[1/s²\] (`= −k1` in the paper).
@@ -49,6 +50,7 @@ pub struct PdGains {
 }
 
 /// PID gains in output (force) units, for a nominal mass `m0`.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PidGains {
     /// `kp` \[N/m\].

@@ -6,6 +6,7 @@ use super::{ChannelModel, Quantity};
 use crate::Error;
 
 /// Measurement noise, as a standard deviation per sample or a density.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Noise {
     /// White noise of standard deviation `σ` per sample \[unit\].

@@ -16,4 +16,5 @@ mod golden_traces;
 mod hostile_inputs;
 mod noise_robust_observers;
 mod robustness;
+mod serde_round_trips;
 mod standard_ehgo_bounds;

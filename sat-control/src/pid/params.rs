@@ -9,6 +9,8 @@
 /// integration only blocks an increment once the output is already limited, so without the
 /// clamp one finite outlier (a measurement of `1e30`) would push the integral far beyond
 /// anything the limits can use, and the output would stay at its limit for good.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AntiWindup {
     /// No protection (to show what windup does): not even the integrator clamping the
@@ -39,13 +41,17 @@ pub enum AntiWindup {
 /// `ẏ_f` is the measurement's derivative through a first-order filter `1/(T_f s + 1)`.
 /// On a double integrator `m ÿ = u` this is the same sign as the saturated law's
 /// `u = −m0·(kp·(y − r) + …)` with `kp_pid = m0·kp_law`.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PidParams<const N: usize> {
     /// Proportional gain per channel \[N/m\] (output per unit error), `≥ 0`.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub kp: [f64; N],
     /// Integral gain per channel \[N/(m·s)\], `≥ 0`.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub ki: [f64; N],
     /// Derivative gain per channel \[N·s/m\], `≥ 0`; acts on the measurement.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub kd: [f64; N],
     /// Derivative filter time constant `T_f` \[s\], `≥ 0` (0: a plain backward difference).
     /// A common choice is `T_d/N_f` with `N_f` in 5–20.
@@ -53,12 +59,16 @@ pub struct PidParams<const N: usize> {
     /// Anti-windup scheme.
     pub anti_windup: AntiWindup,
     /// Lower output limit per channel \[N\].
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub output_min: [f64; N],
     /// Upper output limit per channel \[N\], `> output_min`.
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub output_max: [f64; N],
     /// Constant output offset per channel \[N\] (for example hover thrust `m0·g` on `z`).
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub bias: [f64; N],
     /// Reference-acceleration feed-forward gain per channel \[kg\] (`m0`, or 0 for none).
+    #[cfg_attr(feature = "serde", serde(with = "ehgo::serde_arrays"))]
     pub feed_forward: [f64; N],
     /// Nominal sampling period \[s\], used by [`Controller::tick`](crate::Controller::tick).
     pub sample_period: f64,

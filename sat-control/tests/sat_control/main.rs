@@ -18,6 +18,7 @@ mod pid;
 mod pid_one_step;
 mod pid_ranges;
 mod saturation;
+mod serde_round_trips;
 mod smooth_sat_knee;
 mod tuning_and_attitude;
 mod tuning_boundaries;

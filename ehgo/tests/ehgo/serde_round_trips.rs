@@ -1,0 +1,132 @@
+//! With `--features serde`: every parameter type, the estimate and the range survive a
+//! JSON round trip bit for bit, and a parameter file with the wrong number of channels is
+//! refused by the deserialiser (before any constructor sees it).
+#![cfg(feature = "serde")]
+
+use ehgo::analysis::Noise;
+use ehgo::{
+    CascadedEhgo, CascadedEhgoParams, CascadedGains, Discretization, Estimate,
+    FilteredCascadedEhgoParams, InputGain, InputRange, LowPowerEhgoParams, StandardEhgoParams,
+};
+use nalgebra::SVector;
+use proptest::prelude::*;
+use serde::{Serialize, de::DeserializeOwned};
+
+fn round_trip<V: Serialize + DeserializeOwned + PartialEq + core::fmt::Debug>(value: &V) {
+    let text = serde_json::to_string(value).unwrap();
+    let back: V = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
+    assert_eq!(&back, value, "{text}");
+}
+
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -1e300..1e300_f64,
+        -1.0..1.0_f64,
+        Just(0.0),
+        Just(f64::MIN_POSITIVE)
+    ]
+}
+
+fn input_gain() -> impl Strategy<Value = InputGain<3>> {
+    prop_oneof![
+        Just(InputGain::Acceleration),
+        prop::array::uniform3(finite()).prop_map(InputGain::NominalMass),
+        prop::array::uniform3(finite()).prop_map(InputGain::PerChannel),
+        prop::array::uniform3(prop::array::uniform3(finite())).prop_map(InputGain::InverseOf),
+        prop::array::uniform3(prop::array::uniform3(finite())).prop_map(InputGain::Matrix),
+    ]
+}
+
+fn discretization() -> impl Strategy<Value = Discretization> {
+    prop_oneof![
+        Just(Discretization::MatchedPole),
+        Just(Discretization::ForwardEuler)
+    ]
+}
+
+proptest! {
+    #[test]
+    fn cascaded_and_filtered_params_round_trip(
+        l1 in prop::array::uniform3(finite()),
+        l2 in prop::array::uniform3(finite()),
+        epsilon in prop::array::uniform3(finite()),
+        h in finite(),
+        d in discretization(),
+        gain in input_gain(),
+        r_max in prop::option::of(finite()),
+        tau in prop::array::uniform3(finite()),
+    ) {
+        let params = CascadedEhgoParams::<3> {
+            l1, l2, epsilon, sample_period: h, discretization: d, input_gain: gain,
+            max_gain_ratio: r_max,
+        };
+        round_trip(&params);
+        round_trip(&FilteredCascadedEhgoParams::per_channel(params, tau));
+        round_trip(&params.channel(1).unwrap());
+    }
+
+    #[test]
+    fn standard_and_low_power_params_round_trip(
+        alpha in prop::array::uniform3(finite()),
+        gains in prop::array::uniform4(finite()),
+        epsilon in prop::array::uniform3(finite()),
+        h in finite(),
+        filtered in any::<bool>(),
+        gain in input_gain(),
+    ) {
+        let mut standard = StandardEhgoParams::<3>::per_channel(alpha, epsilon, h)
+            .with_input_gain(gain);
+        standard.filtered = filtered;
+        round_trip(&standard);
+        round_trip(&LowPowerEhgoParams::<3>::per_channel(gains, epsilon, h).with_input_gain(gain));
+    }
+
+    #[test]
+    fn estimates_ranges_and_noise_round_trip(
+        rate in prop::array::uniform3(finite()),
+        disturbance in prop::array::uniform3(finite()),
+        sigma in finite(),
+    ) {
+        round_trip(&Estimate::<f64, 3> {
+            rate: SVector::from(rate),
+            disturbance: SVector::from(disturbance),
+        });
+        round_trip(&InputRange { measurement: rate[0], input: rate[1], acceleration: rate[2], rate: sigma });
+        round_trip(&Noise::Rms(sigma));
+        round_trip(&Noise::Density(sigma));
+    }
+}
+
+/// A parameter file written by hand is read the way the fields are named, and builds the
+/// same observer; a channel too many or too few is refused by the deserialiser.
+#[test]
+fn a_parameter_file_builds_the_observer_it_names() {
+    let text = r#"{"l1":[4.0,2.0],"l2":[1.0,1.0],"epsilon":[0.02,0.05],"sample_period":0.001,
+        "discretization":"MatchedPole","input_gain":{"NominalMass":[2.7,2.7]},"max_gain_ratio":null}"#;
+    let params: CascadedEhgoParams<2> = serde_json::from_str(text).unwrap();
+    let expected = CascadedEhgoParams::per_channel(
+        [
+            CascadedGains {
+                l1: 4.0,
+                l2: 1.0,
+                epsilon: 0.02,
+            },
+            CascadedGains {
+                l1: 2.0,
+                l2: 1.0,
+                epsilon: 0.05,
+            },
+        ],
+        1e-3,
+    )
+    .with_input_gain(InputGain::NominalMass([2.7, 2.7]));
+    assert_eq!(params, expected);
+    assert_eq!(
+        CascadedEhgo::<f32, 2>::new(&params).unwrap(),
+        CascadedEhgo::<f32, 2>::new(&expected).unwrap()
+    );
+    let three = text.replace("[0.02,0.05]", "[0.02,0.05,0.1]");
+    assert!(serde_json::from_str::<CascadedEhgoParams<2>>(&three).is_err());
+    let one = text.replace("[0.02,0.05]", "[0.02]");
+    assert!(serde_json::from_str::<CascadedEhgoParams<2>>(&one).is_err());
+}
