@@ -128,6 +128,9 @@ pub enum Error {
         /// The operating system's error.
         source: std::io::Error,
     },
+    /// A flight log that `mission replay` cannot replay: the sample flight not found, a topic
+    /// or a field the replay needs missing.
+    Replay(String),
     /// A figure could not be drawn.
     Figure {
         /// The figure's file.
@@ -214,7 +217,7 @@ impl fmt::Display for Error {
                     None => Ok(()),
                 }
             }
-            Error::Study(what) => f.write_str(what),
+            Error::Study(what) | Error::Replay(what) => f.write_str(what),
             Error::Parse {
                 path,
                 line,

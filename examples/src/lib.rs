@@ -4,7 +4,7 @@
 //! sees only those sensors (the sequence, the position loop at 100 Hz, the attitude loop at
 //! 500 Hz, five controller families from `sat-control` + `ehgo` tuned by one procedure), one
 //! [`mission`] loop between them, the [`record`] it keeps, the [`study`] runs built on it and
-//! the [`report`] a reader sees.
+//! the [`report`] a reader sees; [`replay`] runs the observers on a real PX4 flight log.
 //!
 //! ```no_run
 //! use perching_mission::{Family, Scenario, Tuning, mission};
@@ -21,6 +21,7 @@ pub mod flight;
 pub mod mechanism_lab;
 pub mod mission;
 pub mod record;
+pub mod replay;
 pub mod report;
 pub mod scenario;
 pub mod signals;

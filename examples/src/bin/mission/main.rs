@@ -5,7 +5,7 @@
 //! and the three figures. `mission sweep` runs a Monte Carlo sweep (optionally one shard of
 //! it); `mission merge` combines shard files into one report; `tune`, `pareto`, `robustness`
 //! and `faults` are the studies; `pull-test`, `objects` and `closure` the paper's mechanism
-//! experiments (Fig. 4).
+//! experiments (Fig. 4); `replay` runs the observers on a PX4 flight log.
 //!
 //! Every setting lives in one [`Config`]: `--config FILE.toml` reads one (any command),
 //! flags override it, `--print-config` prints the resolved one. One module per command, each
@@ -13,6 +13,7 @@
 
 mod lab;
 mod options;
+mod replay;
 mod run;
 mod studies;
 mod sweep;
@@ -73,6 +74,9 @@ enum Action {
     Objects(lab::ObjectsArgs),
     /// Trigger-to-contact and trigger-to-locked times against the paper's 100 ms.
     Closure(lab::ClosureArgs),
+    /// Replay a PX4 flight log: the three EHGOs on its vertical channel against a smoothed
+    /// derivative, the EKF's vz and a finite difference.
+    Replay(replay::ReplayArgs),
 }
 
 impl Action {
@@ -81,7 +85,7 @@ impl Action {
         match self {
             Action::Run(a) => a.apply(config, given),
             Action::Sweep(a) => a.apply(config, given),
-            Action::Merge(_) | Action::Objects(_) => Ok(()),
+            Action::Merge(_) | Action::Objects(_) | Action::Replay(_) => Ok(()),
             Action::Tune(a) => a.apply(config, given),
             Action::Pareto(a) => a.apply(config, given),
             Action::Robustness(a) => a.apply(config, given),
@@ -105,6 +109,7 @@ impl Action {
             Action::PullTest(a) => lab::exec_pull_test(a, config),
             Action::Objects(a) => lab::exec_objects(a),
             Action::Closure(a) => lab::exec_closure(a, config),
+            Action::Replay(a) => replay::exec(a),
         }
     }
 }
