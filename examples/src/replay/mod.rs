@@ -306,7 +306,7 @@ pub fn run(flight: &Flight, settings: &Settings) -> Result<Replay> {
     }
     let start = measured.t[0].max(nu_samples.t.first().copied().unwrap_or(f64::INFINITY));
     let end = measured.t[measured.len() - 1].min(flight.accel.t[flight.accel.len() - 1]);
-    if !(end - start > settings.settle() + 2.0 * settings.half_window) {
+    if end - start <= settings.settle() + 2.0 * settings.half_window || end.is_nan() {
         return Err(missing(
             path,
             "the measurement, the accelerometer and the attitude overlap too briefly to replay",

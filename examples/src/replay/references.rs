@@ -58,29 +58,11 @@ pub fn cutoff(half_window: f64) -> f64 {
     1.80 / (2.0 * std::f64::consts::PI * half_window)
 }
 
-/// Gaussian elimination with partial pivoting; `None` when (numerically) singular.
-fn solve3(mut m: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
-    for col in 0..3 {
-        let pivot = (col..3).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if m[pivot][col].abs() < 1e-12 {
-            return None;
-        }
-        m.swap(col, pivot);
-        b.swap(col, pivot);
-        for row in col + 1..3 {
-            let f = m[row][col] / m[col][col];
-            for k in col..3 {
-                m[row][k] -= f * m[col][k];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = [0.0; 3];
-    for row in (0..3).rev() {
-        let tail: f64 = (row + 1..3).map(|k| m[row][k] * x[k]).sum();
-        x[row] = (b[row] - tail) / m[row][row];
-    }
-    Some(x)
+/// `m·x = b` by LU with partial pivoting; `None` when singular.
+fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let m = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
+    let x = m.lu().solve(&nalgebra::Vector3::from(b))?;
+    x.iter().all(|v| v.is_finite()).then(|| [x[0], x[1], x[2]])
 }
 
 /// [`local_fit`] at every grid time (`NaN` where there is none).
