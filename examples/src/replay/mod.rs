@@ -604,13 +604,13 @@ impl Replay {
         );
         let _ = writeln!(
             out,
-            "{:<28}{:>18}{:>10}{:>16}",
-            "", "RMS(σ̂ − gap)", "corr", "mean σ̂ [m/s²]"
+            "{:<28}{:>22}{:>10}{:>16}",
+            "", "RMS(σ̂ − gap) [m/s²]", "corr", "mean σ̂ [m/s²]"
         );
         for row in self.disturbance_rows() {
             let _ = writeln!(
                 out,
-                "{:<28}{:>18}{:>10}{:>16}",
+                "{:<28}{:>22}{:>10}{:>16}",
                 row.kind.name(),
                 number(row.rms, 3),
                 number(row.correlation, 3),

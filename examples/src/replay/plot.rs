@@ -32,12 +32,15 @@ pub fn replay(path: &Path, replay: &Replay) -> Result<(), Plot> {
     let root = BitMapBackend::new(path, (1100, 950)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let title = format!(
-        "Replay of {} ({:?}): the three EHGOs on the vertical channel",
+        "Replay of {} (signal {}): the three EHGOs on the vertical channel",
         replay
             .path
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
-        replay.settings.signal
+        match replay.settings.signal {
+            super::Signal::Z => "z",
+            super::Signal::Baro => "baro",
+        }
     );
     let root = root.titled(&title, ("sans-serif", 22)).map_err(err)?;
     let areas = root.split_evenly((3, 1));
@@ -91,7 +94,7 @@ pub fn replay(path: &Path, replay: &Replay) -> Result<(), Plot> {
     let panels = [
         ("altitude, up [m]", altitude),
         ("climb rate [m/s]", rate),
-        ("disturbance σ̂ [m/s²]", disturbance),
+        ("estimated disturbance [m/s²]", disturbance),
     ];
     for (area, (label, lines)) in areas.iter().zip(panels) {
         panel(area, replay, label, &lines)?;
