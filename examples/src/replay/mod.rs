@@ -159,8 +159,10 @@ pub struct Track {
     pub disturbance: Vec<f64>,
     /// The samples observed.
     pub observed: usize,
-    /// The library's refusals, by kind (`restarted`, `measurement out of range`, …).
+    /// The library's refusals, by kind (`measurement out of range`, …).
     pub refusals: BTreeMap<String, usize>,
+    /// How many times the observer restarted itself at rest.
+    pub restarts: u32,
 }
 
 /// A replayed flight: the grid, the inputs, the estimates and the references.
@@ -339,6 +341,7 @@ pub fn run(flight: &Flight, settings: &Settings) -> Result<Replay> {
             disturbance: Vec::with_capacity(steps),
             observed: 0,
             refusals: BTreeMap::new(),
+            restarts: 0,
         };
         let mut refused = |e: ehgo::Error| {
             *track.refusals.entry(observers::refusal(&e)).or_insert(0) += 1;
@@ -364,6 +367,7 @@ pub fn run(flight: &Flight, settings: &Settings) -> Result<Replay> {
                 refused(e);
             }
         }
+        track.restarts = observer.restarts();
         track.rate = estimates.iter().map(|e| e.0).collect();
         track.disturbance = estimates.iter().map(|e| e.1).collect();
         tracks.push(track);
@@ -619,7 +623,7 @@ impl Replay {
         }
         let _ = writeln!(out);
         for track in &self.tracks {
-            let refusals = if track.refusals.is_empty() {
+            let mut refusals = if track.refusals.is_empty() {
                 "no refusal".to_string()
             } else {
                 track
@@ -629,6 +633,13 @@ impl Replay {
                     .collect::<Vec<_>>()
                     .join(", ")
             };
+            refusals.push_str(
+                match track.restarts {
+                    0 => ", no restart".into(),
+                    n => format!(", {n} restarts"),
+                }
+                .as_str(),
+            );
             let _ = writeln!(
                 out,
                 "{}: {} samples observed, {refusals}",

@@ -3,8 +3,8 @@
 //! with `ν` given directly, and read. Everything else in the replay sees plain `f64`s.
 
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, InputGain, LowPowerEhgo, LowPowerEhgoParams, Observer,
-    StandardEhgo, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, InputGain, LowPowerEhgo, LowPowerEhgoParams,
+    Observer, StandardEhgo, StandardEhgoParams,
 };
 use nalgebra::Vector1;
 
@@ -134,8 +134,7 @@ impl Vertical {
     /// Corrects with the new measurement `y`.
     ///
     /// # Errors
-    /// The library's refusal; after [`ehgo::Error::Restarted`] the observer has restarted
-    /// at rest on `y`, after any other the sample was ignored.
+    /// The library's refusal; the sample was ignored.
     pub fn observe(&mut self, y: f64) -> Result<(), ehgo::Error> {
         each!(self, o => o.observe(&Vector1::new(y)).map(|_| ()))
     }
@@ -143,9 +142,16 @@ impl Vertical {
     /// Advances one step `h` with the known acceleration `nu`.
     ///
     /// # Errors
-    /// The library's refusal (the input was ignored, or the observer restarted).
+    /// The library's refusal; the input was ignored.
     pub fn propagate(&mut self, nu: f64) -> Result<(), ehgo::Error> {
         each!(self, o => o.propagate_acceleration(&Vector1::new(nu)))
+    }
+
+    /// How many times the observer restarted itself at rest
+    /// ([`ChannelObserver::restarts`]).
+    #[must_use]
+    pub fn restarts(&self) -> u32 {
+        each!(self, o => o.restarts())
     }
 
     /// The current `(x̂2, x̂3)`: rate \[m/s\] and disturbance \[m/s²\].
@@ -160,7 +166,6 @@ impl Vertical {
 #[must_use]
 pub fn refusal(e: &ehgo::Error) -> String {
     match e {
-        ehgo::Error::Restarted => "restarted".into(),
         ehgo::Error::MeasurementOutOfRange => "measurement out of range".into(),
         ehgo::Error::InputOutOfRange => "ν out of range".into(),
         ehgo::Error::NonFiniteMeasurement => "non-finite measurement".into(),

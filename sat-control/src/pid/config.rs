@@ -66,6 +66,24 @@ pub(super) fn ranges<T: RealField + Copy, const N: usize>(
     Ok(r)
 }
 
+/// Refuses a `kp` that turns the rounding of a unit measurement into the whole output span:
+/// `kp·ε_T > output_max − output_min` on some channel (`ε_T` the machine epsilon of `T`).
+/// Such a controller is a relay driven by rounding noise, not a PID, and a bumpless transfer
+/// to it (which keeps the request) would have to load the integral to its clamp. (`ki` and
+/// `kd` act through the sampling period, whose scale the input limit already bounds them by.)
+pub(super) fn check_gain_bounds<T: RealField + Copy, const N: usize>(
+    kp: &[f64; N],
+    span: &[f64; N],
+) -> Result<(), Error> {
+    let (_, eps) = float_limits::<T>();
+    for (&k, &s) in kp.iter().zip(span.iter()) {
+        if !(k * eps <= s) {
+            return Err(Error::OutOfRange("kp"));
+        }
+    }
+    Ok(())
+}
+
 /// Validated gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Gains<T: RealField + Copy, const N: usize> {
@@ -155,6 +173,8 @@ pub(super) struct PidConfig<T: RealField + Copy, const N: usize> {
     pub(super) integral_min: SVector<T, N>,
     pub(super) integral_max: SVector<T, N>,
     pub(super) feed_forward: SVector<T, N>,
+    /// `output_max − output_min` in `f64`, for the gain bounds at `set_gains`.
+    pub(super) span64: [f64; N],
     /// `feed_forward` in `f64`, for re-deriving the ranges at `set_gains`.
     pub(super) feed_forward64: [f64; N],
     pub(super) sample_period: T,
@@ -233,6 +253,14 @@ impl<T: RealField + Copy, const N: usize> PidConfig<T, N> {
             &params.feed_forward,
             params.sample_period,
         )?;
+        let mut span64 = [0.0; N];
+        for (s, (lo, hi)) in span64
+            .iter_mut()
+            .zip(params.output_min.iter().zip(params.output_max.iter()))
+        {
+            *s = hi - lo;
+        }
+        check_gain_bounds::<T, N>(&params.kp, &span64)?;
         let span = output_max - output_min;
         let (integral_min, integral_max) = if conditional || tracking_time.is_some() {
             (output_min - bias, output_max - bias)
@@ -251,6 +279,7 @@ impl<T: RealField + Copy, const N: usize> PidConfig<T, N> {
             integral_min,
             integral_max,
             feed_forward,
+            span64,
             feed_forward64: params.feed_forward,
             sample_period,
             sample_period64: params.sample_period,

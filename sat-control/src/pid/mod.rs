@@ -291,7 +291,11 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// [`time_step_range`](Self::time_step_range)) are derived again from the new gains.
     ///
     /// # Errors
-    /// [`Error::Negative`]/[`Error::NonFinite`] naming the gain,
+    /// [`Error::Negative`]/[`Error::NonFinite`] naming the gain;
+    /// [`Error::OutOfRange`]`("kp")` for a `kp` that turns the rounding of a unit measurement
+    /// into the whole output span (`kp·ε_T > output_max − output_min`, as [`new`](Self::new)
+    /// refuses: `kp = 1e300` is a relay, and a
+    /// bumpless transfer to it would load the integral to its clamp);
     /// [`Error::OutOfRange`]`("input_limit")` for gains so large that not even a unit
     /// measurement could be carried; nothing changes.
     pub fn set_gains(&mut self, kp: [f64; N], ki: [f64; N], kd: [f64; N]) -> Result<(), Error> {
@@ -303,6 +307,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
             &self.config.feed_forward64,
             self.config.sample_period64,
         )?;
+        config::check_gain_bounds::<T, N>(&kp, &self.config.span64)?;
         let integral = self.state.integral
             + (self.config.gains.kp - new.kp).component_mul(&self.state.last_error)
             + (self.config.gains.kd - new.kd).component_mul(&self.state.last_rate_error);

@@ -1,11 +1,13 @@
 //! The output-feedback loop has one known acceleration, the law's; a refused observer
-//! propagation is reported; the law's coefficients are checked in the loop's scalar.
+//! propagation is reported; the law's coefficients are checked in the loop's scalar; the
+//! loop's limit is the smaller of its law's and its observer's.
 
 use crate::common;
 
 use common::{Scalar, step, to};
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, InputGain, Observer, StandardEhgo, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, InputGain, Observer, StandardEhgo,
+    StandardEhgoParams,
 };
 use nalgebra::Vector3;
 use sat_control::{
@@ -292,4 +294,40 @@ fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
         next.status.is_fresh() && next.status != Status::ObserverReset,
         "{next:?}"
     );
+}
+
+/// The loop states the smaller of its law's and its observer's limits: with the cascaded
+/// EHGO in `f64` the observer's range (≈ 1.2·10²⁹⁵) is far below the law's (≈ 3.9·10³⁰⁴), so
+/// a measurement between the two is held by the loop and refused by `reset` with the loop's
+/// own error, and the observer never sees it.
+#[test]
+fn the_loop_limit_is_the_smaller_of_law_and_observer() {
+    let observer = CascadedEhgo::<f64, 3>::new(
+        &CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
+            .with_input_gain(InputGain::NominalMass([M; 3])),
+    )
+    .unwrap();
+    let range = observer.input_range().measurement;
+    let law = hover_law::<f64>();
+    let law_limit = law.input_limit();
+    assert!(range < law_limit * 1e-6, "{range} vs {law_limit}");
+    let mut control = OutputFeedbackLoop::new(observer, law);
+    assert_eq!(control.input_limit(), range);
+    let between = Vector3::repeat(range.sqrt() * law_limit.sqrt());
+    assert_eq!(
+        control.reset(&between),
+        Err(Error::InputOutOfRange("measurement"))
+    );
+    let first = control.tick(&Vector3::repeat(0.1), &Reference::zero());
+    assert!(first.status.is_fresh(), "{first:?}");
+    let estimate = control.estimate();
+    let held = control.tick(&between, &Reference::zero());
+    assert_eq!(held.status, Status::HeldMeasurementRejected);
+    assert_eq!(held.u, first.u);
+    // The observer coasted over the held sample; it never observed the absurd one.
+    assert!(
+        control.estimate().rate.iter().all(|v| v.abs() < 1e3),
+        "{estimate:?}"
+    );
+    assert_eq!(control.observer().restarts(), 0);
 }

@@ -361,9 +361,12 @@ fn pid_coefficients_are_checked_after_conversion() {
         assert!(Pid::<f64, 1>::new(&p).is_ok(), "{p:?}");
         assert_eq!(Pid::<f32, 1>::new(&p).err(), Some(e));
     };
-    f32_only(PidParams { kp: [1e39], ..ok }, Error::OutOfRange("kp"));
-    f32_only(PidParams { ki: [1e39], ..ok }, Error::OutOfRange("ki"));
-    f32_only(PidParams { kd: [1e39], ..ok }, Error::OutOfRange("kd"));
+    // Gains this large need an output span to match (below that `f64` refuses them too:
+    // `pid_gain_detour_recovers`).
+    let wide = ok.with_limits([-1e30], [1e30]);
+    f32_only(PidParams { kp: [1e39], ..wide }, Error::OutOfRange("kp"));
+    f32_only(PidParams { ki: [1e39], ..wide }, Error::OutOfRange("ki"));
+    f32_only(PidParams { kd: [1e39], ..wide }, Error::OutOfRange("kd"));
     f32_only(
         ok.with_derivative_filter(1e39),
         Error::OutOfRange("derivative_filter"),

@@ -28,8 +28,11 @@ fn assert_close<T: Scalar>(got: T, expected: f64, what: &str) {
     );
 }
 
-fn gains(kp: f64, ki: f64, kd: f64, feed_forward: f64, h: f64) -> PidParams<1> {
-    PidParams::uniform(kp, ki, kd, 1.0, h).with_feed_forward([feed_forward])
+/// The gains with output limits `±T::MAX/2048`, wide enough that the input limit (not the
+/// gain bound `kp·ε ≤ span`) is what the largest gains here meet.
+fn gains<T: Scalar>(kp: f64, ki: f64, kd: f64, feed_forward: f64, h: f64) -> PidParams<1> {
+    let (t_max, _) = limits::<T>();
+    PidParams::uniform(kp, ki, kd, t_max / 2048.0, h).with_feed_forward([feed_forward])
 }
 
 /// Each term of the maximum in turn, at `h = 1 ms`. In both types `1/dt_min = 1/(h·ε)` is
@@ -50,7 +53,7 @@ fn input_limit_follows_the_dominant_term<T: Scalar>() {
         (1.0, 0.0, 0.0, -1e20, 5e19),
     ];
     for (kp, ki, kd, ff, worst) in cases {
-        let pid = Pid::<T, 1>::new(&gains(kp, ki, kd, ff, h)).unwrap();
+        let pid = Pid::<T, 1>::new(&gains::<T>(kp, ki, kd, ff, h)).unwrap();
         assert_close(
             pid.input_limit(),
             m / worst,
@@ -70,7 +73,7 @@ for_f32_f64!(
 fn set_gains_rederives_the_input_limit<T: Scalar>() {
     let (t_max, eps) = limits::<T>();
     let h = 1e-3;
-    let mut pid = Pid::<T, 1>::new(&gains(1.0, 0.0, 0.0, 0.0, h)).unwrap();
+    let mut pid = Pid::<T, 1>::new(&gains::<T>(1.0, 0.0, 0.0, 0.0, h)).unwrap();
     pid.set_gains([1.0], [0.0], [10.0]).unwrap();
     assert_close(pid.input_limit(), t_max / 1024.0 / (15.0 / (h * eps)), "kd");
     pid.set_gains([1.0], [1e8], [0.0]).unwrap();
@@ -89,14 +92,14 @@ fn unit_input_limit_is_the_boundary<T: Scalar>() {
     let (t_max, _) = limits::<T>();
     let h = 1e-3;
     let kp = t_max / 1024.0;
-    let pid = Pid::<T, 1>::new(&gains(kp, 0.0, 0.0, 0.0, h)).unwrap();
+    let pid = Pid::<T, 1>::new(&gains::<T>(kp, 0.0, 0.0, 0.0, h)).unwrap();
     assert_eq!(pid.input_limit(), T::one());
     assert_eq!(
-        Pid::<T, 1>::new(&gains(kp * (1.0 + 1e-9), 0.0, 0.0, 0.0, h)).err(),
+        Pid::<T, 1>::new(&gains::<T>(kp * (1.0 + 1e-9), 0.0, 0.0, 0.0, h)).err(),
         Some(Error::OutOfRange("input_limit"))
     );
     // The same boundary through set_gains, which then changes nothing.
-    let mut pid = Pid::<T, 1>::new(&gains(1.0, 0.0, 0.0, 0.0, h)).unwrap();
+    let mut pid = Pid::<T, 1>::new(&gains::<T>(1.0, 0.0, 0.0, 0.0, h)).unwrap();
     let before = pid;
     assert_eq!(
         pid.set_gains([kp * (1.0 + 1e-9)], [0.0], [0.0]),
@@ -120,14 +123,14 @@ for_f32_f64!(
 fn overflowing_dt_max_is_refused<T: Scalar>() {
     let (t_max, eps) = limits::<T>();
     let too_long = 4.0 * eps * t_max;
-    let refused = Pid::<T, 1>::new(&gains(1.0, 0.0, 0.0, 0.0, too_long)).err();
+    let refused = Pid::<T, 1>::new(&gains::<T>(1.0, 0.0, 0.0, 0.0, too_long)).err();
     if core::mem::size_of::<T>() == 4 {
         assert_eq!(refused, Some(Error::OutOfRange("sample_period")));
     } else {
         assert!(matches!(refused, Some(Error::OutOfRange(_))), "{refused:?}");
     }
     let long = eps * t_max / 4.0;
-    let pid = Pid::<T, 1>::new(&gains(1.0, 0.0, 0.0, 0.0, long)).unwrap();
+    let pid = Pid::<T, 1>::new(&gains::<T>(1.0, 0.0, 0.0, 0.0, long)).unwrap();
     assert_close(pid.input_limit(), t_max / 1024.0, "input_limit");
     let (lo, hi) = pid.time_step_range();
     assert_close(lo, long * eps, "dt_min");

@@ -57,31 +57,51 @@ fn fly_pid<T: Scalar>(pid: &mut Pid<T, 1>, x0: f64, seconds: f64) -> (f64, f64, 
     (x, v, u)
 }
 
-/// `set_gains(1e300)`, one update, back to nominal gains: the integral and the output come
-/// back (the integral is clamped to its range, not left at 1e299 with the output at its limit).
+/// `set_gains` with `kp = 1e300` (1e30 in f32) is refused, naming `kp`, and changes nothing: the
+/// output a moment later, through 10 s of zero error, is the one a PID that never saw the
+/// request gives (a bumpless transfer to such a gain would have loaded the integral to its
+/// clamp and pinned the output at a limit). A detour through the largest gains accepted comes
+/// back in closed loop like a clean twin.
 fn pid_gain_detour_recovers<T: Scalar>() {
     let p = pid_params();
     let mut pid = Pid::<T, 1>::new(&p).unwrap();
     pid.reset(&Vector1::new(to(0.1))).unwrap();
     pid.update(&Vector1::new(to(0.1)), &Reference::zero(), to(H));
+    let mut twin = pid;
     let huge: f64 = if core::mem::size_of::<T>() == 4 {
         1e30
     } else {
         1e300
     };
-    match pid.set_gains([huge], p.ki, p.kd) {
-        Ok(()) => {
-            pid.update(&Vector1::new(to(0.1)), &Reference::zero(), to(H));
-        }
-        Err(e) => assert_eq!(e, Error::OutOfRange("input_limit")),
+    let before = pid;
+    assert_eq!(
+        pid.set_gains([huge], p.ki, p.kd),
+        Err(Error::OutOfRange("kp"))
+    );
+    assert_eq!(pid, before);
+    for _ in 0..(10.0 / H) as usize {
+        let u = pid.update(&Vector1::new(to(0.0)), &Reference::zero(), to(H));
+        let ut = twin.update(&Vector1::new(to(0.0)), &Reference::zero(), to(H));
+        assert_eq!(u, ut);
     }
+    // The largest kp accepted, one update, back: the loop comes back like a clean twin.
+    let span = p.output_max[0] - p.output_min[0];
+    let eps = if core::mem::size_of::<T>() == 4 {
+        f64::from(f32::EPSILON)
+    } else {
+        f64::EPSILON
+    };
+    let kp_max = 0.5 * span / eps;
+    pid.reset(&Vector1::new(to(0.1))).unwrap();
+    pid.set_gains([kp_max], p.ki, p.kd).unwrap();
+    pid.update(&Vector1::new(to(0.1)), &Reference::zero(), to(H));
     pid.set_gains(p.kp, p.ki, p.kd).unwrap();
     let i: f64 = pid.integral()[0].into();
     assert!(
         i.abs() <= 10.0,
         "integral {i} outside [min − bias, max − bias]"
     );
-    // Closed loop: back within 1 mm and 1e-3 of the limit of a clean twin in 15 s.
+    // Closed loop: back within 1 mm and 1e-2 of the output of a clean twin in 15 s.
     let (x, _, u) = fly_pid(&mut pid, 0.1, 15.0);
     let mut twin = Pid::<T, 1>::new(&p).unwrap();
     twin.reset(&Vector1::new(to(0.1))).unwrap();
