@@ -300,19 +300,52 @@ impl<T: RealField + Copy> EulerModel<T> {
 
     /// Euler state of a quaternion-model attitude and body rate (η̇ = W⁻¹ ω).
     ///
+    /// The attitude's coordinates are normalised first (scaled by their largest magnitude, so
+    /// that no square overflows or underflows): any finite non-zero quaternion, of any norm,
+    /// gives the angles of its direction. An `Ok` state is always finite.
+    ///
     /// # Errors
-    /// [`Error::Singular`] at θ = ±90°.
+    /// [`Error::NonFinite`]`("attitude")` / `("body_rate")` for a NaN or ±∞ component,
+    /// [`Error::NonPositive`]`("attitude")` for the zero quaternion, [`Error::Singular`] at
+    /// θ = ±90° (W(η) not invertible, or W⁻¹ ω not finite for a body rate of unit size), and
+    /// [`Error::OutOfRange`]`("body_rate")` when η̇ = W⁻¹ ω is finite for the body rate's
+    /// direction but overflows at its magnitude.
     pub fn state_from_body(
         q: &UnitQuaternion<T>,
         body_rate: &Vector3<T>,
     ) -> Result<EulerState<T>, Error> {
-        let angles = quaternion_to_euler(q);
+        let coords = q.coords;
+        if !coords.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("attitude"));
+        }
+        if !body_rate.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite("body_rate"));
+        }
+        let m = coords.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+        if !(m > T::zero()) {
+            return Err(Error::NonPositive("attitude"));
+        }
+        let scaled = coords / m;
+        let unit =
+            UnitQuaternion::new_unchecked(nalgebra::Quaternion::from(scaled / scaled.norm()));
+        let angles = quaternion_to_euler(&unit);
         let w = euler_rate_matrix(&angles);
-        let rates = w.lu().solve(body_rate).ok_or(Error::Singular("W(eta)"))?;
+        // W⁻¹ ω = s·W⁻¹(ω/s) with s the largest rate magnitude: a non-finite W⁻¹(ω/s) is W's
+        // fault (θ near ±90°), an overflow of the product the rate's.
+        let s = body_rate.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+        let s = if s > T::zero() { s } else { T::one() };
+        let direction = w
+            .lu()
+            .solve(&(body_rate / s))
+            .ok_or(Error::Singular("W(eta)"))?;
+        if !direction.iter().all(|x| x.is_finite()) {
+            return Err(Error::Singular("W(eta)"));
+        }
+        let rates = direction * s;
         if rates.iter().all(|x| x.is_finite()) {
             Ok(EulerState { angles, rates })
         } else {
-            Err(Error::Singular("W(eta)"))
+            Err(Error::OutOfRange("body_rate"))
         }
     }
 }

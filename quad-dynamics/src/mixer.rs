@@ -135,10 +135,25 @@ impl<T: RealField + Copy> Mixer<T> {
     /// Builds the mixer from the airframe parameters, with [`Priority::RollPitchOverThrust`].
     ///
     /// # Errors
-    /// Whatever [`QuadParams::validate`] reports, or [`Error::Singular`] if the effectiveness
-    /// matrix cannot be inverted (not reachable with validated parameters).
+    /// Whatever [`QuadParams::validate`] reports, and [`Error::OutOfRange`] naming the field at
+    /// fault when a coefficient, the effectiveness matrix's inverse or the demand range is not
+    /// representable in `T` (the field which, alone restored to the paper drone's value, makes
+    /// the mixer buildable).
     pub fn new(params: &QuadParams) -> Result<Self, Error> {
         params.validate()?;
+        match Self::build(params) {
+            Err(Error::OutOfRange(name)) => {
+                Err(Error::OutOfRange(params.blame(name, |p| {
+                    p.validate().is_ok() && Self::build(p).is_ok()
+                })))
+            }
+            other => other,
+        }
+    }
+
+    /// The mixer of validated parameters; a refusal names the check that failed (see
+    /// [`new`](Self::new)).
+    pub(crate) fn build(params: &QuadParams) -> Result<Self, Error> {
         let a = params.arm_length * core::f64::consts::FRAC_1_SQRT_2;
         let c = params.torque_coefficient / params.thrust_coefficient;
         let mut e = Matrix4::<f64>::zeros();
@@ -148,7 +163,9 @@ impl<T: RealField + Copy> Mixer<T> {
             e[(2, i)] = -a * X_SIGN[i];
             e[(3, i)] = c * YAW_SIGN[i];
         }
-        let inv = e.try_inverse().ok_or(Error::Singular("effectiveness"))?;
+        // Not invertible in f64 only for a lever or yaw coefficient far below any airframe's
+        // (an arm of 1e-272 m): refused as the arm's, or the field `new` finds at fault.
+        let inv = e.try_inverse().ok_or(Error::OutOfRange("arm_length"))?;
         let cv = |s: [f64; 4], k: f64| Vector4::from_fn(|i, _| convert::<f64, T>(k * s[i]));
         let thrust_max =
             params.thrust_coefficient * params.rotor_speed_max * params.rotor_speed_max;
@@ -158,6 +175,13 @@ impl<T: RealField + Copy> Mixer<T> {
         // Every coefficient must be representable in T, and inverse·demand must stay finite
         // with margin (arm_length 1e300 used to give NaN thrusts): checked in f64 and in T.
         let (t_max, _) = crate::error::float_limits::<T>();
+        // Each coefficient itself first, so that a derived quantity's refusal is not blamed on
+        // another field (a thrust coefficient of 1e-46 is zero in f32, its ratio k_Q/k_T
+        // infinite).
+        crate::error::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
+        crate::error::in_type::<T>(params.torque_coefficient, "torque_coefficient")?;
+        crate::error::in_type::<T>(params.rotor_speed_max, "rotor_speed_max")?;
+        crate::error::in_type::<T>(params.arm_length, "arm_length")?;
         let inv_max = inv.amax();
         let e_max = e.amax();
         let fits = |x: f64| x.is_finite() && x <= t_max / 64.0;

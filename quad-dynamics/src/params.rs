@@ -143,8 +143,68 @@ impl QuadParams {
     /// positive, [`Error::Negative`] for a drag, idle power or minimum speed below zero,
     /// [`Error::OutOfRange`] for an efficiency above 1, a sub-step that is not well below the motor
     /// time constants (max_step ≥ τ/2) or an inertia violating the triangle inequality, and
-    /// [`Error::WrongOrder`] when `rotor_speed_min >= rotor_speed_max`.
+    /// [`Error::WrongOrder`] when `rotor_speed_min >= rotor_speed_max`. A refusal that involves
+    /// two fields (the sub-step against the motor time constants) names the one at fault: the
+    /// field which, alone restored to the paper drone's value, makes the parameters valid.
     pub fn validate(&self) -> Result<(), Error> {
+        match self.validate_fields() {
+            Err(Error::OutOfRange(name)) => Err(Error::OutOfRange(
+                self.blame(name, |p| p.validate_fields().is_ok()),
+            )),
+            other => other,
+        }
+    }
+
+    /// The field at fault for a refusal of a derived quantity first named `named`: `named`
+    /// itself when restoring that field alone to the paper drone's value makes `accepts` pass,
+    /// else the first field (in declaration order) whose restoration does, else `named`.
+    pub(crate) fn blame(
+        &self,
+        named: &'static str,
+        accepts: impl Fn(&QuadParams) -> bool,
+    ) -> &'static str {
+        let reference = Self::paper_drone();
+        if accepts(&self.with_field_of(named, &reference)) {
+            return named;
+        }
+        FIELDS
+            .iter()
+            .copied()
+            .find(|&name| accepts(&self.with_field_of(name, &reference)))
+            .unwrap_or(named)
+    }
+
+    /// These parameters with the field `name` taken from `from` (unchanged for a name that is
+    /// not a field).
+    fn with_field_of(&self, name: &str, from: &QuadParams) -> QuadParams {
+        let mut p = *self;
+        match name {
+            "mass" => p.mass = from.mass,
+            "gravity" => p.gravity = from.gravity,
+            "inertia" => p.inertia = from.inertia,
+            "arm_length" => p.arm_length = from.arm_length,
+            "thrust_coefficient" => p.thrust_coefficient = from.thrust_coefficient,
+            "torque_coefficient" => p.torque_coefficient = from.torque_coefficient,
+            "rotor_speed_min" => p.rotor_speed_min = from.rotor_speed_min,
+            "rotor_speed_max" => p.rotor_speed_max = from.rotor_speed_max,
+            "motor_time_constant_up" => p.motor_time_constant_up = from.motor_time_constant_up,
+            "motor_time_constant_down" => {
+                p.motor_time_constant_down = from.motor_time_constant_down;
+            }
+            "parasitic_drag" => p.parasitic_drag = from.parasitic_drag,
+            "rotor_drag" => p.rotor_drag = from.rotor_drag,
+            "rotor_inflow_drag" => p.rotor_inflow_drag = from.rotor_inflow_drag,
+            "motor_efficiency" => p.motor_efficiency = from.motor_efficiency,
+            "idle_power" => p.idle_power = from.idle_power,
+            "max_step" => p.max_step = from.max_step,
+            "max_external_force" => p.max_external_force = from.max_external_force,
+            "max_external_torque" => p.max_external_torque = from.max_external_torque,
+            _ => {}
+        }
+        p
+    }
+
+    fn validate_fields(&self) -> Result<(), Error> {
         // Every field once, with what it must be besides finite.
         let fields: [(&'static str, f64, Sign); 22] = [
             ("mass", self.mass, Sign::Positive),
@@ -249,6 +309,29 @@ impl Default for QuadParams {
 pub(crate) fn libm_sqrt(x: f64) -> f64 {
     num_traits::Float::sqrt(x)
 }
+
+/// The numeric fields of [`QuadParams`] by name, in declaration order (the names its
+/// refusals use).
+const FIELDS: [&str; 18] = [
+    "mass",
+    "gravity",
+    "inertia",
+    "arm_length",
+    "thrust_coefficient",
+    "torque_coefficient",
+    "rotor_speed_min",
+    "rotor_speed_max",
+    "motor_time_constant_up",
+    "motor_time_constant_down",
+    "parasitic_drag",
+    "rotor_drag",
+    "rotor_inflow_drag",
+    "motor_efficiency",
+    "idle_power",
+    "max_step",
+    "max_external_force",
+    "max_external_torque",
+];
 
 /// What a parameter must be besides finite.
 #[derive(Clone, Copy)]

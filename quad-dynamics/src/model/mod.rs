@@ -65,10 +65,27 @@ impl<T: RealField + Copy> Quadrotor<T> {
     /// Builds the model.
     ///
     /// # Errors
-    /// Whatever [`QuadParams::validate`] reports.
+    /// Whatever [`QuadParams::validate`] reports, and [`Error::OutOfRange`] naming the field at
+    /// fault when a coefficient, a stated range or the largest force, torque or power of the
+    /// ranges is not representable in `T` with margin: the field which, alone restored to the
+    /// paper drone's value, makes the model buildable (the check's own field when no single
+    /// field does).
     pub fn new(params: QuadParams) -> Result<Self, Error> {
         params.validate()?;
-        let mixer = Mixer::new(&params)?;
+        match Self::build(params) {
+            Err(Error::OutOfRange(name)) => {
+                Err(Error::OutOfRange(params.blame(name, |p| {
+                    p.validate().is_ok() && Self::build(*p).is_ok()
+                })))
+            }
+            other => other,
+        }
+    }
+
+    /// The model of validated parameters; a refusal names the check that failed (see
+    /// [`new`](Self::new)).
+    fn build(params: QuadParams) -> Result<Self, Error> {
+        let mixer = Mixer::build(&params)?;
         let c = |x: f64, name: &'static str| crate::error::in_type::<T>(x, name);
         let [ix, iy, iz] = params.inertia;
         let [dx, dy, dz] = params.parasitic_drag;
@@ -425,15 +442,26 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 
     fn accepts_wrench(&self, w: &Wrench<T>) -> bool {
-        // Squared norms (no overflow for the limits' range in f32: 1e4² = 1e8), each compared
-        // with `≤`, which NaN fails: a NaN or ±∞ anywhere in the wrench makes a squared norm
-        // or the moment NaN or ∞ (an infinite lever with no force gives ∞·0 = NaN), so these
-        // three tests are also its finiteness check.
-        let f2 = w.force.norm_squared();
-        let t2 = w.torque.norm_squared();
-        let moment = w.point.norm() * f2.sqrt();
+        // Norms scaled by the largest component, so that no square overflows: a force, couple
+        // or lever whose squares exceed `T::MAX` (a 1e30 m lever in f32) is judged by its
+        // magnitude, as the limits state. Each test is `≤`, which NaN fails, and the nine
+        // numbers must be finite (an infinite lever with no force has no moment to judge).
+        let f = scaled_norm(&w.force);
+        let lever = w.point.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+        // |r|·|F| = m·(|r/m|·|F|) with |r/m| in [1, √3]: finite unless the moment itself
+        // exceeds `T::MAX`, and zero for a zero force whatever the lever.
+        let moment = if lever > T::zero() {
+            lever * ((w.point / lever).norm() * f)
+        } else {
+            T::zero()
+        };
         let mt = self.max_torque;
-        (f2 <= self.max_force * self.max_force) & (t2 <= mt * mt) & (moment <= mt)
+        finite3(&w.force)
+            & finite3(&w.torque)
+            & finite3(&w.point)
+            & (f <= self.max_force)
+            & (scaled_norm(&w.torque) <= mt)
+            & (moment <= mt)
     }
 
     fn stage<W: WindField<T> + ?Sized>(
@@ -457,6 +485,19 @@ impl<T: RealField + Copy> Quadrotor<T> {
 #[inline]
 pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
     v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
+/// The Euclidean norm of `v` without overflow or underflow of its squares: `m·|v/m|` with
+/// `m` the largest component magnitude (0 for a zero vector; meaningless for a non-finite
+/// `v`, which the callers refuse on their own).
+#[inline]
+pub(crate) fn scaled_norm<T: RealField + Copy>(v: &Vector3<T>) -> T {
+    let m = v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    if m > T::zero() && m.is_finite() {
+        m * (v / m).norm()
+    } else {
+        m
+    }
 }
 
 pub(crate) fn clamp<T: RealField + Copy>(x: T, lo: T, hi: T) -> T {

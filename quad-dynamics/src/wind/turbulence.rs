@@ -4,6 +4,7 @@ use nalgebra::{RealField, Vector3, convert};
 
 use super::WindField;
 use crate::Error;
+use crate::model::finite3;
 
 /// Seeded turbulence: a mean wind plus an independent first-order Gauss–Markov process per world
 /// axis, u_{k+1} = a u_k + σ √(1 − a²) n_k with a = exp(−Δt/τ) (exact discretisation of
@@ -51,7 +52,7 @@ impl<T: RealField + Copy> Turbulence<T> {
     /// [`SplitMix64`] seeded with `seed`; the process starts at the mean.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument.
+    /// As [`with_source`](Turbulence::with_source).
     pub fn new(
         mean: Vector3<f64>,
         sigma: Vector3<f64>,
@@ -67,7 +68,9 @@ impl<T: RealField + Copy, R: NormalSource<T>> Turbulence<T, R> {
     /// As [`new`](Turbulence::new), with the standard normal samples drawn from `normals`.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument.
+    /// [`Error::NonFinite`] / [`Error::Negative`] / [`Error::NonPositive`] naming the argument,
+    /// [`Error::OutOfRange`]`("mean")` / `("sigma")` for a mean, or eight times an intensity,
+    /// beyond the range of `T`.
     pub fn with_source(
         mean: Vector3<f64>,
         sigma: Vector3<f64>,
@@ -98,8 +101,19 @@ impl<T: RealField + Copy, R: NormalSource<T>> Turbulence<T, R> {
         }
         let a = num_traits::Float::exp(-dt / tau);
         let g = num_traits::Float::sqrt(1.0 - a * a);
+        // The coefficients a and √(1 − a²) lie in [0, 1] for every positive τ and Δt; what `T`
+        // may not carry is the mean or the intensity (1e39 in f32, f64::MAX in either): the
+        // mean must be finite in `T`, and so must 8σ (beyond any draw of the workspace's
+        // normal sources), as for `Dryden`.
+        let mean_t = mean.map(convert::<f64, T>);
+        if !finite3(&mean_t) {
+            return Err(Error::OutOfRange("mean"));
+        }
+        if !finite3(&(sigma * 8.0).map(convert::<f64, T>)) {
+            return Err(Error::OutOfRange("sigma"));
+        }
         Ok(Self {
-            mean: mean.map(convert::<f64, T>),
+            mean: mean_t,
             gain: convert(g),
             decay: convert(a),
             sigma: sigma.map(convert::<f64, T>),
@@ -108,14 +122,19 @@ impl<T: RealField + Copy, R: NormalSource<T>> Turbulence<T, R> {
         })
     }
 
-    /// Moves the process one sample period forward.
+    /// Moves the process one sample period forward. A non-finite draw counts as 0, and a step
+    /// whose deviation or velocity would not be finite (an absurd draw on an intensity near
+    /// the scalar's range) leaves the field where it was, so the velocity is always finite.
     pub fn advance(&mut self) {
-        let n = Vector3::new(
-            self.normals.standard_normal(),
-            self.normals.standard_normal(),
-            self.normals.standard_normal(),
-        );
-        self.state = self.state * self.decay + self.sigma.component_mul(&n) * self.gain;
+        let mut draw = || {
+            let n: T = self.normals.standard_normal();
+            if n.is_finite() { n } else { T::zero() }
+        };
+        let n = Vector3::new(draw(), draw(), draw());
+        let next = self.state * self.decay + self.sigma.component_mul(&n) * self.gain;
+        if finite3(&next) & finite3(&(self.mean + next)) {
+            self.state = next;
+        }
     }
 
     /// The current deviation from the mean \[m/s\].

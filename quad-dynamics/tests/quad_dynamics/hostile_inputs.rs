@@ -7,8 +7,8 @@ use nalgebra::{
     Matrix3, Quaternion, RealField, SVector, UnitQuaternion, Vector3, Vector4, convert,
 };
 use quad_dynamics::{
-    Calm, Error, EulerModel, EulerState, EulerTorque, FanJet, Inputs, Mixer, QuadParams, Quadrotor,
-    ThrustTorque, WindField,
+    Calm, Error, EulerModel, EulerState, EulerTorque, FanJet, Inputs, Mixer, NormalSource,
+    QuadParams, Quadrotor, ThrustTorque, Turbulence, WindField, Wrench,
 };
 
 use test_support::SplitMix64 as Rng;
@@ -240,6 +240,342 @@ fn constructors_refuse_what_they_cannot_represent() {
         Some(Error::OutOfRange("inertia"))
     );
 }
+
+/// The largest finite value of `T`, in `f64`.
+fn scalar_max<T: RealField + Copy>() -> f64 {
+    to_f64(T::max_value().unwrap())
+}
+
+/// `x` in `f64`.
+fn to_f64<T: RealField + Copy>(x: T) -> f64 {
+    nalgebra::try_convert::<T, f64>(x).unwrap()
+}
+
+/// A hostile `f64` aimed at `good`, for the scalar `T` (its `MAX` among the kinds).
+fn hostile_for<T: RealField + Copy>(rng: &mut Rng, good: f64) -> f64 {
+    test_support::mixed(rng, good, scalar_max::<T>())
+}
+
+/// A quaternion of absurd but finite size gives the Euler state of its direction, the zero
+/// and non-finite quaternions are refused by name, and for hostile attitudes and body rates
+/// every `Ok` is finite.
+fn euler_state_of_any_quaternion_is_finite<T: RealField + Copy>() {
+    let big: T = convert(if core::mem::size_of::<T>() == 4 {
+        1e30
+    } else {
+        1e300
+    });
+    let rate = Vector3::new(convert(0.4), convert(-0.5), convert(0.6));
+    let angles = Vector3::new(convert(0.2), convert(0.3), convert(-0.1));
+    let unit = quad_dynamics::euler_to_quaternion(&angles);
+    let huge = UnitQuaternion::new_unchecked(Quaternion::from(unit.coords * big));
+    let s = EulerModel::<T>::state_from_body(&huge, &rate).unwrap();
+    let reference = EulerModel::<T>::state_from_body(&unit, &rate).unwrap();
+    let tol: T = convert(1e-5);
+    assert!((s.angles - reference.angles).amax() < tol, "{s:?}");
+    assert!((s.rates - reference.rates).amax() < tol, "{s:?}");
+    let zero = UnitQuaternion::new_unchecked(Quaternion::from(Vector4::zeros()));
+    assert_eq!(
+        EulerModel::<T>::state_from_body(&zero, &rate),
+        Err(Error::NonPositive("attitude"))
+    );
+    let mut nan = unit.coords;
+    nan.x = convert(f64::NAN);
+    let nan = UnitQuaternion::new_unchecked(Quaternion::from(nan));
+    assert_eq!(
+        EulerModel::<T>::state_from_body(&nan, &rate),
+        Err(Error::NonFinite("attitude"))
+    );
+    let mut rng = Rng::new(30);
+    for _ in 0..quick() {
+        let q = Vector4::from_fn(|_, _| convert::<f64, T>(hostile_for::<T>(&mut rng, 1.0)));
+        let w = Vector3::from_fn(|_, _| convert::<f64, T>(hostile_for::<T>(&mut rng, 10.0)));
+        let q = UnitQuaternion::new_unchecked(Quaternion::from(q));
+        if let Ok(e) = EulerModel::<T>::state_from_body(&q, &w) {
+            assert!(finite(&e.angles) && finite(&e.rates), "{q:?} {w:?}: {e:?}");
+        }
+    }
+}
+for_f32_f64!(
+    euler_state_of_any_quaternion_is_finite,
+    euler_state_of_any_quaternion_is_finite
+);
+
+/// A force applied at a lever whose squared norm overflows the scalar (1e30 m in f32) is
+/// accepted when its moment |r|·|F| is within the torque limit and refused beyond it; a
+/// force, couple or lever of absurd size is judged by its magnitude, not by its square.
+fn a_far_lever_within_the_limits_is_accepted<T: RealField + Copy>() {
+    let quad = Quadrotor::<T>::new(QuadParams::paper_drone()).unwrap();
+    let start = quad.hover_state(Vector3::zeros(), T::zero());
+    let refused = |external: Wrench<T>| {
+        let inputs = Inputs {
+            external,
+            ..quad.hover_inputs()
+        };
+        quad.step(&start, &inputs, &Calm, T::zero(), convert(1e-3))
+            .1
+            .wrench_rejected
+    };
+    let (lever, small) = if core::mem::size_of::<T>() == 4 {
+        (1e30, 1e-30)
+    } else {
+        (1e300, 1e-300)
+    };
+    let point = Vector3::new(convert(lever), convert(lever), T::zero());
+    let force = |f: f64| {
+        Wrench::body(
+            Vector3::new(T::zero(), T::zero(), convert(f)),
+            Vector3::zeros(),
+        )
+    };
+    // |r| = √2·lever; the moment √2·lever·small·k against the 1e3 N·m limit.
+    assert!(!refused(force(0.0).at_point(point)));
+    assert!(!refused(force(small * 700.0).at_point(point)));
+    assert!(refused(force(small * 710.0).at_point(point)));
+    // Forces and couples just below and beyond their limits with a big lever's worth of
+    // components: squares of 1e30 overflow f32, magnitudes do not.
+    let p = QuadParams::paper_drone();
+    let at = |x: f64| Vector3::new(convert(x), convert(x), T::zero());
+    let sqrt_half = core::f64::consts::FRAC_1_SQRT_2;
+    assert!(!refused(Wrench::body(
+        at(0.99 * p.max_external_force * sqrt_half),
+        Vector3::zeros()
+    )));
+    assert!(refused(Wrench::body(
+        at(1.01 * p.max_external_force * sqrt_half),
+        Vector3::zeros()
+    )));
+    assert!(refused(Wrench::body(at(1e30), Vector3::zeros())));
+    assert!(refused(Wrench::body(Vector3::zeros(), at(1e30))));
+    let mut rng = Rng::new(31);
+    for _ in 0..quick() / 10 {
+        let w = Wrench::body(v3::<T>(&mut rng, 10.0), v3::<T>(&mut rng, 1.0))
+            .at_point(v3::<T>(&mut rng, 0.1));
+        let inputs = Inputs {
+            external: w,
+            ..quad.hover_inputs()
+        };
+        let (next, report) = quad.step(&start, &inputs, &Calm, T::zero(), convert(1e-3));
+        assert!(next.is_finite());
+        let nine = w.force.iter().chain(w.torque.iter()).chain(w.point.iter());
+        let fm: f64 = w.force.map(to_f64).norm();
+        let tm: f64 = w.torque.map(to_f64).norm();
+        let rm: f64 = w.point.map(to_f64).norm();
+        let within = nine.clone().all(|x| x.is_finite())
+            && fm <= 0.999 * p.max_external_force
+            && tm <= 0.999 * p.max_external_torque
+            && rm * fm <= 0.999 * p.max_external_torque;
+        if within {
+            assert!(!report.wrench_rejected, "{w:?}");
+        }
+    }
+}
+for_f32_f64!(
+    a_far_lever_within_the_limits_is_accepted,
+    a_far_lever_within_the_limits_is_accepted
+);
+
+/// Every field of `QuadParams` by name, with a setter (the names the refusals use).
+fn set_field(p: &mut QuadParams, k: usize, v: f64) -> &'static str {
+    match k {
+        0 => (p.mass = v, "mass").1,
+        1 => (p.gravity = v, "gravity").1,
+        2 => (p.inertia[0] = v, "inertia").1,
+        3 => (p.arm_length = v, "arm_length").1,
+        4 => (p.thrust_coefficient = v, "thrust_coefficient").1,
+        5 => (p.torque_coefficient = v, "torque_coefficient").1,
+        6 => (p.rotor_speed_min = v, "rotor_speed_min").1,
+        7 => (p.rotor_speed_max = v, "rotor_speed_max").1,
+        8 => (p.motor_time_constant_up = v, "motor_time_constant_up").1,
+        9 => (p.motor_time_constant_down = v, "motor_time_constant_down").1,
+        10 => (p.parasitic_drag[2] = v, "parasitic_drag").1,
+        11 => (p.rotor_drag = v, "rotor_drag").1,
+        12 => (p.rotor_inflow_drag = v, "rotor_inflow_drag").1,
+        13 => (p.motor_efficiency = v, "motor_efficiency").1,
+        14 => (p.idle_power = v, "idle_power").1,
+        15 => (p.max_step = v, "max_step").1,
+        16 => (p.max_external_force = v, "max_external_force").1,
+        _ => (p.max_external_torque = v, "max_external_torque").1,
+    }
+}
+
+/// The name a refusal gives.
+fn named(e: Error) -> &'static str {
+    match e {
+        Error::NonPositive(n)
+        | Error::Negative(n)
+        | Error::NonFinite(n)
+        | Error::OutOfRange(n)
+        | Error::WrongOrder(n)
+        | Error::Singular(n) => n,
+        _ => "?",
+    }
+}
+
+/// The paper drone with one field hostile is built, and steps hover finitely, or refused
+/// naming that field (a speed range in the wrong order names its lower end, as `WrongOrder`
+/// does): a thrust coefficient of 1e-46 in f32 names `thrust_coefficient`, not the
+/// `torque_coefficient` its ratio k_Q/k_T overflows, and a maximum rotor speed of 1e39 names
+/// `rotor_speed_max`, not `arm_length`.
+fn each_refusal_names_the_field_at_fault<T: RealField + Copy>() {
+    let p = QuadParams::paper_drone();
+    if core::mem::size_of::<T>() == 4 {
+        for (q, name) in [
+            (
+                QuadParams {
+                    thrust_coefficient: 1e-46,
+                    ..p
+                },
+                "thrust_coefficient",
+            ),
+            (
+                QuadParams {
+                    rotor_speed_max: 1e39,
+                    ..p
+                },
+                "rotor_speed_max",
+            ),
+        ] {
+            assert_eq!(Quadrotor::<T>::new(q).err(), Some(Error::OutOfRange(name)));
+            assert_eq!(Mixer::<T>::new(&q).err(), Some(Error::OutOfRange(name)));
+        }
+    }
+    let mut rng = Rng::new(32);
+    let reference = [
+        p.mass,
+        p.gravity,
+        p.inertia[0],
+        p.arm_length,
+        p.thrust_coefficient,
+        p.torque_coefficient,
+        100.0,
+        p.rotor_speed_max,
+        p.motor_time_constant_up,
+        p.motor_time_constant_down,
+        p.parasitic_drag[2],
+        p.rotor_drag,
+        1e-4,
+        p.motor_efficiency,
+        p.idle_power,
+        p.max_step,
+        p.max_external_force,
+        p.max_external_torque,
+    ];
+    for _ in 0..quick() / 10 {
+        let k = rng.below(reference.len());
+        let mut q = p;
+        let v = hostile_for::<T>(&mut rng, reference[k]);
+        let field = set_field(&mut q, k, v);
+        match Quadrotor::<T>::new(q) {
+            Ok(quad) => {
+                let s = quad.hover_state(Vector3::zeros(), T::zero());
+                let (next, _) =
+                    quad.step(&s, &quad.hover_inputs(), &Calm, T::zero(), convert(1e-3));
+                assert!(next.is_finite(), "{field} = {v:e}");
+            }
+            Err(e) => {
+                let speeds = matches!(e, Error::WrongOrder("rotor_speed_min"))
+                    && (field == "rotor_speed_min" || field == "rotor_speed_max");
+                assert!(named(e) == field || speeds, "{field} = {v:e}: {e:?}");
+            }
+        }
+        if let Err(e) = Mixer::<T>::new(&q) {
+            let speeds = matches!(e, Error::WrongOrder("rotor_speed_min"))
+                && (field == "rotor_speed_min" || field == "rotor_speed_max");
+            assert!(named(e) == field || speeds, "mixer, {field} = {v:e}: {e:?}");
+        }
+    }
+}
+for_f32_f64!(
+    each_refusal_names_the_field_at_fault,
+    each_refusal_names_the_field_at_fault
+);
+
+/// Draws a fixed value, whatever it is.
+struct Always(f64);
+
+impl<T: RealField + Copy> NormalSource<T> for Always {
+    fn standard_normal(&mut self) -> T {
+        convert(self.0)
+    }
+}
+
+/// Turbulence refuses a mean or an intensity the scalar cannot carry (σ = `MAX`, of the
+/// scalar or of f64, used to give an infinite wind) and keeps its velocity finite for the
+/// largest intensity it accepts, whatever its normal source draws.
+fn turbulence_velocity_is_always_finite<T: RealField + Copy>() {
+    let max = scalar_max::<T>();
+    for sigma in [f64::MAX, max, max / 4.0] {
+        assert_eq!(
+            Turbulence::<T>::new(
+                Vector3::zeros(),
+                Vector3::new(sigma, 0.0, 0.0),
+                1.0,
+                0.01,
+                1
+            )
+            .err(),
+            Some(Error::OutOfRange("sigma")),
+            "σ = {sigma:e}"
+        );
+    }
+    if core::mem::size_of::<T>() == 4 {
+        assert_eq!(
+            Turbulence::<T>::new(
+                Vector3::new(0.0, 1e39, 0.0),
+                Vector3::repeat(1.0),
+                1.0,
+                0.01,
+                1
+            )
+            .err(),
+            Some(Error::OutOfRange("mean"))
+        );
+    }
+    let largest = max / 16.0;
+    let mut rng = Rng::new(33);
+    for draw in [1.0, 8.0, 1e30, f64::MAX, f64::NAN, f64::NEG_INFINITY] {
+        for tau in [1e-3, 1.0, 1e300] {
+            let mut w = Turbulence::<T, _>::with_source(
+                Vector3::new(largest, -largest, max),
+                Vector3::new(largest, largest, 1.0),
+                tau,
+                0.01,
+                Always(draw),
+            )
+            .unwrap();
+            for _ in 0..100 {
+                w.advance();
+                assert!(
+                    finite(&w.velocity(&Vector3::zeros(), T::zero())),
+                    "draw {draw:e}"
+                );
+            }
+        }
+    }
+    for _ in 0..quick() / 100 {
+        let mean = rng
+            .mixed_array::<3>(5.0)
+            .map(|x| x.clamp(-largest, largest));
+        let sigma = rng.mixed_array::<3>(2.0).map(|x| x.abs().min(largest));
+        let Ok(mut w) =
+            Turbulence::<T>::new(Vector3::from(mean), Vector3::from(sigma), 0.5, 0.01, 7)
+        else {
+            continue;
+        };
+        for _ in 0..10 {
+            w.advance();
+            assert!(
+                finite(&w.velocity(&Vector3::zeros(), T::zero())),
+                "{mean:?} {sigma:?}"
+            );
+        }
+    }
+}
+for_f32_f64!(
+    turbulence_velocity_is_always_finite,
+    turbulence_velocity_is_always_finite
+);
 
 /// The mixer campaign: every allocation finite, within the rotor limits.
 fn mixer_campaign<T: RealField + Copy>(inputs: usize, seed: u64) {

@@ -77,7 +77,7 @@ fn an_external_wrench_beyond_either_limit_is_refused() {
 }
 
 /// A wrench is refused for a NaN or ±∞ in any of its nine numbers (an infinite lever with no
-/// force too, and a lever whose norm overflows), and for a moment of its force about the centre of mass beyond the torque
+/// force too), and for a moment of its force about the centre of mass beyond the torque
 /// limit; the limits themselves are accepted.
 #[test]
 fn a_wrench_with_a_non_finite_number_or_too_large_a_moment_is_refused() {
@@ -115,8 +115,8 @@ fn a_wrench_with_a_non_finite_number_or_too_large_a_moment_is_refused() {
         0.0,
         0.0
     ))));
-    // A finite lever whose norm overflows is as unusable (∞·0 again).
-    assert!(refused(no_force.at_point(Vector3::new(1e300, 0.0, 0.0))));
+    // A finite lever whose squared norm overflows carries no moment without a force.
+    assert!(!refused(no_force.at_point(Vector3::new(1e300, 0.0, 0.0))));
     // The force's moment: |r|·|F| against the torque limit.
     let unit_force = Wrench::body(Vector3::new(0.0, 1.0, 0.0), Vector3::zeros());
     assert!(!refused(unit_force.at_point(Vector3::new(
