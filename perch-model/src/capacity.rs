@@ -3,7 +3,7 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::checks::{conv, positive};
+use crate::checks::{conv, float_limits, positive};
 use crate::error::Error;
 use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
 
@@ -26,6 +26,27 @@ pub trait GripCapacity<T> {
     /// bench table), which is not checked.
     fn natural_diameter(&self) -> Option<T> {
         None
+    }
+}
+
+/// A capacity model's largest capacity must stay below `T::MAX / CAPACITY_MARGIN`, so that
+/// the capacity and the loads compared with it are finite in `T`.
+pub const CAPACITY_MARGIN: f64 = 1e3;
+
+/// `x` (finite and positive) as a normal number of `T`: refused as [`Error::OutOfRange`]
+/// when it overflows `T` or is zero or subnormal in it.
+fn in_type<T: RealField + Copy>(x: f64, name: &'static str) -> Result<T, Error> {
+    let (_, eps) = float_limits::<T>();
+    let min_normal = if eps > 1e-10 {
+        f64::from(f32::MIN_POSITIVE)
+    } else {
+        f64::MIN_POSITIVE
+    };
+    let t: T = conv(x);
+    if t.is_finite() && x >= min_normal {
+        Ok(t)
+    } else {
+        Err(Error::OutOfRange(name))
     }
 }
 
@@ -75,12 +96,42 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     ///
     /// `stall_force` F_s \[N\], `coil_diameter` d₀ \[m\], `beta` β = μθ₀ \[-\].
     ///
+    /// The capacity is below F_s · e^β at every diameter; that bound must stay within
+    /// `T::MAX / CAPACITY_MARGIN` ([`CAPACITY_MARGIN`] = 1e3), so that every capacity, and the
+    /// loads compared with it, is finite (F_s e^β ≤ 3.4e35 N in `f32`, 1.8e305 N in `f64`:
+    /// β ≤ 78 in `f32` and ≤ 699 in `f64` for the paper's F_s).
+    ///
     /// # Errors
-    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument.
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument,
+    /// [`Error::OutOfRange`] naming an argument `T` cannot hold (zero or subnormal in it, or
+    /// beyond its range), and [`Error::OutOfRange`]`("stall_force")` or `("beta")` when
+    /// F_s · e^β exceeds `T::MAX / 1e3` (`beta` when the paper's stall force would fit with
+    /// this β, else `stall_force`).
     pub fn new(stall_force: f64, coil_diameter: f64, beta: f64) -> Result<Self, Error> {
         positive(stall_force, "stall_force")?;
         positive(coil_diameter, "coil_diameter")?;
         positive(beta, "beta")?;
+        Self::checked(stall_force, coil_diameter, beta)
+    }
+
+    /// The model of positive, finite coefficients, refused when `T` cannot hold one of them or
+    /// the bound F_s · e^β of its capacity (see [`new`](Self::new)).
+    fn checked(stall_force: f64, coil_diameter: f64, beta: f64) -> Result<Self, Error> {
+        in_type::<T>(stall_force, "stall_force")?;
+        in_type::<T>(coil_diameter, "coil_diameter")?;
+        in_type::<T>(beta, "beta")?;
+        let (t_max, _) = float_limits::<T>();
+        // ln(F_s · e^β) = ln F_s + β, in f64 (e^β alone overflows for β > 709).
+        let ln_bound = Float::ln(t_max / CAPACITY_MARGIN);
+        if Float::ln(stall_force) + beta > ln_bound {
+            let paper_stall = Self::paper_coefficients().0;
+            let name = if Float::ln(paper_stall) + beta > ln_bound {
+                "beta"
+            } else {
+                "stall_force"
+            };
+            return Err(Error::OutOfRange(name));
+        }
         Ok(Self::from_f64(stall_force, coil_diameter, beta))
     }
 
@@ -92,6 +143,15 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         }
     }
 
+    /// The paper's F_s, d₀ and β (see [`paper`](Self::paper)).
+    fn paper_coefficients() -> (f64, f64, f64) {
+        let beta = 0.8 * core::f64::consts::PI;
+        let weight = PAPER_DRONE_MASS * PAPER_GRAVITY;
+        let d0 = solve_coil_diameter(beta, PAPER_D_MIN, PAPER_D_MAX);
+        let g = pinch_capstan_shape(d0 / PAPER_D_MIN, beta);
+        (weight / g, d0, beta)
+    }
+
     /// Calibrates d₀ and F_s so that F(d_lo) = F(d_hi) = `weight` for the given β: d₀ solves
     /// g(d₀/d_lo) = g(d₀/d_hi) with g(x) = (1 − x)(e^{βx} − 1) (bisection, in f64, once), then
     /// F_s = weight / g(d₀/d_lo). Between the two diameters F > weight, outside F < weight.
@@ -99,7 +159,8 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     /// # Errors
     /// [`Error::NonFinite`]/[`Error::NonPositive`] for a bad argument,
     /// [`Error::OutOfRange`]`("d_hi")` unless d_lo < d_hi,
-    /// [`Error::NoSolution`] if the solved shape is degenerate.
+    /// [`Error::NoSolution`] if the solved shape is degenerate, and what [`new`](Self::new)
+    /// refuses of the calibrated coefficients.
     pub fn calibrated(beta: f64, d_lo: f64, d_hi: f64, weight: f64) -> Result<Self, Error> {
         positive(beta, "beta")?;
         positive(d_lo, "d_lo")?;
@@ -113,10 +174,13 @@ impl<T: RealField + Copy> PinchCapstan<T> {
         if !(d0 > 0.0 && d0 < d_lo && g > 0.0) {
             return Err(Error::NoSolution("pinch_capstan"));
         }
-        // `positive`, not `finite`: a shape that overflows (β = 1e4 gives e^{βx} = ∞) would
-        // otherwise give a zero stall force, a mechanism that holds nothing.
+        // A shape that overflows (β = 1e4 gives e^{βx} = ∞) would give a zero stall force, a
+        // mechanism that holds nothing: β is at fault.
+        if !g.is_finite() {
+            return Err(Error::OutOfRange("beta"));
+        }
         let stall = positive(weight / g, "stall_force")?;
-        Ok(Self::from_f64(stall, d0, beta))
+        Self::checked(stall, d0, beta)
     }
 
     /// The model for a given natural coil diameter d₀ (for example
@@ -125,7 +189,8 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     ///
     /// # Errors
     /// [`Error::NonFinite`]/[`Error::NonPositive`] for a bad argument,
-    /// [`Error::OutOfRange`]`("d_lo")` unless d₀ < d_lo.
+    /// [`Error::OutOfRange`]`("d_lo")` unless d₀ < d_lo, and what [`new`](Self::new) refuses
+    /// of the resulting coefficients.
     pub fn with_coil_diameter(
         beta: f64,
         coil_diameter: f64,
@@ -140,19 +205,20 @@ impl<T: RealField + Copy> PinchCapstan<T> {
             return Err(Error::OutOfRange("d_lo"));
         }
         let g = pinch_capstan_shape(coil_diameter / d_lo, beta);
+        if !g.is_finite() {
+            // e^{β d₀/d_lo} overflows f64: β is far beyond what any scalar's capacity holds.
+            return Err(Error::OutOfRange("beta"));
+        }
         let stall = positive(weight / g, "stall_force")?;
-        Ok(Self::from_f64(stall, coil_diameter, beta))
+        Self::checked(stall, coil_diameter, beta)
     }
 
     /// The paper's mechanism: β = 0.8π, calibrated to F = m g = 2.7 kg · 9.81 m/s² = 26.49 N at
     /// 35 and 85 mm \[paper\] range and mass, \[est\] shape. Gives d₀ ≈ 30.95 mm, F_s ≈ 27.82 N,
     /// peak ≈ 40.3 N at ≈ 45.8 mm (the spec rounds d₀ to 31.0 mm and F_s to 27.8 N).
     pub fn paper() -> Self {
-        let beta = 0.8 * core::f64::consts::PI;
-        let weight = PAPER_DRONE_MASS * PAPER_GRAVITY;
-        let d0 = solve_coil_diameter(beta, PAPER_D_MIN, PAPER_D_MAX);
-        let g = pinch_capstan_shape(d0 / PAPER_D_MIN, beta);
-        Self::from_f64(weight / g, d0, beta)
+        let (stall, d0, beta) = Self::paper_coefficients();
+        Self::from_f64(stall, d0, beta)
     }
 
     /// Stall force F_s \[N\].
@@ -204,7 +270,9 @@ impl<T: RealField + Copy> SplitLogNormal<T> {
     /// log-widths `sigma_left` σ_L and `sigma_right` σ_R \[-\].
     ///
     /// # Errors
-    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument.
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] naming the offending argument, and
+    /// [`Error::OutOfRange`] naming an argument `T` cannot hold (zero or subnormal in it, or
+    /// beyond its range; `peak_force` above `T::MAX / 1e3`).
     pub fn new(
         peak_force: f64,
         peak_diameter: f64,
@@ -215,6 +283,15 @@ impl<T: RealField + Copy> SplitLogNormal<T> {
         positive(peak_diameter, "peak_diameter")?;
         positive(sigma_left, "sigma_left")?;
         positive(sigma_right, "sigma_right")?;
+        // The capacity is at most F_p: every argument must be one `T` holds, F_p with the
+        // capacity's margin.
+        in_type::<T>(peak_force, "peak_force")?;
+        in_type::<T>(peak_diameter, "peak_diameter")?;
+        in_type::<T>(sigma_left, "sigma_left")?;
+        in_type::<T>(sigma_right, "sigma_right")?;
+        if peak_force > float_limits::<T>().0 / CAPACITY_MARGIN {
+            return Err(Error::OutOfRange("peak_force"));
+        }
         Ok(Self::from_f64(
             peak_force,
             peak_diameter,

@@ -99,7 +99,9 @@ pub mod system;
 pub mod tip;
 
 pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRACTION};
-pub use capacity::{GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal};
+pub use capacity::{
+    CAPACITY_MARGIN, GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal,
+};
 pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
 pub use error::Error;
 pub use geometry::{

@@ -224,10 +224,100 @@ fn a_calibration_that_overflows_is_refused() {
             Err(e) => assert!(
                 matches!(
                     e,
-                    Error::NonPositive(_) | Error::NonFinite(_) | Error::NoSolution(_)
+                    Error::NonPositive(_)
+                        | Error::NonFinite(_)
+                        | Error::NoSolution(_)
+                        | Error::OutOfRange("beta")
                 ),
                 "{e:?}"
             ),
         }
     }
+}
+
+/// A pinch × capstan model whose capacity bound F_s · e^β the scalar cannot carry (stall force
+/// `MAX`, β ≥ 1e30; both used to give an infinite capacity) is refused naming the parameter at
+/// fault, every capacity the accepted models give is finite, and the largest β accepted with
+/// the paper's stall force is the bound `ln(T::MAX / CAPACITY_MARGIN) − ln F_s`.
+fn capacity_bound_refusals<T: nalgebra::RealField + Copy>() {
+    let t_max: f64 = common::f(T::max_value().unwrap());
+    let paper = PinchCapstan::<f64>::paper();
+    let (fs, d0, beta) = (paper.stall_force(), paper.coil_diameter(), paper.beta());
+    for stall in [f64::MAX, t_max, t_max / 2.0] {
+        assert_eq!(
+            PinchCapstan::<T>::new(stall, d0, beta),
+            Err(Error::OutOfRange("stall_force")),
+            "F_s = {stall:e}"
+        );
+    }
+    for b in [1e30, 1e300, f64::MAX, 1e3] {
+        assert_eq!(
+            PinchCapstan::<T>::new(fs, d0, b),
+            Err(Error::OutOfRange("beta")),
+            "β = {b:e}"
+        );
+        assert_eq!(
+            PinchCapstan::<T>::with_coil_diameter(b, d0, PAPER_D_MIN, W).err(),
+            Some(Error::OutOfRange("beta")),
+            "β = {b:e}"
+        );
+    }
+    let largest = (t_max / perch_model::CAPACITY_MARGIN).ln() - fs.ln();
+    assert!(PinchCapstan::<T>::new(fs, d0, largest * (1.0 + 1e-9)).is_err());
+    let edge = PinchCapstan::<T>::new(fs, d0, largest * (1.0 - 1e-9)).unwrap();
+    // Values the scalar cannot hold at all.
+    if t_max < 1e39 {
+        assert_eq!(
+            PinchCapstan::<T>::new(1e39, d0, 1e-3),
+            Err(Error::OutOfRange("stall_force"))
+        );
+        assert_eq!(
+            PinchCapstan::<T>::new(fs, 1e-46, beta),
+            Err(Error::OutOfRange("coil_diameter"))
+        );
+        assert_eq!(
+            PinchCapstan::<T>::new(fs, d0, 1e-46),
+            Err(Error::OutOfRange("beta"))
+        );
+        assert_eq!(
+            SplitLogNormal::<T>::new(1e39, 0.047, 0.3, 0.6),
+            Err(Error::OutOfRange("peak_force"))
+        );
+    }
+    assert_eq!(
+        SplitLogNormal::<T>::new(t_max, 0.047, 0.3, 0.6),
+        Err(Error::OutOfRange("peak_force"))
+    );
+    // Hostile arguments: every accepted model's capacity is finite at every diameter.
+    let mut rng = common::Rng(34);
+    for _ in 0..20_000 {
+        let (s, d, b) = (rng.hostile(30.0), rng.hostile(0.03), rng.hostile(2.5));
+        let diameter: T = common::c(rng.hostile(0.05));
+        if let Ok(m) = PinchCapstan::<T>::new(s, d, b) {
+            let at = |x: f64| common::f(m.capacity(common::c(x)));
+            for x in [
+                d * (1.0 + 1e-7),
+                d * 1.5,
+                d * 2.0,
+                d * 1e6,
+                common::f(diameter),
+            ] {
+                assert!(at(x).is_finite(), "F_s {s:e}, d₀ {d:e}, β {b:e} at {x:e}");
+            }
+        }
+    }
+    let capacity = |x: f64| common::f(edge.capacity(common::c(x)));
+    for k in 1..=1000 {
+        assert!(capacity(d0 * (1.0 + f64::from(k) / 100.0)).is_finite());
+    }
+}
+
+#[test]
+fn a_capacity_bound_beyond_the_scalar_is_refused_f32() {
+    capacity_bound_refusals::<f32>();
+}
+
+#[test]
+fn a_capacity_bound_beyond_the_scalar_is_refused_f64() {
+    capacity_bound_refusals::<f64>();
 }
