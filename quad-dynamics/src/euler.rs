@@ -112,6 +112,7 @@ pub fn generalized_torque<T: RealField + Copy>(
 
 /// Euler angles and their rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EulerState<T: RealField + Copy> {
     /// η = \[φ, θ, ψ\] \[rad\].
     pub angles: Vector3<T>,
@@ -130,6 +131,7 @@ impl<T: RealField + Copy> Integrable<T> for EulerState<T> {
 
 /// The torque driving an [`EulerModel`] step, held constant over the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum EulerTorque<T: RealField + Copy> {
     /// A generalised torque τ (the paper's right-hand side).
     Generalized(Vector3<T>),

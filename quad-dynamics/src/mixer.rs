@@ -27,6 +27,7 @@ use crate::params::QuadParams;
 
 /// Collective thrust along +z body \[N\] and body torque \[N·m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ThrustTorque<T: RealField + Copy> {
     /// Collective thrust along +z body \[N\].
     pub thrust: T,
@@ -55,6 +56,8 @@ impl<T: RealField + Copy> ThrustTorque<T> {
 
 /// Which demand gives way first when the rotors saturate. Yaw always gives way before both.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Priority {
     /// Keep the roll/pitch torque; move the collective thrust (within its limits) to make room,
     /// scaling roll/pitch only when even that does not suffice (PX4-like; default).
@@ -66,6 +69,8 @@ pub enum Priority {
 
 /// What an [`Allocation`] had to give up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Clipping {
     /// The collective thrust differs from the demand.
     pub thrust: bool,
@@ -90,6 +95,7 @@ impl Clipping {
 
 /// The result of [`Mixer::allocate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Allocation<T: RealField + Copy> {
     /// Rotor speed commands within the limits \[rad/s\].
     pub rotor_speed: SVector<T, 4>,

@@ -7,6 +7,8 @@ use crate::Error;
 /// Both laws use the same coefficients c = [`QuadParams::parasitic_drag`] and agree when the
 /// airspeed is along one body axis; they differ for oblique airspeed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum ParasiticDragLaw {
     /// F = −‖v_a‖ · diag(c) · v_a (default). The drag of a bluff body scales with the dynamic
     /// pressure of the whole airspeed; RotorPy's `Multirotor` (and PX4 SIH's body drag) use this
@@ -39,6 +41,7 @@ pub enum ParasiticDragLaw {
 /// `k_h = k_flap = 0`; `tests/quad_dynamics/rotorpy_golden_traces.rs` replays RotorPy traces to 1e-9 (drag off) and 1e-6
 /// (drag on).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QuadParams {
     /// Mass \[kg\]. Paper drone: 2.7 kg with the 4S 8000 mAh pack \[paper\].
     pub mass: f64,

@@ -10,6 +10,7 @@ use crate::model::finite3;
 /// Frames: world z up (gravity is −g e₃), body x forward, y left, z up (along the thrust).
 /// `attitude` rotates body vectors into the world frame (v_world = q · v_body).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RigidBodyState<T: RealField + Copy> {
     /// Centre-of-mass position in the world frame \[m\].
     pub position: Vector3<T>,
@@ -51,6 +52,8 @@ impl<T: RealField + Copy> RigidBodyState<T> {
 
 /// The frame in which a [`Wrench`]'s force and torque are expressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Frame {
     /// World axes (z up): a world-fixed direction, e.g. a perch reaction or a tether.
     #[default]
@@ -65,6 +68,7 @@ pub enum Frame {
 /// torque it adds is `point × F_body`; `torque` is a pure couple added on top. Both `force` and
 /// `torque` are expressed in `frame`. Held constant over a [`Quadrotor::step`](crate::Quadrotor::step).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Wrench<T: RealField + Copy> {
     /// Force \[N\], in `frame`.
     pub force: Vector3<T>,
@@ -122,6 +126,7 @@ impl<T: RealField + Copy> Default for Wrench<T> {
 /// What the vehicle is given for one step: the rotor speed commands (what an ESC is asked for) and
 /// an external wrench. Both are held constant (zero-order hold) over the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Inputs<T: RealField + Copy> {
     /// Commanded rotor speeds \[rad/s\]; clamped to the speed limits, a non-finite entry stops
     /// that motor (command = minimum speed). Both are reported in [`StepReport`].
@@ -144,6 +149,8 @@ impl<T: RealField + Copy> Inputs<T> {
 /// What happened during one [`Quadrotor::step`](crate::Quadrotor::step): the energy drawn and every input that was
 /// clamped or rejected.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct StepReport<T: RealField + Copy> {
     /// Electrical energy drawn by the four motors over the step \[J\] (∫ Σ P_i dt, integrated by
     /// the same RK4 as the state).

@@ -8,6 +8,7 @@ use crate::model::finite3;
 
 /// Scale length and intensity of one Dryden turbulence component.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrydenAxis {
     /// Scale length L \[m\].
     pub scale_length: f64,

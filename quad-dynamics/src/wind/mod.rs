@@ -35,6 +35,7 @@ impl<T: RealField + Copy> WindField<T> for Vector3<T> {
 
 /// No wind.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Calm;
 
 impl<T: RealField + Copy> WindField<T> for Calm {
@@ -145,6 +146,7 @@ impl<T: RealField + Copy> GustWindow<T> {
 /// A field switched on and off in time: `inner` × [`GustWindow::factor`]. A time-gated gust is
 /// `TimeGated { inner: Vector3::new(..), window }`; the paper's fan is a gated [`FanJet`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TimeGated<W, T: RealField + Copy> {
     /// The field being gated.
     pub inner: W,
@@ -248,5 +250,78 @@ impl<T: RealField + Copy> WindField<T> for FanJet<T> {
         let x_a = d.dot(&self.axis);
         let r = (d - self.axis * x_a).norm();
         self.axis * self.speed(x_a, r)
+    }
+}
+
+/// Serde for the validated fields: a [`GustWindow`] or [`FanJet`] is serialised as its
+/// constructor's arguments and deserialised through the constructor, so a deserialised value
+/// has passed the same checks as a constructed one (an invalid one is a deserialisation error
+/// carrying the constructor's [`Error`] message).
+#[cfg(feature = "serde")]
+mod serde_impls {
+    use nalgebra::{RealField, Vector3};
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{FanJet, GustWindow};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "GustWindow", deny_unknown_fields)]
+    struct GustWindowArgs<T> {
+        start: T,
+        ramp_up: T,
+        hold: T,
+        ramp_down: T,
+    }
+
+    impl<T: RealField + Copy + Serialize> Serialize for GustWindow<T> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            GustWindowArgs {
+                start: self.start,
+                ramp_up: self.ramp_up,
+                hold: self.hold,
+                ramp_down: self.ramp_down,
+            }
+            .serialize(serializer)
+        }
+    }
+
+    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for GustWindow<T> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let a = GustWindowArgs::<T>::deserialize(deserializer)?;
+            GustWindow::new(a.start, a.ramp_up, a.hold, a.ramp_down).map_err(D::Error::custom)
+        }
+    }
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "FanJet", deny_unknown_fields)]
+    #[serde(bound(
+        serialize = "T: RealField + Copy + Serialize",
+        deserialize = "T: RealField + Copy + Deserialize<'de>"
+    ))]
+    struct FanJetArgs<T: RealField + Copy> {
+        origin: Vector3<T>,
+        direction: Vector3<T>,
+        u0: T,
+        x_core: T,
+    }
+
+    impl<T: RealField + Copy + Serialize> Serialize for FanJet<T> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            FanJetArgs {
+                origin: self.origin,
+                direction: self.axis,
+                u0: self.u0,
+                x_core: self.x_core,
+            }
+            .serialize(serializer)
+        }
+    }
+
+    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for FanJet<T> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let a = FanJetArgs::<T>::deserialize(deserializer)?;
+            FanJet::new(a.origin, a.direction, a.u0, a.x_core).map_err(D::Error::custom)
+        }
     }
 }

@@ -159,6 +159,7 @@ impl<T: RealField + Copy, R> WindField<T> for Turbulence<T, R> {
 /// [`normal`](Self::normal) keeps the stream every published figure of the workspace was
 /// measured with: one Box–Muller pair per sample, the sine half unused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SplitMix64 {
     state: u64,
 }

@@ -13,4 +13,6 @@ mod dryden_turbulence;
 mod hostile_inputs;
 mod laws;
 mod rotorpy_golden_traces;
+#[cfg(feature = "serde")]
+mod serde_round_trips;
 mod truth_model;
