@@ -25,6 +25,7 @@ use crate::error::Error;
 /// The ranges quoted are validation limits, chosen wide enough for any branch a 2.7 kg drone
 /// perches on and narrow enough that every derived coefficient is representable in `f32`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Branch {
     /// Diameter d at the grip \[m\], in \[0.005, 0.5\]. The paper's branches: 35–85 mm.
     pub diameter: f64,
@@ -120,6 +121,7 @@ impl Branch {
 /// The closed-form figures of a validated [`Branch`] (f64; see the module docs for the
 /// formulas). Every value is finite and positive (the damping ratio may be 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BranchFigures {
     length: f64,
     second_moment: f64,

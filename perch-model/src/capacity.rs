@@ -397,3 +397,72 @@ impl<T: RealField + Copy> GripCapacity<T> for SplitLogNormal<T> {
         self.peak_force * (-(l * l) / (two * sigma * sigma)).exp()
     }
 }
+
+/// Serde for the capacity models: written as their coefficients and deserialised through
+/// [`PinchCapstan::new`] and [`SplitLogNormal::new`], so a deserialised model has passed the
+/// same checks as a constructed one (an invalid one is a deserialisation error carrying the
+/// constructor's [`Error`] message). The coefficients are read as `f64`, the constructors'
+/// type, and converted to `T` as they are.
+#[cfg(feature = "serde")]
+mod serde_impls {
+    use nalgebra::RealField;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{PinchCapstan, SplitLogNormal};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "PinchCapstan", deny_unknown_fields)]
+    struct PinchCapstanArgs<T> {
+        stall_force: T,
+        coil_diameter: T,
+        beta: T,
+    }
+
+    impl<T: RealField + Copy + Serialize> Serialize for PinchCapstan<T> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            PinchCapstanArgs {
+                stall_force: self.stall_force,
+                coil_diameter: self.coil_diameter,
+                beta: self.beta,
+            }
+            .serialize(serializer)
+        }
+    }
+
+    impl<'de, T: RealField + Copy> Deserialize<'de> for PinchCapstan<T> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let a = PinchCapstanArgs::<f64>::deserialize(deserializer)?;
+            PinchCapstan::new(a.stall_force, a.coil_diameter, a.beta).map_err(D::Error::custom)
+        }
+    }
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "SplitLogNormal", deny_unknown_fields)]
+    struct SplitLogNormalArgs<T> {
+        peak_force: T,
+        peak_diameter: T,
+        sigma_left: T,
+        sigma_right: T,
+    }
+
+    impl<T: RealField + Copy + Serialize> Serialize for SplitLogNormal<T> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            SplitLogNormalArgs {
+                peak_force: self.peak_force,
+                peak_diameter: self.peak_diameter,
+                sigma_left: self.sigma_left,
+                sigma_right: self.sigma_right,
+            }
+            .serialize(serializer)
+        }
+    }
+
+    impl<'de, T: RealField + Copy> Deserialize<'de> for SplitLogNormal<T> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let a = SplitLogNormalArgs::<f64>::deserialize(deserializer)?;
+            SplitLogNormal::new(a.peak_force, a.peak_diameter, a.sigma_left, a.sigma_right)
+                .map_err(D::Error::custom)
+        }
+    }
+}

@@ -38,6 +38,8 @@ use crate::laws::radial;
 
 /// The exponent n of the contact's stiffness term k δⁿ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum ContactExponent {
     /// n = 1: a compliant pad (the silicone-coated strips) \[est\].
     Linear,
@@ -65,6 +67,7 @@ impl ContactExponent {
 
 /// The Hunt–Crossley contact's parameters (plain data, SI units; see the [module docs](self)).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HuntCrossley {
     /// Stiffness k \[N/mⁿ\], in (0, 1e12].
     pub stiffness: f64,
@@ -100,6 +103,7 @@ fn within<T: RealField + Copy>(x: T, name: &'static str, lo: f64, hi: f64) -> Re
 
 /// What one normal impact of a point mass on the contact gives (the 1-DoF model, f64).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ImpactFigures {
     /// Largest normal force \[N\].
     pub peak_force: f64,
@@ -304,6 +308,7 @@ impl HuntCrossley {
 /// The Hunt–Crossley law's coefficients in `T` (see [`HuntCrossley`] for units and ranges;
 /// `friction` μ in \[0, 2\]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactGains<T: RealField + Copy> {
     /// Stiffness k \[N/mⁿ\].
     pub stiffness: T,

@@ -81,6 +81,7 @@ pub const MAX_KINEMATIC: f64 = 1.0e6;
 /// one fixed point on the perch axis, the same point at every call. Build it from the centre-of-mass
 /// state with [`crate::Mechanism::kinematics`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RelativeKinematics<T: RealField + Copy> {
     /// The perch.
     pub perch: Perch<T>,
@@ -156,6 +157,7 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
 /// the centre of mass itself; the torque passes unchanged, being a couple. (Equivalently, pass
 /// [`MechanismWrench::to_body_about_com`]'s result as a body-frame wrench at the centre of mass.)
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MechanismWrench<T: RealField + Copy> {
     /// Force on the airframe \[N\].
     pub force: Vector3<T>,
@@ -200,6 +202,46 @@ impl<T: RealField + Copy> core::ops::Add for MechanismWrench<T> {
         Self {
             force: self.force + rhs.force,
             torque: self.torque + rhs.torque,
+        }
+    }
+}
+
+/// Serde for [`Perch`]: written as its constructor's arguments (`diameter`, `axis`) and
+/// deserialised through [`Perch::new`], so a deserialised perch has passed the same checks
+/// (an invalid one is a deserialisation error carrying the constructor's [`Error`] message).
+#[cfg(feature = "serde")]
+mod serde_impls {
+    use nalgebra::{RealField, Vector3};
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::Perch;
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "Perch", deny_unknown_fields)]
+    #[serde(bound(
+        serialize = "T: RealField + Copy + Serialize",
+        deserialize = "T: RealField + Copy + Deserialize<'de>"
+    ))]
+    struct PerchArgs<T: RealField + Copy> {
+        diameter: T,
+        axis: Vector3<T>,
+    }
+
+    impl<T: RealField + Copy + Serialize> Serialize for Perch<T> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            PerchArgs {
+                diameter: self.diameter,
+                axis: self.axis.into_inner(),
+            }
+            .serialize(serializer)
+        }
+    }
+
+    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for Perch<T> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let a = PerchArgs::<T>::deserialize(deserializer)?;
+            Perch::new(a.diameter, a.axis).map_err(D::Error::custom)
         }
     }
 }

@@ -21,6 +21,7 @@ use crate::laws::{GripPoint, JointGains};
 
 /// The slipping grip's torsion and bending parameters (plain data; SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SlippingGrip {
     /// Torsional stiffness about the perch axis below the slip torque \[N·m/rad\], in \[0, 1e4\].
     /// 10 \[est\].
@@ -76,6 +77,7 @@ impl SlippingGrip {
 
 /// The slipping grip's rotational coefficients in `T` (units and ranges of [`SlippingGrip`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SlipGains<T: RealField + Copy> {
     /// Torsional stiffness \[N·m/rad\].
     pub torsion_stiffness: T,

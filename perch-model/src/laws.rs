@@ -182,6 +182,7 @@ pub fn release_pulse<T: RealField + Copy>(u: T) -> Result<T, Error> {
 
 /// Where a grip holds: captured at contact and fixed while it holds.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GripPoint<T: RealField + Copy> {
     /// The grip point on the perch surface (world frame, relative to the perch axis) \[m\].
     pub anchor: Vector3<T>,
@@ -210,6 +211,7 @@ impl<T: RealField + Copy> GripPoint<T> {
 
 /// The joint's spring and damper coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointGains<T: RealField + Copy> {
     /// Translational stiffness \[N/m\].
     pub stiffness: T,

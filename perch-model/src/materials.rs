@@ -39,6 +39,8 @@ pub const REFERENCE_FRICTION: f64 = 0.5;
 
 /// A perch's material, for its friction against the silicone-coated strips.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Material {
     /// Wood with its bark: a branch. μ = 0.60 \[est\].

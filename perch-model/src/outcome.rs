@@ -8,6 +8,8 @@ use crate::laws::radial;
 
 /// Why closing strips missed the perch (the first condition that failed, in this order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum MissReason {
     /// The gap between the mount point and the perch surface exceeded the capture reach when
@@ -25,6 +27,8 @@ pub enum MissReason {
 
 /// How the last closure (since `trigger()`) ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum CaptureOutcome<T: RealField + Copy> {
     /// The strips wrapped the perch (`Gripped`).

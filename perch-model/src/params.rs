@@ -16,6 +16,7 @@ pub const PAPER_GRAVITY: f64 = 9.81;
 /// [`MechanismParams::paper_mechanism`] is the spec's default set (`vehicle-perch-mission.md` §2);
 /// ranges quoted in the field docs are the spec's plausible ranges, not validation limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MechanismParams {
     /// Mass of the drone the mechanism carries \[kg\]; the impact's effective mass and the weight
     /// the grip must hold. 2.7 \[paper\].

@@ -12,6 +12,7 @@ use crate::materials::Material;
 
 /// The impact contact's law.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactLaw {
     /// Today's Kelvin–Voigt spring–damper (`contact_stiffness` and the damping solved from
     /// `restitution` in [`MechanismParams`](crate::MechanismParams)), without friction; its force
@@ -24,6 +25,7 @@ pub enum ContactLaw {
 
 /// Where and from how far the strips capture the perch.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CaptureRule {
     /// Today's rule: capture with the surface gap up to
     /// [`MechanismParams::capture_reach`](crate::MechanismParams::capture_reach) (3 cm), the grip
@@ -42,6 +44,7 @@ pub enum CaptureRule {
 
 /// The held grip's joint about the perch.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum GripJoint {
     /// Today's joint: torsion spring–damper about the perch axis and the clamp about the normal
     /// axes ([`MechanismParams`](crate::MechanismParams)' `joint_torsion_*`, `joint_clamp_*`).
@@ -58,6 +61,7 @@ pub enum GripJoint {
 /// the revised model of `vehicle-perch-mission.md` ("The perch as a body, the contact and the
 /// grip"), which the mission will switch to.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PerchPhysics {
     /// The impact contact.
     pub contact: ContactLaw,

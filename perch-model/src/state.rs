@@ -9,6 +9,8 @@
 /// Released ──arm()──▶ Armed      FreeClosed, Slipped ──tension()──▶ Tensioning
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum State {
     /// The reel winds the rope and forces the strips open (closure fraction 1 → 0 over the reel
     /// time); becomes `Armed` when done.
@@ -48,6 +50,8 @@ impl State {
 
 /// A command to the mechanism.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum MechanismCommand {
     /// Release the caliper (servo): legal in `Armed`.
     Trigger,

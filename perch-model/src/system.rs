@@ -35,6 +35,7 @@ use crate::tip::{PerchBody, TipPose, TipState};
 
 /// The vehicle's rigid-body state as the perch system takes it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct VehicleState<T: RealField + Copy> {
     /// Centre-of-mass position from the perch tip's rest point \[m\] (world frame).
     pub position: Vector3<T>,
@@ -51,6 +52,7 @@ type Frames<T> = (RelativeKinematics<T>, RelativeKinematics<T>, TipPose<T>);
 
 /// What one evaluation of the coupled system gives (see the [module docs](self) for frames).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Coupling<T: RealField + Copy> {
     /// The wrench on the vehicle: world frame, force \[N\] at the mount point, torque \[N·m\] a
     /// couple.
@@ -69,6 +71,7 @@ pub struct Coupling<T: RealField + Copy> {
 
 /// What happened during one [`PerchSystem::step`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepReport<T: RealField + Copy> {
     /// The coupling at the end of the step, after the mechanism's update (the wrench to log;
     /// the next step's first stage recomputes it).

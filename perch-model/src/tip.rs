@@ -37,6 +37,7 @@ pub const MAX_TIP_LOAD: f64 = 1.0e12;
 
 /// What kind of perch the mechanism grips.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PerchKind {
     /// A fixed rigid bar (the paper's construction steel pipe) of the given diameter \[m\]:
     /// today's behaviour.
@@ -64,6 +65,7 @@ impl PerchKind {
 /// rad/s\]; see the [module docs](self). A derivative ([`PerchBody::derivative`]) has the same
 /// shape, each field the rate of the state's field.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TipState<T: RealField + Copy> {
     /// Bending deflections (δ₁, δ₂) \[m\].
     pub deflection: Vector2<T>,
@@ -350,6 +352,7 @@ impl<T: RealField + Copy> PerchBody<T> {
 /// The pose of a perch's tip: its displacement, velocity, attitude and angular velocity, world
 /// frame, from its rest (the identity for a rigid perch). Built by [`PerchBody::pose`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TipPose<T: RealField + Copy> {
     position: Vector3<T>,
     velocity: Vector3<T>,
