@@ -364,3 +364,29 @@ pub(crate) fn cascade_range<T: RealField + Copy>(
     let hold = 1.0 + sample_period;
     InputRange::from_gains(a1 * a2, a2 * hold, hold * hold, input_norm)
 }
+
+/// A state no in-range measurement can be differentiated from cannot arise through the
+/// public API (the stated range keeps a margin of `2^32`), so it is planted here: the
+/// observer restarts at rest on the measurement, the call succeeds at rest, and the restart
+/// is counted.
+#[cfg(test)]
+mod unusable_state {
+    use crate::stage::chain::Chain;
+    use crate::{CascadedEhgo, CascadedEhgoParams, ChannelObserver, Estimate, Observer};
+    use nalgebra::Vector1;
+
+    #[test]
+    fn observing_from_an_unusable_state_restarts_and_counts() {
+        let params = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let mut o = CascadedEhgo::<f32, 1>::new(&params).unwrap();
+        o.reset_at_rest(&Vector1::new(0.0)).unwrap();
+        o.stages.set_at_rest(&Vector1::new(f32::MAX * 0.5));
+        assert_eq!(o.observe(&Vector1::new(0.25)), Ok(Estimate::zero()));
+        assert_eq!(o.restarts(), 1);
+        // At rest on the measurement: the next sample is a normal one.
+        assert_eq!(o.observe(&Vector1::new(0.25)), Ok(Estimate::zero()));
+        o.propagate(&Vector1::new(0.0)).unwrap();
+        assert!(o.observe(&Vector1::new(0.5)).unwrap().rate[0] > 0.0);
+        assert_eq!(o.restarts(), 1);
+    }
+}

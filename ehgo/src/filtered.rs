@@ -554,3 +554,29 @@ impl ChannelModel {
         base.behind_low_pass(gamma)
     }
 }
+
+/// As for the cascaded EHGO: a planted unusable state restarts the filter and the cascade at
+/// rest on the measurement (the filtered input too), and the restart is counted.
+#[cfg(test)]
+mod unusable_state {
+    use crate::stage::chain::Chain;
+    use crate::{
+        CascadedEhgoParams, ChannelObserver, Estimate, FilteredCascadedEhgo,
+        FilteredCascadedEhgoParams, Observer,
+    };
+    use nalgebra::Vector1;
+
+    #[test]
+    fn observing_from_an_unusable_state_restarts_and_counts() {
+        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
+            .unwrap();
+        o.reset_at_rest(&Vector1::new(0.0)).unwrap();
+        o.propagate_acceleration(&Vector1::new(3.0)).unwrap();
+        assert!(o.filtered_input_state()[0] != 0.0);
+        o.stages.set_at_rest(&Vector1::new(f32::MAX * 0.5));
+        assert_eq!(o.observe(&Vector1::new(0.25)), Ok(Estimate::zero()));
+        assert_eq!(o.restarts(), 1);
+        assert_eq!(o.filtered_input_state()[0], 0.0);
+    }
+}
