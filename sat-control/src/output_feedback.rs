@@ -17,9 +17,9 @@ pub const APPLIED_LIMIT_FACTOR: f64 = 10.0;
 pub const SELF_RESET_AFTER: u8 = 3;
 
 /// One output-feedback loop over `N` channels (a position loop: `N = 3` with nominal
-/// masses; an attitude loop: `N = 3` with the inertia matrix): any [`Observer`] of
-/// `x1' = x2`, `x2' = x3 + ν` (the paper's cascaded EHGO, Khalil's standard EHGO) and the
-/// [`SaturatedLaw`].
+/// masses; an attitude loop: `N = 3` with the inertia matrix): any [`ChannelObserver`] of
+/// `x1' = x2`, `x2' = x3 + ν` (the paper's cascaded EHGO, Khalil's standard EHGO, or one of
+/// your own) and the [`SaturatedLaw`].
 ///
 /// One [`tick`](Self::tick) per sampling period does, in this order:
 /// 1. **propagate** the observer over the previous period with the input actually applied
