@@ -26,14 +26,12 @@ pub const LOW_POWER_EPSILON: f64 = 0.05;
 pub const INPUT_BOUND: f64 = 20.0;
 
 /// Measurement table: positions around 0.5 m.
-pub(crate) fn measurements<T: RealField + Copy, const N: usize>(
-    seed: u64,
-) -> [SVector<T, N>; SAMPLES] {
+pub fn measurements<T: RealField + Copy, const N: usize>(seed: u64) -> [SVector<T, N>; SAMPLES] {
     table(seed, 0.5, 0.002, 0.0005)
 }
 
 /// Applied-input table: forces around the hover share.
-pub(crate) fn inputs<T: RealField + Copy, const N: usize>(seed: u64) -> [SVector<T, N>; SAMPLES] {
+pub fn inputs<T: RealField + Copy, const N: usize>(seed: u64) -> [SVector<T, N>; SAMPLES] {
     table(seed ^ 0x5555, 1.0, 0.5, 0.1)
 }
 
@@ -450,5 +448,241 @@ impl<T: RealField + Copy, const N: usize> Workload for HandWrittenStandard<T, N>
             x3[i] += self.l[2] * e;
         }
         estimate
+    }
+}
+
+/// What [`CheckedCascaded`] refused (the state is unchanged in both cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refused {
+    /// A measurement beyond the range, or NaN / ±∞.
+    Measurement,
+    /// An applied input beyond the range, or NaN / ±∞.
+    Input,
+}
+
+/// A hand-written cascaded EHGO with the promises of [`ehgo::CascadedEhgo`]'s update, and
+/// nothing else: the reference the crate's update is measured against (issue 30, item 6).
+///
+/// The crate's stored form (`HighGainStage`: the previous signal, the residual
+/// `r = w_prev − ξ` and the rate of each stage, so the same arithmetic in the same order: it
+/// agrees with the crate bit for bit, `tests/workloads.rs`), written out per channel over
+/// nalgebra `SVector`s, with
+/// - a **range gate** on the measurement and on the applied input, the crate's own limits
+///   ([`ehgo::InputRange`], taken from the crate at construction): `|v_i| ≤ limit` folded
+///   with `&` into one branch, which NaN fails;
+/// - **a refusal keeps the state**: the gates are tested before anything is written;
+/// - the **residual flush** `(r + C) − C`, `C = 2^32·MIN_POSITIVE/EPSILON` (ehgo
+///   `range::flush_constant`), so that no residual decays into the subnormal range;
+/// - **start at rest on the first measurement**: until the first propagation (or a reset)
+///   the measurement gate is −1, so the first `observe` takes a cold path that starts the
+///   observer at rest there (the crate's `observe_limit`); one comparison serves both.
+///
+/// Not in it (what the crate does beyond these promises, itemised in the README): the
+/// finiteness checks of the chain's output in `observe` and of the new residuals in
+/// `propagate` (a backstop for a state that has become unusable, which the range already
+/// excludes for in-range inputs), the restart on such a state, the error's kind (NaN or out
+/// of range), and the input map's run-time match (`ν = u/m0` only here).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedCascaded<T: RealField + Copy, const N: usize> {
+    g1: SVector<T, N>,
+    g2: SVector<T, N>,
+    h: T,
+    inv_m0: SVector<T, N>,
+    known_acceleration: SVector<T, N>,
+    flush: T,
+    measurement_limit: T,
+    input_limit: T,
+    /// `measurement_limit` once started, −1 before (the first measurement's cold path).
+    observe_limit: T,
+    // Stage 1 (velocity) and stage 2 (disturbance): previous signal, residual, rate.
+    w1: SVector<T, N>,
+    r1: SVector<T, N>,
+    rate: SVector<T, N>,
+    w2: SVector<T, N>,
+    r2: SVector<T, N>,
+    disturbance: SVector<T, N>,
+}
+
+/// `|v_i| ≤ limit` for every channel, one branch (NaN fails).
+#[inline(always)]
+fn gate<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
+}
+
+impl<T: RealField + Copy, const N: usize> CheckedCascaded<T, N> {
+    /// The observer of [`cascaded_params`] (gains, period and stated range taken from the
+    /// crate's, so that both compute the same numbers), not started.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new() -> Self {
+        let reference = CascadedEhgo::<T, N>::new(&cascaded_params())
+            .unwrap_or_else(|_| unreachable!("fixed parameters"));
+        let (head, tail) = (reference.stages().head(), reference.stages().tail());
+        let range = reference.input_range();
+        // ehgo `range::flush_constant`: (4/T::MAX)/EPSILON/2^-32, in f64, converted.
+        let largest = nalgebra::try_convert::<T, f64>(T::max_value().unwrap_or_else(T::one))
+            .filter(|m| m.is_finite())
+            .unwrap_or(f64::MAX);
+        let epsilon = nalgebra::try_convert::<T, f64>(T::default_epsilon()).unwrap_or(f64::EPSILON);
+        let flush = nalgebra::convert(4.0 / largest / epsilon / 2.328_306_436_538_696_3e-10);
+        CheckedCascaded {
+            g1: head.gain(),
+            g2: tail.gain(),
+            h: head.sample_period(),
+            inv_m0: SVector::repeat(nalgebra::convert(1.0 / MASS)),
+            known_acceleration: SVector::zeros(),
+            flush,
+            measurement_limit: range.measurement,
+            input_limit: range.input,
+            observe_limit: -T::one(),
+            w1: SVector::zeros(),
+            r1: SVector::zeros(),
+            rate: SVector::zeros(),
+            w2: SVector::zeros(),
+            r2: SVector::zeros(),
+            disturbance: SVector::zeros(),
+        }
+    }
+
+    /// At rest on `y` (both stages: zero residuals and rates), unchecked.
+    #[inline(always)]
+    fn set_at_rest(&mut self, y: &SVector<T, N>) {
+        self.w1 = *y;
+        self.r1 = SVector::zeros();
+        self.rate = SVector::zeros();
+        self.w2 = SVector::zeros();
+        self.r2 = SVector::zeros();
+        self.disturbance = SVector::zeros();
+    }
+
+    /// The cold path of `observe`: refuse an out-of-range measurement, or start at rest on
+    /// the first one.
+    #[cold]
+    #[inline(always)]
+    fn first_measurement(&mut self, y: &SVector<T, N>) -> Result<(), Refused> {
+        if !gate(y, self.measurement_limit) {
+            return Err(Refused::Measurement);
+        }
+        self.set_at_rest(y);
+        Ok(())
+    }
+
+    /// Restarts at rest on `y`.
+    ///
+    /// # Errors
+    /// [`Refused::Measurement`] beyond the range or non-finite; nothing changes.
+    pub fn reset_at_rest(&mut self, y: &SVector<T, N>) -> Result<(), Refused> {
+        if !gate(y, self.measurement_limit) {
+            return Err(Refused::Measurement);
+        }
+        self.set_at_rest(y);
+        self.observe_limit = self.measurement_limit;
+        Ok(())
+    }
+
+    /// Observes `y` at the current sample (again: replaces the sample) and returns the
+    /// estimate.
+    ///
+    /// # Errors
+    /// [`Refused::Measurement`] beyond the range or non-finite; nothing changes.
+    #[inline(always)]
+    pub fn observe(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Refused> {
+        if !gate(y, self.observe_limit) {
+            self.first_measurement(y)?;
+        }
+        for i in 0..N {
+            let innovation1 = (y[i] - self.w1[i]) + self.r1[i];
+            let rate = self.g1[i] * innovation1;
+            let innovation2 = (rate - self.w2[i]) + self.r2[i];
+            let disturbance = self.g2[i] * innovation2;
+            self.w1[i] = y[i];
+            self.r1[i] = innovation1;
+            self.rate[i] = rate;
+            self.w2[i] = rate;
+            self.r2[i] = innovation2;
+            self.disturbance[i] = disturbance;
+        }
+        Ok(self.estimate())
+    }
+
+    /// Advances one period with the applied input `u` (`ν = u/m0 + κ`).
+    ///
+    /// # Errors
+    /// [`Refused::Input`] beyond the range or non-finite; nothing changes.
+    #[inline(always)]
+    pub fn propagate(&mut self, u: &SVector<T, N>) -> Result<(), Refused> {
+        if !gate(u, self.input_limit) {
+            return Err(Refused::Input);
+        }
+        let c = self.flush;
+        for i in 0..N {
+            let nu = self.inv_m0[i] * u[i] + self.known_acceleration[i];
+            // ξ2 += h(x̂3 + ν), ξ1 += h·x̂2, as residuals; flushed.
+            self.r2[i] = ((self.r2[i] - (self.disturbance[i] + nu) * self.h) + c) - c;
+            self.r1[i] = ((self.r1[i] - self.rate[i] * self.h) + c) - c;
+        }
+        self.observe_limit = self.measurement_limit;
+        Ok(())
+    }
+
+    /// The last committed estimate.
+    #[inline(always)]
+    pub fn estimate(&self) -> Estimate<T, N> {
+        Estimate {
+            rate: self.rate,
+            disturbance: self.disturbance,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Default for CheckedCascaded<T, N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// [`CheckedCascaded`] on the tables of [`CascadedUpdate`], started like it (at rest on the
+/// first sample), with the same harness (`observe`, keep the estimate if accepted,
+/// `propagate`): the **checked** hand-written row next to the unchecked
+/// [`HandWrittenCascaded`].
+#[derive(Debug, Clone)]
+pub struct CheckedHandWrittenCascaded<T: RealField + Copy, const N: usize> {
+    observer: CheckedCascaded<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    u: [SVector<T, N>; SAMPLES],
+    last: Estimate<T, N>,
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> CheckedHandWrittenCascaded<T, N> {
+    /// The observer of [`cascaded_params`], at rest on the first sample of the tables of `seed`.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new(seed: u64) -> Self {
+        let y = measurements(seed);
+        let mut observer = CheckedCascaded::new();
+        let _ = observer.reset_at_rest(&y[0]);
+        CheckedHandWrittenCascaded {
+            observer,
+            y,
+            u: inputs(seed),
+            last: Estimate::zero(),
+            k: 0,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for CheckedHandWrittenCascaded<T, N> {
+    type Output = Estimate<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> Estimate<T, N> {
+        let k = advance(&mut self.k);
+        if let Ok(estimate) = self.observer.observe(&self.y[k]) {
+            self.last = estimate;
+        }
+        let _ = self.observer.propagate(&self.u[k]);
+        self.last
     }
 }

@@ -136,3 +136,142 @@ fn the_hand_written_observers_agree_with_the_crates() {
         assert!(close(&a, &b, 1e-9), "standard, step {k}: {a:?} vs {b:?}");
     }
 }
+
+/// The checked hand-written reference keeps the crate's promises, so that the ratio
+/// crate / checked compares like with like: on the workload's tables it computes what
+/// `ehgo::CascadedEhgo` computes, bit for bit (the same stored form, the same operations in
+/// the same order), and it refuses exactly what the crate refuses (NaN, ±∞, beyond the
+/// range, in the measurement or the input, in one channel or all) with its state unchanged;
+/// it starts at rest on its first measurement as the crate does, replaces a sample observed
+/// twice and coasts over a missed one.
+mod checked_reference {
+    use benches::observers::{CheckedCascaded, Refused, cascaded_params, inputs, measurements};
+    use ehgo::{CascadedEhgo, Error, Observer};
+    use nalgebra::{RealField, SVector};
+
+    fn agrees<T: RealField + Copy + core::fmt::Debug, const N: usize>() {
+        let mut crate_observer = CascadedEhgo::<T, N>::new(&cascaded_params()).unwrap();
+        let mut reference = CheckedCascaded::<T, N>::new();
+        let range = crate_observer.input_range();
+        let (y, u) = (
+            measurements::<T, N>(super::SEED),
+            inputs::<T, N>(super::SEED),
+        );
+        let nan = SVector::<T, N>::repeat(nalgebra::convert(f64::NAN));
+        let mut one_nan = y[0];
+        one_nan[N - 1] = nalgebra::convert(f64::NAN);
+        let mut one_inf = y[0];
+        one_inf[0] = nalgebra::convert(f64::INFINITY);
+        let beyond = |limit: T| {
+            let mut v = SVector::<T, N>::repeat(T::one());
+            v[N / 2] = limit * nalgebra::convert::<f64, T>(1.5);
+            v
+        };
+        // Neither is started: the first measurement starts both at rest (no reset).
+        for k in 0..6 * benches::SAMPLES {
+            let (yk, uk) = (y[k % benches::SAMPLES], u[k % benches::SAMPLES]);
+            // Hostile measurements at some steps, before the good one.
+            let bad_y = match k % 11 {
+                3 => Some(nan),
+                5 => Some(one_nan),
+                7 => Some(one_inf),
+                9 => Some(beyond(range.measurement)),
+                _ => None,
+            };
+            if let Some(bad) = bad_y {
+                let (before_c, before_r) = (crate_observer, reference);
+                let c = crate_observer.observe(&bad);
+                let r = reference.observe(&bad);
+                assert!(
+                    matches!(
+                        c,
+                        Err(Error::NonFiniteMeasurement | Error::MeasurementOutOfRange)
+                    ),
+                    "crate, step {k}: {c:?}"
+                );
+                assert_eq!(r, Err(Refused::Measurement), "reference, step {k}");
+                assert_eq!(crate_observer, before_c, "crate state changed, step {k}");
+                assert_eq!(reference, before_r, "reference state changed, step {k}");
+            }
+            // Every 13th step misses its sample (both coast); every 7th observes twice.
+            if k % 13 != 12 {
+                if k % 7 == 4 {
+                    let other = yk * nalgebra::convert::<f64, T>(1.01);
+                    assert_eq!(
+                        crate_observer.observe(&other).ok(),
+                        reference.observe(&other).ok()
+                    );
+                }
+                let (c, r) = (crate_observer.observe(&yk), reference.observe(&yk));
+                assert_eq!(c.ok(), r.ok(), "estimate, step {k}");
+                assert!(r.is_ok(), "step {k}");
+            }
+            let bad_u = match k % 17 {
+                2 => Some(nan),
+                6 => Some(one_nan),
+                10 => Some(one_inf),
+                14 => Some(beyond(range.input)),
+                _ => None,
+            };
+            if let Some(bad) = bad_u {
+                let (before_c, before_r) = (crate_observer, reference);
+                let c = crate_observer.propagate(&bad);
+                let r = reference.propagate(&bad);
+                assert!(
+                    matches!(c, Err(Error::NonFiniteInput | Error::InputOutOfRange)),
+                    "crate, step {k}: {c:?}"
+                );
+                assert_eq!(r, Err(Refused::Input), "reference, step {k}");
+                assert_eq!(crate_observer, before_c, "crate state changed, step {k}");
+                assert_eq!(reference, before_r, "reference state changed, step {k}");
+            }
+            assert_eq!(crate_observer.propagate(&uk), Ok(()), "step {k}");
+            assert_eq!(reference.propagate(&uk), Ok(()), "step {k}");
+            assert_eq!(crate_observer.estimate(), reference.estimate(), "step {k}");
+        }
+        // A refused reset changes nothing either; an accepted one agrees.
+        let (before_c, before_r) = (crate_observer, reference);
+        assert!(crate_observer.reset_at_rest(&nan).is_err());
+        assert_eq!(reference.reset_at_rest(&nan), Err(Refused::Measurement));
+        assert_eq!((crate_observer, reference), (before_c, before_r));
+        crate_observer.reset_at_rest(&y[3]).unwrap();
+        reference.reset_at_rest(&y[3]).unwrap();
+        assert_eq!(
+            crate_observer.observe(&y[4]).ok(),
+            reference.observe(&y[4]).ok()
+        );
+    }
+
+    #[test]
+    fn f32_1() {
+        agrees::<f32, 1>();
+    }
+    #[test]
+    fn f32_3() {
+        agrees::<f32, 3>();
+    }
+    #[test]
+    fn f64_1() {
+        agrees::<f64, 1>();
+    }
+    #[test]
+    fn f64_3() {
+        agrees::<f64, 3>();
+    }
+
+    /// The flush keeps a constant measurement's residuals out of the subnormal range, as the
+    /// crate's does (`ehgo/src/range.rs::constant_measurement`).
+    #[test]
+    fn constant_measurement_stays_normal() {
+        let mut reference = CheckedCascaded::<f32, 3>::new();
+        reference.reset_at_rest(&SVector::repeat(0.4)).unwrap();
+        let y = SVector::<f32, 3>::repeat(0.5);
+        for _ in 0..40_000 {
+            let e = reference.observe(&y).unwrap();
+            reference.propagate(&SVector::zeros()).unwrap();
+            for v in e.rate.iter().chain(e.disturbance.iter()) {
+                assert!(*v == 0.0 || v.is_normal(), "{v:e}");
+            }
+        }
+    }
+}
