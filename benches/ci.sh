@@ -4,7 +4,8 @@
 #   1. the Cortex-M4F firmware under QEMU mps2-an386: instructions per hot path, fails on budgets;
 #   2. the same firmware for the Cortex-M0 (soft float) under QEMU microbit, fails on budgets;
 #   3. code size of the 6-channel tick (and of each firmware image);
-#   4. host instruction counts under valgrind (iai-callgrind), fails on budgets.
+#   4. host instruction counts under valgrind (iai-callgrind), fails on budgets;
+#   5. the same in the `downstream` profile (what a dependent crate's release build gets), own budgets.
 # Host nanoseconds (criterion) are not run here: they are noise on a shared machine.
 set -euo pipefail
 
@@ -55,5 +56,12 @@ done
 # ------------------------------------------------------------------------------ host
 say "host instruction counts (valgrind, iai-callgrind ${IAI_RUNNER_VERSION})"
 (cd "$ROOT" && cargo bench -p benches --bench instructions </dev/null)
+# The same benches as a dependent crate's default release build compiles them (no LTO, 16
+# codegen units: `[profile.downstream]` in the root Cargo.toml), against their own budgets (the
+# second column in benches/instructions.rs, picked from the binary's profile directory). Their
+# own iai home, so that iai's "old" column compares with the last downstream run, not release.
+say "host instruction counts, downstream profile (no LTO, 16 codegen units)"
+(cd "$ROOT" && cargo bench -p benches --bench instructions --profile downstream -- \
+    --home="$ROOT/target/iai-downstream" </dev/null)
 
 say "done"

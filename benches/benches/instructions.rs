@@ -10,14 +10,22 @@
 //! next sample, plus `black_box`. Budgets: the measured count (x86-64, release profile, rustc
 //! 1.95) plus about 20 % headroom, rounded up to 10, with the measured count in each comment
 //! (earlier counts: the root `CHANGELOG.md`).
+//!
+//! **Two profiles, two budgets per row** (`=> [release, downstream]`): the workspace's
+//! `release` (`cargo bench -p benches --bench instructions`: one codegen unit, thin LTO) and
+//! `downstream`, what a dependent crate's default release build gets (no LTO, 16 codegen
+//! units: `cargo bench -p benches --bench instructions --profile downstream`; root
+//! `Cargo.toml`). The binary picks the column from the profile directory it was built into
+//! (`target/<profile>/deps/`): `downstream` takes the second, every other profile the first.
+//! Each comment gives both measured counts.
 
 // The macros of iai-callgrind generate undocumented modules and constants.
 #![allow(missing_docs)]
 
 use benches::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
 use benches::observers::{
-    CascadedUpdate, FilteredUpdate, HandWrittenCascaded, HandWrittenStandard, LadrcUpdate,
-    LowPowerUpdate, StageUpdate, StandardUpdate,
+    CascadedUpdate, CheckedHandWrittenCascaded, FilteredUpdate, HandWrittenCascaded,
+    HandWrittenStandard, LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
 };
 use benches::plant::{MechanismStep, RigidBodyStep};
 use benches::tick::Tick6;
@@ -26,6 +34,7 @@ use iai_callgrind::{
     Callgrind, EventKind, LibraryBenchmarkConfig, library_benchmark, library_benchmark_group, main,
 };
 use std::hint::black_box;
+use std::path::Path;
 
 const SEED: u64 = 0x5EED_2024;
 
@@ -37,8 +46,30 @@ fn warmed<W: Workload>(mut workload: W) -> W {
     workload
 }
 
-/// A hard budget on the instructions of one step.
-fn budget(instructions: u64) -> LibraryBenchmarkConfig {
+/// `true` when this binary was built in the `downstream` profile: cargo puts a bench binary in
+/// `<target dir>/<profile>/deps/` (`target/release/deps/` for the `bench` and `release`
+/// profiles), with `--target` or not, so the profile is the name of the directory above
+/// `deps`. Read once, in the driver, which hands the limits to the runner.
+fn downstream_profile() -> bool {
+    static DOWNSTREAM: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *DOWNSTREAM.get_or_init(|| {
+        let exe = std::env::current_exe().unwrap_or_default();
+        let profile = exe
+            .parent()
+            .and_then(Path::parent)
+            .and_then(Path::file_name);
+        profile.is_some_and(|name| name == "downstream")
+    })
+}
+
+/// A hard budget on the instructions of one step: `release` in the workspace's release (and
+/// bench) profile, `downstream` in the `downstream` profile.
+fn budget(release: u64, downstream: u64) -> LibraryBenchmarkConfig {
+    let instructions = if downstream_profile() {
+        downstream
+    } else {
+        release
+    };
     let mut config = LibraryBenchmarkConfig::default();
     config.tool(Callgrind::default().hard_limits([(EventKind::Ir, instructions)]));
     config
@@ -46,10 +77,13 @@ fn budget(instructions: u64) -> LibraryBenchmarkConfig {
 
 /// One benchmark function per workload, one `#[bench]` per instantiation with its budget.
 macro_rules! steps {
-    ($($fn_name:ident: $($id:ident = $ty:ty => $budget:expr),+ ;)+) => {
+    ($($fn_name:ident: $($id:ident = $ty:ty => [$release:expr, $downstream:expr]),+ ;)+) => {
         $(
             #[library_benchmark]
-            $(#[bench::$id(args = (warmed(<$ty>::new(SEED))), config = budget($budget))])+
+            $(#[bench::$id(
+                args = (warmed(<$ty>::new(SEED))),
+                config = budget($release, $downstream)
+            )])+
             fn $fn_name<W: Workload>(mut workload: W) -> W::Output {
                 black_box(workload.step())
             }
@@ -59,82 +93,87 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => 60, // measured 47
-        f32_3 = StageUpdate<f32, 3> => 120, // measured 93
-        f64_1 = StageUpdate<f64, 1> => 60, // measured 49
-        f64_3 = StageUpdate<f64, 3> => 110; // measured 91
+        f32_1 = StageUpdate<f32, 1> => [60, 60], // measured 47; downstream 47
+        f32_3 = StageUpdate<f32, 3> => [120, 120], // measured 93; downstream 93
+        f64_1 = StageUpdate<f64, 1> => [60, 60], // measured 49; downstream 49
+        f64_3 = StageUpdate<f64, 3> => [110, 120]; // measured 91; downstream 92
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => 120, // measured 93
-        f32_3 = CascadedUpdate<f32, 3> => 250, // measured 203
-        f64_1 = CascadedUpdate<f64, 1> => 110, // measured 89
-        f64_3 = CascadedUpdate<f64, 3> => 250; // measured 202
+        f32_1 = CascadedUpdate<f32, 1> => [120, 120], // measured 93; downstream 93
+        f32_3 = CascadedUpdate<f32, 3> => [250, 250], // measured 203; downstream 201
+        f64_1 = CascadedUpdate<f64, 1> => [110, 110], // measured 89; downstream 91
+        f64_3 = CascadedUpdate<f64, 3> => [250, 250]; // measured 202; downstream 201
     hand_written_cascaded:
-        f32_1 = HandWrittenCascaded<f32, 1> => 50, // measured 37
-        f32_3 = HandWrittenCascaded<f32, 3> => 90, // measured 69
-        f64_1 = HandWrittenCascaded<f64, 1> => 50, // measured 35
-        f64_3 = HandWrittenCascaded<f64, 3> => 80; // measured 64
+        f32_1 = HandWrittenCascaded<f32, 1> => [50, 50], // measured 37; downstream 37
+        f32_3 = HandWrittenCascaded<f32, 3> => [90, 90], // measured 69; downstream 69
+        f64_1 = HandWrittenCascaded<f64, 1> => [50, 50], // measured 35; downstream 36
+        f64_3 = HandWrittenCascaded<f64, 3> => [80, 80]; // measured 64; downstream 65
+    checked_hand_written_cascaded:
+        f32_1 = CheckedHandWrittenCascaded<f32, 1> => [90, 90], // measured 70; downstream 70
+        f32_3 = CheckedHandWrittenCascaded<f32, 3> => [170, 170], // measured 137; downstream 136
+        f64_1 = CheckedHandWrittenCascaded<f64, 1> => [90, 90], // measured 67; downstream 69
+        f64_3 = CheckedHandWrittenCascaded<f64, 3> => [170, 170]; // measured 139; downstream 138
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => 140, // measured 110
-        f32_3 = StandardUpdate<f32, 3> => 270, // measured 222
-        f64_1 = StandardUpdate<f64, 1> => 130, // measured 104
-        f64_3 = StandardUpdate<f64, 3> => 270; // measured 225
+        f32_1 = StandardUpdate<f32, 1> => [140, 150], // measured 110; downstream 118
+        f32_3 = StandardUpdate<f32, 3> => [270, 290], // measured 222; downstream 240
+        f64_1 = StandardUpdate<f64, 1> => [130, 150], // measured 104; downstream 119
+        f64_3 = StandardUpdate<f64, 3> => [270, 300]; // measured 225; downstream 242
     hand_written_standard:
-        f32_1 = HandWrittenStandard<f32, 1> => 60, // measured 43
-        f32_3 = HandWrittenStandard<f32, 3> => 120, // measured 93
-        f64_1 = HandWrittenStandard<f64, 1> => 60, // measured 42
-        f64_3 = HandWrittenStandard<f64, 3> => 110; // measured 86
+        f32_1 = HandWrittenStandard<f32, 1> => [60, 60], // measured 43; downstream 43
+        f32_3 = HandWrittenStandard<f32, 3> => [120, 120], // measured 93; downstream 94
+        f64_1 = HandWrittenStandard<f64, 1> => [60, 60], // measured 42; downstream 44
+        f64_3 = HandWrittenStandard<f64, 3> => [110, 110]; // measured 86; downstream 88
     filtered_update:
-        f32_1 = FilteredUpdate<f32, 1> => 150, // measured 118
-        f32_3 = FilteredUpdate<f32, 3> => 300, // measured 248
-        f64_1 = FilteredUpdate<f64, 1> => 140, // measured 110
-        f64_3 = FilteredUpdate<f64, 3> => 300; // measured 246
+        f32_1 = FilteredUpdate<f32, 1> => [150, 150], // measured 118; downstream 118
+        f32_3 = FilteredUpdate<f32, 3> => [300, 300], // measured 248; downstream 249
+        f64_1 = FilteredUpdate<f64, 1> => [140, 140], // measured 110; downstream 113
+        f64_3 = FilteredUpdate<f64, 3> => [300, 300]; // measured 246; downstream 248
     low_power_update:
-        f32_1 = LowPowerUpdate<f32, 1> => 130, // measured 107
-        f32_3 = LowPowerUpdate<f32, 3> => 300, // measured 246
-        f64_1 = LowPowerUpdate<f64, 1> => 140, // measured 109
-        f64_3 = LowPowerUpdate<f64, 3> => 320; // measured 259
+        f32_1 = LowPowerUpdate<f32, 1> => [130, 130], // measured 107; downstream 104
+        f32_3 = LowPowerUpdate<f32, 3> => [300, 300], // measured 246; downstream 245
+        f64_1 = LowPowerUpdate<f64, 1> => [140, 140], // measured 109; downstream 110
+        f64_3 = LowPowerUpdate<f64, 3> => [320, 320]; // measured 259; downstream 259
     ladrc_update:
-        f32_1 = LadrcUpdate<1> => 120, // measured 96
-        f32_3 = LadrcUpdate<3> => 330; // measured 274
+        f32_1 = LadrcUpdate<1> => [120, 130], // measured 96; downstream 105
+        f32_3 = LadrcUpdate<3> => [330, 370]; // measured 274; downstream 306
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => 190, // measured 152
-        f32_3 = CascadedLoop<f32, 3> => 540, // measured 445
-        f64_1 = CascadedLoop<f64, 1> => 220, // measured 177
-        f64_3 = CascadedLoop<f64, 3> => 520; // measured 426
+        f32_1 = CascadedLoop<f32, 1> => [190, 270], // measured 152; downstream 223
+        f32_3 = CascadedLoop<f32, 3> => [540, 570], // measured 445; downstream 468
+        f64_1 = CascadedLoop<f64, 1> => [220, 270], // measured 177; downstream 224
+        f64_3 = CascadedLoop<f64, 3> => [520, 560]; // measured 426; downstream 460
     saturation:
-        f32_1 = Saturate<f32, 1> => 40, // measured 33
-        f32_3 = Saturate<f32, 3> => 70, // measured 52
-        f64_1 = Saturate<f64, 1> => 40, // measured 33
-        f64_3 = Saturate<f64, 3> => 70; // measured 51
+        f32_1 = Saturate<f32, 1> => [40, 40], // measured 33; downstream 33
+        f32_3 = Saturate<f32, 3> => [70, 60], // measured 52; downstream 50
+        f64_1 = Saturate<f64, 1> => [40, 40], // measured 33; downstream 33
+        f64_3 = Saturate<f64, 3> => [70, 60]; // measured 51; downstream 50
     saturated_law:
-        f32_1 = LawStep<f32, 1> => 50, // measured 41
-        f32_3 = LawStep<f32, 3> => 120, // measured 93
-        f64_1 = LawStep<f64, 1> => 50, // measured 39
-        f64_3 = LawStep<f64, 3> => 120; // measured 93
+        f32_1 = LawStep<f32, 1> => [50, 50], // measured 41; downstream 41
+        f32_3 = LawStep<f32, 3> => [120, 120], // measured 93; downstream 94
+        f64_1 = LawStep<f64, 1> => [50, 50], // measured 39; downstream 41
+        f64_3 = LawStep<f64, 3> => [120, 120]; // measured 93; downstream 92
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => 160, // measured 131
-        f32_3 = SatPidStep<f32, 3> => 370, // measured 306
-        f64_1 = SatPidStep<f64, 1> => 170, // measured 134
-        f64_3 = SatPidStep<f64, 3> => 380; // measured 310
+        f32_1 = SatPidStep<f32, 1> => [160, 170], // measured 131; downstream 137
+        f32_3 = SatPidStep<f32, 3> => [370, 420], // measured 306; downstream 342
+        f64_1 = SatPidStep<f64, 1> => [170, 180], // measured 134; downstream 148
+        f64_3 = SatPidStep<f64, 3> => [380, 420]; // measured 310; downstream 344
     pid_crate:
-        f32_1 = PidCrateStep<f32, 1> => 120, // measured 99
-        f32_3 = PidCrateStep<f32, 3> => 280, // measured 232
-        f64_1 = PidCrateStep<f64, 1> => 120, // measured 95
-        f64_3 = PidCrateStep<f64, 3> => 270; // measured 223
+        f32_1 = PidCrateStep<f32, 1> => [120, 120], // measured 99; downstream 99
+        f32_3 = PidCrateStep<f32, 3> => [280, 280], // measured 232; downstream 233
+        f64_1 = PidCrateStep<f64, 1> => [120, 120], // measured 95; downstream 95
+        f64_3 = PidCrateStep<f64, 3> => [270, 270]; // measured 223; downstream 225
     tick6:
-        f32 = Tick6<f32> => 1090, // measured 907
-        f64 = Tick6<f64> => 1050; // measured 875
+        f32 = Tick6<f32> => [1090, 1150], // measured 907; downstream 952
+        f64 = Tick6<f64> => [1050, 1130]; // measured 875; downstream 941
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => 3940, // measured 3276 (3677 before the truth model's pass)
-        f64 = RigidBodyStep<f64> => 4150; // measured 3452 (3820 before the truth model's pass)
+        f32 = RigidBodyStep<f32> => [3940, 4850], // measured 3276 (3677 before the truth model's pass); downstream 4037
+        f64 = RigidBodyStep<f64> => [4150, 4680]; // measured 3452 (3820 before the truth model's pass); downstream 3893
     mechanism_step:
-        f32 = MechanismStep<f32> => 900, // measured 746 (1065 before the truth model's pass)
-        f64 = MechanismStep<f64> => 860; // measured 712 (1044 before the truth model's pass)
+        f32 = MechanismStep<f32> => [900, 950], // measured 746 (1065 before the truth model's pass); downstream 790
+        f64 = MechanismStep<f64> => [860, 1010]; // measured 712 (1044 before the truth model's pass); downstream 841
 }
 
 library_benchmark_group!(
     name = observers;
-    benchmarks = stage, cascaded_update, hand_written_cascaded, standard_update, hand_written_standard, filtered_update, low_power_update, ladrc_update, cascaded_loop
+    benchmarks = stage, cascaded_update, hand_written_cascaded, checked_hand_written_cascaded, standard_update, hand_written_standard, filtered_update, low_power_update, ladrc_update, cascaded_loop
 );
 library_benchmark_group!(
     name = control;

@@ -494,11 +494,11 @@ pub struct CheckedCascaded<T: RealField + Copy, const N: usize> {
     input_limit: T,
     /// `measurement_limit` once started, −1 before (the first measurement's cold path).
     observe_limit: T,
-    // Stage 1 (velocity) and stage 2 (disturbance): previous signal, residual, rate.
+    // Stage 1 (velocity): previous signal, residual, rate; stage 2 (disturbance): residual,
+    // rate (its previous signal is stage 1's rate).
     w1: SVector<T, N>,
     r1: SVector<T, N>,
     rate: SVector<T, N>,
-    w2: SVector<T, N>,
     r2: SVector<T, N>,
     disturbance: SVector<T, N>,
 }
@@ -539,7 +539,6 @@ impl<T: RealField + Copy, const N: usize> CheckedCascaded<T, N> {
             w1: SVector::zeros(),
             r1: SVector::zeros(),
             rate: SVector::zeros(),
-            w2: SVector::zeros(),
             r2: SVector::zeros(),
             disturbance: SVector::zeros(),
         }
@@ -551,7 +550,6 @@ impl<T: RealField + Copy, const N: usize> CheckedCascaded<T, N> {
         self.w1 = *y;
         self.r1 = SVector::zeros();
         self.rate = SVector::zeros();
-        self.w2 = SVector::zeros();
         self.r2 = SVector::zeros();
         self.disturbance = SVector::zeros();
     }
@@ -591,19 +589,17 @@ impl<T: RealField + Copy, const N: usize> CheckedCascaded<T, N> {
         if !gate(y, self.observe_limit) {
             self.first_measurement(y)?;
         }
-        for i in 0..N {
-            let innovation1 = (y[i] - self.w1[i]) + self.r1[i];
-            let rate = self.g1[i] * innovation1;
-            let innovation2 = (rate - self.w2[i]) + self.r2[i];
-            let disturbance = self.g2[i] * innovation2;
-            self.w1[i] = y[i];
-            self.r1[i] = innovation1;
-            self.rate[i] = rate;
-            self.w2[i] = rate;
-            self.r2[i] = innovation2;
-            self.disturbance[i] = disturbance;
-        }
-        Ok(self.estimate())
+        let innovation1 = (y - self.w1) + self.r1;
+        let rate = self.g1.component_mul(&innovation1);
+        // Stage 2's previous signal is stage 1's previous rate (`self.rate`): not stored twice.
+        let innovation2 = (rate - self.rate) + self.r2;
+        let disturbance = self.g2.component_mul(&innovation2);
+        self.w1 = *y;
+        self.r1 = innovation1;
+        self.rate = rate;
+        self.r2 = innovation2;
+        self.disturbance = disturbance;
+        Ok(Estimate { rate, disturbance })
     }
 
     /// Advances one period with the applied input `u` (`ν = u/m0 + κ`).
@@ -616,12 +612,10 @@ impl<T: RealField + Copy, const N: usize> CheckedCascaded<T, N> {
             return Err(Refused::Input);
         }
         let c = self.flush;
-        for i in 0..N {
-            let nu = self.inv_m0[i] * u[i] + self.known_acceleration[i];
-            // ξ2 += h(x̂3 + ν), ξ1 += h·x̂2, as residuals; flushed.
-            self.r2[i] = ((self.r2[i] - (self.disturbance[i] + nu) * self.h) + c) - c;
-            self.r1[i] = ((self.r1[i] - self.rate[i] * self.h) + c) - c;
-        }
+        let nu = self.inv_m0.component_mul(u) + self.known_acceleration;
+        // ξ2 += h(x̂3 + ν), ξ1 += h·x̂2, as residuals; flushed.
+        self.r2 = (self.r2 - (self.disturbance + nu) * self.h).map(|r| (r + c) - c);
+        self.r1 = (self.r1 - self.rate * self.h).map(|r| (r + c) - c);
         self.observe_limit = self.measurement_limit;
         Ok(())
     }
