@@ -22,7 +22,9 @@
 // The macros of iai-callgrind generate undocumented modules and constants.
 #![allow(missing_docs)]
 
-use benches::control::{CascadedLoop, LawStep, PidCrateStep, SatPidStep, Saturate};
+use benches::control::{
+    CascadedLoop, CheckedHandWrittenLoop, LawStep, PidCrateStep, SatPidStep, Saturate,
+};
 use benches::observers::{
     CascadedUpdate, CheckedHandWrittenCascaded, FilteredUpdate, HandWrittenCascaded,
     HandWrittenStandard, LadrcUpdate, LowPowerUpdate, StageUpdate, StandardUpdate,
@@ -140,6 +142,11 @@ steps! {
         f32_3 = CascadedLoop<f32, 3> => [540, 570], // measured 445; downstream 468
         f64_1 = CascadedLoop<f64, 1> => [220, 270], // measured 177; downstream 224
         f64_3 = CascadedLoop<f64, 3> => [520, 560]; // measured 426; downstream 460
+    checked_hand_written_loop:
+        f32_1 = CheckedHandWrittenLoop<f32, 1> => [150, 150], // measured 123; downstream 124
+        f32_3 = CheckedHandWrittenLoop<f32, 3> => [340, 350], // measured 281; downstream 284
+        f64_1 = CheckedHandWrittenLoop<f64, 1> => [150, 150], // measured 118; downstream 119
+        f64_3 = CheckedHandWrittenLoop<f64, 3> => [350, 350]; // measured 287; downstream 289
     saturation:
         f32_1 = Saturate<f32, 1> => [40, 40], // measured 33; downstream 33
         f32_3 = Saturate<f32, 3> => [70, 60], // measured 52; downstream 50
@@ -173,7 +180,7 @@ steps! {
 
 library_benchmark_group!(
     name = observers;
-    benchmarks = stage, cascaded_update, hand_written_cascaded, checked_hand_written_cascaded, standard_update, hand_written_standard, filtered_update, low_power_update, ladrc_update, cascaded_loop
+    benchmarks = stage, cascaded_update, hand_written_cascaded, checked_hand_written_cascaded, standard_update, hand_written_standard, filtered_update, low_power_update, ladrc_update, cascaded_loop, checked_hand_written_loop
 );
 library_benchmark_group!(
     name = control;

@@ -6,10 +6,10 @@ use ehgo::{CascadedEhgo, Estimate};
 use nalgebra::{RealField, SVector, convert};
 use sat_control::{
     ControlOutput, Controller, LawParams, OutputFeedbackLoop, Pid, PidParams, Reference,
-    SaturatedLaw, Saturation, SmoothSat,
+    SaturatedLaw, Saturation, SmoothSat, Status,
 };
 
-use crate::observers::{INPUT_BOUND, MASS, cascaded_params, measurements};
+use crate::observers::{CheckedCascaded, INPUT_BOUND, MASS, cascaded_params, measurements};
 use crate::{SAMPLE_PERIOD, SAMPLES, Workload, advance, table};
 
 /// Proportional and derivative gains of the position laws \[1/s², 1/s\] (`kp`, `kd` of
@@ -228,6 +228,212 @@ impl<T: RealField + Copy, const N: usize> CascadedLoop<T, N> {
 }
 
 impl<T: RealField + Copy, const N: usize> Workload for CascadedLoop<T, N> {
+    type Output = SVector<T, N>;
+    #[inline(never)]
+    fn step(&mut self) -> SVector<T, N> {
+        let k = advance(&mut self.k);
+        self.control.tick(&self.y[k], &self.reference).u
+    }
+}
+
+/// A hand-written cascaded-EHGO position loop with the promises of [`CascadedLoop`]'s tick,
+/// and nothing else: the **checked** reference the crate's loop is measured against. The
+/// observer is [`CheckedCascaded`]; the law and the loop are written out here:
+/// - the measurement and the three reference vectors are range-checked against the law's
+///   `input_limit` (NaN fails), the estimate against its `estimate_limit`: a refused
+///   measurement or reference holds the previous command, the observer coasting;
+/// - the observer is propagated with the applied input (the previous command) first; a
+///   refusal is reported (`ObserverRejectedInput`);
+/// - an implausible estimate restarts the observer at rest on the measurement (cold);
+/// - `u = B ⊙ sat(m0/B ⊙ a_c)`, `a_c = r̈ − kp (y − r) − kd (x̂2 − ṙ) − x̂3 − κ`, the status
+///   `Saturated` when the saturation changed its argument.
+///
+/// Not in it: the finiteness check of `a_c`, which the law's bound on `input_limit` makes
+/// redundant (`sat-control/src/law.rs`, its construction), and the count of refused in-range
+/// measurements (the checked observer refuses none). `tests/workloads.rs` checks that it
+/// returns what the crate's loop returns, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedLoop<T: RealField + Copy, const N: usize> {
+    observer: CheckedCascaded<T, N>,
+    kp: SVector<T, N>,
+    kd: SVector<T, N>,
+    scale: SVector<T, N>,
+    bound: SVector<T, N>,
+    known_acceleration: SVector<T, N>,
+    sat: SmoothSat<T>,
+    input_limit: T,
+    estimate_limit: SVector<T, N>,
+    applied: SVector<T, N>,
+    last: SVector<T, N>,
+    started: bool,
+    pending: bool,
+}
+
+impl<T: RealField + Copy, const N: usize> CheckedLoop<T, N> {
+    /// The observer of [`cascaded_params`] and the law of [`LawStep`] (gains, bound and
+    /// limits taken from the crate's law), not started.
+    ///
+    /// # Panics
+    /// Never with these constants.
+    pub fn new() -> Self {
+        let (kp, kd) = LAW_GAINS;
+        let law = SaturatedLaw::<T, N>::new(
+            &LawParams::uniform(kp, kd, INPUT_BOUND, MASS),
+            SmoothSat::closed_loop_test(),
+        )
+        .unwrap_or_else(|_| unreachable!("fixed parameters"));
+        let (kp, kd) = law.gains();
+        CheckedLoop {
+            observer: CheckedCascaded::new(),
+            kp,
+            kd,
+            scale: SVector::repeat(convert(MASS / INPUT_BOUND)),
+            bound: law.bound(),
+            known_acceleration: law.known_acceleration(),
+            sat: SmoothSat::closed_loop_test(),
+            input_limit: law.input_limit(),
+            estimate_limit: law.estimate_limit(),
+            applied: SVector::zeros(),
+            last: SVector::zeros(),
+            started: false,
+            pending: false,
+        }
+    }
+
+    /// The law on a plausible estimate and in-range inputs.
+    #[inline(always)]
+    fn law(
+        &self,
+        y: &SVector<T, N>,
+        e: &Estimate<T, N>,
+        r: &Reference<T, N>,
+    ) -> ControlOutput<T, N> {
+        let a_c = r.acceleration
+            - self.kp.component_mul(&(y - r.position))
+            - self.kd.component_mul(&(e.rate - r.velocity))
+            - e.disturbance
+            - self.known_acceleration;
+        let v = self.scale.component_mul(&a_c);
+        let s = v.map(|x| self.sat.apply(x));
+        ControlOutput {
+            u: self.bound.component_mul(&s),
+            status: if s == v {
+                Status::Ok
+            } else {
+                Status::Saturated
+            },
+        }
+    }
+
+    /// An implausible estimate: restart the observer at rest on `y` and command from there.
+    #[cold]
+    #[inline(never)]
+    fn restart(&mut self, y: &SVector<T, N>, r: &Reference<T, N>) -> ControlOutput<T, N> {
+        match self
+            .observer
+            .reset_at_rest(y)
+            .and_then(|()| self.observer.observe(y))
+        {
+            Ok(fresh) => ControlOutput {
+                status: Status::ObserverReset,
+                ..self.law(y, &fresh, r)
+            },
+            Err(_) => ControlOutput {
+                u: self.last,
+                status: Status::HeldMeasurementRejected,
+            },
+        }
+    }
+
+    /// One sampling period: propagate with the applied input, observe `y`, command.
+    #[inline(always)]
+    pub fn tick(&mut self, y: &SVector<T, N>, r: &Reference<T, N>) -> ControlOutput<T, N> {
+        let limit = self.input_limit;
+        let propagated = !self.pending || self.observer.propagate(&self.applied).is_ok();
+        let estimate = if !gate(y, limit) {
+            None
+        } else {
+            if !self.started {
+                let _ = self.observer.reset_at_rest(y);
+            }
+            self.observer.observe(y).ok()
+        };
+        let reference_ok = (0..N).fold(true, |ok, i| {
+            ok & (r.position[i].abs() <= limit)
+                & (r.velocity[i].abs() <= limit)
+                & (r.acceleration[i].abs() <= limit)
+        });
+        let mut command = match estimate {
+            None => ControlOutput {
+                u: self.last,
+                status: Status::HeldMeasurementRejected,
+            },
+            Some(_) if !reference_ok => ControlOutput {
+                u: self.last,
+                status: Status::HeldReferenceRejected,
+            },
+            Some(e) => {
+                let plausible = (0..N).fold(true, |ok, i| {
+                    ok & (e.rate[i].abs() <= self.estimate_limit[i])
+                        & (e.disturbance[i].abs() <= self.estimate_limit[i])
+                });
+                if plausible {
+                    self.law(y, &e, r)
+                } else {
+                    self.restart(y, r)
+                }
+            }
+        };
+        if !propagated && matches!(command.status, Status::Ok | Status::Saturated) {
+            command.status = Status::ObserverRejectedInput;
+        }
+        self.started |= estimate.is_some();
+        self.pending = self.started;
+        self.applied = command.u;
+        self.last = command.u;
+        command
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Default for CheckedLoop<T, N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// `|v_i| ≤ limit` for every channel, one fold (NaN fails).
+#[inline(always)]
+fn gate<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
+}
+
+/// [`CheckedLoop`] on the tables and reference of [`CascadedLoop`], past its first tick
+/// like it: the checked hand-written row next to the crate's loop.
+#[derive(Debug, Clone)]
+pub struct CheckedHandWrittenLoop<T: RealField + Copy, const N: usize> {
+    control: CheckedLoop<T, N>,
+    y: [SVector<T, N>; SAMPLES],
+    reference: Reference<T, N>,
+    k: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> CheckedHandWrittenLoop<T, N> {
+    /// On the tables of `seed`.
+    pub fn new(seed: u64) -> Self {
+        let y = measurements(seed);
+        let reference = Reference::hold(SVector::repeat(convert(0.5)));
+        let mut control = CheckedLoop::new();
+        let _ = control.tick(&y[0], &reference);
+        CheckedHandWrittenLoop {
+            control,
+            y,
+            reference,
+            k: 1,
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Workload for CheckedHandWrittenLoop<T, N> {
     type Output = SVector<T, N>;
     #[inline(never)]
     fn step(&mut self) -> SVector<T, N> {

@@ -275,3 +275,66 @@ mod checked_reference {
         }
     }
 }
+
+/// The checked hand-written loop returns what `sat-control`'s `OutputFeedbackLoop` around
+/// the cascaded EHGO returns, command and status, bit for bit, on the workload's tables and
+/// with refused measurements and references among them (both hold the previous command).
+mod checked_loop {
+    use benches::control::{CheckedLoop, LAW_GAINS};
+    use benches::observers::{INPUT_BOUND, MASS, cascaded_params, measurements};
+    use ehgo::CascadedEhgo;
+    use nalgebra::{RealField, SVector};
+    use sat_control::{LawParams, OutputFeedbackLoop, Reference, SaturatedLaw, SmoothSat};
+
+    fn agrees<T: RealField + Copy + core::fmt::Debug, const N: usize>() {
+        let (kp, kd) = LAW_GAINS;
+        let law = SaturatedLaw::new(
+            &LawParams::uniform(kp, kd, INPUT_BOUND, MASS),
+            SmoothSat::closed_loop_test(),
+        )
+        .unwrap();
+        let observer = CascadedEhgo::<T, N>::new(&cascaded_params()).unwrap();
+        let mut crate_loop = OutputFeedbackLoop::new(observer, law);
+        let mut reference_loop = CheckedLoop::<T, N>::new();
+        let y = measurements::<T, N>(super::SEED);
+        let hold = Reference::hold(SVector::repeat(nalgebra::convert(0.5)));
+        let nan = SVector::<T, N>::repeat(nalgebra::convert(f64::NAN));
+        let mut bad_reference = hold;
+        bad_reference.velocity[0] = nalgebra::convert(f64::INFINITY);
+        let mut saturated = 0;
+        for k in 0..6 * benches::SAMPLES {
+            // Steps of 0.4 m in the reference now and then, so that the law saturates.
+            let mut r = hold;
+            if (k / 40) % 2 == 1 {
+                r.position = SVector::repeat(nalgebra::convert(0.1));
+            }
+            let (yk, rk) = match k % 23 {
+                5 => (nan, r),
+                11 => (y[k % benches::SAMPLES], bad_reference),
+                _ => (y[k % benches::SAMPLES], r),
+            };
+            let a = crate_loop.tick(&yk, &rk);
+            let b = reference_loop.tick(&yk, &rk);
+            assert_eq!(a, b, "step {k}");
+            saturated += usize::from(a.status == sat_control::Status::Saturated);
+        }
+        assert!(saturated > 0, "the saturation was never reached");
+    }
+
+    #[test]
+    fn f32_1() {
+        agrees::<f32, 1>();
+    }
+    #[test]
+    fn f32_3() {
+        agrees::<f32, 3>();
+    }
+    #[test]
+    fn f64_1() {
+        agrees::<f64, 1>();
+    }
+    #[test]
+    fn f64_3() {
+        agrees::<f64, 3>();
+    }
+}
