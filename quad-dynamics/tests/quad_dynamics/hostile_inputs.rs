@@ -274,6 +274,16 @@ fn euler_state_of_any_quaternion_is_finite<T: RealField + Copy>() {
     let tol: T = convert(1e-5);
     assert!((s.angles - reference.angles).amax() < tol, "{s:?}");
     assert!((s.rates - reference.rates).amax() < tol, "{s:?}");
+    // A body at rest has zero Euler rates (the rate's scale is then 1, not 0).
+    let resting = EulerModel::<T>::state_from_body(&unit, &Vector3::zeros()).unwrap();
+    assert_eq!(resting.rates, Vector3::zeros());
+    assert!((resting.angles - reference.angles).amax() < tol);
+    // A body rate far beyond the unit scale gives the Euler rates of its direction, scaled.
+    let fast = EulerModel::<T>::state_from_body(&unit, &(rate * big)).unwrap();
+    assert!(
+        ((fast.rates / big) - reference.rates).amax() < tol,
+        "{fast:?}"
+    );
     let zero = UnitQuaternion::new_unchecked(Quaternion::from(Vector4::zeros()));
     assert_eq!(
         EulerModel::<T>::state_from_body(&zero, &rate),
