@@ -338,7 +338,10 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
 
     /// [`command`](Self::command), or `None` when the desired acceleration is not finite
     /// (with a finite measurement and estimate: a NaN, ∞ or absurd reference). One check per
-    /// channel instead of checking the three reference vectors.
+    /// channel instead of checking the three reference vectors. Always inlined: the loop's
+    /// tick calls it on every sample, and without LTO (a dependent crate's default release
+    /// build) a call here costs ~18 instructions of argument moves and frame.
+    #[inline(always)]
     pub(crate) fn checked_command(
         &self,
         measurement: &SVector<T, N>,

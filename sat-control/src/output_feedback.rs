@@ -122,9 +122,10 @@ where
     #[must_use]
     #[inline]
     pub fn input_limit(&self) -> T {
-        let observer = self.observer.input_range().measurement;
-        let law = self.law.input_limit();
-        if observer < law { observer } else { law }
+        self.observer
+            .input_range()
+            .measurement
+            .min(self.law.input_limit())
     }
 
     /// The stated range of [`report_applied`](Self::report_applied) per channel:
@@ -168,6 +169,11 @@ where
     /// twin restarted at rest, and converges like one (`O(ε)` after a few `ε/l2`). An
     /// observer that restarts itself during the tick ([`ChannelObserver::restarts`]) is
     /// reported the same way.
+    ///
+    /// Always inlined into the caller's loop: without LTO (what a dependent crate's default
+    /// release build gets) the call and the returned command through memory cost ~40 of the
+    /// one-channel tick's instructions (`benches/README.md`, downstream profile).
+    #[inline(always)]
     pub fn tick(
         &mut self,
         measurement: &SVector<T, N>,
@@ -329,6 +335,7 @@ where
     S: Saturation<T, N>,
     O: ChannelObserver<T, N>,
 {
+    #[inline]
     fn tick(
         &mut self,
         measurement: &SVector<T, N>,

@@ -126,7 +126,25 @@ fn a_parameter_file_builds_the_observer_it_names() {
         CascadedEhgo::<f32, 2>::new(&expected).unwrap()
     );
     let three = text.replace("[0.02,0.05]", "[0.02,0.05,0.1]");
-    assert!(serde_json::from_str::<CascadedEhgoParams<2>>(&three).is_err());
+    let error = serde_json::from_str::<CascadedEhgoParams<2>>(&three).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("invalid length 3, expected a sequence of 2 elements"),
+        "{error}"
+    );
     let one = text.replace("[0.02,0.05]", "[0.02]");
-    assert!(serde_json::from_str::<CascadedEhgoParams<2>>(&one).is_err());
+    let error = serde_json::from_str::<CascadedEhgoParams<2>>(&one).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("invalid length 1, expected a sequence of 2 elements"),
+        "{error}"
+    );
+    // A matrix row too long or too short is refused the same way.
+    let matrix = r#"{"InverseOf":[[2.0,0.0],[0.0,2.0]]}"#;
+    let gain: InputGain<2> = serde_json::from_str(matrix).unwrap();
+    assert_eq!(gain, InputGain::InverseOf([[2.0, 0.0], [0.0, 2.0]]));
+    let ragged = r#"{"InverseOf":[[2.0,0.0],[0.0]]}"#;
+    assert!(serde_json::from_str::<InputGain<2>>(ragged).is_err());
 }
