@@ -342,3 +342,44 @@ enum Sign {
     Positive,
     NonNegative,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{FIELDS, QuadParams};
+
+    /// `with_field_of` takes exactly the named field from the other parameters, for every
+    /// field a refusal can blame (the blame relies on it).
+    #[test]
+    fn with_field_of_takes_each_named_field_and_only_it() {
+        let paper = QuadParams::paper_drone();
+        let d = |v: f64| v * 1.5 + 1.0;
+        let other = QuadParams {
+            mass: d(paper.mass),
+            gravity: d(paper.gravity),
+            inertia: paper.inertia.map(d),
+            arm_length: d(paper.arm_length),
+            thrust_coefficient: d(paper.thrust_coefficient),
+            torque_coefficient: d(paper.torque_coefficient),
+            rotor_speed_min: d(paper.rotor_speed_min),
+            rotor_speed_max: d(paper.rotor_speed_max),
+            motor_time_constant_up: d(paper.motor_time_constant_up),
+            motor_time_constant_down: d(paper.motor_time_constant_down),
+            parasitic_drag: paper.parasitic_drag.map(d),
+            rotor_drag: d(paper.rotor_drag),
+            rotor_inflow_drag: d(paper.rotor_inflow_drag),
+            motor_efficiency: d(paper.motor_efficiency),
+            idle_power: d(paper.idle_power),
+            max_step: d(paper.max_step),
+            max_external_force: d(paper.max_external_force),
+            max_external_torque: d(paper.max_external_torque),
+            ..paper
+        };
+        for name in FIELDS {
+            let taken = paper.with_field_of(name, &other);
+            assert_ne!(taken, paper, "{name} was not taken");
+            // Taking it back restores the original: nothing else moved.
+            assert_eq!(taken.with_field_of(name, &paper), paper, "{name}");
+        }
+        assert_eq!(paper.with_field_of("no such field", &other), paper);
+    }
+}
