@@ -262,6 +262,15 @@ fn capacity_bound_refusals<T: nalgebra::RealField + Copy>() {
             "β = {b:e}"
         );
     }
+    // A β the paper's stall force would carry, with a stall force that breaks the bound: the
+    // stall force is named (ln F_s + β, not ln F_s · β, decides which).
+    let ln_bound = (t_max / perch_model::CAPACITY_MARGIN).ln();
+    let moderate = 0.5 * ln_bound;
+    assert!(fs.ln() + moderate < ln_bound && fs.ln() * moderate > ln_bound);
+    assert_eq!(
+        PinchCapstan::<T>::new((0.75 * ln_bound).exp(), d0, moderate),
+        Err(Error::OutOfRange("stall_force"))
+    );
     let largest = (t_max / perch_model::CAPACITY_MARGIN).ln() - fs.ln();
     assert!(PinchCapstan::<T>::new(fs, d0, largest * (1.0 + 1e-9)).is_err());
     let edge = PinchCapstan::<T>::new(fs, d0, largest * (1.0 - 1e-9)).unwrap();
