@@ -67,7 +67,7 @@ mod transfer;
 
 pub use epsilon::{EpsilonChoice, Noise, optimal_epsilon};
 pub use transfer::TransferFunction;
-use transfer::{deflate_unit_root, multiply, step_filter};
+use transfer::{Realization, deflate_unit_root, multiply};
 
 /// The largest number of states per channel a [`ChannelModel`] holds.
 pub const MAX_STATES: usize = 6;
@@ -287,7 +287,50 @@ impl ChannelModel {
             numerator,
             denominator,
             sample_period: self.sample_period,
+            realization: Some(Realization {
+                a: self.a,
+                b: *b,
+                c: *c,
+                d,
+            }),
         }
+    }
+
+    /// The state-space form of [`tracking`](Self::tracking), with the observer's poles only.
+    ///
+    /// The sampled plant `x_p = (x1, x2)`, `x_p ← A_p x_p + B_p x3` (`A_p = [[1, h], [0, 1]]`,
+    /// `B_p = (h²/2, h)`, `y = c_p x_p`, `c_p = (1, 0)`), drives the observer; with `M` the
+    /// solution of `M A_p = A M + b_y c_p` (the observer's state on the plant's free motion),
+    /// the deviation `e = s − M x_p` obeys `e ← A e − w x3`, `w = M B_p`, and the estimate is
+    /// `x̂ = c e + (c M + d c_p) x_p`. An unbiased observer (the zeros at 1 `tracking` checks)
+    /// has `c M + d c_p = 0` for `x̂3` and `(0, 1)` for `x̂2`, so
+    /// - `x̂3/x3 = −c(zI − A)⁻¹w`;
+    /// - `x̂2/x2`, with `x3 = (z − 1)x2/h`, is `1 − c·w/h + c(zI − A)⁻¹(I − A)w/h`.
+    ///
+    /// The columns of `M` are `m1 = (I − A)⁻¹b_y` and `m2 = −h(I − A)⁻¹m1`. `None` when
+    /// `I − A` is singular.
+    fn tracking_realization(&self, quantity: Quantity) -> Option<Realization> {
+        let h = self.sample_period;
+        let one_minus_a = Matrix::identity() - self.a;
+        let lu = one_minus_a.lu();
+        let m1 = lu.solve(&self.b_y)?;
+        let m2 = lu.solve(&(m1 * -h))?;
+        let w = m1 * (0.5 * h * h) + m2 * h;
+        let c = self.c[quantity.index()];
+        Some(match quantity {
+            Quantity::Rate => Realization {
+                a: self.a,
+                b: one_minus_a * w / h,
+                c,
+                d: 1.0 - c.dot(&w) / h,
+            },
+            Quantity::Disturbance => Realization {
+                a: self.a,
+                b: -w,
+                c,
+                d: 0.0,
+            },
+        })
     }
 
     /// The steady-state covariance `P = A P Aᵀ + b bᵀ` of the state driven by unit white
@@ -363,7 +406,10 @@ impl ChannelModel {
     ///
     /// The plant `y = (h²/2)(z⁻¹ + z⁻²)/(1 − z⁻¹)²·x3` has a double pole at 1, which the
     /// observer's double zero at 1 cancels; the cancellation is done exactly on the
-    /// polynomials.
+    /// polynomials. Its evaluations ([`dc_gain`](TransferFunction::dc_gain),
+    /// [`response`](TransferFunction::response)) solve the state-space form instead, which has
+    /// only the observer's poles (the plant's are removed exactly, not by cancelling
+    /// polynomials).
     ///
     /// # Errors
     /// [`Error::NonFinite`] when the observer does not have the zeros at 1 that an unbiased
@@ -387,6 +433,7 @@ impl ChannelModel {
                 multiply(&twice, [0.0, 0.5 * h * h, 0.5 * h * h])
             }
         };
+        tf.realization = self.tracking_realization(quantity);
         Ok(tf)
     }
 
@@ -428,22 +475,34 @@ impl ChannelModel {
 
     /// The response of `x̂3` to a unit step of `x3` (`ν = 0`, everything at rest before).
     ///
-    /// Run sample by sample on the exact tracking transfer function until the response has
-    /// stayed within `1e-12` of its final value for as many samples as the transfer function
-    /// has poles (its state is then within rounding of the equilibrium), at most 10⁷ samples.
+    /// Run sample by sample on the state-space form of the tracking transfer function, as the
+    /// deviation `δ_k = e_k − e*` from the steady state `e* = (I − A)⁻¹b` (`δ ← Aδ`, from
+    /// `δ_0 = −e*`), so that `x̂3_k = final + c·δ_k` approaches the final value with a rounding
+    /// error relative to the remaining deviation, without a floor. It stops once the response
+    /// has rounded to exactly its final value for more samples than the transfer function has
+    /// coefficients (the deviation is then below the final value's rounding, in every state the
+    /// output sees), at most 10⁷ samples. A response that approaches from below never exceeds
+    /// its final value: its peak is the final value.
     ///
     /// # Errors
-    /// As [`tracking`](Self::tracking).
+    /// As [`tracking`](Self::tracking), and [`Error::UnstableDiscretization`] for a pole at
+    /// `z = 1` (or a non-finite response).
     pub fn disturbance_step(&self) -> Result<StepResponse, Error> {
-        let tf = self.tracking(Quantity::Disturbance)?;
-        let final_value = tf.dc_gain();
+        self.tracking(Quantity::Disturbance)?;
+        let realization = self
+            .tracking_realization(Quantity::Disturbance)
+            .ok_or(Error::UnstableDiscretization("step response"))?;
+        let steady = realization
+            .solve_at_one(&realization.b)
+            .ok_or(Error::UnstableDiscretization("step response"))?;
+        let final_value = realization.c.dot(&steady) + realization.d;
+        let mut deviation = -steady;
         let h = self.sample_period;
-        let mut state = [0.0; SLOTS];
         let (mut peak, mut peak_k, mut rise_k) = (f64::NEG_INFINITY, 0usize, None);
         let mut settled = 0usize;
         let threshold = (1.0 - Float::exp(-1.0)) * final_value;
         for k in 0..10_000_000usize {
-            let out = step_filter(&tf.numerator, &tf.denominator, &mut state, 1.0);
+            let out = final_value + realization.c.dot(&deviation);
             if !out.is_finite() {
                 return Err(Error::UnstableDiscretization("step response"));
             }
@@ -454,14 +513,16 @@ impl ChannelModel {
             if rise_k.is_none() && out >= threshold {
                 rise_k = Some(k);
             }
-            if (out - final_value).abs() <= 1e-12 * final_value.abs().max(1.0) {
+            // The settle band is the output's own rounding: the sample is the final value.
+            if out == final_value {
                 settled += 1;
-                if settled > SLOTS && rise_k.is_some() {
+                if settled > SLOTS {
                     break;
                 }
             } else {
                 settled = 0;
             }
+            deviation = realization.a * deviation;
         }
         Ok(StepResponse {
             rise_time: rise_k.map_or(f64::INFINITY, |k| k as f64 * h),
@@ -477,8 +538,11 @@ impl ChannelModel {
     ///   `x3 = c·t` (`ν = 0`);
     /// - [`Quantity::Rate`]: `x2 − x̂2 → a·ramp_error` for a constant acceleration `a`.
     ///
-    /// Both are `h·R(1)/D(1)` with `1 − T = (1 − z⁻¹)R/D`. Cascaded EHGO:
-    /// `C3x + C2 = h/β2 + h(1/β1 − 1/2)` and `C2` (`observer-math` §6.2).
+    /// Both are `h·R(1)/D(1)` with `1 − T = (1 − z⁻¹)R/D`, i.e. `−h·dT/dz` at `z = 1`
+    /// (`T(1) = 1`), computed on the state-space form `T = c(zI − A)⁻¹b + d` of the tracking
+    /// transfer function as `h·c(I − A)⁻²b` (two solves; the polynomials' sums cancel when the
+    /// poles are near 1). Cascaded EHGO: `C3x + C2 = h/β2 + h(1/β1 − 1/2)` and `C2`
+    /// (`observer-math` §6.2).
     ///
     /// # Errors
     /// As [`tracking`](Self::tracking), and [`Error::NonFinite`] for a biased estimate.
@@ -489,12 +553,19 @@ impl ChannelModel {
             *d = tf.denominator[k] - tf.numerator[k];
         }
         let scale = tf.denominator.iter().map(|v| v.abs()).sum::<f64>();
-        let (rest, remainder) = deflate_unit_root(&difference);
+        let (_, remainder) = deflate_unit_root(&difference);
         if remainder.abs() > 1e-7 * scale {
             return Err(Error::NonFinite("ramp error: biased estimate"));
         }
-        let value =
-            self.sample_period * rest.iter().sum::<f64>() / tf.denominator.iter().sum::<f64>();
+        let value = tf
+            .realization
+            .and_then(|r| {
+                let lu = (Matrix::identity() - r.a).lu();
+                lu.solve(&r.b)
+                    .and_then(|x| lu.solve(&x))
+                    .map(|y| r.c.dot(&y))
+            })
+            .map_or(f64::NAN, |v| self.sample_period * v);
         if value.is_finite() {
             Ok(value)
         } else {

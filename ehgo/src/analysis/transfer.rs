@@ -1,9 +1,10 @@
 //! Transfer functions in `z⁻¹` with fixed-size coefficient arrays, and the polynomial
 //! arithmetic the analysis needs.
 
+use nalgebra::{SMatrix, SVector};
 use num_traits::Float;
 
-use super::{MULTIPLICAND_SLOTS, SLOTS};
+use super::{Column, MAX_STATES, MULTIPLICAND_SLOTS, Matrix, SLOTS};
 
 /// A rational transfer function in `z⁻¹`:
 /// `(n0 + n1 z⁻¹ + …)/(1 + d1 z⁻¹ + …)`, sampled at `h`.
@@ -12,6 +13,65 @@ pub struct TransferFunction {
     pub(super) numerator: [f64; SLOTS],
     pub(super) denominator: [f64; SLOTS],
     pub(super) sample_period: f64,
+    /// The state-space form it was built from, when there is one: the evaluations
+    /// ([`response`](Self::response), [`dc_gain`](Self::dc_gain)) solve it instead of summing
+    /// the expanded polynomials, whose sums cancel near `z = 1`.
+    pub(super) realization: Option<Realization>,
+}
+
+/// `c(zI − A)⁻¹b + d` on the model's `MAX_STATES` slots (the unused ones are zero in `A`,
+/// `b` and `c`, so they add an identity block to `zI − A` and nothing to the value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Realization {
+    pub(super) a: Matrix,
+    pub(super) b: Column,
+    pub(super) c: Column,
+    pub(super) d: f64,
+}
+
+/// Twice the state slots: `(zI − A)x = b` in complex `z` as a real system.
+const TWICE: usize = 2 * MAX_STATES;
+
+impl Realization {
+    /// `(I − A)⁻¹v` by LU with partial pivoting; `None` when `I − A` is singular (a pole at
+    /// `z = 1`).
+    pub(super) fn solve_at_one(&self, v: &Column) -> Option<Column> {
+        (Matrix::identity() - self.a).lu().solve(v)
+    }
+
+    /// `c(I − A)⁻¹b + d`; NaN for a pole at 1.
+    pub(super) fn dc_gain(&self) -> f64 {
+        self.solve_at_one(&self.b)
+            .map_or(f64::NAN, |x| self.c.dot(&x) + self.d)
+    }
+
+    /// `c(zI − A)⁻¹b + d` at `z = e^{jθ}` as `(re, im)`: `x = u + jv` solves
+    /// `[[cos θ·I − A, −sin θ·I], [sin θ·I, cos θ·I − A]]·[u; v] = [b; 0]`, by LU with partial
+    /// pivoting; NaN for a pole at `z`.
+    pub(super) fn response(&self, theta: f64) -> (f64, f64) {
+        let (sin, cos) = (Float::sin(theta), Float::cos(theta));
+        let mut system = SMatrix::<f64, TWICE, TWICE>::zeros();
+        let mut rhs = SVector::<f64, TWICE>::zeros();
+        for i in 0..MAX_STATES {
+            for j in 0..MAX_STATES {
+                system[(i, j)] = -self.a[(i, j)];
+                system[(i + MAX_STATES, j + MAX_STATES)] = -self.a[(i, j)];
+            }
+            system[(i, i)] += cos;
+            system[(i + MAX_STATES, i + MAX_STATES)] += cos;
+            system[(i, i + MAX_STATES)] = -sin;
+            system[(i + MAX_STATES, i)] = sin;
+            rhs[i] = self.b[i];
+        }
+        system.lu().solve(&rhs).map_or((f64::NAN, f64::NAN), |x| {
+            let (mut re, mut im) = (self.d, 0.0);
+            for i in 0..MAX_STATES {
+                re += self.c[i] * x[i];
+                im += self.c[i] * x[i + MAX_STATES];
+            }
+            (re, im)
+        })
+    }
 }
 
 impl TransferFunction {
@@ -34,9 +94,16 @@ impl TransferFunction {
     }
 
     /// The frequency response `H(e^{jωh})` as `(re, im)`, `ω` in rad/s.
+    ///
+    /// For a transfer function of a [`ChannelModel`](super::ChannelModel), solved on its state
+    /// space, `c(e^{jωh}I − A)⁻¹b + d` (accurate to rounding at every frequency, also near
+    /// `z = 1` where the poles are); otherwise from the polynomials.
     #[must_use]
     pub fn response(&self, omega: f64) -> (f64, f64) {
         let theta = omega * self.sample_period;
+        if let Some(realization) = &self.realization {
+            return realization.response(theta);
+        }
         let n = polyval(&self.numerator, theta);
         let d = polyval(&self.denominator, theta);
         let dd = d.0 * d.0 + d.1 * d.1;
@@ -50,9 +117,14 @@ impl TransferFunction {
         Float::hypot(re, im)
     }
 
-    /// `H(1)`, the gain to a constant.
+    /// `H(1)`, the gain to a constant: `c(I − A)⁻¹b + d` for a transfer function of a
+    /// [`ChannelModel`](super::ChannelModel) (the polynomials' sums `Σn_k/Σd_k` cancel to
+    /// `∏(1 − p_i)` when the poles `p_i` are near 1); otherwise from the polynomials.
     #[must_use]
     pub fn dc_gain(&self) -> f64 {
+        if let Some(realization) = &self.realization {
+            return realization.dc_gain();
+        }
         self.numerator.iter().sum::<f64>() / self.denominator.iter().sum::<f64>()
     }
 
@@ -93,7 +165,7 @@ pub(super) fn polyval(c: &[f64; SLOTS], theta: f64) -> (f64, f64) {
 }
 
 /// One step of a transposed direct-form-II filter (`state` holds the delayed sums).
-pub(super) fn step_filter(
+fn step_filter(
     numerator: &[f64; SLOTS],
     denominator: &[f64; SLOTS],
     state: &mut [f64; SLOTS],

@@ -78,7 +78,10 @@ fn frequency_response_and_dc_gain_transform_the_impulse_response() {
         for tf in tfs {
             assert_eq!(tf.sample_period(), h);
             let g = impulse(&tf, 40_000);
-            let scale = g.iter().map(|v| v.abs()).sum::<f64>().max(1e-300);
+            // An identically zero transfer (`ν → x̂2` of a cascade, whose model is not minimal)
+            // evaluates on the state space to rounding, a few 1e-17, not to an exact 0: its
+            // scale is that of the unit gains its state space solves with.
+            let scale = g.iter().map(|v| v.abs()).sum::<f64>().max(1e-6);
             assert!(
                 g[g.len() - 1].abs() < 1e-12 * scale,
                 "{design:?}: impulse not decayed"

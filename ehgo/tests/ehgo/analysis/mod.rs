@@ -20,6 +20,7 @@ use proptest::prelude::*;
 use test_support::SplitMix64;
 
 mod epsilon_and_bandwidth;
+mod precision;
 mod ramps_limits_and_refusals;
 
 /// The observers under test, as one kind of value.
