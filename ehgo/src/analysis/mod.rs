@@ -48,12 +48,18 @@
 //! rest and the observer reset at rest (zero initial state), which is what a disturbance step
 //! on a hovering vehicle looks like to the observer.
 //!
-//! Accuracy: the transfer functions are expanded polynomials, whose roots near `z = 1` are
-//! ill-conditioned when the poles are multiple. The tests check the figures against the
-//! simulated observers to 1e-6 for `h/ε` between 0.05 and 0.4, and against the continuous
-//! limits down to `h/ε = 5e-4`; at `h/ε ≈ 2e-5` the limited-gain-power observer's quadruple
-//! pole already loses every digit of its ramp error.
-//! The noise gain comes from the state-space model and is not affected.
+//! Accuracy: the transfer functions' coefficients are expanded polynomials, whose sums cancel
+//! near `z = 1` when the poles there are multiple (`Σd_k = ∏(1 − p_i)`: at a quadruple pole
+//! 0.98 the DC gain lost 1e-9, at 0.999 every digit but four). The evaluations do not use
+//! them: [`dc_gain`](TransferFunction::dc_gain), [`response`](TransferFunction::response),
+//! [`ramp_error`](ChannelModel::ramp_error) and
+//! [`disturbance_step`](ChannelModel::disturbance_step) solve the state-space model (the
+//! tracking transfers on a realization with the observer's poles only), which is accurate to
+//! rounding at every frequency: the tests check them against factored closed forms to 1e-12
+//! down to `h/ε = 2e-4`. [`filter`](TransferFunction::filter) and
+//! [`impulse_response`](TransferFunction::impulse_response) run the polynomials' difference
+//! equation and keep their rounding (fine for `h/ε ≳ 0.05`). The noise gain comes from the
+//! state-space model too.
 
 use nalgebra::{SMatrix, SVector};
 use num_traits::Float;

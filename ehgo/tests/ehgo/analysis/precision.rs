@@ -128,3 +128,116 @@ fn tracking_responses_near_a_quadruple_pole_at_one_are_exact() {
         }
     }
 }
+
+/// The step summary on a grid of every kind of observer over `h/ε` from 0.4 to 2e-4 (where
+/// the 1e-12 band of the polynomial run was below the response's own rounding, so the run
+/// went to 10⁷ samples and reported a rounding-noise peak above 1 for monotone responses):
+/// the final value is 1 to 1e-12, a response whose tracking impulse response is non-negative
+/// (monotone) peaks at exactly its final value, which it reaches within 200ε, and one that
+/// overshoots reports the sequence's peak.
+#[test]
+fn the_step_summary_settles_on_its_own_rounding() {
+    let d = Discretization::MatchedPole;
+    for &h_over_eps in &[0.4, 0.05, 5e-3, 2e-4] {
+        let (eps, h) = (0.05, 0.05 * h_over_eps);
+        let grid = [
+            Design::Cascaded {
+                l1: 2.0,
+                l2: 1.0,
+                eps,
+                h,
+                d,
+            },
+            Design::Cascaded {
+                l1: 1.0,
+                l2: 1.0,
+                eps,
+                h,
+                d,
+            },
+            Design::Standard {
+                eps,
+                h,
+                filtered: false,
+                d,
+            },
+            Design::Standard {
+                eps,
+                h,
+                filtered: true,
+                d,
+            },
+            Design::Filtered {
+                l1: 1.0,
+                l2: 1.0,
+                eps,
+                h,
+                tau: eps,
+                d,
+            },
+            Design::LowPower { eps, h },
+        ];
+        for design in grid {
+            let model = design.model();
+            let summary = model.disturbance_step().unwrap();
+            assert!(
+                (summary.final_value - 1.0).abs() <= 1e-12,
+                "{design:?}: {summary:?}"
+            );
+            let tf = model.tracking(Quantity::Disturbance).unwrap();
+            // The cascades' responses are monotone (their tracking transfers are products of
+            // first-order lags with a positive numerator). The others are judged on their
+            // polynomial impulse and step responses where those are accurate, h/ε ≥ 0.05 (at
+            // 5e-3 the filtered cascade's polynomial run peaks at 1 + 4e-7, rounding noise); the
+            // slowest time constant is at most 2ε, so 200ε covers the response.
+            let provably_monotone =
+                matches!(design, Design::Cascaded { .. } | Design::Filtered { .. });
+            let reference = (h_over_eps >= 0.05).then(|| {
+                let n = (200.0 / h_over_eps) as usize;
+                let g = impulse(&tf, n);
+                let largest = max_abs(&g);
+                let mut step = vec![0.0; n];
+                tf.filter(&vec![1.0; n], &mut step);
+                let peak = step.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
+                (g.iter().all(|&v| v >= -1e-9 * largest), peak)
+            });
+            let monotone = reference.map_or(provably_monotone, |(monotone, _)| monotone);
+            assert!(monotone || !provably_monotone, "{design:?}");
+            if monotone {
+                assert_eq!(
+                    summary.peak, summary.final_value,
+                    "{design:?}: a monotone response peaks at its final value"
+                );
+                assert!(
+                    summary.peak_time <= 200.0 * eps,
+                    "{design:?}: final value reached at {}",
+                    summary.peak_time
+                );
+            } else if reference.is_some() {
+                assert!(
+                    summary.peak > summary.final_value,
+                    "{design:?}: {summary:?}"
+                );
+            } else {
+                assert!(
+                    summary.peak >= summary.final_value,
+                    "{design:?}: {summary:?}"
+                );
+            }
+            if let Some((_, peak)) = reference {
+                assert!(
+                    (summary.peak - peak).abs() <= 1e-9,
+                    "{design:?}: {summary:?} against {peak}"
+                );
+            }
+            assert!(
+                summary.rise_time > 0.0 && summary.rise_time < 10.0 * eps,
+                "{design:?}"
+            );
+            assert!(
+                summary.peak_time >= summary.rise_time,
+                "{design:?}: {summary:?}"
+            );
+        }
+    }
+}
