@@ -461,7 +461,8 @@ pub enum Refused {
 }
 
 /// A hand-written cascaded EHGO with the promises of [`ehgo::CascadedEhgo`]'s update, and
-/// nothing else: the reference the crate's update is measured against (issue 30, item 6).
+/// nothing else: the reference the crate's update is measured against (the
+/// downstream-profile table in `benches/README.md`).
 ///
 /// The crate's stored form (`HighGainStage`: the previous signal, the residual
 /// `r = w_prev − ξ` and the rate of each stage, so the same arithmetic in the same order: it

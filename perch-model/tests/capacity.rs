@@ -236,7 +236,7 @@ fn a_calibration_that_overflows_is_refused() {
 }
 
 /// A pinch × capstan model whose capacity bound F_s · e^β the scalar cannot carry (stall force
-/// `MAX`, β ≥ 1e30; both used to give an infinite capacity) is refused naming the parameter at
+/// `MAX`, β ≥ 1e30; both give an infinite capacity bound) is refused naming the parameter at
 /// fault, every capacity the accepted models give is finite, and the largest β accepted with
 /// the paper's stall force is the bound `ln(T::MAX / CAPACITY_MARGIN) − ln F_s`.
 fn capacity_bound_refusals<T: nalgebra::RealField + Copy>() {

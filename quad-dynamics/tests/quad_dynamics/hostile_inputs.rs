@@ -511,7 +511,7 @@ impl<T: RealField + Copy> NormalSource<T> for Always {
 }
 
 /// Turbulence refuses a mean or an intensity the scalar cannot carry (σ = `MAX`, of the
-/// scalar or of f64, used to give an infinite wind) and keeps its velocity finite for the
+/// scalar or of f64, whose wind would be infinite) and keeps its velocity finite for the
 /// largest intensity it accepts, whatever its normal source draws.
 fn turbulence_velocity_is_always_finite<T: RealField + Copy>() {
     let max = scalar_max::<T>();
