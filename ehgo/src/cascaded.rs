@@ -2,8 +2,8 @@
 
 use nalgebra::{RealField, SVector};
 
+use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
-use crate::range::Gated;
 use crate::stage::chain::Chain;
 use crate::{
     Advisories, Cascade, ChannelObserver, Discretization, Error, Estimate, HighGainStage,
@@ -153,13 +153,8 @@ pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
-    /// Self-restarts so far ([`ChannelObserver::restarts`]).
-    restarts: u32,
+    /// Started or not, and the restarts: state, with the stages' own.
+    gate: Gate<T>,
 }
 
 impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
@@ -199,8 +194,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input,
             known_acceleration: SVector::zeros(),
             range,
-            observe_limit: -T::one(),
-            restarts: 0,
+            gate: Gate::unstarted(),
         })
     }
 
@@ -244,13 +238,6 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     pub fn betas(&self) -> ([f64; N], [f64; N]) {
         (self.stages.head().beta(), self.stages.tail().beta())
     }
-
-    #[inline(always)]
-    fn count_restart(&mut self, restarted: bool) {
-        if restarted {
-            self.restarts = self.restarts.wrapping_add(1);
-        }
-    }
 }
 
 impl<T: RealField + Copy, const N: usize> ChannelObserver<T, N> for CascadedEhgo<T, N> {
@@ -263,18 +250,53 @@ impl<T: RealField + Copy, const N: usize> ChannelObserver<T, N> for CascadedEhgo
     }
 
     fn restarts(&self) -> u32 {
-        self.restarts
+        self.gate.restarts()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for CascadedEhgo<T, N> {
+impl<T: RealField + Copy, const N: usize> Gated<T, N> for CascadedEhgo<T, N> {
+    #[inline(always)]
     fn stated_range(&self) -> &InputRange<T> {
         &self.range
     }
 
     #[inline(always)]
+    fn gate(&self) -> &Gate<T> {
+        &self.gate
+    }
+
+    #[inline(always)]
+    fn gate_mut(&mut self) -> &mut Gate<T> {
+        &mut self.gate
+    }
+
+    #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
         self.stages.set_at_rest(measurement);
+    }
+
+    fn start_at(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
+        self.stages
+            .reset_to(measurement, &(estimate.rate, estimate.disturbance))
+    }
+
+    #[inline(always)]
+    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+        CascadedEhgo::known_acceleration_for(self, applied)
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        // The stages' own check of the new residual only fires for an unusable state (the
+        // input is in range), which restarts.
+        if crate::stage::propagate_or_restart(&mut self.stages, nu)? {
+            self.gate.count_restart();
+        }
+        Ok(())
     }
 }
 
@@ -286,39 +308,22 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
 
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement, which starts it at rest there
-            // and goes on below (cold).
-            crate::range::first_measurement(self, measurement)?;
-        }
+        gate::admit(self, measurement)?;
         let ((rate, disturbance), restarted) =
             crate::stage::observe_or_restart(&mut self.stages, measurement)?;
-        self.count_restart(restarted);
+        if restarted {
+            self.gate.count_restart();
+        }
         Ok(Estimate { rate, disturbance })
     }
 
     #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        // One range check (NaN fails it too); the stages' own check of the new residual then
-        // only fires for an unusable state, which restarts.
-        if !crate::range::within(applied, self.range.input) {
-            return Err(crate::range::input_error(applied));
-        }
-        let nu = self.known_acceleration_for(applied);
-        let restarted = crate::stage::propagate_or_restart(&mut self.stages, &nu)?;
-        self.count_restart(restarted);
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::propagate(self, applied)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.range.check_acceleration(nu)?;
-        let restarted = crate::stage::propagate_or_restart(&mut self.stages, nu)?;
-        self.count_restart(restarted);
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::propagate_acceleration(self, nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -333,10 +338,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_reset(measurement, None)?;
-        self.start_at_rest(measurement);
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::reset_at_rest(self, measurement)
     }
 
     fn reset_to(
@@ -344,11 +346,7 @@ impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.range.check_reset(measurement, Some(estimate))?;
-        self.stages
-            .reset_to(measurement, &(estimate.rate, estimate.disturbance))?;
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::reset_to(self, measurement, estimate)
     }
 }
 

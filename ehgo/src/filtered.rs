@@ -5,8 +5,8 @@ use nalgebra::{RealField, SVector};
 
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
+use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
-use crate::range::Gated;
 use crate::stage::chain::{AllFinite, Chain};
 use crate::{
     Advisories, Cascade, CascadedEhgoParams, Discretization, Error, Estimate, HighGainStage,
@@ -24,13 +24,13 @@ use crate::{
 /// keeps its digits at large `|w|` like [`HighGainStage`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPassStage<T: RealField + Copy, const N: usize> {
-    design: FilterDesign<T, N>,
+    config: FilterConfig<T, N>,
     state: FilterState<T, N>,
 }
 
 /// The coefficients of a [`LowPassStage`], fixed at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct FilterDesign<T: RealField + Copy, const N: usize> {
+struct FilterConfig<T: RealField + Copy, const N: usize> {
     /// `1 − γ` per channel.
     retain: SVector<T, N>,
     /// Flushes decayed lags (see `range::flush_constant`).
@@ -126,7 +126,7 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
             amplification = amplification.max(crate::stage::ringing(g));
         }
         Ok(LowPassStage {
-            design: FilterDesign {
+            config: FilterConfig {
                 retain,
                 flush: crate::range::flush_constant(),
                 advisories,
@@ -156,10 +156,10 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
         // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + lag.
         // A lag decayed to nothing becomes zero, not a subnormal (`range::flush_constant`).
         let lag = crate::range::flushed(
-            self.design
+            self.config
                 .retain
                 .component_mul(&((signal - self.state.previous_signal) + self.state.lag)),
-            self.design.flush,
+            self.config.flush,
         );
         LowPassCorrection {
             signal: *signal,
@@ -229,7 +229,7 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
     }
 
     fn design_advisories(&self) -> Advisories {
-        self.design.advisories
+        self.config.advisories
     }
 
     fn last_signal(&self) -> SVector<T, N> {
@@ -301,13 +301,8 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
     known_acceleration: SVector<T, N>,
     range: InputRange<T>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
-    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
-    restarts: u32,
+    /// Started or not, and the restarts: state, with the stages' and `filtered_input`.
+    gate: Gate<T>,
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
@@ -329,19 +324,18 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         let disturbance = HighGainStage::with_gain_name(c.l2, c.epsilon, h, d, "l2")?;
         let (input, input_norm) = c.input_gain.converted()?;
         // The filter multiplies y and ν by at most its peak gain before the cascade's.
-        let af = filter.design.amplification;
+        let af = filter.config.amplification;
         let hold = 1.0 + h;
         let (a1, a2) = (velocity.amplification(), disturbance.amplification());
         let range = InputRange::from_gains(af * a1 * a2, a2 * hold, af * hold * hold, input_norm)?;
         Ok(FilteredCascadedEhgo {
-            input_filter_retain: filter.design.retain,
+            input_filter_retain: filter.config.retain,
             stages: Cascade::new(filter, Cascade::new(velocity, disturbance)),
             filtered_input: SVector::zeros(),
             input,
             known_acceleration: SVector::zeros(),
             range,
-            observe_limit: -T::one(),
-            restarts: 0,
+            gate: Gate::unstarted(),
         })
     }
 
@@ -379,7 +373,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         self.filtered_input = SVector::zeros();
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.try_advance(nu);
-        self.restarts = self.restarts.wrapping_add(1);
+        self.gate.count_restart();
         Ok(())
     }
 
@@ -391,7 +385,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
             nu - self
                 .input_filter_retain
                 .component_mul(&(nu - self.filtered_input)),
-            self.stages.head().design.flush,
+            self.stages.head().config.flush,
         );
         // A non-finite filtered input makes the last stage's new residual non-finite, which
         // its own check refuses: one check covers both.
@@ -433,19 +427,54 @@ impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N>
     }
 
     fn restarts(&self) -> u32 {
-        self.restarts
+        self.gate.restarts()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for FilteredCascadedEhgo<T, N> {
+impl<T: RealField + Copy, const N: usize> Gated<T, N> for FilteredCascadedEhgo<T, N> {
+    #[inline(always)]
     fn stated_range(&self) -> &InputRange<T> {
         &self.range
+    }
+
+    #[inline(always)]
+    fn gate(&self) -> &Gate<T> {
+        &self.gate
+    }
+
+    #[inline(always)]
+    fn gate_mut(&mut self) -> &mut Gate<T> {
+        &mut self.gate
     }
 
     #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
         self.stages.set_at_rest(measurement);
         self.filtered_input = SVector::zeros();
+    }
+
+    fn start_at(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
+        // The filter starts settled on the measurement.
+        self.stages.reset_to(
+            measurement,
+            &(*measurement, (estimate.rate, estimate.disturbance)),
+        )?;
+        self.filtered_input = SVector::zeros();
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+        self.input.apply(applied) + self.known_acceleration
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance(nu)
     }
 }
 
@@ -457,38 +486,23 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
 
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement, which starts it at rest there
-            // and goes on below (cold).
-            crate::range::first_measurement(self, measurement)?;
-        }
+        gate::admit(self, measurement)?;
         let ((_, (rate, disturbance)), restarted) =
             crate::stage::observe_or_restart(&mut self.stages, measurement)?;
         if restarted {
             self.filtered_input = SVector::zeros();
-            self.restarts = self.restarts.wrapping_add(1);
+            self.gate.count_restart();
         }
         Ok(Estimate { rate, disturbance })
     }
 
     #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if !crate::range::within(applied, self.range.input) {
-            return Err(crate::range::input_error(applied));
-        }
-        let nu = self.input.apply(applied) + self.known_acceleration;
-        self.advance(&nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::propagate(self, applied)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.range.check_acceleration(nu)?;
-        self.advance(nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::propagate_acceleration(self, nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -503,10 +517,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_reset(measurement, None)?;
-        self.start_at_rest(measurement);
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::reset_at_rest(self, measurement)
     }
 
     fn reset_to(
@@ -514,15 +525,7 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.range.check_reset(measurement, Some(estimate))?;
-        // The filter starts settled on the measurement.
-        self.stages.reset_to(
-            measurement,
-            &(*measurement, (estimate.rate, estimate.disturbance)),
-        )?;
-        self.filtered_input = SVector::zeros();
-        self.observe_limit = self.range.measurement;
-        Ok(())
+        gate::reset_to(self, measurement, estimate)
     }
 }
 

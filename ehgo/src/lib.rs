@@ -100,6 +100,7 @@ mod cascaded;
 mod discretization;
 mod error;
 mod filtered;
+mod gate;
 mod inertia;
 #[cfg(instantiate)]
 pub mod instantiate;

@@ -5,6 +5,7 @@ use nalgebra::{RealField, SVector};
 
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
+use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange, Observer};
@@ -103,21 +104,16 @@ impl<const N: usize> LowPowerEhgoParams<N> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
-    design: LowPowerEhgoDesign<T, N>,
+    config: LowPowerEhgoConfig<T, N>,
     known_acceleration: SVector<T, N>,
     state: LowPowerEhgoState<T, N>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
-    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
-    restarts: u32,
+    /// Started or not, and the restarts: state, next to the state words.
+    gate: Gate<T>,
 }
 
 /// The coefficients of a [`LowPowerEhgo`], fixed at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct LowPowerEhgoDesign<T: RealField + Copy, const N: usize> {
+struct LowPowerEhgoConfig<T: RealField + Copy, const N: usize> {
     range: InputRange<T>,
     gains: [SVector<T, N>; 4],
     sample_period: T,
@@ -194,7 +190,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         let (input, input_norm) = params.input_gain.converted()?;
         let hold = (1.0 + h) * (1.0 + h);
         Ok(LowPowerEhgo {
-            design: LowPowerEhgoDesign {
+            config: LowPowerEhgoConfig {
                 // |y| ≤ H/(Π(1+|L_ij|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
                 range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
                 gains,
@@ -206,15 +202,14 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             },
             known_acceleration: SVector::zeros(),
             state: LowPowerEhgoState::default(),
-            observe_limit: -T::one(),
-            restarts: 0,
+            gate: Gate::unstarted(),
         })
     }
 
     /// The magnitudes this observer accepts (see [`InputRange`]).
     #[must_use]
     pub fn input_range(&self) -> InputRange<T> {
-        self.design.range
+        self.config.range
     }
 
     /// At rest on `measurement`, as if it had just been observed with a zero innovation.
@@ -247,26 +242,26 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
-        self.restarts = self.restarts.wrapping_add(1);
+        self.gate.count_restart();
         Ok(())
     }
 
     /// The discrete gains `[L11, L12, L21, L22]` per channel.
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 4] {
-        self.design.gains
+        self.config.gains
     }
 
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
     #[must_use]
     pub fn advisories(&self) -> Advisories {
-        self.design.advisories
+        self.config.advisories
     }
 
     #[inline(always)]
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let h = self.design.sample_period;
-        let [l11, l12, l21, l22] = &self.design.gains;
+        let h = self.config.sample_period;
+        let [l11, l12, l21, l22] = &self.config.gains;
         let (reference, innovation) = match self.state.pending {
             Some(observed) => observed,
             None => (self.state.reference, SVector::zeros()),
@@ -279,13 +274,13 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         } else {
             self.state.offset
         } + self.state.velocity_1 * h
-            + acceleration * self.design.half_h_squared
+            + acceleration * self.config.half_h_squared
             + l11.component_mul(&innovation);
         let velocity_1 = self.state.velocity_1 + acceleration * h + l12.component_mul(&innovation);
         let rate = self.state.rate + acceleration * h + l21.component_mul(&block_innovation);
         let disturbance = self.state.disturbance + l22.component_mul(&block_innovation);
         // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.design.flush);
+        let flush = |v| crate::range::flushed(v, self.config.flush);
         let (offset, velocity_1, rate, disturbance) = (
             flush(offset),
             flush(velocity_1),
@@ -347,18 +342,48 @@ impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for LowPo
     }
 
     fn restarts(&self) -> u32 {
-        self.restarts
+        self.gate.restarts()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for LowPowerEhgo<T, N> {
+impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
+    #[inline(always)]
     fn stated_range(&self) -> &InputRange<T> {
-        &self.design.range
+        &self.config.range
+    }
+
+    #[inline(always)]
+    fn gate(&self) -> &Gate<T> {
+        &self.gate
+    }
+
+    #[inline(always)]
+    fn gate_mut(&mut self) -> &mut Gate<T> {
+        &mut self.gate
     }
 
     #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
         self.state = LowPowerEhgoState::starting(measurement, &Estimate::zero());
+    }
+
+    fn start_at(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
+        self.state = LowPowerEhgoState::starting(measurement, estimate);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+        self.config.input.apply(applied) + self.known_acceleration
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance_or_restart(nu)
     }
 }
 
@@ -370,16 +395,12 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement, which starts it at rest there
-            // and goes on below (cold).
-            crate::range::first_measurement(self, measurement)?;
-        }
+        gate::admit(self, measurement)?;
         let innovation = (measurement - self.state.reference) - self.state.offset;
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
             self.restart(measurement, true);
-            self.restarts = self.restarts.wrapping_add(1);
+            self.gate.count_restart();
             return Ok(self.estimate());
         }
         self.state.pending = Some((*measurement, innovation));
@@ -388,22 +409,11 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
 
     #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if !crate::range::within(applied, self.design.range.input) {
-            return Err(crate::range::input_error(applied));
-        }
-        let nu = self.design.input.apply(applied) + self.known_acceleration;
-        self.advance_or_restart(&nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::propagate(self, applied)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.design.range.check_acceleration(nu)?;
-        self.advance_or_restart(nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::propagate_acceleration(self, nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {
@@ -414,13 +424,13 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
     }
 
     fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.design.range.check_acceleration(kappa)?;
+        self.config.range.check_acceleration(kappa)?;
         self.known_acceleration = *kappa;
         Ok(())
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        self.reset_to(measurement, &Estimate::zero())
+        gate::reset_at_rest(self, measurement)
     }
 
     fn reset_to(
@@ -428,10 +438,7 @@ impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.design.range.check_reset(measurement, Some(estimate))?;
-        self.state = LowPowerEhgoState::starting(measurement, estimate);
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::reset_to(self, measurement, estimate)
     }
 }
 

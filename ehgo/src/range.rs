@@ -148,41 +148,6 @@ pub(crate) fn input_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>
     }
 }
 
-/// What the shared first-measurement path needs from an observer: its range and its
-/// measurement gate (`range.measurement` once reset or propagated, −1 before).
-pub(crate) trait Gated<T: RealField + Copy, const N: usize>:
-    crate::Observer<Measurement = SVector<T, N>, Estimate = crate::Estimate<T, N>, Error = Error>
-{
-    /// The stated input range.
-    fn stated_range(&self) -> &InputRange<T>;
-    /// Starts at rest on a measurement already checked to be within the range (so every
-    /// state word it writes is representable); leaves the gate alone.
-    fn start_at_rest(&mut self, measurement: &SVector<T, N>);
-}
-
-/// The cold path of every observer's `observe`, taken when the measurement fails the gate:
-/// a measurement outside the range is refused (state unchanged); otherwise the observer has
-/// not propagated since it was built, so it starts at rest on this measurement, and the
-/// caller goes on to observe it (no peaking on the step from the zero it was built on).
-/// Until the first propagation the gate stays shut, so a second measurement at that first
-/// instant replaces the first, as observing twice does at every other instant.
-///
-/// Cold, and inlined as a cold block with no call in it: it only writes the state
-/// ([`Gated::start_at_rest`], the range already checked) and does not observe, and the caller
-/// goes on to its normal update, so the estimate has one path through `observe`. Before, this
-/// path called `reset_at_rest` and `observe` again: the calls made every one-channel update
-/// build a frame (the cascaded EHGO's one-channel update, 81 → 72 Cortex-M4F instructions).
-#[cold]
-#[inline(always)]
-pub(crate) fn first_measurement<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
-    observer: &mut O,
-    measurement: &SVector<T, N>,
-) -> Result<(), Error> {
-    observer.stated_range().check_measurement(measurement)?;
-    observer.start_at_rest(measurement);
-    Ok(())
-}
-
 /// `N > 0` and a valid sampling period, checked before any per-channel loop (which would not
 /// run for `N = 0`).
 pub(crate) fn check_channels_and_period<const N: usize>(sample_period: f64) -> Result<f64, Error> {
@@ -246,222 +211,229 @@ pub(crate) trait StateWords<T> {
     fn state_words(&self, visit: &mut dyn FnMut(T));
 }
 
+/// The range module's tests, after everything they test; they use the observers and the
+/// stages, which the range module itself does not.
 #[cfg(test)]
-fn visit_vectors<T: RealField + Copy, const N: usize>(
-    vectors: &[&SVector<T, N>],
-    visit: &mut dyn FnMut(T),
-) {
-    for v in vectors {
-        for &x in v.iter() {
-            visit(x);
-        }
-    }
-}
+mod tests {
+    use super::{HEADROOM, InputRange, StateWords, largest};
+    use nalgebra::{RealField, SVector};
 
-#[cfg(test)]
-mod state_word_impls {
-    use super::{StateWords, visit_vectors};
-    use crate::stage::chain::Chain;
-    use crate::{CascadedEhgo, FilteredCascadedEhgo, LowPowerEhgo, Observer, StandardEhgo};
-    use nalgebra::RealField;
-
-    impl<T: RealField + Copy, const N: usize> StateWords<T> for CascadedEhgo<T, N> {
-        fn state_words(&self, visit: &mut dyn FnMut(T)) {
-            let (head, tail) = self.stages().state();
-            head.state_words(visit);
-            tail.state_words(visit);
+    fn visit_vectors<T: RealField + Copy, const N: usize>(
+        vectors: &[&SVector<T, N>],
+        visit: &mut dyn FnMut(T),
+    ) {
+        for v in vectors {
+            for &x in v.iter() {
+                visit(x);
+            }
         }
     }
 
-    impl<T: RealField + Copy, const N: usize> StateWords<T> for FilteredCascadedEhgo<T, N> {
-        fn state_words(&self, visit: &mut dyn FnMut(T)) {
-            let (filter, (head, tail)) = self.stages().state();
-            filter.state_words(visit);
-            head.state_words(visit);
-            tail.state_words(visit);
-            visit_vectors(&[&self.filtered_input_state()], visit);
+    mod state_word_impls {
+        use super::{StateWords, visit_vectors};
+        use crate::stage::chain::Chain;
+        use crate::{CascadedEhgo, FilteredCascadedEhgo, LowPowerEhgo, Observer, StandardEhgo};
+        use nalgebra::RealField;
+
+        impl<T: RealField + Copy, const N: usize> StateWords<T> for CascadedEhgo<T, N> {
+            fn state_words(&self, visit: &mut dyn FnMut(T)) {
+                let (head, tail) = self.stages().state();
+                head.state_words(visit);
+                tail.state_words(visit);
+            }
+        }
+
+        impl<T: RealField + Copy, const N: usize> StateWords<T> for FilteredCascadedEhgo<T, N> {
+            fn state_words(&self, visit: &mut dyn FnMut(T)) {
+                let (filter, (head, tail)) = self.stages().state();
+                filter.state_words(visit);
+                head.state_words(visit);
+                tail.state_words(visit);
+                visit_vectors(&[&self.filtered_input_state()], visit);
+            }
+        }
+
+        impl<T: RealField + Copy, const N: usize> StateWords<T> for StandardEhgo<T, N> {
+            fn state_words(&self, visit: &mut dyn FnMut(T)) {
+                self.visit_state(visit);
+                let e = self.estimate();
+                visit_vectors(&[&e.rate, &e.disturbance], visit);
+            }
+        }
+
+        impl<T: RealField + Copy, const N: usize> StateWords<T> for LowPowerEhgo<T, N> {
+            fn state_words(&self, visit: &mut dyn FnMut(T)) {
+                self.visit_state(visit);
+                let e = self.estimate();
+                visit_vectors(&[&e.rate, &e.disturbance], visit);
+            }
         }
     }
 
-    impl<T: RealField + Copy, const N: usize> StateWords<T> for StandardEhgo<T, N> {
-        fn state_words(&self, visit: &mut dyn FnMut(T)) {
-            self.visit_state(visit);
-            let e = self.estimate();
-            visit_vectors(&[&e.rate, &e.disturbance], visit);
+    /// A constant measurement (a hovering drone, a quantised sensor) keeps every state word of
+    /// every observer normal or zero: nothing decays into the subnormal range, where each update
+    /// would run many times slower (`flush_constant`).
+    mod constant_measurement {
+        use super::StateWords;
+        use crate::{
+            CascadedEhgo, CascadedEhgoParams, FilteredCascadedEhgo, FilteredCascadedEhgoParams,
+            InputGain, LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo,
+            StandardEhgoParams,
+        };
+        use nalgebra::{SVector, Vector3};
+
+        /// Enough ticks for the slowest decay here (`1 − β2 = e^−0.02` per tick) to cross the
+        /// whole `f64` range, subnormals included (`e^−745` is below the smallest subnormal).
+        const TICKS: usize = 40_000;
+
+        /// Flies `observer` on a constant `y` and `u`; counts the state words for which
+        /// `acceptable` fails, over every tick.
+        fn fly<T, O>(
+            mut observer: O,
+            (start, y, u): (Vector3<T>, Vector3<T>, Vector3<T>),
+            acceptable: fn(T) -> bool,
+        ) -> usize
+        where
+            T: nalgebra::RealField + Copy,
+            O: Observer<Measurement = Vector3<T>, Input = Vector3<T>> + StateWords<T>,
+            O::Error: core::fmt::Debug,
+        {
+            let mut abnormal = 0;
+            observer
+                .reset_at_rest(&start)
+                .unwrap_or_else(|e| panic!("{e:?}"));
+            for _ in 0..TICKS {
+                observer.observe(&y).unwrap_or_else(|e| panic!("{e:?}"));
+                observer.propagate(&u).unwrap_or_else(|e| panic!("{e:?}"));
+                observer.state_words(&mut |x: T| {
+                    if !acceptable(x) {
+                        abnormal += 1;
+                    }
+                });
+            }
+            abnormal
         }
-    }
 
-    impl<T: RealField + Copy, const N: usize> StateWords<T> for LowPowerEhgo<T, N> {
-        fn state_words(&self, visit: &mut dyn FnMut(T)) {
-            self.visit_state(visit);
-            let e = self.estimate();
-            visit_vectors(&[&e.rate, &e.disturbance], visit);
-        }
-    }
-}
-
-/// A constant measurement (a hovering drone, a quantised sensor) keeps every state word of
-/// every observer normal or zero: nothing decays into the subnormal range, where each update
-/// would run many times slower (`flush_constant`).
-#[cfg(test)]
-mod constant_measurement {
-    use super::StateWords;
-    use crate::{
-        CascadedEhgo, CascadedEhgoParams, FilteredCascadedEhgo, FilteredCascadedEhgoParams,
-        InputGain, LowPowerEhgo, LowPowerEhgoParams, Observer, StandardEhgo, StandardEhgoParams,
-    };
-    use nalgebra::{SVector, Vector3};
-
-    /// Enough ticks for the slowest decay here (`1 − β2 = e^−0.02` per tick) to cross the
-    /// whole `f64` range, subnormals included (`e^−745` is below the smallest subnormal).
-    const TICKS: usize = 40_000;
-
-    /// Flies `observer` on a constant `y` and `u`; counts the state words for which
-    /// `acceptable` fails, over every tick.
-    fn fly<T, O>(
-        mut observer: O,
-        (start, y, u): (Vector3<T>, Vector3<T>, Vector3<T>),
-        acceptable: fn(T) -> bool,
-    ) -> usize
-    where
-        T: nalgebra::RealField + Copy,
-        O: Observer<Measurement = Vector3<T>, Input = Vector3<T>> + StateWords<T>,
-        O::Error: core::fmt::Debug,
-    {
-        let mut abnormal = 0;
-        observer
-            .reset_at_rest(&start)
-            .unwrap_or_else(|e| panic!("{e:?}"));
-        for _ in 0..TICKS {
-            observer.observe(&y).unwrap_or_else(|e| panic!("{e:?}"));
-            observer.propagate(&u).unwrap_or_else(|e| panic!("{e:?}"));
-            observer.state_words(&mut |x: T| {
-                if !acceptable(x) {
-                    abnormal += 1;
-                }
-            });
-        }
-        abnormal
-    }
-
-    macro_rules! constant_measurement_stays_normal {
-        ($name:ident, $t:ty) => {
-            #[test]
-            fn $name() {
-                fn is_normal_or_zero(x: $t) -> bool {
-                    x == 0.0 || x.is_normal()
-                }
-                assert!(is_normal_or_zero(super::flush_constant::<$t>()));
-                // Its spacing is normal with room to spare.
-                let spacing = super::flush_constant::<$t>() * <$t>::EPSILON;
-                assert!(spacing >= <$t>::MIN_POSITIVE * 2.0_f32.powi(31) as $t);
-                let (h, eps) = (1e-3, 0.05);
-                let mass = InputGain::NominalMass([2.7; 3]);
-                let start = Vector3::<$t>::new(0.4, -1.0, 79.0);
-                let y = Vector3::<$t>::new(0.5, -1.25, 80.0);
-                for u in [SVector::zeros(), Vector3::<$t>::new(1.0, -2.0, 0.0)] {
-                    let cascaded =
-                        CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h).with_input_gain(mass);
-                    let counts = [
-                        fly(
-                            CascadedEhgo::<$t, 3>::new(&cascaded).unwrap(),
-                            (start, y, u),
-                            is_normal_or_zero,
-                        ),
-                        fly(
-                            FilteredCascadedEhgo::<$t, 3>::new(&FilteredCascadedEhgoParams::new(
-                                cascaded,
-                                eps / 4.0,
-                            ))
-                            .unwrap(),
-                            (start, y, u),
-                            is_normal_or_zero,
-                        ),
-                        fly(
-                            StandardEhgo::<$t, 3>::new(
-                                &StandardEhgoParams::binomial(eps, h).with_input_gain(mass),
-                            )
-                            .unwrap(),
-                            (start, y, u),
-                            is_normal_or_zero,
-                        ),
-                        fly(
-                            StandardEhgo::<$t, 3>::new(
-                                &StandardEhgoParams::binomial(eps, h)
-                                    .with_input_gain(mass)
-                                    .with_filtered_estimate(),
-                            )
-                            .unwrap(),
-                            (start, y, u),
-                            is_normal_or_zero,
-                        ),
-                        fly(
-                            LowPowerEhgo::<$t, 3>::new(
-                                &LowPowerEhgoParams::binomial(eps, h).with_input_gain(mass),
-                            )
-                            .unwrap(),
-                            (start, y, u),
-                            is_normal_or_zero,
-                        ),
-                    ];
-                    assert_eq!(counts, [0; 5], "subnormal state words (u = {u:?})");
-                }
-                // At rest with no input every residual ends on zero or on the flush's spacing
-                // `q = ulp(C)` (where `q·(1 − β)` rounds back to `q`): the estimate is then at
-                // most `(β/h)·q`, far below anything, and no longer changes (an inexact flush
-                // would leave a drift `~C/β` instead, 10⁶ times larger).
-                let params = CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h);
-                let mut o = CascadedEhgo::<$t, 3>::new(&params).unwrap();
-                o.reset_at_rest(&start).unwrap();
-                for _ in 0..TICKS {
+        macro_rules! constant_measurement_stays_normal {
+            ($name:ident, $t:ty) => {
+                #[test]
+                fn $name() {
+                    fn is_normal_or_zero(x: $t) -> bool {
+                        x == 0.0 || x.is_normal()
+                    }
+                    assert!(is_normal_or_zero(crate::range::flush_constant::<$t>()));
+                    // Its spacing is normal with room to spare.
+                    let spacing = crate::range::flush_constant::<$t>() * <$t>::EPSILON;
+                    assert!(spacing >= <$t>::MIN_POSITIVE * 2.0_f32.powi(31) as $t);
+                    let (h, eps) = (1e-3, 0.05);
+                    let mass = InputGain::NominalMass([2.7; 3]);
+                    let start = Vector3::<$t>::new(0.4, -1.0, 79.0);
+                    let y = Vector3::<$t>::new(0.5, -1.25, 80.0);
+                    for u in [SVector::zeros(), Vector3::<$t>::new(1.0, -2.0, 0.0)] {
+                        let cascaded = CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h)
+                            .with_input_gain(mass);
+                        let counts = [
+                            fly(
+                                CascadedEhgo::<$t, 3>::new(&cascaded).unwrap(),
+                                (start, y, u),
+                                is_normal_or_zero,
+                            ),
+                            fly(
+                                FilteredCascadedEhgo::<$t, 3>::new(
+                                    &FilteredCascadedEhgoParams::new(cascaded, eps / 4.0),
+                                )
+                                .unwrap(),
+                                (start, y, u),
+                                is_normal_or_zero,
+                            ),
+                            fly(
+                                StandardEhgo::<$t, 3>::new(
+                                    &StandardEhgoParams::binomial(eps, h).with_input_gain(mass),
+                                )
+                                .unwrap(),
+                                (start, y, u),
+                                is_normal_or_zero,
+                            ),
+                            fly(
+                                StandardEhgo::<$t, 3>::new(
+                                    &StandardEhgoParams::binomial(eps, h)
+                                        .with_input_gain(mass)
+                                        .with_filtered_estimate(),
+                                )
+                                .unwrap(),
+                                (start, y, u),
+                                is_normal_or_zero,
+                            ),
+                            fly(
+                                LowPowerEhgo::<$t, 3>::new(
+                                    &LowPowerEhgoParams::binomial(eps, h).with_input_gain(mass),
+                                )
+                                .unwrap(),
+                                (start, y, u),
+                                is_normal_or_zero,
+                            ),
+                        ];
+                        assert_eq!(counts, [0; 5], "subnormal state words (u = {u:?})");
+                    }
+                    // At rest with no input every residual ends on zero or on the flush's spacing
+                    // `q = ulp(C)` (where `q·(1 − β)` rounds back to `q`): the estimate is then at
+                    // most `(β/h)·q`, far below anything, and no longer changes (an inexact flush
+                    // would leave a drift `~C/β` instead, 10⁶ times larger).
+                    let params = CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h);
+                    let mut o = CascadedEhgo::<$t, 3>::new(&params).unwrap();
+                    o.reset_at_rest(&start).unwrap();
+                    for _ in 0..TICKS {
+                        o.observe(&y).unwrap();
+                        o.propagate(&SVector::zeros()).unwrap();
+                    }
+                    let settled = o.estimate();
+                    let spacing = crate::range::flush_constant::<$t>() * <$t>::EPSILON;
+                    let bound = 100.0 * spacing / (h as $t);
+                    for v in settled.rate.iter().chain(settled.disturbance.iter()) {
+                        assert!(v.abs() <= bound, "{v:e} > {bound:e}");
+                    }
                     o.observe(&y).unwrap();
                     o.propagate(&SVector::zeros()).unwrap();
+                    assert_eq!(o.estimate(), settled);
+                    // The flush is exact for anything a residual means, and zeroes what decayed.
+                    let c = crate::range::flush_constant::<$t>();
+                    for x in [1.0, -3.5e-3, 1e-10, 2.5e-12, -80.0, <$t>::MAX] {
+                        let v = Vector3::<$t>::new(x, -x, x * 0.75);
+                        assert_eq!(crate::range::flushed(v, c), v);
+                    }
+                    for x in [
+                        c * <$t>::EPSILON / 4.0,
+                        <$t>::MIN_POSITIVE / 8.0,
+                        -<$t>::MIN_POSITIVE,
+                    ] {
+                        assert_eq!(
+                            crate::range::flushed(Vector3::repeat(x), c),
+                            Vector3::zeros()
+                        );
+                    }
                 }
-                let settled = o.estimate();
-                let spacing = super::flush_constant::<$t>() * <$t>::EPSILON;
-                let bound = 100.0 * spacing / (h as $t);
-                for v in settled.rate.iter().chain(settled.disturbance.iter()) {
-                    assert!(v.abs() <= bound, "{v:e} > {bound:e}");
-                }
-                o.observe(&y).unwrap();
-                o.propagate(&SVector::zeros()).unwrap();
-                assert_eq!(o.estimate(), settled);
-                // The flush is exact for anything a residual means, and zeroes what decayed.
-                let c = super::flush_constant::<$t>();
-                for x in [1.0, -3.5e-3, 1e-10, 2.5e-12, -80.0, <$t>::MAX] {
-                    let v = Vector3::<$t>::new(x, -x, x * 0.75);
-                    assert_eq!(super::flushed(v, c), v);
-                }
-                for x in [
-                    c * <$t>::EPSILON / 4.0,
-                    <$t>::MIN_POSITIVE / 8.0,
-                    -<$t>::MIN_POSITIVE,
-                ] {
-                    assert_eq!(super::flushed(Vector3::repeat(x), c), Vector3::zeros());
-                }
-            }
-        };
+            };
+        }
+
+        constant_measurement_stays_normal!(f32_state_words_stay_normal_or_zero, f32);
+        constant_measurement_stays_normal!(f64_state_words_stay_normal_or_zero, f64);
     }
 
-    constant_measurement_stays_normal!(f32_state_words_stay_normal_or_zero, f32);
-    constant_measurement_stays_normal!(f64_state_words_stay_normal_or_zero, f64);
-}
+    mod range_floor {
+        use super::{HEADROOM, InputRange, largest};
 
-#[cfg(test)]
-mod range_floor {
-    use super::{HEADROOM, InputRange, largest};
-
-    /// A range must exceed one unit of the signal: a design whose amplification leaves a
-    /// range of exactly 1 is refused, and one a float above it is not (in both `T`).
-    #[test]
-    fn a_range_of_exactly_one_is_refused() {
-        fn check<T: nalgebra::RealField + Copy>() {
-            let headroom = largest::<T>() * HEADROOM;
-            assert!(InputRange::<T>::from_gains(headroom, 1.0, 1.0, 1.0).is_err());
-            assert!(InputRange::<T>::from_gains(1.0, headroom, 1.0, 1.0).is_err());
-            assert!(InputRange::<T>::from_gains(headroom / 2.0, 1.0, 1.0, 1.0).is_ok());
+        /// A range must exceed one unit of the signal: a design whose amplification leaves a
+        /// range of exactly 1 is refused, and one a float above it is not (in both `T`).
+        #[test]
+        fn a_range_of_exactly_one_is_refused() {
+            fn check<T: nalgebra::RealField + Copy>() {
+                let headroom = largest::<T>() * HEADROOM;
+                assert!(InputRange::<T>::from_gains(headroom, 1.0, 1.0, 1.0).is_err());
+                assert!(InputRange::<T>::from_gains(1.0, headroom, 1.0, 1.0).is_err());
+                assert!(InputRange::<T>::from_gains(headroom / 2.0, 1.0, 1.0, 1.0).is_ok());
+            }
+            check::<f32>();
+            check::<f64>();
         }
-        check::<f32>();
-        check::<f64>();
     }
 }

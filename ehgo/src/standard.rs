@@ -3,7 +3,8 @@
 use nalgebra::{Matrix3, RealField, SVector};
 
 use crate::InputRange;
-use crate::discretization::{positive, to_scalar};
+use crate::discretization::{expm1, positive, to_scalar};
+use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, Observer};
@@ -131,21 +132,16 @@ impl<const N: usize> StandardEhgoParams<N> {
 /// measurement so that `f32` keeps its digits at large `|y|`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
-    design: StandardEhgoDesign<T, N>,
+    config: StandardEhgoConfig<T, N>,
     known_acceleration: SVector<T, N>,
     state: StandardEhgoState<T, N>,
-    /// The measurement limit `observe` checks: `range.measurement` once the observer has
-    /// been reset or has propagated, and −1 (nothing passes) before, so that the first
-    /// measurement takes the cold path, which starts the observer at rest on it instead of
-    /// on a zero it never saw. One comparison serves both checks.
-    observe_limit: T,
-    /// Self-restarts so far ([`ChannelObserver::restarts`](crate::ChannelObserver::restarts)).
-    restarts: u32,
+    /// Started or not, and the restarts: state, next to the state words.
+    gate: Gate<T>,
 }
 
 /// The coefficients of a [`StandardEhgo`], fixed at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct StandardEhgoDesign<T: RealField + Copy, const N: usize> {
+struct StandardEhgoConfig<T: RealField + Copy, const N: usize> {
     gains: [SVector<T, N>; 3],
     /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
     filter_gains: Option<[SVector<T, N>; 2]>,
@@ -232,7 +228,7 @@ pub fn discrete_gains(
         }
         Discretization::MatchedPole => {
             let companion = Matrix3::new(-a1, -a2, -a3, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
-            let e = expm1(&(companion * x));
+            let e = expm1(&(companion * x), 14);
             // Characteristic polynomial of e^(xΛ) − I:  w³ + d2 w² + d1 w + d0.
             let d2 = -e.trace();
             let d1 = e[(0, 0)] * e[(1, 1)] - e[(0, 1)] * e[(1, 0)] + e[(0, 0)] * e[(2, 2)]
@@ -264,30 +260,6 @@ fn schur_stable_in_w(p2: f64, p1: f64, p0: f64) -> bool {
         && at_minus_one < 0.0
         && c0.abs() < 1.0
         && (c0 * c0 - 1.0).abs() > (c0 * c2 - c1).abs()
-}
-
-/// `e^A − I` for a 3×3 matrix by scaling and squaring, without the cancellation of
-/// `e^A − I` at small `‖A‖`: `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`.
-fn expm1(a: &Matrix3<f64>) -> Matrix3<f64> {
-    let norm = a.abs().row_sum().max();
-    let mut squarings = 0u32;
-    let mut scale = 1.0;
-    while norm * scale > 0.25 && squarings < 64 {
-        scale *= 0.5;
-        squarings += 1;
-    }
-    let scaled = a * scale;
-    // Taylor series to well below f64 rounding for ‖X‖ ≤ 1/4.
-    let mut term = scaled;
-    let mut sum = scaled;
-    for k in 2..=14u32 {
-        term = term * scaled / f64::from(k);
-        sum += term;
-    }
-    for _ in 0..squarings {
-        sum = sum * (sum + Matrix3::identity() * 2.0);
-    }
-    sum
 }
 
 impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
@@ -337,7 +309,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         let (input, input_norm) = params.input_gain.converted()?;
         let hold = (1.0 + h) * (1.0 + h);
         Ok(StandardEhgo {
-            design: StandardEhgoDesign {
+            config: StandardEhgoConfig {
                 gains,
                 filter_gains: params.filtered.then_some(filter),
                 advisories,
@@ -350,15 +322,14 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             },
             known_acceleration: SVector::zeros(),
             state: StandardEhgoState::default(),
-            observe_limit: -T::one(),
-            restarts: 0,
+            gate: Gate::unstarted(),
         })
     }
 
     /// The magnitudes this observer accepts (see [`InputRange`]).
     #[must_use]
     pub fn input_range(&self) -> InputRange<T> {
-        self.design.range
+        self.config.range
     }
 
     /// At rest on `measurement`, as if it had just been observed with a zero innovation.
@@ -390,20 +361,20 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.restart(&last, true);
         // From rest an in-range ν always fits; if not, the observer stays at rest.
         let _ = self.advance(nu);
-        self.restarts = self.restarts.wrapping_add(1);
+        self.gate.count_restart();
         Ok(())
     }
 
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
     #[must_use]
     pub fn advisories(&self) -> Advisories {
-        self.design.advisories
+        self.config.advisories
     }
 
     /// The injection gains `[L1, L2, L3]` per channel.
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 3] {
-        self.design.gains
+        self.config.gains
     }
 
     /// `x̂1`, the estimate of the measured output at the current sample.
@@ -416,8 +387,8 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// checked (with the disturbance) before anything changes.
     #[inline(always)]
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let h = self.design.sample_period;
-        let [l1, l2, l3] = &self.design.gains;
+        let h = self.config.sample_period;
+        let [l1, l2, l3] = &self.config.gains;
         let (reference, innovation) = match self.state.pending {
             Some(observed) => observed,
             None => (self.state.reference, SVector::zeros()),
@@ -429,12 +400,12 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         } else {
             self.state.offset
         } + self.state.rate * h
-            + acceleration * self.design.half_h_squared
+            + acceleration * self.config.half_h_squared
             + l1.component_mul(&innovation);
         let rate = self.state.rate + acceleration * h + l2.component_mul(&innovation);
         let disturbance = self.state.disturbance + l3.component_mul(&innovation);
         // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.design.flush);
+        let flush = |v| crate::range::flushed(v, self.config.flush);
         let (offset, rate, disturbance) = (flush(offset), flush(rate), flush(disturbance));
         if !(offset.all_finite() & rate.all_finite() & disturbance.all_finite()) {
             return Err(Error::Overflow);
@@ -484,18 +455,48 @@ impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for Stand
     }
 
     fn restarts(&self) -> u32 {
-        self.restarts
+        self.gate.restarts()
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::range::Gated<T, N> for StandardEhgo<T, N> {
+impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
+    #[inline(always)]
     fn stated_range(&self) -> &InputRange<T> {
-        &self.design.range
+        &self.config.range
+    }
+
+    #[inline(always)]
+    fn gate(&self) -> &Gate<T> {
+        &self.gate
+    }
+
+    #[inline(always)]
+    fn gate_mut(&mut self) -> &mut Gate<T> {
+        &mut self.gate
     }
 
     #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
         self.state = StandardEhgoState::starting(measurement, &Estimate::zero());
+    }
+
+    fn start_at(
+        &mut self,
+        measurement: &SVector<T, N>,
+        estimate: &Estimate<T, N>,
+    ) -> Result<(), Error> {
+        self.state = StandardEhgoState::starting(measurement, estimate);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+        self.config.input.apply(applied) + self.known_acceleration
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance_or_restart(nu)
     }
 }
 
@@ -507,17 +508,13 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
 
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        if !crate::range::within(measurement, self.observe_limit) {
-            // Refused, or the observer's first measurement, which starts it at rest there
-            // and goes on below (cold).
-            crate::range::first_measurement(self, measurement)?;
-        }
+        gate::admit(self, measurement)?;
         let innovation = (measurement - self.state.reference) - self.state.offset;
         self.state.pending = Some((*measurement, innovation));
         let estimate = self.estimate();
         // With an in-range measurement only an unusable state can make this non-finite; the
         // filtered estimate is checked too (it multiplies the innovation by up to ~1/h²).
-        let usable = match self.design.filter_gains {
+        let usable = match self.config.filter_gains {
             Some(_) => estimate.all_finite(),
             None => innovation.all_finite(),
         };
@@ -525,33 +522,22 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
             Ok(estimate)
         } else {
             self.restart(measurement, true);
-            self.restarts = self.restarts.wrapping_add(1);
+            self.gate.count_restart();
             Ok(self.estimate())
         }
     }
 
     #[inline(always)]
     fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        if !crate::range::within(applied, self.design.range.input) {
-            return Err(crate::range::input_error(applied));
-        }
-        let nu = self.design.input.apply(applied) + self.known_acceleration;
-        self.advance_or_restart(&nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::propagate(self, applied)
     }
 
     fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        self.design.range.check_acceleration(nu)?;
-        self.advance_or_restart(nu)?;
-        // Propagated: from now on a second observation replaces a sample, never primes.
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::propagate_acceleration(self, nu)
     }
 
     fn estimate(&self) -> Estimate<T, N> {
-        match (self.design.filter_gains, self.state.pending) {
+        match (self.config.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
                 rate: self.state.rate + l2.component_mul(&innovation),
                 disturbance: self.state.disturbance + l3.component_mul(&innovation),
@@ -564,13 +550,13 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     }
 
     fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.design.range.check_acceleration(kappa)?;
+        self.config.range.check_acceleration(kappa)?;
         self.known_acceleration = *kappa;
         Ok(())
     }
 
     fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        self.reset_to(measurement, &Estimate::zero())
+        gate::reset_at_rest(self, measurement)
     }
 
     fn reset_to(
@@ -578,10 +564,7 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         measurement: &SVector<T, N>,
         estimate: &Estimate<T, N>,
     ) -> Result<(), Error> {
-        self.design.range.check_reset(measurement, Some(estimate))?;
-        self.state = StandardEhgoState::starting(measurement, estimate);
-        self.observe_limit = self.design.range.measurement;
-        Ok(())
+        gate::reset_to(self, measurement, estimate)
     }
 }
 

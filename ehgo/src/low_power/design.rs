@@ -4,7 +4,7 @@ use nalgebra::Matrix4;
 use num_traits::Float;
 
 use crate::Error;
-use crate::discretization::positive;
+use crate::discretization::{expm1, positive};
 
 /// The discrete gains `[L11, L12, L21, L22]` of one channel of the
 /// [`LowPowerEhgo`](super::LowPowerEhgo): the poles of the sampled error system sit at
@@ -53,7 +53,7 @@ pub fn low_power_gains(
         0.0, 1.0, 0.0, 0.0,
         0.0, 0.0, 1.0, 0.0,
     );
-    let e = expm1_4(&(companion * x));
+    let e = expm1(&(companion * x), 16);
     let [d3, d2, d1, d0] = characteristic_4(&e);
     let target = d1 - d0 / 2.0;
     let continuous = x * k11;
@@ -148,28 +148,6 @@ fn nearest_root(d3: f64, d2: f64, target: f64, guess: f64) -> Option<f64> {
         .min_by(|x, y| (x - guess).abs().total_cmp(&(y - guess).abs()))
 }
 
-/// `e^A − I` by scaling and squaring without cancellation: `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`.
-fn expm1_4(a: &Matrix4<f64>) -> Matrix4<f64> {
-    let norm = a.abs().row_sum().max();
-    let mut squarings = 0u32;
-    let mut scale = 1.0;
-    while norm * scale > 0.25 && squarings < 64 {
-        scale *= 0.5;
-        squarings += 1;
-    }
-    let scaled = a * scale;
-    let mut term = scaled;
-    let mut sum = scaled;
-    for k in 2..=16u32 {
-        term = term * scaled / f64::from(k);
-        sum += term;
-    }
-    for _ in 0..squarings {
-        sum = sum * (sum + Matrix4::identity() * 2.0);
-    }
-    sum
-}
-
 /// `det(wI − E) = w⁴ + d3 w³ + d2 w² + d1 w + d0` by Faddeev–LeVerrier.
 fn characteristic_4(e: &Matrix4<f64>) -> [f64; 4] {
     let mut m = Matrix4::identity();
@@ -253,7 +231,7 @@ mod tests {
             0.0, 1.0, 0.0, 0.0,
             0.0, 0.0, 1.0, 0.0,
         );
-        let [d3, d2, d1, d0] = characteristic_4(&expm1_4(&(companion * x)));
+        let [d3, d2, d1, d0] = characteristic_4(&expm1(&(companion * x), 16));
         (d3, d2, d1, d0)
     }
 

@@ -35,13 +35,13 @@ use crate::{Advisories, Discretization, Error};
 /// apart from the state, so a reset is one assignment of the state and never touches them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HighGainStage<T: RealField + Copy, const N: usize> {
-    design: StageDesign<T, N>,
+    config: StageConfig<T, N>,
     state: StageState<T, N>,
 }
 
 /// The coefficients of a [`HighGainStage`], fixed at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct StageDesign<T: RealField + Copy, const N: usize> {
+struct StageConfig<T: RealField + Copy, const N: usize> {
     /// Output gain `β/h` per channel \[1/s\].
     gain: SVector<T, N>,
     /// `β` per channel, as computed in `f64`.
@@ -136,7 +136,7 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
             amplification = amplification.max((1.0 + beta / sample_period) * ringing(beta));
         }
         Ok(HighGainStage {
-            design: StageDesign {
+            config: StageConfig {
                 gain,
                 beta: betas,
                 sample_period: to_scalar(sample_period, "sample_period", true)?,
@@ -151,13 +151,13 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     /// How much the stage can multiply a signal: `max_i (1 + β_i/h)·c_i`, with
     /// `c_i = β_i/(2 − β_i)` for forward Euler with `β_i > 1` (its ringing) and 1 otherwise.
     pub(crate) fn amplification(&self) -> f64 {
-        self.design.amplification
+        self.config.amplification
     }
 
     /// The output gains `β_i/h` \[1/s\].
     #[must_use]
     pub fn gain(&self) -> SVector<T, N> {
-        self.design.gain
+        self.config.gain
     }
 
     /// `β_i = 1 − e^(−h·l_i/ε_i)` (forward Euler: `h·l_i/ε_i`) per channel, in `f64` as
@@ -165,13 +165,13 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     /// ([`gain`](Self::gain) is `β/h` in `T`).
     #[must_use]
     pub fn beta(&self) -> [f64; N] {
-        self.design.beta
+        self.config.beta
     }
 
     /// The sampling period `h` \[s\].
     #[must_use]
     pub fn sample_period(&self) -> T {
-        self.design.sample_period
+        self.config.sample_period
     }
 }
 
@@ -190,7 +190,7 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         StageCorrection {
             signal: *signal,
             innovation,
-            rate: self.design.gain.component_mul(&innovation),
+            rate: self.config.gain.component_mul(&innovation),
         }
     }
 
@@ -218,8 +218,8 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         // ξ += h(rate + ν)  ⇔  r −= h(rate + ν); a residual decayed to nothing becomes zero
         // instead of a subnormal (see `range::flush_constant`).
         let residual = flushed(
-            self.state.residual - (self.state.rate + known) * self.design.sample_period,
-            self.design.flush,
+            self.state.residual - (self.state.rate + known) * self.config.sample_period,
+            self.config.flush,
         );
         if !residual.all_finite() {
             return Err(Error::Overflow);
@@ -231,8 +231,8 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
     #[inline(always)]
     fn coast(&mut self) {
         let residual = flushed(
-            self.state.residual - self.state.rate * self.design.sample_period,
-            self.design.flush,
+            self.state.residual - self.state.rate * self.config.sample_period,
+            self.config.flush,
         );
         if residual.all_finite() {
             self.state.residual = residual;
@@ -257,7 +257,7 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         // rate = (β/h)(w − ξ) ⇒ w − ξ = rate/(β/h); β > 0 is checked at construction.
         self.state = StageState {
             previous_signal: *signal,
-            residual: rates.component_div(&self.design.gain),
+            residual: rates.component_div(&self.config.gain),
             rate: *rates,
         };
     }
@@ -276,7 +276,7 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
     }
 
     fn design_advisories(&self) -> Advisories {
-        self.design.advisories
+        self.config.advisories
     }
 
     fn last_signal(&self) -> SVector<T, N> {
