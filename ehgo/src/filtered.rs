@@ -437,15 +437,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for FilteredCascadedEhgo<T
         &self.range
     }
 
-    #[inline(always)]
-    fn gate(&self) -> &Gate<T> {
-        &self.gate
-    }
-
-    #[inline(always)]
-    fn gate_mut(&mut self) -> &mut Gate<T> {
-        &mut self.gate
-    }
+    gate::gate_field!();
 
     #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
@@ -484,6 +476,8 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
     type Estimate = Estimate<T, N>;
     type Error = Error;
 
+    gate::forwarded_observer_methods!();
+
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         gate::admit(self, measurement)?;
@@ -496,36 +490,9 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         Ok(Estimate { rate, disturbance })
     }
 
-    #[inline(always)]
-    fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        gate::propagate(self, applied)
-    }
-
-    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        gate::propagate_acceleration(self, nu)
-    }
-
     fn estimate(&self) -> Estimate<T, N> {
         let (_, (rate, disturbance)) = self.stages.rates();
         Estimate { rate, disturbance }
-    }
-
-    fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.range.check_acceleration(kappa)?;
-        self.known_acceleration = *kappa;
-        Ok(())
-    }
-
-    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        gate::reset_at_rest(self, measurement)
-    }
-
-    fn reset_to(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
-        gate::reset_to(self, measurement, estimate)
     }
 }
 

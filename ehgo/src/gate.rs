@@ -173,3 +173,54 @@ pub(crate) fn reset_to<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     observer.gate_mut().start(limit);
     Ok(())
 }
+
+/// The [`Gated`] accessors of an observer whose gate is its field `gate`, for its
+/// `impl Gated` block.
+macro_rules! gate_field {
+    () => {
+        #[inline(always)]
+        fn gate(&self) -> &crate::gate::Gate<T> {
+            &self.gate
+        }
+
+        #[inline(always)]
+        fn gate_mut(&mut self) -> &mut crate::gate::Gate<T> {
+            &mut self.gate
+        }
+    };
+}
+
+/// The [`Observer`](crate::Observer) methods that every observer forwards to this module
+/// (its known acceleration is its field `known_acceleration`), for its `impl Observer` block.
+macro_rules! forwarded_observer_methods {
+    () => {
+        #[inline(always)]
+        fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
+            crate::gate::propagate(self, applied)
+        }
+
+        fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+            crate::gate::propagate_acceleration(self, nu)
+        }
+
+        fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
+            crate::gate::Gated::stated_range(self).check_acceleration(kappa)?;
+            self.known_acceleration = *kappa;
+            Ok(())
+        }
+
+        fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
+            crate::gate::reset_at_rest(self, measurement)
+        }
+
+        fn reset_to(
+            &mut self,
+            measurement: &SVector<T, N>,
+            estimate: &Estimate<T, N>,
+        ) -> Result<(), Error> {
+            crate::gate::reset_to(self, measurement, estimate)
+        }
+    };
+}
+
+pub(crate) use {forwarded_observer_methods, gate_field};

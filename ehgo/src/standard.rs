@@ -465,15 +465,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
         &self.config.range
     }
 
-    #[inline(always)]
-    fn gate(&self) -> &Gate<T> {
-        &self.gate
-    }
-
-    #[inline(always)]
-    fn gate_mut(&mut self) -> &mut Gate<T> {
-        &mut self.gate
-    }
+    gate::gate_field!();
 
     #[inline(always)]
     fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
@@ -506,6 +498,8 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
     type Estimate = Estimate<T, N>;
     type Error = Error;
 
+    gate::forwarded_observer_methods!();
+
     #[inline(always)]
     fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         gate::admit(self, measurement)?;
@@ -527,15 +521,6 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         }
     }
 
-    #[inline(always)]
-    fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-        gate::propagate(self, applied)
-    }
-
-    fn propagate_acceleration(&mut self, nu: &Self::Input) -> Result<(), Self::Error> {
-        gate::propagate_acceleration(self, nu)
-    }
-
     fn estimate(&self) -> Estimate<T, N> {
         match (self.config.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
@@ -547,24 +532,6 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
                 disturbance: self.state.disturbance,
             },
         }
-    }
-
-    fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-        self.config.range.check_acceleration(kappa)?;
-        self.known_acceleration = *kappa;
-        Ok(())
-    }
-
-    fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-        gate::reset_at_rest(self, measurement)
-    }
-
-    fn reset_to(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
-        gate::reset_to(self, measurement, estimate)
     }
 }
 
