@@ -549,4 +549,24 @@ mod unusable_state {
         assert_eq!(o.restarts(), 1);
         assert_eq!(o.filtered_input_state()[0], 0.0);
     }
+
+    /// Propagating from an unusable state (a disturbance stage's rate and a filtered input
+    /// whose sum overflows) restarts the filter, the cascade and the input filter at rest on
+    /// the last measurement, advances from there, and counts the restart.
+    #[test]
+    fn propagating_from_an_unusable_state_restarts_and_counts() {
+        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
+            .unwrap();
+        let y = Vector1::new(0.25);
+        o.reset_at_rest(&y).unwrap();
+        let rates = (y, (Vector1::zeros(), Vector1::new(-f32::MAX)));
+        o.stages.set_to(&y, &rates);
+        o.filtered_input = Vector1::new(-f32::MAX);
+        assert_eq!(o.propagate_acceleration(&Vector1::new(0.0)), Ok(()));
+        assert_eq!(o.restarts(), 1);
+        assert_eq!(o.filtered_input_state()[0], 0.0);
+        assert!(o.is_finite());
+        assert_eq!(o.estimate(), Estimate::zero());
+    }
 }
