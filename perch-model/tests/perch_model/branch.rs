@@ -1,10 +1,6 @@
 //! The branch as a perch: the spec's table of closed-form figures, the flexibility matrix and
 //! its inverse, and the tip body's equations of motion, pose and frame change.
 
-#[macro_use]
-mod common;
-
-use common::c;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use perch_model::{
     Branch, Error, MAX_KINEMATIC, MAX_TIP_LOAD, MechanismWrench, Perch, PerchBody, PerchKind,
@@ -231,6 +227,8 @@ fn perch_bodies_refuse_bad_kinds_and_axes_by_name() {
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
+    const REL: f64 = crate::common::rel(IS_F32);
     fn branch_body(d: f64, l: f64, axis: [f64; 3]) -> PerchBody<T> {
         PerchBody::new(PerchKind::Branch(Branch::wooden(d, l)), axis).unwrap()
     }
@@ -243,12 +241,12 @@ for_f32_f64! {
         assert!((b1.into_inner() - Vector3::z()).norm() < tol);
         assert!((b2.into_inner() - Vector3::y().cross(&Vector3::z())).norm() < tol);
         assert!((body.axis().into_inner() - Vector3::y()).norm() < tol);
-        assert_eq!(body.perch().diameter(), c::<T>(0.035));
+        assert_eq!(body.perch().diameter(), c(0.035));
         assert!(body.is_compliant());
         // A tilted branch: b₁ is the vertical's component normal to the axis.
         let tilted = branch_body(0.035, 0.8, [0.0, 0.8, 0.6]);
         let [t1, _] = tilted.bending_directions();
-        let want = Vector3::new(0.0, -0.48, 0.64) / c::<T>(0.8);
+        let want = Vector3::new(0.0, -0.48, 0.64) / c(0.8);
         assert!((t1.into_inner() - want).norm() < tol, "{t1:?}");
         // A vertical branch: world x.
         let vertical = branch_body(0.035, 0.8, [0.0, 0.0, -1.0]);
@@ -294,7 +292,7 @@ for_f32_f64! {
         let want1 = (-20.0 + 1.5 / l * 0.4 - k * 0.002 - cb * 0.1) / m;
         let want2 = (3.0 + 1.5 / l * 0.2 - k * -0.001 - cb * 0.2) / m;
         let want_t = (1.5 - kt * 0.003 - ct * -0.5) / jt;
-        let near = |a: T, b: f64| (common::f(a) - b).abs() <= 10.0 * REL * b.abs().max(1.0);
+        let near = |a: T, b: f64| (crate::common::f(a) - b).abs() <= 10.0 * REL * b.abs().max(1.0);
         assert!(near(rate.deflection_rate.x, want1), "{rate:?} vs {want1}");
         assert!(near(rate.deflection_rate.y, want2), "{rate:?} vs {want2}");
         assert!(near(rate.twist_rate, want_t), "{rate:?} vs {want_t}");
@@ -318,12 +316,12 @@ for_f32_f64! {
         let moment = Vector3::new(c(m), T::zero(), T::zero());
         let rate = body.derivative(&state, &force, &moment).unwrap();
         let scale = 26.5 / fig.tip_mass();
-        assert!(common::f(rate.deflection_rate.x).abs() < 1e3 * REL * scale, "{rate:?}");
+        assert!(crate::common::f(rate.deflection_rate.x).abs() < 1e3 * REL * scale, "{rate:?}");
         let pose = body.pose(&state, &moment).unwrap();
         // The slope turns the tip about a × b₁ = x.
         let rot = pose.attitude().scaled_axis();
-        assert!((common::f(rot.x) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
-        assert!(common::f(pose.position().z) == common::f(state.deflection.x));
+        assert!((crate::common::f(rot.x) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
+        assert!(crate::common::f(pose.position().z) == crate::common::f(state.deflection.x));
         // The other plane: b₂ = a × b₁ = x, the moment turning the tip toward +b₂ along
         // a × b₂ = −z; the same flexibility (a round section).
         let state = TipState {
@@ -333,12 +331,12 @@ for_f32_f64! {
         let force = Vector3::new(c(p), T::zero(), T::zero());
         let moment = Vector3::new(T::zero(), T::zero(), c(-m));
         let rate = body.derivative(&state, &force, &moment).unwrap();
-        assert!(common::f(rate.deflection_rate.y).abs() < 1e3 * REL * scale, "{rate:?}");
-        assert!(common::f(rate.deflection_rate.x).abs() < 1e3 * REL * scale, "{rate:?}");
+        assert!(crate::common::f(rate.deflection_rate.y).abs() < 1e3 * REL * scale, "{rate:?}");
+        assert!(crate::common::f(rate.deflection_rate.x).abs() < 1e3 * REL * scale, "{rate:?}");
         let pose = body.pose(&state, &moment).unwrap();
         let rot = pose.attitude().scaled_axis();
-        assert!((common::f(-rot.z) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
-        assert!(common::f(pose.position().x) == common::f(state.deflection.y));
+        assert!((crate::common::f(-rot.z) - theta).abs() < 1e-3 * theta.abs() + 1e-7, "{rot:?} vs {theta}");
+        assert!(crate::common::f(pose.position().x) == crate::common::f(state.deflection.y));
     }
 
     #[test]
@@ -353,11 +351,11 @@ for_f32_f64! {
         let mut crossings = Vec::new();
         for i in 0..5000 {
             let k1 = body.derivative(&s, &zero, &zero).unwrap();
-            let k2 = body.derivative(&s.add_scaled(&k1, h * c::<T>(0.5)), &zero, &zero).unwrap();
-            let k3 = body.derivative(&s.add_scaled(&k2, h * c::<T>(0.5)), &zero, &zero).unwrap();
+            let k2 = body.derivative(&s.add_scaled(&k1, h * c(0.5)), &zero, &zero).unwrap();
+            let k3 = body.derivative(&s.add_scaled(&k2, h * c(0.5)), &zero, &zero).unwrap();
             let k4 = body.derivative(&s.add_scaled(&k3, h), &zero, &zero).unwrap();
-            let sum = k1.to_vector() + (k2.to_vector() + k3.to_vector()) * c::<T>(2.0) + k4.to_vector();
-            let next = TipState::from_vector(&(s.to_vector() + sum * (h / c::<T>(6.0))));
+            let sum = k1.to_vector() + (k2.to_vector() + k3.to_vector()) * c(2.0) + k4.to_vector();
+            let next = TipState::from_vector(&(s.to_vector() + sum * (h / c(6.0))));
             if (s.deflection.x > T::zero()) != (next.deflection.x > T::zero()) {
                 crossings.push(i as f64 * 1e-4);
             }
@@ -507,7 +505,7 @@ for_f32_f64! {
             twist_rate: c(6.0),
         };
         let b = a.add_scaled(&a, c(0.5));
-        assert_eq!(b.to_vector(), a.to_vector() * c::<T>(1.5));
+        assert_eq!(b.to_vector(), a.to_vector() * c(1.5));
         assert_eq!(TipState::from_vector(&a.to_vector()), a);
     }
 }

@@ -1,10 +1,7 @@
 //! The mechanism: closure timing, state machine, bad input (impact, joint, escape and frames:
 //! `mechanism_loads.rs`).
 
-#[macro_use]
-mod common;
-
-use common::{W, below, c, close_on, f, first_passage, step_response};
+use crate::common::{W, below, c, close_on, f, first_passage, step_response};
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 use perch_model::{
     Error, GripCapacity, MAX_STEP, MIN_RESTITUTION, Mechanism, MechanismCommand, MechanismParams,
@@ -110,6 +107,7 @@ fn invariants<T: RealField + Copy, C: GripCapacity<T>>(m: &Mechanism<T, C>) {
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
     // ------------------------------------------------------------------ closure timing
 
     proptest! {

@@ -2,16 +2,14 @@
 //! kinds, diameters and approaches), no force step at touch, the calibrated impact on the rigid
 //! perch, the branch's bounce, the default model unchanged, and hostile inputs.
 
-#[macro_use]
-mod common;
-
-use common::{Rng, c, f};
+use crate::common::{c, f};
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 use perch_model::{
     Branch, CaptureOutcome, DEFAULT_CAPTURE_REACH, Error, Material, Mechanism, MissReason,
     PerchBody, PerchKind, PerchSystem, State, StepReport, TipState, VehicleState,
 };
 use proptest::prelude::*;
+use test_support::SplitMix64;
 
 const MASS: f64 = 2.7;
 /// The mount point in the body frame \[m\] (the paper's preset).
@@ -292,6 +290,7 @@ fn the_hanging_drone_bounces_on_the_branch_at_the_spec_frequency() {
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
     use perch_model::{MechanismParams, PerchPhysics, PinchCapstan};
 
     /// With today's physics a rigid-perch system is the bare mechanism bit for bit, and so is
@@ -302,7 +301,7 @@ for_f32_f64! {
         let mut sys = PerchSystem::new(Mechanism::<T>::paper(), body);
         let mut bare = Mechanism::<T>::paper();
         let mut via = Mechanism::<T>::with_physics(&MechanismParams::paper_mechanism(), PinchCapstan::paper(), &PerchPhysics::today()).unwrap();
-        let mut rng = Rng(7);
+        let mut rng = SplitMix64::new(7);
         sys.mechanism_mut().trigger().unwrap();
         bare.trigger().unwrap();
         via.trigger().unwrap();
@@ -336,7 +335,7 @@ for_f32_f64! {
         for branch in [None, Some(1.2)] {
             let mut sim = Sim::<T>::new(physical(0.04, branch), 0.002, 0.0, 0.1, 0.0);
             sim.sys.mechanism_mut().trigger().unwrap();
-            let mut rng = Rng(11);
+            let mut rng = SplitMix64::new(11);
             let poison = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, 1e30, -1e7];
             for i in 0..3000 {
                 if i % 3 == 0 {
@@ -344,8 +343,8 @@ for_f32_f64! {
                     let mut v = sim.vehicle;
                     let mut tip = *sim.sys.tip();
                     let mut dt = 1e-4;
-                    let bad = poison[(rng.next() % 6) as usize];
-                    match rng.next() % 8 {
+                    let bad = poison[(rng.next_u64() % 6) as usize];
+                    match rng.next_u64() % 8 {
                         7 => {
                             v.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c(bad), T::zero(), T::zero(), T::zero()))
                         }

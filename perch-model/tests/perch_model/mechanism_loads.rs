@@ -1,10 +1,7 @@
 //! The mechanism under load: impact, joint, hanging, escape, strip reaction, frames (split from
 //! `mechanism.rs`).
 
-#[macro_use]
-mod common;
-
-use common::{MASS, PointMass, W, below, c, close_on, f};
+use crate::common::{MASS, PointMass, W, below, close_on};
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::{
     Error, GripCapacity, MAX_STEP, Mechanism, MechanismParams, MechanismWrench, Perch,
@@ -13,6 +10,7 @@ use perch_model::{
 use proptest::prelude::*;
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
     // ------------------------------------------------------------------ impact
 
     proptest! {
@@ -92,7 +90,7 @@ for_f32_f64! {
             prop_assert!((cap - f(m.capacity(c(d)))).abs() < 1e-6 * cap);
             let x = ratio * cap / 5e3;
             let mut pulled = kin;
-            if axial { pulled.position.y += c::<T>(x) } else { pulled.position.z -= c::<T>(x) }
+            if axial { pulled.position.y += c(x) } else { pulled.position.z -= c(x) }
             let w = m.step(c(1e-3), &pulled).unwrap();
             if ratio < 1.0 {
                 prop_assert_eq!(m.state(), State::Gripped);
@@ -117,10 +115,10 @@ for_f32_f64! {
         }
         // Pushed 5 mm toward the bar (still 5 mm short of it): no force from the strips.
         let mut pushed = kin;
-        pushed.position.z += c::<T>(0.005);
+        pushed.position.z += c(0.005);
         assert_eq!(f(m.wrench(&pushed).unwrap().force.norm()), 0.0);
         // Pushed 2 mm into the bar: the Kelvin-Voigt contact pushes back, k * 2 mm.
-        pushed.position.z += c::<T>(0.007);
+        pushed.position.z += c(0.007);
         let w = m.wrench(&pushed).unwrap();
         assert!((f(w.force.z) + 2e4 * 0.002).abs() < 0.05, "{}", f(w.force.z));
         // Rolled about the perch axis by 0.02 rad: restoring torque -10 N m/rad * angle.
@@ -341,7 +339,7 @@ for_f32_f64! {
 #[test]
 fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
     let mut m = Mechanism::<f64>::paper();
-    let far = common::below::<f64>(0.05, 0.5);
+    let far = crate::common::below::<f64>(0.05, 0.5);
     m.trigger().unwrap();
     while m.state() != State::FreeClosed {
         m.step(1e-3, &far).unwrap();
@@ -379,7 +377,7 @@ fn a_non_finite_capacity_model_grips_with_no_capacity() {
     for model_capacity in [f64::INFINITY, f64::NAN, 0.0] {
         let params = MechanismParams::paper_mechanism();
         let mut m = Mechanism::new(&params, Fixed(model_capacity)).unwrap();
-        let at_rest = common::below::<f64>(0.05, 0.005);
+        let at_rest = crate::common::below::<f64>(0.05, 0.005);
         close_on(&mut m, &at_rest, 1e-3);
         assert_eq!(m.state(), State::Gripped, "capacity {model_capacity}");
         for _ in 0..100 {
@@ -400,7 +398,7 @@ fn a_non_finite_capacity_model_grips_with_no_capacity() {
 /// it is refused.
 #[test]
 fn a_step_of_max_step_is_accepted() {
-    let far = common::below::<f64>(0.05, 1.0);
+    let far = crate::common::below::<f64>(0.05, 1.0);
     let mut m = Mechanism::<f64>::paper();
     m.trigger().unwrap();
     assert!(m.step(MAX_STEP, &far).is_ok());
@@ -413,7 +411,7 @@ fn a_step_of_max_step_is_accepted() {
 #[test]
 fn a_step_to_the_exact_end_of_the_reel_finishes_it() {
     let mut m = Mechanism::<f64>::paper();
-    let far = common::below::<f64>(0.05, 0.5);
+    let far = crate::common::below::<f64>(0.05, 0.5);
     m.trigger().unwrap();
     while m.state() != State::FreeClosed {
         m.step(1e-3, &far).unwrap();
@@ -435,7 +433,7 @@ fn a_step_to_the_exact_end_of_the_reel_finishes_it() {
 fn a_perch_of_the_coil_diameter_is_not_gripped() {
     let d0 = MechanismParams::paper_mechanism().coil_diameter;
     let mut m = Mechanism::<f64>::paper();
-    let kin = common::below::<f64>(d0, 0.002);
+    let kin = crate::common::below::<f64>(d0, 0.002);
     close_on(&mut m, &kin, 1e-3);
     assert_eq!(m.state(), State::FreeClosed);
     assert_eq!(m.closure_fraction(), 1.0);
@@ -449,7 +447,7 @@ fn a_perch_of_the_coil_diameter_is_not_gripped() {
 fn the_step_containing_the_contact_spends_the_rest_of_it_gripped() {
     for dt in [1e-3, 2.5e-3, 7e-3] {
         let mut m = Mechanism::<f64>::paper();
-        let kin = common::below::<f64>(0.05, 0.005);
+        let kin = crate::common::below::<f64>(0.05, 0.005);
         let elapsed = close_on(&mut m, &kin, dt);
         assert_eq!(m.state(), State::Gripped);
         let closure = m.closure_time().unwrap();
@@ -469,7 +467,7 @@ fn the_grip_builds_up_over_the_pinch_time() {
     let pinch = MechanismParams::paper_mechanism().pinch_time;
     let d = 0.05;
     let mut m = Mechanism::<f64>::paper();
-    let at_rest = common::below::<f64>(d, 0.005);
+    let at_rest = crate::common::below::<f64>(d, 0.005);
     close_on(&mut m, &at_rest, 1e-4);
     assert_eq!(m.state(), State::Gripped);
     // 1 mm further from the bar: the joint pulls back, the contact is not touched.

@@ -1,43 +1,20 @@
-//! Shared test helpers: the f32/f64 macro, conversions, scenario builders and a point-mass
-//! integrator standing in for the airframe.
+//! Shared test helpers: conversions, the relative tolerance per scalar, scenario builders, a
+//! point-mass integrator standing in for the airframe, and hostile vectors. The generator, the
+//! hostile values and the f32/f64 macro are `test_support`'s.
 #![allow(dead_code, unreachable_pub)]
 
 use nalgebra::{RealField, UnitQuaternion, Vector3};
 use perch_model::{GripCapacity, Mechanism, MechanismWrench, Perch, RelativeKinematics, State};
+use test_support::SplitMix64;
 
-/// Runs the items once with `T = f32` (module `f32_tests`) and once with `T = f64` (`f64_tests`);
-/// `REL` is a relative tolerance suited to the scalar.
-#[allow(unused_macros)]
-macro_rules! for_f32_f64 {
-    ($($body:tt)*) => {
-        mod f32_tests {
-            #[allow(unused_imports)]
-            use super::*;
-            #[allow(unused_imports)]
-            use num_traits::{One, Zero};
-            #[allow(dead_code)]
-            type T = f32;
-            #[allow(dead_code)]
-            const REL: f64 = 2e-4;
-            $($body)*
-        }
-        mod f64_tests {
-            #[allow(unused_imports)]
-            use super::*;
-            #[allow(unused_imports)]
-            use num_traits::{One, Zero};
-            #[allow(dead_code)]
-            type T = f64;
-            #[allow(dead_code)]
-            const REL: f64 = 1e-9;
-            $($body)*
-        }
-    };
+/// The relative tolerance of the closed-form comparisons in `for_f32_f64!` bodies
+/// (`const REL: f64 = rel(IS_F32);`): 2e-4 in `f32`, 1e-9 in `f64`.
+pub const fn rel(is_f32: bool) -> f64 {
+    if is_f32 { 2e-4 } else { 1e-9 }
 }
 
-pub fn c<T: RealField + Copy>(x: f64) -> T {
-    nalgebra::convert::<f64, T>(x)
-}
+/// An `f64` in `T`.
+pub use test_support::to as c;
 
 pub fn f<T: RealField + Copy>(x: T) -> f64 {
     nalgebra::try_convert::<T, f64>(x).expect("representable")
@@ -122,43 +99,14 @@ pub fn first_passage(target: f64, wn: f64, zeta: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// SplitMix64 with a hostile-value generator: NaN, ±∞, ±f64::MAX, 1e300 … 1e39, subnormals,
-/// −0.0 and log-uniform magnitudes (11 draws in 24), mixed with good values in `±good`.
-pub struct Rng(pub u64);
+/// Hostile vectors: three [`SplitMix64::mixed`] components, each `good·u` or a hostile value.
+pub trait MixedVector {
+    /// Three mixed components aimed at the range `good`, in `T`.
+    fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T>;
+}
 
-impl Rng {
-    pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn hostile(&mut self, good: f64) -> f64 {
-        let s = if self.next() & 1 == 0 { 1.0 } else { -1.0 };
-        match self.next() % 24 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => f64::NEG_INFINITY,
-            3 => s * f64::MAX,
-            4 => s * 1e300,
-            5 => s * 1e305,
-            6 => s * 1e39,
-            7 => s * 1e6,
-            8 => s * 5e-324 * (1 + self.next() % 1000) as f64,
-            9 => -0.0,
-            10 => s * 10f64.powf(-320.0 + 628.0 * self.unit()),
-            _ => good * (2.0 * self.unit() - 1.0),
-        }
-    }
-    pub fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T> {
-        Vector3::new(
-            c(self.hostile(good)),
-            c(self.hostile(good)),
-            c(self.hostile(good)),
-        )
+impl MixedVector for SplitMix64 {
+    fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T> {
+        Vector3::from(self.mixed_array::<3>(good)).map(c)
     }
 }

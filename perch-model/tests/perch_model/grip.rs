@@ -2,9 +2,6 @@
 //! μ·F(d)·d/2, Coulomb sliding beyond it (a Jenkins element: elastic unloading after a slide),
 //! and the strips' bending stiffness (not a clamp) about the two normal axes.
 
-#[macro_use]
-mod common;
-
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::grip::{SlipGains, slide, slip_excess, slipping_joint_wrench};
 use perch_model::laws::{GripPoint, JointGains};
@@ -17,28 +14,28 @@ const D: f64 = 0.05;
 fn gains<T: nalgebra::RealField + Copy>() -> SlipGains<T> {
     let p = SlippingGrip::paper();
     SlipGains {
-        torsion_stiffness: common::c(p.torsion_stiffness),
-        torsion_damping: common::c(p.torsion_damping),
-        bending_stiffness: common::c(p.bending_stiffness),
-        bending_damping: common::c(p.bending_damping),
+        torsion_stiffness: crate::common::c(p.torsion_stiffness),
+        torsion_damping: crate::common::c(p.torsion_damping),
+        bending_stiffness: crate::common::c(p.bending_stiffness),
+        bending_damping: crate::common::c(p.bending_damping),
     }
 }
 
 fn translation<T: nalgebra::RealField + Copy>() -> JointGains<T> {
     JointGains {
-        stiffness: common::c(5e3),
-        damping: common::c(50.0),
-        torsion_stiffness: common::c(10.0),
-        torsion_damping: common::c(0.2),
-        clamp_stiffness: common::c(30.0),
-        clamp_damping: common::c(1.0),
+        stiffness: crate::common::c(5e3),
+        damping: crate::common::c(50.0),
+        torsion_stiffness: crate::common::c(10.0),
+        torsion_damping: crate::common::c(0.2),
+        clamp_stiffness: crate::common::c(30.0),
+        clamp_damping: crate::common::c(1.0),
     }
 }
 
 /// The grip on a y-axis bar under the mount point, reference attitude level.
 fn grip<T: nalgebra::RealField + Copy>() -> GripPoint<T> {
     GripPoint {
-        anchor: Vector3::new(T::zero(), T::zero(), common::c(-0.5 * D)),
+        anchor: Vector3::new(T::zero(), T::zero(), crate::common::c(-0.5 * D)),
         normal: -Vector3::z_axis(),
         axis: Vector3::y_axis(),
         attitude: UnitQuaternion::identity(),
@@ -48,14 +45,14 @@ fn grip<T: nalgebra::RealField + Copy>() -> GripPoint<T> {
 /// The mount point at the anchor, turned by `rotation` (axis-angle vector, world) from the
 /// reference.
 fn turned<T: nalgebra::RealField + Copy>(rotation: Vector3<f64>) -> RelativeKinematics<T> {
-    let mut kin = common::below::<T>(D, 0.0);
-    kin.attitude = UnitQuaternion::from_scaled_axis(rotation.map(common::c::<T>));
+    let mut kin = crate::common::below::<T>(D, 0.0);
+    kin.attitude = UnitQuaternion::from_scaled_axis(rotation.map(crate::common::c::<T>));
     kin
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
     use super::{gains, grip, translation, turned};
-    use common::{c, f};
 
     #[test]
     fn below_the_slip_torque_the_grip_is_a_torsion_spring() {
@@ -102,14 +99,14 @@ for_f32_f64! {
         for axis in [Vector3::x(), Vector3::z()] {
             let kin = turned::<T>(axis * 0.02);
             let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), T::one(), c(0.5)).unwrap();
-            let about = f(w.torque.dot(&axis.map(c::<T>)));
+            let about = f(w.torque.dot(&axis.map(c)));
             let measured = 2.0 * 0.01f64.sin();
             // 3 N·m/rad [est], not the clamp's 30.
             assert!((about + 3.0 * measured).abs() < 1e-5, "about {axis:?}: {about}");
             assert!(f(w.torque.y).abs() < 1e-6);
             // The build-up scales it.
             let half = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), c(0.5), c(0.5)).unwrap();
-            assert!((f(half.torque.dot(&axis.map(c::<T>))) - 0.5 * about).abs() < 1e-6);
+            assert!((f(half.torque.dot(&axis.map(c))) - 0.5 * about).abs() < 1e-6);
         }
     }
 
@@ -136,8 +133,8 @@ for_f32_f64! {
     #[test]
     fn the_mechanism_slides_about_the_perch_at_the_slip_torque() {
         let mut m = Mechanism::<T>::physical(Material::PlanedWood).unwrap();
-        let mut kin = common::below::<T>(D, 0.0);
-        common::close_on(&mut m, &kin, 1e-3);
+        let mut kin = crate::common::below::<T>(D, 0.0);
+        crate::common::close_on(&mut m, &kin, 1e-3);
         for _ in 0..30 {
             m.step(c(1e-3), &kin).unwrap();
         }
@@ -177,8 +174,8 @@ for_f32_f64! {
         for material in [Material::PlanedWood, Material::Wood, Material::SteelPipe, Material::SteelWireRope, Material::Pvc] {
             for d in [0.035, 0.05, 0.085] {
                 let mut m = Mechanism::<T>::physical(material).unwrap();
-                let kin = common::below::<T>(d, 0.0);
-                common::close_on(&mut m, &kin, 1e-3);
+                let kin = crate::common::below::<T>(d, 0.0);
+                crate::common::close_on(&mut m, &kin, 1e-3);
                 for _ in 0..30 {
                     m.step(c(1e-3), &kin).unwrap();
                 }

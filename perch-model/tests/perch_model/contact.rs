@@ -1,13 +1,11 @@
 //! The Hunt–Crossley contact: no force step at touch, its calibration (peak and restitution),
 //! the closed-form restitution, friction and the spin couple, and its input ranges.
 
-#[macro_use]
-mod common;
-
-use common::{Rng, c, f};
+use crate::common::MixedVector;
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::contact::{ContactGains, hunt_crossley_force, hunt_crossley_wrench};
 use perch_model::{ContactExponent, Error, HuntCrossley, MAX_KINEMATIC, Perch, RelativeKinematics};
+use test_support::SplitMix64;
 
 /// The restitution of Hunt–Crossley in closed form: `z(1 + e) = ln((1 + z)/(1 − z e))` with
 /// `z = α v₀`, for any exponent (from `v dv/(1 + z v) = −xⁿ dx` integrated over the impact),
@@ -231,6 +229,8 @@ fn contact_parameters_are_refused_by_name() {
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
+    const REL: f64 = crate::common::rel(IS_F32);
     fn gains() -> ContactGains<T> {
         ContactGains {
             stiffness: c(1.1e4),
@@ -273,7 +273,7 @@ for_f32_f64! {
     #[test]
     fn the_normal_force_is_the_law() {
         let g = gains();
-        let f = |d: f64, r: f64, g: &ContactGains<T>| common::f(hunt_crossley_force::<T>(c(d), c(r), g).unwrap());
+        let f = |d: f64, r: f64, g: &ContactGains<T>| crate::common::f(hunt_crossley_force::<T>(c(d), c(r), g).unwrap());
         let near = |a: f64, b: f64| assert!((a - b).abs() <= 10.0 * REL * b.abs(), "{a} vs {b}");
         near(f(0.002, 0.3, &g), 1.1e4 * 0.002 * (1.0 + 12.8 * 0.3));
         near(f(0.002, -0.05, &g), 1.1e4 * 0.002 * (1.0 - 12.8 * 0.05));
@@ -378,7 +378,7 @@ for_f32_f64! {
         assert_eq!(hunt_crossley_force::<T>(c(f64::NAN), T::zero(), &g), Err(Error::NonFinite("depth")));
         assert_eq!(hunt_crossley_force::<T>(T::zero(), c(1e30), &g), Err(Error::OutOfRange("rate")));
         assert!(hunt_crossley_force::<T>(T::zero(), c(-1e39), &g).is_err());
-        assert_eq!(hunt_crossley_force::<T>(edge * c::<T>(1.001), T::zero(), &g), Err(Error::OutOfRange("depth")));
+        assert_eq!(hunt_crossley_force::<T>(edge * c(1.001), T::zero(), &g), Err(Error::OutOfRange("depth")));
         type Edit<T> = fn(&mut ContactGains<T>, T);
         let fields: [(Edit<T>, &str, f64); 5] = [
             (|g, v| g.stiffness = v, "contact_stiffness", 1e12),
@@ -394,7 +394,7 @@ for_f32_f64! {
             for bad in [f64::NAN, f64::INFINITY, -1.0, 1e39, hi * 1.01] {
                 let mut b = g;
                 edit(&mut b, c(bad));
-                let want = if c::<T>(bad).is_finite() { Error::OutOfRange(name) } else { Error::NonFinite(name) };
+                let want = if c(bad).is_finite() { Error::OutOfRange(name) } else { Error::NonFinite(name) };
                 assert_eq!(b.validate(), Err(want), "{name} = {bad}");
                 assert_eq!(hunt_crossley_force::<T>(c(0.001), T::zero(), &b), Err(want));
                 assert_eq!(hunt_crossley_wrench(&pressed(0.001, Vector3::zeros(), Vector3::zeros()), &b).map(|w| w.force), Err(want));
@@ -411,7 +411,7 @@ for_f32_f64! {
             friction_speed: c(1e-6),
             spin_radius: c(1.0),
         };
-        let mut rng = Rng(0x5eed_c0a7);
+        let mut rng = SplitMix64::new(0x5eed_c0a7);
         let mut oks = 0;
         for i in 0..20_000 {
             let kin = RelativeKinematics {
@@ -426,7 +426,7 @@ for_f32_f64! {
                 oks += 1;
                 assert!(w.is_finite(), "{kin:?} gave {w:?}");
             }
-            if let Ok(x) = hunt_crossley_force::<T>(c(rng.hostile(60.0)), c(rng.hostile(1e6)), &gains) {
+            if let Ok(x) = hunt_crossley_force::<T>(c(rng.mixed(60.0)), c(rng.mixed(1e6)), &gains) {
                 assert!(x.is_finite() && x >= T::zero());
             }
         }

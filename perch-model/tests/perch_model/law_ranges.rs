@@ -1,18 +1,16 @@
 //! The laws' input ranges: every check at its edge (a value just inside is accepted, one just
 //! outside refused, naming the input), and a seeded campaign of hostile inputs through every law
 //! in which no `Ok` value is ever non-finite. `cargo test --release -p perch-model --test
-//! law_ranges` runs 1e5 calls per law and scalar; `-- --ignored` runs 1e6.
+//! perch_model law_ranges` runs 1e5 calls per law and scalar; `-- --ignored` runs 1e6.
 
-#[macro_use]
-mod common;
-
-use common::{Rng, c};
+use crate::common::{MixedVector, c};
 use nalgebra::{Quaternion, RealField, Unit, UnitQuaternion, Vector3};
 use perch_model::laws::{
     GripPoint, JointGains, closure_step, contact_force, joint_wrench, release_pulse,
     surface_normal, wraps,
 };
 use perch_model::{Error, MAX_CLOSURE_FREQUENCY, MAX_KINEMATIC, Perch, RelativeKinematics};
+use test_support::SplitMix64;
 
 fn gains<T: RealField + Copy>() -> JointGains<T> {
     JointGains {
@@ -59,6 +57,7 @@ fn largest_coefficient<T: RealField + Copy>() -> T {
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
     #[test]
     fn the_closure_step_refuses_each_input_by_name_at_its_edge() {
         let ok = |s: f64, rate: f64, h: f64, wn: f64, zeta: f64| {
@@ -133,7 +132,7 @@ for_f32_f64! {
         let largest = largest_coefficient::<T>();
         assert!(call(p, v, largest, largest).map(|f| f.iter().all(|x| x.is_finite())) == Ok(true));
         assert_eq!(
-            call(p, v, largest * c::<T>(1.001), cs),
+            call(p, v, largest * c(1.001), cs),
             Err(Error::OutOfRange("stiffness"))
         );
         let huge: T = c(if core::mem::size_of::<T>() == 4 { 1e30 } else { 1e300 });
@@ -191,7 +190,7 @@ for_f32_f64! {
         for (u, expected) in [(-0.5, 0.0), (-1e30, 0.0), (1.5, 0.0), (3e38, 0.0), (0.5, 1.0)] {
             assert_eq!(release_pulse::<T>(c(u)), Ok(c(expected)), "u = {u}");
         }
-        assert!((release_pulse::<T>(c(0.25)).unwrap() - c::<T>(0.75)).abs() < c(1e-6));
+        assert!((release_pulse::<T>(c(0.25)).unwrap() - c(0.75)).abs() < c(1e-6));
         assert_eq!(release_pulse::<T>(c(f64::NAN)), Err(Error::NonFinite("u")));
         assert_eq!(release_pulse::<T>(c(f64::NEG_INFINITY)), Err(Error::NonFinite("u")));
     }
@@ -250,15 +249,11 @@ for_f32_f64! {
 /// in positions, velocities, coefficients, directions, fractions and steps. Every `Ok` value
 /// is finite; every refusal names an input.
 fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let perch = Perch::<T>::horizontal_y(c(0.05)).unwrap();
-    let direction = |rng: &mut Rng| {
-        let v = Vector3::new(
-            c::<T>(rng.hostile(1.0)),
-            c(rng.hostile(1.0)),
-            c(rng.hostile(1.0)),
-        );
-        if rng.next().is_multiple_of(2) {
+    let direction = |rng: &mut SplitMix64| {
+        let v = Vector3::new(c::<T>(rng.mixed(1.0)), c(rng.mixed(1.0)), c(rng.mixed(1.0)));
+        if rng.next_u64().is_multiple_of(2) {
             Unit::try_new(v, c(1e-6)).unwrap_or(Vector3::y_axis())
         } else {
             Unit::new_unchecked(v)
@@ -271,20 +266,20 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
             position: rng.v3(0.1),
             velocity: rng.v3(2.0),
             attitude: UnitQuaternion::new_unchecked(Quaternion::new(
-                c(1.0 + 1e-4 * rng.hostile(1.0)),
-                c(rng.hostile(0.02)),
-                c(rng.hostile(0.02)),
+                c(1.0 + 1e-4 * rng.mixed(1.0)),
+                c(rng.mixed(0.02)),
+                c(rng.mixed(0.02)),
                 T::zero(),
             )),
             angular_velocity: rng.v3(5.0),
         };
-        let coefficient = |rng: &mut Rng| c::<T>(rng.hostile(1e4).abs());
+        let coefficient = |rng: &mut SplitMix64| c::<T>(rng.mixed(1e4).abs());
         if let Ok((s, rate)) = closure_step::<T>(
-            c(rng.hostile(1.0)),
-            c(rng.hostile(100.0)),
-            c(rng.hostile(1e-4)),
-            c(rng.hostile(2e3)),
-            c(rng.hostile(2.0)),
+            c(rng.mixed(1.0)),
+            c(rng.mixed(100.0)),
+            c(rng.mixed(1e-4)),
+            c(rng.mixed(2e3)),
+            c(rng.mixed(2.0)),
         ) {
             assert!(finite(&[s, rate]));
         }
@@ -303,10 +298,10 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
         let _ = wraps(
             &kin,
             &direction(&mut rng),
-            c(rng.hostile(0.01)),
-            c(rng.hostile(1.0)),
+            c(rng.mixed(0.01)),
+            c(rng.mixed(1.0)),
         );
-        if let Ok(p) = release_pulse::<T>(c(rng.hostile(1.0))) {
+        if let Ok(p) = release_pulse::<T>(c(rng.mixed(1.0))) {
             assert!(p.is_finite());
         }
         let grip = GripPoint {
@@ -323,14 +318,14 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
             clamp_stiffness: coefficient(&mut rng),
             clamp_damping: coefficient(&mut rng),
         };
-        if let Ok(w) = joint_wrench(&kin, &grip, &gains, c(rng.hostile(1.0))) {
+        if let Ok(w) = joint_wrench(&kin, &grip, &gains, c(rng.mixed(1.0))) {
             assert!(w.is_finite(), "{w:?}");
         }
     }
 }
 
 #[test]
-#[ignore = "1e6 calls per law and scalar: cargo test --release -p perch-model --test law_ranges -- --ignored"]
+#[ignore = "1e6 calls per law and scalar: cargo test --release -p perch-model --test perch_model law_ranges -- --ignored"]
 fn hostile_inputs_never_give_a_non_finite_value_1e6() {
     campaign::<f32>(1_000_000, 4141);
     campaign::<f64>(1_000_000, 4142);

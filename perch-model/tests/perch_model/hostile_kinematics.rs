@@ -1,27 +1,12 @@
 //! Hostile kinematics: finite absurd values (the cases that once produced non-finite forces)
 //! and the seeded campaign of `Mechanism::step` / `wrench`. `cargo test --release -p
-//! perch-model --test hostile_kinematics` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
+//! perch-model --test perch_model hostile_kinematics` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3, convert};
-mod common;
+use test_support::SplitMix64;
 
-use common::Rng;
+use crate::common::MixedVector;
 use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
-
-macro_rules! for_f32_f64 {
-    ($name:ident, $body:ident) => {
-        mod $name {
-            #[test]
-            fn f32() {
-                super::$body::<f32>();
-            }
-            #[test]
-            fn f64() {
-                super::$body::<f64>();
-            }
-        }
-    };
-}
 
 /// A perch of 1e305 m and a finite non-unit attitude are refused.
 #[test]
@@ -70,7 +55,7 @@ fn mechanism_constructors_refuse_what_the_float_type_cannot_hold() {
 /// Hostile kinematics and time steps through a full trigger–grip–escape cycle: every `Ok`
 /// wrench is finite, `load()` is finite, and the mechanism still grips afterwards.
 fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut mech = Mechanism::<T>::paper();
     let perch = Perch::horizontal_y(convert::<f64, T>(0.05)).unwrap();
     let at = Vector3::new(T::zero(), T::zero(), convert::<f64, T>(-0.035));
@@ -82,14 +67,14 @@ fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
             let _ = mech.arm();
         }
         let q = UnitQuaternion::new_unchecked(Quaternion::new(
-            convert(1.0 + 1e-4 * rng.hostile(1.0)),
-            convert(rng.hostile(0.01)),
+            convert(1.0 + 1e-4 * rng.mixed(1.0)),
+            convert(rng.mixed(0.01)),
             convert(0.0),
             convert(0.0),
         ));
         let kin = RelativeKinematics {
             perch,
-            position: if rng.next().is_multiple_of(2) {
+            position: if rng.next_u64().is_multiple_of(2) {
                 at
             } else {
                 rng.v3(0.1)
@@ -98,8 +83,8 @@ fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
             attitude: q,
             angular_velocity: rng.v3(1.0),
         };
-        let dt: T = convert(if rng.next().is_multiple_of(4) {
-            rng.hostile(1e-3)
+        let dt: T = convert(if rng.next_u64().is_multiple_of(4) {
+            rng.mixed(1e-3)
         } else {
             1e-3
         });
@@ -116,7 +101,7 @@ fn campaign_quick<T: RealField + Copy>() {
 for_f32_f64!(campaign_mechanism, campaign_quick);
 
 #[test]
-#[ignore = "1e6 hostile inputs: cargo test --release -p perch-model --test hostile_kinematics -- --ignored"]
+#[ignore = "1e6 hostile inputs: cargo test --release -p perch-model --test perch_model hostile_kinematics -- --ignored"]
 fn campaign_mechanism_full() {
     campaign::<f32>(1_000_000, 7777);
     campaign::<f64>(1_000_000, 7778);

@@ -1,13 +1,11 @@
 //! Grip capacity F(d): the checks every model must pass, for both shapes and both scalars.
 
-#[macro_use]
-mod common;
-
-use common::{W, c, f};
+use crate::common::{W, c, f};
 use perch_model::{
     Error, GripCapacity, MechanismParams, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal,
 };
 use proptest::prelude::*;
+use test_support::SplitMix64;
 
 /// F in newtons at `d_mm` millimetres.
 fn cap<T: nalgebra::RealField + Copy>(m: &impl GripCapacity<T>, d_mm: f64) -> f64 {
@@ -49,6 +47,8 @@ fn shape_checks<T: nalgebra::RealField + Copy>(m: &impl GripCapacity<T>, rel: f6
 }
 
 for_f32_f64! {
+    use num_traits::{One, Zero};
+    const REL: f64 = crate::common::rel(IS_F32);
     #[test]
     fn pinch_capstan_passes_the_shape_checks() {
         shape_checks(&PinchCapstan::<T>::paper(), REL);
@@ -240,7 +240,7 @@ fn a_calibration_that_overflows_is_refused() {
 /// fault, every capacity the accepted models give is finite, and the largest β accepted with
 /// the paper's stall force is the bound `ln(T::MAX / CAPACITY_MARGIN) − ln F_s`.
 fn capacity_bound_refusals<T: nalgebra::RealField + Copy>() {
-    let t_max: f64 = common::f(T::max_value().unwrap());
+    let t_max: f64 = crate::common::f(T::max_value().unwrap());
     let paper = PinchCapstan::<f64>::paper();
     let (fs, d0, beta) = (paper.stall_force(), paper.coil_diameter(), paper.beta());
     for stall in [f64::MAX, t_max, t_max / 2.0] {
@@ -298,24 +298,24 @@ fn capacity_bound_refusals<T: nalgebra::RealField + Copy>() {
         Err(Error::OutOfRange("peak_force"))
     );
     // Hostile arguments: every accepted model's capacity is finite at every diameter.
-    let mut rng = common::Rng(34);
+    let mut rng = SplitMix64::new(34);
     for _ in 0..20_000 {
-        let (s, d, b) = (rng.hostile(30.0), rng.hostile(0.03), rng.hostile(2.5));
-        let diameter: T = common::c(rng.hostile(0.05));
+        let (s, d, b) = (rng.mixed(30.0), rng.mixed(0.03), rng.mixed(2.5));
+        let diameter: T = crate::common::c(rng.mixed(0.05));
         if let Ok(m) = PinchCapstan::<T>::new(s, d, b) {
-            let at = |x: f64| common::f(m.capacity(common::c(x)));
+            let at = |x: f64| crate::common::f(m.capacity(crate::common::c(x)));
             for x in [
                 d * (1.0 + 1e-7),
                 d * 1.5,
                 d * 2.0,
                 d * 1e6,
-                common::f(diameter),
+                crate::common::f(diameter),
             ] {
                 assert!(at(x).is_finite(), "F_s {s:e}, d₀ {d:e}, β {b:e} at {x:e}");
             }
         }
     }
-    let capacity = |x: f64| common::f(edge.capacity(common::c(x)));
+    let capacity = |x: f64| crate::common::f(edge.capacity(crate::common::c(x)));
     for k in 1..=1000 {
         assert!(capacity(d0 * (1.0 + f64::from(k) / 100.0)).is_finite());
     }
