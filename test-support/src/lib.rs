@@ -8,7 +8,9 @@
 //!   beyond a stated range);
 //! - [`for_f32_f64!`], which runs a test body for `f32` and for `f64`;
 //! - [`Scalar`], the scalars under test with their rounding and the tolerances built on it;
-//! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one.
+//! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one;
+//! - with the `serde` feature, `round_trip` and `assert_round_trip`, the JSON round trip of
+//!   the libraries' serde tests.
 //!
 //! ```
 //! use test_support::{SplitMix64, hostile};
@@ -20,11 +22,15 @@
 #![forbid(unsafe_code)]
 
 mod hostile;
+#[cfg(feature = "serde")]
+mod json;
 mod macros;
 mod rng;
 mod scalar;
 
 pub use hostile::{hostile, mixed};
+#[cfg(feature = "serde")]
+pub use json::{assert_round_trip, round_trip};
 pub use rng::SplitMix64;
 pub use scalar::{Scalar, to};
 

@@ -10,13 +10,7 @@ use ehgo::{
 };
 use nalgebra::SVector;
 use proptest::prelude::*;
-use serde::{Serialize, de::DeserializeOwned};
-
-fn round_trip<V: Serialize + DeserializeOwned + PartialEq + core::fmt::Debug>(value: &V) {
-    let text = serde_json::to_string(value).unwrap();
-    let back: V = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
-    assert_eq!(&back, value, "{text}");
-}
+use test_support::assert_round_trip;
 
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -60,9 +54,9 @@ proptest! {
             l1, l2, epsilon, sample_period: h, discretization: d, input_gain: gain,
             max_gain_ratio: r_max,
         };
-        round_trip(&params);
-        round_trip(&FilteredCascadedEhgoParams::per_channel(params, tau));
-        round_trip(&params.channel(1).unwrap());
+        assert_round_trip(&params);
+        assert_round_trip(&FilteredCascadedEhgoParams::per_channel(params, tau));
+        assert_round_trip(&params.channel(1).unwrap());
     }
 
     #[test]
@@ -77,8 +71,8 @@ proptest! {
         let mut standard = StandardEhgoParams::<3>::per_channel(alpha, epsilon, h)
             .with_input_gain(gain);
         standard.filtered = filtered;
-        round_trip(&standard);
-        round_trip(&LowPowerEhgoParams::<3>::per_channel(gains, epsilon, h).with_input_gain(gain));
+        assert_round_trip(&standard);
+        assert_round_trip(&LowPowerEhgoParams::<3>::per_channel(gains, epsilon, h).with_input_gain(gain));
     }
 
     #[test]
@@ -87,13 +81,13 @@ proptest! {
         disturbance in prop::array::uniform3(finite()),
         sigma in finite(),
     ) {
-        round_trip(&Estimate::<f64, 3> {
+        assert_round_trip(&Estimate::<f64, 3> {
             rate: SVector::from(rate),
             disturbance: SVector::from(disturbance),
         });
-        round_trip(&InputRange { measurement: rate[0], input: rate[1], acceleration: rate[2], rate: sigma });
-        round_trip(&Noise::Rms(sigma));
-        round_trip(&Noise::Density(sigma));
+        assert_round_trip(&InputRange { measurement: rate[0], input: rate[1], acceleration: rate[2], rate: sigma });
+        assert_round_trip(&Noise::Rms(sigma));
+        assert_round_trip(&Noise::Density(sigma));
     }
 }
 

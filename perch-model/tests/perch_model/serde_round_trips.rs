@@ -10,14 +10,7 @@ use perch_model::{
     SlippingGrip, SplitLogNormal, State, TipState, VehicleState,
 };
 use proptest::prelude::*;
-use serde::Serialize;
-use serde::de::DeserializeOwned;
-
-/// `value` → JSON → value.
-fn round_trip<V: Serialize + DeserializeOwned>(value: &V) -> V {
-    let json = serde_json::to_string(value).unwrap();
-    serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"))
-}
+use test_support::round_trip;
 
 /// A finite value of either sign across many decades (what a config file may hold).
 fn number() -> impl Strategy<Value = f64> {

@@ -8,13 +8,7 @@ use sat_control::tuning::{PdGains, PidGains};
 use sat_control::{
     AntiWindup, ControlOutput, LawParams, NominalGain, Pid, PidParams, Reference, Status,
 };
-use serde::{Serialize, de::DeserializeOwned};
-
-fn round_trip<V: Serialize + DeserializeOwned + PartialEq + core::fmt::Debug>(value: &V) {
-    let text = serde_json::to_string(value).unwrap();
-    let back: V = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
-    assert_eq!(&back, value, "{text}");
-}
+use test_support::assert_round_trip;
 
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![-1e300..1e300_f64, -1.0..1.0_f64, Just(0.0)]
@@ -41,9 +35,9 @@ proptest! {
         mass in any::<bool>(),
     ) {
         let nominal_gain = if mass { NominalGain::Mass(m0) } else { NominalGain::Inertia(inertia) };
-        round_trip(&LawParams::<3> { kp, kd, bound, nominal_gain, feed_forward, known_acceleration: kappa });
-        round_trip(&PdGains { kp: kp[0], kd: kd[0] });
-        round_trip(&PidGains { kp: kp[0], ki: kd[1], kd: kd[2] });
+        assert_round_trip(&LawParams::<3> { kp, kd, bound, nominal_gain, feed_forward, known_acceleration: kappa });
+        assert_round_trip(&PdGains { kp: kp[0], kd: kd[0] });
+        assert_round_trip(&PidGains { kp: kp[0], ki: kd[1], kd: kd[2] });
     }
 
     #[test]
@@ -59,7 +53,7 @@ proptest! {
         p.anti_windup = windup;
         p.bias = limits;
         p.feed_forward = gains;
-        round_trip(&p);
+        assert_round_trip(&p);
     }
 
     #[test]
@@ -69,9 +63,9 @@ proptest! {
         c in prop::array::uniform3(finite()),
     ) {
         let r = Reference::<f64, 3>::new(SVector::from(a), SVector::from(b), SVector::from(c));
-        round_trip(&r);
+        assert_round_trip(&r);
         for status in [Status::Ok, Status::Saturated, Status::HeldMeasurementRejected, Status::ObserverReset] {
-            round_trip(&status);
+            assert_round_trip(&status);
         }
         let out = ControlOutput::<f64, 3> { u: SVector::from(a), status: Status::Saturated };
         let text = serde_json::to_string(&out).unwrap();
