@@ -16,7 +16,7 @@
 
 use num_traits::Float;
 
-use crate::checks::{finite, non_negative};
+use crate::checks::{finite, non_negative, within};
 use crate::error::Error;
 
 /// A round branch as a perch, clamped at the trunk (plain data, SI units; validated by
@@ -49,14 +49,6 @@ pub const TIP_MASS_FRACTION: f64 = 33.0 / 140.0;
 /// The lumped polar inertia of the twisting branch at its tip as a fraction of the free
 /// length's polar inertia about its axis, 1/3 (the Rayleigh inertia of a linear twist).
 pub const TIP_POLAR_INERTIA_FRACTION: f64 = 1.0 / 3.0;
-
-fn within(x: f64, name: &'static str, lo: f64, hi: f64) -> Result<f64, Error> {
-    if finite(x, name)? >= lo && x <= hi {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
 
 impl Branch {
     /// A green-hardwood branch of `diameter` \[m\] and free `length` \[m\] with the spec's

@@ -1,4 +1,5 @@
-//! The crate's one set of input and parameter checks, and its one `f64 → T` conversion.
+//! The crate's one set of input and parameter checks, the ranges they check against, and its
+//! one `f64 → T` conversion.
 //!
 //! Every check takes the value first and its name second, and refuses with the crate's
 //! [`Error`] naming it: NaN or ±∞ is [`Error::NonFinite`], the wrong sign
@@ -9,7 +10,14 @@
 use nalgebra::{RealField, Vector3};
 
 use crate::Error;
-use crate::geometry::{ATTITUDE_NORM_TOLERANCE, MAX_KINEMATIC};
+
+/// Largest accepted deviation of the attitude quaternion's squared norm from 1 in
+/// [`RelativeKinematics::validate`](crate::RelativeKinematics::validate).
+pub const ATTITUDE_NORM_TOLERANCE: f64 = 1e-3;
+
+/// Largest magnitude accepted for a component of a position \[m\], velocity \[m/s\] or angular
+/// velocity \[rad/s\] in [`RelativeKinematics`](crate::RelativeKinematics).
+pub const MAX_KINEMATIC: f64 = 1.0e6;
 
 /// `x` if finite.
 pub(crate) fn finite<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
@@ -35,6 +43,21 @@ pub(crate) fn non_negative<T: RealField + Copy>(x: T, name: &'static str) -> Res
         Ok(x)
     } else {
         Err(Error::Negative(name))
+    }
+}
+
+/// `x` if finite and inside the closed interval `[lo, hi]` (bounds in `f64`, converted to `T`).
+#[inline]
+pub(crate) fn within<T: RealField + Copy>(
+    x: T,
+    name: &'static str,
+    lo: f64,
+    hi: f64,
+) -> Result<T, Error> {
+    if finite(x, name)? >= conv(lo) && x <= conv(hi) {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
     }
 }
 

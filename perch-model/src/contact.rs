@@ -31,7 +31,7 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::checks::{conv, finite, positive};
+use crate::checks::{conv, positive, within};
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::radial;
@@ -92,14 +92,6 @@ pub const MAX_DAMPING_FACTOR: f64 = 1e3;
 
 /// The upper end of the bisection for α·v₀ in [`HuntCrossley::calibrated`].
 const MAX_NORMALISED_DAMPING: f64 = 100.0;
-
-fn within<T: RealField + Copy>(x: T, name: &'static str, lo: f64, hi: f64) -> Result<T, Error> {
-    if finite(x, name)? >= conv(lo) && x <= conv(hi) {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
 
 /// What one normal impact of a point mass on the contact gives (the 1-DoF model, f64).
 #[derive(Debug, Clone, Copy, PartialEq)]

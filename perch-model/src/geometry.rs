@@ -66,14 +66,6 @@ impl<T: RealField + Copy> Perch<T> {
 /// Largest accepted perch diameter \[m\].
 pub const MAX_DIAMETER: f64 = 100.0;
 
-/// Largest accepted deviation of the attitude quaternion's squared norm from 1 in
-/// [`RelativeKinematics::validate`].
-pub const ATTITUDE_NORM_TOLERANCE: f64 = 1e-3;
-
-/// Largest magnitude accepted for a component of a position \[m\], velocity \[m/s\] or angular
-/// velocity \[rad/s\] in [`RelativeKinematics`].
-pub const MAX_KINEMATIC: f64 = 1.0e6;
-
 /// The airframe's state relative to the perch, as the mechanism needs it.
 ///
 /// Frames: the world frame is any inertial frame in which the perch is at rest (z up for the
@@ -97,9 +89,9 @@ pub struct RelativeKinematics<T: RealField + Copy> {
 }
 
 impl<T: RealField + Copy> RelativeKinematics<T> {
-    /// Rejects non-finite entries, entries above [`MAX_KINEMATIC`] in magnitude (which would
+    /// Rejects non-finite entries, entries above [`MAX_KINEMATIC`](crate::MAX_KINEMATIC) in magnitude (which would
     /// overflow the forces in `f32`) and an attitude whose squared norm is not within
-    /// [`ATTITUDE_NORM_TOLERANCE`] of 1; the perch is valid by construction.
+    /// [`ATTITUDE_NORM_TOLERANCE`](crate::ATTITUDE_NORM_TOLERANCE) of 1; the perch is valid by construction.
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.

@@ -14,9 +14,9 @@
 
 use nalgebra::{Quaternion, RealField, Unit, UnitQuaternion};
 
-use crate::checks::{conv, finite};
+use crate::checks::{MAX_KINEMATIC, conv, finite, within};
 use crate::error::Error;
-use crate::geometry::{MAX_KINEMATIC, MechanismWrench, RelativeKinematics};
+use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::{GripPoint, JointGains};
 
 /// The slipping grip's torsion and bending parameters (plain data; SI units).
@@ -33,14 +33,6 @@ pub struct SlippingGrip {
     pub bending_stiffness: f64,
     /// Bending damping about the two normal axes \[N·m·s/rad\], in \[0, 1e3\]. 0.1 \[est\].
     pub bending_damping: f64,
-}
-
-fn within<T: RealField + Copy>(x: T, name: &'static str, hi: f64) -> Result<T, Error> {
-    if finite(x, name)? >= T::zero() && x <= conv(hi) {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
 }
 
 impl SlippingGrip {
@@ -95,10 +87,10 @@ impl<T: RealField + Copy> SlipGains<T> {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
     pub fn validate(&self) -> Result<(), Error> {
-        within(self.torsion_stiffness, "grip_torsion_stiffness", 1e4)?;
-        within(self.torsion_damping, "grip_torsion_damping", 1e3)?;
-        within(self.bending_stiffness, "grip_bending_stiffness", 1e4)?;
-        within(self.bending_damping, "grip_bending_damping", 1e3)?;
+        within(self.torsion_stiffness, "grip_torsion_stiffness", 0.0, 1e4)?;
+        within(self.torsion_damping, "grip_torsion_damping", 0.0, 1e3)?;
+        within(self.bending_stiffness, "grip_bending_stiffness", 0.0, 1e4)?;
+        within(self.bending_damping, "grip_bending_damping", 0.0, 1e3)?;
         Ok(())
     }
 }
@@ -112,7 +104,7 @@ fn check_fraction<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Er
 }
 
 fn check_torque<T: RealField + Copy>(x: T) -> Result<T, Error> {
-    within(x, "slip_torque", MAX_KINEMATIC)
+    within(x, "slip_torque", 0.0, MAX_KINEMATIC)
 }
 
 /// The slipping grip's wrench on the airframe (world frame; force at the mount point, torque a

@@ -39,9 +39,10 @@
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
+use crate::checks::MAX_KINEMATIC;
 use crate::checks::{bounded, coefficient_in_range, finite, unit_length};
 use crate::error::Error;
-use crate::geometry::{MAX_KINEMATIC, MechanismWrench, Perch, RelativeKinematics};
+use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
 use crate::params::MAX_CLOSURE_FREQUENCY;
 
 fn conv<T: RealField + Copy>(x: f64) -> T {

@@ -102,12 +102,10 @@ pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRA
 pub use capacity::{
     CAPACITY_MARGIN, GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal,
 };
+pub use checks::{ATTITUDE_NORM_TOLERANCE, MAX_KINEMATIC};
 pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
 pub use error::Error;
-pub use geometry::{
-    ATTITUDE_NORM_TOLERANCE, MAX_DIAMETER, MAX_KINEMATIC, MechanismWrench, Perch,
-    RelativeKinematics,
-};
+pub use geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
 pub use grip::SlippingGrip;
 pub use materials::{Material, REFERENCE_FRICTION};
 pub use mechanism::{MAX_STEP, Mechanism};

@@ -27,9 +27,10 @@
 use nalgebra::{Quaternion, RealField, SVector, Unit, UnitQuaternion, Vector2, Vector3};
 
 use crate::branch::{Branch, BranchFigures};
+use crate::checks::MAX_KINEMATIC;
 use crate::checks::{conv, finite, positive};
 use crate::error::Error;
-use crate::geometry::{MAX_DIAMETER, MAX_KINEMATIC, MechanismWrench, Perch, RelativeKinematics};
+use crate::geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
 
 /// Largest magnitude accepted for a component of a force \[N\] or moment \[N·m\] applied to
 /// the tip ([`PerchBody::derivative`], [`PerchBody::pose`], [`TipPose::to_world`]).

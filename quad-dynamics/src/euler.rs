@@ -191,13 +191,13 @@ impl<T: RealField + Copy> EulerModel<T> {
         // Checked in T as well: 1e-46 is zero in f32, 1e39 is infinite.
         let mut j = Matrix3::<T>::zeros();
         for (o, &v) in j.iter_mut().zip(inertia.iter()) {
-            *o = crate::error::in_type::<T>(v, "inertia")?;
+            *o = crate::checks::in_type::<T>(v, "inertia")?;
         }
         if j.cholesky().is_none() {
             return Err(Error::OutOfRange("inertia"));
         }
         // The largest angular acceleration the stated ranges allow must be finite in T.
-        let (t_max, _) = crate::error::float_limits::<T>();
+        let (t_max, _) = crate::checks::float_limits::<T>();
         let inverse = inertia.try_inverse().ok_or(Error::OutOfRange("inertia"))?;
         let worst = inverse.amax() * (TORQUE_LIMIT + inertia.amax() * RATE_LIMIT * RATE_LIMIT);
         if !(worst.is_finite() && worst <= t_max / 1e12) {

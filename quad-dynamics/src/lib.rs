@@ -50,6 +50,7 @@
 // `!(x <= limit)` is the range check that NaN fails too: deliberate, not a typo.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod checks;
 mod error;
 pub mod euler;
 #[cfg(instantiate)]

@@ -22,7 +22,7 @@
 use nalgebra::{Matrix4, RealField, SVector, Vector3, Vector4, convert};
 
 use crate::Error;
-use crate::model::clamp;
+use crate::checks::clamp;
 use crate::params::QuadParams;
 
 /// Collective thrust along +z body \[N\] and body torque \[N·m\].
@@ -180,14 +180,14 @@ impl<T: RealField + Copy> Mixer<T> {
         let demand_limit = DEMAND_LIMIT_FACTOR * authority;
         // Every coefficient must be representable in T, and inverse·demand must stay finite
         // with margin (arm_length 1e300 used to give NaN thrusts): checked in f64 and in T.
-        let (t_max, _) = crate::error::float_limits::<T>();
+        let (t_max, _) = crate::checks::float_limits::<T>();
         // Each coefficient itself first, so that a derived quantity's refusal is not blamed on
         // another field (a thrust coefficient of 1e-46 is zero in f32, its ratio k_Q/k_T
         // infinite).
-        crate::error::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
-        crate::error::in_type::<T>(params.torque_coefficient, "torque_coefficient")?;
-        crate::error::in_type::<T>(params.rotor_speed_max, "rotor_speed_max")?;
-        crate::error::in_type::<T>(params.arm_length, "arm_length")?;
+        crate::checks::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
+        crate::checks::in_type::<T>(params.torque_coefficient, "torque_coefficient")?;
+        crate::checks::in_type::<T>(params.rotor_speed_max, "rotor_speed_max")?;
+        crate::checks::in_type::<T>(params.arm_length, "arm_length")?;
         let inv_max = inv.amax();
         let e_max = e.amax();
         let fits = |x: f64| x.is_finite() && x <= t_max / 64.0;
@@ -198,9 +198,9 @@ impl<T: RealField + Copy> Mixer<T> {
             return Err(Error::OutOfRange("rotor_speed_max"));
         }
         // Rotor geometry and yaw coefficient must not vanish in T either.
-        crate::error::in_type::<T>(a, "arm_length")?;
-        crate::error::in_type::<T>(c, "torque_coefficient")?;
-        crate::error::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
+        crate::checks::in_type::<T>(a, "arm_length")?;
+        crate::checks::in_type::<T>(c, "torque_coefficient")?;
+        crate::checks::in_type::<T>(params.thrust_coefficient, "thrust_coefficient")?;
         let inv_k_t = 1.0 / params.thrust_coefficient;
         if !fits(inv_k_t) || !fits(inv_k_t * thrust_max) {
             return Err(Error::OutOfRange("thrust_coefficient"));

@@ -3,7 +3,7 @@
 
 use nalgebra::{RealField, SVector, UnitQuaternion, Vector3};
 
-use crate::model::finite3;
+use crate::checks::finite3;
 
 /// Rigid-body and rotor state of the truth model.
 ///

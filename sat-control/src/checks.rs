@@ -1,4 +1,6 @@
-//! The crate's one path from a parameter in `f64` to a coefficient in `T`.
+//! The crate's one path from a parameter in `f64` to a coefficient in `T`, and its range
+//! predicates: the hot paths' one range check of an input ([`within`], [`within3`]) and the
+//! error naming what failed it ([`refusal`]).
 //!
 //! Every constructor checks its parameters here, once: a value that is NaN or ±∞ in `f64`
 //! is [`Error::NonFinite`]; one of the wrong sign is [`Error::NonPositive`] or
@@ -86,4 +88,40 @@ pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
         .to_subset()
         .unwrap_or(f64::from(f32::EPSILON));
     (max, eps)
+}
+
+/// `true` when every component lies in `[−limit, limit]`: the one range check of a hot path
+/// (NaN compares false, so NaN and `±∞` fail it as well).
+#[inline]
+pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
+    // `&`, not `&&`: one branch for all channels, not one per channel.
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
+}
+
+/// Why `v` failed [`within`]: [`Error::NonFiniteInput`] for NaN/`±∞`, else
+/// [`Error::InputOutOfRange`] naming it. Only called off the hot path, after a refusal.
+pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
+    v: &SVector<T, N>,
+    name: &'static str,
+) -> Error {
+    if v.iter().all(|x| x.is_finite()) {
+        Error::InputOutOfRange(name)
+    } else {
+        Error::NonFiniteInput
+    }
+}
+
+/// `true` when every component of the three vectors lies in `[−limit, limit]` (NaN fails):
+/// the range check of a reference (position, velocity, acceleration) as one fold with one
+/// branch (three [`within`]s compile to a branch each).
+#[inline]
+pub(crate) fn within3<T: RealField + Copy, const N: usize>(
+    a: &SVector<T, N>,
+    b: &SVector<T, N>,
+    c: &SVector<T, N>,
+    limit: T,
+) -> bool {
+    (0..N).fold(true, |ok, i| {
+        ok & (a[i].abs() <= limit) & (b[i].abs() <= limit) & (c[i].abs() <= limit)
+    })
 }

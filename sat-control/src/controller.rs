@@ -54,15 +54,10 @@ impl<T: RealField + Copy, const N: usize> Reference<T, N> {
     }
 
     /// `true` when every component of the three vectors lies in `[−limit, limit]` (NaN
-    /// fails): the range check of the loop and the PID, as one fold with one branch (three
-    /// `within`s compile to a branch each).
+    /// fails): the range check of the loop and the PID ([`within3`](crate::checks::within3)).
     #[inline]
     pub(crate) fn within(&self, limit: T) -> bool {
-        (0..N).fold(true, |ok, i| {
-            ok & (self.position[i].abs() <= limit)
-                & (self.velocity[i].abs() <= limit)
-                & (self.acceleration[i].abs() <= limit)
-        })
+        crate::checks::within3(&self.position, &self.velocity, &self.acceleration, limit)
     }
 
     /// `true` when every component is finite.

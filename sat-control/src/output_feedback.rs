@@ -3,10 +3,11 @@
 use ehgo::{ChannelObserver, Estimate};
 use nalgebra::{RealField, SVector};
 
+use crate::checks::{refusal, within};
 use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
 use crate::law::SaturatedLaw;
-use crate::saturation::{Saturation, SmoothSat, refusal, within};
+use crate::saturation::{Saturation, SmoothSat};
 
 /// A report of the applied input is accepted up to `APPLIED_LIMIT_FACTOR·B` per channel
 /// ([`OutputFeedbackLoop::applied_limit`]).

@@ -146,27 +146,6 @@ pub(crate) fn clamp_symmetric<T: RealField + Copy>(v: T, limit: T) -> T {
     clamp_finite(v, -limit, limit, T::zero())
 }
 
-/// `true` when every component lies in `[−limit, limit]`: the one range check of a hot path
-/// (NaN compares false, so NaN and `±∞` fail it as well).
-#[inline]
-pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, limit: T) -> bool {
-    // `&`, not `&&`: one branch for all channels, not one per channel.
-    v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
-}
-
-/// Why `v` failed [`within`]: [`Error::NonFiniteInput`] for NaN/`±∞`, else
-/// [`Error::InputOutOfRange`] naming it. Only called off the hot path, after a refusal.
-pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
-    v: &SVector<T, N>,
-    name: &'static str,
-) -> Error {
-    if v.iter().all(|x| x.is_finite()) {
-        Error::InputOutOfRange(name)
-    } else {
-        Error::NonFiniteInput
-    }
-}
-
 /// `true` for NaN (which compares unordered with everything).
 pub(crate) fn is_nan<T: RealField + Copy>(x: T) -> bool {
     x.partial_cmp(&T::zero()).is_none()

@@ -4,6 +4,7 @@
 use nalgebra::{Quaternion, RealField, SVector, UnitQuaternion, Vector3, convert};
 
 use crate::Error;
+use crate::checks::{clamp, finite3};
 use crate::integrator::rk4_step;
 use crate::mixer::Mixer;
 use crate::params::{ParasiticDragLaw, QuadParams};
@@ -86,7 +87,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
     /// [`new`](Self::new)).
     fn build(params: QuadParams) -> Result<Self, Error> {
         let mixer = Mixer::build(&params)?;
-        let c = |x: f64, name: &'static str| crate::error::in_type::<T>(x, name);
+        let c = |x: f64, name: &'static str| crate::checks::in_type::<T>(x, name);
         let [ix, iy, iz] = params.inertia;
         let [dx, dy, dz] = params.parasitic_drag;
         // The stated ranges: the RK4 sub-step stays well inside its stability region for the
@@ -154,7 +155,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         };
         // The largest forces and powers of the stated ranges must be finite in T with
         // margin (this refuses mass f64::MAX, or inertia 1e-46 in f32).
-        let (t_max, _) = crate::error::float_limits::<T>();
+        let (t_max, _) = crate::checks::float_limits::<T>();
         let speed2 = params.rotor_speed_max * params.rotor_speed_max;
         let airspeed = 2.0 * velocity_limit;
         let worst_force = 4.0 * params.thrust_coefficient * speed2
@@ -480,13 +481,6 @@ impl<T: RealField + Copy> Quadrotor<T> {
     }
 }
 
-/// Every component finite; folded with `&`, so that a caller testing several vectors at once
-/// can compile the whole test to one branch.
-#[inline]
-pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
-}
-
 /// The Euclidean norm of `v` without overflow or underflow of its squares: `m·|v/m|` with
 /// `m` the largest component magnitude (0 for a zero vector; meaningless for a non-finite
 /// `v`, which the callers refuse on their own).
@@ -497,15 +491,5 @@ pub(crate) fn scaled_norm<T: RealField + Copy>(v: &Vector3<T>) -> T {
         m * (v / m).norm()
     } else {
         m
-    }
-}
-
-pub(crate) fn clamp<T: RealField + Copy>(x: T, lo: T, hi: T) -> T {
-    if x < lo {
-        lo
-    } else if x > hi {
-        hi
-    } else {
-        x
     }
 }

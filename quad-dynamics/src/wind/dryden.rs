@@ -4,7 +4,7 @@ use nalgebra::{RealField, Vector3, convert};
 
 use super::{NormalSource, WindField};
 use crate::Error;
-use crate::model::finite3;
+use crate::checks::finite3;
 
 /// Scale length and intensity of one Dryden turbulence component.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,7 +4,7 @@ use nalgebra::{RealField, Vector3, convert};
 
 use super::WindField;
 use crate::Error;
-use crate::model::finite3;
+use crate::checks::finite3;
 
 /// Seeded turbulence: a mean wind plus an independent first-order Gauss–Markov process per world
 /// axis, u_{k+1} = a u_k + σ √(1 − a²) n_k with a = exp(−Δt/τ) (exact discretisation of

@@ -2,9 +2,10 @@
 
 use nalgebra::{RealField, SVector, convert};
 
+use crate::checks::{refusal, within};
 use crate::controller::{ControlOutput, Controller, Reference, Status};
 use crate::error::Error;
-use crate::saturation::{clamp_each, refusal, within};
+use crate::saturation::clamp_each;
 
 mod config;
 mod params;
