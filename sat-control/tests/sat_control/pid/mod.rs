@@ -1,5 +1,10 @@
 //! The PID baseline: anti-windup driven by the applied output, no derivative kick, explicit
 //! and changing `dt`, bumpless gain changes, reset.
+//!
+//! Its one-step values are in `one_step`, its stated ranges in `ranges`.
+
+mod one_step;
+mod ranges;
 
 use crate::common;
 

@@ -1,4 +1,10 @@
 //! The saturations' laws, as properties, for f32 and f64.
+//!
+//! The norm ball's components are in `norm_ball_components`, the smooth saturation's knee in
+//! `smooth_sat_knee`.
+
+mod norm_ball_components;
+mod smooth_sat_knee;
 
 use crate::common;
 

@@ -1,4 +1,8 @@
 //! Tuning helpers against closed forms, and the attitude loop with a full inertia matrix.
+//!
+//! The helpers' refusals at their boundaries are in `boundaries`.
+
+mod boundaries;
 
 use crate::common;
 
