@@ -267,21 +267,8 @@ impl HuntCrossley {
     /// (`contact_stiffness`, `damping_factor`, `friction_speed`, `spin_radius`).
     pub fn validate(&self) -> Result<(), Error> {
         positive(self.stiffness, "contact_stiffness")?;
-        within(
-            self.stiffness,
-            "contact_stiffness",
-            0.0,
-            MAX_CONTACT_STIFFNESS,
-        )?;
-        within(
-            self.damping_factor,
-            "damping_factor",
-            0.0,
-            MAX_DAMPING_FACTOR,
-        )?;
-        within(self.friction_speed, "friction_speed", 1e-6, 10.0)?;
-        within(self.spin_radius, "spin_radius", 0.0, 1.0)?;
-        Ok(())
+        // The coefficients' ranges are the law's (`ContactGains::validate`); μ = 0 is in its.
+        self.gains::<f64>(0.0).validate()
     }
 
     /// The law's coefficients in `T` with the friction coefficient `friction` μ.

@@ -40,7 +40,7 @@ struct Grip<T: RealField + Copy> {
 /// model, frames and signs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mechanism<T: RealField + Copy, C = PinchCapstan<T>> {
-    k: Coeffs<T>,
+    config: Coeffs<T>,
     model: C,
     state: State,
     phase_time: T,
@@ -114,7 +114,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             }
         }
         let mech = Self::build(params, capacity);
-        mech.k.check_representable()?;
+        mech.config.check_representable()?;
         Ok(mech)
     }
 
@@ -137,15 +137,15 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let mut mech = Self::new(params, capacity)?;
         mech.physics = physics.coefficients();
         if let Some(reach) = mech.physics.surface_reach {
-            mech.k.reach = reach;
+            mech.config.reach = reach;
         }
         Ok(mech)
     }
 
     fn build(p: &MechanismParams, model: C) -> Self {
-        let k = Coeffs::from_params(p);
+        let config = Coeffs::from_params(p);
         Self {
-            k,
+            config,
             model,
             state: State::Armed,
             phase_time: T::zero(),
@@ -286,7 +286,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     fn tick_pulse(&mut self, h: T) {
         if let Some(t) = self.pulse_time {
             let t = t + h;
-            self.pulse_time = if t < self.k.reaction_time {
+            self.pulse_time = if t < self.config.reaction_time {
                 Some(t)
             } else {
                 None
@@ -299,7 +299,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let zero = T::zero();
         match self.state {
             State::Triggered => {
-                let left = max(self.k.latency - self.phase_time, zero);
+                let left = max(self.config.latency - self.phase_time, zero);
                 if h < left {
                     self.phase_time += h;
                     zero
@@ -312,10 +312,10 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             }
             State::Closing => self.advance_closing(h, kin),
             State::Tensioning | State::Opening => {
-                let left = max(self.k.reel_time - self.phase_time, zero);
+                let left = max(self.config.reel_time - self.phase_time, zero);
                 if h < left {
                     self.phase_time += h;
-                    let u = self.phase_time / self.k.reel_time;
+                    let u = self.phase_time / self.config.reel_time;
                     // Opening starts from the fraction the strips closed to on the bar (a
                     // grip that let go keeps it); tensioning from fully coiled.
                     let start = match self.state {
@@ -356,13 +356,18 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// few tens of milliseconds per perching.
     #[inline(never)]
     fn advance_closing(&mut self, h: T, kin: &RelativeKinematics<T>) -> T {
-        let hs = min(h, self.k.closure_substep);
+        let hs = min(h, self.config.closure_substep);
         let (s0, v0) = (self.s, self.s_dot);
-        let (s1, v1) = laws::raw::closure_step(s0, v0, hs, self.k.wn, self.k.zeta);
-        let target = self.k.coil_diameter / kin.perch.diameter();
+        let (s1, v1) = laws::raw::closure_step(s0, v0, hs, self.config.wn, self.config.zeta);
+        let target = self.config.coil_diameter / kin.perch.diameter();
         if !self.missed && target < T::one() && s0 < target && s1 >= target {
             let alpha = (target - s0) / (s1 - s0);
-            if laws::raw::wraps(kin, &self.k.hinge, self.k.reach, self.k.cos_misalignment) {
+            if laws::raw::wraps(
+                kin,
+                &self.config.hinge,
+                self.config.reach,
+                self.config.cos_misalignment,
+            ) {
                 let t_hit = alpha * hs;
                 self.phase_time += t_hit;
                 self.s = target;
@@ -376,9 +381,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                 gap: outcome::gap(kin),
                 reason: outcome::miss_reason(
                     kin,
-                    &self.k.hinge,
-                    self.k.reach,
-                    self.k.cos_misalignment,
+                    &self.config.hinge,
+                    self.config.reach,
+                    self.config.cos_misalignment,
                 )
                 .unwrap_or(MissReason::OutOfReach),
             });
@@ -425,7 +430,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         } else {
             T::zero()
         };
-        self.closure_time = Some(self.k.latency + self.phase_time);
+        self.closure_time = Some(self.config.latency + self.phase_time);
         self.grip = Some(Grip {
             diameter: d,
             full_capacity,
@@ -471,7 +476,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// `Gripped`, 1 otherwise.
     fn build_up(&self) -> T {
         match self.state {
-            State::Gripped => min(T::one(), self.phase_time / self.k.pinch_time),
+            State::Gripped => min(T::one(), self.phase_time / self.config.pinch_time),
             _ => T::one(),
         }
     }
@@ -520,16 +525,17 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
                     &kin.perch,
                     &kin.position,
                     &kin.velocity,
-                    self.k.contact_stiffness,
-                    self.k.contact_damping,
+                    self.config.contact_stiffness,
+                    self.config.contact_damping,
                 ),
                 torque: Vector3::zeros(),
             },
             Some(gains) => contact::raw::wrench(kin, &gains),
         };
         if let Some(t) = self.pulse_time {
-            let shape = laws::raw::release_pulse(t / self.k.reaction_time);
-            w.torque += (kin.attitude * self.k.hinge).as_ref() * (self.k.net_strip_torque * shape);
+            let shape = laws::raw::release_pulse(t / self.config.reaction_time);
+            w.torque += (kin.attitude * self.config.hinge).as_ref()
+                * (self.config.net_strip_torque * shape);
         }
         if let Some(g) = self.grip.filter(|g| g.holding) {
             w = w + self.joint(kin, &g);
@@ -541,11 +547,11 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     fn joint(&self, kin: &RelativeKinematics<T>, g: &Grip<T>) -> MechanismWrench<T> {
         let build_up = self.build_up();
         match self.physics.slip {
-            None => laws::raw::joint_wrench(kin, &g.point, &self.k.joint, build_up),
+            None => laws::raw::joint_wrench(kin, &g.point, &self.config.joint, build_up),
             Some(gains) => grip::raw::wrench(
                 kin,
                 &g.point,
-                &self.k.joint,
+                &self.config.joint,
                 &gains,
                 build_up,
                 self.slip_torque_of(g),

@@ -24,7 +24,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         attitude: UnitQuaternion<T>,
         angular_velocity: Vector3<T>,
     ) -> RelativeKinematics<T> {
-        let r = self.k.mount;
+        let r = self.config.mount;
         RelativeKinematics {
             perch,
             position: com_position + attitude * r,
@@ -56,10 +56,14 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         match self.grip.filter(|g| g.holding) {
             Some(g) => match self.state {
                 State::Gripped => {
-                    g.full_capacity * min(T::one(), self.phase_time / self.k.pinch_time)
+                    g.full_capacity * min(T::one(), self.phase_time / self.config.pinch_time)
                 }
                 State::Opening => {
-                    g.full_capacity * max(T::zero(), T::one() - self.phase_time / self.k.reel_time)
+                    g.full_capacity
+                        * max(
+                            T::zero(),
+                            T::one() - self.phase_time / self.config.reel_time,
+                        )
                 }
                 _ => T::zero(),
             },
@@ -99,22 +103,22 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
 
     /// Time the reel takes to open the strips \[s\].
     pub fn reel_time(&self) -> T {
-        self.k.reel_time
+        self.config.reel_time
     }
 
     /// The drone's weight m g \[N\].
     pub fn weight(&self) -> T {
-        self.k.weight
+        self.config.weight
     }
 
     /// Mount point in the body frame \[m\].
     pub fn mount_point(&self) -> Vector3<T> {
-        self.k.mount
+        self.config.mount
     }
 
     /// Kelvin–Voigt contact damping solved from the restitution \[N·s/m\].
     pub fn contact_damping(&self) -> T {
-        self.k.contact_damping
+        self.config.contact_damping
     }
 
     /// The gap between the mount point and the perch surface when the strips captured it \[m\]

@@ -160,46 +160,17 @@ fn the_release_pulse_is_a_parabola_on_its_window() {
 fn strips_wrap_only_a_bar_in_reach_above_them_and_aligned() {
     let hinge = Vector3::y_axis();
     let (reach, cos) = (0.03, 20_f64.to_radians().cos());
+    let wraps_at = |position: Vector3<f64>| {
+        wraps(&at(position, Vector3::zeros()), &hinge, reach, cos).expect("inside the ranges")
+    };
     // 10 mm below the surface, level: wraps.
-    assert!(
-        wraps(
-            &at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros()),
-            &hinge,
-            reach,
-            cos
-        )
-        .expect("inside the ranges")
-    );
+    assert!(wraps_at(Vector3::new(0.0, 0.0, -0.035)));
     // 40 mm below: out of reach.
-    assert!(
-        !wraps(
-            &at(Vector3::new(0.0, 0.0, -0.065), Vector3::zeros()),
-            &hinge,
-            reach,
-            cos
-        )
-        .expect("inside the ranges")
-    );
+    assert!(!wraps_at(Vector3::new(0.0, 0.0, -0.065)));
     // Level with the bar's axis, beside it (10 mm from its surface): not on the strips' side.
-    assert!(
-        !wraps(
-            &at(Vector3::new(0.035, 0.0, 0.0), Vector3::zeros()),
-            &hinge,
-            reach,
-            cos
-        )
-        .expect("inside the ranges")
-    );
+    assert!(!wraps_at(Vector3::new(0.035, 0.0, 0.0)));
     // Above the bar: the bar is on the strips' back side.
-    assert!(
-        !wraps(
-            &at(Vector3::new(0.0, 0.0, 0.035), Vector3::zeros()),
-            &hinge,
-            reach,
-            cos
-        )
-        .expect("inside the ranges")
-    );
+    assert!(!wraps_at(Vector3::new(0.0, 0.0, 0.035)));
     // Yawed 30° (hinge 30° off the bar's axis, allowed 20°): no wrap; 10°: wraps.
     for (yaw, expected) in [(30_f64, false), (10.0, true)] {
         let mut kin = at(Vector3::new(0.0, 0.0, -0.035), Vector3::zeros());

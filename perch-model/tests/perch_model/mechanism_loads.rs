@@ -5,7 +5,7 @@ use crate::common::{MASS, PointMass, W, below, close_on};
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::{
     Error, GripCapacity, MAX_STEP, Mechanism, MechanismParams, MechanismWrench, Perch,
-    PinchCapstan, SplitLogNormal, State,
+    PinchCapstan, RelativeKinematics, SplitLogNormal, State,
 };
 use proptest::prelude::*;
 
@@ -335,9 +335,9 @@ for_f32_f64! {
     }
 }
 
-/// Time left over in a step after the reel finishes is spent in the next state.
-#[test]
-fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
+/// The paper's mechanism closed in free air (0.5 m below a 50 mm bar) and told to tension: the
+/// reel has started. Returns it and the kinematics it was stepped with.
+fn reeling_in_free_air() -> (Mechanism<f64>, RelativeKinematics<f64>) {
     let mut m = Mechanism::<f64>::paper();
     let far = crate::common::below::<f64>(0.05, 0.5);
     m.trigger().unwrap();
@@ -345,6 +345,13 @@ fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
         m.step(1e-3, &far).unwrap();
     }
     m.tension().unwrap();
+    (m, far)
+}
+
+/// Time left over in a step after the reel finishes is spent in the next state.
+#[test]
+fn time_after_the_reel_finishes_is_spent_in_the_next_state() {
+    let (mut m, far) = reeling_in_free_air();
     let reel = m.reel_time();
     while m.time_in_state() < reel - 0.005 {
         m.step(1e-3, &far).unwrap();
@@ -410,13 +417,7 @@ fn a_step_of_max_step_is_accepted() {
 /// A step that ends exactly at the end of the reel finishes it: the strips are latched open.
 #[test]
 fn a_step_to_the_exact_end_of_the_reel_finishes_it() {
-    let mut m = Mechanism::<f64>::paper();
-    let far = crate::common::below::<f64>(0.05, 0.5);
-    m.trigger().unwrap();
-    while m.state() != State::FreeClosed {
-        m.step(1e-3, &far).unwrap();
-    }
-    m.tension().unwrap();
+    let (mut m, far) = reeling_in_free_air();
     while m.reel_time() - m.time_in_state() > 0.5 {
         m.step(0.25, &far).unwrap();
     }
