@@ -260,15 +260,21 @@ for_f32_f64!(
     law_is_total
 );
 
-/// Reset with garbage changes nothing; reset at rest gives no kick (x̂ = 0 on the next tick).
-#[test]
-fn loop_reset_is_checked_and_kick_free() {
+/// The position loop of these tests: the paper's cascaded observer (ε = 0.02, h = 1 ms) on
+/// three channels of mass `M`, with [`law`].
+fn position_loop() -> OutputFeedbackLoop<CascadedEhgo<f64, 3>, f64, 3> {
     let o = CascadedEhgo::<f64, 3>::new(
         &CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
             .with_input_gain(InputGain::NominalMass([M; 3])),
     )
     .unwrap();
-    let mut l = OutputFeedbackLoop::new(o, law::<f64>());
+    OutputFeedbackLoop::new(o, law::<f64>())
+}
+
+/// Reset with garbage changes nothing; reset at rest gives no kick (x̂ = 0 on the next tick).
+#[test]
+fn loop_reset_is_checked_and_kick_free() {
+    let mut l = position_loop();
     for k in 0..100 {
         l.tick(&Vector3::repeat(f64::from(k) * 1e-3), &Reference::zero());
     }
@@ -297,12 +303,7 @@ fn loop_reset_is_checked_and_kick_free() {
 /// A rejected reference holds the command; a rejected measurement coasts the observer.
 #[test]
 fn rejected_samples_hold_the_command() {
-    let o = CascadedEhgo::<f64, 3>::new(
-        &CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
-            .with_input_gain(InputGain::NominalMass([M; 3])),
-    )
-    .unwrap();
-    let mut l = OutputFeedbackLoop::new(o, law::<f64>());
+    let mut l = position_loop();
     // Before any good sample: zero.
     let cmd = l.tick(&Vector3::repeat(f64::NAN), &Reference::zero());
     assert_eq!(
