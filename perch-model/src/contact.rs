@@ -31,7 +31,7 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::checks::{conv, finite, positive};
+use crate::checks::{conv, positive, within};
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::radial;
@@ -92,14 +92,6 @@ pub const MAX_DAMPING_FACTOR: f64 = 1e3;
 
 /// The upper end of the bisection for α·v₀ in [`HuntCrossley::calibrated`].
 const MAX_NORMALISED_DAMPING: f64 = 100.0;
-
-fn within<T: RealField + Copy>(x: T, name: &'static str, lo: f64, hi: f64) -> Result<T, Error> {
-    if finite(x, name)? >= conv(lo) && x <= conv(hi) {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
 
 /// What one normal impact of a point mass on the contact gives (the 1-DoF model, f64).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -275,21 +267,8 @@ impl HuntCrossley {
     /// (`contact_stiffness`, `damping_factor`, `friction_speed`, `spin_radius`).
     pub fn validate(&self) -> Result<(), Error> {
         positive(self.stiffness, "contact_stiffness")?;
-        within(
-            self.stiffness,
-            "contact_stiffness",
-            0.0,
-            MAX_CONTACT_STIFFNESS,
-        )?;
-        within(
-            self.damping_factor,
-            "damping_factor",
-            0.0,
-            MAX_DAMPING_FACTOR,
-        )?;
-        within(self.friction_speed, "friction_speed", 1e-6, 10.0)?;
-        within(self.spin_radius, "spin_radius", 0.0, 1.0)?;
-        Ok(())
+        // The coefficients' ranges are the law's (`ContactGains::validate`); μ = 0 is in its.
+        self.gains::<f64>(0.0).validate()
     }
 
     /// The law's coefficients in `T` with the friction coefficient `friction` μ.
