@@ -167,7 +167,7 @@ pub(crate) fn reset_to<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
 ) -> Result<(), Error> {
     observer
         .stated_range()
-        .check_reset(measurement, Some(estimate))?;
+        .check_reset(measurement, Some((&estimate.rate, &estimate.disturbance)))?;
     observer.start_at(measurement, estimate)?;
     let limit = observer.stated_range().measurement;
     observer.gate_mut().start(limit);

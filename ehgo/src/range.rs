@@ -158,18 +158,18 @@ pub(crate) fn check_channels_and_period<const N: usize>(sample_period: f64) -> R
 }
 
 impl<T: RealField + Copy> InputRange<T> {
-    /// The checks of `reset_at_rest` (`estimate = None`) and `reset_to`.
+    /// The checks of `reset_at_rest` (no estimate) and `reset_to` (its rate and disturbance).
     pub(crate) fn check_reset<const N: usize>(
         &self,
         measurement: &SVector<T, N>,
-        estimate: Option<&crate::Estimate<T, N>>,
+        estimate: Option<(&SVector<T, N>, &SVector<T, N>)>,
     ) -> Result<(), Error> {
         if !within(measurement, self.measurement) {
             return Err(measurement_error(measurement));
         }
         match estimate {
-            Some(e)
-                if !(within(&e.rate, self.rate) && within(&e.disturbance, self.acceleration)) =>
+            Some((rate, disturbance))
+                if !(within(rate, self.rate) && within(disturbance, self.acceleration)) =>
             {
                 Err(Error::EstimateOutOfRange)
             }
