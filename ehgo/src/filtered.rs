@@ -143,11 +143,33 @@ impl<T: RealField + Copy, const N: usize> LowPassStage<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
-    type Input = SVector<T, N>;
-    type Output = SVector<T, N>;
-    type Forcing = ();
-    type AllRates = SVector<T, N>;
+/// Its rate is the filtered signal, and it takes no known input (`()`).
+impl<T: RealField + Copy, const N: usize> Stage for LowPassStage<T, N> {
+    type Signal = SVector<T, N>;
+    type Rate = SVector<T, N>;
+    type Known = ();
+    type Rates = SVector<T, N>;
+
+    fn rates(&self) -> SVector<T, N> {
+        self.filtered()
+    }
+
+    fn last_rate(&self) -> SVector<T, N> {
+        self.filtered()
+    }
+
+    fn advisories(&self) -> Advisories {
+        self.config.advisories
+    }
+
+    fn is_finite(&self) -> bool {
+        self.state.previous_signal.all_finite() && self.state.lag.all_finite()
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Chain<SVector<T, N>, SVector<T, N>, (), SVector<T, N>>
+    for LowPassStage<T, N>
+{
     type Correction = LowPassCorrection<T, N>;
     type State = FilterState<T, N>;
 
@@ -194,14 +216,6 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
     #[inline]
     fn coast(&mut self) {}
 
-    fn committed_rates(&self) -> SVector<T, N> {
-        self.filtered()
-    }
-
-    fn committed_output(&self) -> SVector<T, N> {
-        self.filtered()
-    }
-
     fn set_at_rest(&mut self, signal: &SVector<T, N>) {
         self.state = FilterState {
             previous_signal: *signal,
@@ -222,14 +236,6 @@ impl<T: RealField + Copy, const N: usize> Chain for LowPassStage<T, N> {
 
     fn restore(&mut self, state: &FilterState<T, N>) {
         self.state = *state;
-    }
-
-    fn state_is_finite(&self) -> bool {
-        self.state.previous_signal.all_finite() && self.state.lag.all_finite()
-    }
-
-    fn design_advisories(&self) -> Advisories {
-        self.config.advisories
     }
 
     fn last_signal(&self) -> SVector<T, N> {
@@ -411,7 +417,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.stages.state_is_finite() && self.filtered_input.all_finite()
+        self.stages.is_finite() && self.filtered_input.all_finite()
     }
 }
 

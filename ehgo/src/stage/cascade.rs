@@ -63,27 +63,54 @@ where
     }
 }
 
-impl<A, B> Chain for Cascade<A, B>
+/// The head's signal in, the tail's rate out, the known input into the tail, and the rates of
+/// both, head first.
+impl<A, B> Stage for Cascade<A, B>
 where
-    A: Chain,
-    B: Chain<Input = A::Output>,
+    A: Stage,
+    B: Stage<Signal = A::Rate>,
 {
-    type Input = A::Input;
-    type Output = B::Output;
-    type Forcing = B::Forcing;
-    type AllRates = (A::AllRates, B::AllRates);
+    type Signal = A::Signal;
+    type Rate = B::Rate;
+    type Known = B::Known;
+    type Rates = (A::Rates, B::Rates);
+
+    #[inline]
+    fn rates(&self) -> Self::Rates {
+        (self.head.rates(), self.tail.rates())
+    }
+
+    #[inline]
+    fn last_rate(&self) -> Self::Rate {
+        self.tail.last_rate()
+    }
+
+    fn advisories(&self) -> Advisories {
+        self.head.advisories().merge(self.tail.advisories())
+    }
+
+    fn is_finite(&self) -> bool {
+        self.head.is_finite() && self.tail.is_finite()
+    }
+}
+
+impl<A, B> Chain<A::Signal, B::Rate, B::Known, (A::Rates, B::Rates)> for Cascade<A, B>
+where
+    A: Stage,
+    B: Stage<Signal = A::Rate>,
+{
     type Correction = (A::Correction, B::Correction);
     type State = (A::State, B::State);
 
     #[inline(always)]
-    fn correct(&self, signal: &Self::Input) -> Self::Correction {
+    fn correct(&self, signal: &A::Signal) -> Self::Correction {
         let head = self.head.correct(signal);
         let tail = self.tail.correct(&A::correction_output(&head));
         (head, tail)
     }
 
     #[inline(always)]
-    fn correction_rates(correction: &Self::Correction) -> Self::AllRates {
+    fn correction_rates(correction: &Self::Correction) -> (A::Rates, B::Rates) {
         (
             A::correction_rates(&correction.0),
             B::correction_rates(&correction.1),
@@ -91,7 +118,7 @@ where
     }
 
     #[inline(always)]
-    fn correction_output(correction: &Self::Correction) -> Self::Output {
+    fn correction_output(correction: &Self::Correction) -> B::Rate {
         B::correction_output(&correction.1)
     }
 
@@ -102,7 +129,7 @@ where
     }
 
     #[inline(always)]
-    fn advance(&mut self, known: &Self::Forcing) -> Result<(), Error> {
+    fn advance(&mut self, known: &B::Known) -> Result<(), Error> {
         // The tail is the only part that can fail; advance it first so that a failure
         // leaves the whole chain untouched.
         self.tail.advance(known)?;
@@ -116,24 +143,14 @@ where
         self.head.coast();
     }
 
-    #[inline]
-    fn committed_rates(&self) -> Self::AllRates {
-        (self.head.committed_rates(), self.tail.committed_rates())
-    }
-
-    #[inline]
-    fn committed_output(&self) -> Self::Output {
-        self.tail.committed_output()
-    }
-
-    fn set_at_rest(&mut self, signal: &Self::Input) {
+    fn set_at_rest(&mut self, signal: &A::Signal) {
         self.head.set_at_rest(signal);
-        self.tail.set_at_rest(&self.head.committed_output());
+        self.tail.set_at_rest(&self.head.last_rate());
     }
 
-    fn set_to(&mut self, signal: &Self::Input, rates: &Self::AllRates) {
+    fn set_to(&mut self, signal: &A::Signal, rates: &(A::Rates, B::Rates)) {
         self.head.set_to(signal, &rates.0);
-        self.tail.set_to(&self.head.committed_output(), &rates.1);
+        self.tail.set_to(&self.head.last_rate(), &rates.1);
     }
 
     fn state(&self) -> Self::State {
@@ -145,17 +162,7 @@ where
         self.tail.restore(&state.1);
     }
 
-    fn state_is_finite(&self) -> bool {
-        self.head.state_is_finite() && self.tail.state_is_finite()
-    }
-
-    fn design_advisories(&self) -> Advisories {
-        self.head
-            .design_advisories()
-            .merge(self.tail.design_advisories())
-    }
-
-    fn last_signal(&self) -> Self::Input {
+    fn last_signal(&self) -> A::Signal {
         self.head.last_signal()
     }
 }

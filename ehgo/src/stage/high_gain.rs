@@ -2,6 +2,7 @@
 
 use nalgebra::{RealField, SVector};
 
+use super::Stage;
 use super::chain::{AllFinite, Chain, StageCorrection};
 use crate::discretization::to_scalar;
 use crate::range::{flush_constant, flushed};
@@ -175,11 +176,36 @@ impl<T: RealField + Copy, const N: usize> HighGainStage<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
-    type Input = SVector<T, N>;
-    type Output = SVector<T, N>;
-    type Forcing = SVector<T, N>;
-    type AllRates = SVector<T, N>;
+/// Signal, rate, known input and rates are all `N`-channel vectors.
+impl<T: RealField + Copy, const N: usize> Stage for HighGainStage<T, N> {
+    type Signal = SVector<T, N>;
+    type Rate = SVector<T, N>;
+    type Known = SVector<T, N>;
+    type Rates = SVector<T, N>;
+
+    #[inline]
+    fn rates(&self) -> SVector<T, N> {
+        self.state.rate
+    }
+
+    #[inline]
+    fn last_rate(&self) -> SVector<T, N> {
+        self.state.rate
+    }
+
+    fn advisories(&self) -> Advisories {
+        self.config.advisories
+    }
+
+    fn is_finite(&self) -> bool {
+        let s = &self.state;
+        s.previous_signal.all_finite() && s.residual.all_finite() && s.rate.all_finite()
+    }
+}
+
+impl<T: RealField + Copy, const N: usize>
+    Chain<SVector<T, N>, SVector<T, N>, SVector<T, N>, SVector<T, N>> for HighGainStage<T, N>
+{
     type Correction = StageCorrection<T, N>;
     type State = StageState<T, N>;
 
@@ -239,16 +265,6 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
         }
     }
 
-    #[inline]
-    fn committed_rates(&self) -> SVector<T, N> {
-        self.state.rate
-    }
-
-    #[inline]
-    fn committed_output(&self) -> SVector<T, N> {
-        self.state.rate
-    }
-
     fn set_at_rest(&mut self, signal: &SVector<T, N>) {
         self.state = StageState::at_rest(signal);
     }
@@ -268,15 +284,6 @@ impl<T: RealField + Copy, const N: usize> Chain for HighGainStage<T, N> {
 
     fn restore(&mut self, state: &StageState<T, N>) {
         self.state = *state;
-    }
-
-    fn state_is_finite(&self) -> bool {
-        let s = &self.state;
-        s.previous_signal.all_finite() && s.residual.all_finite() && s.rate.all_finite()
-    }
-
-    fn design_advisories(&self) -> Advisories {
-        self.config.advisories
     }
 
     fn last_signal(&self) -> SVector<T, N> {

@@ -12,14 +12,20 @@ use crate::{Advisories, Error};
 /// The implementer side of [`Stage`]: how one sample is split into a pure correction and a
 /// commit, so that a cascade can check every stage's candidate before any state changes.
 ///
-/// Sealed: the module is private, so no type outside this crate implements [`Stage`], and
-/// the rule that a NaN or an overflow anywhere in a chain must reach the last stage's rate
-/// (the one value [`Stage::observe`] checks) cannot be broken from outside. None of this is
-/// part of the public API.
+/// Sealed: the module is private, so no type outside this crate implements [`Chain`] and
+/// hence [`Stage`], and the rule that a NaN or an overflow anywhere in a chain must reach
+/// the last stage's rate (the one value [`Stage::observe`] checks) cannot be broken from
+/// outside. None of this is part of the public API.
+///
+/// [`Chain`] names the block's values only through its type parameters, which [`Stage`]
+/// binds to its own associated types (`Stage: Chain<Self::Signal, Self::Rate, Self::Known,
+/// Self::Rates>`): the names are [`Stage`]'s alone, so `S::Known` is never ambiguous, and
+/// since every `S: Stage` is a `Chain` of its own values, a [`Cascade`] of any two
+/// (generic) stages is a stage again.
 pub(crate) mod chain {
     use nalgebra::{RealField, SVector};
 
-    use crate::{Advisories, Error};
+    use crate::Error;
 
     /// Values that can say whether every number in them is finite.
     pub trait AllFinite {
@@ -54,17 +60,12 @@ pub(crate) mod chain {
         }
     }
 
-    /// One differentiating block as the cascade sees it. The associated types are
-    /// [`Stage`](super::Stage)'s under other names (the public trait re-exposes them).
-    pub trait Chain {
-        /// The signal the first stage differentiates.
-        type Input: Copy + AllFinite;
-        /// The last stage's rate: what a following stage would differentiate.
-        type Output: Copy + AllFinite;
-        /// The known input that enters the last stage.
-        type Forcing: Copy + AllFinite;
-        /// Every stage's rate, first stage first, nested to the right.
-        type AllRates: Copy + AllFinite;
+    /// One differentiating block as the cascade sees it: the parameters are the block's
+    /// [`Stage::Signal`](super::Stage::Signal), [`Rate`](super::Stage::Rate),
+    /// [`Known`](super::Stage::Known) and [`Rates`](super::Stage::Rates). What a stage can
+    /// tell without a candidate (its committed rates, advisories, finiteness) is
+    /// [`Stage`](super::Stage)'s own.
+    pub trait Chain<Signal, Rate, Known, Rates> {
         /// A correction computed from a signal but not yet committed.
         type Correction: Copy;
         /// The state words alone (no coefficient): what a reset replaces and a refused
@@ -74,38 +75,30 @@ pub(crate) mod chain {
         /// What observing `signal` at the current sample would give, changing nothing. A
         /// NaN or ∞ in the signal, or an overflow anywhere in the chain, must show in
         /// [`correction_output`](Self::correction_output).
-        fn correct(&self, signal: &Self::Input) -> Self::Correction;
+        fn correct(&self, signal: &Signal) -> Self::Correction;
         /// The rates a correction carries.
-        fn correction_rates(correction: &Self::Correction) -> Self::AllRates;
+        fn correction_rates(correction: &Self::Correction) -> Rates;
         /// The last stage's rate a correction carries.
-        fn correction_output(correction: &Self::Correction) -> Self::Output;
+        fn correction_output(correction: &Self::Correction) -> Rate;
         /// Makes a correction (from `correct` on this state) the current sample, unchecked.
         fn commit(&mut self, correction: &Self::Correction);
         /// Advances one sample period with `known` entering the last stage; leaves the
         /// state unchanged and returns [`Error::Overflow`] if the result would not be finite.
-        fn advance(&mut self, known: &Self::Forcing) -> Result<(), Error>;
+        fn advance(&mut self, known: &Known) -> Result<(), Error>;
         /// Advances one sample period with no known input (a stage ahead of the last);
         /// a stage whose result would not be finite keeps its state.
         fn coast(&mut self);
-        /// The last committed rates.
-        fn committed_rates(&self) -> Self::AllRates;
-        /// The last committed rate of the last stage.
-        fn committed_output(&self) -> Self::Output;
         /// Sets the state at rest on `signal`, unchecked.
-        fn set_at_rest(&mut self, signal: &Self::Input);
+        fn set_at_rest(&mut self, signal: &Signal);
         /// Sets the state so that observing `signal` again returns `rates`, unchecked.
-        fn set_to(&mut self, signal: &Self::Input, rates: &Self::AllRates);
+        fn set_to(&mut self, signal: &Signal, rates: &Rates);
         /// A copy of the state words.
         fn state(&self) -> Self::State;
         /// Puts back a copy taken with [`state`](Self::state).
         fn restore(&mut self, state: &Self::State);
-        /// `true` when every number in the state is finite.
-        fn state_is_finite(&self) -> bool;
-        /// What the design flags.
-        fn design_advisories(&self) -> Advisories;
         /// The first stage's signal at the last committed sample, which `propagate`
         /// restarts on when the state has become unusable.
-        fn last_signal(&self) -> Self::Input;
+        fn last_signal(&self) -> Signal;
     }
 
     /// A correction of one [`HighGainStage`](super::HighGainStage), not yet committed.
@@ -126,7 +119,9 @@ use chain::{AllFinite, Chain};
 /// restart with [`reset_at_rest`](Stage::reset_at_rest) or [`reset_to`](Stage::reset_to).
 /// The trait is **sealed**: it is implemented for [`HighGainStage`],
 /// [`LowPassStage`](crate::LowPassStage) and every [`Cascade`] of them, and for nothing
-/// outside this crate, so that the guarantees below hold for every block.
+/// outside this crate, so that the guarantees below hold for every block. (Its supertrait
+/// is the crate's private implementer side, which no outside type can implement, and
+/// `AllFinite`, the bound on its values, the crate's private test for NaN and ±∞.)
 ///
 /// Every call leaves the state exactly as it was when it fails. A finite signal or known
 /// input that only an unusable state cannot take is not a failure: the block restarts at
@@ -149,16 +144,56 @@ use chain::{AllFinite, Chain};
 /// assert!((rate.x - 2.0).abs() < 0.1 && (second.x - 1.0).abs() < 0.01);
 /// # Ok::<(), ehgo::Error>(())
 /// ```
-pub trait Stage: Chain {
+///
+/// Generic code composes any stages whose signals line up, and the cascade is a stage:
+///
+/// ```
+/// use ehgo::{Cascade, Stage};
+/// fn first_sample<A: Stage, B: Stage<Signal = A::Rate>>(
+///     head: A,
+///     tail: B,
+///     signal: &A::Signal,
+/// ) -> Result<(A::Rates, B::Rates), ehgo::Error> {
+///     let mut chain = Cascade::new(head, tail);
+///     chain.reset_at_rest(signal)?;
+///     chain.observe(signal)
+/// }
+/// # use ehgo::{Discretization, HighGainStage};
+/// # let s = HighGainStage::<f32, 2>::new([1.0; 2], [0.05; 2], 1e-3, Discretization::MatchedPole)?;
+/// # let y = nalgebra::Vector2::new(1.0, 2.0);
+/// assert_eq!(first_sample(s, s, &y)?, (nalgebra::Vector2::zeros(), nalgebra::Vector2::zeros()));
+/// # Ok::<(), ehgo::Error>(())
+/// ```
+///
+/// No type outside this crate is a stage:
+///
+/// ```compile_fail,E0277
+/// use ehgo::{Advisories, Stage};
+/// use nalgebra::Vector1;
+/// #[derive(Clone, Copy)]
+/// struct Differentiator;
+/// // error[E0277]: `Differentiator` does not implement the crate's private supertrait.
+/// impl Stage for Differentiator {
+///     type Signal = Vector1<f64>;
+///     type Rate = Vector1<f64>;
+///     type Known = Vector1<f64>;
+///     type Rates = Vector1<f64>;
+///     fn rates(&self) -> Vector1<f64> { Vector1::zeros() }
+///     fn last_rate(&self) -> Vector1<f64> { Vector1::zeros() }
+///     fn advisories(&self) -> Advisories { Advisories::default() }
+///     fn is_finite(&self) -> bool { true }
+/// }
+/// ```
+pub trait Stage: Chain<Self::Signal, Self::Rate, Self::Known, Self::Rates> {
     /// The signal the first stage differentiates.
-    type Signal: Copy;
+    type Signal: Copy + AllFinite;
     /// The rate estimate of the last stage: what a following stage would differentiate.
-    type Rate: Copy;
+    type Rate: Copy + AllFinite;
     /// The known input that enters the last stage.
-    type Known: Copy;
+    type Known: Copy + AllFinite;
     /// The rate estimates of every stage, first stage first, nested to the right
     /// (`(x̂2, (x̂3, x̂4))` for three stages).
-    type Rates: Copy;
+    type Rates: Copy + AllFinite;
 
     /// Observes `signal` at the current sample and returns every stage's rate estimate.
     /// Observing again before [`propagate`](Stage::propagate) replaces the sample.
@@ -171,7 +206,10 @@ pub trait Stage: Chain {
     ///
     /// # Errors
     /// [`Error::NonFiniteMeasurement`] for a NaN or infinite signal (the state is unchanged).
-    fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error>;
+    #[inline(always)]
+    fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
+        observe_or_restart(self, signal).map(|(rates, _)| rates)
+    }
 
     /// Advances to the next sample with the known input that was applied over it.
     ///
@@ -182,7 +220,10 @@ pub trait Stage: Chain {
     /// # Errors
     /// [`Error::NonFiniteInput`], or [`Error::Overflow`] for an input that even a chain at
     /// rest cannot take, with the state unchanged.
-    fn propagate(&mut self, known: &Self::Known) -> Result<(), Error>;
+    #[inline(always)]
+    fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
+        propagate_or_restart(self, known).map(|_| ())
+    }
 
     /// Every stage's last committed rate estimate.
     fn rates(&self) -> Self::Rates;
@@ -195,50 +236,6 @@ pub trait Stage: Chain {
     ///
     /// # Errors
     /// [`Error::NonFiniteMeasurement`]; the state is unchanged.
-    fn reset_at_rest(&mut self, signal: &Self::Signal) -> Result<(), Error>;
-
-    /// Restarts so that observing `signal` again returns `rates`.
-    ///
-    /// # Errors
-    /// [`Error::NonFiniteMeasurement`] for the signal, [`Error::NonFiniteInput`] for the
-    /// rates, [`Error::Overflow`] when the state they imply is not representable; the state
-    /// is unchanged in every case.
-    fn reset_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) -> Result<(), Error>;
-
-    /// What the design flags (see [`Advisories`]), merged over every stage.
-    fn advisories(&self) -> Advisories;
-
-    /// `true` when every number in the state is finite: always, since every update that
-    /// would leave a non-finite number is refused; exposed for tests and health monitors.
-    fn is_finite(&self) -> bool;
-}
-
-impl<C: Chain> Stage for C {
-    type Signal = C::Input;
-    type Rate = C::Output;
-    type Known = C::Forcing;
-    type Rates = C::AllRates;
-
-    #[inline(always)]
-    fn observe(&mut self, signal: &Self::Signal) -> Result<Self::Rates, Error> {
-        observe_or_restart(self, signal).map(|(rates, _)| rates)
-    }
-
-    #[inline(always)]
-    fn propagate(&mut self, known: &Self::Known) -> Result<(), Error> {
-        propagate_or_restart(self, known).map(|_| ())
-    }
-
-    #[inline]
-    fn rates(&self) -> Self::Rates {
-        self.committed_rates()
-    }
-
-    #[inline]
-    fn last_rate(&self) -> Self::Rate {
-        self.committed_output()
-    }
-
     fn reset_at_rest(&mut self, signal: &Self::Signal) -> Result<(), Error> {
         if !signal.all_finite() {
             return Err(Error::NonFiniteMeasurement);
@@ -247,6 +244,12 @@ impl<C: Chain> Stage for C {
         Ok(())
     }
 
+    /// Restarts so that observing `signal` again returns `rates`.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteMeasurement`] for the signal, [`Error::NonFiniteInput`] for the
+    /// rates, [`Error::Overflow`] when the state they imply is not representable; the state
+    /// is unchanged in every case.
     fn reset_to(&mut self, signal: &Self::Signal, rates: &Self::Rates) -> Result<(), Error> {
         if !signal.all_finite() {
             return Err(Error::NonFiniteMeasurement);
@@ -256,20 +259,19 @@ impl<C: Chain> Stage for C {
         }
         let saved = self.state();
         self.set_to(signal, rates);
-        if !self.state_is_finite() {
+        if !self.is_finite() {
             self.restore(&saved);
             return Err(Error::Overflow);
         }
         Ok(())
     }
 
-    fn advisories(&self) -> Advisories {
-        self.design_advisories()
-    }
+    /// What the design flags (see [`Advisories`]), merged over every stage.
+    fn advisories(&self) -> Advisories;
 
-    fn is_finite(&self) -> bool {
-        self.state_is_finite()
-    }
+    /// `true` when every number in the state is finite: always, since every update that
+    /// would leave a non-finite number is refused; exposed for tests and health monitors.
+    fn is_finite(&self) -> bool;
 }
 
 /// Whether a call that succeeded restarted the chain at rest first (the observers count it).
@@ -277,10 +279,10 @@ pub(crate) type Restarted = bool;
 
 /// [`Stage::observe`], saying whether the chain restarted on the signal.
 #[inline(always)]
-pub(crate) fn observe_or_restart<C: Chain>(
+pub(crate) fn observe_or_restart<C: Stage + ?Sized>(
     chain: &mut C,
-    signal: &C::Input,
-) -> Result<(C::AllRates, Restarted), Error> {
+    signal: &C::Signal,
+) -> Result<(C::Rates, Restarted), Error> {
     let correction = chain.correct(signal);
     // One check for the whole chain: a NaN or ∞ anywhere (in the signal, or from an
     // overflow in any stage) reaches the last stage's rate, because every stage multiplies
@@ -294,9 +296,9 @@ pub(crate) fn observe_or_restart<C: Chain>(
 
 /// [`Stage::propagate`], saying whether the chain restarted on the last signal.
 #[inline(always)]
-pub(crate) fn propagate_or_restart<C: Chain>(
+pub(crate) fn propagate_or_restart<C: Stage + ?Sized>(
     chain: &mut C,
-    known: &C::Forcing,
+    known: &C::Known,
 ) -> Result<Restarted, Error> {
     // A non-finite input makes the last stage's residual non-finite, which `advance`
     // refuses; only then is it worth finding out which it was (a cold path: the hot path
@@ -314,15 +316,15 @@ pub(crate) fn propagate_or_restart<C: Chain>(
 /// instructions of a one-channel stage update on the Cortex-M4F).
 #[cold]
 #[inline(always)]
-fn refused_signal<C: Chain>(
+fn refused_signal<C: Stage + ?Sized>(
     chain: &mut C,
-    signal: &C::Input,
-) -> Result<(C::AllRates, Restarted), Error> {
+    signal: &C::Signal,
+) -> Result<(C::Rates, Restarted), Error> {
     if !signal.all_finite() {
         return Err(Error::NonFiniteMeasurement);
     }
     chain.set_at_rest(signal);
-    Ok((chain.committed_rates(), true))
+    Ok((chain.rates(), true))
 }
 
 /// What [`Stage::propagate`] does when `advance` refused: a non-finite input is refused; a
@@ -331,7 +333,7 @@ fn refused_signal<C: Chain>(
 /// nothing changes.
 #[cold]
 #[inline(always)]
-fn refused_known<C: Chain>(chain: &mut C, known: &C::Forcing) -> Result<Restarted, Error> {
+fn refused_known<C: Stage + ?Sized>(chain: &mut C, known: &C::Known) -> Result<Restarted, Error> {
     if !known.all_finite() {
         return Err(Error::NonFiniteInput);
     }

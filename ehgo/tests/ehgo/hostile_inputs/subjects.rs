@@ -167,13 +167,13 @@ test_support::for_f32_f64! {
                 refused += usize::from(s.propagate(&S::Known::default()).is_err());
             }
             assert_eq!(refused, 0, "{name}");
-            assert!(s.state_is_finite());
+            assert!(s.is_finite());
             // A run of huge samples: at most restarts, then good samples are taken.
             for k in 0..20 {
                 let v = if k % 2 == 0 { huge } else { -huge };
                 let r = s.observe(&Vector1::new(v));
                 assert!(r.is_ok(), "{name}: {:?}", r.err());
-                assert!(s.state_is_finite());
+                assert!(s.is_finite());
                 let _ = s.propagate(&S::Known::default());
             }
             let mut refused = 0;
