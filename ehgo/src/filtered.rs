@@ -421,21 +421,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N>
-    for FilteredCascadedEhgo<T, N>
-{
-    fn input_range(&self) -> InputRange<T> {
-        self.range
-    }
-
-    fn is_finite(&self) -> bool {
-        FilteredCascadedEhgo::is_finite(self)
-    }
-
-    fn restarts(&self) -> u32 {
-        self.gate.restarts()
-    }
-}
+gate::channel_observer!(FilteredCascadedEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for FilteredCascadedEhgo<T, N> {
     #[inline(always)]

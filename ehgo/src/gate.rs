@@ -223,4 +223,28 @@ macro_rules! forwarded_observer_methods {
     };
 }
 
-pub(crate) use {forwarded_observer_methods, gate_field};
+/// The [`ChannelObserver`](crate::ChannelObserver) impl of the observer `$observer<T, N>`:
+/// its inherent `input_range` and `is_finite`, and the restarts its gate (its field `gate`)
+/// has counted. The same for all four observers, so that generic code sees what their
+/// inherent methods say.
+macro_rules! channel_observer {
+    ($observer:ident) => {
+        impl<T: nalgebra::RealField + Copy, const N: usize> crate::ChannelObserver<T, N>
+            for $observer<T, N>
+        {
+            fn input_range(&self) -> crate::InputRange<T> {
+                $observer::input_range(self)
+            }
+
+            fn is_finite(&self) -> bool {
+                $observer::is_finite(self)
+            }
+
+            fn restarts(&self) -> u32 {
+                self.gate.restarts()
+            }
+        }
+    };
+}
+
+pub(crate) use {channel_observer, forwarded_observer_methods, gate_field};

@@ -332,19 +332,7 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for LowPowerEhgo<T, N> {
-    fn input_range(&self) -> InputRange<T> {
-        LowPowerEhgo::input_range(self)
-    }
-
-    fn is_finite(&self) -> bool {
-        LowPowerEhgo::is_finite(self)
-    }
-
-    fn restarts(&self) -> u32 {
-        self.gate.restarts()
-    }
-}
+gate::channel_observer!(LowPowerEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
     #[inline(always)]

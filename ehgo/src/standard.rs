@@ -445,19 +445,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> crate::ChannelObserver<T, N> for StandardEhgo<T, N> {
-    fn input_range(&self) -> InputRange<T> {
-        StandardEhgo::input_range(self)
-    }
-
-    fn is_finite(&self) -> bool {
-        StandardEhgo::is_finite(self)
-    }
-
-    fn restarts(&self) -> u32 {
-        self.gate.restarts()
-    }
-}
+gate::channel_observer!(StandardEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
     #[inline(always)]

@@ -5,10 +5,7 @@ use nalgebra::{RealField, SVector};
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::Chain;
-use crate::{
-    Advisories, Cascade, ChannelObserver, Error, Estimate, HighGainStage, InputRange, Observer,
-    Stage,
-};
+use crate::{Advisories, Cascade, Error, Estimate, HighGainStage, InputRange, Observer, Stage};
 
 mod params;
 
@@ -125,19 +122,7 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     }
 }
 
-impl<T: RealField + Copy, const N: usize> ChannelObserver<T, N> for CascadedEhgo<T, N> {
-    fn input_range(&self) -> InputRange<T> {
-        self.range
-    }
-
-    fn is_finite(&self) -> bool {
-        CascadedEhgo::is_finite(self)
-    }
-
-    fn restarts(&self) -> u32 {
-        self.gate.restarts()
-    }
-}
+gate::channel_observer!(CascadedEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for CascadedEhgo<T, N> {
     #[inline(always)]

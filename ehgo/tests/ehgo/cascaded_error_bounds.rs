@@ -150,24 +150,29 @@ fn run<T: Scalar>(e: &Experiment) -> Trace {
     trace
 }
 
+/// The largest `|x_k|` of channel `i` over a trace.
+fn peak(series: &[[f64; N]], i: usize) -> f64 {
+    series.iter().map(|x| x[i].abs()).fold(0.0, f64::max)
+}
+
+/// The largest `|x_{k+1} − x_k|/h` of channel `i` over a trace: the bound on its rate that the
+/// error bounds take (`D3` for `x3`, `J` for the acceleration).
+fn peak_rate(series: &[[f64; N]], i: usize, h: f64) -> f64 {
+    series
+        .windows(2)
+        .map(|w| (w[1][i] - w[0][i]).abs())
+        .fold(0.0, f64::max)
+        / h
+}
+
 fn check_bounds<T: Scalar>(e: &Experiment) -> Result<(), TestCaseError> {
     let t = run::<T>(e);
     for i in 0..N {
         let c = Constants::new(e.h, e.l1[i], e.l2[i], e.eps[i], e.discretization);
-        let max_y = t.y.iter().map(|y| y[i].abs()).fold(0.0, f64::max);
-        let max_nu = t.nu.iter().map(|v| v[i].abs()).fold(0.0, f64::max);
+        let (max_y, max_nu) = (peak(&t.y, i), peak(&t.nu, i));
         let max_x2 = t.est.iter().map(|s| s.0[i].abs()).fold(0.0, f64::max);
         let max_x3 = t.est.iter().map(|s| s.1[i].abs()).fold(0.0, f64::max);
-        let d3 =
-            t.x3.windows(2)
-                .map(|w| (w[1][i] - w[0][i]).abs())
-                .fold(0.0, f64::max)
-                / e.h;
-        let j =
-            t.a.windows(2)
-                .map(|w| (w[1][i] - w[0][i]).abs())
-                .fold(0.0, f64::max)
-                / e.h;
+        let (d3, j) = (peak_rate(&t.x3, i, e.h), peak_rate(&t.a, i, e.h));
         let e2_0 = t.x2[0][i] - t.est[0].0[i];
         let e3_0 = t.x3[0][i] - t.est[0].1[i];
         let delta0 = -c.beta1 * e2_0 + e.h * (1.0 - c.beta1 / 2.0) * t.a[0][i];
@@ -212,19 +217,8 @@ fn check_zero_initial_error<T: Scalar>(e: &Experiment) -> Result<(), TestCaseErr
     let t = run::<T>(e);
     for i in 0..N {
         let c = Constants::new(e.h, e.l1[i], e.l2[i], e.eps[i], e.discretization);
-        let max_y = t.y.iter().map(|y| y[i].abs()).fold(0.0, f64::max);
-        let max_nu = t.nu.iter().map(|v| v[i].abs()).fold(0.0, f64::max);
-        let max_a = t.a.iter().map(|a| a[i].abs()).fold(0.0, f64::max);
-        let d3 =
-            t.x3.windows(2)
-                .map(|w| (w[1][i] - w[0][i]).abs())
-                .fold(0.0, f64::max)
-                / e.h;
-        let j =
-            t.a.windows(2)
-                .map(|w| (w[1][i] - w[0][i]).abs())
-                .fold(0.0, f64::max)
-                / e.h;
+        let (max_y, max_nu, max_a) = (peak(&t.y, i), peak(&t.nu, i), peak(&t.a, i));
+        let (d3, j) = (peak_rate(&t.x3, i, e.h), peak_rate(&t.a, i, e.h));
         // P3: no transient term, so no settling time is needed.
         let bound2 = c.c2() * max_a;
         let bound3 = c.c3x() * d3 + c.c2() * j;

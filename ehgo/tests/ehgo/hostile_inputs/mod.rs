@@ -263,66 +263,50 @@ fn campaign<T: Scalar, const N: usize, O: Subject<T, N>>(
             // Propagate, or one of the other entry points in its place.
             let before = subject;
             match (entry, bad) {
-                (Entry::Propagate, true) => {
-                    let arg = hostile_vec::<T, N>(&mut rng, range.input);
-                    let result = subject.propagate(&arg);
+                (
+                    Entry::Propagate
+                    | Entry::PropagateAcceleration
+                    | Entry::SetKnownAcceleration
+                    | Entry::ResetAtRest,
+                    true,
+                ) => {
+                    // One hostile vector against the entry's own limit and errors.
+                    let (limit, non_finite, out_of_range) = match entry {
+                        Entry::Propagate => {
+                            (range.input, Error::NonFiniteInput, Error::InputOutOfRange)
+                        }
+                        Entry::ResetAtRest => (
+                            range.measurement,
+                            Error::NonFiniteMeasurement,
+                            Error::MeasurementOutOfRange,
+                        ),
+                        _ => (
+                            range.acceleration,
+                            Error::NonFiniteInput,
+                            Error::InputOutOfRange,
+                        ),
+                    };
+                    let arg = hostile_vec::<T, N>(&mut rng, limit);
+                    let result = match entry {
+                        Entry::Propagate => subject.propagate(&arg),
+                        Entry::PropagateAcceleration => subject.accel(&arg),
+                        Entry::SetKnownAcceleration => subject.set_known_acceleration(&arg),
+                        _ => subject.reset_at_rest(&arg),
+                    };
                     check(
                         &before,
                         &subject,
                         result,
                         &arg,
-                        range.input,
-                        Error::NonFiniteInput,
-                        Error::InputOutOfRange,
+                        limit,
+                        non_finite,
+                        out_of_range,
                         &mut tally,
                     );
                     tally.hostile += 1;
-                }
-                (Entry::PropagateAcceleration, true) => {
-                    let arg = hostile_vec::<T, N>(&mut rng, range.acceleration);
-                    let result = subject.accel(&arg);
-                    check(
-                        &before,
-                        &subject,
-                        result,
-                        &arg,
-                        range.acceleration,
-                        Error::NonFiniteInput,
-                        Error::InputOutOfRange,
-                        &mut tally,
-                    );
-                    tally.hostile += 1;
-                }
-                (Entry::SetKnownAcceleration, true) => {
-                    let arg = hostile_vec::<T, N>(&mut rng, range.acceleration);
-                    let result = subject.set_known_acceleration(&arg);
-                    check(
-                        &before,
-                        &subject,
-                        result,
-                        &arg,
-                        range.acceleration,
-                        Error::NonFiniteInput,
-                        Error::InputOutOfRange,
-                        &mut tally,
-                    );
-                    tally.hostile += 1;
-                    let _ = subject.propagate(&u);
-                }
-                (Entry::ResetAtRest, true) => {
-                    let arg = hostile_vec::<T, N>(&mut rng, range.measurement);
-                    let result = subject.reset_at_rest(&arg);
-                    check(
-                        &before,
-                        &subject,
-                        result,
-                        &arg,
-                        range.measurement,
-                        Error::NonFiniteMeasurement,
-                        Error::MeasurementOutOfRange,
-                        &mut tally,
-                    );
-                    tally.hostile += 1;
+                    if entry == Entry::SetKnownAcceleration {
+                        let _ = subject.propagate(&u);
+                    }
                 }
                 (Entry::ResetTo, true) => {
                     let y_arg = if rng.below(2) == 0 {
