@@ -10,7 +10,7 @@ use crate::observer::InputMap;
 use crate::stage::chain::{AllFinite, Chain};
 use crate::{
     Advisories, Cascade, CascadedEhgoParams, Discretization, Error, Estimate, HighGainStage,
-    InputRange, Observer, Stage,
+    InputRange, Stage,
 };
 
 /// A first-order low-pass filter over `N` channels, `w_f = w/(1 + τ_f s)`, as a [`Stage`]
@@ -421,60 +421,15 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     }
 }
 
-gate::channel_observer!(FilteredCascadedEhgo);
+gate::observer_impls!(FilteredCascadedEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for FilteredCascadedEhgo<T, N> {
-    #[inline(always)]
-    fn stated_range(&self) -> &InputRange<T> {
-        &self.range
-    }
-
-    gate::gate_field!();
+    gate::gated_fields!(range: range, input: input);
 
     #[inline(always)]
-    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
-        self.stages.set_at_rest(measurement);
-        self.filtered_input = SVector::zeros();
-    }
-
-    fn start_at(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
-        // The filter starts settled on the measurement.
-        self.stages.reset_to(
-            measurement,
-            &(*measurement, (estimate.rate, estimate.disturbance)),
-        )?;
-        self.filtered_input = SVector::zeros();
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
-        self.input.apply(applied) + self.known_acceleration
-    }
-
-    #[inline(always)]
-    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance(nu)
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N> {
-    type Measurement = SVector<T, N>;
-    type Input = SVector<T, N>;
-    type Estimate = Estimate<T, N>;
-    type Error = Error;
-
-    gate::forwarded_observer_methods!();
-
-    #[inline(always)]
-    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        gate::admit(self, measurement)?;
+    fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
         let ((_, (rate, disturbance)), restarted) =
-            crate::stage::observe_or_restart(&mut self.stages, measurement)?;
+            crate::stage::observe_or_restart(&mut self.stages, y)?;
         if restarted {
             self.filtered_input = SVector::zeros();
             self.gate.count_restart();
@@ -482,9 +437,28 @@ impl<T: RealField + Copy, const N: usize> Observer for FilteredCascadedEhgo<T, N
         Ok(Estimate { rate, disturbance })
     }
 
-    fn estimate(&self) -> Estimate<T, N> {
+    fn current_estimate(&self) -> Estimate<T, N> {
         let (_, (rate, disturbance)) = self.stages.rates();
         Estimate { rate, disturbance }
+    }
+
+    #[inline(always)]
+    fn start_at_rest(&mut self, y: &SVector<T, N>) {
+        self.stages.set_at_rest(y);
+        self.filtered_input = SVector::zeros();
+    }
+
+    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+        // The filter starts settled on the measurement.
+        let rates = (*y, (estimate.rate, estimate.disturbance));
+        self.stages.reset_to(y, &rates)?;
+        self.filtered_input = SVector::zeros();
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance(nu)
     }
 }
 
@@ -500,13 +474,7 @@ impl ChannelModel {
         params: &FilteredCascadedEhgoParams<N>,
         channel: usize,
     ) -> Result<Self, Error> {
-        let tau = *params
-            .filter_time_constant
-            .get(channel)
-            .ok_or(Error::ChannelOutOfRange {
-                channel,
-                channels: N,
-            })?;
+        let tau = crate::analysis::channel_value(&params.filter_time_constant, channel)?;
         let c = &params.cascaded;
         let base = ChannelModel::cascaded(c, channel)?;
         let h = c.sample_period;
@@ -540,6 +508,20 @@ mod unusable_state {
         assert_eq!(o.observe(&Vector1::new(0.25)), Ok(Estimate::zero()));
         assert_eq!(o.restarts(), 1);
         assert_eq!(o.filtered_input_state()[0], 0.0);
+    }
+
+    /// `is_finite` covers the filtered input as well as the stages (planted: no public call
+    /// makes it non-finite).
+    #[test]
+    fn a_non_finite_filtered_input_is_not_finite() {
+        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
+            .unwrap();
+        o.reset_at_rest(&Vector1::new(0.25)).unwrap();
+        assert!(o.is_finite() && ChannelObserver::is_finite(&o));
+        o.filtered_input = Vector1::new(f32::NAN);
+        assert!(!o.is_finite());
+        assert!(!ChannelObserver::is_finite(&o));
     }
 
     /// Propagating from an unusable state (a disturbance stage's rate and a filtered input

@@ -48,8 +48,8 @@ impl<T: RealField + Copy> Gate<T> {
     }
 }
 
-/// What the shared plumbing needs from an observer: its range, its gate, and how it starts
-/// and advances. Implemented by the four observers of this crate and nothing else (the
+/// What the shared plumbing needs from an observer: its range, its gate, and how it starts,
+/// advances and observes. Implemented by the four observers of this crate and nothing else (the
 /// module is private).
 pub(crate) trait Gated<T: RealField + Copy, const N: usize> {
     /// The stated input range.
@@ -64,15 +64,16 @@ pub(crate) trait Gated<T: RealField + Copy, const N: usize> {
     /// Starts on a measurement and an estimate already checked to be within the range;
     /// leaves the gate alone. [`Error::Overflow`] (state unchanged) when the state they
     /// imply is not representable.
-    fn start_at(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error>;
+    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error>;
     /// The known acceleration `ν = b0·u + κ` for an applied input within the range.
     fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N>;
     /// One sample with an in-range `ν`; an unusable state restarts (and counts it).
     fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error>;
+    /// `observe` past the gate (the observer started, `y` within the range): the update,
+    /// and its estimate; an unusable state restarts on `y` (and counts it).
+    fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error>;
+    /// The estimate as it stands ([`Observer::estimate`](crate::Observer::estimate)).
+    fn current_estimate(&self) -> Estimate<T, N>;
 }
 
 /// The gate of every observer's `observe`: one comparison passes an in-range measurement
@@ -174,10 +175,37 @@ pub(crate) fn reset_to<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     Ok(())
 }
 
-/// The [`Gated`] accessors of an observer whose gate is its field `gate`, for its
-/// `impl Gated` block.
-macro_rules! gate_field {
-    () => {
+/// Every number in a state, for the tests that plant or inspect states: its words, then the
+/// pending sample and innovation if any.
+#[cfg(test)]
+pub(crate) fn visit_state<T: RealField + Copy, const N: usize, const K: usize>(
+    words: &[&SVector<T, N>; K],
+    pending: Option<&(SVector<T, N>, SVector<T, N>)>,
+    visit: &mut dyn FnMut(T),
+) {
+    let pending = pending
+        .into_iter()
+        .flat_map(|(y, innovation)| [y, innovation]);
+    for v in words.iter().copied().chain(pending) {
+        v.iter().for_each(|&x| visit(x));
+    }
+}
+
+/// The [`Gated`] methods that read an observer's fields: its stated range and input map at
+/// the paths given, its known acceleration (field `known_acceleration`) and its gate (field
+/// `gate`), for its `impl Gated` block.
+macro_rules! gated_fields {
+    (range: $($range:ident).+, input: $($input:ident).+) => {
+        #[inline(always)]
+        fn stated_range(&self) -> &crate::InputRange<T> {
+            &self.$($range).+
+        }
+
+        #[inline(always)]
+        fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
+            self.$($input).+.apply(applied) + self.known_acceleration
+        }
+
         #[inline(always)]
         fn gate(&self) -> &crate::gate::Gate<T> {
             &self.gate
@@ -190,45 +218,63 @@ macro_rules! gate_field {
     };
 }
 
-/// The [`Observer`](crate::Observer) methods that every observer forwards to this module
-/// (its known acceleration is its field `known_acceleration`), for its `impl Observer` block.
-macro_rules! forwarded_observer_methods {
-    () => {
-        #[inline(always)]
-        fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), Error> {
-            crate::gate::propagate(self, applied)
-        }
-
-        fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-            crate::gate::propagate_acceleration(self, nu)
-        }
-
-        fn set_known_acceleration(&mut self, kappa: &SVector<T, N>) -> Result<(), Error> {
-            crate::gate::Gated::stated_range(self).check_acceleration(kappa)?;
-            self.known_acceleration = *kappa;
-            Ok(())
-        }
-
-        fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), Error> {
-            crate::gate::reset_at_rest(self, measurement)
-        }
-
-        fn reset_to(
-            &mut self,
-            measurement: &SVector<T, N>,
-            estimate: &Estimate<T, N>,
-        ) -> Result<(), Error> {
-            crate::gate::reset_to(self, measurement, estimate)
-        }
-    };
-}
-
-/// The [`ChannelObserver`](crate::ChannelObserver) impl of the observer `$observer<T, N>`:
-/// its inherent `input_range` and `is_finite`, and the restarts its gate (its field `gate`)
-/// has counted. The same for all four observers, so that generic code sees what their
-/// inherent methods say.
-macro_rules! channel_observer {
+/// The [`Observer`](crate::Observer) and [`ChannelObserver`](crate::ChannelObserver) impls
+/// of the observer `$observer<T, N>`, the same for all four: every method goes through this
+/// module (`observe` is [`admit`] then [`Gated::observe_in_range`]); `input_range` and
+/// `is_finite` are its inherent methods, so that generic code sees what they say; the
+/// restarts are its gate's.
+macro_rules! observer_impls {
     ($observer:ident) => {
+        impl<T: nalgebra::RealField + Copy, const N: usize> crate::Observer for $observer<T, N> {
+            type Measurement = SVector<T, N>;
+            type Input = SVector<T, N>;
+            type Estimate = crate::Estimate<T, N>;
+            type Error = crate::Error;
+
+            #[inline(always)]
+            fn observe(
+                &mut self,
+                measurement: &SVector<T, N>,
+            ) -> Result<crate::Estimate<T, N>, crate::Error> {
+                crate::gate::admit(self, measurement)?;
+                crate::gate::Gated::observe_in_range(self, measurement)
+            }
+
+            #[inline(always)]
+            fn propagate(&mut self, applied: &SVector<T, N>) -> Result<(), crate::Error> {
+                crate::gate::propagate(self, applied)
+            }
+
+            fn propagate_acceleration(&mut self, nu: &SVector<T, N>) -> Result<(), crate::Error> {
+                crate::gate::propagate_acceleration(self, nu)
+            }
+
+            fn set_known_acceleration(
+                &mut self,
+                kappa: &SVector<T, N>,
+            ) -> Result<(), crate::Error> {
+                crate::gate::Gated::stated_range(self).check_acceleration(kappa)?;
+                self.known_acceleration = *kappa;
+                Ok(())
+            }
+
+            fn reset_at_rest(&mut self, measurement: &SVector<T, N>) -> Result<(), crate::Error> {
+                crate::gate::reset_at_rest(self, measurement)
+            }
+
+            fn reset_to(
+                &mut self,
+                measurement: &SVector<T, N>,
+                estimate: &crate::Estimate<T, N>,
+            ) -> Result<(), crate::Error> {
+                crate::gate::reset_to(self, measurement, estimate)
+            }
+
+            fn estimate(&self) -> crate::Estimate<T, N> {
+                crate::gate::Gated::current_estimate(self)
+            }
+        }
+
         impl<T: nalgebra::RealField + Copy, const N: usize> crate::ChannelObserver<T, N>
             for $observer<T, N>
         {
@@ -247,4 +293,4 @@ macro_rules! channel_observer {
     };
 }
 
-pub(crate) use {channel_observer, forwarded_observer_methods, gate_field};
+pub(crate) use {gated_fields, observer_impls};

@@ -8,7 +8,7 @@ use crate::discretization::to_scalar;
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::AllFinite;
-use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange, Observer};
+use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange};
 
 mod design;
 
@@ -154,6 +154,18 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgoState<T, N> {
             disturbance: estimate.disturbance,
             pending: None,
         }
+    }
+
+    /// The state's words that are always present (the pending sample aside).
+    #[inline(always)]
+    fn words(&self) -> [&SVector<T, N>; 5] {
+        [
+            &self.reference,
+            &self.offset,
+            &self.velocity_1,
+            &self.rate,
+            &self.disturbance,
+        ]
     }
 }
 
@@ -307,93 +319,54 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        for v in [
-            &self.state.reference,
-            &self.state.offset,
-            &self.state.velocity_1,
-            &self.state.rate,
-            &self.state.disturbance,
-        ] {
-            v.iter().for_each(|&x| visit(x));
-        }
-        if let Some((y, innovation)) = &self.state.pending {
-            y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
-        }
+        gate::visit_state(&self.state.words(), self.state.pending.as_ref(), visit);
     }
 
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.state.reference.all_finite()
-            && self.state.offset.all_finite()
-            && self.state.velocity_1.all_finite()
-            && self.state.rate.all_finite()
-            && self.state.disturbance.all_finite()
+        self.state.words().iter().all(|v| v.all_finite())
     }
 }
 
-gate::channel_observer!(LowPowerEhgo);
+gate::observer_impls!(LowPowerEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
-    #[inline(always)]
-    fn stated_range(&self) -> &InputRange<T> {
-        &self.config.range
-    }
-
-    gate::gate_field!();
+    gate::gated_fields!(range: config.range, input: config.input);
 
     #[inline(always)]
-    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
-        self.state = LowPowerEhgoState::starting(measurement, &Estimate::zero());
+    fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        let innovation = (y - self.state.reference) - self.state.offset;
+        // With an in-range measurement only an unusable state makes this non-finite.
+        if !innovation.all_finite() {
+            self.restart(y, true);
+            self.gate.count_restart();
+            return Ok(self.current_estimate());
+        }
+        self.state.pending = Some((*y, innovation));
+        Ok(self.current_estimate())
     }
 
-    fn start_at(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
-        self.state = LowPowerEhgoState::starting(measurement, estimate);
+    fn current_estimate(&self) -> Estimate<T, N> {
+        Estimate {
+            rate: self.state.rate,
+            disturbance: self.state.disturbance,
+        }
+    }
+
+    #[inline(always)]
+    fn start_at_rest(&mut self, y: &SVector<T, N>) {
+        self.state = LowPowerEhgoState::starting(y, &Estimate::zero());
+    }
+
+    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+        self.state = LowPowerEhgoState::starting(y, estimate);
         Ok(())
-    }
-
-    #[inline(always)]
-    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
-        self.config.input.apply(applied) + self.known_acceleration
     }
 
     #[inline(always)]
     fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         self.advance_or_restart(nu)
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Observer for LowPowerEhgo<T, N> {
-    type Measurement = SVector<T, N>;
-    type Input = SVector<T, N>;
-    type Estimate = Estimate<T, N>;
-    type Error = Error;
-
-    gate::forwarded_observer_methods!();
-
-    #[inline(always)]
-    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        gate::admit(self, measurement)?;
-        let innovation = (measurement - self.state.reference) - self.state.offset;
-        // With an in-range measurement only an unusable state makes this non-finite.
-        if !innovation.all_finite() {
-            self.restart(measurement, true);
-            self.gate.count_restart();
-            return Ok(self.estimate());
-        }
-        self.state.pending = Some((*measurement, innovation));
-        Ok(self.estimate())
-    }
-
-    fn estimate(&self) -> Estimate<T, N> {
-        Estimate {
-            rate: self.state.rate,
-            disturbance: self.state.disturbance,
-        }
     }
 }
 
@@ -407,39 +380,25 @@ impl ChannelModel {
         params: &LowPowerEhgoParams<N>,
         channel: usize,
     ) -> Result<Self, Error> {
-        let eps = *params
-            .epsilon
-            .get(channel)
-            .ok_or(Error::ChannelOutOfRange {
-                channel,
-                channels: N,
-            })?;
+        let eps = crate::analysis::channel_value(&params.epsilon, channel)?;
         let h = params.sample_period;
         let [l11, l12, l21, l22] = low_power_gains(params.gains, eps, h)?;
-        let mut a = crate::analysis::StateMatrix::zeros();
         let half_h2 = 0.5 * h * h;
-        #[rustfmt::skip]
-        let rows = [
+        let a = [
             [1.0 - l11, h, 0.0, half_h2],
             [-l12, 1.0, 0.0, h],
             [0.0, l21, 1.0 - l21, h],
             [0.0, l22, -l22, 1.0],
         ];
-        for (i, row) in rows.iter().enumerate() {
-            for (j, &v) in row.iter().enumerate() {
-                a[(i, j)] = v;
-            }
-        }
-        let mut b_y = crate::analysis::StateColumn::zeros();
-        b_y[0] = l11;
-        b_y[1] = l12;
-        let mut b_nu = crate::analysis::StateColumn::zeros();
-        b_nu[0] = half_h2;
-        b_nu[1] = h;
-        b_nu[2] = h;
-        let mut c = [crate::analysis::StateColumn::zeros(); 2];
-        c[0][2] = 1.0;
-        c[1][3] = 1.0;
-        Ok(ChannelModel::from_parts(4, a, b_y, b_nu, c, [0.0; 2], h))
+        let b_nu = [half_h2, h, h, 0.0];
+        let c = [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        Ok(ChannelModel::from_rows(
+            a,
+            [l11, l12, 0.0, 0.0],
+            b_nu,
+            c,
+            [0.0; 2],
+            h,
+        ))
     }
 }

@@ -7,7 +7,7 @@ use crate::discretization::{expm1, positive, to_scalar};
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::AllFinite;
-use crate::{Advisories, Discretization, Error, Estimate, InputGain, Observer};
+use crate::{Advisories, Discretization, Error, Estimate, InputGain};
 
 /// Parameters of a [`StandardEhgo`] over `N` channels, in `f64`.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -179,6 +179,12 @@ impl<T: RealField + Copy, const N: usize> StandardEhgoState<T, N> {
             disturbance: estimate.disturbance,
             pending: None,
         }
+    }
+
+    /// The state's words that are always present (the pending sample aside).
+    #[inline(always)]
+    fn words(&self) -> [&SVector<T, N>; 4] {
+        [&self.reference, &self.offset, &self.rate, &self.disturbance]
     }
 }
 
@@ -422,78 +428,26 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        for v in [
-            &self.state.reference,
-            &self.state.offset,
-            &self.state.rate,
-            &self.state.disturbance,
-        ] {
-            v.iter().for_each(|&x| visit(x));
-        }
-        if let Some((y, innovation)) = &self.state.pending {
-            y.iter().chain(innovation.iter()).for_each(|&x| visit(x));
-        }
+        gate::visit_state(&self.state.words(), self.state.pending.as_ref(), visit);
     }
 
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.state.reference.all_finite()
-            && self.state.offset.all_finite()
-            && self.state.rate.all_finite()
-            && self.state.disturbance.all_finite()
+        self.state.words().iter().all(|v| v.all_finite())
     }
 }
 
-gate::channel_observer!(StandardEhgo);
+gate::observer_impls!(StandardEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
-    #[inline(always)]
-    fn stated_range(&self) -> &InputRange<T> {
-        &self.config.range
-    }
-
-    gate::gate_field!();
+    gate::gated_fields!(range: config.range, input: config.input);
 
     #[inline(always)]
-    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
-        self.state = StandardEhgoState::starting(measurement, &Estimate::zero());
-    }
-
-    fn start_at(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
-        self.state = StandardEhgoState::starting(measurement, estimate);
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
-        self.config.input.apply(applied) + self.known_acceleration
-    }
-
-    #[inline(always)]
-    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance_or_restart(nu)
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
-    type Measurement = SVector<T, N>;
-    type Input = SVector<T, N>;
-    type Estimate = Estimate<T, N>;
-    type Error = Error;
-
-    gate::forwarded_observer_methods!();
-
-    #[inline(always)]
-    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        gate::admit(self, measurement)?;
-        let innovation = (measurement - self.state.reference) - self.state.offset;
-        self.state.pending = Some((*measurement, innovation));
-        let estimate = self.estimate();
+    fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        let innovation = (y - self.state.reference) - self.state.offset;
+        self.state.pending = Some((*y, innovation));
+        let estimate = self.current_estimate();
         // With an in-range measurement only an unusable state can make this non-finite; the
         // filtered estimate is checked too (it multiplies the innovation by up to ~1/h²).
         let usable = match self.config.filter_gains {
@@ -503,13 +457,13 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
         if usable {
             Ok(estimate)
         } else {
-            self.restart(measurement, true);
+            self.restart(y, true);
             self.gate.count_restart();
-            Ok(self.estimate())
+            Ok(self.current_estimate())
         }
     }
 
-    fn estimate(&self) -> Estimate<T, N> {
+    fn current_estimate(&self) -> Estimate<T, N> {
         match (self.config.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
                 rate: self.state.rate + l2.component_mul(&innovation),
@@ -520,6 +474,21 @@ impl<T: RealField + Copy, const N: usize> Observer for StandardEhgo<T, N> {
                 disturbance: self.state.disturbance,
             },
         }
+    }
+
+    #[inline(always)]
+    fn start_at_rest(&mut self, y: &SVector<T, N>) {
+        self.state = StandardEhgoState::starting(y, &Estimate::zero());
+    }
+
+    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+        self.state = StandardEhgoState::starting(y, estimate);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance_or_restart(nu)
     }
 }
 

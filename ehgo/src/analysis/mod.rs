@@ -142,6 +142,21 @@ pub struct ChannelModel {
     sample_period: f64,
 }
 
+/// Channel `channel`'s entry of a per-channel parameter; [`Error::ChannelOutOfRange`] when
+/// there is no such channel.
+pub(crate) fn channel_value<const N: usize>(
+    values: &[f64; N],
+    channel: usize,
+) -> Result<f64, Error> {
+    values
+        .get(channel)
+        .copied()
+        .ok_or(Error::ChannelOutOfRange {
+            channel,
+            channels: N,
+        })
+}
+
 impl ChannelModel {
     /// A model from its matrices (the first `states` rows and columns are used).
     #[allow(clippy::too_many_arguments)]
@@ -177,19 +192,9 @@ impl ChannelModel {
         params: &CascadedEhgoParams<N>,
         channel: usize,
     ) -> Result<Self, Error> {
-        let (l1, l2, eps) = match (
-            params.l1.get(channel),
-            params.l2.get(channel),
-            params.epsilon.get(channel),
-        ) {
-            (Some(&l1), Some(&l2), Some(&eps)) => (l1, l2, eps),
-            _ => {
-                return Err(Error::ChannelOutOfRange {
-                    channel,
-                    channels: N,
-                });
-            }
-        };
+        let l1 = channel_value(&params.l1, channel)?;
+        let l2 = channel_value(&params.l2, channel)?;
+        let eps = channel_value(&params.epsilon, channel)?;
         let h = params.sample_period;
         let d = params.discretization;
         let (_, beta1) = d.checked_beta(l1, eps, h, "l1", channel)?;
@@ -207,39 +212,16 @@ impl ChannelModel {
         params: &StandardEhgoParams<N>,
         channel: usize,
     ) -> Result<Self, Error> {
-        let eps = *params
-            .epsilon
-            .get(channel)
-            .ok_or(Error::ChannelOutOfRange {
-                channel,
-                channels: N,
-            })?;
+        let eps = channel_value(&params.epsilon, channel)?;
         let h = params.sample_period;
         let [l1, l2, l3] = crate::discrete_gains(params.alpha, eps, h, params.discretization)?;
         let half_h2 = match params.discretization {
             crate::Discretization::MatchedPole => 0.5 * h * h,
             crate::Discretization::ForwardEuler => 0.0,
         };
-        // x̂_{k+1} = A_d x̂_k + B_d ν_k + L(y_k − x̂1_k).
-        let mut a = Matrix::zeros();
-        a[(0, 0)] = 1.0 - l1;
-        a[(0, 1)] = h;
-        a[(0, 2)] = half_h2;
-        a[(1, 0)] = -l2;
-        a[(1, 1)] = 1.0;
-        a[(1, 2)] = h;
-        a[(2, 0)] = -l3;
-        a[(2, 2)] = 1.0;
-        let mut b_y = Column::zeros();
-        b_y[0] = l1;
-        b_y[1] = l2;
-        b_y[2] = l3;
-        let mut b_nu = Column::zeros();
-        b_nu[0] = half_h2;
-        b_nu[1] = h;
-        let mut c = [Column::zeros(); 2];
-        c[0][1] = 1.0;
-        c[1][2] = 1.0;
+        // x̂_{k+1} = A_d x̂_k + B_d ν_k + L(y_k − x̂1_k); the predictor's output is x̂2, x̂3.
+        let a = [[1.0 - l1, h, half_h2], [-l2, 1.0, h], [-l3, 0.0, 1.0]];
+        let mut c = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         let mut d_y = [0.0; 2];
         if params.filtered {
             // x̂_k|k = x̂_k|k−1 + L_f(y_k − x̂1_k|k−1), rows 2 and 3 of L_f = A_d⁻¹L.
@@ -249,7 +231,8 @@ impl ChannelModel {
                 d_y[i] = lf[i];
             }
         }
-        Ok(ChannelModel::from_parts(3, a, b_y, b_nu, c, d_y, h))
+        let b_nu = [half_h2, h, 0.0];
+        Ok(ChannelModel::from_rows(a, [l1, l2, l3], b_nu, c, d_y, h))
     }
 
     /// The number of states of the channel.

@@ -40,18 +40,46 @@ impl ChannelModel {
 /// The cascaded EHGO's channel from its stage coefficients.
 pub(crate) fn cascaded_model(beta1: f64, beta2: f64, h: f64) -> ChannelModel {
     let (g1, g2) = (beta1 / h, beta2 / h);
-    let mut a = Matrix::zeros();
-    a[(0, 0)] = 1.0 - beta1;
-    a[(1, 0)] = -beta2 * g1;
-    a[(1, 1)] = 1.0 - beta2;
-    let mut b_y = Column::zeros();
-    b_y[0] = beta1;
-    b_y[1] = beta2 * g1;
-    let mut b_nu = Column::zeros();
-    b_nu[1] = h;
-    let mut c = [Column::zeros(); 2];
-    c[0][0] = -g1;
-    c[1][0] = -g2 * g1;
-    c[1][1] = -g2;
-    ChannelModel::from_parts(2, a, b_y, b_nu, c, [g1, g2 * g1], h)
+    ChannelModel::from_rows(
+        [[1.0 - beta1, 0.0], [-beta2 * g1, 1.0 - beta2]],
+        [beta1, beta2 * g1],
+        [0.0, h],
+        [[-g1, 0.0], [-g2 * g1, -g2]],
+        [g1, g2 * g1],
+        h,
+    )
+}
+
+impl ChannelModel {
+    /// A `K`-state model written as its matrices: `a` by rows, the input columns `b_y` and
+    /// `b_ν`, the output rows `c` for `x̂2` and `x̂3`, their feedthrough `d_y`.
+    pub(crate) fn from_rows<const K: usize>(
+        a: [[f64; K]; K],
+        b_y: [f64; K],
+        b_nu: [f64; K],
+        c: [[f64; K]; 2],
+        d_y: [f64; 2],
+        sample_period: f64,
+    ) -> Self {
+        const { assert!(K <= MAX_STATES) };
+        let mut model = ChannelModel::from_parts(
+            K,
+            Matrix::zeros(),
+            Column::zeros(),
+            Column::zeros(),
+            [Column::zeros(); 2],
+            d_y,
+            sample_period,
+        );
+        for i in 0..K {
+            for j in 0..K {
+                model.a[(i, j)] = a[i][j];
+            }
+            model.b_y[i] = b_y[i];
+            model.b_nu[i] = b_nu[i];
+            model.c[0][i] = c[0][i];
+            model.c[1][i] = c[1][i];
+        }
+        model
+    }
 }

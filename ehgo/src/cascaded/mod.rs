@@ -5,7 +5,7 @@ use nalgebra::{RealField, SVector};
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
 use crate::stage::chain::Chain;
-use crate::{Advisories, Cascade, Error, Estimate, HighGainStage, InputRange, Observer, Stage};
+use crate::{Advisories, Cascade, Error, Estimate, HighGainStage, InputRange, Stage};
 
 mod params;
 
@@ -122,33 +122,34 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
     }
 }
 
-gate::channel_observer!(CascadedEhgo);
+gate::observer_impls!(CascadedEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for CascadedEhgo<T, N> {
-    #[inline(always)]
-    fn stated_range(&self) -> &InputRange<T> {
-        &self.range
-    }
-
-    gate::gate_field!();
+    gate::gated_fields!(range: range, input: input);
 
     #[inline(always)]
-    fn start_at_rest(&mut self, measurement: &SVector<T, N>) {
-        self.stages.set_at_rest(measurement);
+    fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
+        let ((rate, disturbance), restarted) =
+            crate::stage::observe_or_restart(&mut self.stages, y)?;
+        if restarted {
+            self.gate.count_restart();
+        }
+        Ok(Estimate { rate, disturbance })
     }
 
-    fn start_at(
-        &mut self,
-        measurement: &SVector<T, N>,
-        estimate: &Estimate<T, N>,
-    ) -> Result<(), Error> {
+    fn current_estimate(&self) -> Estimate<T, N> {
+        let (rate, disturbance) = self.stages.rates();
+        Estimate { rate, disturbance }
+    }
+
+    #[inline(always)]
+    fn start_at_rest(&mut self, y: &SVector<T, N>) {
+        self.stages.set_at_rest(y);
+    }
+
+    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
         self.stages
-            .reset_to(measurement, &(estimate.rate, estimate.disturbance))
-    }
-
-    #[inline(always)]
-    fn known_acceleration_for(&self, applied: &SVector<T, N>) -> SVector<T, N> {
-        CascadedEhgo::known_acceleration_for(self, applied)
+            .reset_to(y, &(estimate.rate, estimate.disturbance))
     }
 
     #[inline(always)]
@@ -159,31 +160,6 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for CascadedEhgo<T, N> {
             self.gate.count_restart();
         }
         Ok(())
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Observer for CascadedEhgo<T, N> {
-    type Measurement = SVector<T, N>;
-    type Input = SVector<T, N>;
-    type Estimate = Estimate<T, N>;
-    type Error = Error;
-
-    gate::forwarded_observer_methods!();
-
-    #[inline(always)]
-    fn observe(&mut self, measurement: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        gate::admit(self, measurement)?;
-        let ((rate, disturbance), restarted) =
-            crate::stage::observe_or_restart(&mut self.stages, measurement)?;
-        if restarted {
-            self.gate.count_restart();
-        }
-        Ok(Estimate { rate, disturbance })
-    }
-
-    fn estimate(&self) -> Estimate<T, N> {
-        let (rate, disturbance) = self.stages.rates();
-        Estimate { rate, disturbance }
     }
 }
 

@@ -9,6 +9,11 @@ use proptest::prelude::*;
 /// `f64` in one of them.
 pub use test_support::{Scalar, to};
 
+/// One channel's cascaded gains (`l1`, `l2`, `ε`), in the order of their names.
+pub fn gains(l1: f64, l2: f64, epsilon: f64) -> ehgo::CascadedGains {
+    ehgo::CascadedGains { l1, l2, epsilon }
+}
+
 pub fn vec_to<T: Scalar, const N: usize>(v: &[f64; N]) -> SVector<T, N> {
     SVector::from_fn(|i, _| convert(v[i]))
 }

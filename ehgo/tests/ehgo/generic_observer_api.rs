@@ -2,9 +2,10 @@
 //! and finiteness (the self-restart count: `constructors`, `hostile_inputs`); the named per-channel parameters, `β`, and the errors that
 //! name the value and the bound.
 
+use crate::common::gains;
 use ehgo::analysis::{ChannelModel, Noise, optimal_epsilon};
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, CascadedGains, ChannelObserver, Error, FilteredCascadedEhgo,
+    CascadedEhgo, CascadedEhgoParams, ChannelObserver, Error, FilteredCascadedEhgo,
     FilteredCascadedEhgoParams, InputRange, LowPowerEhgo, LowPowerEhgoParams, Observer,
     StandardEhgo, StandardEhgoParams,
 };
@@ -57,21 +58,8 @@ fn every_observer_states_its_range_and_finiteness_through_the_trait() {
 
 #[test]
 fn betas_are_the_matched_pole_fractions_in_f64() {
-    let params = CascadedEhgoParams::per_channel(
-        [
-            CascadedGains {
-                l1: 4.0,
-                l2: 1.0,
-                epsilon: 0.02,
-            },
-            CascadedGains {
-                l1: 2.0,
-                l2: 3.0,
-                epsilon: 0.05,
-            },
-        ],
-        1e-3,
-    );
+    let params =
+        CascadedEhgoParams::per_channel([gains(4.0, 1.0, 0.02), gains(2.0, 3.0, 0.05)], 1e-3);
     let o = CascadedEhgo::<f32, 2>::new(&params).unwrap();
     let (beta1, beta2) = o.betas();
     let expected = |l: f64, eps: f64| 1.0 - (-1e-3 * l / eps).exp();
@@ -95,18 +83,7 @@ fn betas_are_the_matched_pole_fractions_in_f64() {
 
 #[test]
 fn per_channel_gains_round_trip_by_name() {
-    let gains = [
-        CascadedGains {
-            l1: 4.0,
-            l2: 1.0,
-            epsilon: 0.02,
-        },
-        CascadedGains {
-            l1: 3.0,
-            l2: 2.0,
-            epsilon: 0.05,
-        },
-    ];
+    let gains = [gains(4.0, 1.0, 0.02), gains(3.0, 2.0, 0.05)];
     let params = CascadedEhgoParams::per_channel(gains, 1e-3);
     assert_eq!(params.channel(0), Some(gains[0]));
     assert_eq!(params.channel(1), Some(gains[1]));

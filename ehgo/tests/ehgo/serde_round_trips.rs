@@ -3,10 +3,11 @@
 //! refused by the deserialiser (before any constructor sees it).
 #![cfg(feature = "serde")]
 
+use crate::common::gains;
 use ehgo::analysis::Noise;
 use ehgo::{
-    CascadedEhgo, CascadedEhgoParams, CascadedGains, Discretization, Estimate,
-    FilteredCascadedEhgoParams, InputGain, InputRange, LowPowerEhgoParams, StandardEhgoParams,
+    CascadedEhgo, CascadedEhgoParams, Discretization, Estimate, FilteredCascadedEhgoParams,
+    InputGain, InputRange, LowPowerEhgoParams, StandardEhgoParams,
 };
 use nalgebra::SVector;
 use proptest::prelude::*;
@@ -98,22 +99,9 @@ fn a_parameter_file_builds_the_observer_it_names() {
     let text = r#"{"l1":[4.0,2.0],"l2":[1.0,1.0],"epsilon":[0.02,0.05],"sample_period":0.001,
         "discretization":"MatchedPole","input_gain":{"NominalMass":[2.7,2.7]},"max_gain_ratio":null}"#;
     let params: CascadedEhgoParams<2> = serde_json::from_str(text).unwrap();
-    let expected = CascadedEhgoParams::per_channel(
-        [
-            CascadedGains {
-                l1: 4.0,
-                l2: 1.0,
-                epsilon: 0.02,
-            },
-            CascadedGains {
-                l1: 2.0,
-                l2: 1.0,
-                epsilon: 0.05,
-            },
-        ],
-        1e-3,
-    )
-    .with_input_gain(InputGain::NominalMass([2.7, 2.7]));
+    let expected =
+        CascadedEhgoParams::per_channel([gains(4.0, 1.0, 0.02), gains(2.0, 1.0, 0.05)], 1e-3)
+            .with_input_gain(InputGain::NominalMass([2.7, 2.7]));
     assert_eq!(params, expected);
     assert_eq!(
         CascadedEhgo::<f32, 2>::new(&params).unwrap(),

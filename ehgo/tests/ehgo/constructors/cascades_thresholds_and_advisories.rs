@@ -127,21 +127,7 @@ fn advisory_thresholds() {
 /// uniform constructors do.
 #[test]
 fn per_channel_constructors_set_each_channel() {
-    let c = CascadedEhgoParams::per_channel(
-        [
-            CascadedGains {
-                l1: 4.0,
-                l2: 1.0,
-                epsilon: 0.02,
-            },
-            CascadedGains {
-                l1: 3.0,
-                l2: 2.0,
-                epsilon: 0.05,
-            },
-        ],
-        1e-3,
-    );
+    let c = CascadedEhgoParams::per_channel([gains(4.0, 1.0, 0.02), gains(3.0, 2.0, 0.05)], 1e-3);
     let expected = CascadedEhgoParams {
         l1: [4.0, 3.0],
         l2: [1.0, 2.0],
@@ -170,14 +156,7 @@ fn per_channel_constructors_set_each_channel() {
     // Equal channels: the same observer as the uniform constructor.
     let uniform = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3);
     assert_eq!(
-        CascadedEhgoParams::per_channel(
-            [CascadedGains {
-                l1: 4.0,
-                l2: 1.0,
-                epsilon: 0.02,
-            }; 2],
-            1e-3,
-        ),
+        CascadedEhgoParams::per_channel([gains(4.0, 1.0, 0.02); 2], 1e-3,),
         uniform
     );
 }

@@ -9,10 +9,10 @@ use crate::common;
 
 use common::*;
 use ehgo::{
-    Cascade, CascadedEhgo, CascadedEhgoParams, CascadedGains, ChannelObserver, Discretization,
-    Error, Estimate, FilteredCascadedEhgo, FilteredCascadedEhgoParams, HighGainStage, InputGain,
-    LowPassStage, LowPowerEhgo, LowPowerEhgoParams, Observer, Stage, StandardEhgo,
-    StandardEhgoParams, discrete_gains,
+    Cascade, CascadedEhgo, CascadedEhgoParams, ChannelObserver, Discretization, Error, Estimate,
+    FilteredCascadedEhgo, FilteredCascadedEhgoParams, HighGainStage, InputGain, LowPassStage,
+    LowPowerEhgo, LowPowerEhgoParams, Observer, Stage, StandardEhgo, StandardEhgoParams,
+    discrete_gains,
 };
 use nalgebra::{Matrix3, Vector1, Vector2};
 
