@@ -1,6 +1,23 @@
-//! The serde round trip of the libraries' `serde` features (JSON, exact float parsing).
+//! The serde round trip of the libraries' `serde` features (JSON, exact float parsing), and
+//! the numbers a configuration file may hold.
 
+use proptest::prelude::*;
 use serde::{Serialize, de::DeserializeOwned};
+
+/// A finite value of either sign across many decades, or zero: what a configuration file may
+/// hold.
+pub fn config_number() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -1e3..1e3f64,
+        (-30.0..30.0f64).prop_map(|e| 10f64.powf(e)),
+        Just(0.0)
+    ]
+}
+
+/// Three [`config_number`]s.
+pub fn config_vector() -> impl Strategy<Value = [f64; 3]> {
+    [config_number(), config_number(), config_number()]
+}
 
 /// `value` → JSON → value, with `serde_json`'s exact float parsing, so that a round trip is
 /// value for value. Panics with the JSON text when it does not deserialise.

@@ -2,7 +2,8 @@
 //! the libraries name it only as a path `[dev-dependencies]` entry, which `cargo publish`
 //! strips):
 //!
-//! - [`SplitMix64`], the one seeded generator of the tests (also a [`rand_core`] generator);
+//! - [`SplitMix64`], the one seeded generator of the tests (the `rand_core` one the libraries
+//!   ship is `quad_dynamics::SplitMix64`; the campaigns need only its draws);
 //! - [`hostile`] and [`mixed`], the one hostile-value generator (NaN, ±∞, ±0, subnormals,
 //!   `MAX` of the scalar and of `f64`, values that overflow only in `f32`, values at and just
 //!   beyond a stated range);
@@ -10,7 +11,7 @@
 //! - [`Scalar`], the scalars under test with their rounding and the tolerances built on it;
 //! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one;
 //! - with the `serde` feature, `round_trip` and `assert_round_trip`, the JSON round trip of
-//!   the libraries' serde tests.
+//!   the libraries' serde tests, and `config_number`/`config_vector`, the values they send.
 //!
 //! ```
 //! use test_support::{SplitMix64, hostile};
@@ -30,7 +31,7 @@ mod scalar;
 
 pub use hostile::{hostile, mixed};
 #[cfg(feature = "serde")]
-pub use json::{assert_round_trip, round_trip};
+pub use json::{assert_round_trip, config_number, config_vector, round_trip};
 pub use rng::SplitMix64;
 pub use scalar::{Scalar, to};
 

@@ -21,38 +21,27 @@ macro_rules! for_f32_f64 {
             }
         }
     };
-    ($($body:item)*) => {
+    (@module $module:ident, $scalar:ty, $is_f32:expr; $($body:item)*) => {
         #[allow(dead_code, unused_imports)]
-        mod with_f32 {
+        mod $module {
             use super::*;
-            type T = f32;
-            const IS_F32: bool = true;
-            fn tol(_f64_tol: f64, f32_tol: f64) -> f64 {
-                f32_tol
+            type T = $scalar;
+            const IS_F32: bool = $is_f32;
+            fn tol(f64_tol: f64, f32_tol: f64) -> f64 {
+                if IS_F32 { f32_tol } else { f64_tol }
             }
             fn c(x: f64) -> T {
                 $crate::to::<T>(x)
             }
+            #[allow(clippy::useless_conversion)]
             fn f(x: T) -> f64 {
                 f64::from(x)
             }
             $($body)*
         }
-        #[allow(dead_code, unused_imports)]
-        mod with_f64 {
-            use super::*;
-            type T = f64;
-            const IS_F32: bool = false;
-            fn tol(f64_tol: f64, _f32_tol: f64) -> f64 {
-                f64_tol
-            }
-            fn c(x: f64) -> T {
-                x
-            }
-            fn f(x: T) -> f64 {
-                x
-            }
-            $($body)*
-        }
+    };
+    ($($body:item)*) => {
+        $crate::for_f32_f64!(@module with_f32, f32, true; $($body)*);
+        $crate::for_f32_f64!(@module with_f64, f64, false; $($body)*);
     };
 }

@@ -10,32 +10,7 @@ use perch_model::{
     SlippingGrip, SplitLogNormal, State, TipState, VehicleState,
 };
 use proptest::prelude::*;
-use test_support::round_trip;
-
-/// A finite value of either sign across many decades (what a config file may hold).
-fn number() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        -1e3..1e3f64,
-        (-30.0..30.0f64).prop_map(|e| 10f64.powf(e)),
-        Just(0.0)
-    ]
-}
-
-fn vector() -> impl Strategy<Value = [f64; 3]> {
-    [number(), number(), number()]
-}
-
-const STATES: [State; 9] = [
-    State::Tensioning,
-    State::Armed,
-    State::Triggered,
-    State::Closing,
-    State::Gripped,
-    State::FreeClosed,
-    State::Slipped,
-    State::Opening,
-    State::Released,
-];
+use test_support::{config_number as number, config_vector as vector, round_trip};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
@@ -136,7 +111,7 @@ proptest! {
             twist_rate: tip.twist_rate as f32,
         };
         prop_assert_eq!(round_trip(&tip32), tip32);
-        prop_assert_eq!(round_trip(&STATES[k]), STATES[k]);
+        prop_assert_eq!(round_trip(&State::ALL[k]), State::ALL[k]);
         let command = [MechanismCommand::Trigger, MechanismCommand::Escape, MechanismCommand::Tension, MechanismCommand::Arm][k % 4];
         prop_assert_eq!(round_trip(&command), command);
         let reason = [MissReason::OutOfReach, MissReason::WrongSide, MissReason::Misaligned, MissReason::TooThin][k % 4];

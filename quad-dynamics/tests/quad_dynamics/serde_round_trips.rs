@@ -9,20 +9,7 @@ use quad_dynamics::{
     Inputs, ParasiticDragLaw, Priority, QuadParams, RigidBodyState, SplitMix64, StepReport,
     ThrustTorque, TimeGated, Wrench,
 };
-use test_support::round_trip;
-
-/// A finite value of either sign across many decades (what a config file may hold).
-fn number() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        -1e3..1e3f64,
-        (-30.0..30.0f64).prop_map(|e| 10f64.powf(e)),
-        Just(0.0)
-    ]
-}
-
-fn vector() -> impl Strategy<Value = [f64; 3]> {
-    [number(), number(), number()]
-}
+use test_support::{config_number as number, config_vector as vector, round_trip};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]

@@ -197,93 +197,20 @@ fn law_coefficients_are_checked_after_conversion() {
 /// carried on by the loop in the same tick, observed once, and reported as `ObserverReset`.
 #[test]
 fn an_observer_that_restarts_itself_is_carried_on_in_the_same_tick() {
-    use ehgo::{ChannelObserver, Estimate, InputRange, Observer};
+    use super::Scripted;
     use nalgebra::SVector;
     use sat_control::{LawParams, OutputFeedbackLoop, Reference, SaturatedLaw, SmoothSat, Status};
-
-    #[derive(Debug, Clone, Copy)]
-    struct RestartsOnce {
-        armed: bool,
-        at: f64,
-        restarts: u32,
-        observed: u32,
-    }
-    impl ChannelObserver<f64, 1> for RestartsOnce {
-        fn input_range(&self) -> InputRange<f64> {
-            InputRange {
-                measurement: 1e9,
-                input: 1e9,
-                acceleration: 1e9,
-                rate: 1e9,
-            }
-        }
-        fn is_finite(&self) -> bool {
-            self.at.is_finite()
-        }
-        fn restarts(&self) -> u32 {
-            self.restarts
-        }
-    }
-    impl Observer for RestartsOnce {
-        type Measurement = SVector<f64, 1>;
-        type Input = SVector<f64, 1>;
-        type Estimate = Estimate<f64, 1>;
-        type Error = ehgo::Error;
-        fn observe(&mut self, y: &SVector<f64, 1>) -> Result<Estimate<f64, 1>, ehgo::Error> {
-            self.observed += 1;
-            if self.armed {
-                self.armed = false;
-                self.at = y[0];
-                self.restarts += 1;
-            }
-            Ok(self.estimate())
-        }
-        fn propagate(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-            Ok(())
-        }
-        fn propagate_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-            Ok(())
-        }
-        fn estimate(&self) -> Estimate<f64, 1> {
-            // A velocity proportional to the output, so that the command depends on it.
-            Estimate {
-                rate: SVector::repeat(self.at),
-                disturbance: SVector::zeros(),
-            }
-        }
-        fn reset_at_rest(&mut self, y: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-            self.at = y[0];
-            Ok(())
-        }
-        fn set_known_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-            Ok(())
-        }
-        fn reset_to(
-            &mut self,
-            y: &SVector<f64, 1>,
-            _: &Estimate<f64, 1>,
-        ) -> Result<(), ehgo::Error> {
-            self.at = y[0];
-            Ok(())
-        }
-    }
 
     let law = SaturatedLaw::new(
         &LawParams::<1>::uniform(4.0, 4.0, 10.0, 1.0),
         SmoothSat::new(0.5).expect("h_s"),
     )
     .expect("law");
-    let observer = RestartsOnce {
-        armed: false,
-        at: 0.0,
-        restarts: 0,
-        observed: 0,
-    };
-    let mut control = OutputFeedbackLoop::new(observer, law);
+    let mut control = OutputFeedbackLoop::new(Scripted::default(), law);
     let reference = Reference::hold(SVector::repeat(0.0));
     let first = control.tick(&SVector::repeat(0.1), &reference);
     assert!(first.status.is_fresh(), "{first:?}");
-    control.observer_mut().armed = true;
+    control.observer_mut().restarts_next = true;
     let observed = control.observer().observed;
     let restarted = control.tick(&SVector::repeat(0.2), &reference);
     assert_eq!(restarted.status, Status::ObserverReset, "{restarted:?}");

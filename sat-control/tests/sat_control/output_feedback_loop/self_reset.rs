@@ -2,78 +2,12 @@
 //! observer after exactly `SELF_RESET_AFTER` refused in-range measurements in a row, and as
 //! soon as either estimate (rate or disturbance) leaves the law's estimate limit.
 
-use ehgo::{ChannelObserver, Estimate, InputRange, Observer};
+use super::Scripted;
 use nalgebra::SVector;
 use sat_control::{
     Controller, LawParams, OutputFeedbackLoop, Reference, SELF_RESET_AFTER, SaturatedLaw,
     SmoothSat, Status,
 };
-
-/// An observer whose estimate and refusals the test sets; `reset_at_rest` zeroes the
-/// estimate and heals it.
-#[derive(Debug, Clone, Copy)]
-struct Scripted {
-    rate: f64,
-    disturbance: f64,
-    refuses: bool,
-    resets: u32,
-}
-
-impl ChannelObserver<f64, 1> for Scripted {
-    fn input_range(&self) -> InputRange<f64> {
-        InputRange {
-            measurement: 1e9,
-            input: 1e9,
-            acceleration: 1e9,
-            rate: 1e9,
-        }
-    }
-    fn is_finite(&self) -> bool {
-        self.rate.is_finite() && self.disturbance.is_finite()
-    }
-    fn restarts(&self) -> u32 {
-        0
-    }
-}
-
-impl Observer for Scripted {
-    type Measurement = SVector<f64, 1>;
-    type Input = SVector<f64, 1>;
-    type Estimate = Estimate<f64, 1>;
-    type Error = ehgo::Error;
-    fn observe(&mut self, _: &SVector<f64, 1>) -> Result<Estimate<f64, 1>, ehgo::Error> {
-        if self.refuses {
-            Err(ehgo::Error::MeasurementOutOfRange)
-        } else {
-            Ok(self.estimate())
-        }
-    }
-    fn propagate(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-        Ok(())
-    }
-    fn propagate_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-        Ok(())
-    }
-    fn estimate(&self) -> Estimate<f64, 1> {
-        Estimate {
-            rate: SVector::repeat(self.rate),
-            disturbance: SVector::repeat(self.disturbance),
-        }
-    }
-    fn reset_at_rest(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-        self.rate = 0.0;
-        self.disturbance = 0.0;
-        self.refuses = false;
-        self.resets += 1;
-        Ok(())
-    }
-    fn set_known_acceleration(&mut self, _: &SVector<f64, 1>) -> Result<(), ehgo::Error> {
-        Ok(())
-    }
-    fn reset_to(&mut self, _: &SVector<f64, 1>, _: &Estimate<f64, 1>) -> Result<(), ehgo::Error> {
-        Ok(())
-    }
-}
 
 /// `kp = 4`, `kd = 2`, `B = 8`, `m0 = 1`: the estimate limit is `1e4·B/m0 = 8e4`.
 fn control() -> OutputFeedbackLoop<Scripted, f64, 1> {
@@ -82,15 +16,7 @@ fn control() -> OutputFeedbackLoop<Scripted, f64, 1> {
         SmoothSat::new(0.5).unwrap(),
     )
     .unwrap();
-    OutputFeedbackLoop::new(
-        Scripted {
-            rate: 0.0,
-            disturbance: 0.0,
-            refuses: false,
-            resets: 0,
-        },
-        law,
-    )
+    OutputFeedbackLoop::new(Scripted::default(), law)
 }
 
 fn y(v: f64) -> SVector<f64, 1> {
