@@ -175,22 +175,6 @@ pub(crate) fn reset_to<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     Ok(())
 }
 
-/// Every number in a state, for the tests that plant or inspect states: its words, then the
-/// pending sample and innovation if any.
-#[cfg(test)]
-pub(crate) fn visit_state<T: RealField + Copy, const N: usize, const K: usize>(
-    words: &[&SVector<T, N>; K],
-    pending: Option<&(SVector<T, N>, SVector<T, N>)>,
-    visit: &mut dyn FnMut(T),
-) {
-    let pending = pending
-        .into_iter()
-        .flat_map(|(y, innovation)| [y, innovation]);
-    for v in words.iter().copied().chain(pending) {
-        v.iter().for_each(|&x| visit(x));
-    }
-}
-
 /// The [`Gated`] methods that read an observer's fields: its stated range and input map at
 /// the paths given, its known acceleration (field `known_acceleration`) and its gate (field
 /// `gate`), for its `impl Gated` block.

@@ -106,6 +106,7 @@ mod inertia;
 pub mod instantiate;
 mod low_power;
 mod observer;
+mod predictor;
 mod range;
 #[cfg(feature = "serde")]
 #[doc(hidden)]

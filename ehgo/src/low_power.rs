@@ -7,6 +7,7 @@ use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
+use crate::predictor::{self, Predictor, PredictorState};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange};
 
@@ -124,56 +125,9 @@ struct LowPowerEhgoConfig<T: RealField + Copy, const N: usize> {
     input: InputMap<T, N>,
 }
 
-/// The state words of a [`LowPowerEhgo`]; the default is at rest on a zero measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct LowPowerEhgoState<T: RealField + Copy, const N: usize> {
-    /// The measurement `ξ11` is stored relative to.
-    reference: SVector<T, N>,
-    /// `ξ11 − reference`.
-    offset: SVector<T, N>,
-    /// `ξ12`, block 1's velocity.
-    velocity_1: SVector<T, N>,
-    /// `ξ21 = x̂2`.
-    rate: SVector<T, N>,
-    /// `ξ22 = x̂3`.
-    disturbance: SVector<T, N>,
-    /// `(y_k, y_k − ξ11_k)` once the current sample has been observed.
-    pending: Option<(SVector<T, N>, SVector<T, N>)>,
-}
-
-impl<T: RealField + Copy, const N: usize> LowPowerEhgoState<T, N> {
-    /// Started on `measurement` with the estimates `rate` (both blocks' velocity) and
-    /// `disturbance`, nothing pending.
-    #[inline(always)]
-    fn starting(measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Self {
-        LowPowerEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            velocity_1: estimate.rate,
-            rate: estimate.rate,
-            disturbance: estimate.disturbance,
-            pending: None,
-        }
-    }
-
-    /// The state's words that are always present (the pending sample aside).
-    #[inline(always)]
-    fn words(&self) -> [&SVector<T, N>; 5] {
-        [
-            &self.reference,
-            &self.offset,
-            &self.velocity_1,
-            &self.rate,
-            &self.disturbance,
-        ]
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Default for LowPowerEhgoState<T, N> {
-    fn default() -> Self {
-        Self::starting(&SVector::zeros(), &Estimate::zero())
-    }
-}
+/// The state words of a [`LowPowerEhgo`]: `[ξ11 − reference, ξ12, ξ21 = x̂2, ξ22 = x̂3]`
+/// (`ξ12` is block 1's velocity).
+type LowPowerEhgoState<T, const N: usize> = PredictorState<T, N, 4>;
 
 impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
     /// Builds the observer. It has seen no measurement yet: the first one given to
@@ -224,40 +178,6 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.config.range
     }
 
-    /// At rest on `measurement`, as if it had just been observed with a zero innovation.
-    fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
-        self.state = LowPowerEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            velocity_1: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
-            pending: observed.then_some((*measurement, SVector::zeros())),
-        };
-    }
-
-    /// The predictor step with an in-range `ν`: a failure can only come from an unusable
-    /// state, which restarts at rest on the last measurement and advances from there.
-    #[inline(always)]
-    fn advance_or_restart(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        if self.advance(nu).is_ok() {
-            return Ok(());
-        }
-        self.restart_and_advance(nu)
-    }
-
-    /// The cold path of `advance_or_restart`: restart at rest on the last measurement.
-    #[cold]
-    #[inline]
-    fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
-        self.restart(&last, true);
-        // From rest an in-range ν always fits; if not, the observer stays at rest.
-        let _ = self.advance(nu);
-        self.gate.count_restart();
-        Ok(())
-    }
-
     /// The discrete gains `[L11, L12, L21, L22]` per channel.
     #[must_use]
     pub fn gains(&self) -> [SVector<T, N>; 4] {
@@ -270,62 +190,39 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.config.advisories
     }
 
+    /// The predictor step; a non-finite `nu` shows in the new words, which are checked
+    /// before anything changes.
     #[inline(always)]
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let h = self.config.sample_period;
         let [l11, l12, l21, l22] = &self.config.gains;
-        let (reference, innovation) = match self.state.pending {
-            Some(observed) => observed,
-            None => (self.state.reference, SVector::zeros()),
-        };
-        let acceleration = self.state.disturbance + nu;
-        let block_innovation = self.state.velocity_1 - self.state.rate;
-        // Relative to the new reference y_k: ξ11_k − y_k = −innovation.
-        let offset = if self.state.pending.is_some() {
-            -innovation
-        } else {
-            self.state.offset
-        } + self.state.velocity_1 * h
-            + acceleration * self.config.half_h_squared
-            + l11.component_mul(&innovation);
-        let velocity_1 = self.state.velocity_1 + acceleration * h + l12.component_mul(&innovation);
-        let rate = self.state.rate + acceleration * h + l21.component_mul(&block_innovation);
-        let disturbance = self.state.disturbance + l22.component_mul(&block_innovation);
-        // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.config.flush);
-        let (offset, velocity_1, rate, disturbance) = (
-            flush(offset),
-            flush(velocity_1),
-            flush(rate),
-            flush(disturbance),
-        );
-        if !(offset.all_finite()
-            & velocity_1.all_finite()
-            & rate.all_finite()
-            & disturbance.all_finite())
-        {
-            return Err(Error::Overflow);
-        }
-        self.state = LowPowerEhgoState {
-            reference,
-            offset,
-            velocity_1,
-            rate,
-            disturbance,
-            pending: None,
-        };
+        let [_, velocity_1, rate, disturbance] = self.state.words;
+        let start = self.state.step_start();
+        let e = start.innovation;
+        let acceleration = disturbance + nu;
+        let block_innovation = velocity_1 - rate;
+        let next = [
+            start.offset
+                + velocity_1 * h
+                + acceleration * self.config.half_h_squared
+                + l11.component_mul(&e),
+            velocity_1 + acceleration * h + l12.component_mul(&e),
+            rate + acceleration * h + l21.component_mul(&block_innovation),
+            disturbance + l22.component_mul(&block_innovation),
+        ];
+        self.state = PredictorState::advanced(start.reference, next, self.config.flush)?;
         Ok(())
     }
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        gate::visit_state(&self.state.words(), self.state.pending.as_ref(), visit);
+        self.state.visit(visit);
     }
 
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.state.words().iter().all(|v| v.all_finite())
+        self.state.is_finite()
     }
 }
 
@@ -336,10 +233,10 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
 
     #[inline(always)]
     fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        let innovation = (y - self.state.reference) - self.state.offset;
+        let innovation = self.state.innovation(y);
         // With an in-range measurement only an unusable state makes this non-finite.
         if !innovation.all_finite() {
-            self.restart(y, true);
+            self.state = PredictorState::restarted(y);
             self.gate.count_restart();
             return Ok(self.current_estimate());
         }
@@ -348,10 +245,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
     }
 
     fn current_estimate(&self) -> Estimate<T, N> {
-        Estimate {
-            rate: self.state.rate,
-            disturbance: self.state.disturbance,
-        }
+        self.state.estimate()
     }
 
     #[inline(always)]
@@ -366,7 +260,18 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
 
     #[inline(always)]
     fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance_or_restart(nu)
+        predictor::advance_or_restart(self, nu)
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Predictor<T, N, 4> for LowPowerEhgo<T, N> {
+    #[inline(always)]
+    fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance(nu)
+    }
+
+    fn predictor_state(&mut self) -> &mut LowPowerEhgoState<T, N> {
+        &mut self.state
     }
 }
 

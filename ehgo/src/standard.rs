@@ -6,6 +6,7 @@ use crate::InputRange;
 use crate::discretization::{expm1, positive, to_scalar};
 use crate::gate::{self, Gate, Gated};
 use crate::observer::InputMap;
+use crate::predictor::{self, Predictor, PredictorState};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain};
 
@@ -155,44 +156,8 @@ struct StandardEhgoConfig<T: RealField + Copy, const N: usize> {
     range: InputRange<T>,
 }
 
-/// The state words of a [`StandardEhgo`]; the default is at rest on a zero measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct StandardEhgoState<T: RealField + Copy, const N: usize> {
-    /// The measurement `x̂1` is stored relative to.
-    reference: SVector<T, N>,
-    /// `x̂1 − reference`.
-    offset: SVector<T, N>,
-    rate: SVector<T, N>,
-    disturbance: SVector<T, N>,
-    /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
-    pending: Option<(SVector<T, N>, SVector<T, N>)>,
-}
-
-impl<T: RealField + Copy, const N: usize> StandardEhgoState<T, N> {
-    /// Started on `measurement` with the estimates `rate` and `disturbance`, nothing pending.
-    #[inline(always)]
-    fn starting(measurement: &SVector<T, N>, estimate: &Estimate<T, N>) -> Self {
-        StandardEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            rate: estimate.rate,
-            disturbance: estimate.disturbance,
-            pending: None,
-        }
-    }
-
-    /// The state's words that are always present (the pending sample aside).
-    #[inline(always)]
-    fn words(&self) -> [&SVector<T, N>; 4] {
-        [&self.reference, &self.offset, &self.rate, &self.disturbance]
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Default for StandardEhgoState<T, N> {
-    fn default() -> Self {
-        Self::starting(&SVector::zeros(), &Estimate::zero())
-    }
-}
+/// The state words of a [`StandardEhgo`]: `[x̂1 − reference, x̂2, x̂3]`.
+type StandardEhgoState<T, const N: usize> = PredictorState<T, N, 3>;
 
 /// The discrete injection gains `L = [L1, L2, L3]` of one channel of the standard EHGO.
 ///
@@ -338,39 +303,6 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.config.range
     }
 
-    /// At rest on `measurement`, as if it had just been observed with a zero innovation.
-    fn restart(&mut self, measurement: &SVector<T, N>, observed: bool) {
-        self.state = StandardEhgoState {
-            reference: *measurement,
-            offset: SVector::zeros(),
-            rate: SVector::zeros(),
-            disturbance: SVector::zeros(),
-            pending: observed.then_some((*measurement, SVector::zeros())),
-        };
-    }
-
-    /// The predictor step with an in-range `ν`: a failure can only come from an unusable
-    /// state, which restarts at rest on the last measurement and advances from there.
-    #[inline(always)]
-    fn advance_or_restart(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        if self.advance(nu).is_ok() {
-            return Ok(());
-        }
-        self.restart_and_advance(nu)
-    }
-
-    /// The cold path of `advance_or_restart`: restart at rest on the last measurement.
-    #[cold]
-    #[inline]
-    fn restart_and_advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        let last = self.state.pending.map_or(self.state.reference, |(y, _)| y);
-        self.restart(&last, true);
-        // From rest an in-range ν always fits; if not, the observer stays at rest.
-        let _ = self.advance(nu);
-        self.gate.count_restart();
-        Ok(())
-    }
-
     /// What the design flags (see [`Advisories`]): `h/ε > 1` on some channel.
     #[must_use]
     pub fn advisories(&self) -> Advisories {
@@ -386,7 +318,7 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     /// `x̂1`, the estimate of the measured output at the current sample.
     #[must_use]
     pub fn output_estimate(&self) -> SVector<T, N> {
-        self.state.reference + self.state.offset
+        self.state.first_estimate()
     }
 
     /// The predictor step; a non-finite `nu` shows in the new offset and rate, which are
@@ -395,46 +327,31 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
     fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
         let h = self.config.sample_period;
         let [l1, l2, l3] = &self.config.gains;
-        let (reference, innovation) = match self.state.pending {
-            Some(observed) => observed,
-            None => (self.state.reference, SVector::zeros()),
-        };
-        // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
-        let acceleration = self.state.disturbance + nu;
-        let offset = if self.state.pending.is_some() {
-            -innovation
-        } else {
-            self.state.offset
-        } + self.state.rate * h
-            + acceleration * self.config.half_h_squared
-            + l1.component_mul(&innovation);
-        let rate = self.state.rate + acceleration * h + l2.component_mul(&innovation);
-        let disturbance = self.state.disturbance + l3.component_mul(&innovation);
-        // State words decayed to nothing become zero, not subnormals (`range::flush_constant`).
-        let flush = |v| crate::range::flushed(v, self.config.flush);
-        let (offset, rate, disturbance) = (flush(offset), flush(rate), flush(disturbance));
-        if !(offset.all_finite() & rate.all_finite() & disturbance.all_finite()) {
-            return Err(Error::Overflow);
-        }
-        self.state = StandardEhgoState {
-            reference,
-            offset,
-            rate,
-            disturbance,
-            pending: None,
-        };
+        let [_, rate, disturbance] = self.state.words;
+        let start = self.state.step_start();
+        let e = start.innovation;
+        let acceleration = disturbance + nu;
+        let next = [
+            start.offset
+                + rate * h
+                + acceleration * self.config.half_h_squared
+                + l1.component_mul(&e),
+            rate + acceleration * h + l2.component_mul(&e),
+            disturbance + l3.component_mul(&e),
+        ];
+        self.state = PredictorState::advanced(start.reference, next, self.config.flush)?;
         Ok(())
     }
 
     #[cfg(test)]
     pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        gate::visit_state(&self.state.words(), self.state.pending.as_ref(), visit);
+        self.state.visit(visit);
     }
 
     /// `true` when every number in the state is finite (always, by construction).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.state.words().iter().all(|v| v.all_finite())
+        self.state.is_finite()
     }
 }
 
@@ -445,7 +362,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
 
     #[inline(always)]
     fn observe_in_range(&mut self, y: &SVector<T, N>) -> Result<Estimate<T, N>, Error> {
-        let innovation = (y - self.state.reference) - self.state.offset;
+        let innovation = self.state.innovation(y);
         self.state.pending = Some((*y, innovation));
         let estimate = self.current_estimate();
         // With an in-range measurement only an unusable state can make this non-finite; the
@@ -457,22 +374,20 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
         if usable {
             Ok(estimate)
         } else {
-            self.restart(y, true);
+            self.state = PredictorState::restarted(y);
             self.gate.count_restart();
             Ok(self.current_estimate())
         }
     }
 
     fn current_estimate(&self) -> Estimate<T, N> {
+        let predicted = self.state.estimate();
         match (self.config.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
-                rate: self.state.rate + l2.component_mul(&innovation),
-                disturbance: self.state.disturbance + l3.component_mul(&innovation),
+                rate: predicted.rate + l2.component_mul(&innovation),
+                disturbance: predicted.disturbance + l3.component_mul(&innovation),
             },
-            _ => Estimate {
-                rate: self.state.rate,
-                disturbance: self.state.disturbance,
-            },
+            _ => predicted,
         }
     }
 
@@ -488,7 +403,18 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
 
     #[inline(always)]
     fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance_or_restart(nu)
+        predictor::advance_or_restart(self, nu)
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Predictor<T, N, 3> for StandardEhgo<T, N> {
+    #[inline(always)]
+    fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+        self.advance(nu)
+    }
+
+    fn predictor_state(&mut self) -> &mut StandardEhgoState<T, N> {
+        &mut self.state
     }
 }
 

@@ -71,9 +71,9 @@ impl ChannelModel {
             d_y,
             sample_period,
         );
-        for i in 0..K {
-            for j in 0..K {
-                model.a[(i, j)] = a[i][j];
+        for (i, row) in a.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                model.a[(i, j)] = v;
             }
             model.b_y[i] = b_y[i];
             model.b_nu[i] = b_nu[i];

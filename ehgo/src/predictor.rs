@@ -1,0 +1,190 @@
+//! What the two one-step predictors on the exact sampled chain share (the standard EHGO and
+//! the low-power one): a state whose first word is stored relative to the last measurement,
+//! the sample `observe` records for `propagate`, the checked end of a step, and the restart
+//! of an unusable state. Each observer writes only its step's arithmetic.
+
+use nalgebra::{RealField, SVector};
+
+use crate::gate::Gated;
+use crate::stage::chain::AllFinite;
+use crate::{Error, Estimate};
+
+/// The state of a predictor with `K` words: `words[0]` is the first estimate minus
+/// `reference` (so that `f32` keeps its digits at large `|y|`), `words[K − 2]` is `x̂2` and
+/// `words[K − 1]` is `x̂3`; the words between are other velocity estimates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PredictorState<T: RealField + Copy, const N: usize, const K: usize> {
+    /// The measurement the first word is stored relative to.
+    reference: SVector<T, N>,
+    /// The first estimate minus `reference`, then the other estimates.
+    pub(crate) words: [SVector<T, N>; K],
+    /// `(y_k, y_k − x̂1_k)` once the current sample has been observed.
+    pub(crate) pending: Option<(SVector<T, N>, SVector<T, N>)>,
+}
+
+/// Where a step starts from: the reference the new state is stored relative to (the observed
+/// measurement, or the old reference when nothing was observed), the innovation (zero when
+/// nothing was), and the first estimate relative to that reference.
+pub(crate) struct StepStart<T: RealField + Copy, const N: usize> {
+    pub(crate) reference: SVector<T, N>,
+    pub(crate) innovation: SVector<T, N>,
+    pub(crate) offset: SVector<T, N>,
+}
+
+impl<T: RealField + Copy, const N: usize, const K: usize> PredictorState<T, N, K> {
+    /// Started on `y` with `estimate`: the first estimate on `y`, every velocity word at
+    /// `estimate.rate`, the last at `estimate.disturbance`; nothing pending.
+    pub(crate) fn starting(y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Self {
+        PredictorState {
+            reference: *y,
+            words: core::array::from_fn(|i| match i {
+                0 => SVector::zeros(),
+                i if i + 1 == K => estimate.disturbance,
+                _ => estimate.rate,
+            }),
+            pending: None,
+        }
+    }
+
+    /// At rest on `y`, as if it had just been observed with a zero innovation (the restart of
+    /// an unusable state).
+    pub(crate) fn restarted(y: &SVector<T, N>) -> Self {
+        PredictorState {
+            pending: Some((*y, SVector::zeros())),
+            ..Self::starting(y, &Estimate::zero())
+        }
+    }
+
+    /// The last measurement: the one observed at this sample, else the reference.
+    pub(crate) fn last_measurement(&self) -> SVector<T, N> {
+        self.pending.map_or(self.reference, |(y, _)| y)
+    }
+
+    /// The first estimate `x̂1`.
+    pub(crate) fn first_estimate(&self) -> SVector<T, N> {
+        self.reference + self.words[0]
+    }
+
+    /// The innovation `y − x̂1`.
+    #[inline(always)]
+    pub(crate) fn innovation(&self, y: &SVector<T, N>) -> SVector<T, N> {
+        (y - self.reference) - self.words[0]
+    }
+
+    /// The estimate `(x̂2, x̂3)` the state holds.
+    #[inline(always)]
+    pub(crate) fn estimate(&self) -> Estimate<T, N> {
+        Estimate {
+            rate: self.words[K - 2],
+            disturbance: self.words[K - 1],
+        }
+    }
+
+    /// Where the next step starts from.
+    #[inline(always)]
+    pub(crate) fn step_start(&self) -> StepStart<T, N> {
+        match self.pending {
+            // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
+            Some((y, innovation)) => StepStart {
+                reference: y,
+                innovation,
+                offset: -innovation,
+            },
+            None => StepStart {
+                reference: self.reference,
+                innovation: SVector::zeros(),
+                offset: self.words[0],
+            },
+        }
+    }
+
+    /// The state after a step to `words` (the first relative to `reference`), with words
+    /// decayed to nothing made zero, not subnormal (`range::flush_constant`);
+    /// [`Error::Overflow`] when one is not finite.
+    #[inline(always)]
+    pub(crate) fn advanced(
+        reference: SVector<T, N>,
+        mut words: [SVector<T, N>; K],
+        flush: T,
+    ) -> Result<Self, Error> {
+        for v in &mut words {
+            *v = crate::range::flushed(*v, flush);
+        }
+        // `&`, not `&&`: one test of all the words, no branch per word.
+        if !words.iter().fold(true, |all, v| all & v.all_finite()) {
+            return Err(Error::Overflow);
+        }
+        Ok(PredictorState {
+            reference,
+            words,
+            pending: None,
+        })
+    }
+
+    /// `true` when the reference and every word are finite.
+    pub(crate) fn is_finite(&self) -> bool {
+        self.reference.all_finite() && self.words.iter().all(|v| v.all_finite())
+    }
+
+    /// Every number in the state, pending sample included, for the tests that inspect it.
+    #[cfg(test)]
+    pub(crate) fn visit(&self, visit: &mut dyn FnMut(T)) {
+        let pending = self.pending.iter().flat_map(|(y, e)| [y, e]);
+        for v in core::iter::once(&self.reference)
+            .chain(&self.words)
+            .chain(pending)
+        {
+            v.iter().for_each(|&x| visit(x));
+        }
+    }
+}
+
+impl<T: RealField + Copy, const N: usize, const K: usize> Default for PredictorState<T, N, K> {
+    /// At rest on a zero measurement.
+    fn default() -> Self {
+        Self::starting(&SVector::zeros(), &Estimate::zero())
+    }
+}
+
+/// A predictor as the shared step needs it: its own step with an in-range `ν` (an error
+/// only from an unusable state, state unchanged) and its state.
+pub(crate) trait Predictor<T: RealField + Copy, const N: usize, const K: usize>:
+    Gated<T, N>
+{
+    /// One step of the observer's arithmetic.
+    fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error>;
+    /// The state words.
+    fn predictor_state(&mut self) -> &mut PredictorState<T, N, K>;
+}
+
+/// The predictor step with an in-range `ν`: a failure can only come from an unusable state,
+/// which restarts at rest on the last measurement, advances from there, and is counted.
+#[inline(always)]
+pub(crate) fn advance_or_restart<T, const N: usize, const K: usize, P>(
+    predictor: &mut P,
+    nu: &SVector<T, N>,
+) -> Result<(), Error>
+where
+    T: RealField + Copy,
+    P: Predictor<T, N, K>,
+{
+    if predictor.step(nu).is_err() {
+        restart_and_advance(predictor, nu);
+    }
+    Ok(())
+}
+
+/// The cold path of [`advance_or_restart`].
+#[cold]
+#[inline]
+fn restart_and_advance<T, const N: usize, const K: usize, P>(predictor: &mut P, nu: &SVector<T, N>)
+where
+    T: RealField + Copy,
+    P: Predictor<T, N, K>,
+{
+    let state = predictor.predictor_state();
+    *state = PredictorState::restarted(&state.last_measurement());
+    // From rest an in-range ν always fits; if not, the observer stays at rest.
+    let _ = predictor.step(nu);
+    predictor.gate_mut().count_restart();
+}
