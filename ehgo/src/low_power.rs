@@ -6,8 +6,7 @@ use nalgebra::{RealField, SVector};
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
 use crate::gate::{self, Gate, Gated};
-use crate::observer::InputMap;
-use crate::predictor::{self, Predictor, PredictorState};
+use crate::predictor::{self, Predictor, PredictorConfig, PredictorState};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange};
 
@@ -105,24 +104,11 @@ impl<const N: usize> LowPowerEhgoParams<N> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPowerEhgo<T: RealField + Copy, const N: usize> {
-    config: LowPowerEhgoConfig<T, N>,
+    config: PredictorConfig<T, N, 4>,
     known_acceleration: SVector<T, N>,
     state: LowPowerEhgoState<T, N>,
     /// Started or not, and the restarts: state, next to the state words.
     gate: Gate<T>,
-}
-
-/// The coefficients of a [`LowPowerEhgo`], fixed at construction.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct LowPowerEhgoConfig<T: RealField + Copy, const N: usize> {
-    range: InputRange<T>,
-    gains: [SVector<T, N>; 4],
-    sample_period: T,
-    half_h_squared: T,
-    /// Flushes decayed state words (see `range::flush_constant`).
-    flush: T,
-    advisories: Advisories,
-    input: InputMap<T, N>,
 }
 
 /// The state words of a [`LowPowerEhgo`]: `[ξ11 − reference, ξ12, ξ21 = x̂2, ξ22 = x̂3]`
@@ -153,19 +139,15 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             }
             advisories = advisories.merge(Advisories::of(Discretization::MatchedPole, h / eps));
         }
-        let (input, input_norm) = params.input_gain.converted()?;
-        let hold = (1.0 + h) * (1.0 + h);
         Ok(LowPowerEhgo {
-            config: LowPowerEhgoConfig {
-                // |y| ≤ H/(Π(1+|L_ij|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
-                range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
+            config: PredictorConfig::new(
                 gains,
-                sample_period: to_scalar(h, "sample_period", true)?,
-                half_h_squared: to_scalar(0.5 * h * h, "sample_period", false)?,
-                flush: crate::range::flush_constant(),
+                amplification,
+                h,
+                0.5 * h * h,
+                params.input_gain,
                 advisories,
-                input,
-            },
+            )?,
             known_acceleration: SVector::zeros(),
             state: LowPowerEhgoState::default(),
             gate: Gate::unstarted(),

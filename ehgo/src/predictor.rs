@@ -5,9 +5,54 @@
 
 use nalgebra::{RealField, SVector};
 
+use crate::discretization::to_scalar;
 use crate::gate::Gated;
+use crate::observer::InputMap;
 use crate::stage::chain::AllFinite;
-use crate::{Error, Estimate};
+use crate::{Advisories, Error, Estimate, InputGain, InputRange};
+
+/// The coefficients of a predictor with `G` gains per channel, fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PredictorConfig<T: RealField + Copy, const N: usize, const G: usize> {
+    /// The discrete injection gains, each per channel.
+    pub(crate) gains: [SVector<T, N>; G],
+    pub(crate) range: InputRange<T>,
+    pub(crate) input: InputMap<T, N>,
+    pub(crate) sample_period: T,
+    /// `h²/2` for the exact sampled chain, zero for forward Euler.
+    pub(crate) half_h_squared: T,
+    /// Flushes decayed state words (see `range::flush_constant`).
+    pub(crate) flush: T,
+    pub(crate) advisories: Advisories,
+}
+
+impl<T: RealField + Copy, const N: usize, const G: usize> PredictorConfig<T, N, G> {
+    /// The coefficients in `T`, from gains `gains` whose largest channel amplifies a
+    /// measurement by `amplification = Π(1 + |L_i|)` per sample. The range:
+    /// `|y| ≤ H/(amplification·(1+h)²)`, `|x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)²`.
+    pub(crate) fn new(
+        gains: [SVector<T, N>; G],
+        amplification: f64,
+        sample_period: f64,
+        half_h_squared: f64,
+        input_gain: InputGain<N>,
+        advisories: Advisories,
+    ) -> Result<Self, Error> {
+        let (input, input_norm) = input_gain.converted()?;
+        let h = to_scalar(sample_period, "sample_period", true)?;
+        let half_h_squared = to_scalar(half_h_squared, "sample_period", false)?;
+        let hold = (1.0 + sample_period) * (1.0 + sample_period);
+        Ok(PredictorConfig {
+            gains,
+            range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
+            input,
+            sample_period: h,
+            half_h_squared,
+            flush: crate::range::flush_constant(),
+            advisories,
+        })
+    }
+}
 
 /// The state of a predictor with `K` words: `words[0]` is the first estimate minus
 /// `reference` (so that `f32` keeps its digits at large `|y|`), `words[K − 2]` is `x̂2` and

@@ -5,8 +5,7 @@ use nalgebra::{Matrix3, RealField, SVector};
 use crate::InputRange;
 use crate::discretization::{expm1, positive, to_scalar};
 use crate::gate::{self, Gate, Gated};
-use crate::observer::InputMap;
-use crate::predictor::{self, Predictor, PredictorState};
+use crate::predictor::{self, Predictor, PredictorConfig, PredictorState};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain};
 
@@ -133,27 +132,13 @@ impl<const N: usize> StandardEhgoParams<N> {
 /// measurement so that `f32` keeps its digits at large `|y|`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardEhgo<T: RealField + Copy, const N: usize> {
-    config: StandardEhgoConfig<T, N>,
+    config: PredictorConfig<T, N, 3>,
+    /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
+    filter_gains: Option<[SVector<T, N>; 2]>,
     known_acceleration: SVector<T, N>,
     state: StandardEhgoState<T, N>,
     /// Started or not, and the restarts: state, next to the state words.
     gate: Gate<T>,
-}
-
-/// The coefficients of a [`StandardEhgo`], fixed at construction.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct StandardEhgoConfig<T: RealField + Copy, const N: usize> {
-    gains: [SVector<T, N>; 3],
-    /// `(L2 − h·L3, L3)` per channel when the filtered estimate is requested.
-    filter_gains: Option<[SVector<T, N>; 2]>,
-    advisories: Advisories,
-    sample_period: T,
-    /// `h²/2` for the exact sampled chain, zero for forward Euler.
-    half_h_squared: T,
-    /// Flushes decayed state words (see `range::flush_constant`).
-    flush: T,
-    input: InputMap<T, N>,
-    range: InputRange<T>,
 }
 
 /// The state words of a [`StandardEhgo`]: `[x̂1 − reference, x̂2, x̂3]`.
@@ -277,20 +262,16 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
             Discretization::MatchedPole => 0.5 * h * h,
             Discretization::ForwardEuler => 0.0,
         };
-        let (input, input_norm) = params.input_gain.converted()?;
-        let hold = (1.0 + h) * (1.0 + h);
         Ok(StandardEhgo {
-            config: StandardEhgoConfig {
+            config: PredictorConfig::new(
                 gains,
-                filter_gains: params.filtered.then_some(filter),
+                amplification,
+                h,
+                half_h_squared,
+                params.input_gain,
                 advisories,
-                sample_period: to_scalar(h, "sample_period", true)?,
-                half_h_squared: to_scalar(half_h_squared, "sample_period", false)?,
-                flush: crate::range::flush_constant(),
-                input,
-                // |y| ≤ H/((1+|L1|)(1+|L2|)(1+|L3|)(1+h)²), |x̂2|, |x̂3|, |κ|, |ν| ≤ H/(1+h)².
-                range: InputRange::from_gains(amplification * hold, hold, hold, input_norm)?,
-            },
+            )?,
+            filter_gains: params.filtered.then_some(filter),
             known_acceleration: SVector::zeros(),
             state: StandardEhgoState::default(),
             gate: Gate::unstarted(),
@@ -367,7 +348,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
         let estimate = self.current_estimate();
         // With an in-range measurement only an unusable state can make this non-finite; the
         // filtered estimate is checked too (it multiplies the innovation by up to ~1/h²).
-        let usable = match self.config.filter_gains {
+        let usable = match self.filter_gains {
             Some(_) => estimate.all_finite(),
             None => innovation.all_finite(),
         };
@@ -382,7 +363,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
 
     fn current_estimate(&self) -> Estimate<T, N> {
         let predicted = self.state.estimate();
-        match (self.config.filter_gains, self.state.pending) {
+        match (self.filter_gains, self.state.pending) {
             (Some([l2, l3]), Some((_, innovation))) => Estimate {
                 rate: predicted.rate + l2.component_mul(&innovation),
                 disturbance: predicted.disturbance + l3.component_mul(&innovation),
