@@ -177,102 +177,20 @@ impl QuadParams {
             .unwrap_or(named)
     }
 
-    /// These parameters with the field `name` taken from `from` (unchanged for a name that is
-    /// not a field).
-    fn with_field_of(&self, name: &str, from: &QuadParams) -> QuadParams {
-        let mut p = *self;
-        match name {
-            "mass" => p.mass = from.mass,
-            "gravity" => p.gravity = from.gravity,
-            "inertia" => p.inertia = from.inertia,
-            "arm_length" => p.arm_length = from.arm_length,
-            "thrust_coefficient" => p.thrust_coefficient = from.thrust_coefficient,
-            "torque_coefficient" => p.torque_coefficient = from.torque_coefficient,
-            "rotor_speed_min" => p.rotor_speed_min = from.rotor_speed_min,
-            "rotor_speed_max" => p.rotor_speed_max = from.rotor_speed_max,
-            "motor_time_constant_up" => p.motor_time_constant_up = from.motor_time_constant_up,
-            "motor_time_constant_down" => {
-                p.motor_time_constant_down = from.motor_time_constant_down;
-            }
-            "parasitic_drag" => p.parasitic_drag = from.parasitic_drag,
-            "rotor_drag" => p.rotor_drag = from.rotor_drag,
-            "rotor_inflow_drag" => p.rotor_inflow_drag = from.rotor_inflow_drag,
-            "motor_efficiency" => p.motor_efficiency = from.motor_efficiency,
-            "idle_power" => p.idle_power = from.idle_power,
-            "max_step" => p.max_step = from.max_step,
-            "max_external_force" => p.max_external_force = from.max_external_force,
-            "max_external_torque" => p.max_external_torque = from.max_external_torque,
-            _ => {}
-        }
-        p
-    }
-
     fn validate_fields(&self) -> Result<(), Error> {
-        // Every field once, with what it must be besides finite.
-        let fields: [(&'static str, f64, Sign); 22] = [
-            ("mass", self.mass, Sign::Positive),
-            ("gravity", self.gravity, Sign::Positive),
-            ("inertia", self.inertia[0], Sign::Positive),
-            ("inertia", self.inertia[1], Sign::Positive),
-            ("inertia", self.inertia[2], Sign::Positive),
-            ("arm_length", self.arm_length, Sign::Positive),
-            (
-                "thrust_coefficient",
-                self.thrust_coefficient,
-                Sign::Positive,
-            ),
-            (
-                "torque_coefficient",
-                self.torque_coefficient,
-                Sign::Positive,
-            ),
-            ("rotor_speed_min", self.rotor_speed_min, Sign::NonNegative),
-            ("rotor_speed_max", self.rotor_speed_max, Sign::Positive),
-            (
-                "motor_time_constant_up",
-                self.motor_time_constant_up,
-                Sign::Positive,
-            ),
-            (
-                "motor_time_constant_down",
-                self.motor_time_constant_down,
-                Sign::Positive,
-            ),
-            ("parasitic_drag", self.parasitic_drag[0], Sign::NonNegative),
-            ("parasitic_drag", self.parasitic_drag[1], Sign::NonNegative),
-            ("parasitic_drag", self.parasitic_drag[2], Sign::NonNegative),
-            ("rotor_drag", self.rotor_drag, Sign::NonNegative),
-            (
-                "rotor_inflow_drag",
-                self.rotor_inflow_drag,
-                Sign::NonNegative,
-            ),
-            ("motor_efficiency", self.motor_efficiency, Sign::Positive),
-            ("idle_power", self.idle_power, Sign::NonNegative),
-            ("max_step", self.max_step, Sign::Positive),
-            (
-                "max_external_force",
-                self.max_external_force,
-                Sign::Positive,
-            ),
-            (
-                "max_external_torque",
-                self.max_external_torque,
-                Sign::Positive,
-            ),
-        ];
-        for &(name, v, _) in &fields {
-            if !v.is_finite() {
-                return Err(Error::NonFinite(name));
+        // Every numeric field finite, then each as its sign says (the order of the refusals).
+        self.for_each_value(|name, v, _| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::NonFinite(name))
             }
-        }
-        for &(name, v, sign) in &fields {
-            match sign {
-                Sign::Positive if v <= 0.0 => return Err(Error::NonPositive(name)),
-                Sign::NonNegative if v < 0.0 => return Err(Error::Negative(name)),
-                _ => {}
-            }
-        }
+        })?;
+        self.for_each_value(|name, v, sign| match sign {
+            Sign::Positive if v <= 0.0 => Err(Error::NonPositive(name)),
+            Sign::NonNegative if v < 0.0 => Err(Error::Negative(name)),
+            _ => Ok(()),
+        })?;
         if self.rotor_speed_min >= self.rotor_speed_max {
             return Err(Error::WrongOrder("rotor_speed_min"));
         }
@@ -313,28 +231,80 @@ pub(crate) fn libm_sqrt(x: f64) -> f64 {
     num_traits::Float::sqrt(x)
 }
 
-/// The numeric fields of [`QuadParams`] by name, in declaration order (the names its
-/// refusals use).
-const FIELDS: [&str; 18] = [
-    "mass",
-    "gravity",
-    "inertia",
-    "arm_length",
-    "thrust_coefficient",
-    "torque_coefficient",
-    "rotor_speed_min",
-    "rotor_speed_max",
-    "motor_time_constant_up",
-    "motor_time_constant_down",
-    "parasitic_drag",
-    "rotor_drag",
-    "rotor_inflow_drag",
-    "motor_efficiency",
-    "idle_power",
-    "max_step",
-    "max_external_force",
-    "max_external_torque",
-];
+/// The numeric fields of [`QuadParams`] in declaration order, each with what it must be
+/// besides finite (an array field: each element): the one list behind the names its
+/// refusals use (`FIELDS`), `with_field_of` and the sign checks of `validate_fields`.
+macro_rules! numeric_fields {
+    ($($field:ident: $sign:ident),* $(,)?) => {
+        /// The numeric fields' names, in declaration order.
+        const FIELDS: &[&str] = &[$(stringify!($field)),*];
+
+        impl QuadParams {
+            /// These parameters with the field `name` taken from `from` (unchanged for a
+            /// name that is not a field).
+            fn with_field_of(&self, name: &str, from: &QuadParams) -> QuadParams {
+                let mut p = *self;
+                match name {
+                    $(stringify!($field) => p.$field = from.$field,)*
+                    _ => {}
+                }
+                p
+            }
+
+            /// `visit(name, value, sign)` for every numeric value (each element of an array
+            /// field), in declaration order, up to the first refusal.
+            fn for_each_value(
+                &self,
+                mut visit: impl FnMut(&'static str, f64, Sign) -> Result<(), Error>,
+            ) -> Result<(), Error> {
+                $(
+                    for &v in Values::values(&self.$field) {
+                        visit(stringify!($field), v, Sign::$sign)?;
+                    }
+                )*
+                Ok(())
+            }
+        }
+    };
+}
+
+numeric_fields! {
+    mass: Positive,
+    gravity: Positive,
+    inertia: Positive,
+    arm_length: Positive,
+    thrust_coefficient: Positive,
+    torque_coefficient: Positive,
+    rotor_speed_min: NonNegative,
+    rotor_speed_max: Positive,
+    motor_time_constant_up: Positive,
+    motor_time_constant_down: Positive,
+    parasitic_drag: NonNegative,
+    rotor_drag: NonNegative,
+    rotor_inflow_drag: NonNegative,
+    motor_efficiency: Positive,
+    idle_power: NonNegative,
+    max_step: Positive,
+    max_external_force: Positive,
+    max_external_torque: Positive,
+}
+
+/// A field's numbers: one for a scalar, each element of an array.
+trait Values {
+    fn values(&self) -> &[f64];
+}
+
+impl Values for f64 {
+    fn values(&self) -> &[f64] {
+        core::slice::from_ref(self)
+    }
+}
+
+impl<const K: usize> Values for [f64; K] {
+    fn values(&self) -> &[f64] {
+        self
+    }
+}
 
 /// What a parameter must be besides finite.
 #[derive(Clone, Copy)]
@@ -374,7 +344,7 @@ mod tests {
             max_external_torque: d(paper.max_external_torque),
             ..paper
         };
-        for name in FIELDS {
+        for &name in FIELDS {
             let taken = paper.with_field_of(name, &other);
             assert_ne!(taken, paper, "{name} was not taken");
             // Taking it back restores the original: nothing else moved.
