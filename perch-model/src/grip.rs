@@ -216,31 +216,12 @@ impl<T: RealField + Copy> GripPoint<T> {
 
 /// The laws without their checks.
 pub(crate) mod raw {
-    use nalgebra::{RealField, Vector3};
+    use nalgebra::RealField;
 
     use nalgebra::{Quaternion, UnitQuaternion};
 
     use super::{GripPoint, JointGains, MechanismWrench, RelativeKinematics, SlipGains, conv};
-
-    /// The rotation since the reference (2·sign(w)·q_rel.v, as the joint measures it) and the
-    /// world-frame angular velocity, split along the perch axis and normal to it.
-    fn rotation<T: RealField + Copy>(
-        kin: &RelativeKinematics<T>,
-        grip: &GripPoint<T>,
-    ) -> (T, Vector3<T>, T, Vector3<T>) {
-        let rel = kin.attitude * grip.attitude.inverse();
-        let twice_sign: T = if rel.w < T::zero() {
-            conv(-2.0)
-        } else {
-            conv(2.0)
-        };
-        let rotation = rel.imag() * twice_sign;
-        let omega = kin.attitude * kin.angular_velocity;
-        let axis = grip.axis.as_ref();
-        let theta = rotation.dot(axis);
-        let rate = omega.dot(axis);
-        (theta, rotation - axis * theta, rate, omega - axis * rate)
-    }
+    use crate::laws::raw::grip_rotation;
 
     pub(crate) fn wrench<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
@@ -259,7 +240,7 @@ pub(crate) mod raw {
             clamp_damping: T::zero(),
         };
         let force = crate::laws::raw::joint_wrench(kin, grip, &translational, build_up).force;
-        let (theta, theta_normal, rate, rate_normal) = rotation(kin, grip);
+        let (theta, theta_normal, rate, rate_normal) = grip_rotation(kin, grip);
         let torsion = (-(gains.torsion_stiffness * theta + gains.torsion_damping * rate)
             * build_up)
             .min(slip_torque)
@@ -281,7 +262,7 @@ pub(crate) mod raw {
         slip_torque: T,
     ) -> T {
         let spring = gains.torsion_stiffness * build_up;
-        let (theta, _, _, _) = rotation(kin, grip);
+        let (theta, _, _, _) = grip_rotation(kin, grip);
         if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
             return T::zero();
         }
@@ -301,7 +282,7 @@ pub(crate) mod raw {
         slip_torque: T,
     ) -> (GripPoint<T>, T) {
         let spring = gains.torsion_stiffness * build_up;
-        let (theta, _, _, _) = rotation(kin, grip);
+        let (theta, _, _, _) = grip_rotation(kin, grip);
         if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
             return (*grip, T::zero());
         }

@@ -370,6 +370,27 @@ pub(crate) mod raw {
         four * u * (T::one() - u)
     }
 
+    /// The rotation since the grip's reference attitude (`2·sign(w)·q_rel.v`, the small-angle
+    /// rotation vector) and the world-frame angular velocity, each split into its component
+    /// along the perch axis and the rest: `(θ, θₙ, θ̇, θ̇ₙ)`.
+    pub(crate) fn grip_rotation<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+    ) -> (T, Vector3<T>, T, Vector3<T>) {
+        let rel = kin.attitude * grip.attitude.inverse();
+        let twice_sign: T = if rel.w < T::zero() {
+            conv(-2.0)
+        } else {
+            conv(2.0)
+        };
+        let rotation = rel.imag() * twice_sign;
+        let omega = kin.attitude * kin.angular_velocity;
+        let axis = grip.axis.as_ref();
+        let theta = rotation.dot(axis);
+        let rate = omega.dot(axis);
+        (theta, rotation - axis * theta, rate, omega - axis * rate)
+    }
+
     pub(crate) fn joint_wrench<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
         grip: &GripPoint<T>,
@@ -380,18 +401,7 @@ pub(crate) mod raw {
         let f = -(delta * gains.stiffness) - kin.velocity * gains.damping;
         let along_normal = f.dot(&grip.normal);
         let f = f - grip.normal.as_ref() * (along_normal - min(along_normal, T::zero()));
-        let rel = kin.attitude * grip.attitude.inverse();
-        let twice_sign: T = if rel.w < T::zero() {
-            conv(-2.0)
-        } else {
-            conv(2.0)
-        };
-        let rotation = rel.imag() * twice_sign;
-        let omega = kin.attitude * kin.angular_velocity;
-        let theta = rotation.dot(&grip.axis);
-        let rate = omega.dot(&grip.axis);
-        let rotation_normal = rotation - grip.axis.as_ref() * theta;
-        let rate_normal = omega - grip.axis.as_ref() * rate;
+        let (theta, rotation_normal, rate, rate_normal) = grip_rotation(kin, grip);
         let torsion = -(gains.torsion_stiffness * theta + gains.torsion_damping * rate);
         let clamp = -(rotation_normal * gains.clamp_stiffness + rate_normal * gains.clamp_damping);
         MechanismWrench {
