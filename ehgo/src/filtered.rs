@@ -321,14 +321,12 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
     /// non-finite or (forward Euler) unstable `filter_time_constant`.
     pub fn new(params: &FilteredCascadedEhgoParams<N>) -> Result<Self, Error> {
         let c = &params.cascaded;
-        // The cascade's own checks (including max_gain_ratio), then the same stages.
-        crate::CascadedEhgo::<T, N>::new(c)?;
-        let d = c.discretization;
+        // The cascade with its own checks (max_gain_ratio included), behind the filter.
+        let (cascade, input) = crate::CascadedEhgo::<T, N>::new(c)?.into_parts();
+        let (velocity, disturbance) = (cascade.head(), cascade.tail());
         let h = c.sample_period;
-        let filter = LowPassStage::new(params.filter_time_constant, h, d)?;
-        let velocity = HighGainStage::with_gain_name(c.l1, c.epsilon, h, d, "l1")?;
-        let disturbance = HighGainStage::with_gain_name(c.l2, c.epsilon, h, d, "l2")?;
-        let (input, input_norm) = c.input_gain.converted()?;
+        let filter = LowPassStage::new(params.filter_time_constant, h, c.discretization)?;
+        let (_, input_norm) = c.input_gain.converted::<T>()?;
         // The filter multiplies y and ν by at most its peak gain before the cascade's.
         let af = filter.config.amplification;
         let hold = 1.0 + h;
@@ -336,7 +334,7 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         let range = InputRange::from_gains(af * a1 * a2, a2 * hold, af * hold * hold, input_norm)?;
         Ok(FilteredCascadedEhgo {
             input_filter_retain: filter.config.retain,
-            stages: Cascade::new(filter, Cascade::new(velocity, disturbance)),
+            stages: Cascade::new(filter, cascade),
             filtered_input: SVector::zeros(),
             input,
             known_acceleration: SVector::zeros(),

@@ -174,8 +174,9 @@ pub struct StepReport<T: RealField + Copy> {
     pub state_rejected: bool,
 }
 
-impl<T: RealField + Copy> StepReport<T> {
-    pub(crate) fn new() -> Self {
+impl<T: RealField + Copy> Default for StepReport<T> {
+    /// Nothing drawn, no sub-step, nothing clamped or rejected (where every step starts).
+    fn default() -> Self {
         Self {
             energy: T::zero(),
             substeps: 0,
@@ -187,7 +188,9 @@ impl<T: RealField + Copy> StepReport<T> {
             state_rejected: false,
         }
     }
+}
 
+impl<T: RealField + Copy> StepReport<T> {
     /// `true` when nothing was clamped or rejected.
     #[must_use]
     pub fn is_clean(&self) -> bool {

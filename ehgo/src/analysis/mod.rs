@@ -158,28 +158,6 @@ pub(crate) fn channel_value<const N: usize>(
 }
 
 impl ChannelModel {
-    /// A model from its matrices (the first `states` rows and columns are used).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn from_parts(
-        states: usize,
-        a: Matrix,
-        b_y: Column,
-        b_nu: Column,
-        c: [Column; 2],
-        d_y: [f64; 2],
-        sample_period: f64,
-    ) -> Self {
-        ChannelModel {
-            states: states.min(MAX_STATES),
-            a,
-            b_y,
-            b_nu,
-            c,
-            d_y,
-            sample_period,
-        }
-    }
-
     /// Channel `channel` of a [`CascadedEhgo`](crate::CascadedEhgo) built from `params`.
     ///
     /// States `(ξ1, ξ2)`: `x̂2 = g1(y − ξ1)`, `x̂3 = g2(x̂2 − ξ2)`, `ξ1 += h·x̂2`,

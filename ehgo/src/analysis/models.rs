@@ -62,15 +62,15 @@ impl ChannelModel {
         sample_period: f64,
     ) -> Self {
         const { assert!(K <= MAX_STATES) };
-        let mut model = ChannelModel::from_parts(
-            K,
-            Matrix::zeros(),
-            Column::zeros(),
-            Column::zeros(),
-            [Column::zeros(); 2],
+        let mut model = ChannelModel {
+            states: K,
+            a: Matrix::zeros(),
+            b_y: Column::zeros(),
+            b_nu: Column::zeros(),
+            c: [Column::zeros(); 2],
             d_y,
             sample_period,
-        );
+        };
         for (i, row) in a.iter().enumerate() {
             for (j, &v) in row.iter().enumerate() {
                 model.a[(i, j)] = v;

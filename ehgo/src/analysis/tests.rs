@@ -14,7 +14,15 @@ fn diagonal(states: usize, r: f64) -> ChannelModel {
     let mut c = [Column::zeros(); 2];
     c[0][0] = 1.0;
     c[1][0] = 1.0;
-    ChannelModel::from_parts(states, a, b_y, Column::zeros(), c, [0.0; 2], 0.01)
+    ChannelModel {
+        states,
+        a,
+        b_y,
+        b_nu: Column::zeros(),
+        c,
+        d_y: [0.0; 2],
+        sample_period: 0.01,
+    }
 }
 
 #[test]

@@ -94,6 +94,16 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
         self.input.apply(applied) + self.known_acceleration
     }
 
+    /// The stages and the input map, for an observer built around this one.
+    pub(crate) fn into_parts(
+        self,
+    ) -> (
+        Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
+        InputMap<T, N>,
+    ) {
+        (self.stages, self.input)
+    }
+
     /// The two stages (velocity, then disturbance).
     #[must_use]
     pub fn stages(&self) -> &Cascade<HighGainStage<T, N>, HighGainStage<T, N>> {

@@ -46,14 +46,7 @@ pub fn low_power_gains(
     if !x.is_finite() {
         return Err(Error::NonFinite("h/epsilon"));
     }
-    #[rustfmt::skip]
-    let companion = Matrix4::new(
-        -c3, -c2, -c1, -c0,
-        1.0, 0.0, 0.0, 0.0,
-        0.0, 1.0, 0.0, 0.0,
-        0.0, 0.0, 1.0, 0.0,
-    );
-    let e = expm1(&(companion * x), 16);
+    let e = companion_expm1([c3, c2, c1, c0], x);
     let [d3, d2, d1, d0] = characteristic_4(&e);
     let target = d1 - d0 / 2.0;
     let continuous = x * k11;
@@ -160,6 +153,20 @@ fn characteristic_4(e: &Matrix4<f64>) -> [f64; 4] {
     c
 }
 
+/// `e^(xΛ) − I` for the companion matrix `Λ` of `s⁴ + c3 s³ + c2 s² + c1 s + c0`
+/// (`c = [c3, c2, c1, c0]`).
+fn companion_expm1(c: [f64; 4], x: f64) -> Matrix4<f64> {
+    let [c3, c2, c1, c0] = c;
+    #[rustfmt::skip]
+    let companion = Matrix4::new(
+        -c3, -c2, -c1, -c0,
+        1.0, 0.0, 0.0, 0.0,
+        0.0, 1.0, 0.0, 0.0,
+        0.0, 0.0, 1.0, 0.0,
+    );
+    expm1(&(companion * x), 16)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,14 +231,7 @@ mod tests {
     fn matching(gains: [f64; 4], x: f64) -> (f64, f64, f64, f64) {
         let [k11, k12, k21, k22] = gains;
         let (c3, c2, c1, c0) = (k11 + k21, k11 * k21 + k12, k12 * k21, k12 * k22);
-        #[rustfmt::skip]
-        let companion = Matrix4::new(
-            -c3, -c2, -c1, -c0,
-            1.0, 0.0, 0.0, 0.0,
-            0.0, 1.0, 0.0, 0.0,
-            0.0, 0.0, 1.0, 0.0,
-        );
-        let [d3, d2, d1, d0] = characteristic_4(&expm1(&(companion * x), 16));
+        let [d3, d2, d1, d0] = characteristic_4(&companion_expm1([c3, c2, c1, c0], x));
         (d3, d2, d1, d0)
     }
 

@@ -332,7 +332,7 @@ impl<T: RealField + Copy> Quadrotor<T> {
         t: T,
         dt: T,
     ) -> (RigidBodyState<T>, StepReport<T>) {
-        let mut report = StepReport::new();
+        let mut report = StepReport::default();
         let cmd = self.sanitize_command(&inputs.rotor_command, &mut report);
         let load = if self.accepts_wrench(&inputs.external) {
             inputs.external

@@ -133,14 +133,8 @@ fn a_state_is_accepted_only_when_every_component_is_in_range() {
 
 fn clean_report() -> StepReport<f64> {
     StepReport {
-        energy: 0.0,
         substeps: 1,
-        command_nonfinite: [false; 4],
-        command_clamped: [false; 4],
-        wrench_rejected: false,
-        wind_rejected: false,
-        dt_rejected: false,
-        state_rejected: false,
+        ..StepReport::default()
     }
 }
 
