@@ -154,6 +154,98 @@ fn help_lists_the_options_and_subcommands() {
     }
 }
 
+/// The help line of `flag` in `help` (the flag's own line and its description).
+fn flag_line<'h>(help: &'h str, flag: &str) -> &'h str {
+    let at = help
+        .find(&format!("{flag} "))
+        .or_else(|| help.find(&format!("{flag}\n")))
+        .unwrap_or_else(|| panic!("no {flag} in:\n{help}"));
+    let rest = &help[at..];
+    // The description runs to the next flag's line.
+    let end = rest[1..].find("\n  -").map_or(rest.len(), |e| e + 1);
+    &rest[..end]
+}
+
+/// Every numeric flag of every command states its range in `--help`; the scenario's are
+/// printed from the rules `Scenario::validate` applies, so they cannot drift.
+#[test]
+fn every_numeric_flag_states_its_range() {
+    use perching_mission::scenario as sc;
+    let rule = |r: sc::Range, scale: f64, unit: &str| {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        let to = if r.lo < 0.0 { " to " } else { "–" };
+        format!("{}{to}{}{unit}", r.lo * scale, r.hi * scale)
+    };
+    let run_help = text(&mission(&["run", "--help"]).stdout);
+    for (flag, expected) in [
+        ("--fan-speed", rule(sc::FAN_SPEED, 1.0, "m/s")),
+        ("--turbulence", rule(sc::TURBULENCE, 1.0, "m/s")),
+        ("--perch-diameter", rule(sc::PERCH_DIAMETER, 1e3, "mm")),
+        ("--mass-error", rule(sc::MASS_ERROR, 1.0, "")),
+        ("--inertia-error", rule(sc::INERTIA_ERROR, 1.0, "")),
+        ("--approach-offset", rule(sc::APPROACH_OFFSET, 1.0, "m")),
+        ("--noise-scale", rule(sc::NOISE_SCALE, 1.0, "")),
+        (
+            "--nominal-mass-ratio",
+            rule(sc::NOMINAL_MASS_RATIO, 1.0, ""),
+        ),
+        (
+            "--nominal-inertia-ratio",
+            rule(sc::NOMINAL_INERTIA_RATIO, 1.0, ""),
+        ),
+        ("--approach-speed", rule(sc::APPROACH_SPEED, 1.0, "m/s")),
+        ("--strip-asymmetry", rule(sc::STRIP_ASYMMETRY, 1.0, "")),
+        ("--perch-length", rule(sc::PERCH_LENGTH, 1.0, "m")),
+        ("--contact-offset", "±min(perch radius, 30 mm)".to_string()),
+        ("--dropout", "duration 0–10 s".to_string()),
+        ("--rho", "0.1–100".to_string()),
+        ("--threads", "1–1024".to_string()),
+    ] {
+        let line = flag_line(&run_help, flag);
+        assert!(
+            line.contains(&expected),
+            "run {flag}: `{expected}` not in `{line}`"
+        );
+    }
+    for (command, flag, expected) in [
+        ("pull-test", "--trials", "1 or more"),
+        ("pull-test", "--gauge-speed", "0.001–10000 mm/s"),
+        ("pull-test", "--seed", "any u64"),
+        ("closure", "--samples", "1 or more"),
+        ("replay", "--epsilon", "(0, 10] s"),
+        ("replay", "--half-window", "(0, 10] s"),
+        ("tune", "--budget", "1–4096"),
+        ("tune", "--batch", "0 or more"),
+        ("tune", "--shard-count", "1 or more"),
+        ("pareto", "--points", "2–64"),
+        ("robustness", "--batch", "0 or more"),
+        ("sweep", "--missions", "1 or more"),
+        ("sweep", "--first-seed", "any u64"),
+        ("sweep", "--shard-count", "1 or more"),
+    ] {
+        let help = text(&mission(&[command, "--help"]).stdout);
+        let line = flag_line(&help, flag);
+        assert!(
+            line.contains(expected),
+            "{command} {flag}: `{expected}` not in `{line}`"
+        );
+    }
+}
+
+/// `--calm` flies without sensor noise and turbulence (the fan still blows), and says so in
+/// the printed configuration.
+#[test]
+fn calm_turns_off_the_noise_and_the_turbulence() {
+    let printed = text(&mission(&["--calm", "--print-config"]).stdout);
+    assert!(printed.contains("noise_scale = 0.0"), "{printed}");
+    assert!(printed.contains("turbulence = 0.0"), "{printed}");
+    assert!(printed.contains("fan_speed = 10.0"), "{printed}");
+}
+
 #[test]
 fn a_run_prints_table_one_and_writes_the_traces() {
     let out = temp_out("run");

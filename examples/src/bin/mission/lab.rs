@@ -16,13 +16,13 @@ use crate::options::Given;
 /// `mission pull-test`.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct PullTestArgs {
-    /// Seed of the trial-to-trial variation (default 1).
+    /// Seed of the trial-to-trial variation: any u64 (default 1).
     #[arg(long)]
     pub(crate) seed: Option<u64>,
-    /// Trials per diameter (default 5).
+    /// Trials per diameter: 1 or more (default 5).
     #[arg(long)]
     pub(crate) trials: Option<u32>,
-    /// Gauge speed (mm/s) (default 5).
+    /// Gauge speed (mm/s): 0.001–10000 mm/s (default 5).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) gauge_speed: Option<f64>,
     /// No trial-to-trial variation (every trial nominal).
@@ -124,10 +124,10 @@ pub(crate) fn exec_objects(args: &ObjectsArgs) -> Result<()> {
 /// `mission closure`.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct ClosureArgs {
-    /// Number of sampled triggers (default 2000).
+    /// Number of sampled triggers: 1 or more (default 2000).
     #[arg(long)]
     pub(crate) samples: Option<u64>,
-    /// Seed of the sampling (default 1).
+    /// Seed of the sampling: any u64 (default 1).
     #[arg(long)]
     pub(crate) seed: Option<u64>,
     /// Also sample the mechanism's ω_n, ζ and pinch time over their plausible ranges.

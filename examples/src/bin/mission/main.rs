@@ -41,7 +41,7 @@ struct Cli {
     /// Print the fully resolved configuration (defaults, file and flags) as TOML and exit.
     #[arg(long, global = true)]
     print_config: bool,
-    /// Worker threads for the parallel commands (default: all cores).
+    /// Worker threads for the parallel commands: 1–1024 (default: all cores).
     #[arg(long, global = true)]
     threads: Option<usize>,
     #[command(subcommand)]

@@ -8,7 +8,8 @@ use clap::Args;
 use perching_mission::config::Config;
 use perching_mission::flight::{Family, LoopRatios};
 use perching_mission::scenario::{
-    Aim, ObserverInput, PerchKind, PerchMaterial, PositionSensor, TurbulenceModel, Window,
+    self as sc, Aim, ObserverInput, PerchKind, PerchMaterial, PositionSensor, TurbulenceModel,
+    Window,
 };
 use perching_mission::{Error, Result};
 
@@ -106,58 +107,68 @@ impl FamilyArgs {
     }
 }
 
-/// The scenario's flags (every one optional: unset, the configuration's value stands).
+/// The scenario's flags (every one optional: unset, the configuration's value stands). The
+/// numeric ones state their range from the rule `Scenario::validate` applies ([`ranged`]).
 #[derive(Args, Debug, Clone)]
 pub(crate) struct ScenarioArgs {
     /// Seed of the sensor noise and the turbulence (`run`; the studies fly their own seeds).
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) seed: Option<u64>,
-    /// Fan speed at the fan exit (m/s) (default 10).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Fan speed at the fan exit", sc::FAN_SPEED, 1.0, "m/s", "10"))]
     pub(crate) fan_speed: Option<f64>,
-    /// Turbulence standard deviation inside the gust (m/s) (default 0.6).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Turbulence standard deviation inside the gust", sc::TURBULENCE, 1.0, "m/s", "0.6"))]
     pub(crate) turbulence: Option<f64>,
-    /// Perch diameter (mm) (the mechanism grips 35–85 mm; default 50).
-    #[arg(long, allow_negative_numbers = true)]
+    /// No sensor noise and no turbulence (`--noise-scale 0 --turbulence 0`; the fan still
+    /// blows): the noise-free mission.
+    #[arg(long)]
+    pub(crate) calm: bool,
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Perch diameter (the mechanism grips 35–85 mm)", sc::PERCH_DIAMETER, 1e3, "mm", "50"))]
     pub(crate) perch_diameter: Option<f64>,
-    /// True mass relative to the nominal 2.7 kg, as a fraction (0.1 = 10 % heavier).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("True mass relative to the nominal 2.7 kg, as a fraction (0.1 = 10 % heavier)", sc::MASS_ERROR, 1.0, "", "0"))]
     pub(crate) mass_error: Option<f64>,
-    /// True inertia relative to the nominal, as a fraction.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("True inertia relative to the nominal, as a fraction", sc::INERTIA_ERROR, 1.0, "", "0"))]
     pub(crate) inertia_error: Option<f64>,
-    /// Error of the planned approach point along x (m) (the camera corrects it; default 0.02).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Error of the planned approach point along x; the camera corrects it", sc::APPROACH_OFFSET, 1.0, "m", "0.02"))]
     pub(crate) approach_offset: Option<f64>,
-    /// Multiplies every sensor noise (default 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Multiplies every sensor noise (0: none; the turbulence is --turbulence)", sc::NOISE_SCALE, 1.0, "", "1"))]
     pub(crate) noise_scale: Option<f64>,
-    /// Blank the position sensor: START:DURATION in seconds.
+    /// Blank the position sensor: START:DURATION in seconds (start 0–1000 s, duration 0–10 s).
     #[arg(long, value_parser = parse_window)]
     pub(crate) dropout: Option<Window>,
-    /// The controllers' nominal mass over the true one, m0/m (the truth stays the paper's drone).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("The controllers' nominal mass over the true one, m0/m (the truth stays the paper's drone)", sc::NOMINAL_MASS_RATIO, 1.0, "", "1"))]
     pub(crate) nominal_mass_ratio: Option<f64>,
-    /// The controllers' nominal inertia over the true one, M0/M.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("The controllers' nominal inertia over the true one, M0/M", sc::NOMINAL_INERTIA_RATIO, 1.0, "", "1"))]
     pub(crate) nominal_inertia_ratio: Option<f64>,
-    /// Override a family's bandwidth ratio rho (eps = l2/(rho w)): FAMILY=RHO or
-    /// FAMILY=RHO_POSITION:RHO_ATTITUDE, comma separated (default: the tuned values).
-    #[arg(long, value_delimiter = ',', value_parser = parse_rho, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = parse_rho, allow_negative_numbers = true,
+        help = format!(
+            "Override a family's bandwidth ratio rho (eps = l2/(rho w)): FAMILY=RHO or \
+             FAMILY=RHO_POSITION:RHO_ATTITUDE, comma separated; each {}–{} (default: the tuned values)",
+            perching_mission::config::RHO.0, perching_mission::config::RHO.1))]
     pub(crate) rho: Vec<(Family, LoopRatios)>,
     /// What the observers are told the applied input was: commanded (the paper's controller)
     /// or achieved (rotor telemetry).
     #[arg(long, ignore_case = true)]
     pub(crate) observer_input: Option<ObserverInput>,
-    /// Contact point off the bar's axis along x (mm) (within the mechanism's reach).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = format!(
+            "Contact point off the bar's axis along x (mm): within ±min(perch radius, {} mm), \
+             the mechanism's reach (default 0)",
+            perch_model::MechanismParams::paper_mechanism().capture_reach * 1e3))]
     pub(crate) contact_offset: Option<f64>,
-    /// Speed of the final rise into the bar (m/s) (default 0.25).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Speed of the final rise into the bar", sc::APPROACH_SPEED, 1.0, "m/s", "0.25"))]
     pub(crate) approach_speed: Option<f64>,
-    /// Asymmetry of the two strips' release reactions, 0 to 1 (default 0.1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("Asymmetry of the two strips' release reactions", sc::STRIP_ASYMMETRY, 1.0, "", "0.1"))]
     pub(crate) strip_asymmetry: Option<f64>,
     /// Position sensor: white (3 mm white noise) or lio (LiDAR fixes at 10 Hz fused with the IMU).
     #[arg(long, ignore_case = true)]
@@ -168,8 +179,8 @@ pub(crate) struct ScenarioArgs {
     /// The perch: rigid (the paper's steel pipe, fixed) or branch (a wooden cantilever).
     #[arg(long, ignore_case = true)]
     pub(crate) perch: Option<PerchKind>,
-    /// A branch's free length from the trunk to the grip (m) (default 1.2).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true,
+        help = ranged("A branch's free length from the trunk to the grip", sc::PERCH_LENGTH, 1.0, "m", "1.2"))]
     pub(crate) perch_length: Option<f64>,
     /// The perch's material (default: steel pipe on a rigid perch, wood on a branch).
     #[arg(long, ignore_case = true)]
@@ -178,6 +189,23 @@ pub(crate) struct ScenarioArgs {
     /// the default) or exact (at --contact-offset from the bar's axis: the controlled impact).
     #[arg(long, ignore_case = true)]
     pub(crate) aim: Option<Aim>,
+}
+
+/// A numeric flag's help: what it sets, the range the configuration accepts (`rule`, shown in
+/// the flag's unit: `scale` flag units per unit of the rule) and the default.
+pub(crate) fn ranged(what: &str, rule: sc::Range, scale: f64, unit: &str, default: &str) -> String {
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    // "−0.5–1" would read as a subtraction.
+    let to = if rule.lo < 0.0 { " to " } else { "–" };
+    format!(
+        "{what}: {}{to}{}{unit} (default {default})",
+        rule.lo * scale,
+        rule.hi * scale
+    )
 }
 
 impl ScenarioArgs {
@@ -222,6 +250,11 @@ impl ScenarioArgs {
             "scenario.approach_offset",
             "--approach-offset",
         );
+        if self.calm {
+            (s.noise_scale, s.turbulence) = (0.0, 0.0);
+            given.set("scenario.noise_scale", "--calm".into());
+            given.set("scenario.turbulence", "--calm".into());
+        }
         given.put(
             &mut s.noise_scale,
             self.noise_scale,

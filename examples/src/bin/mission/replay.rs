@@ -17,11 +17,11 @@ pub(crate) struct ReplayArgs {
     /// (vehicle_air_data.baro_alt_meter).
     #[arg(long, ignore_case = true, default_value = "z")]
     pub(crate) signal: Signal,
-    /// The observers' ε in seconds (default: 0.07 for z, 0.25 for baro).
+    /// The observers' ε in seconds: (0, 10] s (default: 0.07 for z, 0.25 for baro).
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub(crate) epsilon: Option<f64>,
-    /// Half-width of the smoothed derivative's window in seconds (default: 0.2 for z, 0.5 for
-    /// baro).
+    /// Half-width of the smoothed derivative's window in seconds: (0, 10] s (default: 0.2 for
+    /// z, 0.5 for baro).
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub(crate) half_window: Option<f64>,
     /// Output folder for the CSV file and the figure.

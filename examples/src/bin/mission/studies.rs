@@ -59,7 +59,8 @@ pub(crate) struct ShardArgs {
     /// --shard-count).
     #[arg(long, value_parser = ShardSpec::parse)]
     pub(crate) shard: Option<ShardSpec>,
-    /// How many shards, with `--shard env` where the scheduler does not say (Kubernetes).
+    /// How many shards, 1 or more, with `--shard env` where the scheduler does not say
+    /// (Kubernetes).
     #[arg(long)]
     pub(crate) shard_count: Option<u64>,
     /// Merge these shards' record files into the report instead of flying (the same
@@ -134,14 +135,14 @@ fn conditions(config: &Config) -> Conditions {
 pub(crate) struct TuneArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Parameter vectors each family evaluates (default 48).
+    /// Parameter vectors each family evaluates: 1–4096 (default 48).
     #[arg(long)]
     pub(crate) budget: Option<u64>,
     /// The held-out seeds the result is reported on, e.g. 9001-9040,9100 (default 201-240).
     #[arg(long)]
     pub(crate) seeds: Option<Seeds>,
-    /// Held-out seeds added per round until every family comparison is settled (default 8; 0:
-    /// all at once).
+    /// Held-out seeds added per round until every family comparison is settled: 0 or more
+    /// (default 8; 0: all at once).
     #[arg(long)]
     pub(crate) batch: Option<u64>,
     #[command(flatten)]
@@ -254,7 +255,7 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
 pub(crate) struct ParetoArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Ratios per family, geometric from 1 to 12 (default 12).
+    /// Ratios per family, geometric from 1 to 12: 2–64 (default 12).
     #[arg(long)]
     pub(crate) points: Option<u64>,
     /// The seeds every point flies, e.g. 9001-9040 (default 201-208).
@@ -318,8 +319,8 @@ pub(crate) struct RobustnessArgs {
     /// The seeds a cell may fly, in order, e.g. 9001-9040 (default 201-240).
     #[arg(long)]
     pub(crate) seeds: Option<Seeds>,
-    /// Seeds every cell flies first and then adds per round until settled (default 8; 0: all
-    /// seeds in every cell).
+    /// Seeds every cell flies first and then adds per round until settled: 0 or more (default
+    /// 8; 0: all seeds in every cell).
     #[arg(long)]
     pub(crate) batch: Option<u64>,
     /// Which cells add seeds until their family comparisons are settled (default axes).

@@ -20,10 +20,10 @@ pub(crate) struct SweepArgs {
     /// 1-100).
     #[arg(long, conflicts_with_all = ["missions", "first_seed"])]
     pub(crate) seeds: Option<Seeds>,
-    /// Missions per controller: the seeds from `--first-seed` on (default 100).
+    /// Missions per controller, 1 or more: the seeds from `--first-seed` on (default 100).
     #[arg(long)]
     pub(crate) missions: Option<u64>,
-    /// Seed of the first mission, with `--missions` (default 1).
+    /// Seed of the first mission, with `--missions`: any u64 (default 1).
     #[arg(long)]
     pub(crate) first_seed: Option<u64>,
     /// Run only shard i of n (0-based), e.g. 2/8; or `env`: the shard of a Slurm job array
@@ -31,7 +31,8 @@ pub(crate) struct SweepArgs {
     /// Kubernetes indexed job (JOB_COMPLETION_INDEX of --shard-count).
     #[arg(long, value_parser = ShardSpec::parse)]
     pub(crate) shard: Option<ShardSpec>,
-    /// How many shards, with `--shard env` where the scheduler does not say (Kubernetes).
+    /// How many shards, 1 or more, with `--shard env` where the scheduler does not say
+    /// (Kubernetes).
     #[arg(long)]
     pub(crate) shard_count: Option<u64>,
     /// Output folder for the record file and the report.
