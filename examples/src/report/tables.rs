@@ -61,28 +61,42 @@ fn cell(s: &Stat) -> String {
     }
 }
 
-/// The simulated Table I (mean / std) for the families present, the paper's numbers below,
-/// and the cascaded EHGO's improvement over the others (positive = smaller error).
+/// The simulated Table I (mean / std) for every family flown, the paper's numbers in
+/// brackets for its three, and the cascaded EHGO's improvement over PID and the standard EHGO
+/// (positive = smaller error), with a legend line.
 #[must_use]
 pub fn table_one(results: &[MissionResult]) -> String {
     let mut out = String::new();
     let find = |f: Family| results.iter().find(|r| r.family == f);
+    // The paper's three always (its numbers are the reference), then any other family flown.
+    let columns: Vec<Family> = Family::EVERY
+        .into_iter()
+        .filter(|f| Family::ALL.contains(f) || find(*f).is_some())
+        .collect();
     let _ = writeln!(
         out,
         "Table I — mean |e| / signed std of e (simulation; paper in brackets)"
     );
     let _ = write!(out, "{:<18}", "");
-    for f in Family::ALL {
-        let _ = write!(out, " | {:^26}", f.to_string());
+    for f in &columns {
+        let width = if Family::ALL.contains(f) { 26 } else { 13 };
+        let _ = write!(out, " | {:^width$}", f.to_string());
     }
     let _ = writeln!(out, " | casc. vs PID | casc. vs std");
     for (row, (label, paper)) in PAPER_TABLE.iter().enumerate() {
         let _ = write!(out, "{label:<18}");
-        for (i, f) in Family::ALL.iter().enumerate() {
+        for f in &columns {
             let sim = find(*f)
                 .map(|r| cell(&stat_for(r, row)))
                 .unwrap_or_else(|| "     —      ".into());
-            let _ = write!(out, " | {sim} [{:4.2}/{:5.2}]", paper[i].0, paper[i].1);
+            match Family::ALL.iter().position(|p| p == f) {
+                Some(i) => {
+                    let _ = write!(out, " | {sim} [{:4.2}/{:5.2}]", paper[i].0, paper[i].1);
+                }
+                None => {
+                    let _ = write!(out, " | {sim:>13}");
+                }
+            }
         }
         let mean = |f: Family| find(f).map_or(f64::NAN, |r| stat_for(r, row).mean_abs);
         let c = mean(Family::CascadedEhgo);
@@ -97,6 +111,10 @@ pub fn table_one(results: &[MissionResult]) -> String {
             paper_std
         );
     }
+    let _ = writeln!(
+        out,
+        "casc. vs X: (X's mean |e| − the cascaded EHGO's) / X's, from this one seed's run; + = the cascaded EHGO's error is smaller, − = larger; — where X's error is below 0.05 (the sensors' resolution) or a family was not flown. The studies give N seeds and 95 % intervals."
+    );
     out
 }
 
@@ -214,24 +232,39 @@ pub fn mission_summary(results: &[MissionResult]) -> String {
             m.energy_saved_j / 1e3,
             match (o.abort, o.crashed) {
                 (_, true) => "crashed".to_string(),
-                (Some(reason), _) => format!("aborted ({reason:?}), landed: {}", o.landed),
+                (Some(reason), _) => format!("aborted: {reason}; {}", landing(o.landed)),
                 (None, _) if o.success => "perched, escaped, landed".to_string(),
-                (None, _) => format!("incomplete, landed: {}", o.landed),
+                (None, _) => format!("incomplete; {}", landing(o.landed)),
             }
         );
     }
-    if let Some(r) = results.first() {
-        let m = &r.metrics;
-        let _ = writeln!(
-            out,
-            "hover draws {:.0} W; perched {:.1} s with the propellers off, drawing {:.0} J instead of {:.0} J",
-            m.hover_power_w,
-            m.perched_s,
-            m.perched_energy_j,
-            m.hover_power_w * m.perched_s
-        );
+    let _ = writeln!(
+        out,
+        "contact: when the strips closed on the bar; closure: trigger to contact, servo latency included; pos./att. sat.: time the position law was saturated (or its tilt limit active) / the attitude law saturated; mixer: time the mixer clipped; energy: electrical energy over the mission; saved: what hovering for the perched time would have drawn more."
+    );
+    match results.iter().find(|r| r.metrics.perched_s > 0.0) {
+        Some(r) => {
+            let m = &r.metrics;
+            let _ = writeln!(
+                out,
+                "hover draws {:.0} W; perched {:.1} s with the propellers off ({}), drawing {:.0} J instead of {:.0} J",
+                m.hover_power_w,
+                m.perched_s,
+                r.family,
+                m.perched_energy_j,
+                m.hover_power_w * m.perched_s
+            );
+        }
+        None if !results.is_empty() => {
+            let _ = writeln!(out, "no controller perched: nothing saved");
+        }
+        None => {}
     }
     out
+}
+
+fn landing(landed: bool) -> &'static str {
+    if landed { "landed" } else { "did not land" }
 }
 
 /// The gains every family got from the one procedure.
@@ -243,7 +276,7 @@ pub fn gains(tuning: &Tuning) -> String {
         "Tuning: every loop has a double pole at −ω (ζ = 1); observers at ε = l2/(ρω); cascaded l1 = {}, l2 = {}; standard α = (3, 3, 1), filtered estimate; PID from (s + ω)²(s + {}ω) times its tuned gain multiples, derivative filter ε/l1; smooth sat h_s = {}",
         tuning.l1, tuning.l2, tuning.integral_ratio, tuning.overshoot
     );
-    for family in Family::ALL {
+    for family in Family::EVERY {
         let r = tuning.ratios_of(family);
         let _ = writeln!(
             out,

@@ -39,7 +39,28 @@ fn table_one_prints_every_row_the_families_and_the_papers_numbers() {
     // The simulated cell and the paper's bracket.
     assert!(text.contains(" 4.00 /  2.00 [4.84/ 1.60]"), "{text}");
     assert!(text.contains("casc. vs PID | casc. vs std"));
-    assert_eq!(text.lines().count(), 2 + tables::PAPER_TABLE.len());
+    // Title, header, the rows, and the legend that says what the signs mean.
+    assert_eq!(text.lines().count(), 3 + tables::PAPER_TABLE.len());
+    let legend = text.lines().last().expect("a legend");
+    assert!(
+        legend.contains("+ = the cascaded EHGO's error is smaller"),
+        "{legend}"
+    );
+}
+
+/// A family outside the paper's three gets its own column (no paper numbers), so every
+/// family flown has its Table I.
+#[test]
+fn table_one_has_a_column_for_every_family_flown() {
+    let text = tables::table_one(&[synthetic_result(Family::LowPowerEhgo, 2.0, success())]);
+    let header = text.lines().nth(1).expect("a header");
+    assert!(header.contains("low-power EHGO"), "{header}");
+    assert!(!header.contains("filtered casc."), "{header}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("X_w position"))
+        .expect("a row");
+    assert!(row.contains("|  2.00 /  1.00 |"), "{row}");
 }
 
 #[test]
@@ -160,13 +181,29 @@ fn the_mission_summary_says_how_each_mission_ended() {
             .to_string()
     };
     assert!(line("PID").ends_with("crashed"));
-    assert!(line("standard EHGO").ends_with("aborted (Slipped), landed: true"));
-    assert!(line("low-power EHGO").ends_with("incomplete, landed: false"));
+    assert!(line("standard EHGO").ends_with("aborted: grip slipped; landed"));
+    assert!(line("low-power EHGO").ends_with("incomplete; did not land"));
     assert!(line("cascaded EHGO").ends_with("perched, escaped, landed"));
     assert!(line("cascaded EHGO").contains("17.50s") && line("cascaded EHGO").contains("60.0ms"));
     assert!(line("cascaded EHGO").contains("25.0kJ"));
     assert!(text.contains("hover draws 335 W; perched 6.0 s"), "{text}");
-    assert_eq!(tables::mission_summary(&[]).lines().count(), 1);
+    assert!(text.contains("saved: what hovering"), "the legend: {text}");
+    // Header and legend only.
+    assert_eq!(tables::mission_summary(&[]).lines().count(), 2);
+    // When no family perched, the summary says so instead of "perched 0.0 s … 0 J".
+    let mut failed = synthetic_result(
+        Family::Pid,
+        1.0,
+        Outcome {
+            success: false,
+            abort: Some(AbortReason::LostTracking),
+            ..success()
+        },
+    );
+    failed.metrics.perched_s = 0.0;
+    let text = tables::mission_summary(&[failed]);
+    assert!(text.contains("no controller perched"), "{text}");
+    assert!(!text.contains("perched 0.0 s"), "{text}");
 }
 
 #[test]

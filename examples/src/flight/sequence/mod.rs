@@ -76,6 +76,17 @@ pub enum AbortReason {
     ExcessiveTilt,
 }
 
+impl core::fmt::Display for AbortReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            AbortReason::PerchMissed => "perch missed",
+            AbortReason::Slipped => "grip slipped",
+            AbortReason::LostTracking => "lost tracking",
+            AbortReason::ExcessiveTilt => "excessive tilt",
+        })
+    }
+}
+
 /// The geometry of one mission's perch approach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plan {
