@@ -233,3 +233,82 @@ where
     let _ = predictor.step(nu);
     predictor.gate_mut().count_restart();
 }
+
+/// The shared state's rules on states no public call builds (a non-finite word), and the
+/// layout `starting` and `restarted` write.
+#[cfg(test)]
+mod tests {
+    use super::PredictorState;
+    use crate::{Error, Estimate};
+    use nalgebra::Vector2;
+
+    type State = PredictorState<f64, 2, 4>;
+
+    fn estimate() -> Estimate<f64, 2> {
+        Estimate {
+            rate: Vector2::new(1.0, 2.0),
+            disturbance: Vector2::new(3.0, 4.0),
+        }
+    }
+
+    #[test]
+    fn starting_puts_the_rate_in_every_velocity_word_and_the_disturbance_last() {
+        let y = Vector2::new(5.0, 6.0);
+        let s = State::starting(&y, &estimate());
+        assert_eq!(s.words[0], Vector2::zeros());
+        assert_eq!((s.words[1], s.words[2]), (estimate().rate, estimate().rate));
+        assert_eq!(s.words[3], estimate().disturbance);
+        assert_eq!((s.first_estimate(), s.estimate()), (y, estimate()));
+        assert_eq!((s.pending, s.last_measurement()), (None, y));
+        let r = State::restarted(&y);
+        assert_eq!(r.pending, Some((y, Vector2::zeros())));
+        assert_eq!(r.estimate(), Estimate::zero());
+    }
+
+    #[test]
+    fn a_step_starts_from_the_observed_sample_or_from_the_old_reference() {
+        let mut s = State::starting(&Vector2::new(1.0, 1.0), &estimate());
+        s.words[0] = Vector2::new(0.5, -0.5);
+        let none = s.step_start();
+        assert_eq!(none.reference, Vector2::new(1.0, 1.0));
+        assert_eq!((none.innovation, none.offset), (Vector2::zeros(), s.words[0]));
+        let y = Vector2::new(2.0, 0.0);
+        let e = s.innovation(&y);
+        assert_eq!(e, Vector2::new(0.5, -0.5));
+        s.pending = Some((y, e));
+        let observed = s.step_start();
+        assert_eq!((observed.reference, observed.innovation), (y, e));
+        assert_eq!(observed.offset, -e);
+        assert_eq!(s.last_measurement(), y);
+    }
+
+    #[test]
+    fn a_non_finite_word_or_reference_is_not_finite() {
+        let y = Vector2::new(1.0, 2.0);
+        let s = State::starting(&y, &estimate());
+        assert!(s.is_finite());
+        for word in 0..4 {
+            let mut bad = s;
+            bad.words[word][1] = f64::NAN;
+            assert!(!bad.is_finite(), "word {word}");
+        }
+        let mut bad = s;
+        bad.reference[0] = f64::INFINITY;
+        assert!(!bad.is_finite());
+    }
+
+    #[test]
+    fn a_step_to_a_non_finite_word_overflows_and_decayed_words_flush_to_zero() {
+        let y = Vector2::new(1.0, 2.0);
+        let words = [Vector2::new(1e-300, 1.0); 4];
+        let flush = 1e-200;
+        let s = State::advanced(y, words, flush).unwrap();
+        assert!(s.words.iter().all(|w| w[0] == 0.0 && w[1] == 1.0));
+        assert_eq!((s.pending, s.last_measurement()), (None, y));
+        for word in 0..4 {
+            let mut next = words;
+            next[word][0] = f64::INFINITY;
+            assert_eq!(State::advanced(y, next, flush), Err(Error::Overflow), "{word}");
+        }
+    }
+}
