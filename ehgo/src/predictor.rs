@@ -271,7 +271,10 @@ mod tests {
         s.words[0] = Vector2::new(0.5, -0.5);
         let none = s.step_start();
         assert_eq!(none.reference, Vector2::new(1.0, 1.0));
-        assert_eq!((none.innovation, none.offset), (Vector2::zeros(), s.words[0]));
+        assert_eq!(
+            (none.innovation, none.offset),
+            (Vector2::zeros(), s.words[0])
+        );
         let y = Vector2::new(2.0, 0.0);
         let e = s.innovation(&y);
         assert_eq!(e, Vector2::new(0.5, -0.5));
@@ -308,7 +311,11 @@ mod tests {
         for word in 0..4 {
             let mut next = words;
             next[word][0] = f64::INFINITY;
-            assert_eq!(State::advanced(y, next, flush), Err(Error::Overflow), "{word}");
+            assert_eq!(
+                State::advanced(y, next, flush),
+                Err(Error::Overflow),
+                "{word}"
+            );
         }
     }
 }
