@@ -1,5 +1,5 @@
 //! PNG figures with `plotters`: the attitude comparison around the impact (the paper's
-//! Fig. 7), position under the wind (Fig. 8) and the 3D trajectory (Fig. 9).
+//! Fig. 7), position under the wind (Fig. 8) and the trajectories (Fig. 9).
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -56,33 +56,64 @@ pub(crate) fn err(e: impl std::fmt::Display) -> Plot {
     Plot(e.to_string())
 }
 
-/// A figure of `rows` stacked panels: for each panel, one line per result over `window`.
-#[allow(clippy::too_many_arguments)]
+/// What a time-series figure marks: a shaded span (a statistics window) or a vertical line
+/// (an event), with its label.
+enum Mark {
+    Span(f64, f64, &'static str),
+    Line(f64, &'static str),
+    Dashed(f64, &'static str),
+}
+
+/// The light colour of a shaded span and the one of an event line (readable in grey scale).
+const SPAN: RGBColor = RGBColor(225, 225, 225);
+const EVENT: RGBColor = RGBColor(90, 90, 90);
+
+/// What [`panels`] draws: the panels' labels, the window and its axis, each result's time
+/// offset, the smallest half-span of a panel's y-axis (so that a panel of noise is not drawn
+/// as a swing), and the marks.
+struct Panels<'a> {
+    title: String,
+    window: (f64, f64),
+    x_label: &'a str,
+    labels: &'a [&'a str],
+    offsets: Vec<f64>,
+    min_half_span: f64,
+    marks: &'a [Mark],
+}
+
+/// A figure of stacked panels, one line per result over the window, the y-axis scaled to the
+/// data inside it, the marks behind the lines, and one legend (families and marks) in a
+/// column to the right of the data.
 fn panels(
     path: &Path,
-    title: &str,
+    spec: &Panels<'_>,
     results: &[MissionResult],
-    window: (f64, f64),
-    offsets: &[f64],
-    x_label: &str,
-    labels: &[&str],
-    value: &dyn Fn(&crate::record::TraceRow, usize) -> f64,
+    value: &dyn Fn(usize, &crate::record::TraceRow, usize) -> f64,
 ) -> Result<(), Plot> {
     font()?;
-    let root = BitMapBackend::new(path, (1000, 300 * labels.len() as u32)).into_drawing_area();
+    let rows = spec.labels.len() as u32;
+    let root = BitMapBackend::new(path, (1200, 260 * rows + 60)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
-    let areas = root.split_evenly((labels.len(), 1));
-    for (panel, (area, label)) in areas.iter().zip(labels).enumerate() {
+    let root = root.titled(&spec.title, ("sans-serif", 20)).map_err(err)?;
+    let (plots, legend) = root.split_horizontally(1000);
+    let (w0, w1) = spec.window;
+    for (panel, (area, label)) in plots
+        .split_evenly((spec.labels.len(), 1))
+        .iter()
+        .zip(spec.labels)
+        .enumerate()
+    {
         let series: Vec<Vec<(f64, f64)>> = results
             .iter()
-            .zip(offsets)
-            .map(|(r, &offset)| {
+            .zip(&spec.offsets)
+            .enumerate()
+            .map(|(i, (r, &offset))| {
                 r.trace
                     .iter()
                     .map(|row| (row.t - offset, row))
-                    .filter(|(t, _)| *t >= window.0 && *t <= window.1)
-                    .map(|(t, row)| (t, value(row, panel)))
+                    .filter(|(t, _)| *t >= w0 && *t <= w1)
+                    .map(|(t, row)| (t, value(i, row, panel)))
+                    .filter(|(_, v)| v.is_finite())
                     .collect()
             })
             .collect();
@@ -92,45 +123,128 @@ fn panels(
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
                 (lo.min(p.1), hi.max(p.1))
             });
-        let (lo, hi) = if lo.is_finite() && hi > lo {
-            (lo, hi)
+        let (mid, half) = if lo.is_finite() && hi >= lo {
+            (0.5 * (lo + hi), (0.5 * (hi - lo)).max(spec.min_half_span))
         } else {
-            (-1.0, 1.0)
+            (0.0, spec.min_half_span)
         };
-        let pad = 0.05 * (hi - lo);
+        let (lo, hi) = (mid - 1.08 * half, mid + 1.08 * half);
         let mut chart = ChartBuilder::on(area)
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(window.0..window.1, (lo - pad)..(hi + pad))
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(70)
+            .build_cartesian_2d(w0..w1, lo..hi)
             .map_err(err)?;
         chart
             .configure_mesh()
-            .x_desc(x_label)
+            .x_desc(spec.x_label)
             .y_desc(*label)
+            .label_style(("sans-serif", 14))
             .draw()
             .map_err(err)?;
-        for (i, (r, points)) in results.iter().zip(series).enumerate() {
+        for mark in spec.marks {
+            match *mark {
+                Mark::Span(from, to, _) => {
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(from.max(w0), lo), (to.min(w1), hi)],
+                            SPAN.filled(),
+                        )))
+                        .map_err(err)?;
+                }
+                Mark::Line(at, _) => {
+                    chart
+                        .draw_series(LineSeries::new(
+                            vec![(at, lo), (at, hi)],
+                            EVENT.stroke_width(2),
+                        ))
+                        .map_err(err)?;
+                }
+                Mark::Dashed(at, _) => {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            vec![(at, lo), (at, hi)],
+                            8,
+                            6,
+                            EVENT.stroke_width(2),
+                        ))
+                        .map_err(err)?;
+                }
+            }
+        }
+        for (i, points) in series.into_iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             chart
                 .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(err)?
-                .label(r.family.to_string())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
+    }
+    // The legend column: one entry per family, then one per mark.
+    let style = ("sans-serif", 16).into_font();
+    let mut y = 40;
+    for (i, r) in results.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        legend
+            .draw(&PathElement::new(
+                vec![(10, y), (40, y)],
+                color.stroke_width(3),
+            ))
             .map_err(err)?;
+        legend
+            .draw(&Text::new(r.family.to_string(), (48, y - 9), style.clone()))
+            .map_err(err)?;
+        y += 26;
+    }
+    y += 14;
+    for mark in spec.marks {
+        match *mark {
+            Mark::Span(_, _, label) => {
+                legend
+                    .draw(&Rectangle::new([(10, y - 8), (40, y + 8)], SPAN.filled()))
+                    .map_err(err)?;
+                legend
+                    .draw(&Text::new(label, (48, y - 9), style.clone()))
+                    .map_err(err)?;
+            }
+            Mark::Line(_, label) => {
+                legend
+                    .draw(&PathElement::new(
+                        vec![(25, y - 10), (25, y + 10)],
+                        EVENT.stroke_width(2),
+                    ))
+                    .map_err(err)?;
+                legend
+                    .draw(&Text::new(label, (48, y - 9), style.clone()))
+                    .map_err(err)?;
+            }
+            Mark::Dashed(_, label) => {
+                for (a, b) in [(y - 10, y - 4), (y + 2, y + 8)] {
+                    legend
+                        .draw(&PathElement::new(
+                            vec![(25, a), (25, b)],
+                            EVENT.stroke_width(2),
+                        ))
+                        .map_err(err)?;
+                }
+                legend
+                    .draw(&Text::new(label, (48, y - 9), style.clone()))
+                    .map_err(err)?;
+            }
+        }
+        y += 26;
     }
     root.present().map_err(err)
 }
 
-/// Fig. 7: attitude error around the perch impact.
+/// "seed S, one mission per family" for a caption (the seed of the first result).
+fn seed_caption(results: &[MissionResult]) -> String {
+    results.first().map_or_else(String::new, |r| {
+        format!("; seed {}, one mission per family", r.scenario.seed)
+    })
+}
+
+/// Fig. 7: attitude around the perch impact, as the error against the set-point frozen at
+/// contact (the impact table's measure), each family on its own contact time.
 ///
 /// # Errors
 /// No font, or the file could not be written.
@@ -144,90 +258,254 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
                 .unwrap_or(layout::START_APPROACH + 2.0)
         })
         .collect();
+    // The set-point at contact, held: the trace row nearest the contact time.
+    let frozen: Vec<nalgebra::Vector3<f64>> = results
+        .iter()
+        .zip(&offsets)
+        .map(|(r, &t0)| {
+            r.trace
+                .iter()
+                .min_by(|a, b| (a.t - t0).abs().total_cmp(&(b.t - t0).abs()))
+                .map_or_else(nalgebra::Vector3::zeros, |row| row.euler_setpoint_deg)
+        })
+        .collect();
+    let marks = [
+        Mark::Span(
+            -layout::IMPACT_WINDOW.0,
+            layout::IMPACT_WINDOW.1,
+            "Table I window",
+        ),
+        Mark::Line(0.0, "contact"),
+        Mark::Dashed(layout::SETTLE, "loops off, spin-down"),
+    ];
+    let spec = Panels {
+        title: format!(
+            "Attitude − set-point frozen at contact (Fig. 7){}",
+            seed_caption(results)
+        ),
+        window: (-1.0, 1.5),
+        x_label: "t − t_contact [s]",
+        labels: &["roll error [deg]", "pitch error [deg]", "yaw error [deg]"],
+        offsets,
+        min_half_span: 0.5,
+        marks: &marks,
+    };
     panels(
         &dir.join("fig7_attitude_impact.png"),
-        "Attitude error around the perch impact (Fig. 7)",
+        &spec,
         results,
-        (-1.0, 1.5),
-        &offsets,
-        "t − t_contact [s]",
-        &["roll error [deg]", "pitch error [deg]", "yaw error [deg]"],
-        &|row, axis| row.euler_deg[axis] - row.euler_setpoint_deg[axis],
+        &|i, row, axis| row.euler_deg[axis] - frozen[i][axis],
     )
 }
 
-/// Fig. 8: position error under the fan's gust.
+/// Fig. 8: position error under the fan's gust over the Table I window, and the wind at the
+/// drone.
 ///
 /// # Errors
 /// No font, or the file could not be written.
 pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
+    let (w0, w1) = layout::WIND_WINDOW;
+    let marks = [Mark::Span(w0, w1, "Table I window")];
+    let spec = Panels {
+        title: format!(
+            "Position error under the fan gust (Fig. 8){}",
+            seed_caption(results)
+        ),
+        // From the start of the statistics window (the arrival at the station before it would
+        // set the scale) to half a second after its end.
+        window: (w0, w1 + 0.5),
+        x_label: "t [s]",
+        labels: &[
+            "x error [cm]",
+            "y error [cm] (gust axis)",
+            "z error [cm]",
+            "wind at the drone [m/s]",
+        ],
+        offsets: vec![0.0; results.len()],
+        min_half_span: 1.0,
+        marks: &marks,
+    };
     panels(
         &dir.join("fig8_position_wind.png"),
-        "Position error under the fan gust (Fig. 8)",
+        &spec,
         results,
-        (layout::AT_WIND_STATION, layout::LEAVE_WIND_STATION),
-        &vec![0.0; results.len()],
-        "t [s]",
-        &["x error [cm]", "y error [cm]", "z error [cm]"],
-        &|row, axis| 100.0 * (row.position[axis] - row.reference[axis]),
+        &|_, row, axis| match axis {
+            3 => row.wind.norm(),
+            _ => 100.0 * (row.position[axis] - row.reference[axis]),
+        },
     )
 }
 
-/// Fig. 9: the 3D trajectories.
+/// Fig. 9: the trajectories in two views at one scale (side: x forward, z up; top: x
+/// forward, y across), with the perch, the fan, the wind station, take-off and landing.
 ///
 /// # Errors
 /// No font, or the file could not be written.
 pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     font()?;
     let path = dir.join("fig9_trajectory.png");
-    let root = BitMapBackend::new(&path, (1000, 800)).into_drawing_area();
+    let root = BitMapBackend::new(&path, (1200, 1060)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Perching mission trajectory (Fig. 9): x forward, z up, y across [m]",
-            ("sans-serif", 22),
+    let root = root
+        .titled(
+            &format!(
+                "Perching mission trajectories (Fig. 9), one scale in both views{}",
+                seed_caption(results)
+            ),
+            ("sans-serif", 20),
         )
-        .margin(20)
-        .build_cartesian_3d(-0.5..8.0, 0.0..2.2, -1.5..1.0)
         .map_err(err)?;
-    chart.with_projection(|mut p| {
-        p.pitch = 0.35;
-        p.yaw = 0.6;
-        p.scale = 0.9;
-        p.into_matrix()
-    });
-    chart.configure_axes().draw().map_err(err)?;
-    // The perch bar and the fan axis.
+    let (views, legend) = root.split_horizontally(1000);
+    let (side, top) = views.split_vertically(330);
+    // Equal scale: both views plot 8.5 m of x across the same width, and their heights are
+    // cut to the same metres per pixel (about 108 px/m).
+    let x = -0.5..8.0;
+    let style = ("sans-serif", 14);
     let bar = layout::PERCH;
-    chart
-        .draw_series(LineSeries::new(
-            vec![(bar[0], bar[2], -0.4), (bar[0], bar[2], 0.4)],
-            BLACK.stroke_width(4),
-        ))
-        .map_err(err)?
-        .label("perch")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(4)));
-    for (i, r) in results.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
+    let fan = layout::FAN_ORIGIN;
+    let station = layout::WIND_STATION;
+    let landing = layout::LANDING;
+    let radius = 0.025;
+    {
+        let mut chart = ChartBuilder::on(&side)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x.clone(), -0.1..2.4)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m] (forward)")
+            .y_desc("z [m] (up)")
+            .label_style(style)
+            .draw()
+            .map_err(err)?;
+        // The bar seen end-on: a circle of the perch's radius.
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (bar[0], bar[2]),
+                ((radius * 108.0) as i32).max(3),
+                BLACK.filled(),
+            )))
+            .map_err(err)?;
+        for (i, r) in results.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    r.trace.iter().map(|row| (row.position.x, row.position.z)),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?;
+        }
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (station[0], station[2]),
+                8,
+                EVENT.filled(),
+            )))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (landing[0], landing[2].max(0.0)),
+                7,
+                EVENT.stroke_width(3),
+            )))
+            .map_err(err)?;
+    }
+    {
+        let mut chart = ChartBuilder::on(&top)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x, -4.6..1.05)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m] (forward)")
+            .y_desc("y [m] (across)")
+            .label_style(style)
+            .draw()
+            .map_err(err)?;
+        // The bar from above, and the fan blowing along +y from its exit.
         chart
             .draw_series(LineSeries::new(
-                r.trace
-                    .iter()
-                    .map(|row| (row.position.x, row.position.z, row.position.y)),
-                color.stroke_width(2),
+                vec![(bar[0], -0.4), (bar[0], 0.4)],
+                BLACK.stroke_width(4),
             ))
-            .map_err(err)?
-            .label(r.family.to_string())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                vec![(fan[0], fan[1]), (fan[0], fan[1] + 1.0)],
+                EVENT.stroke_width(3),
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(fan[0] - 0.3, fan[1] - 0.15), (fan[0] + 0.3, fan[1])],
+                EVENT.filled(),
+            )))
+            .map_err(err)?;
+        for (i, r) in results.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    r.trace.iter().map(|row| (row.position.x, row.position.y)),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?;
+            if let Some(first) = r.trace.first() {
+                chart
+                    .draw_series(std::iter::once(Circle::new(
+                        (first.position.x, first.position.y),
+                        5,
+                        color.filled(),
+                    )))
+                    .map_err(err)?;
+            }
+        }
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (station[0], station[1]),
+                8,
+                EVENT.filled(),
+            )))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (landing[0], landing[1]),
+                7,
+                EVENT.stroke_width(3),
+            )))
+            .map_err(err)?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    let font = ("sans-serif", 16).into_font();
+    let mut y = 40;
+    for (i, r) in results.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        legend
+            .draw(&PathElement::new(
+                vec![(10, y), (40, y)],
+                color.stroke_width(3),
+            ))
+            .map_err(err)?;
+        legend
+            .draw(&Text::new(r.family.to_string(), (48, y - 9), font.clone()))
+            .map_err(err)?;
+        y += 26;
+    }
+    y += 14;
+    for label in [
+        "● take-off (top view)",
+        "▲ wind station",
+        "× landing pad",
+        "■ fan, blowing +y",
+        "black: the perch bar",
+    ] {
+        legend
+            .draw(&Text::new(label, (10, y - 9), font.clone()))
+            .map_err(err)?;
+        y += 26;
+    }
     root.present().map_err(err)
 }
 

@@ -257,15 +257,32 @@ fn drawn_or_no_font(result: Result<(), figures::Plot>, path: &std::path::Path) {
     }
 }
 
+/// A PNG's width and height (its IHDR chunk) and its size in bytes.
+fn png_shape(path: &std::path::Path) -> (u32, u32, usize) {
+    let bytes = std::fs::read(path).expect("the figure was written");
+    assert!(is_png(path), "{} is not a PNG", path.display());
+    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+    (word(16), word(20), bytes.len())
+}
+
+/// Each mission figure renders from a small run at its stated size, and is not blank: a
+/// blank 1200-pixel-wide PNG compresses to a few kilobytes, a drawn one to far more.
 #[test]
-fn the_mission_figures_are_pngs() {
+fn the_mission_figures_render_at_their_size_and_are_not_blank() {
     let dir = temp("figures");
     let results = paper_three([2.0, 1.5, 1.0]);
     let outcome = figures::all(&dir, &results);
     drawn_or_no_font(outcome.clone(), &dir.join("fig7_attitude_impact.png"));
     if outcome.is_ok() {
-        assert!(is_png(&dir.join("fig8_position_wind.png")));
-        assert!(is_png(&dir.join("fig9_trajectory.png")));
+        for (name, width, height) in [
+            ("fig7_attitude_impact.png", 1200, 840),
+            ("fig8_position_wind.png", 1200, 1100),
+            ("fig9_trajectory.png", 1200, 1060),
+        ] {
+            let (w, h, size) = png_shape(&dir.join(name));
+            assert_eq!((w, h), (width, height), "{name}");
+            assert!(size > 30_000, "{name} looks blank: {size} bytes");
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
