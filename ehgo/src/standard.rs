@@ -28,7 +28,7 @@ pub struct StandardEhgoParams<const N: usize> {
     /// How the applied input becomes the known acceleration `ν`.
     pub input_gain: InputGain<N>,
     /// Return the filtered estimate `x̂_k|k` (which uses `y_k`) from
-    /// [`observe`](Observer::observe) instead of the one-step prediction `x̂_k|k−1`
+    /// [`observe`](crate::Observer::observe) instead of the one-step prediction `x̂_k|k−1`
     /// (default `false`, the predictor of `observer-math` §4.2). The recursion is the same:
     /// `x̂_k|k = x̂_k|k−1 + L_f(y_k − x̂1_k|k−1)` with `L = A_d·L_f`; a controller that uses the
     /// filtered estimate sees the measurement one sample earlier.

@@ -28,7 +28,7 @@ pub use params::{CascadedEhgoParams, CascadedGains};
 /// Sign convention: `y` is the measured output minus its reference (`s − s_d`), so that
 /// `b0 = +1/m0` (the paper's `x_p1 = s_d − s` contradicts its own model; `observer-math`
 /// §3.5 #5). Feed a known acceleration such as gravity through
-/// [`set_known_acceleration`](Observer::set_known_acceleration) or let `x̂3` absorb it.
+/// [`set_known_acceleration`](crate::Observer::set_known_acceleration) or let `x̂3` absorb it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
     stages: Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
