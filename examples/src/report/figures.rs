@@ -520,16 +520,54 @@ pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     trajectory(dir, results)
 }
 
+/// The legend column shared by the study figures: a line per family, then text lines.
+fn legend_column(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    families: &[crate::Family],
+    notes: &[&str],
+) -> Result<(), Plot> {
+    let font = ("sans-serif", 15).into_font();
+    let mut y = 40;
+    for family in families {
+        let color = COLORS[family.index() % COLORS.len()];
+        area.draw(&PathElement::new(
+            vec![(10, y), (40, y)],
+            color.stroke_width(3),
+        ))
+        .map_err(err)?;
+        area.draw(&Text::new(family.to_string(), (48, y - 8), font.clone()))
+            .map_err(err)?;
+        y += 24;
+    }
+    y += 12;
+    for note in notes {
+        area.draw(&Text::new(*note, (10, y - 8), font.clone()))
+            .map_err(err)?;
+        y += 22;
+    }
+    Ok(())
+}
+
 /// The Pareto figure: per family, gust-axis error against tilt set-point noise, one point per
-/// ratio (failed points hollow), and impact-rejection error against the ratio.
+/// ratio (labelled with ρ beside it; hollow where a mission failed), the front of the
+/// non-dominated points drawn, and the attitude error after contact against the ratio; the
+/// legend in a column of its own.
 ///
 /// # Errors
 /// A missing font or a drawing error.
 pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
     font()?;
-    let root = BitMapBackend::new(path, (1300, 560)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1500, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (left, right) = root.split_horizontally(700);
+    let seeds = points.first().map_or(0, |p| p.samples.len());
+    let root = root
+        .titled(
+            &format!("Pareto scan: the same ρ in both loops, {seeds} seeds per point"),
+            ("sans-serif", 20),
+        )
+        .map_err(err)?;
+    let (plots, legend) = root.split_horizontally(1220);
+    let (left, right) = plots.split_horizontally(680);
     let finite = |v: f64| v.is_finite();
     let max_of = |f: &dyn Fn(&ParetoPoint) -> f64| {
         points
@@ -552,12 +590,12 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
     let y_hi = max_of(&|p| p.summary.gust_error_cm.estimate).min(30.0);
     let mut chart = ChartBuilder::on(&left)
         .caption(
-            "gust-axis error vs tilt set-point noise (ρ labelled)",
-            ("sans-serif", 20),
+            "gust-axis error against tilt set-point noise",
+            ("sans-serif", 17),
         )
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(55)
+        .y_label_area_size(60)
         .build_cartesian_2d((x_lo..x_hi).log_scale(), 0.0..y_hi)
         .map_err(err)?;
     chart
@@ -571,8 +609,27 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
         f.dedup();
         f
     };
+    let inside = |x: f64, y: f64| finite(x) && finite(y) && y <= y_hi && x > 0.0;
+    // The front (the report's `*` and `(*)`): every mission succeeded and no point beats it
+    // on both axes with paired intervals; drawn first, as a grey band under the points.
+    let mut front: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.summary.all_succeeded())
+        .filter(|p| !points.iter().any(|q| crate::study::dominates(q, p)))
+        .map(|p| {
+            (
+                p.summary.tilt_noise_deg.estimate,
+                p.summary.gust_error_cm.estimate,
+            )
+        })
+        .filter(|&(x, y)| inside(x, y))
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(LineSeries::new(front, SPAN.stroke_width(12)))
+        .map_err(err)?;
     for family in &families {
-        let color = COLORS[family.index()];
+        let color = COLORS[family.index() % COLORS.len()];
         let series: Vec<&ParetoPoint> = points.iter().filter(|p| p.family == *family).collect();
         let line: Vec<(f64, f64)> = series
             .iter()
@@ -582,44 +639,39 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
                     p.summary.gust_error_cm.estimate,
                 )
             })
-            .filter(|(x, y)| finite(*x) && finite(*y) && *y <= y_hi)
+            .filter(|&(x, y)| inside(x, y))
             .collect();
         chart
             .draw_series(LineSeries::new(line, color.stroke_width(2)))
-            .map_err(err)?
-            .label(family.to_string())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            .map_err(err)?;
         for p in &series {
             let (x, y) = (
                 p.summary.tilt_noise_deg.estimate,
                 p.summary.gust_error_cm.estimate,
             );
-            if !(finite(x) && finite(y) && y <= y_hi && x > 0.0) {
+            if !inside(x, y) {
                 continue;
             }
             let style = if p.summary.all_succeeded() {
                 color.filled()
             } else {
-                color.stroke_width(1)
+                WHITE.filled()
             };
+            let label = format!("{:.1}", p.rho);
             chart
-                .draw_series([Circle::new((x, y), 4, style)])
-                .map_err(err)?;
-            chart
-                .draw_series([Text::new(
-                    format!("{:.1}", p.rho),
-                    (x, y),
-                    ("sans-serif", 11).into_font().color(&color),
-                )])
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x, y))
+                        + Circle::new((0, 0), 5, style)
+                        + Circle::new((0, 0), 5, color.stroke_width(2))
+                        + Text::new(
+                            label,
+                            (7, -16),
+                            ("sans-serif", 12).into_font().color(&color),
+                        ),
+                ))
                 .map_err(err)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
     let r_hi = points.iter().map(|p| p.rho).fold(1.0_f64, f64::max) * 1.05;
     let i_hi = max_of(&|p| {
         p.summary
@@ -629,22 +681,22 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
     });
     let mut chart = ChartBuilder::on(&right)
         .caption(
-            "attitude error after contact (solid) and before (dashed)",
-            ("sans-serif", 16),
+            "attitude error after contact and before it",
+            ("sans-serif", 17),
         )
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(55)
+        .y_label_area_size(60)
         .build_cartesian_2d(0.0..r_hi, 0.0..i_hi)
         .map_err(err)?;
     chart
         .configure_mesh()
         .x_desc("bandwidth ratio ρ (both loops)")
-        .y_desc("mean |e| roll/pitch [deg]")
+        .y_desc("roll/pitch − set-point frozen at contact, mean |e| [deg]")
         .draw()
         .map_err(err)?;
     for family in &families {
-        let color = COLORS[family.index()];
+        let color = COLORS[family.index() % COLORS.len()];
         let impact: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.family == *family)
@@ -664,11 +716,48 @@ pub fn pareto(path: &Path, points: &[ParetoPoint]) -> Result<(), Plot> {
             .draw_series(DashedLineSeries::new(quiet, 6, 4, color.stroke_width(1)))
             .map_err(err)?;
     }
+    legend_column(
+        &legend,
+        &families,
+        &[
+            "left: a point per ρ (labelled)",
+            "  filled: every mission flew",
+            "  hollow: some mission failed",
+            "  grey band: the front (no",
+            "  point beats it on both axes,",
+            "  paired 95 % intervals)",
+            "right: solid, the 1 s after",
+            "  contact; dashed, a quiet 1 s",
+            "  ending 0.25 s before it",
+        ],
+    )?;
     root.present().map_err(err)
 }
 
+/// Viridis (colour-blind safe, readable in grey scale) at `s` in \[0, 1\], from five anchors.
+fn viridis(s: f64) -> RGBColor {
+    const ANCHORS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let s = if s.is_finite() {
+        s.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let at = s * 4.0;
+    let i = (at.floor() as usize).min(3);
+    let f = at - i as f64;
+    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// Heat maps of the success rate over the nominal/true mass and inertia ratios, one panel
-/// per family.
+/// per family (percent and seeds in every cell), with a colour bar.
 ///
 /// # Errors
 /// A missing font or a drawing error.
@@ -680,31 +769,41 @@ pub fn robustness(path: &Path, cells: &[Cell], families: &[crate::Family]) -> Re
     let mut inertia: Vec<f64> = cells.iter().map(|c| c.inertia_ratio).collect();
     inertia.sort_by(f64::total_cmp);
     inertia.dedup();
-    let root =
-        BitMapBackend::new(path, (420 * families.len().max(1) as u32, 460)).into_drawing_area();
+    // Three panels a row; the colour bar takes the slot after the last family.
+    let columns = 3_usize;
+    let rows = (families.len() + 1).div_ceil(columns).max(1);
+    let root = BitMapBackend::new(path, (1560, 520 * rows as u32 + 50)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let panels = root.split_evenly((1, families.len().max(1)));
+    let root = root
+        .titled(
+            "Success [%] over the nominal/true ratios (truth fixed); seeds per cell in each cell",
+            ("sans-serif", 20),
+        )
+        .map_err(err)?;
+    let panels = root.split_evenly((rows, columns));
     for (area, family) in panels.iter().zip(families) {
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("{family}: success"), ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(45)
-            .y_label_area_size(50)
+            .caption(family.to_string(), ("sans-serif", 18))
+            .margin(18)
+            .x_label_area_size(50)
+            .y_label_area_size(60)
+            // A segmented `0..k` has k + 1 segments: one per ratio is `0..len − 1`.
             .build_cartesian_2d(
-                (0..inertia.len()).into_segmented(),
-                (0..mass.len()).into_segmented(),
+                (0..inertia.len().saturating_sub(1)).into_segmented(),
+                (0..mass.len().saturating_sub(1)).into_segmented(),
             )
             .map_err(err)?;
         let (mass_labels, inertia_labels) = (mass.clone(), inertia.clone());
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("M0/M")
-            .y_desc("m0/m")
-            .x_labels(inertia.len() + 1)
-            .y_labels(mass.len() + 1)
+            .x_desc("nominal/true inertia M0/M")
+            .y_desc("nominal/true mass m0/m")
+            .x_labels(inertia.len())
+            .y_labels(mass.len())
             .x_label_formatter(&move |i| segment_label(i, &inertia_labels))
             .y_label_formatter(&move |i| segment_label(i, &mass_labels))
+            .label_style(("sans-serif", 13))
             .draw()
             .map_err(err)?;
         for c in cells.iter().filter(|c| c.family == *family) {
@@ -715,24 +814,54 @@ pub fn robustness(path: &Path, cells: &[Cell], families: &[crate::Family]) -> Re
                 continue;
             };
             let s = c.summary.success.estimate;
-            let color = RGBColor((230.0 * (1.0 - s)) as u8 + 20, (200.0 * s) as u8 + 30, 60);
             chart
                 .draw_series([Rectangle::new(
                     [
                         (SegmentValue::Exact(xi), SegmentValue::Exact(yi)),
                         (SegmentValue::Exact(xi + 1), SegmentValue::Exact(yi + 1)),
                     ],
-                    color.filled(),
+                    viridis(s).filled(),
                 )])
                 .map_err(err)?;
+            let ink = if s < 0.6 { WHITE } else { BLACK };
             chart
-                .draw_series([Text::new(
-                    format!("{:.0}", 100.0 * s),
-                    (SegmentValue::CenterOf(xi), SegmentValue::CenterOf(yi)),
-                    ("sans-serif", 13).into_font().color(&WHITE),
-                )])
+                .draw_series(std::iter::once(
+                    EmptyElement::at((SegmentValue::CenterOf(xi), SegmentValue::CenterOf(yi)))
+                        + Text::new(
+                            format!("{:.0}%", 100.0 * s),
+                            (-14, -12),
+                            ("sans-serif", 13).into_font().color(&ink),
+                        )
+                        + Text::new(
+                            format!("n={}", c.samples.len()),
+                            (-14, 2),
+                            ("sans-serif", 11).into_font().color(&ink),
+                        ),
+                ))
                 .map_err(err)?;
         }
+    }
+    // The colour bar in the next free panel.
+    if let Some(area) = panels.get(families.len()) {
+        let mut chart = ChartBuilder::on(area)
+            .caption("success [%]", ("sans-serif", 16))
+            .margin(60)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..1.0, 0.0..100.0)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels(6)
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series((0..100).map(|k| {
+                let v = f64::from(k);
+                Rectangle::new([(0.0, v), (0.35, v + 1.0)], viridis(v / 100.0).filled())
+            }))
+            .map_err(err)?;
     }
     root.present().map_err(err)
 }
