@@ -146,8 +146,9 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
     root.present().map_err(err)
 }
 
-/// Histograms of trigger-to-contact and trigger-to-locked times (1 ms bins) with the paper's
-/// 100 ms line.
+/// Histograms of trigger-to-contact and trigger-to-locked times (4 ms bins) with the paper's
+/// 100 ms line; the caption says that the times follow from the mechanism's estimated
+/// `ω_n`, `ζ` and servo latency (a consequence of those estimates, not a validation).
 ///
 /// # Errors
 /// No font, or the file could not be written.
@@ -158,11 +159,12 @@ pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), Plot> {
     }
     let root = BitMapBackend::new(path, (1000, 550)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let bins = 160usize;
+    // 4 ms bins over 0–160 ms: wide enough that a few thousand samples give smooth counts.
+    let (bins, width_ms) = (40usize, 4.0);
     let count = |times: &mut dyn Iterator<Item = f64>| -> Vec<u32> {
         let mut h = vec![0u32; bins];
         for t in times {
-            let i = (t * 1e3).floor();
+            let i = (t * 1e3 / width_ms).floor();
             if i >= 0.0 && (i as usize) < bins {
                 h[i as usize] += 1;
             }
@@ -182,24 +184,31 @@ pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), Plot> {
     ) * 1.1;
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "Closure timing over latency, diameter and approach speed (simulated)",
-            ("sans-serif", 22),
+            format!(
+                "Closure timing, {} simulated triggers (from the estimated ω_n, ζ and latency: \
+                 not a validation)",
+                study.samples.len()
+            ),
+            ("sans-serif", 17),
         )
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(0.0..bins as f64, 0.0..top)
+        .build_cartesian_2d(0.0..bins as f64 * width_ms, 0.0..top)
         .map_err(err)?;
     chart
         .configure_mesh()
         .x_desc("time after trigger [ms]")
-        .y_desc("samples per 1 ms")
+        .y_desc(format!("samples per {width_ms} ms"))
         .draw()
         .map_err(err)?;
     let steps = |h: &[u32]| -> Vec<(f64, f64)> {
         h.iter()
             .enumerate()
-            .flat_map(|(i, &n)| [(i as f64, f64::from(n)), (i as f64 + 1.0, f64::from(n))])
+            .flat_map(|(i, &n)| {
+                let x = i as f64 * width_ms;
+                [(x, f64::from(n)), (x + width_ms, f64::from(n))]
+            })
             .collect()
     };
     chart
@@ -218,7 +227,7 @@ pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), Plot> {
             WEIGHT.stroke_width(2),
         ))
         .map_err(err)?
-        .label("paper: within 100 ms")
+        .label("the paper's claim: within 100 ms")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], WEIGHT.stroke_width(2)));
     chart
         .configure_series_labels()
