@@ -181,21 +181,7 @@ fn panels(
     }
     // The legend column: one entry per family, then one per mark.
     let style = ("sans-serif", 16).into_font();
-    let mut y = 40;
-    for (i, r) in results.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        legend
-            .draw(&PathElement::new(
-                vec![(10, y), (40, y)],
-                color.stroke_width(3),
-            ))
-            .map_err(err)?;
-        legend
-            .draw(&Text::new(r.family.to_string(), (48, y - 9), style.clone()))
-            .map_err(err)?;
-        y += 26;
-    }
-    y += 14;
+    let mut y = family_lines(&legend, &result_colors(results))?;
     for mark in spec.marks {
         match *mark {
             Mark::Span(_, _, label) => {
@@ -479,21 +465,7 @@ pub fn trajectory(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
             .map_err(err)?;
     }
     let font = ("sans-serif", 16).into_font();
-    let mut y = 40;
-    for (i, r) in results.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        legend
-            .draw(&PathElement::new(
-                vec![(10, y), (40, y)],
-                color.stroke_width(3),
-            ))
-            .map_err(err)?;
-        legend
-            .draw(&Text::new(r.family.to_string(), (48, y - 9), font.clone()))
-            .map_err(err)?;
-        y += 26;
-    }
-    y += 14;
+    let mut y = family_lines(&legend, &result_colors(results))?;
     for label in [
         "● take-off (top view)",
         "▲ wind station",
@@ -520,26 +492,49 @@ pub fn all(dir: &Path, results: &[MissionResult]) -> Result<(), Plot> {
     trajectory(dir, results)
 }
 
-/// The legend column shared by the study figures: a line per family, then text lines.
-fn legend_column(
+/// Each result's family with the colour its lines are drawn in (by position).
+fn result_colors(results: &[MissionResult]) -> Vec<(String, RGBColor)> {
+    results
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r.family.to_string(), COLORS[i % COLORS.len()]))
+        .collect()
+}
+
+/// The top of a legend column: a coloured line and a name per entry; returns the height
+/// below them (after a gap) where the column's notes start.
+fn family_lines(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-    families: &[crate::Family],
-    notes: &[&str],
-) -> Result<(), Plot> {
-    let font = ("sans-serif", 15).into_font();
+    entries: &[(String, RGBColor)],
+) -> Result<i32, Plot> {
+    let font = ("sans-serif", 16).into_font();
     let mut y = 40;
-    for family in families {
-        let color = COLORS[family.index() % COLORS.len()];
+    for (name, color) in entries {
         area.draw(&PathElement::new(
             vec![(10, y), (40, y)],
             color.stroke_width(3),
         ))
         .map_err(err)?;
-        area.draw(&Text::new(family.to_string(), (48, y - 8), font.clone()))
+        area.draw(&Text::new(name.as_str(), (48, y - 9), font.clone()))
             .map_err(err)?;
-        y += 24;
+        y += 26;
     }
-    y += 12;
+    Ok(y + 14)
+}
+
+/// The legend column of the study figures: a line per family (in the family's colour), then
+/// text lines.
+fn legend_column(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    families: &[crate::Family],
+    notes: &[&str],
+) -> Result<(), Plot> {
+    let entries: Vec<(String, RGBColor)> = families
+        .iter()
+        .map(|f| (f.to_string(), COLORS[f.index() % COLORS.len()]))
+        .collect();
+    let font = ("sans-serif", 15).into_font();
+    let mut y = family_lines(area, &entries)?;
     for note in notes {
         area.draw(&Text::new(*note, (10, y - 8), font.clone()))
             .map_err(err)?;
