@@ -123,6 +123,18 @@ pub(crate) fn positive(value: f64, name: &'static str) -> Result<f64, Error> {
     }
 }
 
+/// The sample period `h` and the gain design's step `h/ε`, both checked: `h` and `ε`
+/// positive and finite, `h/ε` finite.
+pub(crate) fn period_and_step(epsilon: f64, sample_period: f64) -> Result<(f64, f64), Error> {
+    let eps = positive(epsilon, "epsilon")?;
+    let h = positive(sample_period, "sample_period")?;
+    let x = h / eps;
+    if !x.is_finite() {
+        return Err(Error::NonFinite("h/epsilon"));
+    }
+    Ok((h, x))
+}
+
 pub(crate) fn finite(value: f64, name: &'static str) -> Result<f64, Error> {
     if value.is_finite() {
         Ok(value)

@@ -312,9 +312,8 @@ pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
 }
 
 impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
-    /// Builds the observer. It has seen no measurement yet: the first one given to
-    /// `observe` starts it at rest there (as `reset_at_rest` would), so forgetting the reset
-    /// costs no peaking.
+    /// Builds the observer, unstarted as [`CascadedEhgo::new`](crate::CascadedEhgo::new)
+    /// leaves one: its first measurement starts it at rest.
     ///
     /// # Errors
     /// What [`CascadedEhgo::new`](crate::CascadedEhgo::new) refuses, and a non-positive,
@@ -461,13 +460,9 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for FilteredCascadedEhgo<T
 }
 
 impl ChannelModel {
-    /// Channel `channel` of a [`FilteredCascadedEhgo`] built from `params`.
-    ///
-    /// States `(w_f,k−1, ξ1, ξ2, ν_f,k−1)`.
-    ///
-    /// # Errors
-    /// What [`FilteredCascadedEhgo::new`] refuses, and [`Error::NonPositive`] naming
-    /// `channel` when it is out of range.
+    /// The [`cascaded`](Self::cascaded) channel behind its measurement filter, states
+    /// `(w_f,k−1, ξ1, ξ2, ν_f,k−1)`; refuses what [`FilteredCascadedEhgo::new`] and
+    /// [`cascaded`](Self::cascaded) refuse.
     pub fn filtered_cascaded<const N: usize>(
         params: &FilteredCascadedEhgoParams<N>,
         channel: usize,

@@ -143,9 +143,15 @@ fn advance_and_start<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     nu: &SVector<T, N>,
 ) -> Result<(), Error> {
     observer.advance_known(nu)?;
+    mark_started(observer);
+    Ok(())
+}
+
+/// Opens the gate to the stated measurement range: the observer has started.
+#[inline(always)]
+fn mark_started<T: RealField + Copy, const N: usize, O: Gated<T, N>>(observer: &mut O) {
     let limit = observer.stated_range().measurement;
     observer.gate_mut().start(limit);
-    Ok(())
 }
 
 /// Every observer's `reset_at_rest`.
@@ -155,8 +161,7 @@ pub(crate) fn reset_at_rest<T: RealField + Copy, const N: usize, O: Gated<T, N>>
 ) -> Result<(), Error> {
     observer.stated_range().check_reset(measurement, None)?;
     observer.start_at_rest(measurement);
-    let limit = observer.stated_range().measurement;
-    observer.gate_mut().start(limit);
+    mark_started(observer);
     Ok(())
 }
 
@@ -170,8 +175,7 @@ pub(crate) fn reset_to<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
         .stated_range()
         .check_reset(measurement, Some((&estimate.rate, &estimate.disturbance)))?;
     observer.start_at(measurement, estimate)?;
-    let limit = observer.stated_range().measurement;
-    observer.gate_mut().start(limit);
+    mark_started(observer);
     Ok(())
 }
 

@@ -6,7 +6,7 @@ use nalgebra::{RealField, SVector};
 use crate::analysis::ChannelModel;
 use crate::discretization::to_scalar;
 use crate::gate::{self, Gate, Gated};
-use crate::predictor::{self, Predictor, PredictorConfig, PredictorState};
+use crate::predictor::{self, PredictorConfig, PredictorState, StepStart};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain, InputRange};
 
@@ -63,12 +63,7 @@ impl<const N: usize> LowPowerEhgoParams<N> {
         }
     }
 
-    /// The same parameters with another input gain.
-    #[must_use]
-    pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
-        self.input_gain = input_gain;
-        self
-    }
+    crate::observer::params_setters!(input_gain);
 }
 
 /// Astolfi and Marconi's high-gain observer with **limited gain power**, over `N` channels
@@ -172,18 +167,17 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.config.advisories
     }
 
-    /// The predictor step; a non-finite `nu` shows in the new words, which are checked
-    /// before anything changes.
+    /// The words after one predictor step from `start` with the known acceleration `nu`
+    /// (the shared step flushes and checks them).
     #[inline(always)]
-    fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+    fn next_words(&self, start: &StepStart<T, N>, nu: &SVector<T, N>) -> [SVector<T, N>; 4] {
         let h = self.config.sample_period;
         let [l11, l12, l21, l22] = &self.config.gains;
         let [_, velocity_1, rate, disturbance] = self.state.words;
-        let start = self.state.step_start();
         let e = start.innovation;
         let acceleration = disturbance + nu;
         let block_innovation = velocity_1 - rate;
-        let next = [
+        [
             start.offset
                 + velocity_1 * h
                 + acceleration * self.config.half_h_squared
@@ -191,23 +185,11 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
             velocity_1 + acceleration * h + l12.component_mul(&e),
             rate + acceleration * h + l21.component_mul(&block_innovation),
             disturbance + l22.component_mul(&block_innovation),
-        ];
-        self.state = PredictorState::advanced(start.reference, next, self.config.flush)?;
-        Ok(())
-    }
-
-    #[cfg(test)]
-    pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        self.state.visit(visit);
-    }
-
-    /// `true` when every number in the state is finite (always, by construction).
-    #[must_use]
-    pub fn is_finite(&self) -> bool {
-        self.state.is_finite()
+        ]
     }
 }
 
+predictor::predictor_impls!(LowPowerEhgo, 4);
 gate::observer_impls!(LowPowerEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
@@ -230,31 +212,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for LowPowerEhgo<T, N> {
         self.state.estimate()
     }
 
-    #[inline(always)]
-    fn start_at_rest(&mut self, y: &SVector<T, N>) {
-        self.state = LowPowerEhgoState::starting(y, &Estimate::zero());
-    }
-
-    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
-        self.state = LowPowerEhgoState::starting(y, estimate);
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        predictor::advance_or_restart(self, nu)
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Predictor<T, N, 4> for LowPowerEhgo<T, N> {
-    #[inline(always)]
-    fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance(nu)
-    }
-
-    fn predictor_state(&mut self) -> &mut LowPowerEhgoState<T, N> {
-        &mut self.state
-    }
+    predictor::predictor_starts!();
 }
 
 impl ChannelModel {

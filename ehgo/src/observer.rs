@@ -297,3 +297,28 @@ impl<T: RealField + Copy, const N: usize> InputMap<T, N> {
         }
     }
 }
+
+/// The setters every observer's parameters share, for use inside their `impl`: the input
+/// gain always, the discretisation where the observer offers a choice.
+macro_rules! params_setters {
+    (input_gain) => {
+        /// The same parameters with another input gain.
+        #[must_use]
+        pub fn with_input_gain(mut self, input_gain: crate::InputGain<N>) -> Self {
+            self.input_gain = input_gain;
+            self
+        }
+    };
+    (input_gain, discretization) => {
+        crate::observer::params_setters!(input_gain);
+
+        /// The same parameters with another discretisation.
+        #[must_use]
+        pub fn with_discretization(mut self, discretization: crate::Discretization) -> Self {
+            self.discretization = discretization;
+            self
+        }
+    };
+}
+
+pub(crate) use params_setters;

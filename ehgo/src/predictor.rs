@@ -191,16 +191,83 @@ impl<T: RealField + Copy, const N: usize, const K: usize> Default for PredictorS
     }
 }
 
-/// A predictor as the shared step needs it: its own step with an in-range `ν` (an error
-/// only from an unusable state, state unchanged) and its state.
+/// A predictor as the shared step needs it: its own arithmetic and its state. Implemented
+/// through [`predictor_impls`], which writes the checked step around [`Predictor::next_words`].
 pub(crate) trait Predictor<T: RealField + Copy, const N: usize, const K: usize>:
     Gated<T, N>
 {
-    /// One step of the observer's arithmetic.
+    /// One step with an in-range `ν`: [`Error::Overflow`] (state unchanged) only from an
+    /// unusable state.
     fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error>;
     /// The state words.
     fn predictor_state(&mut self) -> &mut PredictorState<T, N, K>;
 }
+
+/// What a predictor `$observer<T, N>` with `$words` state words shares with the other: the
+/// checked step around its inherent `next_words(&self, &StepStart, ν) -> [SVector; $words]`
+/// (its arithmetic alone, before the flush and the finiteness test), `is_finite`, and the
+/// state visit of the unit tests. The observer keeps its coefficients in `config` (a
+/// [`PredictorConfig`]) and its words in `state`.
+macro_rules! predictor_impls {
+    ($observer:ident, $words:literal) => {
+        impl<T: RealField + Copy, const N: usize> $observer<T, N> {
+            #[cfg(test)]
+            pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
+                self.state.visit(visit);
+            }
+
+            /// `true` when every number in the state is finite (always, by construction).
+            #[must_use]
+            pub fn is_finite(&self) -> bool {
+                self.state.is_finite()
+            }
+        }
+
+        impl<T: RealField + Copy, const N: usize> crate::predictor::Predictor<T, N, $words>
+            for $observer<T, N>
+        {
+            #[inline(always)]
+            fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+                let start = self.state.step_start();
+                let next = self.next_words(&start, nu);
+                self.state = crate::predictor::PredictorState::advanced(
+                    start.reference,
+                    next,
+                    self.config.flush,
+                )?;
+                Ok(())
+            }
+
+            fn predictor_state(&mut self) -> &mut crate::predictor::PredictorState<T, N, $words> {
+                &mut self.state
+            }
+        }
+    };
+}
+
+/// The three [`Gated`] methods every predictor writes the same way, for use inside its
+/// `impl Gated`: it starts by writing a fresh [`PredictorState`] and advances through
+/// [`advance_or_restart`].
+macro_rules! predictor_starts {
+    () => {
+        #[inline(always)]
+        fn start_at_rest(&mut self, y: &SVector<T, N>) {
+            self.state = crate::predictor::PredictorState::starting(y, &Estimate::zero());
+        }
+
+        fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
+            self.state = crate::predictor::PredictorState::starting(y, estimate);
+            Ok(())
+        }
+
+        #[inline(always)]
+        fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+            crate::predictor::advance_or_restart(self, nu)
+        }
+    };
+}
+
+pub(crate) use {predictor_impls, predictor_starts};
 
 /// The predictor step with an in-range `ν`: a failure can only come from an unusable state,
 /// which restarts at rest on the last measurement, advances from there, and is counted.

@@ -3,9 +3,9 @@
 use nalgebra::{Matrix3, RealField, SVector};
 
 use crate::InputRange;
-use crate::discretization::{expm1, positive, to_scalar};
+use crate::discretization::{expm1, period_and_step, to_scalar};
 use crate::gate::{self, Gate, Gated};
-use crate::predictor::{self, Predictor, PredictorConfig, PredictorState};
+use crate::predictor::{self, PredictorConfig, PredictorState, StepStart};
 use crate::stage::chain::AllFinite;
 use crate::{Advisories, Discretization, Error, Estimate, InputGain};
 
@@ -96,19 +96,7 @@ impl<const N: usize> StandardEhgoParams<N> {
         }
     }
 
-    /// The same parameters with another input gain.
-    #[must_use]
-    pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
-        self.input_gain = input_gain;
-        self
-    }
-
-    /// The same parameters with another discretisation.
-    #[must_use]
-    pub fn with_discretization(mut self, discretization: Discretization) -> Self {
-        self.discretization = discretization;
-        self
-    }
+    crate::observer::params_setters!(input_gain, discretization);
 }
 
 /// The standard extended high-gain observer (Khalil and co-workers) over `N` channels:
@@ -167,12 +155,7 @@ pub fn discrete_gains(
     if !(a1 > 0.0 && a3 > 0.0 && a1 * a2 > a3) {
         return Err(Error::NotHurwitz("alpha"));
     }
-    let eps = positive(epsilon, "epsilon")?;
-    let h = positive(sample_period, "sample_period")?;
-    let x = h / eps;
-    if !x.is_finite() {
-        return Err(Error::NonFinite("h/epsilon"));
-    }
+    let (h, x) = period_and_step(epsilon, sample_period)?;
     let gains = match discretization {
         Discretization::ForwardEuler => {
             let gains = [x * a1, x * x * a2 / h, x * x * x * a3 / (h * h)];
@@ -302,40 +285,27 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.state.first_estimate()
     }
 
-    /// The predictor step; a non-finite `nu` shows in the new offset and rate, which are
-    /// checked (with the disturbance) before anything changes.
+    /// The words after one predictor step from `start` with the known acceleration `nu`
+    /// (the shared step flushes and checks them).
     #[inline(always)]
-    fn advance(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
+    fn next_words(&self, start: &StepStart<T, N>, nu: &SVector<T, N>) -> [SVector<T, N>; 3] {
         let h = self.config.sample_period;
         let [l1, l2, l3] = &self.config.gains;
         let [_, rate, disturbance] = self.state.words;
-        let start = self.state.step_start();
         let e = start.innovation;
         let acceleration = disturbance + nu;
-        let next = [
+        [
             start.offset
                 + rate * h
                 + acceleration * self.config.half_h_squared
                 + l1.component_mul(&e),
             rate + acceleration * h + l2.component_mul(&e),
             disturbance + l3.component_mul(&e),
-        ];
-        self.state = PredictorState::advanced(start.reference, next, self.config.flush)?;
-        Ok(())
-    }
-
-    #[cfg(test)]
-    pub(crate) fn visit_state(&self, visit: &mut dyn FnMut(T)) {
-        self.state.visit(visit);
-    }
-
-    /// `true` when every number in the state is finite (always, by construction).
-    #[must_use]
-    pub fn is_finite(&self) -> bool {
-        self.state.is_finite()
+        ]
     }
 }
 
+predictor::predictor_impls!(StandardEhgo, 3);
 gate::observer_impls!(StandardEhgo);
 
 impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
@@ -372,31 +342,7 @@ impl<T: RealField + Copy, const N: usize> Gated<T, N> for StandardEhgo<T, N> {
         }
     }
 
-    #[inline(always)]
-    fn start_at_rest(&mut self, y: &SVector<T, N>) {
-        self.state = StandardEhgoState::starting(y, &Estimate::zero());
-    }
-
-    fn start_at(&mut self, y: &SVector<T, N>, estimate: &Estimate<T, N>) -> Result<(), Error> {
-        self.state = StandardEhgoState::starting(y, estimate);
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn advance_known(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        predictor::advance_or_restart(self, nu)
-    }
-}
-
-impl<T: RealField + Copy, const N: usize> Predictor<T, N, 3> for StandardEhgo<T, N> {
-    #[inline(always)]
-    fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-        self.advance(nu)
-    }
-
-    fn predictor_state(&mut self) -> &mut StandardEhgoState<T, N> {
-        &mut self.state
-    }
+    predictor::predictor_starts!();
 }
 
 #[cfg(test)]

@@ -99,19 +99,7 @@ impl<const N: usize> CascadedEhgoParams<N> {
         })
     }
 
-    /// The same parameters with another input gain.
-    #[must_use]
-    pub fn with_input_gain(mut self, input_gain: InputGain<N>) -> Self {
-        self.input_gain = input_gain;
-        self
-    }
-
-    /// The same parameters with another discretisation.
-    #[must_use]
-    pub fn with_discretization(mut self, discretization: Discretization) -> Self {
-        self.discretization = discretization;
-        self
-    }
+    crate::observer::params_setters!(input_gain, discretization);
 
     /// The same parameters with a design limit on the input-gain ratio.
     #[must_use]

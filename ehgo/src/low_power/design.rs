@@ -4,7 +4,7 @@ use nalgebra::Matrix4;
 use num_traits::Float;
 
 use crate::Error;
-use crate::discretization::{expm1, positive};
+use crate::discretization::{expm1, period_and_step};
 
 /// The discrete gains `[L11, L12, L21, L22]` of one channel of the
 /// [`LowPowerEhgo`](super::LowPowerEhgo): the poles of the sampled error system sit at
@@ -40,12 +40,7 @@ pub fn low_power_gains(
     if !(c3 * c2 > c1 && c3 * c2 * c1 > c1 * c1 + c3 * c3 * c0) {
         return Err(Error::NotHurwitz("gains"));
     }
-    let eps = positive(epsilon, "epsilon")?;
-    let h = positive(sample_period, "sample_period")?;
-    let x = h / eps;
-    if !x.is_finite() {
-        return Err(Error::NonFinite("h/epsilon"));
-    }
+    let (h, x) = period_and_step(epsilon, sample_period)?;
     let e = companion_expm1([c3, c2, c1, c0], x);
     let [d3, d2, d1, d0] = characteristic_4(&e);
     let target = d1 - d0 / 2.0;
