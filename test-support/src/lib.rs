@@ -7,7 +7,8 @@
 //! - [`hostile`] and [`mixed`], the one hostile-value generator (NaN, ±∞, ±0, subnormals,
 //!   `MAX` of the scalar and of `f64`, values that overflow only in `f32`, values at and just
 //!   beyond a stated range);
-//! - [`for_f32_f64!`], which runs a test body for `f32` and for `f64`;
+//! - [`for_f32_f64!`], which runs a test body for `f32` and for `f64`, and
+//!   [`hostile_campaign!`], a campaign's quick tests and its full (ignored) one;
 //! - [`Scalar`], the scalars under test with their rounding and the tolerances built on it;
 //! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one;
 //! - with the `serde` feature, `round_trip` and `assert_round_trip`, the JSON round trip of
@@ -34,6 +35,9 @@ pub use hostile::{hostile, mixed};
 pub use json::{assert_round_trip, config_number, config_vector, round_trip};
 pub use rng::SplitMix64;
 pub use scalar::{Scalar, to};
+
+/// Inputs per entry point and scalar in a full (ignored) hostile campaign.
+pub const FULL_CAMPAIGN: usize = 1_000_000;
 
 /// A campaign's size by build profile: `optimised` where debug assertions are off (the README's
 /// `--profile ci-test`, `--release`, and the `mutants` profile), `unoptimised` where they are on

@@ -45,3 +45,52 @@ macro_rules! for_f32_f64 {
         $crate::for_f32_f64!(@module with_f64, f64, false; $($body)*);
     };
 }
+
+/// A hostile-input campaign `body::<T>(inputs, seed)` as three tests: `name::f32` and
+/// `name::f64` with `quick` inputs (sized by [`by_profile`](crate::by_profile), resolved in
+/// the caller's module) and the first two seeds, and `name::full`, ignored (its message is
+/// `run`, the command that runs it), with [`FULL_CAMPAIGN`](crate::FULL_CAMPAIGN) inputs per
+/// scalar and the last two seeds.
+///
+/// ```
+/// fn campaign<T: test_support::Scalar>(inputs: usize, seed: u64) {
+///     let mut rng = test_support::SplitMix64::new(seed);
+///     for _ in 0..inputs {
+///         let x: T = test_support::to(test_support::hostile(&mut rng, 1.0, 1e30));
+///         assert!(!(x.abs() < T::zero()));
+///     }
+/// }
+/// test_support::hostile_campaign!(doc_campaign, campaign, quick: 10, seeds: [1, 2, 3, 4],
+///     run: "cargo test -- --ignored doc_campaign");
+/// # fn main() {}
+/// ```
+#[macro_export]
+macro_rules! hostile_campaign {
+    (
+        $name:ident, $body:ident, quick: $quick:expr,
+        seeds: [$f32_seed:expr, $f64_seed:expr, $full_f32_seed:expr, $full_f64_seed:expr],
+        run: $run:literal
+    ) => {
+        mod $name {
+            #[allow(unused_imports)]
+            use super::*;
+
+            #[test]
+            pub fn f32() {
+                super::$body::<f32>($quick, $f32_seed);
+            }
+
+            #[test]
+            pub fn f64() {
+                super::$body::<f64>($quick, $f64_seed);
+            }
+
+            #[test]
+            #[ignore = $run]
+            pub fn full() {
+                super::$body::<f32>($crate::FULL_CAMPAIGN, $full_f32_seed);
+                super::$body::<f64>($crate::FULL_CAMPAIGN, $full_f64_seed);
+            }
+        }
+    };
+}

@@ -95,14 +95,6 @@ fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
     }
 }
 
-fn campaign_quick<T: RealField + Copy>() {
-    campaign::<T>(100_000, 77);
-}
-for_f32_f64!(campaign_mechanism, campaign_quick);
-
-#[test]
-#[ignore = "1e6 hostile inputs: cargo test --release -p perch-model --test perch_model hostile_kinematics -- --ignored"]
-fn campaign_mechanism_full() {
-    campaign::<f32>(1_000_000, 7777);
-    campaign::<f64>(1_000_000, 7778);
-}
+test_support::hostile_campaign!(campaign_mechanism, campaign, quick: 100_000,
+    seeds: [77, 77, 7777, 7778],
+    run: "1e6 hostile inputs: cargo test --release -p perch-model --test perch_model hostile_kinematics -- --ignored");

@@ -238,11 +238,6 @@ for_f32_f64! {
         assert_eq!(g.validate(), Ok(()));
         assert_eq!(j.validate(), Ok(()));
     }
-
-    #[test]
-    fn hostile_inputs_never_give_a_non_finite_value() {
-        campaign::<T>(100_000, 41);
-    }
 }
 
 /// `n` hostile calls of every law: NaN, ±∞, ±f64::MAX … subnormals mixed with good values,
@@ -324,9 +319,6 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
     }
 }
 
-#[test]
-#[ignore = "1e6 calls per law and scalar: cargo test --release -p perch-model --test perch_model law_ranges -- --ignored"]
-fn hostile_inputs_never_give_a_non_finite_value_1e6() {
-    campaign::<f32>(1_000_000, 4141);
-    campaign::<f64>(1_000_000, 4142);
-}
+test_support::hostile_campaign!(hostile_inputs_never_give_a_non_finite_value, campaign,
+    quick: 100_000, seeds: [41, 41, 4141, 4142],
+    run: "1e6 calls per law and scalar: cargo test --release -p perch-model --test perch_model law_ranges -- --ignored");

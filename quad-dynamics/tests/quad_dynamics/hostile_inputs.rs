@@ -27,7 +27,6 @@ fn finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 fn quick() -> usize {
     test_support::by_profile(100_000, 2_000)
 }
-const FULL: usize = 1_000_000;
 
 /// `allocate(26 N, yaw 1e307)` gives finite thrusts and flags the demand out of range.
 fn mixer_is_finite<T: RealField + Copy>() {
@@ -602,14 +601,6 @@ fn mixer_campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
     }
 }
 
-fn mixer_campaign_quick<T: RealField + Copy>() {
-    mixer_campaign::<T>(quick(), 44);
-}
-for_f32_f64!(campaign_mixer, mixer_campaign_quick);
-
-#[test]
-#[ignore = "1e6 hostile inputs: cargo test --profile ci-test -p quad-dynamics --test quad_dynamics -- --ignored hostile_inputs"]
-fn campaign_full() {
-    mixer_campaign::<f32>(FULL, 4444);
-    mixer_campaign::<f64>(FULL, 4445);
-}
+test_support::hostile_campaign!(campaign_mixer, mixer_campaign, quick: quick(),
+    seeds: [44, 44, 4444, 4445],
+    run: "1e6 hostile inputs: cargo test --profile ci-test -p quad-dynamics --test quad_dynamics -- --ignored hostile_inputs");

@@ -25,11 +25,10 @@ fn finite<T: Scalar, const N: usize>(v: &SVector<T, N>) -> bool {
 
 /// Hostile inputs per entry point in the default campaigns: 1e5 optimised (and in the
 /// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised);
-/// the `_full` tests run [`FULL`].
+/// the ignored `full` tests run `test_support::FULL_CAMPAIGN`.
 fn quick() -> usize {
     test_support::by_profile(100_000, 2_000)
 }
-const FULL: usize = 1_000_000;
 
 // ------------------------------------------------------- inputs that once broke a controller
 
@@ -474,17 +473,8 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
     assert!(recoveries > 0);
 }
 
-fn pid_campaign_quick<T: Scalar>() {
-    pid_campaign::<T>(quick(), 16);
-}
-for_f32_f64!(campaign_pid, pid_campaign_quick);
-
-#[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
-fn campaign_pid_full() {
-    pid_campaign::<f32>(FULL, 1616);
-    pid_campaign::<f64>(FULL, 1617);
-}
+test_support::hostile_campaign!(campaign_pid, pid_campaign, quick: quick(),
+    seeds: [16, 16, 1616, 1617], run: "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
 
 /// `OutputFeedbackLoop::tick`, `report_applied`, `reset` with both observers: no panic, every
 /// command finite and within `B(1 + h_s)`; after each episode, recovery within 10 s.
@@ -525,20 +515,13 @@ fn loop_campaign<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
     }
 }
 
-fn loop_campaign_quick<T: Scalar>() {
-    loop_campaign(cascaded_loop::<T>(), quick(), 26);
-    loop_campaign(standard_loop::<T>(), quick(), 27);
+/// [`loop_campaign`] with the cascaded loop on `seed`, then the standard one on `seed + 1`.
+fn both_loops_campaign<T: Scalar>(inputs: usize, seed: u64) {
+    loop_campaign(cascaded_loop::<T>(), inputs, seed);
+    loop_campaign(standard_loop::<T>(), inputs, seed + 1);
 }
-for_f32_f64!(campaign_loop, loop_campaign_quick);
-
-#[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
-fn campaign_loop_full() {
-    loop_campaign(cascaded_loop::<f32>(), FULL, 2626);
-    loop_campaign(cascaded_loop::<f64>(), FULL, 2627);
-    loop_campaign(standard_loop::<f32>(), FULL, 2628);
-    loop_campaign(standard_loop::<f64>(), FULL, 2629);
-}
+test_support::hostile_campaign!(campaign_loop, both_loops_campaign, quick: quick(),
+    seeds: [26, 26, 2626, 2628], run: "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
 
 /// The saturations and the law's `command` on hostile vectors and estimates: always finite
 /// and bounded.
@@ -578,14 +561,5 @@ fn pure_campaign<T: Scalar>(inputs: usize, seed: u64) {
     }
 }
 
-fn pure_campaign_quick<T: Scalar>() {
-    pure_campaign::<T>(quick(), 36);
-}
-for_f32_f64!(campaign_saturations_and_law, pure_campaign_quick);
-
-#[test]
-#[ignore = "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns"]
-fn campaign_saturations_and_law_full() {
-    pure_campaign::<f32>(FULL, 3636);
-    pure_campaign::<f64>(FULL, 3637);
-}
+test_support::hostile_campaign!(campaign_saturations_and_law, pure_campaign, quick: quick(),
+    seeds: [36, 36, 3636, 3637], run: "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
