@@ -10,6 +10,7 @@
 //! - [`for_f32_f64!`], which runs a test body for `f32` and for `f64`, and
 //!   [`hostile_campaign!`], a campaign's quick tests and its full (ignored) one;
 //! - [`Scalar`], the scalars under test with their rounding and the tolerances built on it;
+//! - [`edited`], a value with one field changed;
 //! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one;
 //! - with the `serde` feature, `round_trip` and `assert_round_trip`, the JSON round trip of
 //!   the libraries' serde tests, and `config_number`/`config_vector`, the values they send.
@@ -35,6 +36,13 @@ pub use hostile::{hostile, mixed};
 pub use json::{assert_round_trip, config_number, config_vector, round_trip};
 pub use rng::SplitMix64;
 pub use scalar::{Scalar, to};
+
+/// `value` after `edit`: a parameter set with one field changed, written on one line
+/// (`edited(ok, |p| p.kd = [f64::NAN; 3])`) where a struct update takes five.
+pub fn edited<P>(mut value: P, edit: impl FnOnce(&mut P)) -> P {
+    edit(&mut value);
+    value
+}
 
 /// Inputs per entry point and scalar in a full (ignored) hostile campaign.
 pub const FULL_CAMPAIGN: usize = 1_000_000;

@@ -6,6 +6,7 @@ use perch_model::{
     Branch, Error, MAX_KINEMATIC, MAX_TIP_LOAD, MechanismWrench, Perch, PerchBody, PerchKind,
     RelativeKinematics, TipPose, TipState,
 };
+use test_support::edited;
 
 /// The hanging drone's weight, 2.7 kg · 9.81 m/s² \[N\].
 const WEIGHT: f64 = 2.7 * 9.81;
@@ -308,10 +309,7 @@ for_f32_f64! {
         let fig = Branch::wooden(0.05, 1.0).figures().unwrap();
         let (p, m) = (-26.5, 1.2);
         let (delta, theta) = fig.static_tip(p, m).unwrap();
-        let state = TipState {
-            deflection: Vector2::new(c(delta), T::zero()),
-            ..TipState::rest()
-        };
+        let state = edited(TipState::rest(), |p| p.deflection = Vector2::new(c(delta), T::zero()));
         let force = Vector3::new(T::zero(), T::zero(), c(p));
         let moment = Vector3::new(c(m), T::zero(), T::zero());
         let rate = body.derivative(&state, &force, &moment).unwrap();
@@ -324,10 +322,7 @@ for_f32_f64! {
         assert!(crate::common::f(pose.position().z) == crate::common::f(state.deflection.x));
         // The other plane: b₂ = a × b₁ = x, the moment turning the tip toward +b₂ along
         // a × b₂ = −z; the same flexibility (a round section).
-        let state = TipState {
-            deflection: Vector2::new(T::zero(), c(delta)),
-            ..TipState::rest()
-        };
+        let state = edited(TipState::rest(), |p| p.deflection = Vector2::new(T::zero(), c(delta)));
         let force = Vector3::new(c(p), T::zero(), T::zero());
         let moment = Vector3::new(T::zero(), T::zero(), c(-m));
         let rate = body.derivative(&state, &force, &moment).unwrap();

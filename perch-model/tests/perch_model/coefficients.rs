@@ -3,6 +3,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
+use test_support::edited;
 
 /// Level, at rest, a metre below a 50 mm bar: out of reach.
 fn far_below_the_bar() -> RelativeKinematics<f64> {
@@ -123,46 +124,22 @@ fn parameter_checks_hold_at_their_edges() {
     let p = MechanismParams::paper_mechanism();
     let ok = |q: MechanismParams| Mechanism::<f64>::new(&q, PinchCapstan::paper()).err();
     assert_eq!(
-        ok(MechanismParams {
-            max_misalignment: core::f64::consts::FRAC_PI_2,
-            ..p
-        }),
+        ok(edited(p, |p| p.max_misalignment = core::f64::consts::FRAC_PI_2)),
+        None
+    );
+    assert_eq!(ok(edited(p, |p| p.strip_asymmetry = 1.0)), None);
+    assert_eq!(ok(edited(p, |p| p.strip_asymmetry = -1.0)), None);
+    assert_eq!(
+        ok(edited(p, |p| p.strip_hinge_axis = [1.0, 0.0, 1.0])),
         None
     );
     assert_eq!(
-        ok(MechanismParams {
-            strip_asymmetry: 1.0,
-            ..p
-        }),
-        None
-    );
-    assert_eq!(
-        ok(MechanismParams {
-            strip_asymmetry: -1.0,
-            ..p
-        }),
-        None
-    );
-    assert_eq!(
-        ok(MechanismParams {
-            strip_hinge_axis: [1.0, 0.0, 1.0],
-            ..p
-        }),
-        None
-    );
-    assert_eq!(
-        ok(MechanismParams {
-            strip_hinge_axis: [0.0, 1.0, 1.0],
-            ..p
-        }),
+        ok(edited(p, |p| p.strip_hinge_axis = [0.0, 1.0, 1.0])),
         None
     );
     for tiny in [[1e-10, 0.0, 0.0], [0.0, 1e-10, 0.0], [0.0, 0.0, 1e-10]] {
         assert_eq!(
-            ok(MechanismParams {
-                strip_hinge_axis: tiny,
-                ..p
-            }),
+            ok(edited(p, |p| p.strip_hinge_axis = tiny)),
             Some(Error::ZeroVector("strip_hinge_axis")),
             "{tiny:?}"
         );

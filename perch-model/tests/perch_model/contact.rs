@@ -6,6 +6,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::contact::{ContactGains, hunt_crossley_force, hunt_crossley_wrench};
 use perch_model::{ContactExponent, Error, HuntCrossley, MAX_KINEMATIC, Perch, RelativeKinematics};
 use test_support::SplitMix64;
+use test_support::edited;
 
 /// The restitution of Hunt–Crossley in closed form: `z(1 + e) = ln((1 + z)/(1 − z e))` with
 /// `z = α v₀`, for any exponent (from `v dv/(1 + z v) = −xⁿ dx` integrated over the impact),
@@ -89,11 +90,10 @@ fn the_simulated_restitution_is_the_closed_form_for_either_exponent() {
 fn the_impact_scales_with_mass_speed_and_stiffness() {
     // Undamped linear contact: a half sine of peak v₀√(km) lasting π√(m/k); Hertz: the peak
     // from energy, k x^{5/2}·2/5 = m v₀²/2.
-    let linear = HuntCrossley {
-        damping_factor: 0.0,
-        stiffness: 2e4,
-        ..HuntCrossley::paper()
-    };
+    let linear = edited(HuntCrossley::paper(), |p| {
+        p.damping_factor = 0.0;
+        p.stiffness = 2e4;
+    });
     let t = linear.impact(2.0, 0.5).unwrap();
     assert!(
         (t.peak_force - 0.5 * (2e4f64 * 2.0).sqrt()).abs() < 1e-3,
@@ -104,10 +104,7 @@ fn the_impact_scales_with_mass_speed_and_stiffness() {
         "{t:?}"
     );
     assert!((t.restitution - 1.0).abs() < 1e-6);
-    let hertz = HuntCrossley {
-        exponent: ContactExponent::Hertz,
-        ..linear
-    };
+    let hertz = edited(linear, |p| p.exponent = ContactExponent::Hertz);
     let t = hertz.impact(2.0, 0.5).unwrap();
     let x = (2.0f64 * 0.25 / 2.0 * 2.5 / 2e4).powf(0.4);
     assert!(
@@ -179,10 +176,7 @@ fn contact_parameters_are_refused_by_name() {
         zero.validate(),
         Err(Error::NonPositive("contact_stiffness"))
     );
-    let lo = HuntCrossley {
-        friction_speed: 0.99e-6,
-        ..good
-    };
+    let lo = edited(good, |p| p.friction_speed = 0.99e-6);
     assert_eq!(lo.validate(), Err(Error::OutOfRange("friction_speed")));
     // The calibration's and the impact's arguments.
     let cal = |m: f64, v: f64, e: f64, p: f64| {
@@ -440,11 +434,10 @@ for_f32_f64! {
 #[test]
 fn the_undamped_impact_separates_at_the_half_period() {
     for (k, m, v) in [(2e4, 2.0, 0.5), (1.1e4, 2.7, 0.3), (5e3, 0.7, 1.2)] {
-        let linear = HuntCrossley {
-            damping_factor: 0.0,
-            stiffness: k,
-            ..HuntCrossley::paper()
-        };
+        let linear = edited(HuntCrossley::paper(), |p| {
+            p.damping_factor = 0.0;
+            p.stiffness = k;
+        });
         let t = linear.impact(m, v).unwrap();
         let duration = std::f64::consts::PI * (m / k).sqrt();
         assert!(

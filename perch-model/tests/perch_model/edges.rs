@@ -4,6 +4,7 @@
 use perch_model::{
     Error, MAX_CLOSURE_FREQUENCY, MechanismCommand, MechanismParams, PinchCapstan, State,
 };
+use test_support::edited;
 
 /// Every error says what went wrong and names its input.
 #[test]
@@ -38,11 +39,10 @@ fn errors_display_their_input() {
 fn the_weight_is_mass_times_gravity() {
     let p = MechanismParams::paper_mechanism();
     assert_eq!(p.weight(), p.drone_mass * p.gravity);
-    let other = MechanismParams {
-        drone_mass: 3.0,
-        gravity: 4.0,
-        ..p
-    };
+    let other = edited(p, |p| {
+        p.drone_mass = 3.0;
+        p.gravity = 4.0;
+    });
     assert_eq!(other.weight(), 12.0);
 }
 
@@ -50,15 +50,11 @@ fn the_weight_is_mass_times_gravity() {
 #[test]
 fn the_closure_frequency_limit_is_inclusive() {
     let p = MechanismParams::paper_mechanism();
-    let at = MechanismParams {
-        closure_natural_frequency: MAX_CLOSURE_FREQUENCY,
-        ..p
-    };
+    let at = edited(p, |p| p.closure_natural_frequency = MAX_CLOSURE_FREQUENCY);
     assert_eq!(at.validate(), Ok(()));
-    let beyond = MechanismParams {
-        closure_natural_frequency: MAX_CLOSURE_FREQUENCY * (1.0 + 1e-15),
-        ..p
-    };
+    let beyond = edited(p, |p| {
+        p.closure_natural_frequency = MAX_CLOSURE_FREQUENCY * (1.0 + 1e-15)
+    });
     assert_eq!(
         beyond.validate(),
         Err(Error::OutOfRange("closure_natural_frequency"))
@@ -80,10 +76,9 @@ fn a_degenerate_capstan_shape_has_no_solution() {
 /// rotation feeds every position): refused in either float type, naming it.
 #[test]
 fn a_mount_point_beyond_the_kinematic_range_is_refused() {
-    let params = MechanismParams {
-        mount_point: [0.0, 0.0, 2.0e6],
-        ..MechanismParams::paper_mechanism()
-    };
+    let params = edited(MechanismParams::paper_mechanism(), |p| {
+        p.mount_point = [0.0, 0.0, 2.0e6]
+    });
     assert_eq!(
         perch_model::Mechanism::<f64>::new(&params, PinchCapstan::paper()).err(),
         Some(Error::OutOfRange("mount_point"))
@@ -108,10 +103,7 @@ fn the_hinge_axis_is_a_direction() {
         angular_velocity: nalgebra::Vector3::zeros(),
     };
     let pulse = |axis: [f64; 3]| {
-        let params = MechanismParams {
-            strip_hinge_axis: axis,
-            ..paper
-        };
+        let params = edited(paper, |p| p.strip_hinge_axis = axis);
         let mut m = perch_model::Mechanism::<f64>::new(&params, PinchCapstan::paper()).unwrap();
         m.trigger().unwrap();
         (0..40)
@@ -267,45 +259,34 @@ fn perch_physics_refuses_each_part_by_name() {
     assert_eq!(good.validate(), Ok(()));
     assert_eq!(PerchPhysics::today().validate(), Ok(()));
     for reach in [0.002, 0.010] {
-        let edge = PerchPhysics {
-            capture: CaptureRule::OnSurface { reach },
-            ..good
-        };
+        let edge = edited(good, |p| p.capture = CaptureRule::OnSurface { reach });
         assert_eq!(edge.validate(), Ok(()), "reach {reach}");
     }
-    let bad_reach = |reach: f64| PerchPhysics {
-        capture: CaptureRule::OnSurface { reach },
-        ..good
-    };
+    let bad_reach = |reach: f64| edited(good, |p| p.capture = CaptureRule::OnSurface { reach });
     let cases = [
         (bad_reach(0.0019), Error::OutOfRange("capture_reach")),
         (bad_reach(0.0101), Error::OutOfRange("capture_reach")),
         (bad_reach(f64::NAN), Error::NonFinite("capture_reach")),
         (
             PerchPhysics {
-                contact: ContactLaw::HuntCrossley(HuntCrossley {
-                    stiffness: -1.0,
-                    ..HuntCrossley::paper()
-                }),
+                contact: ContactLaw::HuntCrossley(edited(HuntCrossley::paper(), |p| {
+                    p.stiffness = -1.0
+                })),
                 ..good
             },
             Error::NonPositive("contact_stiffness"),
         ),
         (
             PerchPhysics {
-                grip: GripJoint::Slipping(SlippingGrip {
-                    torsion_stiffness: -1.0,
-                    ..SlippingGrip::paper()
-                }),
+                grip: GripJoint::Slipping(edited(SlippingGrip::paper(), |p| {
+                    p.torsion_stiffness = -1.0
+                })),
                 ..good
             },
             Error::OutOfRange("grip_torsion_stiffness"),
         ),
         (
-            PerchPhysics {
-                material: Material::Custom(3.0),
-                ..good
-            },
+            edited(good, |p| p.material = Material::Custom(3.0)),
             Error::OutOfRange("friction"),
         ),
     ];

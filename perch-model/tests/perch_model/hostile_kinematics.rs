@@ -4,6 +4,7 @@
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3, convert};
 use test_support::SplitMix64;
+use test_support::edited;
 
 use crate::common::MixedVector;
 use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
@@ -33,18 +34,12 @@ fn an_absurd_perch_and_a_non_unit_attitude_are_refused() {
 #[test]
 fn mechanism_constructors_refuse_what_the_float_type_cannot_hold() {
     let p = MechanismParams::paper_mechanism();
-    let stiff = MechanismParams {
-        contact_stiffness: 1e39,
-        ..p
-    };
+    let stiff = edited(p, |p| p.contact_stiffness = 1e39);
     assert_eq!(
         Mechanism::<f32>::new(&stiff, PinchCapstan::paper()).err(),
         Some(Error::OutOfRange("contact_stiffness"))
     );
-    let fast = MechanismParams {
-        closure_natural_frequency: 1e300,
-        ..p
-    };
+    let fast = edited(p, |p| p.closure_natural_frequency = 1e300);
     assert_eq!(
         Mechanism::<f64>::new(&fast, PinchCapstan::paper()).err(),
         Some(Error::OutOfRange("closure_natural_frequency"))

@@ -11,6 +11,7 @@ use perch_model::laws::{
 };
 use perch_model::{Error, MAX_CLOSURE_FREQUENCY, MAX_KINEMATIC, Perch, RelativeKinematics};
 use test_support::SplitMix64;
+use test_support::edited;
 
 fn gains<T: RealField + Copy>() -> JointGains<T> {
     JointGains {
@@ -156,10 +157,7 @@ for_f32_f64! {
         let hinge = Vector3::y_axis();
         let reach: T = c(0.005);
         let cos: T = c(0.9);
-        let below = RelativeKinematics {
-            position: Vector3::new(T::zero(), T::zero(), c(-0.028)),
-            ..k
-        };
+        let below = edited(k, |p| p.position = Vector3::new(T::zero(), T::zero(), c(-0.028)));
         assert_eq!(wraps(&below, &hinge, reach, cos), Ok(true));
         assert_eq!(wraps(&below, &hinge, T::zero(), cos), Ok(false));
         assert_eq!(wraps(&below, &hinge, c(MAX_KINEMATIC), c(1.0)), Ok(true));
@@ -178,10 +176,7 @@ for_f32_f64! {
             wraps(&below, &hinge, reach, c(f64::INFINITY)),
             Err(Error::NonFinite("cos_misalignment"))
         );
-        let spinning = RelativeKinematics {
-            angular_velocity: Vector3::new(c(f64::NAN), T::zero(), T::zero()),
-            ..below
-        };
+        let spinning = edited(below, |p| p.angular_velocity = Vector3::new(c(f64::NAN), T::zero(), T::zero()));
         assert_eq!(wraps(&spinning, &hinge, reach, cos), Err(Error::NonFinite("angular_velocity")));
     }
 

@@ -6,6 +6,7 @@ use perch_model::laws::{
     surface_normal, wraps,
 };
 use perch_model::{Perch, RelativeKinematics};
+use test_support::edited;
 
 fn bar() -> Perch<f64> {
     Perch::horizontal_y(0.050).expect("a 50 mm bar")
@@ -314,15 +315,9 @@ fn a_wrench_is_finite_only_when_every_component_is() {
 #[test]
 fn the_joint_wrench_in_a_general_pose_is_the_formula() {
     use nalgebra::{UnitQuaternion, Vector3};
-    let gains = JointGains {
-        clamp_damping: 2.0,
-        ..GAINS
-    };
+    let gains = edited(GAINS, |p| p.clamp_damping = 2.0);
     let at_contact = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.3);
-    let grip = GripPoint {
-        attitude: at_contact,
-        ..bottom_grip()
-    };
+    let grip = edited(bottom_grip(), |p| p.attitude = at_contact);
     let turned = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.1) * at_contact;
     let world_rate = Vector3::new(0.4, 0.2, 0.0);
     let kin = RelativeKinematics {

@@ -8,6 +8,7 @@ use perch_model::{
     PAPER_D_MIN, Perch, PinchCapstan, RelativeKinematics, SplitLogNormal, State,
 };
 use proptest::prelude::*;
+use test_support::edited;
 
 /// The pinch × capstan β of the paper's calibration.
 const BETA: f64 = 0.8 * core::f64::consts::PI;
@@ -125,13 +126,7 @@ for_f32_f64! {
             gap in 0.0f64..0.03,
             dt in prop::sample::select(vec![2.5e-4, 5e-4, 1e-3, 2e-3]),
         ) {
-            let p = MechanismParams {
-                trigger_latency: latency,
-                closure_natural_frequency: wn,
-                closure_damping: zeta,
-                coil_diameter: d0,
-                ..MechanismParams::paper_mechanism()
-            };
+            let p = edited(MechanismParams::paper_mechanism(), |p| { p.trigger_latency = latency; p.closure_natural_frequency = wn; p.closure_damping = zeta; p.coil_diameter = d0; });
             // The paper's calibration has its own d₀: refused for another coil diameter.
             if (d0 / p.coil_diameter - 1.0).abs() > 1e-6 {
                 prop_assert_eq!(

@@ -10,6 +10,7 @@ use perch_model::{
     SlippingGrip, SplitLogNormal, State, TipState, VehicleState,
 };
 use proptest::prelude::*;
+use test_support::edited;
 use test_support::{config_number as number, config_vector as vector, round_trip};
 
 proptest! {
@@ -18,17 +19,7 @@ proptest! {
     #[test]
     fn parameters_survive_a_round_trip(v in prop::collection::vec(number(), 12), mu in 0.01..2.0f64) {
         // Plain data: deserialised as written, validated by the constructors that take it.
-        let p = MechanismParams {
-            drone_mass: v[0],
-            trigger_latency: v[1],
-            closure_natural_frequency: v[2],
-            mount_point: [v[3], v[4], v[5]],
-            strip_hinge_axis: [v[6], v[7], v[8]],
-            contact_stiffness: v[9],
-            joint_clamp_damping: v[10],
-            take_up: v[11],
-            ..MechanismParams::paper_mechanism()
-        };
+        let p = edited(MechanismParams::paper_mechanism(), |p| { p.drone_mass = v[0]; p.trigger_latency = v[1]; p.closure_natural_frequency = v[2]; p.mount_point = [v[3], v[4], v[5]]; p.strip_hinge_axis = [v[6], v[7], v[8]]; p.contact_stiffness = v[9]; p.joint_clamp_damping = v[10]; p.take_up = v[11]; });
         prop_assert_eq!(round_trip(&p), p);
         let branch = Branch { diameter: v[0], length: v[1], damping_ratio: v[2], ..Branch::wooden(0.035, 1.2) };
         prop_assert_eq!(round_trip(&branch), branch);

@@ -10,6 +10,7 @@ use quad_dynamics::{
     Calm, Error, EulerModel, EulerState, EulerTorque, FanJet, Inputs, Mixer, NormalSource,
     QuadParams, Quadrotor, ThrustTorque, Turbulence, WindField, Wrench,
 };
+use test_support::edited;
 
 use test_support::SplitMix64 as Rng;
 
@@ -194,34 +195,12 @@ fn constructors_refuse_what_they_cannot_represent() {
         Some(Error::OutOfRange("mass"))
     );
     assert_eq!(
-        Quadrotor::<f32>::new(QuadParams {
-            inertia: [1e-46, 1e-46, 1e-46],
-            ..p
-        })
-        .err(),
+        Quadrotor::<f32>::new(edited(p, |p| p.inertia = [1e-46, 1e-46, 1e-46])).err(),
         Some(Error::OutOfRange("inertia"))
     );
-    assert!(
-        Quadrotor::<f64>::new(QuadParams {
-            arm_length: 1e300,
-            ..p
-        })
-        .is_err()
-    );
-    assert!(
-        Mixer::<f64>::new(&QuadParams {
-            arm_length: 1e300,
-            ..p
-        })
-        .is_err()
-    );
-    assert!(
-        Quadrotor::<f64>::new(QuadParams {
-            mass: f64::MAX,
-            ..p
-        })
-        .is_err()
-    );
+    assert!(Quadrotor::<f64>::new(edited(p, |p| p.arm_length = 1e300)).is_err());
+    assert!(Mixer::<f64>::new(&edited(p, |p| p.arm_length = 1e300)).is_err());
+    assert!(Quadrotor::<f64>::new(edited(p, |p| p.mass = f64::MAX)).is_err());
     assert!(Quadrotor::<f32>::new(p).is_ok() && Quadrotor::<f64>::new(p).is_ok());
     // Non-symmetric and negative-definite inertias.
     let mut j = Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.03));
@@ -360,10 +339,7 @@ fn a_far_lever_within_the_limits_is_accepted<T: RealField + Copy>() {
     for _ in 0..quick() / 10 {
         let w = Wrench::body(v3::<T>(&mut rng, 10.0), v3::<T>(&mut rng, 1.0))
             .at_point(v3::<T>(&mut rng, 0.1));
-        let inputs = Inputs {
-            external: w,
-            ..quad.hover_inputs()
-        };
+        let inputs = edited(quad.hover_inputs(), |p| p.external = w);
         let (next, report) = quad.step(&start, &inputs, &Calm, T::zero(), convert(1e-3));
         assert!(next.is_finite());
         let nine = w.force.iter().chain(w.torque.iter()).chain(w.point.iter());
@@ -431,19 +407,10 @@ fn each_refusal_names_the_field_at_fault<T: RealField + Copy>() {
     if core::mem::size_of::<T>() == 4 {
         for (q, name) in [
             (
-                QuadParams {
-                    thrust_coefficient: 1e-46,
-                    ..p
-                },
+                edited(p, |p| p.thrust_coefficient = 1e-46),
                 "thrust_coefficient",
             ),
-            (
-                QuadParams {
-                    rotor_speed_max: 1e39,
-                    ..p
-                },
-                "rotor_speed_max",
-            ),
+            (edited(p, |p| p.rotor_speed_max = 1e39), "rotor_speed_max"),
         ] {
             assert_eq!(Quadrotor::<T>::new(q).err(), Some(Error::OutOfRange(name)));
             assert_eq!(Mixer::<T>::new(&q).err(), Some(Error::OutOfRange(name)));

@@ -26,6 +26,7 @@
 
 use nalgebra::{SVector, UnitQuaternion, Vector3, Vector4};
 use quad_dynamics::{ParasiticDragLaw, QuadParams, Quadrotor, RigidBodyState};
+use test_support::edited;
 
 /// Agreement with drag off (`aero=False`): thrust, yaw reaction, rotor lag, rigid body.
 const TOL_DRAG_OFF: f64 = 1e-9;
@@ -141,10 +142,7 @@ fn param(name: &str) -> f64 {
 /// The paper drone as RotorPy was configured (one motor constant; drag per `drag_on`).
 fn peer_params(drag_on: bool, with_kz: bool) -> QuadParams {
     let p = QuadParams::paper_drone();
-    let mut q = QuadParams {
-        motor_time_constant_down: p.motor_time_constant_up,
-        ..p
-    };
+    let mut q = edited(p, |p| p.motor_time_constant_down = p.motor_time_constant_up);
     if !drag_on {
         q.parasitic_drag = [0.0; 3];
         q.rotor_drag = 0.0;
@@ -289,18 +287,16 @@ fn the_replay_detects_the_choices_rotorpy_does_not_make() {
     // The per-axis parasitic law and the 70 ms spin-down are real model differences: the replay
     // must see them (so the tolerances above are not vacuous).
     let (_, on_hover, ..) = TRACES[5];
-    let per_axis = QuadParams {
-        parasitic_drag_law: ParasiticDragLaw::PerAxis,
-        ..peer_params(true, false)
-    };
+    let per_axis = edited(peer_params(true, false), |p| {
+        p.parasitic_drag_law = ParasiticDragLaw::PerAxis
+    });
     let (e, ..) = replay::<f64>(per_axis, on_hover, wind(true));
     println!("per-axis law vs RotorPy: {e:.2e}");
     assert!(e > 1e3 * TOL_DRAG_ON, "per-axis law: {e:e}");
     let (_, sines, ..) = TRACES[4];
-    let slow_down = QuadParams {
-        motor_time_constant_down: 0.070,
-        ..peer_params(false, false)
-    };
+    let slow_down = edited(peer_params(false, false), |p| {
+        p.motor_time_constant_down = 0.070
+    });
     let (e, ..) = replay::<f64>(slow_down, sines, Vector3::zeros());
     println!("70 ms spin-down vs RotorPy: {e:.2e}");
     assert!(e > 1e3 * TOL_DRAG_OFF, "70 ms spin-down: {e:e}");

@@ -9,6 +9,7 @@ use quad_dynamics::{
     Inputs, ParasiticDragLaw, Priority, QuadParams, RigidBodyState, SplitMix64, StepReport,
     ThrustTorque, TimeGated, Wrench,
 };
+use test_support::edited;
 use test_support::{config_number as number, config_vector as vector, round_trip};
 
 proptest! {
@@ -19,24 +20,7 @@ proptest! {
         v in prop::collection::vec(number(), 18),
         per_axis in any::<bool>(),
     ) {
-        let p = QuadParams {
-            mass: v[0],
-            gravity: v[1],
-            inertia: [v[2], v[3], v[4]],
-            arm_length: v[5],
-            thrust_coefficient: v[6],
-            torque_coefficient: v[7],
-            rotor_speed_min: v[8],
-            rotor_speed_max: v[9],
-            motor_time_constant_up: v[10],
-            motor_time_constant_down: v[11],
-            parasitic_drag: [v[12], v[13], v[14]],
-            parasitic_drag_law: if per_axis { ParasiticDragLaw::PerAxis } else { ParasiticDragLaw::SpeedScaled },
-            rotor_drag: v[15],
-            rotor_inflow_drag: v[16],
-            motor_efficiency: v[17],
-            ..QuadParams::paper_drone()
-        };
+        let p = edited(QuadParams::paper_drone(), |p| { p.mass = v[0]; p.gravity = v[1]; p.inertia = [v[2], v[3], v[4]]; p.arm_length = v[5]; p.thrust_coefficient = v[6]; p.torque_coefficient = v[7]; p.rotor_speed_min = v[8]; p.rotor_speed_max = v[9]; p.motor_time_constant_up = v[10]; p.motor_time_constant_down = v[11]; p.parasitic_drag = [v[12], v[13], v[14]]; p.parasitic_drag_law = if per_axis { ParasiticDragLaw::PerAxis } else { ParasiticDragLaw::SpeedScaled }; p.rotor_drag = v[15]; p.rotor_inflow_drag = v[16]; p.motor_efficiency = v[17]; });
         // Plain data: deserialised as written, validated by the constructors that take it.
         prop_assert_eq!(round_trip(&p), p);
         let axis = DrydenAxis { scale_length: v[0], sigma: v[1] };

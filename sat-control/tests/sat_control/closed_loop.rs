@@ -3,6 +3,7 @@
 //! sampled-data limit.
 
 use crate::common;
+use test_support::edited;
 
 use common::{Scalar, log_slope, reference_disturbance, step, to};
 use ehgo::{CascadedEhgo, CascadedEhgoParams, InputGain, StandardEhgo, StandardEhgoParams};
@@ -154,10 +155,7 @@ for_f32_f64!(command_bounded_through_peaking, command_is_bounded);
 /// max|u| reaches B(1 + h_s) = 9 (`observer-math` §6.5: 9.00).
 #[test]
 fn peaking_is_exercised_and_clipped() {
-    let s = Scenario {
-        t_end: 1.0,
-        ..reference(0.005, 1.0)
-    };
+    let s = edited(reference(0.005, 1.0), |p| p.t_end = 1.0);
     let out = run::<f64, _>(cascaded::<f64>(s.eps, s.h), &s);
     assert!(out.peak_xh3 > 50.0, "peak |x̂3| = {}", out.peak_xh3);
     assert!(out.saturated_steps > 0);
@@ -238,11 +236,10 @@ fn cascaded_converges_for_random_mass_ratio() {
     let mut runner = common::runner(12);
     runner
         .run(&(0.5_f64..=5.0, 0.01_f64..0.04), |(ratio, eps)| {
-            let s = Scenario {
-                h: 1e-3,
-                t_end: 6.0,
-                ..reference(eps, ratio)
-            };
+            let s = edited(reference(eps, ratio), |p| {
+                p.h = 1e-3;
+                p.t_end = 6.0;
+            });
             let out = run::<f64, _>(cascaded::<f64>(eps, s.h), &s);
             prop_assert!(converges(&out), "m0/m = {}, ε = {}: {:?}", ratio, eps, out);
             Ok(())

@@ -1,6 +1,7 @@
 //! Nested cascades, the Jury and Hurwitz thresholds, the advisories, per-channel constructors, the nominal inertia's checks, error display and the first measurement.
 
 use super::*;
+use test_support::edited;
 
 /// A cascade nested to the left is the same block diagram as one nested to the right.
 #[test]
@@ -128,27 +129,24 @@ fn advisory_thresholds() {
 #[test]
 fn per_channel_constructors_set_each_channel() {
     let c = CascadedEhgoParams::per_channel([gains(4.0, 1.0, 0.02), gains(3.0, 2.0, 0.05)], 1e-3);
-    let expected = CascadedEhgoParams {
-        l1: [4.0, 3.0],
-        l2: [1.0, 2.0],
-        epsilon: [0.02, 0.05],
-        ..CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3)
-    };
+    let expected = edited(CascadedEhgoParams::uniform(4.0, 1.0, 0.02, 1e-3), |p| {
+        p.l1 = [4.0, 3.0];
+        p.l2 = [1.0, 2.0];
+        p.epsilon = [0.02, 0.05];
+    });
     assert_eq!(c, expected);
     // Non-default α and gains, so that each field is seen to be set.
     let s = StandardEhgoParams::per_channel([6.0, 11.0, 6.0], [0.02, 0.05], 2e-3);
-    let expected = StandardEhgoParams {
-        alpha: [6.0, 11.0, 6.0],
-        epsilon: [0.02, 0.05],
-        ..StandardEhgoParams::binomial(0.02, 2e-3)
-    };
+    let expected = edited(StandardEhgoParams::binomial(0.02, 2e-3), |p| {
+        p.alpha = [6.0, 11.0, 6.0];
+        p.epsilon = [0.02, 0.05];
+    });
     assert_eq!(s, expected);
     let l = LowPowerEhgoParams::per_channel([3.0, 2.5, 2.0, 0.4], [0.02, 0.04], 1e-3);
-    let expected = LowPowerEhgoParams {
-        gains: [3.0, 2.5, 2.0, 0.4],
-        epsilon: [0.02, 0.04],
-        ..LowPowerEhgoParams::binomial(0.02, 1e-3)
-    };
+    let expected = edited(LowPowerEhgoParams::binomial(0.02, 1e-3), |p| {
+        p.gains = [3.0, 2.5, 2.0, 0.4];
+        p.epsilon = [0.02, 0.04];
+    });
     assert_eq!(l, expected);
     let f = FilteredCascadedEhgoParams::per_channel(c, [0.004, 0.008]);
     assert_eq!(f.filter_time_constant, [0.004, 0.008]);

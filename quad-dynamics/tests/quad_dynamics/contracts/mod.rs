@@ -6,6 +6,7 @@ use quad_dynamics::{
     Error, GustWindow, QuadParams, Quadrotor, RigidBodyState, SplitMix64, StepReport, TimeGated,
     Turbulence, WindField,
 };
+use test_support::edited;
 
 mod steps_wrenches_and_draws;
 
@@ -132,10 +133,7 @@ fn a_state_is_accepted_only_when_every_component_is_in_range() {
 }
 
 fn clean_report() -> StepReport<f64> {
-    StepReport {
-        substeps: 1,
-        ..StepReport::default()
-    }
+    edited(StepReport::default(), |p| p.substeps = 1)
 }
 
 #[test]

@@ -1,16 +1,14 @@
 //! Contracts of the step (sub-steps and the wind's time), the external wrench's limits, the mixer's priorities and the random draws.
 
 use super::*;
+use test_support::edited;
 
 /// Sub-steps see the wind at their own times: one 20 ms step through the start of a gust
 /// equals twenty 1 ms steps (each one sub-step) to rounding, and differs from the calm flight.
 #[test]
 fn sub_steps_advance_the_wind_time() {
-    let quad = Quadrotor::<f64>::new(QuadParams {
-        max_step: 1e-3,
-        ..QuadParams::paper_drone()
-    })
-    .unwrap();
+    let quad =
+        Quadrotor::<f64>::new(edited(QuadParams::paper_drone(), |p| p.max_step = 1e-3)).unwrap();
     let gust = TimeGated {
         inner: Vector3::new(8.0, 0.0, 0.0),
         window: GustWindow::new(0.005, 0.004, 1.0, 0.004).unwrap(),
@@ -143,19 +141,9 @@ fn a_wrench_with_a_non_finite_number_or_too_large_a_moment_is_refused() {
 #[test]
 fn efficiency_one_is_allowed_and_each_triangle_inequality_is_checked() {
     let p = QuadParams::paper_drone();
-    assert!(
-        Quadrotor::<f64>::new(QuadParams {
-            motor_efficiency: 1.0,
-            ..p
-        })
-        .is_ok()
-    );
+    assert!(Quadrotor::<f64>::new(edited(p, |p| p.motor_efficiency = 1.0)).is_ok());
     assert_eq!(
-        Quadrotor::<f64>::new(QuadParams {
-            motor_efficiency: 1.01,
-            ..p
-        })
-        .err(),
+        Quadrotor::<f64>::new(edited(p, |p| p.motor_efficiency = 1.01)).err(),
         Some(Error::OutOfRange("motor_efficiency"))
     );
     for inertia in [[0.1, 0.03, 0.04], [0.03, 0.1, 0.04], [0.03, 0.04, 0.1]] {
@@ -165,13 +153,7 @@ fn efficiency_one_is_allowed_and_each_triangle_inequality_is_checked() {
             "{inertia:?}"
         );
     }
-    assert!(
-        Quadrotor::<f64>::new(QuadParams {
-            inertia: [0.03, 0.04, 0.07],
-            ..p
-        })
-        .is_ok()
-    );
+    assert!(Quadrotor::<f64>::new(edited(p, |p| p.inertia = [0.03, 0.04, 0.07])).is_ok());
     // The limit itself (a flat body: one moment the sum of the other two) is allowed on every
     // axis; dyadic values, so that the sum is exact.
     for inertia in [

@@ -8,15 +8,15 @@ use quad_dynamics::{
     Calm, Error, EulerModel, EulerState, EulerTorque, Inputs, ParasiticDragLaw, QuadParams,
     Quadrotor, RigidBodyState, Wrench, quaternion_to_euler,
 };
+use test_support::edited;
 
 mod per_scalar_laws;
 
 fn no_drag() -> QuadParams {
-    QuadParams {
-        parasitic_drag: [0.0; 3],
-        rotor_drag: 0.0,
-        ..QuadParams::paper_drone()
-    }
+    edited(QuadParams::paper_drone(), |p| {
+        p.parasitic_drag = [0.0; 3];
+        p.rotor_drag = 0.0;
+    })
 }
 
 fn wrap(a: f64) -> f64 {
@@ -56,66 +56,39 @@ fn parameter_validation_names_the_field() {
         Some(Error::NonPositive("mass"))
     );
     assert_eq!(
-        e(QuadParams {
-            inertia: [0.01, f64::NAN, 0.02],
-            ..ok
-        }),
+        e(edited(ok, |p| p.inertia = [0.01, f64::NAN, 0.02])),
         Some(Error::NonFinite("inertia"))
     );
     assert_eq!(
-        e(QuadParams {
-            inertia: [0.01, -0.01, 0.02],
-            ..ok
-        }),
+        e(edited(ok, |p| p.inertia = [0.01, -0.01, 0.02])),
         Some(Error::NonPositive("inertia"))
     );
     assert_eq!(
-        e(QuadParams {
-            inertia: [0.01, 0.01, 0.05],
-            ..ok
-        }),
+        e(edited(ok, |p| p.inertia = [0.01, 0.01, 0.05])),
         Some(Error::OutOfRange("inertia"))
     );
     assert_eq!(
-        e(QuadParams {
-            rotor_speed_min: 1400.0,
-            ..ok
-        }),
+        e(edited(ok, |p| p.rotor_speed_min = 1400.0)),
         Some(Error::WrongOrder("rotor_speed_min"))
     );
     assert_eq!(
-        e(QuadParams {
-            rotor_speed_min: -1.0,
-            ..ok
-        }),
+        e(edited(ok, |p| p.rotor_speed_min = -1.0)),
         Some(Error::Negative("rotor_speed_min"))
     );
     assert_eq!(
-        e(QuadParams {
-            motor_efficiency: 1.2,
-            ..ok
-        }),
+        e(edited(ok, |p| p.motor_efficiency = 1.2)),
         Some(Error::OutOfRange("motor_efficiency"))
     );
     assert_eq!(
-        e(QuadParams {
-            max_step: 0.03,
-            ..ok
-        }),
+        e(edited(ok, |p| p.max_step = 0.03)),
         Some(Error::OutOfRange("max_step"))
     );
     assert_eq!(
-        e(QuadParams {
-            thrust_coefficient: f64::INFINITY,
-            ..ok
-        }),
+        e(edited(ok, |p| p.thrust_coefficient = f64::INFINITY)),
         Some(Error::NonFinite("thrust_coefficient"))
     );
     assert_eq!(
-        e(QuadParams {
-            parasitic_drag: [0.1, -0.1, 0.1],
-            ..ok
-        }),
+        e(edited(ok, |p| p.parasitic_drag = [0.1, -0.1, 0.1])),
         Some(Error::Negative("parasitic_drag"))
     );
     assert!(e(ok).is_none());
@@ -140,12 +113,11 @@ fn substeps_cover_dt_exactly() {
 #[test]
 fn torque_free_error_has_fourth_order() {
     // Larger steps make the RK4 error visible: halving h divides the energy drift by ≈ 16.
-    let p = QuadParams {
-        motor_time_constant_up: 1.0,
-        motor_time_constant_down: 1.0,
-        max_step: 0.04,
-        ..no_drag()
-    };
+    let p = edited(no_drag(), |p| {
+        p.motor_time_constant_up = 1.0;
+        p.motor_time_constant_down = 1.0;
+        p.max_step = 0.04;
+    });
     let q = Quadrotor::<f64>::new(p).unwrap();
     let j = Matrix3::from_diagonal(&Vector3::from(p.inertia));
     let drift = |h: f64| {

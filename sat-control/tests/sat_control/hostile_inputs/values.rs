@@ -3,6 +3,7 @@
 //! finite and within its bound, state is never poisoned, and the loops recover.
 
 use crate::common;
+use test_support::edited;
 
 use common::{Scalar, step, to};
 use ehgo::{
@@ -344,10 +345,7 @@ fn invalid_law_parameters_are_typed_errors() {
     };
     assert!(SaturatedLaw::<f64, 3>::new(&ok, sat).is_ok());
     check(
-        LawParams {
-            kp: [6.0, -1.0, 6.0],
-            ..ok
-        },
+        edited(ok, |p| p.kp = [6.0, -1.0, 6.0]),
         Error::NonPositive("kp"),
     );
     check(
@@ -359,25 +357,13 @@ fn invalid_law_parameters_are_typed_errors() {
         Error::NonPositive("kd"),
     );
     check(LawParams { kd: [0.0; 3], ..ok }, Error::NonPositive("kd"));
+    check(edited(ok, |p| p.kd = [f64::NAN; 3]), Error::NonFinite("kd"));
     check(
-        LawParams {
-            kd: [f64::NAN; 3],
-            ..ok
-        },
-        Error::NonFinite("kd"),
-    );
-    check(
-        LawParams {
-            bound: [6.0, 0.0, 6.0],
-            ..ok
-        },
+        edited(ok, |p| p.bound = [6.0, 0.0, 6.0]),
         Error::NonPositive("bound"),
     );
     check(
-        LawParams {
-            bound: [f64::INFINITY; 3],
-            ..ok
-        },
+        edited(ok, |p| p.bound = [f64::INFINITY; 3]),
         Error::NonFinite("bound"),
     );
     check(
@@ -418,25 +404,10 @@ fn invalid_pid_parameters_are_typed_errors() {
         assert_eq!(Pid::<f32, 2>::new(&p).err(), Some(e));
     };
     assert!(Pid::<f32, 2>::new(&ok).is_ok());
+    check(edited(ok, |p| p.kp = [-1.0, 1.0]), Error::Negative("kp"));
+    check(edited(ok, |p| p.ki = [0.0, -0.1]), Error::Negative("ki"));
     check(
-        PidParams {
-            kp: [-1.0, 1.0],
-            ..ok
-        },
-        Error::Negative("kp"),
-    );
-    check(
-        PidParams {
-            ki: [0.0, -0.1],
-            ..ok
-        },
-        Error::Negative("ki"),
-    );
-    check(
-        PidParams {
-            kd: [f64::NAN, 0.0],
-            ..ok
-        },
+        edited(ok, |p| p.kd = [f64::NAN, 0.0]),
         Error::NonFinite("kd"),
     );
     check(
@@ -467,10 +438,7 @@ fn invalid_pid_parameters_are_typed_errors() {
         Error::NonFinite("feed_forward"),
     );
     check(
-        PidParams {
-            sample_period: 0.0,
-            ..ok
-        },
+        edited(ok, |p| p.sample_period = 0.0),
         Error::NonPositive("sample_period"),
     );
 }

@@ -3,6 +3,7 @@
 //! loop's limit is the smaller of its law's and its observer's.
 
 use crate::common;
+use test_support::edited;
 
 use common::{Scalar, step, to};
 use ehgo::{
@@ -142,40 +143,21 @@ fn law_coefficients_are_checked_after_conversion() {
     );
     // B = 1e-40: m0/B overflows f32 (and B itself is subnormal).
     f32_only(
-        LawParams {
-            bound: [6.0, 6.0, 1e-40],
-            ..ok
-        },
+        edited(ok, |p| p.bound = [6.0, 6.0, 1e-40]),
         Error::OutOfRange("bound"),
     );
     f32_only(
-        LawParams {
-            bound: [1e-5; 3],
-            ..ok.with_nominal_gain(NominalGain::Mass([1e35; 3]))
-        },
+        edited(ok.with_nominal_gain(NominalGain::Mass([1e35; 3])), |p| {
+            p.bound = [1e-5; 3]
+        }),
         Error::OutOfRange("m0/bound"),
     );
     f32_only(
-        LawParams {
-            bound: [1e39, 6.0, 6.0],
-            ..ok
-        },
+        edited(ok, |p| p.bound = [1e39, 6.0, 6.0]),
         Error::OutOfRange("bound"),
     );
-    f32_only(
-        LawParams {
-            kp: [1e39; 3],
-            ..ok
-        },
-        Error::OutOfRange("kp"),
-    );
-    f32_only(
-        LawParams {
-            kd: [1e-50; 3],
-            ..ok
-        },
-        Error::OutOfRange("kd"),
-    );
+    f32_only(edited(ok, |p| p.kp = [1e39; 3]), Error::OutOfRange("kp"));
+    f32_only(edited(ok, |p| p.kd = [1e-50; 3]), Error::OutOfRange("kd"));
     f32_only(
         ok.with_known_acceleration([0.0, 0.0, -1e39]),
         Error::OutOfRange("known_acceleration"),

@@ -7,6 +7,7 @@ mod one_step;
 mod ranges;
 
 use crate::common;
+use test_support::edited;
 
 use common::{Scalar, step, to};
 use nalgebra::{SVector, Vector1};
@@ -411,17 +412,11 @@ fn pid_coefficients_are_checked_after_conversion() {
     );
     // Underflows to zero: every tick would be an invalid time step.
     f32_only(
-        PidParams {
-            sample_period: 1e-50,
-            ..ok
-        },
+        edited(ok, |p| p.sample_period = 1e-50),
         Error::OutOfRange("sample_period"),
     );
     f32_only(
-        PidParams {
-            sample_period: 1e39,
-            ..ok
-        },
+        edited(ok, |p| p.sample_period = 1e39),
         Error::OutOfRange("sample_period"),
     );
     assert_eq!(
