@@ -75,58 +75,25 @@ fn the_closure_step_follows_the_closed_forms() {
 #[test]
 fn the_contact_pushes_out_in_proportion_and_never_pulls() {
     let (k, c) = (2.0e4, 100.0);
+    let force = |position: [f64; 3], velocity: [f64; 3]| {
+        contact_force(&bar(), &position.into(), &velocity.into(), k, c).expect("inside the ranges")
+    };
+    let near = |f: Vector3<f64>, expected: [f64; 3]| (f - Vector3::from(expected)).norm() < 1e-9;
     // Outside the surface: nothing.
-    let outside = contact_force(&bar(), &Vector3::new(0.0, 0.0, -0.026), &Vector3::z(), k, c)
-        .expect("inside the ranges");
-    assert_eq!(outside, Vector3::zeros());
+    assert_eq!(force([0.0, 0.0, -0.026], [0.0, 0.0, 1.0]), Vector3::zeros());
     // 1 mm in, at rest: k·depth along the outward normal (−z below the bar).
-    let resting = contact_force(
-        &bar(),
-        &Vector3::new(0.0, 0.0, -0.024),
-        &Vector3::zeros(),
-        k,
-        c,
-    )
-    .expect("inside the ranges");
-    assert!(
-        (resting - Vector3::new(0.0, 0.0, -20.0)).norm() < 1e-9,
-        "{resting}"
-    );
+    let resting = force([0.0, 0.0, -0.024], [0.0; 3]);
+    assert!(near(resting, [0.0, 0.0, -20.0]), "{resting}");
     // Moving in at 0.3 m/s adds c·0.3; moving out at 0.3 m/s takes it away: 20 − 30 < 0 → 0.
-    let into = contact_force(
-        &bar(),
-        &Vector3::new(0.0, 0.0, -0.024),
-        &Vector3::new(0.0, 0.0, 0.3),
-        k,
-        c,
-    )
-    .expect("inside the ranges");
-    assert!(
-        (into - Vector3::new(0.0, 0.0, -50.0)).norm() < 1e-9,
-        "{into}"
+    let into = force([0.0, 0.0, -0.024], [0.0, 0.0, 0.3]);
+    assert!(near(into, [0.0, 0.0, -50.0]), "{into}");
+    assert_eq!(
+        force([0.0, 0.0, -0.024], [0.0, 0.0, -0.3]),
+        Vector3::zeros()
     );
-    let leaving = contact_force(
-        &bar(),
-        &Vector3::new(0.0, 0.0, -0.024),
-        &Vector3::new(0.0, 0.0, -0.3),
-        k,
-        c,
-    )
-    .expect("inside the ranges");
-    assert_eq!(leaving, Vector3::zeros());
     // Sideways contact: the normal is radial (+x on the +x side), sliding along y is ignored.
-    let side = contact_force(
-        &bar(),
-        &Vector3::new(0.024, 5.0, 0.0),
-        &Vector3::new(0.0, 1.0, 0.0),
-        k,
-        c,
-    )
-    .expect("inside the ranges");
-    assert!(
-        (side - Vector3::new(20.0, 0.0, 0.0)).norm() < 1e-9,
-        "{side}"
-    );
+    let side = force([0.024, 5.0, 0.0], [0.0, 1.0, 0.0]);
+    assert!(near(side, [20.0, 0.0, 0.0]), "{side}");
 }
 
 #[test]

@@ -63,15 +63,7 @@ fn continuous_limits() {
                     1.0 - (t1 * (-t / t1).exp() - t2 * (-t / t2).exp()) / (t1 - t2)
                 }
             };
-            let (mut lo, mut hi) = (0.0, 20.0 * eps);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if step(mid) < 1.0 - (-1.0f64).exp() {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
+            let lo = rise_time(step, eps);
             let rise = model.disturbance_step().unwrap().rise_time;
             assert!(
                 (rise - lo).abs() < 2.0 * h + tol * lo,
@@ -98,15 +90,7 @@ fn continuous_limits() {
             let x = t / eps;
             1.0 - (-x).exp() * (1.0 + x + x * x / 2.0)
         };
-        let (mut lo, mut hi) = (0.0, 20.0 * eps);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if cdf(mid) < 1.0 - (-1.0f64).exp() {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
+        let lo = rise_time(cdf, eps);
         let rise = model.disturbance_step().unwrap().rise_time;
         assert!(
             (rise - lo).abs() < 3.0 * h + tol * lo,
@@ -135,4 +119,19 @@ fn garbage_is_refused() {
     assert!(optimal_epsilon(design, Noise::Rms(f64::NAN), 1.0, 1e-3, 1.0).is_err());
     assert!(optimal_epsilon(design, Noise::Rms(0.01), 1.0, 1.0, 1e-3).is_err());
     assert!(optimal_epsilon(design, Noise::Rms(0.01), f64::INFINITY, 1e-3, 1.0).is_err());
+}
+
+/// When a monotone unit step response `step` first reaches 1 − 1/e (63 %), by bisection over
+/// `[0, 20ε]`.
+fn rise_time(step: impl Fn(f64) -> f64, eps: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, 20.0 * eps);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if step(mid) < 1.0 - (-1.0f64).exp() {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    lo
 }

@@ -197,78 +197,17 @@ fn errors_name_their_input() {
     assert!((expected / 8.73e24 - 1.0).abs() < 1e-3, "{expected}");
 }
 
-/// A self-restart with in-range values: coasting (propagating without observing) a
-/// standard EHGO with a 1000 s sample period grows its prediction until it no longer fits;
-/// it restarts at rest on its last measurement, counts the restart, and the next sample is
-/// good.
-#[test]
-fn coasting_until_unusable_restarts_and_counts_it() {
-    let mut s = StandardEhgo::<f32, 1>::new(&StandardEhgoParams::binomial(1e3, 1e3)).unwrap();
-    let r = s.input_range();
-    s.reset_to(
-        &Vector1::new(2.0),
-        &Estimate {
-            rate: Vector1::new(r.rate),
-            disturbance: Vector1::new(r.acceleration),
-        },
-    )
-    .unwrap();
-    for _ in 0..1_000_000 {
-        assert_eq!(
-            s.propagate_acceleration(&Vector1::new(r.acceleration)),
-            Ok(())
-        );
-        if s.restarts() > 0 {
-            break;
-        }
-    }
-    assert_eq!(s.restarts(), 1);
-    assert!(s.is_finite());
-    assert_eq!(
-        s.output_estimate(),
-        Vector1::new(2.0 + 0.5 * 1e6 * r.acceleration)
-    );
-    // Exactly a twin started at rest on the last measurement, observed there and advanced
-    // with the same input.
-    let mut twin = StandardEhgo::<f32, 1>::new(&StandardEhgoParams::binomial(1e3, 1e3)).unwrap();
-    twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
-    twin.observe(&Vector1::new(2.0)).unwrap();
-    twin.propagate_acceleration(&Vector1::new(r.acceleration))
-        .unwrap();
-    // The same state; only the restart count tells them apart.
-    assert_eq!(
-        (s.estimate(), s.output_estimate()),
-        (twin.estimate(), twin.output_estimate())
-    );
-    assert_eq!((s.restarts(), twin.restarts()), (1, 0));
-    // `reset_to` sets exactly the estimate it is given.
-    let given = Estimate {
-        rate: Vector1::new(0.75),
-        disturbance: Vector1::new(-0.25),
-    };
-    let mut t = twin;
-    t.reset_to(&Vector1::new(1.5), &given).unwrap();
-    assert_eq!(t.estimate(), given);
-    assert_eq!(t.output_estimate(), Vector1::new(1.5));
-    assert!(s.observe(&Vector1::new(2.0)).is_ok());
-}
-
-/// The same self-restart for the limited-gain-power EHGO: its prediction also grows until it
-/// no longer fits; it restarts at rest on its last measurement, advances from there with the
-/// same input (so its rate is exactly `ν·h` and its disturbance zero), and counts it.
-#[test]
-fn low_power_coasting_until_unusable_restarts_and_counts_it() {
-    let mut o = LowPowerEhgo::<f32, 1>::new(&LowPowerEhgoParams::binomial(1e3, 1e3)).unwrap();
+/// Starts `o` on `y = 2` with the largest rate and acceleration it accepts and coasts
+/// (propagates without observing) at that acceleration until the prediction no longer fits
+/// and it restarts itself (within 10⁶ samples, counted once); returns that acceleration.
+fn coast_until_it_restarts<O: ChannelObserver<f32, 1>>(o: &mut O) -> Vector1<f32> {
     let r = o.input_range();
-    o.reset_to(
-        &Vector1::new(2.0),
-        &Estimate {
-            rate: Vector1::new(r.rate),
-            disturbance: Vector1::new(r.acceleration),
-        },
-    )
-    .unwrap();
     let nu = Vector1::new(r.acceleration);
+    let top = Estimate {
+        rate: Vector1::new(r.rate),
+        disturbance: nu,
+    };
+    o.reset_to(&Vector1::new(2.0), &top).unwrap();
     let mut steps = 0;
     while o.restarts() == 0 && steps < 1_000_000 {
         assert_eq!(o.propagate_acceleration(&nu), Ok(()));
@@ -276,16 +215,64 @@ fn low_power_coasting_until_unusable_restarts_and_counts_it() {
     }
     assert_eq!(o.restarts(), 1, "after {steps} steps");
     assert!(o.is_finite());
+    nu
+}
+
+/// `twin` as a restart leaves an observer: at rest on the last measurement (`y = 2`),
+/// observed there and advanced with `nu`.
+fn restarted_twin<O: ChannelObserver<f32, 1>>(mut twin: O, nu: &Vector1<f32>) -> O {
+    twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
+    twin.observe(&Vector1::new(2.0)).unwrap();
+    twin.propagate_acceleration(nu).unwrap();
+    twin
+}
+
+/// `reset_to` sets exactly the estimate it is given, and observing that same measurement
+/// keeps it.
+fn reset_to_sets_what_it_is_given<O: ChannelObserver<f32, 1>>(o: &mut O) {
+    let given = Estimate {
+        rate: Vector1::new(0.75),
+        disturbance: Vector1::new(-0.25),
+    };
+    o.reset_to(&Vector1::new(1.5), &given).unwrap();
+    assert_eq!(o.estimate(), given);
+    assert_eq!(o.observe(&Vector1::new(1.5)), Ok(given));
+}
+
+/// A self-restart with in-range values: a standard EHGO with a 1000 s sample period coasts
+/// until its prediction no longer fits; it restarts at rest on its last measurement, counts
+/// the restart, and the next sample is good.
+#[test]
+fn coasting_until_unusable_restarts_and_counts_it() {
+    let params = StandardEhgoParams::binomial(1e3, 1e3);
+    let mut s = StandardEhgo::<f32, 1>::new(&params).unwrap();
+    let nu = coast_until_it_restarts(&mut s);
+    assert_eq!(s.output_estimate(), Vector1::new(2.0 + 0.5 * 1e6 * nu[0]));
+    // Exactly the twin; only the restart count tells them apart.
+    let twin = restarted_twin(StandardEhgo::<f32, 1>::new(&params).unwrap(), &nu);
+    assert_eq!(
+        (s.estimate(), s.output_estimate()),
+        (twin.estimate(), twin.output_estimate())
+    );
+    assert_eq!((s.restarts(), twin.restarts()), (1, 0));
+    let mut t = twin;
+    reset_to_sets_what_it_is_given(&mut t);
+    assert_eq!(t.output_estimate(), Vector1::new(1.5));
+    assert!(s.observe(&Vector1::new(2.0)).is_ok());
+}
+
+/// The same self-restart for the limited-gain-power EHGO: it advances from rest with the
+/// same input (so its rate is exactly `ν·h` and its disturbance zero), counts it, and stays
+/// identical to the twin afterwards.
+#[test]
+fn low_power_coasting_until_unusable_restarts_and_counts_it() {
+    let params = LowPowerEhgoParams::binomial(1e3, 1e3);
+    let mut o = LowPowerEhgo::<f32, 1>::new(&params).unwrap();
+    let nu = coast_until_it_restarts(&mut o);
     let e = o.estimate();
     assert_eq!(e.rate, nu * 1e3_f32);
     assert_eq!(e.disturbance, Vector1::new(0.0));
-    // Exactly a twin started at rest on the last measurement, observed there and advanced
-    // with the same input; and the two stay identical.
-    let mut twin = LowPowerEhgo::<f32, 1>::new(&LowPowerEhgoParams::binomial(1e3, 1e3)).unwrap();
-    twin.reset_at_rest(&Vector1::new(2.0)).unwrap();
-    twin.observe(&Vector1::new(2.0)).unwrap();
-    twin.propagate_acceleration(&nu).unwrap();
-    // The same state (only the restart count tells them apart), and they stay the same.
+    let mut twin = restarted_twin(LowPowerEhgo::<f32, 1>::new(&params).unwrap(), &nu);
     assert_eq!(o.estimate(), twin.estimate());
     for y in [2.5, 1.0, -3.0] {
         assert_eq!(o.observe(&Vector1::new(y)), twin.observe(&Vector1::new(y)));
@@ -294,14 +281,7 @@ fn low_power_coasting_until_unusable_restarts_and_counts_it() {
         assert_eq!(o.estimate(), twin.estimate());
     }
     assert_eq!((o.restarts(), twin.restarts()), (1, 0));
-    // `reset_to` sets exactly the estimate it is given.
-    let given = Estimate {
-        rate: Vector1::new(0.75),
-        disturbance: Vector1::new(-0.25),
-    };
-    o.reset_to(&Vector1::new(1.5), &given).unwrap();
-    assert_eq!(o.estimate(), given);
-    assert_eq!(o.observe(&Vector1::new(1.5)), Ok(given));
+    reset_to_sets_what_it_is_given(&mut o);
 }
 
 /// `propagate_acceleration` (both observers) is `propagate` with ν given directly.

@@ -24,48 +24,43 @@ fn subjects_campaign<T: Scalar>(hostile_per_entry: usize, seed: u64) {
         ]));
     let tau_cascade = EPS / 1.0 / H;
     let tau_standard = EPS / H;
+    // One campaign of `entry` on a fresh `observer`, reported under `name`.
+    fn run<T: Scalar, O: Subject<T, 3>>(
+        name: &str,
+        observer: O,
+        (entry, inputs, tau, seed): (Entry, usize, f64, u64),
+    ) {
+        report(
+            name,
+            entry,
+            &campaign::<T, 3, _>(observer, entry, inputs, tau, seed),
+            tau,
+        );
+    }
     for entry in ENTRIES {
-        let t = campaign::<T, 3, _>(
-            CascadedEhgo::<T, 3>::new(&cascaded).unwrap(),
-            entry,
-            hostile_per_entry,
-            tau_cascade,
-            seed,
-        );
-        report("CascadedEhgo", entry, &t, tau_cascade);
-        let t = campaign::<T, 3, _>(
-            StandardEhgo::<T, 3>::new(&standard).unwrap(),
-            entry,
-            hostile_per_entry,
-            tau_standard,
-            seed,
-        );
-        report("StandardEhgo (predictor)", entry, &t, tau_standard);
-        let t = campaign::<T, 3, _>(
-            StandardEhgo::<T, 3>::new(&standard.with_filtered_estimate()).unwrap(),
-            entry,
-            hostile_per_entry,
-            tau_standard,
-            seed,
-        );
-        report("StandardEhgo (filtered)", entry, &t, tau_standard);
+        let cascade_run = (entry, hostile_per_entry, tau_cascade, seed);
+        let standard_run = (entry, hostile_per_entry, tau_standard, seed);
         let filtered = FilteredCascadedEhgoParams::new(cascaded, 0.002);
-        let t = campaign::<T, 3, _>(
-            FilteredCascadedEhgo::<T, 3>::new(&filtered).unwrap(),
-            entry,
-            hostile_per_entry,
-            tau_cascade,
-            seed,
+        run(
+            "CascadedEhgo",
+            CascadedEhgo::<T, 3>::new(&cascaded).unwrap(),
+            cascade_run,
         );
-        report("FilteredCascadedEhgo", entry, &t, tau_cascade);
-        let t = campaign::<T, 3, _>(
-            LowPowerEhgo::<T, 3>::new(&LowPowerEhgoParams::binomial(EPS, H)).unwrap(),
-            entry,
-            hostile_per_entry,
-            tau_standard,
-            seed,
+        run(
+            "StandardEhgo (predictor)",
+            StandardEhgo::<T, 3>::new(&standard).unwrap(),
+            standard_run,
         );
-        report("LowPowerEhgo", entry, &t, tau_standard);
+        let filtered_standard = StandardEhgo::<T, 3>::new(&standard.with_filtered_estimate());
+        run(
+            "StandardEhgo (filtered)",
+            filtered_standard.unwrap(),
+            standard_run,
+        );
+        let filtered_cascade = FilteredCascadedEhgo::<T, 3>::new(&filtered).unwrap();
+        run("FilteredCascadedEhgo", filtered_cascade, cascade_run);
+        let low_power = LowPowerEhgo::<T, 3>::new(&LowPowerEhgoParams::binomial(EPS, H));
+        run("LowPowerEhgo", low_power.unwrap(), standard_run);
     }
 }
 

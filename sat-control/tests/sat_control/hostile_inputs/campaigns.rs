@@ -166,12 +166,13 @@ fn cascaded_loop<T: Scalar>() -> OutputFeedbackLoop<CascadedEhgo<T, 3>, T, 3> {
             .with_input_gain(InputGain::NominalMass([M; 3])),
     )
     .unwrap();
-    let law = SaturatedLaw::new(
-        &LawParams::uniform(9.0, 6.0, 15.0, M),
-        SmoothSat::new(0.5).unwrap(),
-    )
-    .unwrap();
-    OutputFeedbackLoop::new(observer, law)
+    OutputFeedbackLoop::new(observer, campaign_law())
+}
+
+/// The law of both campaign loops: `kp = 9`, `kd = 6`, bound 15, smooth saturation.
+fn campaign_law<T: Scalar>() -> SaturatedLaw<T, 3> {
+    let sat = SmoothSat::new(0.5).unwrap();
+    SaturatedLaw::new(&LawParams::uniform(9.0, 6.0, 15.0, M), sat).unwrap()
 }
 
 fn standard_loop<T: Scalar>() -> OutputFeedbackLoop<StandardEhgo<T, 3>, T, 3> {
@@ -179,12 +180,7 @@ fn standard_loop<T: Scalar>() -> OutputFeedbackLoop<StandardEhgo<T, 3>, T, 3> {
         &StandardEhgoParams::binomial(0.05, H).with_input_gain(InputGain::NominalMass([M; 3])),
     )
     .unwrap();
-    let law = SaturatedLaw::new(
-        &LawParams::uniform(9.0, 6.0, 15.0, M),
-        SmoothSat::new(0.5).unwrap(),
-    )
-    .unwrap();
-    OutputFeedbackLoop::new(observer, law)
+    OutputFeedbackLoop::new(observer, campaign_law())
 }
 
 /// The loop blames the measurement for a measurement of −1.7e308.
