@@ -107,22 +107,12 @@ fn a_parameter_file_builds_the_observer_it_names() {
         CascadedEhgo::<f32, 2>::new(&params).unwrap(),
         CascadedEhgo::<f32, 2>::new(&expected).unwrap()
     );
-    let three = text.replace("[0.02,0.05]", "[0.02,0.05,0.1]");
-    let error = serde_json::from_str::<CascadedEhgoParams<2>>(&three).unwrap_err();
-    assert!(
-        error
-            .to_string()
-            .contains("invalid length 3, expected a sequence of 2 elements"),
-        "{error}"
-    );
-    let one = text.replace("[0.02,0.05]", "[0.02]");
-    let error = serde_json::from_str::<CascadedEhgoParams<2>>(&one).unwrap_err();
-    assert!(
-        error
-            .to_string()
-            .contains("invalid length 1, expected a sequence of 2 elements"),
-        "{error}"
-    );
+    for (epsilon, length) in [("[0.02,0.05,0.1]", 3), ("[0.02]", 1)] {
+        let wrong = text.replace("[0.02,0.05]", epsilon);
+        let error = serde_json::from_str::<CascadedEhgoParams<2>>(&wrong).unwrap_err();
+        let expected = format!("invalid length {length}, expected a sequence of 2 elements");
+        assert!(error.to_string().contains(&expected), "{error}");
+    }
     // A matrix row too long or too short is refused the same way.
     let matrix = r#"{"InverseOf":[[2.0,0.0],[0.0,2.0]]}"#;
     let gain: InputGain<2> = serde_json::from_str(matrix).unwrap();

@@ -58,27 +58,18 @@ fn a_stiffness_whose_forces_overflow_f32_is_refused_in_f32_only() {
     let mut params = MechanismParams::paper_mechanism();
     params.contact_stiffness = 1e30;
     params.restitution = 0.5;
-    assert_eq!(
-        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
-        Some(Error::OutOfRange("contact_stiffness"))
-    );
-    assert!(Mechanism::<f64>::new(&params, PinchCapstan::paper()).is_ok());
+    refused_in_f32(&params, "contact_stiffness");
+    assert!(refusal::<f64>(&params).is_none());
     // The same for a joint stiffness, and a value just inside the margin is accepted.
     let mut params = MechanismParams::paper_mechanism();
     params.joint_stiffness = 1e30;
-    assert_eq!(
-        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
-        Some(Error::OutOfRange("joint_stiffness"))
-    );
+    refused_in_f32(&params, "joint_stiffness");
     // The margin counts the whole range, four times MAX_KINEMATIC: 1e29 × 4e6 = 4e35 is
     // beyond 3.4e35 (refused) although 1e29 × 1e6 would not be; 5e28 × 4e6 = 2e35 is inside.
     params.joint_stiffness = 1e29;
-    assert_eq!(
-        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
-        Some(Error::OutOfRange("joint_stiffness"))
-    );
+    refused_in_f32(&params, "joint_stiffness");
     params.joint_stiffness = 5e28;
-    assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
+    assert!(refusal::<f32>(&params).is_none());
 }
 
 #[test]
@@ -89,17 +80,14 @@ fn a_time_constant_below_the_smallest_normal_float_is_refused() {
         let mut params = MechanismParams::paper_mechanism();
         params.pinch_time = value;
         assert_eq!(
-            Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok(),
+            refusal::<f32>(&params).is_none(),
             f32_ok,
             "pinch_time {value:e}"
         );
         if !f32_ok {
-            assert_eq!(
-                Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
-                Some(Error::OutOfRange("pinch_time"))
-            );
+            refused_in_f32(&params, "pinch_time");
         }
-        assert!(Mechanism::<f64>::new(&params, PinchCapstan::paper()).is_ok());
+        assert!(refusal::<f64>(&params).is_none());
     }
 }
 
@@ -108,12 +96,9 @@ fn a_reach_or_torque_beyond_the_margin_is_refused() {
     // |v| ≤ T::MAX/1e3: 1e36 is finite in f32 but beyond 3.4e35.
     let mut params = MechanismParams::paper_mechanism();
     params.capture_reach = 1e36;
-    assert_eq!(
-        Mechanism::<f32>::new(&params, PinchCapstan::paper()).err(),
-        Some(Error::OutOfRange("capture_reach"))
-    );
+    refused_in_f32(&params, "capture_reach");
     params.capture_reach = 1e35;
-    assert!(Mechanism::<f32>::new(&params, PinchCapstan::paper()).is_ok());
+    assert!(refusal::<f32>(&params).is_none());
 }
 
 /// The parameter checks at their edges: a misalignment of exactly π/2 and an asymmetry of
@@ -122,7 +107,7 @@ fn a_reach_or_torque_beyond_the_margin_is_refused() {
 #[test]
 fn parameter_checks_hold_at_their_edges() {
     let p = MechanismParams::paper_mechanism();
-    let ok = |q: MechanismParams| Mechanism::<f64>::new(&q, PinchCapstan::paper()).err();
+    let ok = |q: MechanismParams| refusal::<f64>(&q);
     assert_eq!(
         ok(edited(p, |p| p.max_misalignment = core::f64::consts::FRAC_PI_2)),
         None
@@ -144,4 +129,15 @@ fn parameter_checks_hold_at_their_edges() {
             "{tiny:?}"
         );
     }
+}
+
+/// What building a mechanism in `T` from `params` (with the paper's capacity) refuses.
+fn refusal<T: nalgebra::RealField + Copy>(params: &MechanismParams) -> Option<Error> {
+    Mechanism::<T>::new(params, PinchCapstan::paper()).err()
+}
+
+/// Building `params` in `f32` is refused as out of range, naming `field`.
+#[track_caller]
+fn refused_in_f32(params: &MechanismParams, field: &'static str) {
+    assert_eq!(refusal::<f32>(params), Some(Error::OutOfRange(field)));
 }

@@ -154,51 +154,29 @@ fn strips_wrap_only_a_bar_in_reach_above_them_and_aligned() {
 #[test]
 fn the_joint_pulls_to_the_anchor_but_never_pushes_into_the_bar() {
     let grip = bottom_grip();
+    let wrench = |position: [f64; 3], velocity: [f64; 3], build_up: f64| {
+        joint_wrench(
+            &at(position.into(), velocity.into()),
+            &grip,
+            &GAINS,
+            build_up,
+        )
+        .expect("inside the ranges")
+    };
+    let near = |f: Vector3<f64>, expected: [f64; 3]| (f - Vector3::from(expected)).norm() < 1e-9;
     // 2 mm below the anchor (away from the bar): pulled up with k·0.002 = 10 N.
-    let away = joint_wrench(
-        &at(Vector3::new(0.0, 0.0, -0.027), Vector3::zeros()),
-        &grip,
-        &GAINS,
-        1.0,
-    )
-    .expect("inside the ranges");
-    assert!(
-        (away.force - Vector3::new(0.0, 0.0, 10.0)).norm() < 1e-9,
-        "{}",
-        away.force
-    );
+    let away = wrench([0.0, 0.0, -0.027], [0.0; 3], 1.0);
+    assert!(near(away.force, [0.0, 0.0, 10.0]), "{}", away.force);
     assert!(away.torque.norm() < 1e-12);
     // 2 mm into the bar and 1 mm along +x: the joint would push down (out of the bar) — that
     // is the contact's job, so only the tangential −k·0.001 = −5 N along x remains.
-    let inside = joint_wrench(
-        &at(Vector3::new(0.001, 0.0, -0.023), Vector3::zeros()),
-        &grip,
-        &GAINS,
-        1.0,
-    )
-    .expect("inside the ranges");
-    assert!(
-        (inside.force - Vector3::new(-5.0, 0.0, 0.0)).norm() < 1e-9,
-        "{}",
-        inside.force
-    );
+    let inside = wrench([0.001, 0.0, -0.023], [0.0; 3], 1.0);
+    assert!(near(inside.force, [-5.0, 0.0, 0.0]), "{}", inside.force);
     // Damping: moving down at 0.1 m/s at the anchor adds c·0.1 = 4 N upwards.
-    let moving = joint_wrench(
-        &at(Vector3::new(0.0, 0.0, -0.025), Vector3::new(0.0, 0.0, -0.1)),
-        &grip,
-        &GAINS,
-        1.0,
-    )
-    .expect("inside the ranges");
-    assert!((moving.force - Vector3::new(0.0, 0.0, 4.0)).norm() < 1e-9);
+    let moving = wrench([0.0, 0.0, -0.025], [0.0, 0.0, -0.1], 1.0);
+    assert!(near(moving.force, [0.0, 0.0, 4.0]));
     // The pinch build-up scales the whole wrench.
-    let half = joint_wrench(
-        &at(Vector3::new(0.0, 0.0, -0.027), Vector3::zeros()),
-        &grip,
-        &GAINS,
-        0.5,
-    )
-    .expect("inside the ranges");
+    let half = wrench([0.0, 0.0, -0.027], [0.0; 3], 0.5);
     assert!((half.force - away.force * 0.5).norm() < 1e-12);
 }
 
