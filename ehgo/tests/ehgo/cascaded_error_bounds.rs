@@ -179,33 +179,23 @@ fn check_bounds<T: Scalar>(e: &Experiment) -> Result<(), TestCaseError> {
         let mut max_a: f64 = 0.0;
         for k in 0..e.steps {
             // P1: |e2_k| ≤ q1^k |e2_0| + C2·max_{j<k}|a_j|
-            let e2 = t.x2[k][i] - t.est[k].0[i];
+            let e2 = (t.x2[k][i] - t.est[k].0[i]).abs();
             let bound2 = c.q1().powi(k as i32) * e2_0.abs() + c.c2() * max_a;
             let tol2 = tolerance::<T>(bound2, max_y, c.g2(), max_x2, max_nu);
             prop_assert!(
-                e2.abs() <= bound2 + tol2,
-                "P1 channel {} k {}: |e2| = {} > {} + {}",
-                i,
-                k,
-                e2.abs(),
-                bound2,
-                tol2
+                e2 <= bound2 + tol2,
+                "P1 channel {i} k {k}: |e2| = {e2} > {bound2} + {tol2}"
             );
             // P2: |e3_k| ≤ q2^k|e3_0| + (β2/h)|δ0| S_k + C3x·D3 + C2·J
-            let e3 = t.x3[k][i] - t.est[k].1[i];
+            let e3 = (t.x3[k][i] - t.est[k].1[i]).abs();
             let bound3 = c.q2().powi(k as i32) * e3_0.abs()
                 + c.beta2 / e.h * delta0.abs() * c.s(k)
                 + c.c3x() * d3
                 + c.c2() * j;
             let tol3 = tolerance::<T>(bound3, max_y, c.g3(), max_x3, max_nu);
             prop_assert!(
-                e3.abs() <= bound3 + tol3,
-                "P2 channel {} k {}: |e3| = {} > {} + {}",
-                i,
-                k,
-                e3.abs(),
-                bound3,
-                tol3
+                e3 <= bound3 + tol3,
+                "P2 channel {i} k {k}: |e3| = {e3} > {bound3} + {tol3}"
             );
             max_a = max_a.max(t.a[k][i].abs());
         }
@@ -229,19 +219,11 @@ fn check_zero_initial_error<T: Scalar>(e: &Experiment) -> Result<(), TestCaseErr
             let tol3 = tolerance::<T>(bound3, max_y, c.g3(), d3 * e.h, max_nu);
             prop_assert!(
                 e2 <= bound2 + tol2,
-                "P3 e2 channel {} k {}: {} > {}",
-                i,
-                k,
-                e2,
-                bound2
+                "P3 e2 channel {i} k {k}: {e2} > {bound2}"
             );
             prop_assert!(
                 e3 <= bound3 + tol3,
-                "P3 e3 channel {} k {}: {} > {}",
-                i,
-                k,
-                e3,
-                bound3
+                "P3 e3 channel {i} k {k}: {e3} > {bound3}"
             );
         }
     }

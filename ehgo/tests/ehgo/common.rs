@@ -2,7 +2,7 @@
 //! piecewise-constant signals, the exact constants of §6.2 and the tolerances of §6.6.
 #![allow(dead_code, unreachable_pub)]
 
-use nalgebra::{SVector, convert};
+use nalgebra::{SMatrix, SVector, convert};
 use proptest::prelude::*;
 
 /// The scalars under test, with what their rounding costs (`observer-math` §6.6), and an
@@ -131,4 +131,27 @@ pub fn tolerance<T: Scalar>(
     bound * T::RELATIVE
         + 64.0 * 1.110_223_024_625_156_5e-16 * (max_y * gain + max_estimate)
         + T::KAPPA * T::UNIT * (max_y * gain + max_estimate + max_nu)
+}
+
+/// `(Σ_k |(Mᵏ v)_{D−2}|, Σ_k |(Mᵏ v)_{D−1}|)`: the ℓ1 norms of the impulse response from
+/// `start` of an error system `M` whose last two states are the rate and disturbance errors
+/// (the exact peak-to-peak gains). Stops when the state falls below `floor` or after
+/// `max_steps`.
+pub fn last_two_impulse_sums<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+    start: SVector<f64, D>,
+    max_steps: usize,
+    floor: f64,
+) -> (f64, f64) {
+    let mut v = start;
+    let (mut rate, mut disturbance) = (0.0f64, 0.0f64);
+    for _ in 0..max_steps {
+        rate += v[D - 2].abs();
+        disturbance += v[D - 1].abs();
+        v = m * v;
+        if v.norm() < floor {
+            break;
+        }
+    }
+    (rate, disturbance)
 }

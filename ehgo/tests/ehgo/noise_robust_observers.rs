@@ -70,18 +70,8 @@ fn low_power_error_matrix(l: [f64; 4], h: f64) -> Matrix4<f64> {
 /// `Σ_k |(F^k e4)_i|` for the velocity (ε21) and disturbance (ε22) errors: the exact
 /// peak-to-peak gains from `Δx3`.
 fn low_power_error_gains(l: [f64; 4], h: f64) -> (f64, f64) {
-    let f = low_power_error_matrix(l, h);
-    let mut v = Vector4::<f64>::new(0.0, 0.0, 0.0, 1.0);
-    let (mut g2, mut g3) = (0.0f64, 0.0f64);
-    for _ in 0..2_000_000 {
-        g2 += v[2].abs();
-        g3 += v[3].abs();
-        v = f * v;
-        if v.norm() < 1e-18 {
-            break;
-        }
-    }
-    (g2, g3)
+    let start = Vector4::new(0.0, 0.0, 0.0, 1.0);
+    common::last_two_impulse_sums(&low_power_error_matrix(l, h), start, 2_000_000, 1e-18)
 }
 
 test_support::for_f32_f64! {

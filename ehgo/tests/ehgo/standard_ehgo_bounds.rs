@@ -21,17 +21,7 @@ fn error_gains(l: [f64; 3], h: f64) -> (f64, f64) {
 /// `Σ_k |((A_d − LC)^k v)_i|` for i = 2, 3.
 fn impulse_sums(l: [f64; 3], h: f64, start: Vector3<f64>) -> (f64, f64) {
     let m = Matrix3::new(1.0 - l[0], h, h * h / 2.0, -l[1], 1.0, h, -l[2], 0.0, 1.0);
-    let mut v = start;
-    let (mut g2, mut g3) = (0.0f64, 0.0f64);
-    for _ in 0..200_000 {
-        g2 += v[1].abs();
-        g3 += v[2].abs();
-        v = m * v;
-        if v.norm() < 1e-16 {
-            break;
-        }
-    }
-    (g2, g3)
+    common::last_two_impulse_sums(&m, start, 200_000, 1e-16)
 }
 
 /// Errors per sample, and the largest |y| the observer saw.
