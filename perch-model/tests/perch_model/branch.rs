@@ -1,6 +1,7 @@
 //! The branch as a perch: the spec's table of closed-form figures, the flexibility matrix and
 //! its inverse, and the tip body's equations of motion, pose and frame change.
 
+use crate::common;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use perch_model::{
     Branch, Error, MAX_KINEMATIC, MAX_TIP_LOAD, MechanismWrench, Perch, PerchBody, PerchKind,
@@ -154,30 +155,25 @@ fn branch_parameters_are_refused_by_name_at_their_edges() {
         (|b, v| b.density = v, "density", 100.0, 2e4),
         (|b, v| b.damping_ratio = v, "damping_ratio", 0.0, 1.0),
     ];
-    for (edit, name, lo, hi) in fields {
-        for v in [lo, hi] {
-            let mut b = good;
-            edit(&mut b, v);
-            assert_eq!(b.validate(), Ok(()), "{name} = {v}");
-            assert!(b.figures().is_ok());
+    // The figures agree with the checks wherever the checks pass or find a non-finite field.
+    let validate = |b: &Branch| {
+        let checked = b.validate();
+        if matches!(checked, Ok(()) | Err(Error::NonFinite(_))) {
+            assert_eq!(b.figures().map(|_| ()), checked);
         }
-        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let mut b = good;
-            edit(&mut b, v);
-            assert_eq!(b.validate(), Err(Error::NonFinite(name)), "{name} = {v}");
-            assert_eq!(b.figures(), Err(Error::NonFinite(name)));
-        }
+        checked
+    };
+    let beyond = |lo: f64, hi: f64| {
         let below = if lo == 0.0 {
             -1e-12
         } else {
             lo * (1.0 - 1e-12)
         };
-        for v in [below, hi * (1.0 + 1e-12), -1.0, 1e300, f64::MAX, -f64::MAX] {
-            let mut b = good;
-            edit(&mut b, v);
-            assert_eq!(b.validate(), Err(Error::OutOfRange(name)), "{name} = {v}");
-        }
-    }
+        vec![below, hi * (1.0 + 1e-12), -1.0, 1e300, f64::MAX, -f64::MAX]
+    };
+    common::check_field_edges(good, &fields, validate, beyond, |name, _| {
+        Error::OutOfRange(name)
+    });
     let b = good.figures().unwrap();
     assert_eq!(
         b.natural_frequency_with(-1.0),

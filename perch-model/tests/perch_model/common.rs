@@ -4,7 +4,9 @@
 #![allow(dead_code, unreachable_pub)]
 
 use nalgebra::{RealField, UnitQuaternion, Vector3};
-use perch_model::{GripCapacity, Mechanism, MechanismWrench, Perch, RelativeKinematics, State};
+use perch_model::{
+    Error, GripCapacity, Mechanism, MechanismWrench, Perch, RelativeKinematics, State,
+};
 use test_support::SplitMix64;
 
 /// The relative tolerance of the closed-form comparisons in `for_f32_f64!` bodies
@@ -108,5 +110,36 @@ pub trait MixedVector {
 impl MixedVector for SplitMix64 {
     fn v3<T: RealField + Copy>(&mut self, good: f64) -> Vector3<T> {
         Vector3::from(self.mixed_array::<3>(good)).map(c)
+    }
+}
+
+/// A parameter field as the edge checks see it: its setter, its name in the refusals, and
+/// its inclusive range `[lo, hi]`.
+pub type FieldEdge<P> = (fn(&mut P, f64), &'static str, f64, f64);
+
+/// Each field of `good` at its edges, through `validate`: `lo` and `hi` accepted; NaN and ±∞
+/// refused as `NonFinite(name)`; each of `beyond(lo, hi)` refused as `refusal(name, value)`.
+pub fn check_field_edges<P: Copy>(
+    good: P,
+    fields: &[FieldEdge<P>],
+    validate: impl Fn(&P) -> Result<(), Error>,
+    beyond: impl Fn(f64, f64) -> Vec<f64>,
+    refusal: impl Fn(&'static str, f64) -> Error,
+) {
+    let with = |edit: fn(&mut P, f64), v: f64| {
+        let mut p = good;
+        edit(&mut p, v);
+        validate(&p)
+    };
+    for &(edit, name, lo, hi) in fields {
+        for v in [lo, hi] {
+            assert_eq!(with(edit, v), Ok(()), "{name} = {v}");
+        }
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(with(edit, v), Err(Error::NonFinite(name)), "{name} = {v}");
+        }
+        for v in beyond(lo, hi) {
+            assert_eq!(with(edit, v), Err(refusal(name, v)), "{name} = {v}");
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! The Hunt–Crossley contact: no force step at touch, its calibration (peak and restitution),
 //! the closed-form restitution, friction and the spin couple, and its input ranges.
 
-use crate::common::MixedVector;
+use crate::common::{self, MixedVector};
 use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::contact::{ContactGains, hunt_crossley_force, hunt_crossley_wrench};
 use perch_model::{ContactExponent, Error, HuntCrossley, MAX_KINEMATIC, Perch, RelativeKinematics};
@@ -148,28 +148,15 @@ fn contact_parameters_are_refused_by_name() {
         (|h, v| h.friction_speed = v, "friction_speed", 1e-6, 10.0),
         (|h, v| h.spin_radius = v, "spin_radius", 0.0, 1.0),
     ];
-    for (edit, name, lo, hi) in fields {
-        for v in [lo, hi] {
-            let mut h = good;
-            edit(&mut h, v);
-            assert_eq!(h.validate(), Ok(()), "{name} = {v}");
+    let beyond = |_, hi: f64| vec![hi * (1.0 + 1e-12), 1e300, f64::MAX, -1.0];
+    let refusal = |name, v: f64| {
+        if name == "contact_stiffness" && v < 0.0 {
+            Error::NonPositive(name)
+        } else {
+            Error::OutOfRange(name)
         }
-        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let mut h = good;
-            edit(&mut h, v);
-            assert_eq!(h.validate(), Err(Error::NonFinite(name)), "{name} = {v}");
-        }
-        for v in [hi * (1.0 + 1e-12), 1e300, f64::MAX, -1.0] {
-            let mut h = good;
-            edit(&mut h, v);
-            let want = if name == "contact_stiffness" && v < 0.0 {
-                Error::NonPositive(name)
-            } else {
-                Error::OutOfRange(name)
-            };
-            assert_eq!(h.validate(), Err(want), "{name} = {v}");
-        }
-    }
+    };
+    common::check_field_edges(good, &fields, HuntCrossley::validate, beyond, refusal);
     let mut zero = good;
     zero.stiffness = 0.0;
     assert_eq!(

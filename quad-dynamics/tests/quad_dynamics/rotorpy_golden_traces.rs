@@ -253,16 +253,23 @@ fn data_were_generated_from_the_current_paper_drone() {
     );
 }
 
-#[test]
-fn replays_rotorpy_f64() {
-    for (name, csv, drag_on, kz, tol) in TRACES {
-        let (e, row, col) = replay::<f64>(peer_params(drag_on, kz), csv, wind(drag_on));
-        println!("{name:26} max relative error {e:.2e} (row {row}, state column {col})");
+/// Replays every trace in `T`, each within `tol` of its `f64` tolerance.
+fn replays_rotorpy<T: nalgebra::RealField + Copy + Into<f64>>(tol: impl Fn(f64) -> f64) {
+    let scalar = core::any::type_name::<T>();
+    for (name, csv, drag_on, kz, f64_tol) in TRACES {
+        let (e, row, col) = replay::<T>(peer_params(drag_on, kz), csv, wind(drag_on));
+        let tol = tol(f64_tol);
+        println!("{name:26} {scalar} max relative error {e:.2e} (row {row}, state column {col})");
         assert!(
             e <= tol,
-            "{name}: {e:.3e} > {tol:e} at row {row}, state column {col}"
+            "{name} ({scalar}): {e:.3e} > {tol:e} at row {row}, column {col}"
         );
     }
+}
+
+#[test]
+fn replays_rotorpy_f64() {
+    replays_rotorpy::<f64>(|f64_tol| f64_tol);
 }
 
 #[test]
@@ -271,15 +278,7 @@ fn replays_rotorpy_f32() {
     // roll doublet's residual rate is the small difference of ±2.9 rad/s swings: measured worst
     // 5.5e-3 rad/s (roll doublet, ω_x at 3 s), 7.3e-4 elsewhere. The bound is that with a margin
     // of 2; it still catches the model differences below (0.13 and 0.79 relative).
-    const TOL_F32: f64 = 1e-2;
-    for (name, csv, drag_on, kz, _) in TRACES {
-        let (e, row, col) = replay::<f32>(peer_params(drag_on, kz), csv, wind(drag_on));
-        println!("{name:26} f32 max relative error {e:.2e} (row {row}, state column {col})");
-        assert!(
-            e <= TOL_F32,
-            "{name}: {e:.3e} > {TOL_F32:e} at row {row}, column {col}"
-        );
-    }
+    replays_rotorpy::<f32>(|_| 1e-2);
 }
 
 #[test]
