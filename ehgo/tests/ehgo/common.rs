@@ -67,6 +67,35 @@ impl ExactPlant {
     }
 }
 
+/// Flies `observer` (already started) on `plant` with the disturbance `x3` and the known
+/// acceleration `nu` per sample, the plant driven by `x3 + ν` with `ν` as the observer
+/// received it (rounded to `T`). Returns the errors `(x2 − x̂2, x3 − x̂3)` per sample and the
+/// largest |y| the observer saw.
+pub fn errors_on_the_exact_plant<T: Scalar, O: ehgo::ChannelObserver<T, 1>>(
+    observer: &mut O,
+    mut plant: ExactPlant,
+    h: f64,
+    x3: &[f64],
+    nu: &[f64],
+) -> (Vec<(f64, f64)>, f64) {
+    let mut errors = Vec::with_capacity(x3.len());
+    let mut max_y = 0.0f64;
+    for (&x3_k, &nu_k) in x3.iter().zip(nu) {
+        max_y = max_y.max(plant.x1.abs());
+        let estimate = observer
+            .observe(&SVector::from([to::<T>(plant.x1)]))
+            .unwrap();
+        let nu_t = to::<T>(nu_k);
+        observer.propagate(&SVector::from([nu_t])).unwrap();
+        errors.push((
+            plant.x2 - Into::<f64>::into(estimate.rate[0]),
+            x3_k - Into::<f64>::into(estimate.disturbance[0]),
+        ));
+        plant.step(x3_k + Into::<f64>::into(nu_t), h);
+    }
+    (errors, max_y)
+}
+
 /// The exact constants of one channel of the cascaded EHGO.
 #[derive(Debug, Clone, Copy)]
 pub struct Constants {

@@ -22,23 +22,11 @@ fn errors<T: Scalar, O>(mut observer: O, h: f64, x3: &[f64], nu: &[f64]) -> (Vec
 where
     O: ChannelObserver<T, 1>,
 {
-    let mut plant = ExactPlant { x1: 0.4, x2: 0.0 };
+    let plant = ExactPlant { x1: 0.4, x2: 0.0 };
     observer
         .reset_at_rest(&Vector1::new(to::<T>(plant.x1)))
         .unwrap();
-    let mut out = Vec::with_capacity(x3.len());
-    let mut max_y = 0.0f64;
-    for k in 0..x3.len() {
-        max_y = max_y.max(plant.x1.abs());
-        let e = observer.observe(&Vector1::new(to::<T>(plant.x1))).unwrap();
-        observer.propagate(&Vector1::new(to::<T>(nu[k]))).unwrap();
-        out.push((
-            plant.x2 - Into::<f64>::into(e.rate[0]),
-            x3[k] - Into::<f64>::into(e.disturbance[0]),
-        ));
-        plant.step(x3[k] + nu[k], h);
-    }
-    (out, max_y)
+    errors_on_the_exact_plant(&mut observer, plant, h, x3, nu)
 }
 
 /// Zero the first sample of a piecewise signal (the zero-initial-condition corollary).

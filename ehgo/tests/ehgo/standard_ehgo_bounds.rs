@@ -28,7 +28,7 @@ fn impulse_sums(l: [f64; 3], h: f64, start: Vector3<f64>) -> (f64, f64) {
 fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> (Vec<(f64, f64)>, f64) {
     let params = StandardEhgoParams::<1>::binomial(eps, h);
     let mut observer = StandardEhgo::<T, 1>::new(&params).unwrap();
-    let mut plant = ExactPlant { x1: 0.3, x2: 0.0 };
+    let plant = ExactPlant { x1: 0.3, x2: 0.0 };
     // Zero initial error: x̂ = (y, 0, x3(0)).
     observer
         .reset_to(
@@ -39,20 +39,7 @@ fn run<T: Scalar>(eps: f64, h: f64, x3: &[f64], nu: &[f64]) -> (Vec<(f64, f64)>,
             },
         )
         .unwrap();
-    let mut errors = Vec::with_capacity(x3.len());
-    let mut max_y = 0.0f64;
-    for k in 0..x3.len() {
-        max_y = max_y.max(plant.x1.abs());
-        let est = observer.observe(&Vector1::new(to::<T>(plant.x1))).unwrap();
-        let nu_t = to::<T>(nu[k]);
-        observer.propagate(&Vector1::new(nu_t)).unwrap();
-        errors.push((
-            plant.x2 - Into::<f64>::into(est.rate[0]),
-            x3[k] - Into::<f64>::into(est.disturbance[0]),
-        ));
-        plant.step(x3[k] + Into::<f64>::into(nu_t), h);
-    }
-    (errors, max_y)
+    errors_on_the_exact_plant(&mut observer, plant, h, x3, nu)
 }
 
 #[test]

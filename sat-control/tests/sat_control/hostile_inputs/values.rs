@@ -150,6 +150,23 @@ fn corruptions() -> impl Strategy<Value = Vec<Corruption>> {
     prop::collection::vec((0usize..1000, any::<u8>(), 0usize..3, any::<u8>()), 0..40)
 }
 
+/// [`drive`] of the output-feedback loop of `observer` and the test law, not required to
+/// recover from wild corruptions.
+fn drive_loop<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
+    observer: O,
+    corruptions: &[Corruption],
+    bound: [f64; 3],
+    wild: bool,
+) {
+    drive::<T, _>(
+        OutputFeedbackLoop::new(observer, law::<T>()),
+        corruptions,
+        bound,
+        wild,
+        false,
+    );
+}
+
 fn loops_survive_garbage<T: Scalar>() {
     let bound = B.map(|b| b * 1.5);
     common::runner(12)
@@ -158,29 +175,12 @@ fn loops_survive_garbage<T: Scalar>() {
             |(c, use_standard, wild)| {
                 let gain = InputGain::NominalMass([M; 3]);
                 if use_standard {
-                    let o = StandardEhgo::<T, 3>::new(
-                        &StandardEhgoParams::binomial(0.03, H).with_input_gain(gain),
-                    )
-                    .unwrap();
-                    drive::<T, _>(
-                        OutputFeedbackLoop::new(o, law::<T>()),
-                        &c,
-                        bound,
-                        wild,
-                        false,
-                    );
+                    let params = StandardEhgoParams::binomial(0.03, H).with_input_gain(gain);
+                    drive_loop::<T, _>(StandardEhgo::new(&params).unwrap(), &c, bound, wild);
                 } else {
-                    let o = CascadedEhgo::<T, 3>::new(
-                        &CascadedEhgoParams::uniform(4.0, 1.0, 0.03, H).with_input_gain(gain),
-                    )
-                    .unwrap();
-                    drive::<T, _>(
-                        OutputFeedbackLoop::new(o, law::<T>()),
-                        &c,
-                        bound,
-                        wild,
-                        false,
-                    );
+                    let params =
+                        CascadedEhgoParams::uniform(4.0, 1.0, 0.03, H).with_input_gain(gain);
+                    drive_loop::<T, _>(CascadedEhgo::new(&params).unwrap(), &c, bound, wild);
                 }
                 Ok(())
             },
