@@ -46,6 +46,20 @@ pub fn split_log_normal(points: &[(f64, f64)]) -> Result<SplitLogNormal<f64>> {
     SplitLogNormal::new(fp, dp, sl, sr).map_err(|e| Error::model("split log-normal fit", e))
 }
 
+/// Root-mean-square residual of `curve` over `points` (diameter \[m\], force \[N\]) \[N\]:
+/// √(Σ (F(d) − f)² / n); 0 for no points.
+#[must_use]
+pub fn rms_residual(curve: &dyn GripCapacity<f64>, points: &[(f64, f64)]) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = points
+        .iter()
+        .map(|&(d, f)| (curve.capacity(d) - f).powi(2))
+        .sum();
+    (sum / points.len() as f64).sqrt()
+}
+
 /// Nelder–Mead minimisation of `f` from `start` with an initial simplex of edge `step`.
 fn nelder_mead(
     f: &dyn Fn(&[f64; 4]) -> f64,

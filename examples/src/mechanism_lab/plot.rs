@@ -10,14 +10,25 @@ use super::closure::ClosureStudy;
 use super::pull_test::{PullStudy, TrialOutcome};
 use crate::report::figures::{Plot, err, font};
 
+/// Okabe–Ito colours (colour-blind safe): the fit (vermillion), the means (blue), the weight
+/// (bluish green); trials in greys.
 const TRIAL: RGBColor = RGBColor(150, 150, 150);
-const MEAN: RGBColor = RGBColor(40, 110, 200);
-const FIT: RGBColor = RGBColor(200, 60, 40);
-const WEIGHT: RGBColor = RGBColor(30, 150, 60);
+const FAILED: RGBColor = RGBColor(0, 0, 0);
+const MEAN: RGBColor = RGBColor(0, 114, 178);
+const FIT: RGBColor = RGBColor(213, 94, 0);
+const WEIGHT: RGBColor = RGBColor(0, 158, 115);
 
-/// Fig. 4(a): every trial's peak force (grey), the per-diameter mean with ±1σ error bars (blue),
-/// the fitted curve (red), the model's static capacity at the reference friction (black, thin),
-/// the drone's weight (green) and the operational range it cuts from the fit.
+/// The trials' column beside their diameter's mean and error bar \[mm\], so that neither
+/// hides the other.
+const TRIAL_OFFSET_MM: f64 = 1.2;
+
+/// Fig. 4(a): every trial's peak force (filled grey; hollow black where the strips did not grip,
+/// each such diameter labelled with its count), drawn 1.2 mm left of its diameter; the
+/// per-diameter mean with ±1σ error bars (blue); the least-squares split log-normal (vermillion)
+/// over the diameters tested, with its RMS residual; the model's static capacity at the
+/// reference friction (black, thin); the drone's weight (green) and the gripping range where the
+/// fit is at least the weight (dashed, labelled), marked as the calibration it is. The legend
+/// and the notes are in a column to the right of the data.
 ///
 /// # Errors
 /// No font, or the file could not be written.
@@ -26,21 +37,35 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| Plot(format!("{}: {e}", dir.display())))?;
     }
-    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
+    let root = BitMapBackend::new(path, PULL_TEST_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let d_lo = 25.0;
-    let d_hi = 95.0;
+    let config = &study.config;
+    let title = format!(
+        "Static pull test (Fig. 4a, simulated): {} pulls ({} diameters × {} trials), seed {}, \
+         gauge {:.1} mm/s",
+        study.trials.len(),
+        config.diameters.len(),
+        config.trials,
+        config.seed,
+        config.gauge_speed * 1e3,
+    );
+    let root = root.titled(&title, ("sans-serif", 20)).map_err(err)?;
+    let (plot_area, legend) = root.split_horizontally(900);
+    let (d_data_lo, d_data_hi) = config
+        .diameters
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &d| {
+            (lo.min(d * 1e3), hi.max(d * 1e3))
+        });
+    let d_lo = (d_data_lo - 5.0).min(25.0);
+    let d_hi = (d_data_hi + 5.0).max(95.0);
     let f_hi = study
         .trials
         .iter()
         .map(|t| t.peak_force)
         .fold(study.weight, f64::max)
         * 1.15;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Static pull test (Fig. 4a, simulated): peak-hold force vs perch diameter",
-            ("sans-serif", 22),
-        )
+    let mut chart = ChartBuilder::on(&plot_area)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
@@ -49,40 +74,77 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
     chart
         .configure_mesh()
         .x_desc("perch diameter [mm]")
-        .y_desc("pull-out force [N]")
+        .y_desc("pull-out force (gauge peak hold) [N]")
+        .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    let curve = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
-        (0..=700)
-            .map(|i| d_lo + (d_hi - d_lo) * f64::from(i) / 700.0)
+    // Smooth curves: 0.02 mm steps over [from, to] mm.
+    let curve = |f: &dyn Fn(f64) -> f64, from: f64, to: f64| -> Vec<(f64, f64)> {
+        let n = (((to - from) / 0.02).ceil() as usize).max(2);
+        (0..=n)
+            .map(|i| from + (to - from) * i as f64 / n as f64)
             .map(|d| (d, f(d / 1e3)))
             .collect()
     };
-    if let Some(model) = super::pull_test::nominal_model(&study.config) {
+    if let Some(model) = super::pull_test::nominal_model(config) {
         chart
             .draw_series(LineSeries::new(
-                curve(&|d| model.capacity(d)),
+                curve(&|d| model.capacity(d), d_lo, d_hi),
                 BLACK.stroke_width(1),
             ))
-            .map_err(err)?
-            .label("model F(d), reference friction")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+            .map_err(err)?;
     }
     chart
-        .draw_series(study.trials.iter().map(|t| {
-            let style = if t.outcome == TrialOutcome::NotGripped {
-                TRIAL.stroke_width(1)
-            } else {
-                TRIAL.filled()
-            };
-            Circle::new((t.setup.nominal_diameter * 1e3, t.peak_force), 3, style)
-        }))
-        .map_err(err)?
-        .label("trials (hollow: strips did not grip)")
-        .legend(|(x, y)| Circle::new((x + 10, y), 3, TRIAL.filled()));
+        .draw_series(LineSeries::new(
+            vec![(d_lo, study.weight), (d_hi, study.weight)],
+            WEIGHT.stroke_width(2),
+        ))
+        .map_err(err)?;
+    // The gripping range: dashed verticals from the axis to the weight, each labelled with its
+    // diameter, and a bracket between them.
+    if let Some((a, b)) = study.operational_range {
+        let (a, b) = (a * 1e3, b * 1e3);
+        for d in [a, b] {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(d, 0.0), (d, study.weight)],
+                    7,
+                    5,
+                    FIT.stroke_width(2),
+                ))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((d, study.weight * 0.12))
+                        + Text::new(
+                            format!("{d:.1} mm"),
+                            (6, -8),
+                            ("sans-serif", 15).into_font().color(&FIT),
+                        ),
+                ))
+                .map_err(err)?;
+        }
+        let y = study.weight * 0.3;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(a, y), (b, y)],
+                FIT.stroke_width(1),
+            )))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(
+                EmptyElement::at((0.5 * (a + b), y))
+                    + Text::new(
+                        format!("gripping range (fit ≥ weight): {a:.1}–{b:.1} mm"),
+                        (-150, -22),
+                        ("sans-serif", 15).into_font().color(&FIT),
+                    ),
+            ))
+            .map_err(err)?;
+    }
     for s in &study.summaries {
         let x = s.diameter * 1e3;
-        let (lo, hi) = (s.mean - s.std, s.mean + s.std);
+        let (lo, hi) = ((s.mean - s.std).max(0.0), s.mean + s.std);
         chart
             .draw_series([
                 PathElement::new(vec![(x, lo), (x, hi)], MEAN.stroke_width(2)),
@@ -98,52 +160,196 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
                 .iter()
                 .map(|s| Circle::new((s.diameter * 1e3, s.mean), 5, MEAN.filled())),
         )
-        .map_err(err)?
-        .label("mean ± 1σ")
-        .legend(|(x, y)| Circle::new((x + 10, y), 5, MEAN.filled()));
+        .map_err(err)?;
     if let Some(fit) = &study.fit {
         chart
             .draw_series(LineSeries::new(
-                curve(&|d| fit.capacity(d)),
-                FIT.stroke_width(3),
+                curve(&|d| fit.capacity(d), d_data_lo, d_data_hi),
+                FIT.stroke_width(2),
             ))
-            .map_err(err)?
-            .label("fit (split log-normal)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], FIT.stroke_width(3)));
-    }
-    chart
-        .draw_series(LineSeries::new(
-            vec![(d_lo, study.weight), (d_hi, study.weight)],
-            WEIGHT.stroke_width(2),
-        ))
-        .map_err(err)?
-        .label(format!("drone weight {:.2} N (2.7 kg)", study.weight))
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], WEIGHT.stroke_width(2)));
-    if let Some((a, b)) = study.operational_range {
-        for d in [a, b] {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(d * 1e3, 0.0), (d * 1e3, study.weight)],
-                    WEIGHT.stroke_width(1),
-                ))
-                .map_err(err)?;
-        }
+            .map_err(err)?;
+        // Where the fit peaks (between specimens: the legend column says why).
+        let peak = (fit.peak_diameter() * 1e3, fit.peak_force());
         chart
-            .draw_series([Text::new(
-                format!("range {:.1}–{:.1} mm (paper 35–85)", a * 1e3, b * 1e3),
-                (a * 1e3 + 1.0, study.weight * 0.5),
-                ("sans-serif", 16),
-            )])
+            .draw_series(std::iter::once(
+                EmptyElement::at(peak)
+                    + Cross::new((0, 0), 5, FIT.stroke_width(2))
+                    + Text::new(
+                        format!("fit's peak, {:.1} mm", peak.0),
+                        (-135, -8),
+                        ("sans-serif", 14).into_font().color(&FIT),
+                    ),
+            ))
             .map_err(err)?;
     }
+    // Trials last, so that no marker hides them: gripped filled, not gripped hollow (drawn
+    // larger, on top), each diameter with failures labelled with their count.
     chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
+        .draw_series(
+            study
+                .trials
+                .iter()
+                .filter(|t| t.outcome != TrialOutcome::NotGripped)
+                .map(|t| {
+                    Circle::new(
+                        (
+                            t.setup.nominal_diameter * 1e3 - TRIAL_OFFSET_MM,
+                            t.peak_force,
+                        ),
+                        3,
+                        TRIAL.filled(),
+                    )
+                }),
+        )
         .map_err(err)?;
+    for s in study.summaries.iter() {
+        let failed: Vec<&super::pull_test::TrialResult> = study
+            .trials
+            .iter()
+            .filter(|t| {
+                t.outcome == TrialOutcome::NotGripped
+                    && t.setup.nominal_diameter.to_bits() == s.diameter.to_bits()
+            })
+            .collect();
+        if failed.is_empty() {
+            continue;
+        }
+        let x = s.diameter * 1e3 - TRIAL_OFFSET_MM;
+        chart
+            .draw_series(
+                failed
+                    .iter()
+                    .map(|t| Circle::new((x, t.peak_force), 5, FAILED.stroke_width(2))),
+            )
+            .map_err(err)?;
+        let total = failed.len() + s.gripped;
+        chart
+            .draw_series(std::iter::once(
+                EmptyElement::at((x, 0.0))
+                    + Text::new(
+                        format!("{}/{total} did not grip", failed.len()),
+                        (-10, -28),
+                        ("sans-serif", 14),
+                    ),
+            ))
+            .map_err(err)?;
+    }
+    pull_test_legend(&legend, study)?;
     root.present().map_err(err)
+}
+
+/// The size of [`pull_test`]'s figure \[px\].
+pub const PULL_TEST_SIZE: (u32, u32) = (1300, 680);
+
+/// The legend column of [`pull_test`]: one entry per drawn element, then the notes (the fit's
+/// residual and where it peaks, and the calibration behind the range).
+fn pull_test_legend(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    study: &PullStudy,
+) -> Result<(), Plot> {
+    let font = ("sans-serif", 15).into_font();
+    let small = ("sans-serif", 14).into_font();
+    let mut y = 40;
+    let mut entry = |marker: &dyn Fn(i32) -> Result<(), Plot>, text: &str| -> Result<(), Plot> {
+        marker(y)?;
+        area.draw(&Text::new(text.to_string(), (48, y - 9), font.clone()))
+            .map_err(err)?;
+        y += 24;
+        Ok(())
+    };
+    let line = |color: RGBColor, width: u32| {
+        move |y: i32| -> Result<(), Plot> {
+            area.draw(&PathElement::new(
+                vec![(10, y), (40, y)],
+                color.stroke_width(width),
+            ))
+            .map_err(err)
+        }
+    };
+    entry(
+        &|y| {
+            area.draw(&Circle::new((25, y), 3, TRIAL.filled()))
+                .map_err(err)
+        },
+        "trial, strips gripped",
+    )?;
+    entry(
+        &|y| {
+            area.draw(&Circle::new((25, y), 5, FAILED.stroke_width(2)))
+                .map_err(err)
+        },
+        "trial, strips did not grip (0 N)",
+    )?;
+    entry(
+        &|y| {
+            area.draw(&Circle::new((25, y), 5, MEAN.filled()))
+                .map_err(err)?;
+            area.draw(&PathElement::new(
+                vec![(25, y - 10), (25, y + 10)],
+                MEAN.stroke_width(2),
+            ))
+            .map_err(err)
+        },
+        "mean ± 1σ of the trials",
+    )?;
+    entry(&line(FIT, 2), "fit: split log-normal")?;
+    entry(&line(BLACK, 1), "model F(d), reference friction")?;
+    entry(
+        &line(WEIGHT, 2),
+        &format!("drone weight m g = {:.2} N", study.weight),
+    )?;
+    entry(
+        &|y| {
+            for (a, b) in [(10, 20), (27, 37)] {
+                area.draw(&PathElement::new(vec![(a, y), (b, y)], FIT.stroke_width(2)))
+                    .map_err(err)?;
+            }
+            Ok(())
+        },
+        "gripping range: fit ≥ weight",
+    )?;
+    let mut notes: Vec<String> = vec![
+        format!("Trials are drawn {TRIAL_OFFSET_MM} mm left of their"),
+        "diameter, clear of the mean.".into(),
+        String::new(),
+    ];
+    if let Some(fit) = &study.fit {
+        let points = study.fit_points();
+        notes.extend([
+            format!("Fit: least squares on all {} readings", points.len()),
+            "(zeros included) over the diameters".into(),
+            format!(
+                "tested; RMS residual {:.2} N.",
+                super::fit::rms_residual(fit, &points)
+            ),
+            format!(
+                "The fit peaks at {:.1} mm ({:.1} N),",
+                fit.peak_diameter() * 1e3,
+                fit.peak_force()
+            ),
+            "between specimens: its one left".into(),
+            format!("width (σ_L = {:.3}) must fall to the", fit.sigma_left()),
+            "zeros at the smallest diameter, so its".into(),
+            "peak lies left of the data's broad".into(),
+            "maximum. That is the model's shape,".into(),
+            "not a measured peak.".into(),
+            String::new(),
+        ]);
+    }
+    notes.extend([
+        "Calibrated, not a result: the capacity".to_string(),
+        "F(d) is calibrated to equal the drone's".into(),
+        "weight at 35 and 85 mm (the paper's".into(),
+        "range), so the range the fit cuts".into(),
+        "reproduces it by construction.".into(),
+    ]);
+    y += 14;
+    for note in &notes {
+        area.draw(&Text::new(note.as_str(), (10, y - 8), small.clone()))
+            .map_err(err)?;
+        y += 20;
+    }
+    Ok(())
 }
 
 /// Histograms of trigger-to-contact and trigger-to-locked times (4 ms bins) with the paper's

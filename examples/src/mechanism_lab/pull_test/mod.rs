@@ -426,6 +426,24 @@ pub struct PullStudy {
     pub weight: f64,
 }
 
+/// The readings the fit is made on: (nominal diameter \[m\], peak force \[N\]) of every trial
+/// that ended (a detachment, or 0 N where the strips did not grip).
+fn fit_points(trials: &[TrialResult]) -> Vec<(f64, f64)> {
+    trials
+        .iter()
+        .filter(|t| t.outcome != TrialOutcome::NoDetachment)
+        .map(|t| (t.setup.nominal_diameter, t.peak_force))
+        .collect()
+}
+
+impl PullStudy {
+    /// The readings [`PullStudy::fit`] was made on (see [`fit::split_log_normal`]).
+    #[must_use]
+    pub fn fit_points(&self) -> Vec<(f64, f64)> {
+        fit_points(&self.trials)
+    }
+}
+
 /// Runs every trial (in parallel; the result does not depend on the thread count), fits and
 /// reads off the operational range.
 ///
@@ -481,11 +499,7 @@ pub fn run_study(config: &PullTestConfig, show_progress: bool) -> Result<PullStu
         .collect();
     // Every reading, zeros included: a specimen the strips cannot pinch reads 0 on the gauge,
     // and it is the only data that bounds the curve's steep side.
-    let points: Vec<(f64, f64)> = trials
-        .iter()
-        .filter(|t| t.outcome != TrialOutcome::NoDetachment)
-        .map(|t| (t.setup.nominal_diameter, t.peak_force))
-        .collect();
+    let points = fit_points(&trials);
     let fit = fit::split_log_normal(&points).ok();
     let operational_range = fit
         .as_ref()
