@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, Result};
 use crate::flight::{Family, Tuning};
 use crate::mission;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, layout};
 use crate::stats::{self, Interval};
 
 pub use super::shard::Shard;
@@ -380,6 +380,17 @@ pub fn report(records: &[Record]) -> String {
         let sat = mean_of(rs, 7, |r| r.saturated_s);
         let _ = writeln!(out, " | {closure:>19.1} | {sat:>19.2}");
     }
+    let (before, after) = layout::IMPACT_WINDOW;
+    let _ = writeln!(
+        out,
+        "Columns (every error a magnitude, no sign; each mission's figure, then the mean over the missions that have it, [95 % interval]):\n  \
+         success: perched, hung with the propellers off, escaped and landed; landed: reached the ground under control (after a success or an abort); crashed: hit the ground hard or ended upside down [% of missions];\n  \
+         att X/Y/Z: mean |attitude − live set-point| in roll, pitch and yaw (ZYX Euler angles, yaw wrapped) from {before} s before to {after} s after contact, Table I's window (missions without contact left out) [deg];\n  \
+         pos X/Y/Z: mean |position − reference| per world axis over the gust window t ∈ [{}, {}) s, the fan blowing along y [cm];\n  \
+         closure: trigger command to contact, servo latency included [ms]; saturated: time over the whole mission that the position law saturated or its tilt limit was active [s].",
+        layout::WIND_WINDOW.0,
+        layout::WIND_WINDOW.1,
+    );
     let _ = writeln!(
         out,
         "\nPaired on the same seeds (row − column; success in percentage points, Newcombe 95 % interval, McNemar p; settled = the interval excludes 0 or lies within ±{:.0} pp):",

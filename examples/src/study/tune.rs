@@ -20,6 +20,7 @@ use super::{
 use crate::error::{Error, Result};
 use crate::flight::{Family, LoopRatios, PidScale, PidScales, Tuning};
 use crate::mission;
+use crate::scenario::layout;
 use crate::stats::Interval;
 
 /// Parameter vectors each family may evaluate, by default.
@@ -442,6 +443,19 @@ pub fn tune_report(
             s.rejection_error_deg,
         );
     }
+    let _ = writeln!(
+        out,
+        "Columns (every error a magnitude, no sign; each mission's figure, then the mean over the missions that have it, [95 % interval]):\n  \
+         N: held-out missions flown per family; success: perched, hung with the propellers off, escaped and landed [%];\n  \
+         cost (successes): the tuning cost above (cm + {NOISE_WEIGHT} × ° + {IMPACT_WEIGHT} × °, no unit of its own), mean over the successful missions;\n  \
+         gust: mean |y − y_ref| on the gust axis (world y) over the gust window t ∈ [{}, {}) s [cm]; pos 3-axis: mean |position − reference| over x, y and z in that window, averaged over the axes [cm];\n  \
+         tilt noise: roll and pitch set-point noise in that window, √(Σ Δ² / 2(n − 1)) of successive position-loop set-points, roll and pitch pooled (RMS) [°];\n  \
+         impact response: mean |attitude − set-point frozen at contact (its mean over the {} s before)|, roll and pitch averaged, over the {} s after contact [°].",
+        layout::WIND_WINDOW.0,
+        layout::WIND_WINDOW.1,
+        crate::record::FREEZE_AVERAGE,
+        layout::REJECTION_WINDOW,
+    );
     let _ = writeln!(
         out,
         "\nPaired differences on the same held-out seeds (row − column; negative cost or gust error: the row is better; positive success: the row is better), 95 % interval, settled = interval excludes 0 (ordered) or lies within ±{:.0} pp / ±{:.0} % (equivalent):",
