@@ -126,7 +126,17 @@ fn mission_replay_with_no_argument_prints_every_row_and_writes_the_csv_and_figur
     assert!(csv.starts_with("t,measurement_up,nu_up,cascaded_rate,cascaded_disturbance,"));
     assert!(csv.lines().count() > 1000);
     if !stderr.contains("figure skipped") {
-        assert!(out.join("replay.png").is_file());
+        // At the size `replay::plot::replay` states, and not blank: a blank 1100×950 PNG is a
+        // few kilobytes, the sample flight's figure about 350 kB.
+        let png = std::fs::read(out.join("replay.png")).expect("the figure");
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
+        let word = |at: usize| u32::from_be_bytes(png[at..at + 4].try_into().expect("4 bytes"));
+        assert_eq!((word(16), word(20)), (1100, 950));
+        assert!(
+            png.len() > 100_000,
+            "replay.png looks blank: {} bytes",
+            png.len()
+        );
     }
     let _ = std::fs::remove_dir_all(&cwd);
 }

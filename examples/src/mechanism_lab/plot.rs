@@ -391,9 +391,10 @@ pub fn closure_times(path: &Path, study: &ClosureStudy) -> Result<(), Plot> {
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!(
-                "Closure timing, {} simulated triggers (from the estimated ω_n, ζ and latency: \
-                 not a validation)",
-                study.samples.len()
+                "Closure timing, {} simulated triggers, seed {} (from the estimated ω_n, ζ and \
+                 latency: not a validation)",
+                study.samples.len(),
+                study.seed
             ),
             ("sans-serif", 17),
         )

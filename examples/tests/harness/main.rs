@@ -10,6 +10,7 @@ mod cli;
 mod config;
 mod controllers;
 mod errors;
+mod figures_render;
 mod flight_computer;
 mod mechanism_helpers;
 mod mission_loop;

@@ -13,7 +13,7 @@ use perching_mission::{Error, Family};
 
 use crate::{success, synthetic_result};
 
-fn temp(name: &str) -> PathBuf {
+pub(crate) fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("harness-report-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
@@ -250,7 +250,7 @@ fn is_png(path: &std::path::Path) -> bool {
 }
 
 /// Where the machine has no font, every figure says so in a typed error instead.
-fn drawn_or_no_font(result: Result<(), figures::Plot>, path: &std::path::Path) {
+pub(crate) fn drawn_or_no_font(result: Result<(), figures::Plot>, path: &std::path::Path) {
     match result {
         Ok(()) => assert!(is_png(path), "{} is not a PNG", path.display()),
         Err(e) => assert!(e.0.contains("font"), "{e}"),
@@ -258,7 +258,7 @@ fn drawn_or_no_font(result: Result<(), figures::Plot>, path: &std::path::Path) {
 }
 
 /// A PNG's width and height (its IHDR chunk) and its size in bytes.
-fn png_shape(path: &std::path::Path) -> (u32, u32, usize) {
+pub(crate) fn png_shape(path: &std::path::Path) -> (u32, u32, usize) {
     let bytes = std::fs::read(path).expect("the figure was written");
     assert!(is_png(path), "{} is not a PNG", path.display());
     let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
@@ -306,7 +306,7 @@ fn about(x: f64) -> Interval {
     }
 }
 
-fn summary(success_rate: f64, gust: f64, noise: f64) -> Summary {
+pub(crate) fn summary(success_rate: f64, gust: f64, noise: f64) -> Summary {
     Summary {
         missions: 2,
         success: Interval {
