@@ -11,7 +11,7 @@ use quad_dynamics::{QuadParams, Quadrotor, RigidBodyState};
 
 use crate::error::{Error, Result};
 use crate::flight::{AbortReason, Family, FlightComputer, FlightSetup, Phase, Plan, Tuning};
-use crate::record::{Metrics, Recorder, Tick, TraceRow};
+use crate::record::{AttitudeSample, Metrics, Recorder, Tick, TraceRow};
 use crate::scenario::{Scenario, layout};
 use crate::world::{World, truth_params};
 
@@ -75,6 +75,9 @@ pub struct MissionResult {
     pub metrics: Metrics,
     /// The 100 Hz trace.
     pub trace: Vec<TraceRow>,
+    /// The attitude and its set-point at every physics step around the first contact
+    /// ([`record::CONTACT_WINDOW`](crate::record::CONTACT_WINDOW)); empty without a contact.
+    pub contact_window: Vec<AttitudeSample>,
 }
 
 /// One mission in flight.
@@ -275,6 +278,7 @@ impl Mission {
             && outcome.landed
             && outcome.abort.is_none()
             && !outcome.crashed;
+        let contact_window = self.recorder.contact_window();
         let (metrics, trace) = self.recorder.finish(self.t);
         MissionResult {
             family: self.family,
@@ -282,6 +286,7 @@ impl Mission {
             outcome,
             metrics,
             trace,
+            contact_window,
         }
     }
 }

@@ -5,6 +5,8 @@
 mod metrics;
 mod trace;
 
+use std::collections::VecDeque;
+
 use nalgebra::{SVector, UnitQuaternion, Vector3};
 use perch_model::{CaptureOutcome, State as Grip};
 use quad_dynamics::RigidBodyState;
@@ -20,6 +22,21 @@ use crate::world::{StepReport, World};
 
 /// Trace rows are taken every this many physics steps (100 Hz at 1 kHz).
 const TRACE_EVERY: u64 = 10;
+
+/// The window around the first contact that [`Recorder::contact_window`] keeps at every physics
+/// step: this long before and after it \[s\] (Fig. 7's window).
+pub const CONTACT_WINDOW: (f64, f64) = (1.0, 1.5);
+
+/// The attitude at one physics step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeSample {
+    /// Time \[s\].
+    pub t: f64,
+    /// True ZYX Euler angles \[deg\].
+    pub euler_deg: Vector3<f64>,
+    /// The attitude set-point the flight computer holds \[deg\].
+    pub setpoint_deg: Vector3<f64>,
+}
 
 /// Everything one physics step offers the recorder.
 #[derive(Debug, Clone, Copy)]
@@ -52,6 +69,10 @@ pub struct Recorder {
     /// (t, true Euler angles, set-point) at the attitude rate \[s, rad, rad\].
     attitude_samples: Vec<(f64, [f64; 3], [f64; 3])>,
     contact: Option<(f64, Option<f64>)>,
+    /// The attitude at every physics step around the first contact: the last
+    /// [`CONTACT_WINDOW`]`.0` before it (a rolling window until then), then until
+    /// [`CONTACT_WINDOW`]`.1` after it.
+    contact_window: VecDeque<AttitudeSample>,
     first_attempt_gripped: bool,
     impact: Option<Impact>,
     /// `∫F dt` of the first impact so far (world) \[N·s\].
@@ -90,6 +111,7 @@ impl Recorder {
             wind_commands: Vec::new(),
             attitude_samples: Vec::with_capacity(30_000),
             contact: None,
+            contact_window: VecDeque::with_capacity(2600),
             first_attempt_gripped: false,
             impact: None,
             impulse: Vector3::zeros(),
@@ -116,6 +138,7 @@ impl Recorder {
         if tick.flight.contact {
             self.mark_contact(t, step.closure_time, sequence.attempts());
         }
+        self.contact_sample(t, &step.before.attitude, computer.euler_setpoint());
         if let Some(perched) = tick.flight.perched {
             self.mark_perched(t, perched);
         }
@@ -171,6 +194,39 @@ impl Recorder {
                 (step.grip, step.closure),
             );
         }
+    }
+
+    /// One physics step's attitude for the window around the first contact: kept while the
+    /// window is open, the samples older than its start dropped until the contact.
+    fn contact_sample(&mut self, t: f64, truth: &UnitQuaternion<f64>, setpoint: &Vector3<f64>) {
+        let (before, after) = CONTACT_WINDOW;
+        if self.contact.is_some_and(|(tc, _)| t > tc + after) {
+            return;
+        }
+        self.contact_window.push_back(AttitudeSample {
+            t,
+            euler_deg: quad_dynamics::quaternion_to_euler(truth).map(f64::to_degrees),
+            setpoint_deg: setpoint.map(f64::to_degrees),
+        });
+        if self.contact.is_none() {
+            while self
+                .contact_window
+                .front()
+                .is_some_and(|s| s.t < t - before)
+            {
+                self.contact_window.pop_front();
+            }
+        }
+    }
+
+    /// The attitude at every physics step from [`CONTACT_WINDOW`]`.0` before the first contact
+    /// to [`CONTACT_WINDOW`]`.1` after it; empty without a contact.
+    #[must_use]
+    pub fn contact_window(&self) -> Vec<AttitudeSample> {
+        if self.contact.is_none() {
+            return Vec::new();
+        }
+        self.contact_window.iter().copied().collect()
     }
 
     /// The strips closed on the bar on perch attempt `attempt` (1 = the first).

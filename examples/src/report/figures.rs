@@ -68,15 +68,13 @@ enum Mark {
 const SPAN: RGBColor = RGBColor(225, 225, 225);
 const EVENT: RGBColor = RGBColor(90, 90, 90);
 
-/// What [`panels`] draws: the panels' labels, the window and its axis, each result's time
-/// offset, the smallest half-span of a panel's y-axis (so that a panel of noise is not drawn
+/// What [`panels`] draws: the panels' labels, the window and its axis, the smallest half-span of a panel's y-axis (so that a panel of noise is not drawn
 /// as a swing), and the marks.
 struct Panels<'a> {
     title: String,
     window: (f64, f64),
     x_label: &'a str,
     labels: &'a [&'a str],
-    offsets: Vec<f64>,
     min_half_span: f64,
     marks: &'a [Mark],
 }
@@ -88,11 +86,11 @@ fn panels(
     path: &Path,
     spec: &Panels<'_>,
     results: &[MissionResult],
-    value: &dyn Fn(usize, &crate::record::TraceRow, usize) -> f64,
+    points: &dyn Fn(usize, usize) -> Vec<(f64, f64)>,
 ) -> Result<(), Plot> {
     font()?;
     let rows = spec.labels.len() as u32;
-    let root = BitMapBackend::new(path, (1200, 260 * rows + 60)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1200, panel_height(rows) * rows + 60)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(&spec.title, ("sans-serif", 20)).map_err(err)?;
     let (plots, legend) = root.split_horizontally(1000);
@@ -103,17 +101,11 @@ fn panels(
         .zip(spec.labels)
         .enumerate()
     {
-        let series: Vec<Vec<(f64, f64)>> = results
-            .iter()
-            .zip(&spec.offsets)
-            .enumerate()
-            .map(|(i, (r, &offset))| {
-                r.trace
-                    .iter()
-                    .map(|row| (row.t - offset, row))
-                    .filter(|(t, _)| *t >= w0 && *t <= w1)
-                    .map(|(t, row)| (t, value(i, row, panel)))
-                    .filter(|(_, v)| v.is_finite())
+        let series: Vec<Vec<(f64, f64)>> = (0..results.len())
+            .map(|i| {
+                points(i, panel)
+                    .into_iter()
+                    .filter(|&(t, v)| t >= w0 && t <= w1 && v.is_finite())
                     .collect()
             })
             .collect();
@@ -222,6 +214,23 @@ fn panels(
     root.present().map_err(err)
 }
 
+/// The height of one of `rows` stacked panels \[px\]: lower when there are more than four.
+fn panel_height(rows: u32) -> u32 {
+    if rows > 4 { 200 } else { 260 }
+}
+
+/// A result's trace as (t − `offset`, `value` of the row) points.
+fn trace_points(
+    r: &MissionResult,
+    offset: f64,
+    value: impl Fn(&crate::record::TraceRow) -> f64,
+) -> Vec<(f64, f64)> {
+    r.trace
+        .iter()
+        .map(|row| (row.t - offset, value(row)))
+        .collect()
+}
+
 /// "seed S, one mission per family" for a caption (the seed of the first result).
 fn seed_caption(results: &[MissionResult]) -> String {
     results.first().map_or_else(String::new, |r| {
@@ -229,8 +238,12 @@ fn seed_caption(results: &[MissionResult]) -> String {
     })
 }
 
-/// Fig. 7: attitude around the perch impact, as the error against the set-point frozen at
-/// contact (the impact table's measure), each family on its own contact time.
+/// Fig. 7: attitude around the perch impact, the attitude itself (roll, pitch, yaw) and its
+/// error against the set-point frozen at contact (the impact table's measure: the mean
+/// set-point over the [`FREEZE_AVERAGE`](crate::record::FREEZE_AVERAGE) before contact), each
+/// family on its own contact time, at every physics step
+/// ([`MissionResult::contact_window`]); a result without that window (no contact) is drawn
+/// from its 100 Hz trace.
 ///
 /// # Errors
 /// No font, or the file could not be written.
@@ -244,15 +257,26 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
                 .unwrap_or(layout::START_APPROACH + 2.0)
         })
         .collect();
-    // The set-point at contact, held: the trace row nearest the contact time.
+    // The set-point frozen at contact: its mean over the FREEZE_AVERAGE before it, from the
+    // physics-rate window (the trace row nearest the contact without one).
     let frozen: Vec<nalgebra::Vector3<f64>> = results
         .iter()
         .zip(&offsets)
         .map(|(r, &t0)| {
-            r.trace
+            let before: Vec<nalgebra::Vector3<f64>> = r
+                .contact_window
                 .iter()
-                .min_by(|a, b| (a.t - t0).abs().total_cmp(&(b.t - t0).abs()))
-                .map_or_else(nalgebra::Vector3::zeros, |row| row.euler_setpoint_deg)
+                .filter(|s| s.t <= t0 && s.t > t0 - crate::record::FREEZE_AVERAGE)
+                .map(|s| s.setpoint_deg)
+                .collect();
+            if before.is_empty() {
+                r.trace
+                    .iter()
+                    .min_by(|a, b| (a.t - t0).abs().total_cmp(&(b.t - t0).abs()))
+                    .map_or_else(nalgebra::Vector3::zeros, |row| row.euler_setpoint_deg)
+            } else {
+                before.iter().sum::<nalgebra::Vector3<f64>>() / before.len() as f64
+            }
         })
         .collect();
     let marks = [
@@ -264,15 +288,28 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
         Mark::Line(0.0, "contact"),
         Mark::Dashed(layout::SETTLE, "loops off, spin-down"),
     ];
+    let rate = results
+        .iter()
+        .find(|r| !r.contact_window.is_empty())
+        .map_or_else(
+            || "the 100 Hz trace".to_string(),
+            |r| format!("every {} Hz physics step", r.scenario.rates.physics),
+        );
     let spec = Panels {
         title: format!(
-            "Attitude − set-point frozen at contact (Fig. 7){}",
+            "Attitude, and attitude − set-point frozen at contact (Fig. 7), {rate}{}",
             seed_caption(results)
         ),
         window: (-1.0, 1.5),
         x_label: "t − t_contact [s]",
-        labels: &["roll error [deg]", "pitch error [deg]", "yaw error [deg]"],
-        offsets,
+        labels: &[
+            "roll [deg]",
+            "pitch [deg]",
+            "yaw [deg]",
+            "roll − frozen [deg]",
+            "pitch − frozen [deg]",
+            "yaw − frozen [deg]",
+        ],
         min_half_span: 0.5,
         marks: &marks,
     };
@@ -280,7 +317,22 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
         &dir.join("fig7_attitude_impact.png"),
         &spec,
         results,
-        &|i, row, axis| row.euler_deg[axis] - frozen[i][axis],
+        &|i, panel| {
+            let (axis, minus) = if panel < 3 {
+                (panel, 0.0)
+            } else {
+                (panel - 3, frozen[i][panel - 3])
+            };
+            let r = &results[i];
+            if r.contact_window.is_empty() {
+                trace_points(r, offsets[i], |row| row.euler_deg[axis] - minus)
+            } else {
+                r.contact_window
+                    .iter()
+                    .map(|s| (s.t - offsets[i], s.euler_deg[axis] - minus))
+                    .collect()
+            }
+        },
     )
 }
 
@@ -307,7 +359,6 @@ pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), 
             "z error [cm]",
             "wind at the drone [m/s]",
         ],
-        offsets: vec![0.0; results.len()],
         min_half_span: 1.0,
         marks: &marks,
     };
@@ -315,9 +366,11 @@ pub fn position_under_wind(dir: &Path, results: &[MissionResult]) -> Result<(), 
         &dir.join("fig8_position_wind.png"),
         &spec,
         results,
-        &|_, row, axis| match axis {
-            3 => row.wind.norm(),
-            _ => 100.0 * (row.position[axis] - row.reference[axis]),
+        &|i, axis| {
+            trace_points(&results[i], 0.0, |row| match axis {
+                3 => row.wind.norm(),
+                _ => 100.0 * (row.position[axis] - row.reference[axis]),
+            })
         },
     )
 }

@@ -50,7 +50,7 @@ fn renders(
 }
 
 /// The size in bytes of a blank white PNG of `size`, written to `path` by the figures' backend.
-fn blank_png_bytes(path: &Path, size: (u32, u32)) -> usize {
+pub(crate) fn blank_png_bytes(path: &Path, size: (u32, u32)) -> usize {
     {
         let root = BitMapBackend::new(path, size).into_drawing_area();
         root.fill(&WHITE).expect("a blank fill");

@@ -134,6 +134,24 @@ pub fn synthetic_result(family: Family, scale: f64, outcome: Outcome) -> Mission
             duration_s: 45.0,
         },
         trace,
+        // 1 kHz from 1 s before the contact at 17.5 s to 1.5 s after, with a decaying swing
+        // in roll after it.
+        contact_window: (0..2500)
+            .map(|k| {
+                let t = 16.5 + f64::from(k) * 0.001;
+                let after = t - 17.5;
+                let swing = if after >= 0.0 {
+                    2.0 * scale * (-after / 0.05).exp() * (80.0 * after).sin()
+                } else {
+                    0.0
+                };
+                perching_mission::record::AttitudeSample {
+                    t,
+                    euler_deg: Vector3::new(scale * t.cos() + swing, 0.5 * t.sin(), 0.0),
+                    setpoint_deg: Vector3::zeros(),
+                }
+            })
+            .collect(),
     }
 }
 

@@ -266,7 +266,9 @@ pub(crate) fn png_shape(path: &std::path::Path) -> (u32, u32, usize) {
 }
 
 /// Each mission figure renders from a small run at its stated size, and is not blank: a
-/// blank 1200-pixel-wide PNG compresses to a few kilobytes, a drawn one to far more.
+/// blank PNG of these sizes is 21–25 kB from the figures' backend, the synthetic renders
+/// 284 kB (fig7), 174 kB (fig8) and 208 kB (fig9); each threshold is about a quarter of its
+/// render and at least 1.5 times the blank of its size (checked too).
 #[test]
 fn the_mission_figures_render_at_their_size_and_are_not_blank() {
     let dir = temp("figures");
@@ -274,14 +276,22 @@ fn the_mission_figures_render_at_their_size_and_are_not_blank() {
     let outcome = figures::all(&dir, &results);
     drawn_or_no_font(outcome.clone(), &dir.join("fig7_attitude_impact.png"));
     if outcome.is_ok() {
-        for (name, width, height) in [
-            ("fig7_attitude_impact.png", 1200, 840),
-            ("fig8_position_wind.png", 1200, 1100),
-            ("fig9_trajectory.png", 1200, 1060),
+        for (name, width, height, min_bytes) in [
+            ("fig7_attitude_impact.png", 1200, 1260, 70_000),
+            ("fig8_position_wind.png", 1200, 1100, 45_000),
+            ("fig9_trajectory.png", 1200, 1060, 50_000),
         ] {
             let (w, h, size) = png_shape(&dir.join(name));
             assert_eq!((w, h), (width, height), "{name}");
-            assert!(size > 30_000, "{name} looks blank: {size} bytes");
+            assert!(size > min_bytes, "{name} looks blank: {size} bytes");
+            let blank = crate::figures_render::blank_png_bytes(
+                &dir.join(format!("blank-{name}")),
+                (width, height),
+            );
+            assert!(
+                2 * min_bytes > 3 * blank,
+                "{name}: {min_bytes} vs blank {blank}"
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
