@@ -89,3 +89,48 @@ fn same_seed_same_bytes_different_seed_different_bytes() {
         assert!(first != other, "{family}: seeds 1 and 2 gave the same CSV");
     }
 }
+
+/// Fig. 7's window: every physics step from 1 s before the first contact to 1.5 s after it,
+/// its attitude the trace's where both sample the same instant.
+#[test]
+fn the_contact_window_holds_every_physics_step_around_the_first_contact() {
+    let (before, after) = perching_mission::record::CONTACT_WINDOW;
+    for r in nominal() {
+        let tc = r
+            .metrics
+            .contact_time
+            .expect("the nominal mission touches the bar");
+        let w = &r.contact_window;
+        let dt = 1.0 / f64::from(r.scenario.rates.physics);
+        let (first, last) = (w.first().expect("samples").t, w.last().expect("samples").t);
+        assert!(
+            (first - (tc - before)).abs() <= 1.5 * dt,
+            "{}: starts {first}",
+            r.family
+        );
+        assert!(
+            (last - (tc + after)).abs() <= 1.5 * dt,
+            "{}: ends {last}",
+            r.family
+        );
+        assert!(
+            w.windows(2).all(|p| (p[1].t - p[0].t - dt).abs() < 1e-9),
+            "{}: a step is missing",
+            r.family
+        );
+        let mut matched = 0;
+        for row in r.trace.iter().filter(|row| row.t >= first && row.t <= last) {
+            let s = w
+                .iter()
+                .find(|s| (s.t - row.t).abs() < 1e-9)
+                .expect("the trace's instant is in the window");
+            assert!((s.euler_deg - row.euler_deg).norm() < 1e-9, "{}", r.family);
+            matched += 1;
+        }
+        assert!(
+            matched > 200,
+            "{}: {matched} trace rows in the window",
+            r.family
+        );
+    }
+}
