@@ -41,11 +41,12 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
     root.fill(&WHITE).map_err(err)?;
     let config = &study.config;
     let title = format!(
-        "Static pull test (Fig. 4a, simulated): {} pulls ({} diameters × {} trials), seed {}, \
+        "Static pull test (Fig. 4a, simulated): {} pulls ({} diameters × {} trial{}), seed {}, \
          gauge {:.1} mm/s",
         study.trials.len(),
         config.diameters.len(),
         config.trials,
+        if config.trials == 1 { "" } else { "s" },
         config.seed,
         config.gauge_speed * 1e3,
     );
@@ -241,6 +242,23 @@ pub fn pull_test(path: &Path, study: &PullStudy) -> Result<(), Plot> {
 /// The size of [`pull_test`]'s figure \[px\].
 pub const PULL_TEST_SIZE: (u32, u32) = (1300, 680);
 
+/// `text` in lines of at most `width` characters, broken at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let line = lines.last_mut().expect("one line at least");
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_string());
+        } else {
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+    }
+    lines
+}
+
 /// The legend column of [`pull_test`]: one entry per drawn element, then the notes (the fit's
 /// residual and where it peaks, and the calibration behind the range).
 fn pull_test_legend(
@@ -308,41 +326,65 @@ fn pull_test_legend(
         },
         "gripping range: fit ≥ weight",
     )?;
-    let mut notes: Vec<String> = vec![
-        format!("Trials are drawn {TRIAL_OFFSET_MM} mm left of their"),
-        "diameter, clear of the mean.".into(),
-        String::new(),
-    ];
+    let mut paragraphs: Vec<String> = vec![format!(
+        "Trials are drawn {TRIAL_OFFSET_MM} mm left of their diameter, clear of the mean."
+    )];
     if let Some(fit) = &study.fit {
         let points = study.fit_points();
-        notes.extend([
-            format!("Fit: least squares on all {} readings", points.len()),
-            "(zeros included) over the diameters".into(),
-            format!(
-                "tested; RMS residual {:.2} N.",
-                super::fit::rms_residual(fit, &points)
-            ),
-            format!(
-                "The fit peaks at {:.1} mm ({:.1} N),",
-                fit.peak_diameter() * 1e3,
-                fit.peak_force()
-            ),
-            "between specimens: its one left".into(),
-            format!("width (σ_L = {:.3}) must fall to the", fit.sigma_left()),
-            "zeros at the smallest diameter, so its".into(),
-            "peak lies left of the data's broad".into(),
-            "maximum. That is the model's shape,".into(),
-            "not a measured peak.".into(),
-            String::new(),
-        ]);
+        paragraphs.push(format!(
+            "Fit: least squares on all {} readings (zeros included) over the diameters tested; \
+             RMS residual {:.2} N.",
+            points.len(),
+            super::fit::rms_residual(fit, &points)
+        ));
+        let peak = fit.peak_diameter();
+        let mut text = format!(
+            "The fit peaks at {:.1} mm ({:.1} N)",
+            peak * 1e3,
+            fit.peak_force()
+        );
+        let between = study
+            .summaries
+            .iter()
+            .all(|s| (s.diameter - peak).abs() > 0.5e-3);
+        if between {
+            text.push_str(", between specimens");
+        }
+        let largest_mean = study
+            .summaries
+            .iter()
+            .max_by(|a, b| a.mean.total_cmp(&b.mean))
+            .map(|s| s.diameter);
+        let zeros_below = study
+            .trials
+            .iter()
+            .filter(|t| t.outcome == TrialOutcome::NotGripped && t.setup.nominal_diameter < peak)
+            .map(|t| t.setup.nominal_diameter)
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
+        match (zeros_below, largest_mean) {
+            (Some(zero), Some(top)) if peak < top - 2.5e-3 => text.push_str(&format!(
+                ": its one left width (σ_L = {:.3}) must fall to the 0 N readings at {:.0} mm, \
+                 so its peak lies left of the largest mean (at {:.0} mm). That is the fit's \
+                 shape, not a measured peak.",
+                fit.sigma_left(),
+                zero * 1e3,
+                top * 1e3
+            )),
+            _ => text.push('.'),
+        }
+        paragraphs.push(text);
     }
-    notes.extend([
-        "Calibrated, not a result: the capacity".to_string(),
-        "F(d) is calibrated to equal the drone's".into(),
-        "weight at 35 and 85 mm (the paper's".into(),
-        "range), so the range the fit cuts".into(),
-        "reproduces it by construction.".into(),
-    ]);
+    paragraphs.push(
+        "Calibrated, not a result: the capacity F(d) is calibrated to equal the drone's weight \
+         at 35 and 85 mm (the paper's range), so the range the fit cuts reproduces it by \
+         construction."
+            .into(),
+    );
+    let mut notes: Vec<String> = Vec::new();
+    for p in &paragraphs {
+        notes.extend(wrap(p, 40));
+        notes.push(String::new());
+    }
     y += 14;
     for note in &notes {
         area.draw(&Text::new(note.as_str(), (10, y - 8), small.clone()))
