@@ -923,19 +923,43 @@ fn segment_label(value: &SegmentValue<usize>, labels: &[f64]) -> String {
 }
 
 /// `mission impact`'s figure: the tilt excursion in the second after contact (attitude − the
-/// set-point frozen at contact, max of roll and pitch, mean over offsets) against the approach
-/// speed, per family: thick on the rigid perch, thin for the mean over the branches; the quiet
-/// second before as crosses.
+/// set-point frozen at contact, max of roll and pitch, mean over offsets and seeds of the
+/// first-attempt grips) against the approach speed, per family: thick with filled markers on
+/// the rigid perch, thin with hollow markers for the mean over the branches; the quiet second
+/// before as crosses. The caption names the seeds and offsets, the legend is in a column of its
+/// own.
 ///
 /// # Errors
 /// No font, or the file could not be written.
 pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> Result<(), Plot> {
     font()?;
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1200, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut speeds: Vec<f64> = cells.iter().map(|c| c.speed).collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
+    let distinct = |values: Vec<f64>| -> Vec<f64> {
+        let mut v = values;
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let speeds = distinct(cells.iter().map(|c| c.speed).collect());
+    let offsets = distinct(cells.iter().map(|c| c.offset * 1e3).collect());
+    let mut seeds: Vec<u64> = cells.iter().map(|c| c.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let offsets_mm: Vec<String> = offsets.iter().map(|o| format!("{o:.0}")).collect();
+    let root = root
+        .titled(
+            &format!(
+                "Perch impact: tilt excursion in the 1 s after contact; {} seed{} ({}), offsets {} mm",
+                seeds.len(),
+                if seeds.len() == 1 { "" } else { "s" },
+                crate::study::seeds::written(&seeds, "none"),
+                offsets_mm.join(", ")
+            ),
+            ("sans-serif", 18),
+        )
+        .map_err(err)?;
+    let (plot, legend) = root.split_horizontally(900);
     let mean_of = |family: crate::Family, rigid: bool, speed: f64, after: bool| {
         let v: Vec<f64> = cells
             .iter()
@@ -953,22 +977,24 @@ pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> 
             .collect();
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     };
-    let y_hi = cells
+    // The axis to the largest point drawn (a mean), not to the largest single cell.
+    let y_hi = families
         .iter()
-        .map(|c| c.tilt_excursion().0)
-        .filter(|v| v.is_finite())
+        .flat_map(|&f| {
+            speeds.iter().flat_map(move |&s| {
+                [(true, true), (true, false), (false, true), (false, false)]
+                    .map(|(rigid, after)| mean_of(f, rigid, s, after))
+            })
+        })
+        .flatten()
         .fold(0.0_f64, f64::max)
         * 1.15
         + 1e-3;
     let x_hi = speeds.last().copied().unwrap_or(0.5) * 1.1;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Perch impact: tilt excursion in the 1 s after contact (thick: rigid, thin: branches)",
-            ("sans-serif", 18),
-        )
+    let mut chart = ChartBuilder::on(&plot)
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(55)
+        .y_label_area_size(60)
         .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)
         .map_err(err)?;
     chart
@@ -978,35 +1004,99 @@ pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> 
         .draw()
         .map_err(err)?;
     for &family in families {
-        let color = COLORS[family.index()];
+        let color = COLORS[family.index() % COLORS.len()];
         for rigid in [true, false] {
             let line: Vec<(f64, f64)> = speeds
                 .iter()
                 .filter_map(|&s| mean_of(family, rigid, s, true).map(|y| (s, y)))
                 .collect();
             let width = if rigid { 3 } else { 1 };
-            let series = chart
-                .draw_series(LineSeries::new(line, color.stroke_width(width)))
+            chart
+                .draw_series(LineSeries::new(line.clone(), color.stroke_width(width)))
                 .map_err(err)?;
-            if rigid {
-                series
-                    .label(family.to_string())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-            }
+            // Markers, so that a single speed (a line of one point) still shows.
+            chart
+                .draw_series(line.into_iter().map(|p| {
+                    let style = if rigid {
+                        color.filled()
+                    } else {
+                        color.stroke_width(2)
+                    };
+                    Circle::new(p, 5, style)
+                }))
+                .map_err(err)?;
             let quiet: Vec<(f64, f64)> = speeds
                 .iter()
                 .filter_map(|&s| mean_of(family, rigid, s, false).map(|y| (s, y)))
                 .collect();
             chart
-                .draw_series(quiet.into_iter().map(|p| Cross::new(p, 4, color)))
+                .draw_series(
+                    quiet
+                        .into_iter()
+                        .map(|p| Cross::new(p, 5, color.stroke_width(2))),
+                )
                 .map_err(err)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    let entries: Vec<(String, RGBColor)> = families
+        .iter()
+        .map(|f| (f.to_string(), COLORS[f.index() % COLORS.len()]))
+        .collect();
+    let mut y = family_lines(&legend, &entries)?;
+    let font = ("sans-serif", 15).into_font();
+    let key: [(&dyn Fn(i32) -> Result<(), Plot>, &str); 3] = [
+        (
+            &|y| {
+                legend
+                    .draw(&PathElement::new(
+                        vec![(10, y), (40, y)],
+                        BLACK.stroke_width(3),
+                    ))
+                    .map_err(err)?;
+                legend
+                    .draw(&Circle::new((25, y), 5, BLACK.filled()))
+                    .map_err(err)
+            },
+            "rigid perch, 1 s after contact",
+        ),
+        (
+            &|y| {
+                legend
+                    .draw(&PathElement::new(
+                        vec![(10, y), (40, y)],
+                        BLACK.stroke_width(1),
+                    ))
+                    .map_err(err)?;
+                legend
+                    .draw(&Circle::new((25, y), 5, BLACK.stroke_width(2)))
+                    .map_err(err)
+            },
+            "branches (mean), 1 s after",
+        ),
+        (
+            &|y| {
+                legend
+                    .draw(&Cross::new((25, y), 5, BLACK.stroke_width(2)))
+                    .map_err(err)
+            },
+            "quiet 1 s, ending 0.25 s before",
+        ),
+    ];
+    for (marker, text) in key {
+        marker(y)?;
+        legend
+            .draw(&Text::new(text, (48, y - 9), font.clone()))
+            .map_err(err)?;
+        y += 26;
+    }
+    for note in [
+        "Each point: mean over the offsets",
+        "and seeds of the first-attempt grips.",
+    ] {
+        legend
+            .draw(&Text::new(note, (10, y), font.clone()))
+            .map_err(err)?;
+        y += 22;
+    }
     root.present().map_err(err)
 }

@@ -4,11 +4,11 @@
 //! figures fig7–fig9 are checked in `report.rs`, the replay figure in `tests/replay.rs`.)
 //!
 //! "Not blank": the backend's PNGs compress a blank white image poorly (measured: 9.5 kB at
-//! 1000×550 and 900×560, 15.5 kB at 1300×680, 16 kB at 1500×620, 28 kB at 1560×1090), and the
-//! small inputs here render to 253 kB (pull test), 131 kB (closure), 245 kB (Pareto), 85 kB
-//! (robustness: flat colour cells compress well) and 99 kB (impact) with DejaVu Sans. Each
-//! threshold is about a quarter of its render (robustness: 60 %) and at least 1.5 times the
-//! blank of its size, which the test renders and checks too.
+//! 1000×550, 15.5 kB at 1300×680, 16 kB at 1500×620, 28 kB at 1560×1090), and the small inputs
+//! here render to 252 kB (pull test), 131 kB (closure), 245 kB (Pareto), 85 kB (robustness:
+//! flat colour cells compress well) and 127 kB (impact) with DejaVu Sans. Each threshold is
+//! about a quarter of its render (robustness: 60 %) and at least 1.5 times the blank of its
+//! size, which the test renders and checks too.
 
 use std::path::Path;
 
@@ -214,7 +214,7 @@ fn the_impact_figure_renders_at_its_size_and_is_not_blank() {
         &dir,
         "impact.png",
         |p| figures::impact(p, &cells, &families),
-        (900, 560),
+        (1200, 560),
         30_000,
     );
     let _ = std::fs::remove_dir_all(&dir);
