@@ -922,6 +922,9 @@ fn segment_label(value: &SegmentValue<usize>, labels: &[f64]) -> String {
     }
 }
 
+/// A legend entry's marker, drawn at the height it is given \[px\].
+type Marker<'a> = dyn Fn(i32) -> Result<(), Plot> + 'a;
+
 /// `mission impact`'s figure: the tilt excursion in the second after contact (attitude − the
 /// set-point frozen at contact, max of roll and pitch, mean over offsets and seeds of the
 /// first-attempt grips) against the approach speed, per family: thick with filled markers on
@@ -1044,7 +1047,7 @@ pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> 
         .collect();
     let mut y = family_lines(&legend, &entries)?;
     let font = ("sans-serif", 15).into_font();
-    let key: [(&dyn Fn(i32) -> Result<(), Plot>, &str); 3] = [
+    let key: [(&Marker<'_>, &str); 3] = [
         (
             &|y| {
                 legend
