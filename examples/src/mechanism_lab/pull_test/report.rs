@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use nalgebra::Vector3;
 use perch_model::GripCapacity;
 
-use super::{PullStudy, TrialOutcome, TrialResult};
+use super::{PullStudy, TrialResult};
 
 /// Every trial as CSV (fixed formatting: the same seed gives the same bytes).
 #[must_use]
@@ -127,24 +127,30 @@ pub fn report(study: &PullStudy, sweep: &[TrialResult]) -> String {
             ratio
         );
     }
+    for line in [
+        "  mean, sd, min–max: the gauge's peak hold over the trials (0 N where the strips did not grip);",
+        "  fit: the split log-normal below, at d; F(d) model: the mechanism's static capacity at the",
+        "  reference friction; peak/F(d): over the gripping trials, the mean of each one's peak hold",
+        "  over its own static capacity (1 when the gauge reads the static capacity; by speed below)",
+    ] {
+        let _ = writeln!(out, "{line}");
+    }
     if let Some(f) = &study.fit {
+        let points = study.fit_points();
         let _ = writeln!(
             out,
-            "\nFit (split log-normal, least squares on all {} readings, zeros included): peak {:.2} N at {:.1} mm, σ_L {:.3}, σ_R {:.3}",
-            study
-                .trials
-                .iter()
-                .filter(|t| t.outcome != TrialOutcome::NoDetachment)
-                .count(),
+            "\nFit (split log-normal, least squares on all {} readings, zeros included): peak {:.2} N at {:.1} mm, σ_L {:.3}, σ_R {:.3}; RMS residual {:.2} N",
+            points.len(),
             f.peak_force(),
             f.peak_diameter() * 1e3,
             f.sigma_left(),
-            f.sigma_right()
+            f.sigma_right(),
+            crate::mechanism_lab::fit::rms_residual(f, &points)
         );
     }
     let _ = writeln!(
         out,
-        "Operational range at the weight {:.2} N: fit {}, means {}; paper 35–85 mm",
+        "Operational range at the weight {:.2} N: fit {}, means {} (paper 35–85 mm: calibrated, not a result; F(d) equals the weight at 35 and 85 mm by construction)",
         study.weight,
         mm(study.operational_range),
         mm(study.range_from_means)
