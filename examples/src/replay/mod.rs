@@ -590,6 +590,12 @@ impl Replay {
             }
             let _ = writeln!(out);
         }
+        let _ = writeln!(
+            out,
+            "  RMS: of the estimate minus the reference; lag: the delay of the reference that best \
+             correlates with the estimate (positive: the estimate comes later); corr: the correlation \
+             at zero lag"
+        );
         if bounded {
             let _ = writeln!(
                 out,

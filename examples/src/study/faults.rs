@@ -272,6 +272,12 @@ pub fn faults_report(cells: &[FaultCell], families: &[Family], seeds: &[u64]) ->
         }
         let _ = writeln!(out);
     }
+    let _ = writeln!(
+        out,
+        "Cells: the outcomes with their counts (perched, missed, slipped, lost-tracking, tilt, crashed, incomplete); \
+         the success rate (perched) [%] [Wilson 95 % interval]; safe: every mission ended landed and never crashed, \
+         UNSAFE: at least one crashed or did not land; NaN: a trace row or a metric was not finite."
+    );
     out
 }
 

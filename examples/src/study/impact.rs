@@ -444,6 +444,16 @@ pub fn impact_report(cells: &[ImpactCell], families: &[Family]) -> String {
             );
         }
     }
+    let _ = writeln!(
+        out,
+        "Columns: grips: first-attempt grips / missions [%] [Wilson]; peak: the largest mechanism force on the airframe in the {:.0} ms after the first touch; \
+         J: the net impulse |∫F dt| over those {:.0} ms; ∫|F|dt: push and pull added over them (not an impulse); \
+         v ok: missions whose touch speed was within ±{:.0} % of the asked; gap max: the largest mount-to-surface gap when the strips arrived; \
+         misses: closures on air; slips: grips that broke.",
+        crate::record::IMPACT_PULSE * 1e3,
+        crate::record::IMPACT_PULSE * 1e3,
+        TOUCH_SPEED_TOLERANCE * 100.0
+    );
     let mut speeds: Vec<f64> = Vec::new();
     for c in cells {
         if !speeds.contains(&c.speed) {

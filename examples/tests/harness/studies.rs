@@ -211,8 +211,14 @@ fn the_pareto_report_marks_the_points_no_other_beats_on_both_axes_with_paired_in
     let text = study::pareto_report(&points, &seeds);
     assert!(text.starts_with("Pareto scan"), "{text}");
     assert!(text.contains("4 seeds per point (201-204)"), "{text}");
-    let lines: Vec<&str> = text.lines().skip(2).collect();
+    // The header, the column names, a row per point, then the legend.
+    let lines: Vec<&str> = text
+        .lines()
+        .skip(2)
+        .take_while(|l| !l.starts_with("Columns"))
+        .collect();
     assert_eq!(lines.len(), 6);
+    assert!(text.contains("front: * no other point beats it"), "{text}");
     let marks: Vec<&str> = lines
         .iter()
         .map(|l| l.rsplit('|').next().unwrap_or("").trim())
@@ -349,7 +355,12 @@ fn the_fault_report_counts_outcomes_and_flags_unsafe_and_nan_cells() {
         rotor.contains("crashed 1; 0 [0, 79]; UNSAFE; NaN"),
         "{rotor}"
     );
-    assert_eq!(text.lines().count(), 2 + FAULTS.len());
+    // The header, the column names, a row per fault, the legend.
+    assert_eq!(text.lines().count(), 3 + FAULTS.len());
+    assert!(
+        text.lines().last().is_some_and(|l| l.starts_with("Cells:")),
+        "{text}"
+    );
     let csv = study::faults_csv(&cells);
     assert_eq!(
         csv,
