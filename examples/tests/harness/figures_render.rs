@@ -18,10 +18,10 @@ use perching_mission::mechanism_lab::plot;
 use perching_mission::mechanism_lab::pull_test::{self, PullTestConfig};
 use perching_mission::report::figures;
 use perching_mission::scenario::PerchKind;
-use perching_mission::study::{Cell, ImpactCell, ParetoPoint, PerchCase};
+use perching_mission::study::{Cell, ImpactCell, PerchCase};
 use plotters::prelude::{BitMapBackend, IntoDrawingArea, WHITE};
 
-use crate::report::{drawn_or_no_font, png_shape, summary, temp};
+use crate::report::{drawn_or_no_font, pareto_points, png_shape, summary, temp};
 
 /// Draws with `draw` into `dir/name` and checks the PNG's size and that it is not blank
 /// (nothing to check where the machine has no font: the figure says so in a typed error).
@@ -109,17 +109,7 @@ fn the_closure_times_figure_renders_at_its_size_and_is_not_blank() {
 #[test]
 fn the_pareto_figure_renders_at_its_size_and_is_not_blank() {
     let dir = temp("pareto");
-    let points: Vec<ParetoPoint> = [1.0, 3.0, 12.0]
-        .into_iter()
-        .flat_map(|rho| {
-            [Family::Pid, Family::CascadedEhgo].map(|family| ParetoPoint {
-                family,
-                rho,
-                summary: summary(if rho > 10.0 { 0.5 } else { 1.0 }, 10.0 / rho, 0.01 * rho),
-                samples: Vec::new(),
-            })
-        })
-        .collect();
+    let points = pareto_points();
     renders(
         &dir,
         "pareto.png",

@@ -344,11 +344,10 @@ pub(crate) fn summary(success_rate: f64, gust: f64, noise: f64) -> Summary {
     }
 }
 
-#[test]
-fn the_study_figures_are_pngs() {
-    let dir = temp("study-figures");
-    std::fs::create_dir_all(&dir).expect("a folder");
-    let points: Vec<ParetoPoint> = [1.0, 3.0, 12.0]
+/// A small Pareto scan: PID and cascaded EHGO at ρ = 1, 3, 12, the last point failing half
+/// its missions.
+pub(crate) fn pareto_points() -> Vec<ParetoPoint> {
+    [1.0, 3.0, 12.0]
         .into_iter()
         .flat_map(|rho| {
             [Family::Pid, Family::CascadedEhgo].map(|family| ParetoPoint {
@@ -358,9 +357,15 @@ fn the_study_figures_are_pngs() {
                 samples: Vec::new(),
             })
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn the_study_figures_are_pngs() {
+    let dir = temp("study-figures");
+    std::fs::create_dir_all(&dir).expect("a folder");
     let path = dir.join("pareto.png");
-    drawn_or_no_font(figures::pareto(&path, &points), &path);
+    drawn_or_no_font(figures::pareto(&path, &pareto_points()), &path);
     let cells: Vec<Cell> = [0.5, 1.0, 2.0]
         .into_iter()
         .flat_map(|m| {
