@@ -489,12 +489,17 @@ mod unusable_state {
     };
     use nalgebra::Vector1;
 
+    /// A one-channel filtered EHGO started at rest on the measurement `y`.
+    fn started_at(y: f32) -> FilteredCascadedEhgo<f32, 1> {
+        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
+        let mut o = FilteredCascadedEhgo::new(&FilteredCascadedEhgoParams::new(c, 0.005)).unwrap();
+        o.reset_at_rest(&Vector1::new(y)).unwrap();
+        o
+    }
+
     #[test]
     fn observing_from_an_unusable_state_restarts_and_counts() {
-        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
-        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
-            .unwrap();
-        o.reset_at_rest(&Vector1::new(0.0)).unwrap();
+        let mut o = started_at(0.0);
         o.propagate_acceleration(&Vector1::new(3.0)).unwrap();
         assert!(o.filtered_input_state()[0] != 0.0);
         o.stages.set_at_rest(&Vector1::new(f32::MAX * 0.5));
@@ -507,10 +512,7 @@ mod unusable_state {
     /// makes it non-finite).
     #[test]
     fn a_non_finite_filtered_input_is_not_finite() {
-        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
-        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
-            .unwrap();
-        o.reset_at_rest(&Vector1::new(0.25)).unwrap();
+        let mut o = started_at(0.25);
         assert!(o.is_finite() && ChannelObserver::is_finite(&o));
         o.filtered_input = Vector1::new(f32::NAN);
         assert!(!o.is_finite());
@@ -522,11 +524,8 @@ mod unusable_state {
     /// the last measurement, advances from there, and counts the restart.
     #[test]
     fn propagating_from_an_unusable_state_restarts_and_counts() {
-        let c = CascadedEhgoParams::<1>::uniform(4.0, 1.0, 0.02, 1e-3);
-        let mut o = FilteredCascadedEhgo::<f32, 1>::new(&FilteredCascadedEhgoParams::new(c, 0.005))
-            .unwrap();
+        let mut o = started_at(0.25);
         let y = Vector1::new(0.25);
-        o.reset_at_rest(&y).unwrap();
         let rates = (y, (Vector1::zeros(), Vector1::new(-f32::MAX)));
         o.stages.set_to(&y, &rates);
         o.filtered_input = Vector1::new(-f32::MAX);

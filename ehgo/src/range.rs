@@ -286,10 +286,10 @@ mod tests {
         /// whole `f64` range, subnormals included (`e^−745` is below the smallest subnormal).
         const TICKS: usize = 40_000;
 
-        /// Flies `observer` on a constant `y` and `u`; counts the state words for which
-        /// `acceptable` fails, over every tick.
+        /// Flies `observer` (built, or the construction fails the test) on a constant `y` and
+        /// `u`; counts the state words for which `acceptable` fails, over every tick.
         fn fly<T, O>(
-            mut observer: O,
+            observer: Result<O, crate::Error>,
             (start, y, u): (Vector3<T>, Vector3<T>, Vector3<T>),
             acceptable: fn(T) -> bool,
         ) -> usize
@@ -298,6 +298,7 @@ mod tests {
             O: Observer<Measurement = Vector3<T>, Input = Vector3<T>> + StateWords<T>,
             O::Error: core::fmt::Debug,
         {
+            let mut observer = observer.unwrap_or_else(|e| panic!("{e:?}"));
             let mut abnormal = 0;
             observer
                 .reset_at_rest(&start)
@@ -332,46 +333,21 @@ mod tests {
                     for u in [SVector::zeros(), Vector3::<$t>::new(1.0, -2.0, 0.0)] {
                         let cascaded = CascadedEhgoParams::<3>::uniform(4.0, 1.0, eps, h)
                             .with_input_gain(mass);
+                        let filtered = FilteredCascadedEhgoParams::new(cascaded, eps / 4.0);
+                        let standard = StandardEhgoParams::binomial(eps, h).with_input_gain(mass);
+                        let low_power = LowPowerEhgoParams::binomial(eps, h).with_input_gain(mass);
+                        let run = (start, y, u);
+                        let ok = is_normal_or_zero;
                         let counts = [
+                            fly(CascadedEhgo::<$t, 3>::new(&cascaded), run, ok),
+                            fly(FilteredCascadedEhgo::<$t, 3>::new(&filtered), run, ok),
+                            fly(StandardEhgo::<$t, 3>::new(&standard), run, ok),
                             fly(
-                                CascadedEhgo::<$t, 3>::new(&cascaded).unwrap(),
-                                (start, y, u),
-                                is_normal_or_zero,
+                                StandardEhgo::<$t, 3>::new(&standard.with_filtered_estimate()),
+                                run,
+                                ok,
                             ),
-                            fly(
-                                FilteredCascadedEhgo::<$t, 3>::new(
-                                    &FilteredCascadedEhgoParams::new(cascaded, eps / 4.0),
-                                )
-                                .unwrap(),
-                                (start, y, u),
-                                is_normal_or_zero,
-                            ),
-                            fly(
-                                StandardEhgo::<$t, 3>::new(
-                                    &StandardEhgoParams::binomial(eps, h).with_input_gain(mass),
-                                )
-                                .unwrap(),
-                                (start, y, u),
-                                is_normal_or_zero,
-                            ),
-                            fly(
-                                StandardEhgo::<$t, 3>::new(
-                                    &StandardEhgoParams::binomial(eps, h)
-                                        .with_input_gain(mass)
-                                        .with_filtered_estimate(),
-                                )
-                                .unwrap(),
-                                (start, y, u),
-                                is_normal_or_zero,
-                            ),
-                            fly(
-                                LowPowerEhgo::<$t, 3>::new(
-                                    &LowPowerEhgoParams::binomial(eps, h).with_input_gain(mass),
-                                )
-                                .unwrap(),
-                                (start, y, u),
-                                is_normal_or_zero,
-                            ),
+                            fly(LowPowerEhgo::<$t, 3>::new(&low_power), run, ok),
                         ];
                         assert_eq!(counts, [0; 5], "subnormal state words (u = {u:?})");
                     }

@@ -2,13 +2,17 @@
 
 /// Runs test code for `f32` and for `f64`, in two forms:
 ///
-/// - `for_f32_f64!(name, body)`: tests `name::f32` and `name::f64` calling the generic
-///   `body::<f32>()` and `body::<f64>()`;
+/// - `for_f32_f64!(name)`: tests `name::f32` and `name::f64` calling the generic
+///   `name::<f32>()` and `name::<f64>()` (a module and a function may share a name);
+/// - `for_f32_f64!(name, body)`: the same tests calling `body::<f32>()` and `body::<f64>()`;
 /// - `for_f32_f64! { items }`: the items (tests, `proptest!` blocks, helpers) twice, in modules
 ///   `with_f32` and `with_f64`, each with `use super::*`, `type T` the scalar, `IS_F32`, and
 ///   `tol(f64_tol, f32_tol)`, `c(x)` (an `f64` in `T`) and `f(x)` (a `T` in `f64`).
 #[macro_export]
 macro_rules! for_f32_f64 {
+    ($name:ident) => {
+        $crate::for_f32_f64!($name, $name);
+    };
     ($name:ident, $body:ident) => {
         mod $name {
             #[test]

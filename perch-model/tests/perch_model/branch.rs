@@ -226,6 +226,16 @@ fn perch_bodies_refuse_bad_kinds_and_axes_by_name() {
 for_f32_f64! {
     use num_traits::{One, Zero};
     const REL: f64 = crate::common::rel(IS_F32);
+    /// A tip state: deflection (vertical, horizontal) \[m\], twist \[rad\] and their rates.
+    fn tip(deflection: [f64; 2], twist: f64, rate: [f64; 2], twist_rate: f64) -> TipState<T> {
+        TipState {
+            deflection: Vector2::new(c(deflection[0]), c(deflection[1])),
+            twist: c(twist),
+            deflection_rate: Vector2::new(c(rate[0]), c(rate[1])),
+            twist_rate: c(twist_rate),
+        }
+    }
+
     fn branch_body(d: f64, l: f64, axis: [f64; 3]) -> PerchBody<T> {
         PerchBody::new(PerchKind::Branch(Branch::wooden(d, l)), axis).unwrap()
     }
@@ -257,12 +267,7 @@ for_f32_f64! {
         let body = PerchBody::<T>::new(PerchKind::Rigid { diameter: 0.05 }, [0.0, 1.0, 0.0]).unwrap();
         assert!(!body.is_compliant());
         assert_eq!(body.kind(), PerchKind::Rigid { diameter: 0.05 });
-        let state = TipState {
-            deflection: Vector2::new(c(0.01), c(-0.02)),
-            twist: c(0.1),
-            deflection_rate: Vector2::new(c(1.0), c(2.0)),
-            twist_rate: c(3.0),
-        };
+        let state = tip([0.01, -0.02], 0.1, [1.0, 2.0], 3.0);
         let load = Vector3::new(c(1.0), c(-30.0), c(5.0));
         assert_eq!(body.derivative(&state, &load, &load).unwrap(), TipState::rest());
         assert_eq!(body.pose(&state, &load).unwrap(), TipPose::fixed());
@@ -274,12 +279,7 @@ for_f32_f64! {
         let fig = Branch::wooden(0.035, 0.8).figures().unwrap();
         let (k, m, cb) = (fig.bending_stiffness(), fig.tip_mass(), fig.bending_damping());
         let (kt, jt, ct) = (fig.torsion_stiffness(), fig.tip_polar_inertia(), fig.torsion_damping());
-        let state = TipState {
-            deflection: Vector2::new(c(0.002), c(-0.001)),
-            twist: c(0.003),
-            deflection_rate: Vector2::new(c(0.1), c(0.2)),
-            twist_rate: c(-0.5),
-        };
+        let state = tip([0.002, -0.001], 0.003, [0.1, 0.2], -0.5);
         // Force along z (b₁) and x (b₂ = y × z = x), a moment about x (a × b₁ = y × z = x,
         // turning the tip toward +b₁), about −z (a × b₂ = y × x = −z) and about y (the axis).
         let force = Vector3::new(c(3.0), c(7.0), c(-20.0));
@@ -364,12 +364,7 @@ for_f32_f64! {
     #[test]
     fn the_pose_follows_the_state() {
         let body = branch_body(0.035, 0.8, [0.0, 1.0, 0.0]);
-        let state = TipState {
-            deflection: Vector2::new(c(-0.004), c(0.002)),
-            twist: c(0.01),
-            deflection_rate: Vector2::new(c(0.3), c(-0.1)),
-            twist_rate: c(0.7),
-        };
+        let state = tip([-0.004, 0.002], 0.01, [0.3, -0.1], 0.7);
         let pose = body.pose(&state, &Vector3::zeros()).unwrap();
         let tol: T = c(1e-6);
         assert!((pose.position() - Vector3::new(c(0.002), T::zero(), c(-0.004))).norm() < tol);
@@ -386,12 +381,7 @@ for_f32_f64! {
     #[test]
     fn the_frame_change_makes_the_tip_a_perch_at_rest() {
         let body = branch_body(0.035, 0.8, [0.0, 1.0, 0.0]);
-        let state = TipState {
-            deflection: Vector2::new(c(-0.01), c(0.003)),
-            twist: c(0.02),
-            deflection_rate: Vector2::new(c(-0.2), c(0.05)),
-            twist_rate: c(0.4),
-        };
+        let state = tip([-0.01, 0.003], 0.02, [-0.2, 0.05], 0.4);
         let pose = body.pose(&state, &Vector3::zeros()).unwrap();
         let q = UnitQuaternion::from_euler_angles(c(0.1), c(-0.05), c(0.2));
         let world = RelativeKinematics {

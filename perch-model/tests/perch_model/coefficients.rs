@@ -66,10 +66,7 @@ fn a_stiffness_whose_forces_overflow_f32_is_refused_in_f32_only() {
     refused_in_f32(&params, "joint_stiffness");
     // The margin counts the whole range, four times MAX_KINEMATIC: 1e29 × 4e6 = 4e35 is
     // beyond 3.4e35 (refused) although 1e29 × 1e6 would not be; 5e28 × 4e6 = 2e35 is inside.
-    params.joint_stiffness = 1e29;
-    refused_in_f32(&params, "joint_stiffness");
-    params.joint_stiffness = 5e28;
-    assert!(refusal::<f32>(&params).is_none());
+    f32_margin_edge("joint_stiffness", |p, v| p.joint_stiffness = v, 1e29, 5e28);
 }
 
 #[test]
@@ -94,11 +91,33 @@ fn a_time_constant_below_the_smallest_normal_float_is_refused() {
 #[test]
 fn a_reach_or_torque_beyond_the_margin_is_refused() {
     // |v| ≤ T::MAX/1e3: 1e36 is finite in f32 but beyond 3.4e35.
+    f32_margin_edge("capture_reach", |p, v| p.capture_reach = v, 1e36, 1e35);
+}
+
+/// The paper's mechanism with `name` set to `refused` is refused naming it in `f32` and
+/// accepted in `f64`; set to `accepted`, both accept it.
+fn f32_margin_edge(
+    name: &'static str,
+    set: fn(&mut MechanismParams, f64),
+    refused: f64,
+    accepted: f64,
+) {
     let mut params = MechanismParams::paper_mechanism();
-    params.capture_reach = 1e36;
-    refused_in_f32(&params, "capture_reach");
-    params.capture_reach = 1e35;
-    assert!(refusal::<f32>(&params).is_none());
+    set(&mut params, refused);
+    refused_in_f32(&params, name);
+    assert!(
+        refusal::<f64>(&params).is_none(),
+        "{name} = {refused:e} in f64"
+    );
+    set(&mut params, accepted);
+    assert!(
+        refusal::<f32>(&params).is_none(),
+        "{name} = {accepted:e} in f32"
+    );
+    assert!(
+        refusal::<f64>(&params).is_none(),
+        "{name} = {accepted:e} in f64"
+    );
 }
 
 /// The parameter checks at their edges: a misalignment of exactly π/2 and an asymmetry of

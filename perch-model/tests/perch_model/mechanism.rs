@@ -20,61 +20,38 @@ fn kelvin_voigt_restitution(zeta: f64) -> f64 {
     -(-zeta * phi / wd).exp() * (phi.cos() - zeta / wd * phi.sin())
 }
 
-/// A mechanism driven into `target` by legal commands and steps (`None` if not reachable this
-/// way, which does not happen for any state).
+/// A mechanism driven into `target` by legal commands and steps: each state is one legal
+/// move (a command, or steps on a perch until the state is reached) from an earlier one.
 fn reach<T: RealField + Copy>(target: State) -> Mechanism<T> {
-    let mut m = Mechanism::<T>::paper();
     let grip = below::<T>(0.05, 0.005);
     let far = below::<T>(0.05, 1.0);
-    let dt: T = c(1e-3);
-    let run = |m: &mut Mechanism<T>, k: &RelativeKinematics<T>, until: State| {
+    let mut yank = grip;
+    yank.position.z -= c::<T>(0.05); // 250 N of spring
+    let run = |from: State, k: &RelativeKinematics<T>| {
+        let mut m = reach::<T>(from);
         for _ in 0..5000 {
-            if m.state() == until {
-                return;
+            if m.state() == target {
+                return m;
             }
-            m.step(dt, k).unwrap();
+            m.step(c(1e-3), k).unwrap();
         }
-        panic!("did not reach {until:?}, stuck in {:?}", m.state());
+        panic!("did not reach {target:?}, stuck in {:?}", m.state());
     };
-    match target {
-        State::Armed => {}
-        State::Triggered => m.trigger().unwrap(),
-        State::Closing => {
-            m.trigger().unwrap();
-            run(&mut m, &grip, State::Closing);
-        }
-        State::Gripped => {
-            m.trigger().unwrap();
-            run(&mut m, &grip, State::Gripped);
-        }
-        State::FreeClosed => {
-            m.trigger().unwrap();
-            run(&mut m, &far, State::FreeClosed);
-        }
-        State::Tensioning => {
-            m.trigger().unwrap();
-            run(&mut m, &far, State::FreeClosed);
-            m.tension().unwrap();
-        }
-        State::Slipped => {
-            m.trigger().unwrap();
-            run(&mut m, &grip, State::Gripped);
-            let mut yank = grip;
-            yank.position.z -= c::<T>(0.05); // 250 N of spring
-            run(&mut m, &yank, State::Slipped);
-        }
-        State::Opening => {
-            m.trigger().unwrap();
-            run(&mut m, &grip, State::Gripped);
-            m.escape().unwrap();
-        }
-        State::Released => {
-            m.trigger().unwrap();
-            run(&mut m, &grip, State::Gripped);
-            m.escape().unwrap();
-            run(&mut m, &grip, State::Released);
-        }
-    }
+    let command = |from: State, command: fn(&mut Mechanism<T>) -> Result<(), Error>| {
+        let mut m = reach::<T>(from);
+        command(&mut m).unwrap();
+        m
+    };
+    let m = match target {
+        State::Armed => Mechanism::paper(),
+        State::Triggered => command(State::Armed, Mechanism::trigger),
+        State::Closing | State::Gripped => run(State::Triggered, &grip),
+        State::FreeClosed => run(State::Triggered, &far),
+        State::Tensioning => command(State::FreeClosed, Mechanism::tension),
+        State::Slipped => run(State::Gripped, &yank),
+        State::Opening => command(State::Gripped, Mechanism::escape),
+        State::Released => run(State::Opening, &grip),
+    };
     assert_eq!(m.state(), target);
     m
 }

@@ -51,7 +51,7 @@ fn mixer_is_finite<T: RealField + Copy>() {
     ));
     assert!(a.clipped.yaw && !a.clipped.out_of_range && finite(&a.rotor_thrust));
 }
-for_f32_f64!(mixer_is_finite, mixer_is_finite);
+for_f32_f64!(mixer_is_finite);
 
 /// A huge torque with a tiny step is refused (not `Ok` with an infinite rate), an infinite
 /// yaw is refused, and an overflow is blamed on the input that caused it, not on `M(eta)`.
@@ -122,7 +122,7 @@ fn fan_jet_axis<T: RealField + Copy>() {
         assert!(finite(&jet.velocity(&v3(&mut rng, 5.0), T::zero())));
     }
 }
-for_f32_f64!(fan_jet_axis, fan_jet_axis);
+for_f32_f64!(fan_jet_axis);
 
 /// A 1e6 m/s wind is refused and reported (not |v| ≈ 1e150 with a clean report); a body rate
 /// of 1e200 is refused and the state kept (not a zero quaternion).
@@ -184,7 +184,7 @@ fn quadrotor_ranges<T: RealField + Copy>() {
     );
     assert!(report.is_clean());
 }
-for_f32_f64!(quadrotor_ranges, quadrotor_ranges);
+for_f32_f64!(quadrotor_ranges);
 
 /// This crate's constructors refuse parameters the float type cannot represent.
 #[test]
@@ -284,10 +284,7 @@ fn euler_state_of_any_quaternion_is_finite<T: RealField + Copy>() {
         }
     }
 }
-for_f32_f64!(
-    euler_state_of_any_quaternion_is_finite,
-    euler_state_of_any_quaternion_is_finite
-);
+for_f32_f64!(euler_state_of_any_quaternion_is_finite);
 
 /// A force applied at a lever whose squared norm overflows the scalar (1e30 m in f32) is
 /// accepted when its moment |r|·|F| is within the torque limit and refused beyond it; a
@@ -355,33 +352,18 @@ fn a_far_lever_within_the_limits_is_accepted<T: RealField + Copy>() {
         }
     }
 }
-for_f32_f64!(
-    a_far_lever_within_the_limits_is_accepted,
-    a_far_lever_within_the_limits_is_accepted
-);
+for_f32_f64!(a_far_lever_within_the_limits_is_accepted);
 
-/// Every field of `QuadParams` by name, with a setter (the names the refusals use).
-fn set_field(p: &mut QuadParams, k: usize, v: f64) -> &'static str {
-    match k {
-        0 => (p.mass = v, "mass").1,
-        1 => (p.gravity = v, "gravity").1,
-        2 => (p.inertia[0] = v, "inertia").1,
-        3 => (p.arm_length = v, "arm_length").1,
-        4 => (p.thrust_coefficient = v, "thrust_coefficient").1,
-        5 => (p.torque_coefficient = v, "torque_coefficient").1,
-        6 => (p.rotor_speed_min = v, "rotor_speed_min").1,
-        7 => (p.rotor_speed_max = v, "rotor_speed_max").1,
-        8 => (p.motor_time_constant_up = v, "motor_time_constant_up").1,
-        9 => (p.motor_time_constant_down = v, "motor_time_constant_down").1,
-        10 => (p.parasitic_drag[2] = v, "parasitic_drag").1,
-        11 => (p.rotor_drag = v, "rotor_drag").1,
-        12 => (p.rotor_inflow_drag = v, "rotor_inflow_drag").1,
-        13 => (p.motor_efficiency = v, "motor_efficiency").1,
-        14 => (p.idle_power = v, "idle_power").1,
-        15 => (p.max_step = v, "max_step").1,
-        16 => (p.max_external_force = v, "max_external_force").1,
-        _ => (p.max_external_torque = v, "max_external_torque").1,
-    }
+/// `(name, read, write)` for each named field of `QuadParams`, the name as the refusals give
+/// it (an array field by one element).
+macro_rules! param_fields {
+    ($($field:ident $([$i:literal])?),* $(,)?) => {
+        [$((
+            stringify!($field),
+            (|q| q.$field$([$i])?) as fn(&QuadParams) -> f64,
+            (|q, v| q.$field$([$i])? = v) as fn(&mut QuadParams, f64),
+        )),*]
+    };
 }
 
 /// The name a refusal gives.
@@ -417,31 +399,38 @@ fn each_refusal_names_the_field_at_fault<T: RealField + Copy>() {
         }
     }
     let mut rng = Rng::new(32);
-    let reference = [
-        p.mass,
-        p.gravity,
-        p.inertia[0],
-        p.arm_length,
-        p.thrust_coefficient,
-        p.torque_coefficient,
-        100.0,
-        p.rotor_speed_max,
-        p.motor_time_constant_up,
-        p.motor_time_constant_down,
-        p.parasitic_drag[2],
-        p.rotor_drag,
-        1e-4,
-        p.motor_efficiency,
-        p.idle_power,
-        p.max_step,
-        p.max_external_force,
-        p.max_external_torque,
+    let fields = param_fields![
+        mass,
+        gravity,
+        inertia[0],
+        arm_length,
+        thrust_coefficient,
+        torque_coefficient,
+        rotor_speed_min,
+        rotor_speed_max,
+        motor_time_constant_up,
+        motor_time_constant_down,
+        parasitic_drag[2],
+        rotor_drag,
+        rotor_inflow_drag,
+        motor_efficiency,
+        idle_power,
+        max_step,
+        max_external_force,
+        max_external_torque,
     ];
     for _ in 0..quick() / 10 {
-        let k = rng.below(reference.len());
+        let (field, read, write) = fields[rng.below(fields.len())];
+        // The paper's minimum speed and inflow drag are zero: the hostile values scale
+        // around a typical non-zero value instead.
+        let reference = match field {
+            "rotor_speed_min" => 100.0,
+            "rotor_inflow_drag" => 1e-4,
+            _ => read(&p),
+        };
         let mut q = p;
-        let v = hostile_for::<T>(&mut rng, reference[k]);
-        let field = set_field(&mut q, k, v);
+        let v = hostile_for::<T>(&mut rng, reference);
+        write(&mut q, v);
         match Quadrotor::<T>::new(q) {
             Ok(quad) => {
                 let s = quad.hover_state(Vector3::zeros(), T::zero());
@@ -462,10 +451,7 @@ fn each_refusal_names_the_field_at_fault<T: RealField + Copy>() {
         }
     }
 }
-for_f32_f64!(
-    each_refusal_names_the_field_at_fault,
-    each_refusal_names_the_field_at_fault
-);
+for_f32_f64!(each_refusal_names_the_field_at_fault);
 
 /// Draws a fixed value, whatever it is.
 struct Always(f64);
@@ -548,10 +534,7 @@ fn turbulence_velocity_is_always_finite<T: RealField + Copy>() {
         }
     }
 }
-for_f32_f64!(
-    turbulence_velocity_is_always_finite,
-    turbulence_velocity_is_always_finite
-);
+for_f32_f64!(turbulence_velocity_is_always_finite);
 
 /// The mixer campaign: every allocation finite, within the rotor limits.
 fn mixer_campaign<T: RealField + Copy>(inputs: usize, seed: u64) {

@@ -20,6 +20,30 @@ fn j64() -> Matrix3<f64> {
     )
 }
 
+/// Euler angles `[φ, θ, ψ]` with `|φ|, |ψ| < 3.1` and `|θ| < theta_max` (away from ±90°).
+fn euler_angles(theta_max: f64) -> impl Strategy<Value = Vector3<f64>> {
+    (-3.1f64..3.1, -theta_max..theta_max, -3.1f64..3.1).prop_map(|(a, b, c)| Vector3::new(a, b, c))
+}
+
+/// Euler-angle rates with each component below `max` in magnitude \[rad/s\].
+fn euler_rates(max: f64) -> impl Strategy<Value = Vector3<f64>> {
+    proptest::array::uniform3(-max..max).prop_map(Vector3::from)
+}
+
+/// A random SPD inertia tensor `R·diag(d)·Rᵀ` \[kg·m²\]: a random rotation times a positive
+/// diagonal (principal moments 0.005–0.05), exactly symmetric.
+fn inertias() -> impl Strategy<Value = Matrix3<f64>> {
+    (
+        proptest::array::uniform3(-3.1f64..3.1),
+        proptest::array::uniform3(0.005f64..0.05),
+    )
+        .prop_map(|(angles, d)| {
+            let r = nalgebra::Rotation3::from_euler_angles(angles[0], angles[1], angles[2]);
+            let m = r.matrix() * Matrix3::from_diagonal(&Vector3::from(d)) * r.matrix().transpose();
+            (m + m.transpose()) * 0.5
+        })
+}
+
 #[test]
 fn splitmix64_golden_value() {
     // Reference output of SplitMix64 seeded with 0 (Vigna's splitmix64.c).
@@ -105,15 +129,6 @@ for_f32_f64! {
         Mixer::new(&QuadParams::paper_drone()).unwrap()
     }
 
-    /// A random SPD inertia tensor `R·diag(d)·Rᵀ` \[kg·m²\]: a random rotation times a positive
-    /// diagonal (principal moments 0.005–0.05), in f64.
-    fn random_inertia(angles: [f64; 3], d: [f64; 3]) -> Matrix3<f64> {
-        let r = nalgebra::Rotation3::from_euler_angles(angles[0], angles[1], angles[2]);
-        let m = r.matrix() * Matrix3::from_diagonal(&Vector3::from(d)) * r.matrix().transpose();
-        // Exactly symmetric (the product is, up to rounding).
-        (m + m.transpose()) * 0.5
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(128))]
 
@@ -123,21 +138,17 @@ for_f32_f64! {
         /// ("Ṁ − 2C is skew" holds by construction of C; this does not.)
         #[test]
         fn coriolis_satisfies_newton_euler_everywhere(
-            phi in -3.1f64..3.1, theta in -1.3f64..1.3, psi in -3.1f64..3.1,
-            ed in proptest::array::uniform3(-5.0f64..5.0),
-            axes in proptest::array::uniform3(-3.1f64..3.1),
-            moments in proptest::array::uniform3(0.005f64..0.05),
+            eta in euler_angles(1.3), ed in euler_rates(5.0), jj in inertias(),
         ) {
-            let jj: Matrix3<T> = random_inertia(axes, moments).map(c);
-            let eta = Vector3::new(c(phi), c(theta), c(psi));
-            let edv: Vector3<T> = Vector3::new(c(ed[0]), c(ed[1]), c(ed[2]));
+            let scale = 0.05 * (1.0 + ed.norm()).powi(2);
+            let (eta, edv, jj) = (eta.map(c), ed.map(c), jj.map(c));
             let w = euler_rate_matrix(&eta);
             let wd = euler_rate_matrix_derivative(&eta, &edv);
             let om = w * edv;
             let rhs = w.transpose() * (jj * wd * edv + om.cross(&(jj * om)));
             let lhs = coriolis_matrix(&eta, &edv, &jj) * edv;
-            // Every term is a product of J, two rates and bounded trigonometric factors.
-            let scale = 0.05 * (1.0 + Vector3::from(ed).norm()).powi(2);
+            // Every term is a product of J, two rates and bounded trigonometric factors:
+            // `scale` above.
             let err = f((lhs - rhs).amax());
             prop_assert!(err <= tol(1e-13, 2e-5) * scale, "{err} (scale {scale}): {lhs} vs {rhs}");
         }
@@ -146,14 +157,8 @@ for_f32_f64! {
         /// how `coriolis_matrix` is assembled): `C·η̇ = Ṁ·η̇ − ½·∂(η̇ᵀM(η)η̇)/∂η`.
         #[test]
         fn coriolis_matches_the_lagrangian(
-            phi in -3.1f64..3.1, theta in -1.3f64..1.3, psi in -3.1f64..3.1,
-            ed in proptest::array::uniform3(-5.0f64..5.0),
-            axes in proptest::array::uniform3(-3.1f64..3.1),
-            moments in proptest::array::uniform3(0.005f64..0.05),
+            eta in euler_angles(1.3), edv in euler_rates(5.0), jj in inertias(),
         ) {
-            let jj = random_inertia(axes, moments);
-            let eta = Vector3::new(phi, theta, psi);
-            let edv = Vector3::from(ed);
             let h = 1e-6;
             let kinetic = |e: &Vector3<f64>| (edv.transpose() * inertia_matrix(e, &jj) * edv)[0];
             let grad = Vector3::from_fn(|i, _| {
@@ -168,18 +173,10 @@ for_f32_f64! {
             let scale = 0.05 * (1.0 + edv.norm()).powi(2);
             prop_assert!((got - expected).amax() <= 1e-7 * scale, "{got} vs {expected}");
         }
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(128))]
 
         #[test]
-        fn m_dot_minus_two_c_is_skew(
-            phi in -3.1f64..3.1, theta in -1.4f64..1.4, psi in -3.1f64..3.1,
-            ed in proptest::array::uniform3(-5.0f64..5.0),
-        ) {
-            let eta = Vector3::new(c(phi), c(theta), c(psi));
-            let ed = Vector3::new(c(ed[0]), c(ed[1]), c(ed[2]));
+        fn m_dot_minus_two_c_is_skew(eta in euler_angles(1.4), ed in euler_rates(5.0)) {
+            let (eta, ed) = (eta.map(c), ed.map(c));
             let jj = j();
             let n = inertia_matrix_derivative(&eta, &ed, &jj) - coriolis_matrix(&eta, &ed, &jj) * c(2.0);
             let s = n + n.transpose();
@@ -191,13 +188,8 @@ for_f32_f64! {
         }
 
         #[test]
-        fn m_dot_is_the_time_derivative_of_m(
-            phi in -3.1f64..3.1, theta in -1.3f64..1.3, psi in -3.1f64..3.1,
-            ed in proptest::array::uniform3(-2.0f64..2.0),
-        ) {
+        fn m_dot_is_the_time_derivative_of_m(eta in euler_angles(1.3), edv in euler_rates(2.0)) {
             // Central difference in f64 (the analytic form is checked at the generic precision).
-            let eta = Vector3::new(phi, theta, psi);
-            let edv = Vector3::from(ed);
             let h = 1e-6;
             let jj = j64();
             let fd = (inertia_matrix(&(eta + edv * h), &jj) - inertia_matrix(&(eta - edv * h), &jj)) / (2.0 * h);

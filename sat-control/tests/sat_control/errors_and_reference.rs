@@ -63,7 +63,4 @@ fn reference_is_finite_checks_every_component<T: Scalar>() {
         }
     }
 }
-for_f32_f64!(
-    reference_is_finite_checks_every_component,
-    reference_is_finite_checks_every_component
-);
+for_f32_f64!(reference_is_finite_checks_every_component);

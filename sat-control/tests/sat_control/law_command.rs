@@ -53,7 +53,7 @@ fn command_is_the_documented_law<T: Scalar>() {
     let cmd = law.command(&y, &x, &backwards);
     assert_eq!((cmd.u, cmd.status), (v1(-4.9375), Status::Ok));
 }
-for_f32_f64!(command_is_the_documented_law, command_is_the_documented_law);
+for_f32_f64!(command_is_the_documented_law);
 
 /// The status says whether the saturation changed its argument `v = m0·a_c/B = a_c/4`. With
 /// `x̂3 = −κ` and a zero reference `a_c = −kp·y`:
@@ -76,10 +76,7 @@ fn status_says_whether_the_saturation_acted<T: Scalar>() {
         assert_eq!((cmd.u, cmd.status), (v1(u), status), "y = {y}");
     }
 }
-for_f32_f64!(
-    status_says_whether_the_saturation_acted,
-    status_says_whether_the_saturation_acted
-);
+for_f32_f64!(status_says_whether_the_saturation_acted);
 
 /// The inertia must be symmetric to within `1e-9·max|M0|`: with `max|M0| = 4` an
 /// asymmetry of exactly `4e-9` (the tolerance, reached, not exceeded) is accepted, twice

@@ -110,7 +110,7 @@ fn pid_gain_detour_recovers<T: Scalar>() {
         "{x} vs {xt}, {u} vs {ut}"
     );
 }
-for_f32_f64!(pid_gain_detour_recovers, pid_gain_detour_recovers);
+for_f32_f64!(pid_gain_detour_recovers);
 
 /// Repeated accepted outliers (1e30 in f64, 1e20 in f32) drive
 /// the derivative filter; recovery within the stated bound `T_f·ln(kd·|Δy|/(h·tol))` plus
@@ -137,7 +137,7 @@ fn pid_recovers_from_outliers<T: Scalar>() {
     let (x, v, _) = fly_pid(&mut pid, 0.2, 12.0);
     assert!(x.abs() < 1e-3 && v.abs() < 1e-2, "x {x} v {v}");
 }
-for_f32_f64!(pid_recovers_from_outliers, pid_recovers_from_outliers);
+for_f32_f64!(pid_recovers_from_outliers);
 
 /// A `dt` of 1e-310 is blamed on the time step, not the measurement.
 #[test]
@@ -210,7 +210,7 @@ fn loop_blames_the_measurement<T: Scalar>() {
         Err(Error::InputOutOfRange("measurement"))
     );
 }
-for_f32_f64!(loop_blames_the_measurement, loop_blames_the_measurement);
+for_f32_f64!(loop_blames_the_measurement);
 
 /// `reset(&[1e306])` is refused (accepted, it would hold u = 0 for ever), and the loop keeps
 /// controlling.
@@ -266,10 +266,7 @@ fn loop_report_applied_is_bounded<T: Scalar>() {
     let (x, _) = fly_loop(&mut control, 0.0, 3.0);
     assert!(x < 1e-3, "x {x}");
 }
-for_f32_f64!(
-    loop_report_applied_is_bounded,
-    loop_report_applied_is_bounded
-);
+for_f32_f64!(loop_report_applied_is_bounded);
 
 /// The PID's `report_applied` refuses what is beyond its applied range or not finite.
 #[test]

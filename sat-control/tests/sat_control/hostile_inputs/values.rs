@@ -222,7 +222,7 @@ fn pid_survives_garbage<T: Scalar>() {
         )
         .unwrap();
 }
-for_f32_f64!(pid_survives_garbage, pid_survives_garbage);
+for_f32_f64!(pid_survives_garbage);
 
 /// The law itself, fed NaN/∞ estimates and measurements, gives finite bounded commands.
 fn law_is_total<T: Scalar>() {
@@ -523,7 +523,4 @@ fn pid_recovers_from_one_wild_sample<T: Scalar>() {
         }
     }
 }
-for_f32_f64!(
-    pid_recovers_from_one_wild_sample,
-    pid_recovers_from_one_wild_sample
-);
+for_f32_f64!(pid_recovers_from_one_wild_sample);

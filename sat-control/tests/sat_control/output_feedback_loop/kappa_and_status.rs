@@ -75,10 +75,7 @@ fn loop_has_one_known_acceleration<T: Scalar>() {
     let c = hover(OutputFeedbackLoop::new(wrong, law));
     assert!(c.iter().all(|v| v.abs() < 1e-3), "steady error {c:?}");
 }
-for_f32_f64!(
-    loop_has_one_known_acceleration,
-    loop_has_one_known_acceleration
-);
+for_f32_f64!(loop_has_one_known_acceleration);
 
 /// A finite applied input so large that the observer's state would overflow is refused by
 /// the observer at the next tick; the loop reports it instead of dropping it silently, and

@@ -353,10 +353,7 @@ fn rejected_samples_keep_their_time<T: Scalar>() {
         );
     }
 }
-for_f32_f64!(
-    rejected_samples_keep_their_time,
-    rejected_samples_keep_their_time
-);
+for_f32_f64!(rejected_samples_keep_their_time);
 
 /// Coefficients valid in `f64` are checked again in `T`: what overflows or underflows `f32`
 /// is a typed error naming the field, not a dead (or infinite) controller.

@@ -75,10 +75,7 @@ fn conditional_integration_blocks_only_the_limited_direction<T: Scalar>() {
     // Request 4·0.125 + 0.0625.
     assert_eq!((second.u, second.status), (v1(0.5625), Status::Ok));
 }
-for_f32_f64!(
-    conditional_integration_blocks_only_the_limited_direction,
-    conditional_integration_blocks_only_the_limited_direction
-);
+for_f32_f64!(conditional_integration_blocks_only_the_limited_direction);
 
 /// Conditional integration judges the reported applied output: with limits `±10` the
 /// request 2 is delivered by the PID, but the actuator reports 1 (clipped high), so the
@@ -95,10 +92,7 @@ fn conditional_integration_follows_the_report<T: Scalar>() {
     let (_, _, i) = two_steps::<T>(&p, -0.5, -0.5, Some(-1.0));
     assert_eq!(i, 0.0);
 }
-for_f32_f64!(
-    conditional_integration_follows_the_report,
-    conditional_integration_follows_the_report
-);
+for_f32_f64!(conditional_integration_follows_the_report);
 
 /// One back-calculation step, `I ← I + ki·e·h + (u_applied − u_requested)·h/(T_t + h)`, with
 /// `T_t = h = 0.5` (gain 1/2):
@@ -126,10 +120,7 @@ fn back_calculation_step_is_exact<T: Scalar>() {
     let (_, _, i) = two_steps::<T>(&slow, 0.5, 0.5, None);
     assert_eq!(i, 0.0);
 }
-for_f32_f64!(
-    back_calculation_step_is_exact,
-    back_calculation_step_is_exact
-);
+for_f32_f64!(back_calculation_step_is_exact);
 
 /// Both schemes: the conditional block removes `ki·e·h`, the back-calculation term remains:
 /// `0 + (1 − 2)/2 = −0.5` high, `+0.5` low.
@@ -140,7 +131,7 @@ fn both_schemes_step_is_exact<T: Scalar>() {
     let (_, _, i) = two_steps::<T>(&p, -0.5, -0.5, None);
     assert_eq!(i, 0.5);
 }
-for_f32_f64!(both_schemes_step_is_exact, both_schemes_step_is_exact);
+for_f32_f64!(both_schemes_step_is_exact);
 
 /// The request is the documented sum, each term with its own sign: `kp = 4`, `e = 0.0625`
 /// (0.25), `kd = 0.5` with `ṙ = 0.25` and no measured rate on the first update (0.125),
@@ -167,7 +158,7 @@ fn request_is_the_documented_sum<T: Scalar>() {
     let cmd = pid.update(&v1(0.0), &r, to(0.5));
     assert_eq!((cmd.u, cmd.status), (v1(0.0), Status::Ok));
 }
-for_f32_f64!(request_is_the_documented_sum, request_is_the_documented_sum);
+for_f32_f64!(request_is_the_documented_sum);
 
 /// A request exactly at a limit is delivered as it is (`Ok`); just beyond it is `Saturated`.
 /// `kp = 4`: `e = 0.25` requests 1.0 = `output_max`, `e = −0.25` requests −1.0, `e = 0.375`
@@ -186,4 +177,4 @@ fn request_at_the_limit_is_ok<T: Scalar>() {
         assert_eq!(pid.output(), v1(u));
     }
 }
-for_f32_f64!(request_at_the_limit_is_ok, request_at_the_limit_is_ok);
+for_f32_f64!(request_at_the_limit_is_ok);

@@ -64,10 +64,7 @@ fn input_limit_follows_the_dominant_term<T: Scalar>() {
         assert_close(hi, h / eps, "dt_max");
     }
 }
-for_f32_f64!(
-    input_limit_follows_the_dominant_term,
-    input_limit_follows_the_dominant_term
-);
+for_f32_f64!(input_limit_follows_the_dominant_term);
 
 /// `set_gains` derives the ranges again from the new gains (the same formula).
 fn set_gains_rederives_the_input_limit<T: Scalar>() {
@@ -79,10 +76,7 @@ fn set_gains_rederives_the_input_limit<T: Scalar>() {
     pid.set_gains([1.0], [1e8], [0.0]).unwrap();
     assert_close(pid.input_limit(), t_max / 1024.0 / (1e8 * h / eps), "ki");
 }
-for_f32_f64!(
-    set_gains_rederives_the_input_limit,
-    set_gains_rederives_the_input_limit
-);
+for_f32_f64!(set_gains_rederives_the_input_limit);
 
 /// The refusal `input_limit < 1` at its boundary: `kp = T::MAX/1024` (a power-of-two
 /// division, exact) gives `input_limit = 1` exactly and is accepted; 1e-9 more gives
@@ -109,10 +103,7 @@ fn unit_input_limit_is_the_boundary<T: Scalar>() {
     pid.set_gains([kp], [0.0], [0.0]).unwrap();
     assert_eq!(pid.input_limit(), T::one());
 }
-for_f32_f64!(
-    unit_input_limit_is_the_boundary,
-    unit_input_limit_is_the_boundary
-);
+for_f32_f64!(unit_input_limit_is_the_boundary);
 
 /// A sample period whose `dt_max = h/ε` overflows `T` is refused: `h = 4·ε·T::MAX` is finite
 /// in `T` and gives `dt_max = 4·T::MAX`. In `f32` (ranges derived in `f64`) the input limit
@@ -136,7 +127,7 @@ fn overflowing_dt_max_is_refused<T: Scalar>() {
     assert_close(lo, long * eps, "dt_min");
     assert_close(hi, t_max / 4.0, "dt_max");
 }
-for_f32_f64!(overflowing_dt_max_is_refused, overflowing_dt_max_is_refused);
+for_f32_f64!(overflowing_dt_max_is_refused);
 
 /// The span a good update integrates over is the time since the last accepted one, at most
 /// `dt_max`: after a refused sample of `dt_max` and a good one of `dt_max` (twice `dt_max` in

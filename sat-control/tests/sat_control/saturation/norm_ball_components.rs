@@ -46,7 +46,7 @@ fn nan_and_infinite_components<T: Scalar>() {
         "{u:?}"
     );
 }
-for_f32_f64!(nan_and_infinite_components, nan_and_infinite_components);
+for_f32_f64!(nan_and_infinite_components);
 
 /// Inside the ball means `‖v‖ ≤ radius`, whatever the largest component: `(1.5, 0, 0)` and
 /// `(0, −1.75, 0)` in the ball of radius 2 are kept (their norms, 1.5 and 1.75, are within
@@ -65,7 +65,4 @@ fn inside_means_norm_within_radius<T: Scalar>() {
         "{u:?}"
     );
 }
-for_f32_f64!(
-    inside_means_norm_within_radius,
-    inside_means_norm_within_radius
-);
+for_f32_f64!(inside_means_norm_within_radius);

@@ -21,4 +21,4 @@ fn the_knee_is_on_the_plateau<T: Scalar>() {
         assert_eq!(sat.derivative(-knee), T::zero(), "h_s = {h_s}");
     }
 }
-for_f32_f64!(the_knee_is_on_the_plateau, the_knee_is_on_the_plateau);
+for_f32_f64!(the_knee_is_on_the_plateau);
