@@ -37,6 +37,20 @@ pub(crate) fn positive<T: RealField + Copy>(x: T, name: &'static str) -> Result<
     }
 }
 
+/// `x` if finite, strictly positive and at most `max`: [`Error::NonFinite`],
+/// [`Error::NonPositive`] or [`Error::OutOfRange`] naming it, in that order.
+pub(crate) fn positive_at_most<T: RealField + Copy>(
+    x: T,
+    max: f64,
+    name: &'static str,
+) -> Result<T, Error> {
+    if positive(x, name)? <= conv(max) {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}
+
 /// `x` if finite and not negative.
 pub(crate) fn non_negative<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
     if finite(x, name)? >= T::zero() {

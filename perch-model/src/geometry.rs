@@ -2,7 +2,9 @@
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
-use crate::checks::{bounded, kinematic_fault, unit_length, within_kinematic_range};
+use crate::checks::{
+    bounded, kinematic_fault, positive_at_most, unit_length, within_kinematic_range,
+};
 use crate::error::Error;
 
 /// A cylindrical perch (a bar): its diameter and the direction of its axis, world frame.
@@ -23,16 +25,8 @@ impl<T: RealField + Copy> Perch<T> {
     /// [`Error::OutOfRange`]`("diameter")` above [`MAX_DIAMETER`],
     /// [`Error::ZeroVector`]`("perch_axis")`.
     pub fn new(diameter: T, axis: Vector3<T>) -> Result<Self, Error> {
-        if !diameter.is_finite() {
-            return Err(Error::NonFinite("diameter"));
-        }
-        if diameter <= T::zero() {
-            return Err(Error::NonPositive("diameter"));
-        }
         // A bar of a kilometre is no perch (and 1e305 would give a NaN force).
-        if diameter > nalgebra::convert::<f64, T>(MAX_DIAMETER) {
-            return Err(Error::OutOfRange("diameter"));
-        }
+        positive_at_most(diameter, MAX_DIAMETER, "diameter")?;
         if !axis.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite("perch_axis"));
         }

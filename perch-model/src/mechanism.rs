@@ -3,7 +3,7 @@
 use nalgebra::{RealField, Vector3};
 
 use crate::capacity::{GripCapacity, PinchCapstan};
-use crate::checks::conv;
+use crate::checks::{conv, positive_at_most};
 use crate::coefficients::Coeffs;
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
@@ -257,15 +257,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         dt: T,
         kin: &RelativeKinematics<T>,
     ) -> Result<MechanismWrench<T>, Error> {
-        if !dt.is_finite() {
-            return Err(Error::NonFinite("dt"));
-        }
-        if dt <= T::zero() {
-            return Err(Error::NonPositive("dt"));
-        }
-        if dt > conv(MAX_STEP) {
-            return Err(Error::OutOfRange("dt"));
-        }
+        positive_at_most(dt, MAX_STEP, "dt")?;
         kin.validate()?;
         let mut remaining = dt;
         let mut chunks = 0;

@@ -12,6 +12,16 @@ pub(crate) fn finite3<T: RealField + Copy>(v: &Vector3<T>) -> bool {
     v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
+/// `Ok(())` when every number of `values` (a scalar as `&[x]`, a vector as its slice) is
+/// finite, else [`Error::NonFinite`]`(name)`.
+pub(crate) fn finite<T: RealField + Copy>(values: &[T], name: &'static str) -> Result<(), Error> {
+    if values.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite(name))
+    }
+}
+
 /// `x` limited to `[lo, hi]` (`lo ≤ hi`; a NaN `x` passes through).
 pub(crate) fn clamp<T: RealField + Copy>(x: T, lo: T, hi: T) -> T {
     if x < lo {

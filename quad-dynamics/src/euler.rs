@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, RealField, UnitQuaternion, Vector3, convert};
 
 use crate::Error;
+use crate::checks::finite;
 use crate::integrator::{Integrable, rk4_step};
 
 /// ZYX Euler angles \[φ, θ, ψ\] \[rad\] → attitude (body → world).
@@ -179,9 +180,7 @@ impl<T: RealField + Copy> EulerModel<T> {
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] (`"inertia"`: not symmetric or not positive
     /// definite).
     pub fn new(inertia: Matrix3<f64>) -> Result<Self, Error> {
-        if !inertia.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("inertia"));
-        }
+        finite(inertia.as_slice(), "inertia")?;
         if (inertia - inertia.transpose()).amax() > 1e-12 * inertia.amax() {
             return Err(Error::OutOfRange("inertia"));
         }
@@ -274,9 +273,7 @@ impl<T: RealField + Copy> EulerModel<T> {
         torque: &EulerTorque<T>,
         dt: T,
     ) -> Result<EulerState<T>, Error> {
-        if !dt.is_finite() {
-            return Err(Error::NonFinite("dt"));
-        }
+        finite(&[dt], "dt")?;
         if dt <= T::zero() {
             return Err(Error::NonPositive("dt"));
         }
@@ -317,12 +314,8 @@ impl<T: RealField + Copy> EulerModel<T> {
         body_rate: &Vector3<T>,
     ) -> Result<EulerState<T>, Error> {
         let coords = q.coords;
-        if !coords.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("attitude"));
-        }
-        if !body_rate.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("body_rate"));
-        }
+        finite(coords.as_slice(), "attitude")?;
+        finite(body_rate.as_slice(), "body_rate")?;
         let m = coords.iter().fold(T::zero(), |m, x| m.max(x.abs()));
         if !(m > T::zero()) {
             return Err(Error::NonPositive("attitude"));

@@ -4,7 +4,7 @@ use nalgebra::{RealField, Vector3, convert};
 
 use super::{NormalSource, WindField};
 use crate::Error;
-use crate::checks::finite3;
+use crate::checks::{finite, finite3};
 
 /// Scale length and intensity of one Dryden turbulence component.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,12 +41,8 @@ impl DrydenAxis {
     /// [`Error::OutOfRange`]`("altitude")` above 1000 ft (304.8 m; the medium/high-altitude model
     /// is not implemented).
     pub fn low_altitude(altitude: f64, wind_at_6m: f64) -> Result<[Self; 3], Error> {
-        if !altitude.is_finite() {
-            return Err(Error::NonFinite("altitude"));
-        }
-        if !wind_at_6m.is_finite() {
-            return Err(Error::NonFinite("wind_at_6m"));
-        }
+        finite(&[altitude], "altitude")?;
+        finite(&[wind_at_6m], "wind_at_6m")?;
         if altitude < 0.0 {
             return Err(Error::Negative("altitude"));
         }
@@ -250,24 +246,16 @@ impl<T: RealField + Copy> Dryden<T> {
         dt: f64,
     ) -> Result<Self, Error> {
         use num_traits::Float;
-        if !mean.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("mean"));
-        }
+        finite(mean.as_slice(), "mean")?;
         for (name, v) in [("airspeed", airspeed), ("dt", dt)] {
-            if !v.is_finite() {
-                return Err(Error::NonFinite(name));
-            }
+            finite(&[v], name)?;
             if v <= 0.0 {
                 return Err(Error::NonPositive(name));
             }
         }
         for a in &axes {
-            if !a.scale_length.is_finite() {
-                return Err(Error::NonFinite("scale_length"));
-            }
-            if !a.sigma.is_finite() {
-                return Err(Error::NonFinite("sigma"));
-            }
+            finite(&[a.scale_length], "scale_length")?;
+            finite(&[a.sigma], "sigma")?;
             if a.scale_length <= 0.0 {
                 return Err(Error::NonPositive("scale_length"));
             }

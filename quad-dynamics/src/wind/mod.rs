@@ -4,6 +4,7 @@
 use nalgebra::{RealField, Vector3, convert};
 
 use crate::Error;
+use crate::checks::finite;
 
 mod dryden;
 mod turbulence;
@@ -73,9 +74,7 @@ impl<T: RealField + Copy> GustWindow<T> {
             ("hold", hold),
             ("ramp_down", ramp_down),
         ] {
-            if !v.is_finite() {
-                return Err(Error::NonFinite(name));
-            }
+            finite(&[v], name)?;
         }
         for (name, v) in [
             ("ramp_up", ramp_up),
@@ -185,18 +184,10 @@ impl<T: RealField + Copy> FanJet<T> {
     /// [`Error::NonFinite`] for a non-finite argument, [`Error::NonPositive`] for a zero direction,
     /// `x_core ≤ 0` or `u0 < 0` (`Negative`).
     pub fn new(origin: Vector3<T>, direction: Vector3<T>, u0: T, x_core: T) -> Result<Self, Error> {
-        if !origin.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("origin"));
-        }
-        if !direction.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("direction"));
-        }
-        if !u0.is_finite() {
-            return Err(Error::NonFinite("u0"));
-        }
-        if !x_core.is_finite() {
-            return Err(Error::NonFinite("x_core"));
-        }
+        finite(origin.as_slice(), "origin")?;
+        finite(direction.as_slice(), "direction")?;
+        finite(&[u0], "u0")?;
+        finite(&[x_core], "x_core")?;
         let n = direction.norm();
         if n <= T::zero() || !n.is_finite() {
             return Err(Error::NonPositive("direction"));

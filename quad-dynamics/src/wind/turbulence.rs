@@ -4,7 +4,7 @@ use nalgebra::{RealField, Vector3, convert};
 
 use super::WindField;
 use crate::Error;
-use crate::checks::finite3;
+use crate::checks::{finite, finite3};
 
 /// Seeded turbulence: a mean wind plus an independent first-order Gauss–Markov process per world
 /// axis, u_{k+1} = a u_k + σ √(1 − a²) n_k with a = exp(−Δt/τ) (exact discretisation of
@@ -78,18 +78,10 @@ impl<T: RealField + Copy, R: NormalSource<T>> Turbulence<T, R> {
         dt: f64,
         normals: R,
     ) -> Result<Self, Error> {
-        if !mean.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("mean"));
-        }
-        if !sigma.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("sigma"));
-        }
-        if !tau.is_finite() {
-            return Err(Error::NonFinite("tau"));
-        }
-        if !dt.is_finite() {
-            return Err(Error::NonFinite("dt"));
-        }
+        finite(mean.as_slice(), "mean")?;
+        finite(sigma.as_slice(), "sigma")?;
+        finite(&[tau], "tau")?;
+        finite(&[dt], "dt")?;
         if sigma.iter().any(|&s| s < 0.0) {
             return Err(Error::Negative("sigma"));
         }
