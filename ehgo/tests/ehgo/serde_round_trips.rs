@@ -22,13 +22,18 @@ fn finite() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// Three channels of [`finite`] values.
+fn triple() -> impl Strategy<Value = [f64; 3]> {
+    prop::array::uniform3(finite())
+}
+
 fn input_gain() -> impl Strategy<Value = InputGain<3>> {
     prop_oneof![
         Just(InputGain::Acceleration),
-        prop::array::uniform3(finite()).prop_map(InputGain::NominalMass),
-        prop::array::uniform3(finite()).prop_map(InputGain::PerChannel),
-        prop::array::uniform3(prop::array::uniform3(finite())).prop_map(InputGain::InverseOf),
-        prop::array::uniform3(prop::array::uniform3(finite())).prop_map(InputGain::Matrix),
+        triple().prop_map(InputGain::NominalMass),
+        triple().prop_map(InputGain::PerChannel),
+        prop::array::uniform3(triple()).prop_map(InputGain::InverseOf),
+        prop::array::uniform3(triple()).prop_map(InputGain::Matrix),
     ]
 }
 
@@ -42,14 +47,11 @@ fn discretization() -> impl Strategy<Value = Discretization> {
 proptest! {
     #[test]
     fn cascaded_and_filtered_params_round_trip(
-        l1 in prop::array::uniform3(finite()),
-        l2 in prop::array::uniform3(finite()),
-        epsilon in prop::array::uniform3(finite()),
+        [l1, l2, epsilon, tau] in prop::array::uniform4(triple()),
         h in finite(),
         d in discretization(),
         gain in input_gain(),
         r_max in prop::option::of(finite()),
-        tau in prop::array::uniform3(finite()),
     ) {
         let params = CascadedEhgoParams::<3> {
             l1, l2, epsilon, sample_period: h, discretization: d, input_gain: gain,
@@ -62,11 +64,9 @@ proptest! {
 
     #[test]
     fn standard_and_low_power_params_round_trip(
-        alpha in prop::array::uniform3(finite()),
+        [alpha, epsilon] in prop::array::uniform2(triple()),
         gains in prop::array::uniform4(finite()),
-        epsilon in prop::array::uniform3(finite()),
-        h in finite(),
-        filtered in any::<bool>(),
+        (h, filtered) in (finite(), any::<bool>()),
         gain in input_gain(),
     ) {
         let mut standard = StandardEhgoParams::<3>::per_channel(alpha, epsilon, h)
@@ -78,8 +78,7 @@ proptest! {
 
     #[test]
     fn estimates_ranges_and_noise_round_trip(
-        rate in prop::array::uniform3(finite()),
-        disturbance in prop::array::uniform3(finite()),
+        [rate, disturbance] in prop::array::uniform2(triple()),
         sigma in finite(),
     ) {
         assert_round_trip(&Estimate::<f64, 3> {

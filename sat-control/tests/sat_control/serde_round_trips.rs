@@ -14,6 +14,11 @@ fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![-1e300..1e300_f64, -1.0..1.0_f64, Just(0.0)]
 }
 
+/// Three channels of [`finite`] values.
+fn triple() -> impl Strategy<Value = [f64; 3]> {
+    prop::array::uniform3(finite())
+}
+
 fn anti_windup() -> impl Strategy<Value = AntiWindup> {
     prop_oneof![
         Just(AntiWindup::None),
@@ -25,14 +30,9 @@ fn anti_windup() -> impl Strategy<Value = AntiWindup> {
 proptest! {
     #[test]
     fn law_params_round_trip(
-        kp in prop::array::uniform3(finite()),
-        kd in prop::array::uniform3(finite()),
-        bound in prop::array::uniform3(finite()),
-        m0 in prop::array::uniform3(finite()),
-        inertia in prop::array::uniform3(prop::array::uniform3(finite())),
-        kappa in prop::array::uniform3(finite()),
-        feed_forward in any::<bool>(),
-        mass in any::<bool>(),
+        [kp, kd, bound, m0, kappa] in prop::array::uniform5(triple()),
+        inertia in prop::array::uniform3(triple()),
+        (feed_forward, mass) in any::<(bool, bool)>(),
     ) {
         let nominal_gain = if mass { NominalGain::Mass(m0) } else { NominalGain::Inertia(inertia) };
         assert_round_trip(&LawParams::<3> { kp, kd, bound, nominal_gain, feed_forward, known_acceleration: kappa });
@@ -42,11 +42,8 @@ proptest! {
 
     #[test]
     fn pid_params_round_trip(
-        gains in prop::array::uniform3(finite()),
-        filter in finite(),
-        windup in anti_windup(),
-        limits in prop::array::uniform3(finite()),
-        h in finite(),
+        [gains, limits] in prop::array::uniform2(triple()),
+        (filter, windup, h) in (finite(), anti_windup(), finite()),
     ) {
         let mut p = PidParams::<3>::uniform(gains[0], gains[1], gains[2], limits[0], h);
         p.derivative_filter = filter;
@@ -58,9 +55,7 @@ proptest! {
 
     #[test]
     fn references_and_outputs_round_trip(
-        a in prop::array::uniform3(finite()),
-        b in prop::array::uniform3(finite()),
-        c in prop::array::uniform3(finite()),
+        [a, b, c] in prop::array::uniform3(triple()),
     ) {
         let r = Reference::<f64, 3>::new(SVector::from(a), SVector::from(b), SVector::from(c));
         assert_round_trip(&r);
