@@ -14,7 +14,7 @@
 
 use nalgebra::{Quaternion, RealField, Unit, UnitQuaternion};
 
-use crate::checks::{MAX_KINEMATIC, conv, finite, within};
+use crate::checks::{MAX_KINEMATIC, conv, within};
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
 use crate::laws::{GripPoint, JointGains};
@@ -95,52 +95,56 @@ impl<T: RealField + Copy> SlipGains<T> {
     }
 }
 
-fn check_fraction<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
-    if finite(x, name)? >= T::zero() && x <= T::one() {
-        Ok(x)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
+/// The slipping grip's rotational law at one instant: its coefficients, the pinch build-up
+/// that scales them, and the friction slip torque that limits the torsion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GripSlip<T: RealField + Copy> {
+    /// Torsion and bending coefficients.
+    pub gains: SlipGains<T>,
+    /// The fraction of the grip built up, in \[0, 1\]: it scales the translational joint and
+    /// every rotational stiffness and damping \[-\].
+    pub build_up: T,
+    /// The friction slip torque `μ·F·d/2`, in \[0, `MAX_KINEMATIC`\] \[N·m\].
+    pub slip_torque: T,
 }
 
-fn check_torque<T: RealField + Copy>(x: T) -> Result<T, Error> {
-    within(x, "slip_torque", 0.0, MAX_KINEMATIC)
+impl<T: RealField + Copy> GripSlip<T> {
+    /// Refuses, naming the field, a coefficient outside the ranges of [`SlippingGrip`], a
+    /// `build_up` outside \[0, 1\] or a `slip_torque` outside \[0, `MAX_KINEMATIC`\].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.gains.validate()?;
+        within(self.build_up, "build_up", 0.0, 1.0)?;
+        within(self.slip_torque, "slip_torque", 0.0, MAX_KINEMATIC)?;
+        Ok(())
+    }
 }
 
 /// The slipping grip's wrench on the airframe (world frame; force at the mount point, torque a
 /// couple): the translational joint of [`laws::joint_wrench`](crate::laws::joint_wrench)
 /// (`translation`'s stiffness and damping; its torsion and clamp gains are not used) scaled by
-/// `build_up`, the torsion `clamp(−(k_t θ + c_t θ̇)·build_up, ±slip_torque)` about the perch axis
-/// and the bending `−(k_b θₙ + c_b θ̇ₙ)·build_up` about the normal axes, with θ and θₙ the
-/// rotation from the grip's reference attitude (as the joint measures it) and the rates the
-/// world-frame angular velocity's components.
+/// `slip.build_up`, the torsion `clamp(−(k_t θ + c_t θ̇)·build_up, ±slip_torque)` about the
+/// perch axis and the bending `−(k_b θₙ + c_b θ̇ₙ)·build_up` about the normal axes, with θ and
+/// θₙ the rotation from the grip's reference attitude (as the joint measures it) and the rates
+/// the world-frame angular velocity's components.
 ///
 /// # Errors
 /// What [`RelativeKinematics::validate`], [`GripPoint::validate`], [`JointGains::validate`] and
-/// [`SlipGains::validate`] refuse; [`Error::NonFinite`] or [`Error::OutOfRange`] for a
-/// `build_up` outside \[0, 1\] or a `slip_torque` outside \[0, `MAX_KINEMATIC`\] \[N·m\].
+/// [`GripSlip::validate`] refuse.
 pub fn slipping_joint_wrench<T: RealField + Copy>(
     kin: &RelativeKinematics<T>,
     grip: &GripPoint<T>,
     translation: &JointGains<T>,
-    gains: &SlipGains<T>,
-    build_up: T,
-    slip_torque: T,
+    slip: &GripSlip<T>,
 ) -> Result<MechanismWrench<T>, Error> {
     kin.validate()?;
     grip.validate()?;
     translation.validate()?;
-    gains.validate()?;
-    check_fraction(build_up, "build_up")?;
-    check_torque(slip_torque)?;
-    Ok(raw::wrench(
-        kin,
-        grip,
-        translation,
-        gains,
-        build_up,
-        slip_torque,
-    ))
+    slip.validate()?;
+    Ok(raw::wrench(kin, grip, translation, slip))
 }
 
 /// The angle \[rad\] by which the grip slides about the perch axis now: the elastic twist θ
@@ -149,20 +153,17 @@ pub fn slipping_joint_wrench<T: RealField + Copy>(
 /// transmit). Positive about the perch axis as [`GripPoint::axis`] points.
 ///
 /// # Errors
-/// As [`slipping_joint_wrench`] for `kin`, `grip`, `gains`, `build_up` and `slip_torque`.
+/// What [`RelativeKinematics::validate`], [`GripPoint::validate`] and [`GripSlip::validate`]
+/// refuse.
 pub fn slip_excess<T: RealField + Copy>(
     kin: &RelativeKinematics<T>,
     grip: &GripPoint<T>,
-    gains: &SlipGains<T>,
-    build_up: T,
-    slip_torque: T,
+    slip: &GripSlip<T>,
 ) -> Result<T, Error> {
     kin.validate()?;
     grip.validate()?;
-    gains.validate()?;
-    check_fraction(build_up, "build_up")?;
-    check_torque(slip_torque)?;
-    Ok(raw::excess(kin, grip, gains, build_up, slip_torque))
+    slip.validate()?;
+    Ok(raw::excess(kin, grip, slip))
 }
 
 /// The grip after the strips slide about the perch axis: where the spring's torque
@@ -177,16 +178,12 @@ pub fn slip_excess<T: RealField + Copy>(
 pub fn slide<T: RealField + Copy>(
     kin: &RelativeKinematics<T>,
     grip: &GripPoint<T>,
-    gains: &SlipGains<T>,
-    build_up: T,
-    slip_torque: T,
+    slip: &GripSlip<T>,
 ) -> Result<(GripPoint<T>, T), Error> {
     kin.validate()?;
     grip.validate()?;
-    gains.validate()?;
-    check_fraction(build_up, "build_up")?;
-    check_torque(slip_torque)?;
-    Ok(raw::slide(kin, grip, gains, build_up, slip_torque))
+    slip.validate()?;
+    Ok(raw::slide(kin, grip, slip))
 }
 
 impl<T: RealField + Copy> GripPoint<T> {
@@ -220,17 +217,20 @@ pub(crate) mod raw {
 
     use nalgebra::{Quaternion, UnitQuaternion};
 
-    use super::{GripPoint, JointGains, MechanismWrench, RelativeKinematics, SlipGains, conv};
+    use super::{GripPoint, GripSlip, JointGains, MechanismWrench, RelativeKinematics, conv};
     use crate::laws::raw::grip_rotation;
 
     pub(crate) fn wrench<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
         grip: &GripPoint<T>,
         translation: &JointGains<T>,
-        gains: &SlipGains<T>,
-        build_up: T,
-        slip_torque: T,
+        slip: &GripSlip<T>,
     ) -> MechanismWrench<T> {
+        let GripSlip {
+            gains,
+            build_up,
+            slip_torque,
+        } = *slip;
         let translational = JointGains {
             stiffness: translation.stiffness,
             damping: translation.damping,
@@ -257,10 +257,13 @@ pub(crate) mod raw {
     pub(crate) fn excess<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
         grip: &GripPoint<T>,
-        gains: &SlipGains<T>,
-        build_up: T,
-        slip_torque: T,
+        slip: &GripSlip<T>,
     ) -> T {
+        let GripSlip {
+            gains,
+            build_up,
+            slip_torque,
+        } = *slip;
         let spring = gains.torsion_stiffness * build_up;
         let (theta, _, _, _) = grip_rotation(kin, grip);
         if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
@@ -277,10 +280,13 @@ pub(crate) mod raw {
     pub(crate) fn slide<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
         grip: &GripPoint<T>,
-        gains: &SlipGains<T>,
-        build_up: T,
-        slip_torque: T,
+        slip: &GripSlip<T>,
     ) -> (GripPoint<T>, T) {
+        let GripSlip {
+            gains,
+            build_up,
+            slip_torque,
+        } = *slip;
         let spring = gains.torsion_stiffness * build_up;
         let (theta, _, _, _) = grip_rotation(kin, grip);
         if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {

@@ -5,14 +5,15 @@ use nalgebra::{RealField, Vector3};
 use crate::capacity::{GripCapacity, PinchCapstan};
 use crate::checks::{conv, positive_at_most};
 use crate::coefficients::Coeffs;
+use crate::contact;
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, RelativeKinematics};
+use crate::grip::{self, GripSlip, SlipGains};
 use crate::laws::{self, GripPoint, radial};
 use crate::outcome::{self, CaptureOutcome, MissReason};
 use crate::params::MechanismParams;
 use crate::physics::{PerchPhysics, PhysicsCoeffs};
 use crate::state::{MechanismCommand, State};
-use crate::{contact, grip};
 
 mod queries;
 
@@ -445,16 +446,20 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let (Some(gains), Some(g)) = (self.physics.slip, self.grip.filter(|g| g.holding)) else {
             return;
         };
-        let (point, slid) = grip::raw::slide(
-            kin,
-            &g.point,
-            &gains,
-            self.build_up(),
-            self.slip_torque_of(&g),
-        );
+        let (point, slid) = grip::raw::slide(kin, &g.point, &self.slip_now(gains, &g));
         if slid != T::zero() {
             self.grip = Some(Grip { point, ..g });
             self.slip_angle += slid;
+        }
+    }
+
+    /// The slipping grip's law now for the grip `g`: `gains`, the pinch build-up and the slip
+    /// torque.
+    fn slip_now(&self, gains: SlipGains<T>, g: &Grip<T>) -> GripSlip<T> {
+        GripSlip {
+            gains,
+            build_up: self.build_up(),
+            slip_torque: self.slip_torque_of(g),
         }
     }
 
@@ -540,14 +545,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
         let build_up = self.build_up();
         match self.physics.slip {
             None => laws::raw::joint_wrench(kin, &g.point, &self.config.joint, build_up),
-            Some(gains) => grip::raw::wrench(
-                kin,
-                &g.point,
-                &self.config.joint,
-                &gains,
-                build_up,
-                self.slip_torque_of(g),
-            ),
+            Some(gains) => {
+                grip::raw::wrench(kin, &g.point, &self.config.joint, &self.slip_now(gains, g))
+            }
         }
     }
 }

@@ -3,7 +3,7 @@
 //! and the strips' bending stiffness (not a clamp) about the two normal axes.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use perch_model::grip::{SlipGains, slide, slip_excess, slipping_joint_wrench};
+use perch_model::grip::{GripSlip, SlipGains, slide, slip_excess, slipping_joint_wrench};
 use perch_model::laws::{GripPoint, JointGains};
 use perch_model::{
     Error, GripCapacity, Material, Mechanism, Perch, RelativeKinematics, SlippingGrip, State,
@@ -18,6 +18,15 @@ fn gains<T: nalgebra::RealField + Copy>() -> SlipGains<T> {
         torsion_damping: crate::common::c(p.torsion_damping),
         bending_stiffness: crate::common::c(p.bending_stiffness),
         bending_damping: crate::common::c(p.bending_damping),
+    }
+}
+
+/// The paper's slipping grip built up to `build_up` under the slip torque `slip_torque`.
+fn law<T: nalgebra::RealField + Copy>(build_up: T, slip_torque: T) -> GripSlip<T> {
+    GripSlip {
+        gains: gains(),
+        build_up,
+        slip_torque,
     }
 }
 
@@ -52,19 +61,19 @@ fn turned<T: nalgebra::RealField + Copy>(rotation: Vector3<f64>) -> RelativeKine
 
 for_f32_f64! {
     use num_traits::{One, Zero};
-    use super::{gains, grip, translation, turned};
+    use super::{gains, grip, law, translation, turned};
 
     #[test]
     fn below_the_slip_torque_the_grip_is_a_torsion_spring() {
         let slip: T = c(0.5);
         for theta in [-0.04, -0.01, 0.0, 0.02, 0.049] {
             let kin = turned::<T>(Vector3::new(0.0, theta, 0.0));
-            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), T::one(), slip).unwrap();
+            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &law(T::one(), slip)).unwrap();
             // 2 sin(θ/2) as the joint measures the angle.
             let measured = 2.0 * (0.5 * theta).sin();
             assert!((f(w.torque.y) + 10.0 * measured).abs() < 1e-5, "θ {theta}: {}", w.torque.y);
             assert!(f(w.torque.x).abs() < 1e-6 && f(w.torque.z).abs() < 1e-6);
-            assert_eq!(slip_excess(&kin, &grip(), &gains(), T::one(), slip).unwrap(), T::zero());
+            assert_eq!(slip_excess(&kin, &grip(), &law(T::one(), slip)).unwrap(), T::zero());
         }
     }
 
@@ -73,21 +82,21 @@ for_f32_f64! {
         let slip: T = c(0.3);
         for theta in [0.05, 0.2, -0.1] {
             let kin = turned::<T>(Vector3::new(0.0, theta, 0.0));
-            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), T::one(), slip).unwrap();
+            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &law(T::one(), slip)).unwrap();
             assert!((f(w.torque.y).abs() - 0.3).abs() < 1e-6, "θ {theta}: {}", w.torque.y);
             assert!(f(w.torque.y) * theta < 0.0, "the torque opposes the twist");
-            let excess = slip_excess(&kin, &grip(), &gains(), T::one(), slip).unwrap();
+            let excess = slip_excess(&kin, &grip(), &law(T::one(), slip)).unwrap();
             let measured = 2.0 * (0.5 * theta).sin();
             let want = measured - measured.signum() * 0.03;
             assert!((f(excess) - want).abs() < 1e-5, "θ {theta}: excess {excess:?}, want {want}");
             // After the slide the spring sits at the slip limit and slides no further.
-            let (slid, angle) = slide(&kin, &grip(), &gains(), T::one(), slip).unwrap();
+            let (slid, angle) = slide(&kin, &grip(), &law(T::one(), slip)).unwrap();
             // (2 sin(Δφ/2): Δφ to third order.)
             let true_excess = 2.0 * (0.5 * (theta - theta.signum() * 2.0 * (0.015f64).asin())).sin();
             assert!((f(angle) - true_excess).abs() < 1e-4 * theta.abs().max(0.1), "slid {angle:?}, want {true_excess}");
-            let w2 = slipping_joint_wrench(&kin, &slid, &translation(), &gains(), T::one(), slip).unwrap();
+            let w2 = slipping_joint_wrench(&kin, &slid, &translation(), &law(T::one(), slip)).unwrap();
             assert!((f(w2.torque.y).abs() - 0.3).abs() < 1e-5, "after the slide: {}", w2.torque.y);
-            let again = slip_excess(&kin, &slid, &gains(), T::one(), slip).unwrap();
+            let again = slip_excess(&kin, &slid, &law(T::one(), slip)).unwrap();
             assert!(f(again).abs() < 1e-5, "slides again by {again:?}");
             // The anchor stays on the surface.
             assert!((f(slid.anchor.norm()) - 0.5 * D).abs() < 1e-6);
@@ -98,14 +107,14 @@ for_f32_f64! {
     fn about_the_normal_axes_the_strips_bend_instead_of_clamping() {
         for axis in [Vector3::x(), Vector3::z()] {
             let kin = turned::<T>(axis * 0.02);
-            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), T::one(), c(0.5)).unwrap();
+            let w = slipping_joint_wrench(&kin, &grip(), &translation(), &law(T::one(), c(0.5))).unwrap();
             let about = f(w.torque.dot(&axis.map(c)));
             let measured = 2.0 * 0.01f64.sin();
             // 3 N·m/rad [est], not the clamp's 30.
             assert!((about + 3.0 * measured).abs() < 1e-5, "about {axis:?}: {about}");
             assert!(f(w.torque.y).abs() < 1e-6);
             // The build-up scales it.
-            let half = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), c(0.5), c(0.5)).unwrap();
+            let half = slipping_joint_wrench(&kin, &grip(), &translation(), &law(c(0.5), c(0.5))).unwrap();
             assert!((f(half.torque.dot(&axis.map(c))) - 0.5 * about).abs() < 1e-6);
         }
     }
@@ -113,7 +122,7 @@ for_f32_f64! {
     #[test]
     fn the_grip_laws_refuse_garbage_by_name() {
         let kin = turned::<T>(Vector3::new(0.0, 0.01, 0.0));
-        let call = |build: f64, slip: f64| slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), c(build), c(slip));
+        let call = |build: f64, slip: f64| slipping_joint_wrench(&kin, &grip(), &translation(), &law(c(build), c(slip)));
         assert_eq!(call(f64::NAN, 0.1), Err(Error::NonFinite("build_up")));
         assert_eq!(call(1.5, 0.1), Err(Error::OutOfRange("build_up")));
         assert_eq!(call(1.0, -0.1), Err(Error::OutOfRange("slip_torque")));
@@ -121,6 +130,9 @@ for_f32_f64! {
         let mut g = gains::<T>();
         g.bending_stiffness = c(-1.0);
         assert_eq!(g.validate(), Err(Error::OutOfRange("grip_bending_stiffness")));
+        let bent = GripSlip { gains: g, ..law(T::one(), c(0.1)) };
+        assert_eq!(bent.validate(), Err(Error::OutOfRange("grip_bending_stiffness")));
+        assert_eq!(slide(&kin, &grip(), &bent), Err(Error::OutOfRange("grip_bending_stiffness")));
         let mut bad = SlippingGrip::paper();
         bad.torsion_damping = f64::NAN;
         assert_eq!(bad.validate(), Err(Error::NonFinite("grip_torsion_damping")));
@@ -313,35 +325,30 @@ fn half_built_up_the_grip_slips_at_twice_the_twist() {
     let measured = 2.0 * (0.5 * theta).sin();
     // The limit twist: 0.3 N·m / (10 N·m/rad · 0.5) = 0.06 rad.
     let limit = slip / (10.0 * build);
-    let excess = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
+    let excess = slip_excess(&kin, &grip(), &law(build, slip)).unwrap();
     assert!(
         (excess - (measured - limit)).abs() < 1e-12,
         "excess {excess}"
     );
-    let (slid, angle) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
+    let (slid, angle) = slide(&kin, &grip(), &law(build, slip)).unwrap();
     let true_excess = 2.0 * (0.5 * (theta - 2.0 * (0.5 * limit).asin())).sin();
     assert!(
         (angle - true_excess).abs() < 1e-4,
         "slid {angle}, want {true_excess}"
     );
-    let w = slipping_joint_wrench(&kin, &slid, &translation(), &gains(), build, slip).unwrap();
+    let w = slipping_joint_wrench(&kin, &slid, &translation(), &law(build, slip)).unwrap();
     assert!(
         (w.torque.y + slip).abs() < 1e-9,
         "after the slide: {}",
         w.torque.y
     );
-    assert!(
-        slip_excess(&kin, &slid, &gains(), build, slip)
-            .unwrap()
-            .abs()
-            < 1e-9
-    );
+    assert!(slip_excess(&kin, &slid, &law(build, slip)).unwrap().abs() < 1e-9);
     // Below the limit (half the stiffness, the same twist) it does not slide.
     let small = turned::<f64>(Vector3::new(0.0, 0.05, 0.0));
-    assert_eq!(slip_excess(&small, &grip(), &gains(), build, slip), Ok(0.0));
-    let (same, none) = slide(&small, &grip(), &gains(), build, slip).unwrap();
+    assert_eq!(slip_excess(&small, &grip(), &law(build, slip)), Ok(0.0));
+    let (same, none) = slide(&small, &grip(), &law(build, slip)).unwrap();
     assert_eq!((same, none), (grip(), 0.0));
-    let w = slipping_joint_wrench(&small, &grip(), &translation(), &gains(), build, slip).unwrap();
+    let w = slipping_joint_wrench(&small, &grip(), &translation(), &law(build, slip)).unwrap();
     let m = 2.0 * 0.025f64.sin();
     assert!(
         (w.torque.y + 10.0 * build * m).abs() < 1e-12,
@@ -350,14 +357,14 @@ fn half_built_up_the_grip_slips_at_twice_the_twist() {
     );
     // The other sign slides the other way by the same excess.
     let back = turned::<f64>(Vector3::new(0.0, -theta, 0.0));
-    let excess = slip_excess(&back, &grip(), &gains(), build, slip).unwrap();
+    let excess = slip_excess(&back, &grip(), &law(build, slip)).unwrap();
     assert!(
         (excess + (measured - limit)).abs() < 1e-12,
         "excess {excess}"
     );
-    let (slid, angle) = slide(&back, &grip(), &gains(), build, slip).unwrap();
+    let (slid, angle) = slide(&back, &grip(), &law(build, slip)).unwrap();
     assert!((angle + true_excess).abs() < 1e-4, "slid {angle}");
-    let w = slipping_joint_wrench(&back, &slid, &translation(), &gains(), build, slip).unwrap();
+    let w = slipping_joint_wrench(&back, &slid, &translation(), &law(build, slip)).unwrap();
     assert!(
         (w.torque.y - slip).abs() < 1e-9,
         "after the slide: {}",
@@ -372,23 +379,23 @@ fn a_half_turn_about_the_perch_is_taken_from_below() {
     let slip = 0.3;
     let mut kin = turned::<f64>(Vector3::zeros());
     kin.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 1.0, 0.0));
-    let w = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    let w = slipping_joint_wrench(&kin, &grip(), &translation(), &law(1.0, slip)).unwrap();
     assert!(
         (w.torque - Vector3::new(0.0, -slip, 0.0)).norm() < 1e-12,
         "{}",
         w.torque
     );
-    let excess = slip_excess(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    let excess = slip_excess(&kin, &grip(), &law(1.0, slip)).unwrap();
     assert!((excess - (2.0 - slip / 10.0)).abs() < 1e-12, "{excess}");
-    let (_, slid) = slide(&kin, &grip(), &gains(), 1.0, slip).unwrap();
+    let (_, slid) = slide(&kin, &grip(), &law(1.0, slip)).unwrap();
     assert!(slid > 0.0, "{slid}");
     let mut short = kin;
     short.attitude =
         UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::PI - 1e-6);
     let just_short =
-        slipping_joint_wrench(&short, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+        slipping_joint_wrench(&short, &grip(), &translation(), &law(1.0, slip)).unwrap();
     assert!((just_short.torque - w.torque).norm() < 1e-9);
-    let short_excess = slip_excess(&short, &grip(), &gains(), 1.0, slip).unwrap();
+    let short_excess = slip_excess(&short, &grip(), &law(1.0, slip)).unwrap();
     assert!((short_excess - excess).abs() < 1e-6);
 }
 
@@ -403,10 +410,10 @@ fn a_negated_quaternion_is_the_same_twist() {
         neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
         assert!(neg.attitude.w < 0.0);
         for build in [1.0, 0.5] {
-            let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), build, slip)
-                .unwrap();
-            let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), build, slip)
-                .unwrap();
+            let a =
+                slipping_joint_wrench(&kin, &grip(), &translation(), &law(build, slip)).unwrap();
+            let b =
+                slipping_joint_wrench(&neg, &grip(), &translation(), &law(build, slip)).unwrap();
             assert!(
                 (a.torque - b.torque).norm() < 1e-12,
                 "θ {theta}: {} against {}",
@@ -414,11 +421,11 @@ fn a_negated_quaternion_is_the_same_twist() {
                 b.torque
             );
             assert!(a.torque.y * theta < 0.0);
-            let ea = slip_excess(&kin, &grip(), &gains(), build, slip).unwrap();
-            let eb = slip_excess(&neg, &grip(), &gains(), build, slip).unwrap();
+            let ea = slip_excess(&kin, &grip(), &law(build, slip)).unwrap();
+            let eb = slip_excess(&neg, &grip(), &law(build, slip)).unwrap();
             assert!((ea - eb).abs() < 1e-12);
-            let (_, sa) = slide(&kin, &grip(), &gains(), build, slip).unwrap();
-            let (_, sb) = slide(&neg, &grip(), &gains(), build, slip).unwrap();
+            let (_, sa) = slide(&kin, &grip(), &law(build, slip)).unwrap();
+            let (_, sb) = slide(&neg, &grip(), &law(build, slip)).unwrap();
             assert!((sa - sb).abs() < 1e-12);
         }
     }
@@ -426,8 +433,8 @@ fn a_negated_quaternion_is_the_same_twist() {
     let kin = turned::<f64>(Vector3::new(0.03, 0.0, 0.0));
     let mut neg = kin;
     neg.attitude = UnitQuaternion::new_unchecked(-kin.attitude.into_inner());
-    let a = slipping_joint_wrench(&kin, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
-    let b = slipping_joint_wrench(&neg, &grip(), &translation(), &gains(), 1.0, slip).unwrap();
+    let a = slipping_joint_wrench(&kin, &grip(), &translation(), &law(1.0, slip)).unwrap();
+    let b = slipping_joint_wrench(&neg, &grip(), &translation(), &law(1.0, slip)).unwrap();
     assert!((a.torque - b.torque).norm() < 1e-12 && a.torque.x < 0.0);
 }
 
