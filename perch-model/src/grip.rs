@@ -254,27 +254,29 @@ pub(crate) mod raw {
         }
     }
 
+    /// The twist θ and the slip limit `sign(θ)·slip_torque/(k_t·build_up)` where the spring's
+    /// torque exceeds the slip torque; `None` where it does not or nothing is transmitted
+    /// (`k_t·build_up` is 0).
+    fn beyond_the_limit<T: RealField + Copy>(
+        kin: &RelativeKinematics<T>,
+        grip: &GripPoint<T>,
+        slip: &GripSlip<T>,
+    ) -> Option<(T, T)> {
+        let spring = slip.gains.torsion_stiffness * slip.build_up;
+        let (theta, _, _, _) = grip_rotation(kin, grip);
+        if !(spring > T::zero()) || (spring * theta).abs() <= slip.slip_torque {
+            return None;
+        }
+        let limit = slip.slip_torque / spring;
+        Some((theta, if theta > T::zero() { limit } else { -limit }))
+    }
+
     pub(crate) fn excess<T: RealField + Copy>(
         kin: &RelativeKinematics<T>,
         grip: &GripPoint<T>,
         slip: &GripSlip<T>,
     ) -> T {
-        let GripSlip {
-            gains,
-            build_up,
-            slip_torque,
-        } = *slip;
-        let spring = gains.torsion_stiffness * build_up;
-        let (theta, _, _, _) = grip_rotation(kin, grip);
-        if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
-            return T::zero();
-        }
-        let limit = slip_torque / spring;
-        if theta > T::zero() {
-            theta - limit
-        } else {
-            theta + limit
-        }
+        beyond_the_limit(kin, grip, slip).map_or(T::zero(), |(theta, limit)| theta - limit)
     }
 
     pub(crate) fn slide<T: RealField + Copy>(
@@ -282,23 +284,11 @@ pub(crate) mod raw {
         grip: &GripPoint<T>,
         slip: &GripSlip<T>,
     ) -> (GripPoint<T>, T) {
-        let GripSlip {
-            gains,
-            build_up,
-            slip_torque,
-        } = *slip;
-        let spring = gains.torsion_stiffness * build_up;
-        let (theta, _, _, _) = grip_rotation(kin, grip);
-        if !(spring > T::zero()) || (spring * theta).abs() <= slip_torque {
+        let Some((theta, limit)) = beyond_the_limit(kin, grip, slip) else {
             return (*grip, T::zero());
-        }
+        };
         let half: T = conv(0.5);
         let one = T::one();
-        let limit = if theta > T::zero() {
-            slip_torque / spring
-        } else {
-            -slip_torque / spring
-        };
         // sin and cos of the half-angles now (φ) and at the limit (φ'), |sin| ≤ 1.
         let s = (theta * half).min(one).max(-one);
         let s_to = (limit * half).min(one).max(-one);
