@@ -65,6 +65,23 @@ impl ExactPlant {
         self.x1 += h * self.x2 + 0.5 * h * h * a;
         self.x2 += h * a;
     }
+
+    /// The measurements `y_k = x1_k` of the plant from rest at 0, sampled every `h` and
+    /// driven by one acceleration per sample.
+    pub fn measurements_from_rest(
+        h: f64,
+        accelerations: impl IntoIterator<Item = f64>,
+    ) -> Vec<f64> {
+        let mut plant = ExactPlant { x1: 0.0, x2: 0.0 };
+        accelerations
+            .into_iter()
+            .map(|a| {
+                let y = plant.x1;
+                plant.step(a, h);
+                y
+            })
+            .collect()
+    }
 }
 
 /// Flies `observer` (already started) on `plant` with the disturbance `x3` and the known

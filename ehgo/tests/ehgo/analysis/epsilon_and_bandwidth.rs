@@ -8,14 +8,11 @@ fn simulated_error(design: Design, sigma: f64, rate: f64, seed: u64) -> f64 {
     let h = design.h();
     let n = 60_000;
     let mut rng = SplitMix64::new(seed);
-    let mut plant = ExactPlant { x1: 0.0, x2: 0.0 };
-    let (mut y, mut x3) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for k in 0..n {
-        y.push(plant.x1 + sigma * rng.normal());
-        let d = rate * k as f64 * h;
-        x3.push(d);
-        plant.step(d, h);
-    }
+    let x3: Vec<f64> = (0..n).map(|k| rate * k as f64 * h).collect();
+    let y: Vec<f64> = ExactPlant::measurements_from_rest(h, x3.iter().copied())
+        .into_iter()
+        .map(|y| y + sigma * rng.normal())
+        .collect();
     let sim = design.simulate::<f64>(&y, &vec![0.0; n]);
     let skip = n / 4;
     let errors: Vec<f64> = (skip..n).map(|k| x3[k] - sim[k].1).collect();

@@ -293,12 +293,7 @@ test_support::for_f32_f64! {
             let model = design.model();
             let h = design.h();
             let n = 3000;
-            let mut plant = ExactPlant { x1: 0.0, x2: 0.0 };
-            let mut y = Vec::with_capacity(n);
-            for _ in 0..n {
-                y.push(plant.x1);
-                plant.step(1.0, h);
-            }
+            let y = ExactPlant::measurements_from_rest(h, vec![1.0; n]);
             let sim = design.simulate::<T>(&y, &vec![0.0; n]);
             let step = vec![1.0; n];
             let mut predicted = [vec![0.0; n], vec![0.0; n]];

@@ -11,15 +11,8 @@ fn ramp_errors_match_simulation() {
         let slope = 0.7;
         let n = (40.0 / h) as usize;
         let n = n.min(20_000);
-        let mut plant = ExactPlant { x1: 0.0, x2: 0.0 };
-        let mut y = Vec::with_capacity(n);
-        let mut x3 = Vec::with_capacity(n);
-        for k in 0..n {
-            y.push(plant.x1);
-            let d = slope * k as f64 * h;
-            x3.push(d);
-            plant.step(d, h);
-        }
+        let x3: Vec<f64> = (0..n).map(|k| slope * k as f64 * h).collect();
+        let y = ExactPlant::measurements_from_rest(h, x3.iter().copied());
         let sim = design.simulate::<f64>(&y, &vec![0.0; n]);
         let last = n - 1;
         let measured = x3[last] - sim[last].1;
