@@ -191,6 +191,51 @@ fn same_seed_same_csv_other_seed_other_csv() {
     assert_ne!(closure::samples_csv(&x), closure::samples_csv(&z));
 }
 
+/// The summary's per-diameter RMS residuals of the fit combine (equal trials per diameter)
+/// to the fit's RMS residual over every reading, the figure the report and plot print.
+#[test]
+fn the_summary_residuals_make_the_fits_rms_residual() {
+    let config = PullTestConfig {
+        diameters: vec![0.035, 0.050, 0.085],
+        trials: 3,
+        seed: 7,
+        ..PullTestConfig::default()
+    };
+    let study = pull_test::run_study(&config, false).unwrap();
+    let csv = pull_test::summary_csv(&study);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = header
+        .iter()
+        .position(|&c| c == "fit_rms_residual_n")
+        .unwrap();
+    let residuals: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|row| row.split(',').nth(column).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(residuals.len(), 3);
+    let combined = (residuals.iter().map(|r| r * r).sum::<f64>() / 3.0).sqrt();
+    let fit = study.fit.as_ref().unwrap();
+    // Every trial ended (a detachment or no grip), so each diameter has its 3 readings.
+    assert!(
+        study
+            .trials
+            .iter()
+            .all(|t| t.outcome != TrialOutcome::NoDetachment)
+    );
+    let points: Vec<(f64, f64)> = study
+        .trials
+        .iter()
+        .map(|t| (t.setup.nominal_diameter, t.peak_force))
+        .collect();
+    let whole = fit::rms_residual(fit, &points);
+    // The CSV rounds to 1e-4 N.
+    assert!(
+        (combined - whole).abs() < 1e-4,
+        "{residuals:?}: {combined} against {whole}"
+    );
+}
+
 #[test]
 fn no_variation_gives_identical_trials() {
     let config = PullTestConfig {

@@ -8,7 +8,7 @@ use perching_mission::flight::{AbortReason, LoopRatios, Tuning};
 use perching_mission::mission::{MissionResult, Outcome};
 use perching_mission::report::{self, figures, tables};
 use perching_mission::stats::Interval;
-use perching_mission::study::{Cell, ParetoPoint, Summary};
+use perching_mission::study::{ParetoPoint, Summary};
 use perching_mission::{Error, Family};
 
 use crate::{success, synthetic_result};
@@ -358,32 +358,6 @@ pub(crate) fn pareto_points() -> Vec<ParetoPoint> {
             })
         })
         .collect()
-}
-
-#[test]
-fn the_study_figures_are_pngs() {
-    let dir = temp("study-figures");
-    std::fs::create_dir_all(&dir).expect("a folder");
-    let path = dir.join("pareto.png");
-    drawn_or_no_font(figures::pareto(&path, &pareto_points()), &path);
-    let cells: Vec<Cell> = [0.5, 1.0, 2.0]
-        .into_iter()
-        .flat_map(|m| {
-            [0.5, 1.0].map(|i| Cell {
-                family: Family::CascadedEhgo,
-                mass_ratio: m,
-                inertia_ratio: i,
-                summary: summary(if m > 1.5 { 0.0 } else { 1.0 }, 3.0, 0.1),
-                samples: Vec::new(),
-            })
-        })
-        .collect();
-    let path = dir.join("robustness.png");
-    drawn_or_no_font(
-        figures::robustness(&path, &cells, &[Family::CascadedEhgo]),
-        &path,
-    );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -40,20 +40,33 @@ pub fn trials_csv(study: &PullStudy) -> String {
     out
 }
 
-/// Per-diameter statistics and the fit as CSV.
+/// Per-diameter statistics and the fit as CSV: the fit's value at the diameter and its RMS
+/// residual over that diameter's readings (`fit_rms_residual_n`; the readings the fit is made
+/// on, zeros of the trials that did not grip included), empty without a fit.
 #[must_use]
 pub fn summary_csv(study: &PullStudy) -> String {
     let mut out = String::from(
-        "diameter_mm,mean_n,std_n,min_n,max_n,gripped,fit_n,model_capacity_n,mean_peak_over_capacity\n",
+        "diameter_mm,mean_n,std_n,min_n,max_n,gripped,fit_n,fit_rms_residual_n,model_capacity_n,mean_peak_over_capacity\n",
     );
+    let points = super::fit_points(&study.trials);
     for s in &study.summaries {
-        let fit = study
-            .fit
-            .as_ref()
-            .map_or_else(String::new, |f| format!("{:.4}", f.capacity(s.diameter)));
+        let (fit, residual) = study.fit.as_ref().map_or_else(
+            || (String::new(), String::new()),
+            |f| {
+                let here: Vec<(f64, f64)> = points
+                    .iter()
+                    .copied()
+                    .filter(|&(d, _)| d == s.diameter)
+                    .collect();
+                (
+                    format!("{:.4}", f.capacity(s.diameter)),
+                    format!("{:.4}", crate::mechanism_lab::fit::rms_residual(f, &here)),
+                )
+            },
+        );
         let _ = writeln!(
             out,
-            "{:.1},{:.4},{:.4},{:.4},{:.4},{},{},{:.4},{}",
+            "{:.1},{:.4},{:.4},{:.4},{:.4},{},{},{},{:.4},{}",
             s.diameter * 1e3,
             s.mean,
             s.std,
@@ -61,6 +74,7 @@ pub fn summary_csv(study: &PullStudy) -> String {
             s.max,
             s.gripped,
             fit,
+            residual,
             s.nominal_capacity,
             s.mean_peak_over_capacity
                 .map_or_else(String::new, |r| format!("{r:.5}"))
