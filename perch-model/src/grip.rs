@@ -264,11 +264,12 @@ pub(crate) mod raw {
     ) -> Option<(T, T)> {
         let spring = slip.gains.torsion_stiffness * slip.build_up;
         let (theta, _, _, _) = grip_rotation(kin, grip);
-        if !(spring > T::zero()) || (spring * theta).abs() <= slip.slip_torque {
+        // The slip torque is not negative, so a zero spring (or θ = 0) stops here: past this
+        // test `spring > 0` and `θ ≠ 0`.
+        if (spring * theta).abs() <= slip.slip_torque {
             return None;
         }
-        let limit = slip.slip_torque / spring;
-        Some((theta, if theta > T::zero() { limit } else { -limit }))
+        Some((theta, (slip.slip_torque / spring).copysign(theta)))
     }
 
     pub(crate) fn excess<T: RealField + Copy>(
