@@ -154,14 +154,19 @@ fn fitted_curve_is_unimodal_with_its_peak_inside_the_range() {
     }
 }
 
-#[test]
-fn same_seed_same_csv_other_seed_other_csv() {
-    let config = PullTestConfig {
+/// A small pull test: three diameters across the range, three trials each, seed 7.
+fn small_pull_test() -> PullTestConfig {
+    PullTestConfig {
         diameters: vec![0.035, 0.050, 0.085],
         trials: 3,
         seed: 7,
         ..PullTestConfig::default()
-    };
+    }
+}
+
+#[test]
+fn same_seed_same_csv_other_seed_other_csv() {
+    let config = small_pull_test();
     let a = pull_test::run_study(&config, false).unwrap();
     let b = pull_test::run_study(&config, false).unwrap();
     assert_eq!(pull_test::trials_csv(&a), pull_test::trials_csv(&b));
@@ -195,13 +200,7 @@ fn same_seed_same_csv_other_seed_other_csv() {
 /// to the fit's RMS residual over every reading, the figure the report and plot print.
 #[test]
 fn the_summary_residuals_make_the_fits_rms_residual() {
-    let config = PullTestConfig {
-        diameters: vec![0.035, 0.050, 0.085],
-        trials: 3,
-        seed: 7,
-        ..PullTestConfig::default()
-    };
-    let study = pull_test::run_study(&config, false).unwrap();
+    let study = pull_test::run_study(&small_pull_test(), false).unwrap();
     let csv = pull_test::summary_csv(&study);
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let column = header

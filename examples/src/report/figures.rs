@@ -925,6 +925,16 @@ fn segment_label(value: &SegmentValue<usize>, labels: &[f64]) -> String {
 /// A legend entry's marker, drawn at the height it is given \[px\].
 type Marker<'a> = dyn Fn(i32) -> Result<(), Plot> + 'a;
 
+/// The impact figure's line and marker styles in `color`: a thick line and filled dots for the
+/// rigid perch, a thin line and open dots for the branches (the plot and its legend alike).
+fn perch_marks(color: RGBColor, rigid: bool) -> (ShapeStyle, ShapeStyle) {
+    if rigid {
+        (color.stroke_width(3), color.filled())
+    } else {
+        (color.stroke_width(1), color.stroke_width(2))
+    }
+}
+
 /// `mission impact`'s figure: the tilt excursion in the second after contact (attitude − the
 /// set-point frozen at contact, max of roll and pitch, mean over offsets and seeds of the
 /// first-attempt grips) against the approach speed, per family: thick with filled markers on
@@ -1013,20 +1023,13 @@ pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> 
                 .iter()
                 .filter_map(|&s| mean_of(family, rigid, s, true).map(|y| (s, y)))
                 .collect();
-            let width = if rigid { 3 } else { 1 };
+            let (line_style, dot) = perch_marks(color, rigid);
             chart
-                .draw_series(LineSeries::new(line.clone(), color.stroke_width(width)))
+                .draw_series(LineSeries::new(line.clone(), line_style))
                 .map_err(err)?;
             // Markers, so that a single speed (a line of one point) still shows.
             chart
-                .draw_series(line.into_iter().map(|p| {
-                    let style = if rigid {
-                        color.filled()
-                    } else {
-                        color.stroke_width(2)
-                    };
-                    Circle::new(p, 5, style)
-                }))
+                .draw_series(line.into_iter().map(|p| Circle::new(p, 5, dot)))
                 .map_err(err)?;
             let quiet: Vec<(f64, f64)> = speeds
                 .iter()
@@ -1047,35 +1050,16 @@ pub fn impact(path: &Path, cells: &[ImpactCell], families: &[crate::Family]) -> 
         .collect();
     let mut y = family_lines(&legend, &entries)?;
     let font = ("sans-serif", 15).into_font();
+    let line_and_dot = |rigid: bool, y: i32| -> Result<(), Plot> {
+        let (line_style, dot) = perch_marks(BLACK, rigid);
+        legend
+            .draw(&PathElement::new(vec![(10, y), (40, y)], line_style))
+            .map_err(err)?;
+        legend.draw(&Circle::new((25, y), 5, dot)).map_err(err)
+    };
     let key: [(&Marker<'_>, &str); 3] = [
-        (
-            &|y| {
-                legend
-                    .draw(&PathElement::new(
-                        vec![(10, y), (40, y)],
-                        BLACK.stroke_width(3),
-                    ))
-                    .map_err(err)?;
-                legend
-                    .draw(&Circle::new((25, y), 5, BLACK.filled()))
-                    .map_err(err)
-            },
-            "rigid perch, 1 s after contact",
-        ),
-        (
-            &|y| {
-                legend
-                    .draw(&PathElement::new(
-                        vec![(10, y), (40, y)],
-                        BLACK.stroke_width(1),
-                    ))
-                    .map_err(err)?;
-                legend
-                    .draw(&Circle::new((25, y), 5, BLACK.stroke_width(2)))
-                    .map_err(err)
-            },
-            "branches (mean), 1 s after",
-        ),
+        (&|y| line_and_dot(true, y), "rigid perch, 1 s after contact"),
+        (&|y| line_and_dot(false, y), "branches (mean), 1 s after"),
         (
             &|y| {
                 legend

@@ -23,16 +23,17 @@ use plotters::prelude::{BitMapBackend, IntoDrawingArea, WHITE};
 
 use crate::report::{drawn_or_no_font, pareto_points, png_shape, summary, temp};
 
-/// Draws with `draw` into `dir/name` and checks the PNG's size and that it is not blank
-/// (nothing to check where the machine has no font: the figure says so in a typed error).
+/// Draws with `draw` into `name` in a fresh folder of its own and checks the PNG's size and
+/// that it is not blank (nothing to check where the machine has no font: the figure says so
+/// in a typed error); the folder is removed afterwards.
 fn renders(
-    dir: &Path,
     name: &str,
     draw: impl FnOnce(&Path) -> Result<(), figures::Plot>,
     size: (u32, u32),
     min_bytes: usize,
 ) {
     // The study figures write into a folder their command made.
+    let dir = &temp(name.trim_end_matches(".png"));
     std::fs::create_dir_all(dir).expect("a folder");
     let path = dir.join(name);
     let outcome = draw(&path);
@@ -47,6 +48,7 @@ fn renders(
             "{name}: the threshold {min_bytes} is too close to a blank PNG's {blank} bytes"
         );
     }
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// The size in bytes of a blank white PNG of `size`, written to `path` by the figures' backend.
@@ -62,7 +64,6 @@ pub(crate) fn blank_png_bytes(path: &Path, size: (u32, u32)) -> usize {
 
 #[test]
 fn the_pull_test_figure_renders_at_its_size_and_is_not_blank() {
-    let dir = temp("fig4a");
     // Four diameters × two trials: one that cannot grip (30 mm), three that do.
     let config = PullTestConfig {
         diameters: vec![0.030, 0.040, 0.060, 0.085],
@@ -82,47 +83,38 @@ fn the_pull_test_figure_renders_at_its_size_and_is_not_blank() {
         "the 30 mm specimen does not grip: the figure draws its hollow markers"
     );
     renders(
-        &dir,
         "fig4a_pull_test.png",
         |p| plot::pull_test(p, &study),
         (1300, 680),
         60_000,
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_closure_times_figure_renders_at_its_size_and_is_not_blank() {
-    let dir = temp("closure");
     let study =
         closure::run_study(200, 7, &ClosureRanges::default(), false).expect("200 closures run");
     renders(
-        &dir,
         "closure_times.png",
         |p| plot::closure_times(p, &study),
         (1000, 550),
         35_000,
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_pareto_figure_renders_at_its_size_and_is_not_blank() {
-    let dir = temp("pareto");
     let points = pareto_points();
     renders(
-        &dir,
         "pareto.png",
         |p| figures::pareto(p, &points),
         (1500, 620),
         60_000,
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_robustness_figure_renders_at_its_size_and_is_not_blank() {
-    let dir = temp("robustness");
     let families = [Family::Pid, Family::StandardEhgo, Family::CascadedEhgo];
     let cells: Vec<Cell> = families
         .iter()
@@ -140,13 +132,11 @@ fn the_robustness_figure_renders_at_its_size_and_is_not_blank() {
         .collect();
     // Three families and the colour bar: two rows of three panels, 520 px each, and the title.
     renders(
-        &dir,
         "robustness.png",
         |p| figures::robustness(p, &cells, &families),
         (1560, 1090),
         50_000,
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// An impact cell of `family` into `perch` at `speed`, its tilt excursion `after` (the quiet
@@ -175,7 +165,6 @@ fn impact_cell(family: Family, perch: PerchCase, speed: f64, after: f64) -> Impa
 
 #[test]
 fn the_impact_figure_renders_at_its_size_and_is_not_blank() {
-    let dir = temp("impact");
     let families = [Family::Pid, Family::CascadedEhgo];
     let rigid = PerchCase {
         kind: PerchKind::Rigid,
@@ -201,11 +190,9 @@ fn the_impact_figure_renders_at_its_size_and_is_not_blank() {
         })
         .collect();
     renders(
-        &dir,
         "impact.png",
         |p| figures::impact(p, &cells, &families),
         (1200, 560),
         30_000,
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
