@@ -78,6 +78,10 @@ pub struct MissionResult {
     /// The attitude and its set-point at every physics step around the first contact
     /// ([`record::CONTACT_WINDOW`](crate::record::CONTACT_WINDOW)); empty without a contact.
     pub contact_window: Vec<AttitudeSample>,
+    /// The attitude set-point frozen at the first contact, the one the impact metrics measure
+    /// against (its mean over [`record::FREEZE_AVERAGE`](crate::record::FREEZE_AVERAGE)
+    /// before) \[deg\]; `None` without a contact.
+    pub frozen_setpoint_deg: Option<nalgebra::Vector3<f64>>,
 }
 
 /// One mission in flight.
@@ -279,6 +283,7 @@ impl Mission {
             && outcome.abort.is_none()
             && !outcome.crashed;
         let contact_window = self.recorder.contact_window();
+        let frozen_setpoint_deg = self.recorder.frozen_setpoint_at_contact();
         let (metrics, trace) = self.recorder.finish(self.t);
         MissionResult {
             family: self.family,
@@ -287,6 +292,7 @@ impl Mission {
             metrics,
             trace,
             contact_window,
+            frozen_setpoint_deg,
         }
     }
 }

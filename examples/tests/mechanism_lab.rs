@@ -222,12 +222,7 @@ fn the_summary_residuals_make_the_fits_rms_residual() {
             .iter()
             .all(|t| t.outcome != TrialOutcome::NoDetachment)
     );
-    let points: Vec<(f64, f64)> = study
-        .trials
-        .iter()
-        .map(|t| (t.setup.nominal_diameter, t.peak_force))
-        .collect();
-    let whole = fit::rms_residual(fit, &points);
+    let whole = fit::rms_residual(fit, &study.fit_points());
     // The CSV rounds to 1e-4 N.
     assert!(
         (combined - whole).abs() < 1e-4,

@@ -69,10 +69,11 @@ pub struct Recorder {
     /// (t, true Euler angles, set-point) at the attitude rate \[s, rad, rad\].
     attitude_samples: Vec<(f64, [f64; 3], [f64; 3])>,
     contact: Option<(f64, Option<f64>)>,
-    /// The attitude at every physics step around the first contact: the last
+    /// (t, true attitude, set-point) at every physics step around the first contact: the last
     /// [`CONTACT_WINDOW`]`.0` before it (a rolling window until then), then until
-    /// [`CONTACT_WINDOW`]`.1` after it.
-    contact_window: VecDeque<AttitudeSample>,
+    /// [`CONTACT_WINDOW`]`.1` after it \[s, -, rad\]; in degrees only when read (most of the
+    /// rolling window is dropped unread).
+    contact_window: VecDeque<(f64, UnitQuaternion<f64>, Vector3<f64>)>,
     first_attempt_gripped: bool,
     impact: Option<Impact>,
     /// `∫F dt` of the first impact so far (world) \[N·s\].
@@ -203,16 +204,12 @@ impl Recorder {
         if self.contact.is_some_and(|(tc, _)| t > tc + after) {
             return;
         }
-        self.contact_window.push_back(AttitudeSample {
-            t,
-            euler_deg: quad_dynamics::quaternion_to_euler(truth).map(f64::to_degrees),
-            setpoint_deg: setpoint.map(f64::to_degrees),
-        });
+        self.contact_window.push_back((t, *truth, *setpoint));
         if self.contact.is_none() {
             while self
                 .contact_window
                 .front()
-                .is_some_and(|s| s.t < t - before)
+                .is_some_and(|&(ts, _, _)| ts < t - before)
             {
                 self.contact_window.pop_front();
             }
@@ -226,7 +223,14 @@ impl Recorder {
         if self.contact.is_none() {
             return Vec::new();
         }
-        self.contact_window.iter().copied().collect()
+        self.contact_window
+            .iter()
+            .map(|(t, truth, setpoint)| AttitudeSample {
+                t: *t,
+                euler_deg: quad_dynamics::quaternion_to_euler(truth).map(f64::to_degrees),
+                setpoint_deg: setpoint.map(f64::to_degrees),
+            })
+            .collect()
     }
 
     /// The strips closed on the bar on perch attempt `attempt` (1 = the first).
@@ -367,23 +371,35 @@ impl Recorder {
         });
     }
 
+    /// The attitude set-point frozen at `tf`: the mean set-point over the [`FREEZE_AVERAGE`]
+    /// before it (a single sample of a noisy set-point would put its noise into every error
+    /// measured against it) \[rad\]; `None` without a sample there.
+    fn frozen_setpoint(&self, tf: f64) -> Option<[f64; 3]> {
+        let window: Vec<[f64; 3]> = self
+            .attitude_samples
+            .iter()
+            .filter(|(t, _, _)| *t <= tf && *t > tf - FREEZE_AVERAGE)
+            .map(|(_, _, sp)| *sp)
+            .collect();
+        (!window.is_empty()).then(|| {
+            let n = window.len() as f64;
+            core::array::from_fn(|i| window.iter().map(|sp| sp[i]).sum::<f64>() / n)
+        })
+    }
+
+    /// The set-point frozen at the first contact, as the impact metrics measure against it
+    /// \[deg\]; `None` without a contact.
+    #[must_use]
+    pub fn frozen_setpoint_at_contact(&self) -> Option<Vector3<f64>> {
+        let (tc, _) = self.contact?;
+        self.frozen_setpoint(tc)
+            .map(|sp| Vector3::from(sp).map(f64::to_degrees))
+    }
+
     /// Attitude errors in degrees (yaw wrapped) of the samples in `[from, to)`, against the
     /// live set-point or against the set-point frozen at `frozen_at`.
     fn attitude_errors(&self, from: f64, to: f64, frozen_at: Option<f64>) -> Vec<[f64; 3]> {
-        // Frozen: the mean set-point over the 0.1 s before `frozen_at` (a single sample of
-        // a noisy set-point would put its noise into every error of the window).
-        let frozen = frozen_at.and_then(|tf| {
-            let window: Vec<[f64; 3]> = self
-                .attitude_samples
-                .iter()
-                .filter(|(t, _, _)| *t <= tf && *t > tf - FREEZE_AVERAGE)
-                .map(|(_, _, sp)| *sp)
-                .collect();
-            (!window.is_empty()).then(|| {
-                let n = window.len() as f64;
-                core::array::from_fn(|i| window.iter().map(|sp| sp[i]).sum::<f64>() / n)
-            })
-        });
+        let frozen = frozen_at.and_then(|tf| self.frozen_setpoint(tf));
         self.attitude_samples
             .iter()
             .filter(|(t, _, _)| *t >= from && *t < to)

@@ -239,8 +239,8 @@ fn seed_caption(results: &[MissionResult]) -> String {
 }
 
 /// Fig. 7: attitude around the perch impact, the attitude itself (roll, pitch, yaw) and its
-/// error against the set-point frozen at contact (the impact table's measure: the mean
-/// set-point over the [`FREEZE_AVERAGE`](crate::record::FREEZE_AVERAGE) before contact), each
+/// error against the set-point frozen at contact (the impact table's measure and its own
+/// frozen set-point, [`MissionResult::frozen_setpoint_deg`]), each
 /// family on its own contact time, at every physics step
 /// ([`MissionResult::contact_window`]); a result without that window (no contact) is drawn
 /// from its 100 Hz trace.
@@ -257,26 +257,18 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
                 .unwrap_or(layout::START_APPROACH + 2.0)
         })
         .collect();
-    // The set-point frozen at contact: its mean over the FREEZE_AVERAGE before it, from the
-    // physics-rate window (the trace row nearest the contact without one).
+    // The set-point frozen at contact, the impact metrics' own (the trace row nearest the
+    // contact without one).
     let frozen: Vec<nalgebra::Vector3<f64>> = results
         .iter()
         .zip(&offsets)
         .map(|(r, &t0)| {
-            let before: Vec<nalgebra::Vector3<f64>> = r
-                .contact_window
-                .iter()
-                .filter(|s| s.t <= t0 && s.t > t0 - crate::record::FREEZE_AVERAGE)
-                .map(|s| s.setpoint_deg)
-                .collect();
-            if before.is_empty() {
+            r.frozen_setpoint_deg.unwrap_or_else(|| {
                 r.trace
                     .iter()
                     .min_by(|a, b| (a.t - t0).abs().total_cmp(&(b.t - t0).abs()))
                     .map_or_else(nalgebra::Vector3::zeros, |row| row.euler_setpoint_deg)
-            } else {
-                before.iter().sum::<nalgebra::Vector3<f64>>() / before.len() as f64
-            }
+            })
         })
         .collect();
     let marks = [

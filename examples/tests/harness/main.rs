@@ -152,6 +152,7 @@ pub fn synthetic_result(family: Family, scale: f64, outcome: Outcome) -> Mission
                 }
             })
             .collect(),
+        frozen_setpoint_deg: Some(Vector3::zeros()),
     }
 }
 

@@ -48,7 +48,7 @@ pub fn summary_csv(study: &PullStudy) -> String {
     let mut out = String::from(
         "diameter_mm,mean_n,std_n,min_n,max_n,gripped,fit_n,fit_rms_residual_n,model_capacity_n,mean_peak_over_capacity\n",
     );
-    let points = super::fit_points(&study.trials);
+    let points = study.fit_points();
     for s in &study.summaries {
         let (fit, residual) = study.fit.as_ref().map_or_else(
             || (String::new(), String::new()),
