@@ -127,6 +127,21 @@ for_f32_f64! {
         assert_eq!(call(1.5, 0.1), Err(Error::OutOfRange("build_up")));
         assert_eq!(call(1.0, -0.1), Err(Error::OutOfRange("slip_torque")));
         assert_eq!(call(1.0, f64::INFINITY), Err(Error::NonFinite("slip_torque")));
+        // Finite and absurd: the largest value of the float type is out of range, not Ok.
+        let huge = T::MAX;
+        let absurd = |build: T, slip: T| {
+            let law = law(build, slip);
+            (
+                slipping_joint_wrench(&kin, &grip(), &translation(), &law),
+                slip_excess(&kin, &grip(), &law).err(),
+                slide(&kin, &grip(), &law).err(),
+            )
+        };
+        for (build, slip, name) in [(huge, c(0.1), "build_up"), (T::one(), huge, "slip_torque")] {
+            let (wrench, excess, slid) = absurd(build, slip);
+            assert_eq!(wrench, Err(Error::OutOfRange(name)));
+            assert_eq!((excess, slid), (Some(Error::OutOfRange(name)), Some(Error::OutOfRange(name))));
+        }
         let mut g = gains::<T>();
         g.bending_stiffness = c(-1.0);
         assert_eq!(g.validate(), Err(Error::OutOfRange("grip_bending_stiffness")));
