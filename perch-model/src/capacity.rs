@@ -64,6 +64,14 @@ pub const PAPER_D_MAX: f64 = 0.085;
 /// θ₀ d₀/d at friction μ (β = μ θ₀). It is zero at d ≤ d₀, rises steeply, peaks and decays slowly:
 /// monomodal and skewed toward large diameters, as the paper's bench data.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "serde_impls::PinchCapstanArgs",
+        bound(deserialize = "T: RealField + Copy")
+    )
+)]
 pub struct PinchCapstan<T> {
     stall_force: T,
     coil_diameter: T,
@@ -258,6 +266,14 @@ impl<T: RealField + Copy> GripCapacity<T> for PinchCapstan<T> {
 ///
 /// Peak F_p at d*, steep on the left (small σ_L), long tail on the right (large σ_R).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "serde_impls::SplitLogNormalArgs",
+        bound(deserialize = "T: RealField + Copy")
+    )
+)]
 pub struct SplitLogNormal<T> {
     peak_force: T,
     peak_diameter: T,
@@ -398,71 +414,50 @@ impl<T: RealField + Copy> GripCapacity<T> for SplitLogNormal<T> {
     }
 }
 
-/// Serde for the capacity models: written as their coefficients and deserialised through
-/// [`PinchCapstan::new`] and [`SplitLogNormal::new`], so a deserialised model has passed the
-/// same checks as a constructed one (an invalid one is a deserialisation error carrying the
-/// constructor's [`Error`] message). The coefficients are read as `f64`, the constructors'
-/// type, and converted to `T` as they are.
+/// Deserialisation of the capacity models through [`PinchCapstan::new`] and
+/// [`SplitLogNormal::new`] (serde's `try_from`): a model is written as its fields, which are
+/// its constructor's coefficients, and read back through the constructor, so a deserialised
+/// model has passed the same checks as a constructed one (an invalid one is a
+/// deserialisation error carrying the constructor's [`Error`] message). The coefficients are
+/// read as `f64`, the constructors' type, and converted to `T` as they are.
 #[cfg(feature = "serde")]
 mod serde_impls {
     use nalgebra::RealField;
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use serde::Deserialize;
 
     use super::{PinchCapstan, SplitLogNormal};
+    use crate::error::Error;
 
-    #[derive(Serialize, Deserialize)]
+    /// [`PinchCapstan::new`]'s arguments.
+    #[derive(Debug, Deserialize)]
     #[serde(rename = "PinchCapstan", deny_unknown_fields)]
-    struct PinchCapstanArgs<T> {
-        stall_force: T,
-        coil_diameter: T,
-        beta: T,
+    pub struct PinchCapstanArgs {
+        stall_force: f64,
+        coil_diameter: f64,
+        beta: f64,
     }
 
-    impl<T: RealField + Copy + Serialize> Serialize for PinchCapstan<T> {
-        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-            PinchCapstanArgs {
-                stall_force: self.stall_force,
-                coil_diameter: self.coil_diameter,
-                beta: self.beta,
-            }
-            .serialize(serializer)
+    impl<T: RealField + Copy> TryFrom<PinchCapstanArgs> for PinchCapstan<T> {
+        type Error = Error;
+        fn try_from(a: PinchCapstanArgs) -> Result<Self, Error> {
+            Self::new(a.stall_force, a.coil_diameter, a.beta)
         }
     }
 
-    impl<'de, T: RealField + Copy> Deserialize<'de> for PinchCapstan<T> {
-        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-            let a = PinchCapstanArgs::<f64>::deserialize(deserializer)?;
-            PinchCapstan::new(a.stall_force, a.coil_diameter, a.beta).map_err(D::Error::custom)
-        }
-    }
-
-    #[derive(Serialize, Deserialize)]
+    /// [`SplitLogNormal::new`]'s arguments.
+    #[derive(Debug, Deserialize)]
     #[serde(rename = "SplitLogNormal", deny_unknown_fields)]
-    struct SplitLogNormalArgs<T> {
-        peak_force: T,
-        peak_diameter: T,
-        sigma_left: T,
-        sigma_right: T,
+    pub struct SplitLogNormalArgs {
+        peak_force: f64,
+        peak_diameter: f64,
+        sigma_left: f64,
+        sigma_right: f64,
     }
 
-    impl<T: RealField + Copy + Serialize> Serialize for SplitLogNormal<T> {
-        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-            SplitLogNormalArgs {
-                peak_force: self.peak_force,
-                peak_diameter: self.peak_diameter,
-                sigma_left: self.sigma_left,
-                sigma_right: self.sigma_right,
-            }
-            .serialize(serializer)
-        }
-    }
-
-    impl<'de, T: RealField + Copy> Deserialize<'de> for SplitLogNormal<T> {
-        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-            let a = SplitLogNormalArgs::<f64>::deserialize(deserializer)?;
-            SplitLogNormal::new(a.peak_force, a.peak_diameter, a.sigma_left, a.sigma_right)
-                .map_err(D::Error::custom)
+    impl<T: RealField + Copy> TryFrom<SplitLogNormalArgs> for SplitLogNormal<T> {
+        type Error = Error;
+        fn try_from(a: SplitLogNormalArgs) -> Result<Self, Error> {
+            Self::new(a.peak_force, a.peak_diameter, a.sigma_left, a.sigma_right)
         }
     }
 }

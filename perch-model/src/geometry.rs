@@ -11,6 +11,8 @@ use crate::error::Error;
 ///
 /// Validated on construction; the perch is fixed in the world.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_impls::PerchArgs<T>"))]
 pub struct Perch<T: RealField + Copy> {
     diameter: T,
     axis: Unit<Vector3<T>>,
@@ -192,42 +194,31 @@ impl<T: RealField + Copy> core::ops::Add for MechanismWrench<T> {
     }
 }
 
-/// Serde for [`Perch`]: written as its constructor's arguments (`diameter`, `axis`) and
-/// deserialised through [`Perch::new`], so a deserialised perch has passed the same checks
-/// (an invalid one is a deserialisation error carrying the constructor's [`Error`] message).
+/// Deserialisation of [`Perch`] through [`Perch::new`] (serde's `try_from`): a perch is
+/// written as its fields, which are its constructor's arguments (`diameter`, `axis`), and read
+/// back through the constructor, so a deserialised perch has passed the same checks (an
+/// invalid one is a deserialisation error carrying the constructor's [`Error`] message).
 #[cfg(feature = "serde")]
 mod serde_impls {
     use nalgebra::{RealField, Vector3};
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use serde::Deserialize;
 
     use super::Perch;
+    use crate::error::Error;
 
-    #[derive(Serialize, Deserialize)]
+    /// [`Perch::new`]'s arguments.
+    #[derive(Debug, Deserialize)]
     #[serde(rename = "Perch", deny_unknown_fields)]
-    #[serde(bound(
-        serialize = "T: RealField + Copy + Serialize",
-        deserialize = "T: RealField + Copy + Deserialize<'de>"
-    ))]
-    struct PerchArgs<T: RealField + Copy> {
+    #[serde(bound(deserialize = "T: RealField + Copy + Deserialize<'de>"))]
+    pub struct PerchArgs<T: RealField + Copy> {
         diameter: T,
         axis: Vector3<T>,
     }
 
-    impl<T: RealField + Copy + Serialize> Serialize for Perch<T> {
-        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-            PerchArgs {
-                diameter: self.diameter,
-                axis: self.axis.into_inner(),
-            }
-            .serialize(serializer)
-        }
-    }
-
-    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for Perch<T> {
-        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-            let a = PerchArgs::<T>::deserialize(deserializer)?;
-            Perch::new(a.diameter, a.axis).map_err(D::Error::custom)
+    impl<T: RealField + Copy> TryFrom<PerchArgs<T>> for Perch<T> {
+        type Error = Error;
+        fn try_from(a: PerchArgs<T>) -> Result<Self, Error> {
+            Self::new(a.diameter, a.axis)
         }
     }
 }

@@ -55,6 +55,8 @@ impl<T: RealField + Copy, A: WindField<T>, B: WindField<T>> WindField<T> for (A,
 /// A time window with 1 − cos ramps: 0 before `start`, rising as ½(1 − cos(π s / ramp_up)),
 /// 1 for `hold`, falling as ½(1 + cos(π s / ramp_down)), 0 afterwards. Zero-length ramps are steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_impls::GustWindowArgs<T>"))]
 pub struct GustWindow<T: RealField + Copy> {
     start: T,
     ramp_up: T,
@@ -169,8 +171,11 @@ impl<T: RealField + Copy, W: WindField<T>> WindField<T> for TimeGated<W, T> {
 /// the distance downstream of the fan along its axis and r the distance from the axis. Zero at and
 /// behind the fan plane (x_a ≤ 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_impls::FanJetArgs<T>"))]
 pub struct FanJet<T: RealField + Copy> {
     origin: Vector3<T>,
+    #[cfg_attr(feature = "serde", serde(rename = "direction"))]
     axis: Vector3<T>,
     u0: T,
     x_core: T,
@@ -244,75 +249,51 @@ impl<T: RealField + Copy> WindField<T> for FanJet<T> {
     }
 }
 
-/// Serde for the validated fields: a [`GustWindow`] or [`FanJet`] is serialised as its
-/// constructor's arguments and deserialised through the constructor, so a deserialised value
-/// has passed the same checks as a constructed one (an invalid one is a deserialisation error
-/// carrying the constructor's [`Error`] message).
+/// Deserialisation of the validated fields through their constructors (serde's `try_from`):
+/// a [`GustWindow`] or [`FanJet`] is written as its fields, which are its constructor's
+/// arguments, and read back through the constructor, so a deserialised value has passed the
+/// same checks as a constructed one (an invalid one is a deserialisation error carrying the
+/// constructor's [`Error`] message).
 #[cfg(feature = "serde")]
 mod serde_impls {
     use nalgebra::{RealField, Vector3};
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use serde::Deserialize;
 
     use super::{FanJet, GustWindow};
+    use crate::error::Error;
 
-    #[derive(Serialize, Deserialize)]
+    /// [`GustWindow::new`]'s arguments.
+    #[derive(Debug, Deserialize)]
     #[serde(rename = "GustWindow", deny_unknown_fields)]
-    struct GustWindowArgs<T> {
+    pub struct GustWindowArgs<T> {
         start: T,
         ramp_up: T,
         hold: T,
         ramp_down: T,
     }
 
-    impl<T: RealField + Copy + Serialize> Serialize for GustWindow<T> {
-        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-            GustWindowArgs {
-                start: self.start,
-                ramp_up: self.ramp_up,
-                hold: self.hold,
-                ramp_down: self.ramp_down,
-            }
-            .serialize(serializer)
-        }
-    }
-
-    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for GustWindow<T> {
-        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-            let a = GustWindowArgs::<T>::deserialize(deserializer)?;
-            GustWindow::new(a.start, a.ramp_up, a.hold, a.ramp_down).map_err(D::Error::custom)
-        }
-    }
-
-    #[derive(Serialize, Deserialize)]
+    /// [`FanJet::new`]'s arguments.
+    #[derive(Debug, Deserialize)]
     #[serde(rename = "FanJet", deny_unknown_fields)]
-    #[serde(bound(
-        serialize = "T: RealField + Copy + Serialize",
-        deserialize = "T: RealField + Copy + Deserialize<'de>"
-    ))]
-    struct FanJetArgs<T: RealField + Copy> {
+    #[serde(bound(deserialize = "T: RealField + Copy + Deserialize<'de>"))]
+    pub struct FanJetArgs<T: RealField + Copy> {
         origin: Vector3<T>,
         direction: Vector3<T>,
         u0: T,
         x_core: T,
     }
 
-    impl<T: RealField + Copy + Serialize> Serialize for FanJet<T> {
-        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-            FanJetArgs {
-                origin: self.origin,
-                direction: self.axis,
-                u0: self.u0,
-                x_core: self.x_core,
-            }
-            .serialize(serializer)
+    impl<T: RealField + Copy> TryFrom<GustWindowArgs<T>> for GustWindow<T> {
+        type Error = Error;
+        fn try_from(a: GustWindowArgs<T>) -> Result<Self, Error> {
+            Self::new(a.start, a.ramp_up, a.hold, a.ramp_down)
         }
     }
 
-    impl<'de, T: RealField + Copy + Deserialize<'de>> Deserialize<'de> for FanJet<T> {
-        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-            let a = FanJetArgs::<T>::deserialize(deserializer)?;
-            FanJet::new(a.origin, a.direction, a.u0, a.x_core).map_err(D::Error::custom)
+    impl<T: RealField + Copy> TryFrom<FanJetArgs<T>> for FanJet<T> {
+        type Error = Error;
+        fn try_from(a: FanJetArgs<T>) -> Result<Self, Error> {
+            Self::new(a.origin, a.direction, a.u0, a.x_core)
         }
     }
 }

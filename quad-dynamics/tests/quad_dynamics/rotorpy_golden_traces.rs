@@ -226,26 +226,32 @@ fn replay<T: nalgebra::RealField + Copy + Into<f64>>(
 fn data_were_generated_from_the_current_paper_drone() {
     let p = QuadParams::paper_drone();
     let regenerate = "paper_drone() changed: re-run scripts/rotorpy_golden.py";
-    for (name, value) in [
-        ("mass", p.mass),
-        ("gravity", p.gravity),
-        ("arm_length", p.arm_length),
-        ("thrust_coefficient", p.thrust_coefficient),
-        ("torque_coefficient", p.torque_coefficient),
-        ("rotor_speed_min", p.rotor_speed_min),
-        ("rotor_speed_max", p.rotor_speed_max),
-        ("motor_time_constant_up", p.motor_time_constant_up),
-        ("rotor_drag", p.rotor_drag),
-        ("max_step", p.max_step),
-        ("inertia0", p.inertia[0]),
-        ("inertia1", p.inertia[1]),
-        ("inertia2", p.inertia[2]),
-        ("parasitic_drag0", p.parasitic_drag[0]),
-        ("parasitic_drag1", p.parasitic_drag[1]),
-        ("parasitic_drag2", p.parasitic_drag[2]),
-    ] {
-        assert_eq!(param(name), value, "{name}: {regenerate}");
+    // Each field named once (in alphabetical order): the data's key is the field's name (an
+    // array's element with its index appended).
+    macro_rules! same_as_the_data {
+        ($($field:ident),*) => {$(
+            assert_eq!(param(stringify!($field)), p.$field, "{}: {regenerate}", stringify!($field));
+        )*};
+        ($($field:ident[3]),*) => {$(
+            for (i, &value) in p.$field.iter().enumerate() {
+                let name = format!("{}{i}", stringify!($field));
+                assert_eq!(param(&name), value, "{name}: {regenerate}");
+            }
+        )*};
     }
+    same_as_the_data!(
+        arm_length,
+        gravity,
+        mass,
+        max_step,
+        motor_time_constant_up,
+        rotor_drag,
+        rotor_speed_max,
+        rotor_speed_min,
+        thrust_coefficient,
+        torque_coefficient
+    );
+    same_as_the_data!(inertia[3], parasitic_drag[3]);
     assert_eq!(
         p.parasitic_drag_law,
         ParasiticDragLaw::SpeedScaled,

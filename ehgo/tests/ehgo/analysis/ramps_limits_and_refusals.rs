@@ -5,12 +5,11 @@ use super::*;
 /// Ramp errors against the simulated observers on the exact plant.
 #[test]
 fn ramp_errors_match_simulation() {
+    let slope = 0.7;
     for design in designs() {
         let model = design.model();
         let h = design.h();
-        let slope = 0.7;
-        let n = (40.0 / h) as usize;
-        let n = n.min(20_000);
+        let n = ((40.0 / h) as usize).min(20_000);
         let x3: Vec<f64> = (0..n).map(|k| slope * k as f64 * h).collect();
         let y = ExactPlant::measurements_from_rest(h, x3.iter().copied());
         let sim = design.simulate::<f64>(&y, &vec![0.0; n]);

@@ -42,6 +42,16 @@ fn two_steps<T: Scalar>(
     (first, second, pid.integral()[0].into())
 }
 
+/// The integral after [`two_steps`].
+fn integral_after<T: Scalar>(
+    p: &PidParams<1>,
+    error: f64,
+    second_error: f64,
+    report: Option<f64>,
+) -> f64 {
+    two_steps::<T>(p, error, second_error, report).2
+}
+
 /// Conditional integration blocks only the increments that push a limited output further:
 /// - `e = 0.5`: request `kp·e = 2`, output 1 (limited high); the next increment
 ///   `ki·e·h = 0.25 > 0` is blocked, the integral stays 0;
@@ -66,8 +76,11 @@ fn conditional_integration_blocks_only_the_limited_direction<T: Scalar>() {
     // Request 4·(−0.5) − 0.25 = −2.25: limited low.
     assert_eq!((second.u, second.status), (v1(-1.0), Status::Saturated));
 
-    let (_, _, i) = two_steps::<T>(&p, -0.5, 0.5, None);
-    assert_eq!(i, 0.25, "pushes up while limited low");
+    assert_eq!(
+        integral_after::<T>(&p, -0.5, 0.5, None),
+        0.25,
+        "pushes up while limited low"
+    );
 
     let (first, second, i) = two_steps::<T>(&p, 0.125, 0.125, None);
     assert_eq!((first.u, first.status), (v1(0.5), Status::Ok));
@@ -86,11 +99,9 @@ fn conditional_integration_follows_the_report<T: Scalar>() {
     let (first, _, i) = two_steps::<T>(&p, 0.5, 0.5, Some(1.0));
     assert_eq!((first.u, first.status), (v1(2.0), Status::Ok));
     assert_eq!(i, 0.0);
-    let (_, _, i) = two_steps::<T>(&p, 0.5, 0.5, Some(3.0));
-    assert_eq!(i, 0.25);
+    assert_eq!(integral_after::<T>(&p, 0.5, 0.5, Some(3.0)), 0.25);
     // And on the low side: request −2 reported as −1 (clipped low) blocks −0.25.
-    let (_, _, i) = two_steps::<T>(&p, -0.5, -0.5, Some(-1.0));
-    assert_eq!(i, 0.0);
+    assert_eq!(integral_after::<T>(&p, -0.5, -0.5, Some(-1.0)), 0.0);
 }
 for_f32_f64!(conditional_integration_follows_the_report);
 
@@ -113,12 +124,10 @@ fn back_calculation_step_is_exact<T: Scalar>() {
     let (_, second, i) = two_steps::<T>(&wide, 0.5, 0.5, Some(1.0));
     assert_eq!(i, -0.25);
     assert_eq!((second.u, second.status), (v1(1.75), Status::Ok));
-    let (_, _, i) = two_steps::<T>(&p, 0.125, 0.125, None);
-    assert_eq!(i, 0.0625);
+    assert_eq!(integral_after::<T>(&p, 0.125, 0.125, None), 0.0625);
     // T_t = 1.5, h = 0.5: gain h/(T_t + h) = 1/4: 0.25 + (1 − 2)/4 = 0.
     let slow = params(AntiWindup::BackCalculation { tracking_time: 1.5 });
-    let (_, _, i) = two_steps::<T>(&slow, 0.5, 0.5, None);
-    assert_eq!(i, 0.0);
+    assert_eq!(integral_after::<T>(&slow, 0.5, 0.5, None), 0.0);
 }
 for_f32_f64!(back_calculation_step_is_exact);
 
@@ -126,10 +135,8 @@ for_f32_f64!(back_calculation_step_is_exact);
 /// `0 + (1 − 2)/2 = −0.5` high, `+0.5` low.
 fn both_schemes_step_is_exact<T: Scalar>() {
     let p = params(AntiWindup::Both { tracking_time: 0.5 });
-    let (_, _, i) = two_steps::<T>(&p, 0.5, 0.5, None);
-    assert_eq!(i, -0.5);
-    let (_, _, i) = two_steps::<T>(&p, -0.5, -0.5, None);
-    assert_eq!(i, 0.5);
+    assert_eq!(integral_after::<T>(&p, 0.5, 0.5, None), -0.5);
+    assert_eq!(integral_after::<T>(&p, -0.5, -0.5, None), 0.5);
 }
 for_f32_f64!(both_schemes_step_is_exact);
 
