@@ -300,13 +300,15 @@ impl<const N: usize> FilteredCascadedEhgoParams<N> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilteredCascadedEhgo<T: RealField + Copy, const N: usize> {
-    stages: Cascade<LowPassStage<T, N>, Cascade<HighGainStage<T, N>, HighGainStage<T, N>>>,
+    // Configuration, fixed at construction.
     /// The filter of the known acceleration (same `γ` as the measurement's).
     input_filter_retain: SVector<T, N>,
-    filtered_input: SVector<T, N>,
     input: InputMap<T, N>,
-    known_acceleration: SVector<T, N>,
     range: InputRange<T>,
+    // State.
+    stages: Cascade<LowPassStage<T, N>, Cascade<HighGainStage<T, N>, HighGainStage<T, N>>>,
+    filtered_input: SVector<T, N>,
+    known_acceleration: SVector<T, N>,
     /// Started or not, and the restarts: state, with the stages' and `filtered_input`.
     gate: Gate<T>,
 }
@@ -333,20 +335,13 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         let range = InputRange::from_gains(af * a1 * a2, a2 * hold, af * hold * hold, input_norm)?;
         Ok(FilteredCascadedEhgo {
             input_filter_retain: filter.config.retain,
+            input,
+            range,
             stages: Cascade::new(filter, cascade),
             filtered_input: SVector::zeros(),
-            input,
             known_acceleration: SVector::zeros(),
-            range,
             gate: Gate::unstarted(),
         })
-    }
-
-    /// The magnitudes this observer accepts (see [`InputRange`]): those of the cascade
-    /// behind it, divided by the filter's peak gain (1 for the matched pole).
-    #[must_use]
-    pub fn input_range(&self) -> InputRange<T> {
-        self.range
     }
 
     /// The filter and the two stages.
@@ -355,6 +350,13 @@ impl<T: RealField + Copy, const N: usize> FilteredCascadedEhgo<T, N> {
         &self,
     ) -> &Cascade<LowPassStage<T, N>, Cascade<HighGainStage<T, N>, HighGainStage<T, N>>> {
         &self.stages
+    }
+
+    /// The magnitudes this observer accepts (see [`InputRange`]): those of the cascade
+    /// behind it, divided by the filter's peak gain (1 for the matched pole).
+    #[must_use]
+    pub fn input_range(&self) -> InputRange<T> {
+        self.range
     }
 
     /// One step with an in-range `ν`: a failure can only come from an unusable state, which

@@ -5,7 +5,7 @@
 
 use nalgebra::{RealField, SVector};
 
-use crate::range::{input_error, within};
+use crate::range::{INPUT, refusal, within};
 use crate::{Error, Estimate, InputRange};
 
 /// The part of an observer's state that every observer keeps the same way: whether it has
@@ -121,7 +121,7 @@ pub(crate) fn propagate<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     applied: &SVector<T, N>,
 ) -> Result<(), Error> {
     if !within(applied, observer.stated_range().input) {
-        return Err(input_error(applied));
+        return Err(refusal(applied, INPUT));
     }
     let nu = observer.known_acceleration_for(applied);
     advance_and_start(observer, &nu)

@@ -126,25 +126,28 @@ pub(crate) fn within<T: RealField + Copy, const N: usize>(v: &SVector<T, N>, lim
     v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
 }
 
-/// Which error a measurement outside its range gets.
-#[cold]
-#[inline(always)]
-pub(crate) fn measurement_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> Error {
-    if v.iter().all(|x| x.is_finite()) {
-        Error::MeasurementOutOfRange
-    } else {
-        Error::NonFiniteMeasurement
-    }
-}
+/// The two refusals of a value outside its range: out of range if every component is
+/// finite, not finite otherwise.
+pub(crate) type Refusals = [Error; 2];
 
-/// Which error an input outside its range gets.
+/// A measurement's refusals.
+pub(crate) const MEASUREMENT: Refusals =
+    [Error::MeasurementOutOfRange, Error::NonFiniteMeasurement];
+
+/// An applied input's, a known acceleration's or a `ν`'s refusals.
+pub(crate) const INPUT: Refusals = [Error::InputOutOfRange, Error::NonFiniteInput];
+
+/// Which of `refusals` a value outside its range gets.
 #[cold]
 #[inline(always)]
-pub(crate) fn input_error<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> Error {
+pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
+    v: &SVector<T, N>,
+    [beyond, non_finite]: Refusals,
+) -> Error {
     if v.iter().all(|x| x.is_finite()) {
-        Error::InputOutOfRange
+        beyond
     } else {
-        Error::NonFiniteInput
+        non_finite
     }
 }
 
@@ -164,9 +167,7 @@ impl<T: RealField + Copy> InputRange<T> {
         measurement: &SVector<T, N>,
         estimate: Option<(&SVector<T, N>, &SVector<T, N>)>,
     ) -> Result<(), Error> {
-        if !within(measurement, self.measurement) {
-            return Err(measurement_error(measurement));
-        }
+        self.check_measurement(measurement)?;
         match estimate {
             Some((rate, disturbance))
                 if !(within(rate, self.rate) && within(disturbance, self.acceleration)) =>
@@ -178,29 +179,30 @@ impl<T: RealField + Copy> InputRange<T> {
     }
 
     /// The check of `observe`.
-    #[inline]
-    pub(crate) fn check_measurement<const N: usize>(
-        &self,
-        measurement: &SVector<T, N>,
-    ) -> Result<(), Error> {
-        if within(measurement, self.measurement) {
-            Ok(())
-        } else {
-            Err(measurement_error(measurement))
-        }
+    pub(crate) fn check_measurement<const N: usize>(&self, y: &SVector<T, N>) -> Result<(), Error> {
+        refuse_beyond(y, self.measurement, MEASUREMENT)
     }
 
     /// The check of `set_known_acceleration` and `propagate_acceleration`.
-    #[inline]
     pub(crate) fn check_acceleration<const N: usize>(
         &self,
-        acceleration: &SVector<T, N>,
+        a: &SVector<T, N>,
     ) -> Result<(), Error> {
-        if within(acceleration, self.acceleration) {
-            Ok(())
-        } else {
-            Err(input_error(acceleration))
-        }
+        refuse_beyond(a, self.acceleration, INPUT)
+    }
+}
+
+/// `Ok` when every component of `v` is within `limit`; otherwise its [`refusal`].
+#[inline(always)]
+fn refuse_beyond<T: RealField + Copy, const N: usize>(
+    v: &SVector<T, N>,
+    limit: T,
+    refusals: Refusals,
+) -> Result<(), Error> {
+    if within(v, limit) {
+        Ok(())
+    } else {
+        Err(refusal(v, refusals))
     }
 }
 

@@ -31,10 +31,12 @@ pub use params::{CascadedEhgoParams, CascadedGains};
 /// [`set_known_acceleration`](crate::Observer::set_known_acceleration) or let `x̂3` absorb it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CascadedEhgo<T: RealField + Copy, const N: usize> {
-    stages: Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
+    // Configuration, fixed at construction.
     input: InputMap<T, N>,
-    known_acceleration: SVector<T, N>,
     range: InputRange<T>,
+    // State.
+    stages: Cascade<HighGainStage<T, N>, HighGainStage<T, N>>,
+    known_acceleration: SVector<T, N>,
     /// Started or not, and the restarts: state, with the stages' own.
     gate: Gate<T>,
 }
@@ -72,10 +74,10 @@ impl<T: RealField + Copy, const N: usize> CascadedEhgo<T, N> {
             input_norm,
         )?;
         Ok(CascadedEhgo {
-            stages: Cascade::new(velocity, disturbance),
             input,
-            known_acceleration: SVector::zeros(),
             range,
+            stages: Cascade::new(velocity, disturbance),
+            known_acceleration: SVector::zeros(),
             gate: Gate::unstarted(),
         })
     }
