@@ -469,9 +469,9 @@ impl ChannelModel {
         params: &FilteredCascadedEhgoParams<N>,
         channel: usize,
     ) -> Result<Self, Error> {
-        let tau = crate::analysis::channel_value(&params.filter_time_constant, channel)?;
         let c = &params.cascaded;
         let base = ChannelModel::cascaded(c, channel)?;
+        let tau = crate::analysis::channel_value(&params.filter_time_constant, channel)?;
         let h = c.sample_period;
         let (_, gamma) =
             c.discretization

@@ -5,7 +5,7 @@
 
 use nalgebra::{RealField, SVector};
 
-use crate::range::{INPUT, refusal, within};
+use crate::range::{INPUT, refuse_beyond, within};
 use crate::{Error, Estimate, InputRange};
 
 /// The part of an observer's state that every observer keeps the same way: whether it has
@@ -120,9 +120,7 @@ pub(crate) fn propagate<T: RealField + Copy, const N: usize, O: Gated<T, N>>(
     observer: &mut O,
     applied: &SVector<T, N>,
 ) -> Result<(), Error> {
-    if !within(applied, observer.stated_range().input) {
-        return Err(refusal(applied, INPUT));
-    }
+    refuse_beyond(applied, observer.stated_range().input, INPUT)?;
     let nu = observer.known_acceleration_for(applied);
     advance_and_start(observer, &nu)
 }

@@ -167,22 +167,21 @@ impl<T: RealField + Copy, const N: usize> LowPowerEhgo<T, N> {
         self.config.advisories
     }
 
-    /// The words after one predictor step from `start` with the known acceleration `nu`
-    /// (the shared step flushes and checks them).
+    /// The words after one predictor step from `start` (the shared step flushes and checks
+    /// them).
     #[inline(always)]
-    fn next_words(&self, start: &StepStart<T, N>, nu: &SVector<T, N>) -> [SVector<T, N>; 4] {
+    fn next_words(&self, start: &StepStart<T, N>) -> [SVector<T, N>; 4] {
         let h = self.config.sample_period;
         let [l11, l12, l21, l22] = &self.config.gains;
         let [_, velocity_1, rate, disturbance] = self.state.words;
-        let e = start.innovation;
-        let acceleration = disturbance + nu;
+        let (e, acceleration) = (&start.innovation, start.acceleration);
         let block_innovation = velocity_1 - rate;
         [
             start.offset
                 + velocity_1 * h
                 + acceleration * self.config.half_h_squared
-                + l11.component_mul(&e),
-            velocity_1 + acceleration * h + l12.component_mul(&e),
+                + l11.component_mul(e),
+            velocity_1 + acceleration * h + l12.component_mul(e),
             rate + acceleration * h + l21.component_mul(&block_innovation),
             disturbance + l22.component_mul(&block_innovation),
         ]

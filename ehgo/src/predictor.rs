@@ -69,11 +69,13 @@ pub(crate) struct PredictorState<T: RealField + Copy, const N: usize, const K: u
 
 /// Where a step starts from: the reference the new state is stored relative to (the observed
 /// measurement, or the old reference when nothing was observed), the innovation (zero when
-/// nothing was), and the first estimate relative to that reference.
+/// nothing was), the first estimate relative to that reference, and the acceleration the
+/// chain integrates over the sample, `x̂3 + ν`.
 pub(crate) struct StepStart<T: RealField + Copy, const N: usize> {
     pub(crate) reference: SVector<T, N>,
     pub(crate) innovation: SVector<T, N>,
     pub(crate) offset: SVector<T, N>,
+    pub(crate) acceleration: SVector<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize, const K: usize> PredictorState<T, N, K> {
@@ -125,20 +127,23 @@ impl<T: RealField + Copy, const N: usize, const K: usize> PredictorState<T, N, K
         }
     }
 
-    /// Where the next step starts from.
+    /// Where the next step with the known acceleration `nu` starts from.
     #[inline(always)]
-    pub(crate) fn step_start(&self) -> StepStart<T, N> {
+    pub(crate) fn step_start(&self, nu: &SVector<T, N>) -> StepStart<T, N> {
+        let acceleration = self.words[K - 1] + nu;
         match self.pending {
             // Relative to the new reference y_k: x̂1_k − y_k = −innovation.
             Some((y, innovation)) => StepStart {
                 reference: y,
                 innovation,
                 offset: -innovation,
+                acceleration,
             },
             None => StepStart {
                 reference: self.reference,
                 innovation: SVector::zeros(),
                 offset: self.words[0],
+                acceleration,
             },
         }
     }
@@ -192,7 +197,8 @@ impl<T: RealField + Copy, const N: usize, const K: usize> Default for PredictorS
 }
 
 /// A predictor as the shared step needs it: its own arithmetic and its state. Implemented
-/// through [`predictor_impls`], which writes the checked step around [`Predictor::next_words`].
+/// through [`predictor_impls`], which writes the checked step around the observer's inherent
+/// `next_words`.
 pub(crate) trait Predictor<T: RealField + Copy, const N: usize, const K: usize>:
     Gated<T, N>
 {
@@ -204,7 +210,7 @@ pub(crate) trait Predictor<T: RealField + Copy, const N: usize, const K: usize>:
 }
 
 /// What a predictor `$observer<T, N>` with `$words` state words shares with the other: the
-/// checked step around its inherent `next_words(&self, &StepStart, ν) -> [SVector; $words]`
+/// checked step around its inherent `next_words(&self, &StepStart) -> [SVector; $words]`
 /// (its arithmetic alone, before the flush and the finiteness test), `is_finite`, and the
 /// state visit of the unit tests. The observer keeps its coefficients in `config` (a
 /// [`PredictorConfig`]) and its words in `state`.
@@ -228,8 +234,8 @@ macro_rules! predictor_impls {
         {
             #[inline(always)]
             fn step(&mut self, nu: &SVector<T, N>) -> Result<(), Error> {
-                let start = self.state.step_start();
-                let next = self.next_words(&start, nu);
+                let start = self.state.step_start(nu);
+                let next = self.next_words(&start);
                 self.state = crate::predictor::PredictorState::advanced(
                     start.reference,
                     next,
@@ -336,8 +342,10 @@ mod tests {
     fn a_step_starts_from_the_observed_sample_or_from_the_old_reference() {
         let mut s = State::starting(&Vector2::new(1.0, 1.0), &estimate());
         s.words[0] = Vector2::new(0.5, -0.5);
-        let none = s.step_start();
+        let nu = Vector2::new(0.25, -1.0);
+        let none = s.step_start(&nu);
         assert_eq!(none.reference, Vector2::new(1.0, 1.0));
+        assert_eq!(none.acceleration, s.words[3] + nu);
         assert_eq!(
             (none.innovation, none.offset),
             (Vector2::zeros(), s.words[0])
@@ -346,8 +354,9 @@ mod tests {
         let e = s.innovation(&y);
         assert_eq!(e, Vector2::new(0.5, -0.5));
         s.pending = Some((y, e));
-        let observed = s.step_start();
+        let observed = s.step_start(&nu);
         assert_eq!((observed.reference, observed.innovation), (y, e));
+        assert_eq!(observed.acceleration, s.words[3] + nu);
         assert_eq!(observed.offset, -e);
         assert_eq!(s.last_measurement(), y);
     }

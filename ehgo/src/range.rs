@@ -140,7 +140,7 @@ pub(crate) const INPUT: Refusals = [Error::InputOutOfRange, Error::NonFiniteInpu
 /// Which of `refusals` a value outside its range gets.
 #[cold]
 #[inline(always)]
-pub(crate) fn refusal<T: RealField + Copy, const N: usize>(
+fn refusal<T: RealField + Copy, const N: usize>(
     v: &SVector<T, N>,
     [beyond, non_finite]: Refusals,
 ) -> Error {
@@ -194,7 +194,7 @@ impl<T: RealField + Copy> InputRange<T> {
 
 /// `Ok` when every component of `v` is within `limit`; otherwise its [`refusal`].
 #[inline(always)]
-fn refuse_beyond<T: RealField + Copy, const N: usize>(
+pub(crate) fn refuse_beyond<T: RealField + Copy, const N: usize>(
     v: &SVector<T, N>,
     limit: T,
     refusals: Refusals,

@@ -285,22 +285,21 @@ impl<T: RealField + Copy, const N: usize> StandardEhgo<T, N> {
         self.state.first_estimate()
     }
 
-    /// The words after one predictor step from `start` with the known acceleration `nu`
-    /// (the shared step flushes and checks them).
+    /// The words after one predictor step from `start` (the shared step flushes and checks
+    /// them).
     #[inline(always)]
-    fn next_words(&self, start: &StepStart<T, N>, nu: &SVector<T, N>) -> [SVector<T, N>; 3] {
+    fn next_words(&self, start: &StepStart<T, N>) -> [SVector<T, N>; 3] {
         let h = self.config.sample_period;
         let [l1, l2, l3] = &self.config.gains;
         let [_, rate, disturbance] = self.state.words;
-        let e = start.innovation;
-        let acceleration = disturbance + nu;
+        let (e, acceleration) = (&start.innovation, start.acceleration);
         [
             start.offset
                 + rate * h
                 + acceleration * self.config.half_h_squared
-                + l1.component_mul(&e),
-            rate + acceleration * h + l2.component_mul(&e),
-            disturbance + l3.component_mul(&e),
+                + l1.component_mul(e),
+            rate + acceleration * h + l2.component_mul(e),
+            disturbance + l3.component_mul(e),
         ]
     }
 }
