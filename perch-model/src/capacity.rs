@@ -437,6 +437,7 @@ mod serde_impls {
         beta: f64,
     }
 
+    #[doc(hidden)]
     impl<T: RealField + Copy> TryFrom<PinchCapstanArgs> for PinchCapstan<T> {
         type Error = Error;
         fn try_from(a: PinchCapstanArgs) -> Result<Self, Error> {
@@ -454,6 +455,7 @@ mod serde_impls {
         sigma_right: f64,
     }
 
+    #[doc(hidden)]
     impl<T: RealField + Copy> TryFrom<SplitLogNormalArgs> for SplitLogNormal<T> {
         type Error = Error;
         fn try_from(a: SplitLogNormalArgs) -> Result<Self, Error> {

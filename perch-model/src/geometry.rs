@@ -215,6 +215,7 @@ mod serde_impls {
         axis: Vector3<T>,
     }
 
+    #[doc(hidden)]
     impl<T: RealField + Copy> TryFrom<PerchArgs<T>> for Perch<T> {
         type Error = Error;
         fn try_from(a: PerchArgs<T>) -> Result<Self, Error> {

@@ -283,6 +283,7 @@ mod serde_impls {
         x_core: T,
     }
 
+    #[doc(hidden)]
     impl<T: RealField + Copy> TryFrom<GustWindowArgs<T>> for GustWindow<T> {
         type Error = Error;
         fn try_from(a: GustWindowArgs<T>) -> Result<Self, Error> {
@@ -290,6 +291,7 @@ mod serde_impls {
         }
     }
 
+    #[doc(hidden)]
     impl<T: RealField + Copy> TryFrom<FanJetArgs<T>> for FanJet<T> {
         type Error = Error;
         fn try_from(a: FanJetArgs<T>) -> Result<Self, Error> {
