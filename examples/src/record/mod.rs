@@ -383,7 +383,13 @@ impl Recorder {
             .collect();
         (!window.is_empty()).then(|| {
             let n = window.len() as f64;
-            core::array::from_fn(|i| window.iter().map(|sp| sp[i]).sum::<f64>() / n)
+            let mean = |i: usize| window.iter().map(|sp| sp[i]).sum::<f64>() / n;
+            // Yaw is the one angle a flight crosses ±π in: its mean is the circular one (the
+            // mean of 179° and −179° is 180°, not 0°). Roll and pitch stay far from ±π.
+            let (sin, cos) = window
+                .iter()
+                .fold((0.0, 0.0), |(s, c), sp| (s + sp[2].sin(), c + sp[2].cos()));
+            [mean(0), mean(1), sin.atan2(cos)]
         })
     }
 
@@ -482,6 +488,52 @@ impl Recorder {
     }
 }
 
+/// `angle` \[rad\] in [−π, π).
 fn wrap(angle: f64) -> f64 {
     (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Recorder;
+    use std::f64::consts::PI;
+
+    /// A recorder whose attitude loop saw `samples` of `(t, yaw, yaw set-point)` (level).
+    fn with_yaw(samples: &[(f64, f64, f64)]) -> Recorder {
+        let mut r = Recorder::new(100.0, 0.01, 0.002, 2.7);
+        for &(t, yaw, setpoint) in samples {
+            r.attitude_samples
+                .push((t, [0.0, 0.0, yaw], [0.01, -0.02, setpoint]));
+        }
+        r
+    }
+
+    /// The yaw set-point frozen across ±π is the circular mean (π, not 0); roll and pitch
+    /// are the plain means.
+    #[test]
+    fn the_frozen_yaw_setpoint_is_the_circular_mean() {
+        let a = PI - 0.01;
+        let r = with_yaw(&[(0.99, 0.0, a), (1.0, 0.0, -a)]);
+        let [roll, pitch, yaw] = r.frozen_setpoint(1.0).unwrap();
+        assert!((roll - 0.01).abs() < 1e-15 && (pitch + 0.02).abs() < 1e-15);
+        assert!((yaw.abs() - PI).abs() < 1e-12, "{yaw}");
+        let r = with_yaw(&[(0.99, 0.0, 0.25), (1.0, 0.0, 0.5)]);
+        assert!((r.frozen_setpoint(1.0).unwrap()[2] - 0.375).abs() < 1e-12);
+        assert_eq!(
+            r.frozen_setpoint(5.0),
+            None,
+            "no sample in the window before 5 s"
+        );
+    }
+
+    /// A yaw of −178° against a set-point of 179° is an error of 3°, not −357°.
+    #[test]
+    fn yaw_errors_are_wrapped() {
+        let r = with_yaw(&[(1.0, -PI + 2f64.to_radians(), 179f64.to_radians())]);
+        let errors = r.attitude_errors(0.0, 2.0, None);
+        assert_eq!(errors.len(), 1);
+        assert!((errors[0][2] - 3.0).abs() < 1e-9, "{:?}", errors[0]);
+        let frozen = r.attitude_errors(0.0, 2.0, Some(1.0));
+        assert!((frozen[0][2] - 3.0).abs() < 1e-9, "{:?}", frozen[0]);
+    }
 }

@@ -310,18 +310,22 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
         &spec,
         results,
         &|i, panel| {
-            let (axis, minus) = if panel < 3 {
-                (panel, 0.0)
-            } else {
-                (panel - 3, frozen[i][panel - 3])
+            // The attitude itself, or its error against the frozen set-point (yaw's wrapped
+            // into [−180°, 180°), as the impact table measures it).
+            let (axis, value): (usize, &dyn Fn(f64) -> f64) = match panel {
+                0..3 => (panel, &|deg| deg),
+                5 => (2, &|deg| {
+                    (deg - frozen[i][2] + 180.0).rem_euclid(360.0) - 180.0
+                }),
+                _ => (panel - 3, &|deg| deg - frozen[i][panel - 3]),
             };
             let r = &results[i];
             if r.contact_window.is_empty() {
-                trace_points(r, offsets[i], |row| row.euler_deg[axis] - minus)
+                trace_points(r, offsets[i], |row| value(row.euler_deg[axis]))
             } else {
                 r.contact_window
                     .iter()
-                    .map(|s| (s.t - offsets[i], s.euler_deg[axis] - minus))
+                    .map(|s| (s.t - offsets[i], value(s.euler_deg[axis])))
                     .collect()
             }
         },
