@@ -8,6 +8,9 @@ use std::process::Command;
 
 use perching_mission::replay::{self, FINITE_DIFFERENCE, Settings, Signal, ulog};
 
+#[path = "common/png.rs"]
+mod png;
+
 /// The lag bound, as a multiple of ε. Measured on the sample flight at the defaults
 /// (ε = 70 ms, smoothed derivative over ±200 ms): cascaded 40.5 ms (0.58 ε), standard
 /// 33.5 ms (0.48 ε), low-power 63.2 ms (0.90 ε). The cascaded EHGO's velocity stage is a
@@ -128,15 +131,9 @@ fn mission_replay_with_no_argument_prints_every_row_and_writes_the_csv_and_figur
     if !stderr.contains("figure skipped") {
         // At the size `replay::plot::replay` states, and not blank: a blank 1100×950 PNG is a
         // few kilobytes, the sample flight's figure about 350 kB.
-        let png = std::fs::read(out.join("replay.png")).expect("the figure");
-        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
-        let word = |at: usize| u32::from_be_bytes(png[at..at + 4].try_into().expect("4 bytes"));
-        assert_eq!((word(16), word(20)), (1100, 950));
-        assert!(
-            png.len() > 100_000,
-            "replay.png looks blank: {} bytes",
-            png.len()
-        );
+        let (width, height, bytes) = png::png_shape(&out.join("replay.png"));
+        assert_eq!((width, height), (1100, 950));
+        assert!(bytes > 100_000, "replay.png looks blank: {bytes} bytes");
     }
     let _ = std::fs::remove_dir_all(&cwd);
 }

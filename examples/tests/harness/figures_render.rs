@@ -21,7 +21,8 @@ use perching_mission::scenario::PerchKind;
 use perching_mission::study::{Cell, ImpactCell, PerchCase};
 use plotters::prelude::{BitMapBackend, IntoDrawingArea, WHITE};
 
-use crate::report::{drawn_or_no_font, pareto_points, png_shape, summary, temp};
+use crate::png::png_shape;
+use crate::report::{drawn_or_no_font, pareto_points, summary, temp};
 
 /// Draws with `draw` into `name` in a fresh folder of its own and checks the PNG's size and
 /// that it is not blank (nothing to check where the machine has no font: the figure says so

@@ -14,6 +14,8 @@ mod figures_render;
 mod flight_computer;
 mod mechanism_helpers;
 mod mission_loop;
+#[path = "../common/png.rs"]
+mod png;
 mod record;
 mod report;
 mod scenario;

@@ -11,6 +11,7 @@ use perching_mission::stats::Interval;
 use perching_mission::study::{ParetoPoint, Summary};
 use perching_mission::{Error, Family};
 
+use crate::png::{is_png, png_shape};
 use crate::{success, synthetic_result};
 
 pub(crate) fn temp(name: &str) -> PathBuf {
@@ -245,24 +246,12 @@ fn write_creates_the_folder_and_refuses_a_file_in_its_way() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-fn is_png(path: &std::path::Path) -> bool {
-    std::fs::read(path).is_ok_and(|bytes| bytes.starts_with(b"\x89PNG\r\n\x1a\n"))
-}
-
 /// Where the machine has no font, every figure says so in a typed error instead.
 pub(crate) fn drawn_or_no_font(result: Result<(), figures::Plot>, path: &std::path::Path) {
     match result {
         Ok(()) => assert!(is_png(path), "{} is not a PNG", path.display()),
         Err(e) => assert!(e.0.contains("font"), "{e}"),
     }
-}
-
-/// A PNG's width and height (its IHDR chunk) and its size in bytes.
-pub(crate) fn png_shape(path: &std::path::Path) -> (u32, u32, usize) {
-    let bytes = std::fs::read(path).expect("the figure was written");
-    assert!(is_png(path), "{} is not a PNG", path.display());
-    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
-    (word(16), word(20), bytes.len())
 }
 
 /// Each mission figure renders from a small run at its stated size, and is not blank: a
