@@ -73,6 +73,17 @@ pub const RELATIVE_MARGIN: f64 = 0.10;
 /// Seed of every bootstrap (each figure's own stream is derived from it).
 pub const BOOTSTRAP_SEED: u64 = 0x5eed_b007;
 
+/// The tables' definition of the gust-axis error (their `gust` column) \[cm\].
+pub(crate) fn gust_legend() -> String {
+    let (from, to) = crate::scenario::layout::WIND_WINDOW;
+    format!(
+        "gust: mean |y − y_ref| on the gust axis (world y) over the gust window t ∈ [{from}, {to}) s [cm]"
+    )
+}
+
+/// The tables' definition of the tilt set-point noise (their `tilt noise` column) \[°\].
+pub(crate) const TILT_NOISE_LEGEND: &str = "tilt noise: roll and pitch set-point noise in that window, √(Σ Δ² / 2(n − 1)) of successive position-loop set-points, roll and pitch pooled (RMS) [°]";
+
 /// What one mission contributes to a study.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {

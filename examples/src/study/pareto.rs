@@ -199,13 +199,13 @@ pub fn pareto_report(points: &[ParetoPoint], seeds: &Seeds) -> String {
         out,
         "Columns (every error a magnitude; the mean over the point's missions that have it, [95 % interval]):\n  \
          ρ: the bandwidth ratio of both loops; success: perched, hung with the propellers off, escaped and landed [%] (Wilson interval);\n  \
-         gust: mean |y − y_ref| on the gust axis (world y) over the gust window t ∈ [{}, {}) s [cm];\n  \
-         tilt noise: roll and pitch set-point noise in that window, from successive position-loop set-points, pooled [°];\n  \
+         {};\n  \
+         {};\n  \
          impact: mean |attitude − set-point frozen at contact (its mean over the {} s before)|, roll and pitch averaged, over the {} s after a first-attempt grip [°];\n  \
          front: * no other point beats it on gust and tilt noise with paired intervals that exclude 0 (and every mission succeeded); \
          (*) only the means would say it is beaten: not settled at this N; — no mission to measure.",
-        crate::scenario::layout::WIND_WINDOW.0,
-        crate::scenario::layout::WIND_WINDOW.1,
+        super::gust_legend(),
+        super::TILT_NOISE_LEGEND,
         crate::record::FREEZE_AVERAGE,
         crate::scenario::layout::REJECTION_WINDOW,
     );

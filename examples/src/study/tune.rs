@@ -448,11 +448,11 @@ pub fn tune_report(
         "Columns (every error a magnitude, no sign; each mission's figure, then the mean over the missions that have it, [95 % interval]):\n  \
          N: held-out missions flown per family; success: perched, hung with the propellers off, escaped and landed [%];\n  \
          cost (successes): the tuning cost above (cm + {NOISE_WEIGHT} × ° + {IMPACT_WEIGHT} × °, no unit of its own), mean over the successful missions;\n  \
-         gust: mean |y − y_ref| on the gust axis (world y) over the gust window t ∈ [{}, {}) s [cm]; pos 3-axis: mean |position − reference| over x, y and z in that window, averaged over the axes [cm];\n  \
-         tilt noise: roll and pitch set-point noise in that window, √(Σ Δ² / 2(n − 1)) of successive position-loop set-points, roll and pitch pooled (RMS) [°];\n  \
+         {}; pos 3-axis: mean |position − reference| over x, y and z in that window, averaged over the axes [cm];\n  \
+         {};\n  \
          impact response: mean |attitude − set-point frozen at contact (its mean over the {} s before)|, roll and pitch averaged, over the {} s after contact [°].",
-        layout::WIND_WINDOW.0,
-        layout::WIND_WINDOW.1,
+        super::gust_legend(),
+        super::TILT_NOISE_LEGEND,
         crate::record::FREEZE_AVERAGE,
         layout::REJECTION_WINDOW,
     );
