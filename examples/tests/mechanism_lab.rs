@@ -228,6 +228,38 @@ fn the_summary_residuals_make_the_fits_rms_residual() {
         (combined - whole).abs() < 1e-4,
         "{residuals:?}: {combined} against {whole}"
     );
+    // Each trial's residual (reading − fit at its diameter) makes its diameter's RMS residual.
+    let trials = pull_test::trials_csv(&study);
+    let header: Vec<&str> = trials.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|&c| c == name).unwrap();
+    let (diameter, peak, residual) = (at("diameter_mm"), at("peak_n"), at("fit_residual_n"));
+    let rows: Vec<Vec<f64>> = trials
+        .lines()
+        .skip(1)
+        .map(|row| {
+            let cells: Vec<&str> = row.split(',').collect();
+            [diameter, peak, residual]
+                .map(|c| cells[c].parse().unwrap())
+                .to_vec()
+        })
+        .collect();
+    assert_eq!(rows.len(), 9);
+    for (summary, rms) in study.summaries.iter().zip(&residuals) {
+        let here: Vec<&Vec<f64>> = rows
+            .iter()
+            .filter(|r| (r[0] - summary.diameter * 1e3).abs() < 1e-9)
+            .collect();
+        assert_eq!(here.len(), 3);
+        for r in &here {
+            let fitted = fit.capacity(summary.diameter);
+            assert!(
+                (r[2] - (r[1] - fitted)).abs() < 2e-4,
+                "{r:?} against the fit {fitted}"
+            );
+        }
+        let of_trials = (here.iter().map(|r| r[2] * r[2]).sum::<f64>() / 3.0).sqrt();
+        assert!((of_trials - rms).abs() < 2e-4, "{of_trials} against {rms}");
+    }
 }
 
 #[test]

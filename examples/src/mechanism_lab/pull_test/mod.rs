@@ -431,9 +431,15 @@ pub struct PullStudy {
 fn fit_points(trials: &[TrialResult]) -> Vec<(f64, f64)> {
     trials
         .iter()
-        .filter(|t| t.outcome != TrialOutcome::NoDetachment)
+        .filter(|t| in_the_fit(t))
         .map(|t| (t.setup.nominal_diameter, t.peak_force))
         .collect()
+}
+
+/// Whether the trial's reading is one the fit is made on: every trial but one whose gauge
+/// travelled [`MAX_TRAVEL`] without a detachment (its peak is not the grip's capacity).
+fn in_the_fit(trial: &TrialResult) -> bool {
+    trial.outcome != TrialOutcome::NoDetachment
 }
 
 impl PullStudy {

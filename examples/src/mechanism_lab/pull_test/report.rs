@@ -8,18 +8,28 @@ use perch_model::GripCapacity;
 
 use super::{PullStudy, TrialResult};
 
-/// Every trial as CSV (fixed formatting: the same seed gives the same bytes).
+/// Every trial as CSV (fixed formatting: the same seed gives the same bytes). `fit_residual_n`
+/// is the trial's reading minus the fit at its nominal diameter, for the readings the fit is
+/// made on ([`PullStudy::fit_points`]); empty for a trial that never detached, or without a
+/// fit.
 #[must_use]
 pub fn trials_csv(study: &PullStudy) -> String {
     let mut out = String::from(
-        "diameter_mm,trial,friction,actual_diameter_mm,misalignment_deg,pull_angle_deg,effective_diameter_mm,gauge_speed_mm_s,peak_n,static_capacity_n,peak_over_capacity,travel_at_detach_mm,outcome\n",
+        "diameter_mm,trial,friction,actual_diameter_mm,misalignment_deg,pull_angle_deg,effective_diameter_mm,gauge_speed_mm_s,peak_n,static_capacity_n,peak_over_capacity,travel_at_detach_mm,outcome,fit_residual_n\n",
     );
     for t in &study.trials {
         let s = &t.setup;
         let pull_angle = s.pull_direction.dot(&-Vector3::z()).clamp(-1.0, 1.0).acos();
+        let residual = study
+            .fit
+            .as_ref()
+            .filter(|_| super::in_the_fit(t))
+            .map_or_else(String::new, |f| {
+                format!("{:.4}", t.peak_force - f.capacity(s.nominal_diameter))
+            });
         let _ = writeln!(
             out,
-            "{:.1},{},{:.5},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{},{},{}",
+            "{:.1},{},{:.5},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{},{},{},{}",
             s.nominal_diameter * 1e3,
             s.trial,
             s.friction,
@@ -34,7 +44,8 @@ pub fn trials_csv(study: &PullStudy) -> String {
                 .map_or_else(String::new, |r| format!("{r:.5}")),
             t.travel_at_detach
                 .map_or_else(String::new, |x| format!("{:.4}", x * 1e3)),
-            t.outcome.slug()
+            t.outcome.slug(),
+            residual
         );
     }
     out
