@@ -11,7 +11,7 @@ use perching_mission::report::{self, figures};
 use perching_mission::study::records::TunedFamily;
 use perching_mission::study::shard::{self, Record, ShardSpec, fingerprint};
 use perching_mission::study::{self, Conditions, Seeds, Settle, Throughput};
-use perching_mission::{Result, Tuning};
+use perching_mission::{Family, Result, Tuning};
 
 use crate::options::{FamilyArgs, Given, ScenarioArgs};
 
@@ -160,6 +160,27 @@ impl TuneArgs {
     }
 }
 
+/// Tunes `families` on the tuning seeds, then flies each tuned family on the held-out seeds,
+/// `batch` seeds more per settling round (0: all at once).
+fn tune_and_evaluate(
+    families: &[Family],
+    batch: usize,
+    config: &Config,
+) -> Result<(Vec<study::Tuned>, Vec<study::Evaluated>)> {
+    let tuned = study::tune(
+        families,
+        config.tuning_seeds.as_slice(),
+        config.tune.budget as usize,
+        &conditions(config),
+        &config.tuning(),
+        true,
+    )?;
+    let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
+    let seeds = config.tune.seeds.as_slice();
+    let held_out = study::evaluate(families, &tuning, seeds, batch, &conditions(config), true)?;
+    Ok((tuned, held_out))
+}
+
 pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
     let out = &args.study.out;
     let families = config.families();
@@ -170,17 +191,7 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
         // Every family independent of the others: a shard tunes and evaluates a share of the
         // families, each on every held-out seed.
         let Some(shares) = sharded(&args.shards, out, "tune", config, families.len(), |k| {
-            let share = &families[k];
-            let tuned = study::tune(
-                share,
-                config.tuning_seeds.as_slice(),
-                config.tune.budget as usize,
-                &conditions(config),
-                &config.tuning(),
-                true,
-            )?;
-            let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
-            let held_out = study::evaluate(share, &tuning, seeds, 0, &conditions(config), true)?;
+            let (tuned, held_out) = tune_and_evaluate(&families[k], 0, config)?;
             Ok(tuned
                 .into_iter()
                 .zip(held_out)
@@ -212,24 +223,7 @@ pub(crate) fn exec_tune(args: &TuneArgs, config: &Config) -> Result<()> {
             "0 with --shard or --merge (settling rounds compare the families)",
         ));
     } else {
-        let tuned = study::tune(
-            &families,
-            config.tuning_seeds.as_slice(),
-            config.tune.budget as usize,
-            &conditions(config),
-            &config.tuning(),
-            true,
-        )?;
-        let tuning = tuned.iter().fold(config.tuning(), |t, x| x.apply(&t));
-        let held_out = study::evaluate(
-            &families,
-            &tuning,
-            seeds,
-            config.tune.batch as usize,
-            &conditions(config),
-            true,
-        )?;
-        (tuned, held_out)
+        tune_and_evaluate(&families, config.tune.batch as usize, config)?
     };
     let text = study::tune_report(&tuned, &held_out, &config.tuning_seeds, seeds);
     print!("{text}");
