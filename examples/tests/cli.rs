@@ -1,31 +1,17 @@
 //! The `mission` command line: clear errors for bad values, `--help`, and real runs of the
 //! mission and of a sharded sweep into a temporary folder.
 
+#[path = "common/run.rs"]
+mod run;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::process::Output;
 
-fn mission(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mission"))
-        .args(args)
-        .output()
-        .expect("the mission binary runs")
-}
+use run::{mission, text};
 
-/// A fresh, empty folder under the system temp dir, unique per process and call.
+/// A fresh, absent folder under the system temp dir, unique per process and call.
 fn temp_out(name: &str) -> PathBuf {
-    static COUNTER: AtomicU32 = AtomicU32::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "perching-mission-cli-{}-{name}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    run::temp_path("cli", name)
 }
 
 /// Runs with `args` (plus a temp `--out`), expects a failure whose stderr names the problem.

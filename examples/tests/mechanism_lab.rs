@@ -491,24 +491,16 @@ fn closure_out_of_reach_is_a_miss() {
     assert!(stats.fraction_under_100ms.abs() < 1e-12);
 }
 
+#[path = "common/run.rs"]
+mod run;
+
 mod cli {
     use std::path::PathBuf;
-    use std::process::{Command, Output};
 
-    fn mission(args: &[&str]) -> Output {
-        Command::new(env!("CARGO_BIN_EXE_mission"))
-            .args(args)
-            .output()
-            .expect("the mission binary runs")
-    }
+    use super::run::mission;
 
     fn temp_out(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!(
-            "perching-mission-lab-{}-{name}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&dir);
-        dir
+        super::run::temp_path("lab", name)
     }
 
     #[test]

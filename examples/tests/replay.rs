@@ -4,12 +4,13 @@
 //! multiple of ε; the command prints the table with no argument.
 
 use std::path::PathBuf;
-use std::process::Command;
 
 use perching_mission::replay::{self, FINITE_DIFFERENCE, Settings, Signal, ulog};
 
 #[path = "common/png.rs"]
 mod png;
+#[path = "common/run.rs"]
+mod run;
 
 /// The lag bound, as a multiple of ε. Measured on the sample flight at the defaults
 /// (ε = 70 ms, smoothed derivative over ±200 ms): cascaded 40.5 ms (0.58 ε), standard
@@ -79,24 +80,14 @@ fn each_observer_beats_the_finite_difference_against_the_smoothed_derivative_wit
 
 /// A fresh folder under the system temp dir.
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "perching-mission-replay-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temp folder");
-    dir
+    run::temp_dir("replay", name)
 }
 
 #[test]
 fn mission_replay_with_no_argument_prints_every_row_and_writes_the_csv_and_figure() {
     // No argument at all: run in a temp folder so that the default `out/replay` lands there.
     let cwd = temp_dir("default");
-    let result = Command::new(env!("CARGO_BIN_EXE_mission"))
-        .arg("replay")
-        .current_dir(&cwd)
-        .output()
-        .expect("the mission binary runs");
+    let result = run::mission_in(Some(&cwd), &["replay"], &[]);
     let stdout = String::from_utf8_lossy(&result.stdout);
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "{stdout}\n{stderr}");
@@ -142,12 +133,10 @@ fn mission_replay_with_no_argument_prints_every_row_and_writes_the_csv_and_figur
 fn a_missing_log_or_a_bad_epsilon_is_refused_clearly() {
     let cwd = temp_dir("refused");
     let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_mission"))
-            .arg("replay")
-            .args(args)
-            .current_dir(&cwd)
-            .output()
-            .expect("the mission binary runs")
+        let replay: Vec<&str> = std::iter::once("replay")
+            .chain(args.iter().copied())
+            .collect();
+        run::mission_in(Some(&cwd), &replay, &[])
     };
     let result = run(&["--ulog", "/nonexistent/flight.ulg"]);
     assert!(!result.status.success());

@@ -4,23 +4,14 @@
 //! merge refuses a missing shard, a shard twice and a shard of another configuration.
 
 use std::collections::BTreeMap;
+#[path = "common/run.rs"]
+mod run;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::process::Output;
 
 fn mission(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_mission"));
-    command.args(args);
-    for var in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_COUNT",
-        "JOB_COMPLETION_INDEX",
-    ] {
-        command.env_remove(var);
-    }
-    command.envs(env.iter().copied());
-    command.output().expect("the mission binary runs")
+    run::mission_in(None, args, env)
 }
 
 fn ok(args: &[&str], env: &[(&str, &str)]) -> String {
@@ -43,14 +34,7 @@ fn refused(args: &[&str], env: &[(&str, &str)], needles: &[&str]) {
 }
 
 fn temp(name: &str) -> PathBuf {
-    static COUNTER: AtomicU32 = AtomicU32::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "perching-mission-shards-{}-{name}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    run::temp_path("shards", name)
 }
 
 /// Every file of `dir` but the record files, by name.

@@ -3,24 +3,11 @@
 //! lands in the field it names, in the file's units (`--print-config`).
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn mission(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mission"))
-        .args(args)
-        .output()
-        .expect("the mission binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use crate::run::{mission, text};
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("harness-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temp dir");
-    dir
+    crate::run::temp_dir("harness-cli", name)
 }
 
 /// `args` plus `--print-config` (so that nothing flies if it were accepted) must fail with

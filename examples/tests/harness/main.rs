@@ -18,6 +18,8 @@ mod mission_loop;
 mod png;
 mod record;
 mod report;
+#[path = "../common/run.rs"]
+mod run;
 mod scenario;
 mod search;
 mod seed_sets;

@@ -15,9 +15,7 @@ use crate::png::{is_png, png_shape};
 use crate::{success, synthetic_result};
 
 pub(crate) fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("harness-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::run::temp_path("harness-report", name)
 }
 
 fn paper_three(scales: [f64; 3]) -> Vec<MissionResult> {
