@@ -141,3 +141,22 @@ fn invalid_validated_types_are_refused_on_deserialisation() {
         PinchCapstan::<f64>::paper()
     );
 }
+
+/// The validated types are written as their constructors' arguments, by name (the perch's
+/// axis normalised), in f64 and in f32.
+#[test]
+fn the_validated_types_are_written_as_their_constructors_arguments() {
+    let perch = Perch::<f64>::new(0.05, Vector3::new(0.0, 2.0, 0.0)).unwrap();
+    let json = r#"{"diameter":0.05,"axis":[0.0,1.0,0.0]}"#;
+    assert_eq!(serde_json::to_string(&perch).unwrap(), json);
+    let capstan = PinchCapstan::<f64>::new(27.5, 0.03125, 2.5).unwrap();
+    let json = r#"{"stall_force":27.5,"coil_diameter":0.03125,"beta":2.5}"#;
+    assert_eq!(serde_json::to_string(&capstan).unwrap(), json);
+    let capstan32 = PinchCapstan::<f32>::new(27.5, 0.03125, 2.5).unwrap();
+    assert_eq!(serde_json::to_string(&capstan32).unwrap(), json);
+    let shape = SplitLogNormal::<f64>::new(40.0, 0.046875, 0.25, 0.5).unwrap();
+    assert_eq!(
+        serde_json::to_string(&shape).unwrap(),
+        r#"{"peak_force":40.0,"peak_diameter":0.046875,"sigma_left":0.25,"sigma_right":0.5}"#
+    );
+}

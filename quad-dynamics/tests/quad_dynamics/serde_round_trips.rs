@@ -121,3 +121,25 @@ fn invalid_wind_fields_are_refused_on_deserialisation() {
     let unknown = r#"{"start":0.0,"ramp_up":1.0,"hold":1.0,"ramp_down":1.0,"gain":2.0}"#;
     assert!(serde_json::from_str::<GustWindow<f64>>(unknown).is_err());
 }
+
+/// The validated fields are written as their constructors' arguments, by name (the fan's axis
+/// as the normalised `direction`), in f64 and in f32.
+#[test]
+fn the_wind_fields_are_written_as_their_constructors_arguments() {
+    let window = GustWindow::<f64>::new(1.0, 0.5, 2.0, 0.25).unwrap();
+    let json = r#"{"start":1.0,"ramp_up":0.5,"hold":2.0,"ramp_down":0.25}"#;
+    assert_eq!(serde_json::to_string(&window).unwrap(), json);
+    let window32 = GustWindow::<f32>::new(1.0, 0.5, 2.0, 0.25).unwrap();
+    assert_eq!(serde_json::to_string(&window32).unwrap(), json);
+    let jet = FanJet::<f64>::new(
+        Vector3::new(0.0, -3.0, 1.5),
+        Vector3::new(0.0, 2.0, 0.0),
+        10.0,
+        0.5,
+    )
+    .unwrap();
+    assert_eq!(
+        serde_json::to_string(&jet).unwrap(),
+        r#"{"origin":[0.0,-3.0,1.5],"direction":[0.0,1.0,0.0],"u0":10.0,"x_core":0.5}"#
+    );
+}
