@@ -178,12 +178,14 @@ impl<T: RealField + Copy> InputRange<T> {
         }
     }
 
-    /// The check of `observe`.
+    /// The check of a measurement (`observe`, the resets).
+    #[inline]
     pub(crate) fn check_measurement<const N: usize>(&self, y: &SVector<T, N>) -> Result<(), Error> {
         refuse_beyond(y, self.measurement, MEASUREMENT)
     }
 
     /// The check of `set_known_acceleration` and `propagate_acceleration`.
+    #[inline]
     pub(crate) fn check_acceleration<const N: usize>(
         &self,
         a: &SVector<T, N>,

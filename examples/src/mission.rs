@@ -80,7 +80,7 @@ pub struct MissionResult {
     pub contact_window: Vec<AttitudeSample>,
     /// The attitude set-point frozen at the first contact, the one the impact metrics measure
     /// against (its mean over [`record::FREEZE_AVERAGE`](crate::record::FREEZE_AVERAGE)
-    /// before) \[deg\]; `None` without a contact.
+    /// before, yaw's the circular mean) \[deg\]; `None` without a contact.
     pub frozen_setpoint_deg: Option<nalgebra::Vector3<f64>>,
 }
 

@@ -260,6 +260,25 @@ fn the_summary_residuals_make_the_fits_rms_residual() {
         let of_trials = (here.iter().map(|r| r[2] * r[2]).sum::<f64>() / 3.0).sqrt();
         assert!((of_trials - rms).abs() < 2e-4, "{of_trials} against {rms}");
     }
+    // A trial whose gauge never detached the strips is not in the fit: no residual. Without a
+    // fit, none has one.
+    let last_cell = |csv: &str, row: usize| {
+        csv.lines()
+            .nth(row + 1)
+            .unwrap()
+            .rsplit(',')
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let mut held = study.clone();
+    held.trials[4].outcome = TrialOutcome::NoDetachment;
+    let csv = pull_test::trials_csv(&held);
+    assert_eq!(last_cell(&csv, 4), "");
+    assert_ne!(last_cell(&csv, 3), "");
+    held.fit = None;
+    let csv = pull_test::trials_csv(&held);
+    assert!((0..9).all(|row| last_cell(&csv, row).is_empty()), "{csv}");
 }
 
 #[test]

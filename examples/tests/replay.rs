@@ -132,24 +132,24 @@ fn mission_replay_with_no_argument_prints_every_row_and_writes_the_csv_and_figur
 #[test]
 fn a_missing_log_or_a_bad_epsilon_is_refused_clearly() {
     let cwd = temp_dir("refused");
-    let run = |args: &[&str]| {
-        let replay: Vec<&str> = std::iter::once("replay")
+    let replay = |args: &[&str]| {
+        let all: Vec<&str> = std::iter::once("replay")
             .chain(args.iter().copied())
             .collect();
-        run::mission_in(Some(&cwd), &replay, &[])
+        run::mission_in(Some(&cwd), &all, &[])
     };
-    let result = run(&["--ulog", "/nonexistent/flight.ulg"]);
+    let result = replay(&["--ulog", "/nonexistent/flight.ulg"]);
     assert!(!result.status.success());
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(stderr.contains("/nonexistent/flight.ulg"), "{stderr}");
-    let result = run(&["--epsilon", "-1"]);
+    let result = replay(&["--epsilon", "-1"]);
     assert!(!result.status.success());
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(stderr.contains("--epsilon"), "{stderr}");
     // A file that is not a ULog.
     let junk = cwd.join("junk.ulg");
     std::fs::write(&junk, b"not a log").expect("write");
-    let result = run(&["--ulog", junk.to_str().expect("utf-8")]);
+    let result = replay(&["--ulog", junk.to_str().expect("utf-8")]);
     assert!(!result.status.success());
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(stderr.contains("ULog"), "{stderr}");

@@ -3,10 +3,10 @@
 //! shards empty); `--shard env` reads a Slurm array's or a Kubernetes indexed job's index; the
 //! merge refuses a missing shard, a shard twice and a shard of another configuration.
 
-use std::collections::BTreeMap;
 #[path = "common/run.rs"]
 mod run;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 

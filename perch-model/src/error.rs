@@ -9,6 +9,7 @@ use crate::state::{MechanismCommand, State};
 /// Parameter errors name the offending field; [`Error::IllegalCommand`] names the refused command
 /// and the state that refused it (the mechanism is unchanged).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {

@@ -103,7 +103,8 @@ pub struct Impact {
     pub touch_speed: f64,
 }
 
-/// A frozen set-point is the mean of the set-points over this long before the freeze \[s\].
+/// A frozen set-point is the mean of the set-points over this long before the freeze (yaw's the
+/// circular mean) \[s\].
 pub const FREEZE_AVERAGE: f64 = 0.1;
 
 /// How long the impact is integrated after the first touch \[s\].

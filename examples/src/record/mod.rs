@@ -372,7 +372,7 @@ impl Recorder {
     }
 
     /// The attitude set-point frozen at `tf`: the mean set-point over the [`FREEZE_AVERAGE`]
-    /// before it (a single sample of a noisy set-point would put its noise into every error
+    /// before it, yaw's the circular mean (a single sample of a noisy set-point would put its noise into every error
     /// measured against it) \[rad\]; `None` without a sample there.
     fn frozen_setpoint(&self, tf: f64) -> Option<[f64; 3]> {
         let window: Vec<[f64; 3]> = self
@@ -488,7 +488,7 @@ impl Recorder {
     }
 }
 
-/// `angle` \[rad\] in [−π, π).
+/// `angle` \[rad\] in [−π, π] (π itself only by rounding).
 fn wrap(angle: f64) -> f64 {
     (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
 }

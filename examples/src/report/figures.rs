@@ -311,13 +311,14 @@ pub fn attitude_around_impact(dir: &Path, results: &[MissionResult]) -> Result<(
         results,
         &|i, panel| {
             // The attitude itself, or its error against the frozen set-point (yaw's wrapped
-            // into [−180°, 180°), as the impact table measures it).
+            // into [−180°, 180°] as the impact table measures it: 180° itself only by rounding).
             let (axis, value): (usize, &dyn Fn(f64) -> f64) = match panel {
                 0..3 => (panel, &|deg| deg),
                 5 => (2, &|deg| {
                     (deg - frozen[i][2] + 180.0).rem_euclid(360.0) - 180.0
                 }),
-                _ => (panel - 3, &|deg| deg - frozen[i][panel - 3]),
+                3 | 4 => (panel - 3, &|deg| deg - frozen[i][panel - 3]),
+                _ => unreachable!("Fig. 7 has six panels"),
             };
             let r = &results[i];
             if r.contact_window.is_empty() {

@@ -160,3 +160,20 @@ fn the_validated_types_are_written_as_their_constructors_arguments() {
         r#"{"peak_force":40.0,"peak_diameter":0.046875,"sigma_left":0.25,"sigma_right":0.5}"#
     );
 }
+
+/// The error serialises (for a log or a report), with the field it names or the refused
+/// command and the state that refused it.
+#[test]
+fn errors_serialise_with_what_they_name() {
+    let json = serde_json::to_string(&perch_model::Error::OutOfRange("diameter")).unwrap();
+    assert_eq!(json, r#"{"OutOfRange":"diameter"}"#);
+    let illegal = perch_model::Error::IllegalCommand {
+        command: perch_model::MechanismCommand::Trigger,
+        state: State::Released,
+    };
+    let json = serde_json::to_string(&illegal).unwrap();
+    assert_eq!(
+        json,
+        r#"{"IllegalCommand":{"command":"Trigger","state":"Released"}}"#
+    );
+}

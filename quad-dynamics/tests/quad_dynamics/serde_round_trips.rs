@@ -143,3 +143,10 @@ fn the_wind_fields_are_written_as_their_constructors_arguments() {
         r#"{"origin":[0.0,-3.0,1.5],"direction":[0.0,1.0,0.0],"u0":10.0,"x_core":0.5}"#
     );
 }
+
+/// The error serialises (for a log or a report), the refused field's name with it.
+#[test]
+fn errors_serialise_with_the_field_they_name() {
+    let json = serde_json::to_string(&quad_dynamics::Error::NonPositive("mass")).unwrap();
+    assert_eq!(json, r#"{"NonPositive":"mass"}"#);
+}

@@ -10,8 +10,8 @@ use super::{PullStudy, TrialResult};
 
 /// Every trial as CSV (fixed formatting: the same seed gives the same bytes). `fit_residual_n`
 /// is the trial's reading minus the fit at its nominal diameter, for the readings the fit is
-/// made on ([`PullStudy::fit_points`]); empty for a trial that never detached, or without a
-/// fit.
+/// made on ([`PullStudy::fit_points`], which include the zeros of the trials that did not
+/// grip); empty for a `no_detachment` trial, or without a fit.
 #[must_use]
 pub fn trials_csv(study: &PullStudy) -> String {
     let mut out = String::from(
