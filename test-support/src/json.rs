@@ -37,3 +37,21 @@ pub fn assert_round_trip<V: Serialize + DeserializeOwned + PartialEq + core::fmt
         panic!("{json}: {back:?} != {value:?}");
     }
 }
+
+/// Asserts that `value` is written as exactly `json` and that `json` reads back as `value`:
+/// the format is pinned, so a file an earlier version wrote still reads.
+pub fn assert_written_as<V: Serialize + DeserializeOwned + PartialEq + core::fmt::Debug>(
+    value: &V,
+    json: &str,
+) {
+    assert_serialises_as(value, json);
+    let back: V = serde_json::from_str(json).unwrap_or_else(|e| panic!("{json}: {e}"));
+    assert_eq!(back, *value, "{json} reads back as another value");
+}
+
+/// Asserts that `value` is written as exactly `json` (for a type that is only written, such
+/// as an error).
+pub fn assert_serialises_as<V: Serialize>(value: &V, json: &str) {
+    let written = serde_json::to_string(value).unwrap_or_else(|e| panic!("serialise: {e}"));
+    assert_eq!(written, json);
+}

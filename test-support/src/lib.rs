@@ -13,7 +13,8 @@
 //! - [`edited`], a value with one field changed;
 //! - [`by_profile`], a campaign's size in the optimised test runs and in the unoptimised one;
 //! - with the `serde` feature, `round_trip` and `assert_round_trip`, the JSON round trip of
-//!   the libraries' serde tests, and `config_number`/`config_vector`, the values they send.
+//!   the libraries' serde tests, `assert_written_as` and `assert_serialises_as`, their pinned
+//!   formats, and `config_number`/`config_vector`, the values they send.
 //!
 //! ```
 //! use test_support::{SplitMix64, hostile};
@@ -33,7 +34,10 @@ mod scalar;
 
 pub use hostile::{hostile, mixed};
 #[cfg(feature = "serde")]
-pub use json::{assert_round_trip, config_number, config_vector, round_trip};
+pub use json::{
+    assert_round_trip, assert_serialises_as, assert_written_as, config_number, config_vector,
+    round_trip,
+};
 pub use rng::SplitMix64;
 pub use scalar::{Scalar, to};
 

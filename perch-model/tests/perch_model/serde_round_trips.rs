@@ -11,7 +11,10 @@ use perch_model::{
 };
 use proptest::prelude::*;
 use test_support::edited;
-use test_support::{config_number as number, config_vector as vector, round_trip};
+use test_support::{
+    assert_serialises_as, assert_written_as, config_number as number, config_vector as vector,
+    round_trip,
+};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
@@ -143,37 +146,30 @@ fn invalid_validated_types_are_refused_on_deserialisation() {
 }
 
 /// The validated types are written as their constructors' arguments, by name (the perch's
-/// axis normalised), in f64 and in f32.
+/// axis normalised), in f64 and in f32, and read back from that JSON.
 #[test]
 fn the_validated_types_are_written_as_their_constructors_arguments() {
     let perch = Perch::<f64>::new(0.05, Vector3::new(0.0, 2.0, 0.0)).unwrap();
-    let json = r#"{"diameter":0.05,"axis":[0.0,1.0,0.0]}"#;
-    assert_eq!(serde_json::to_string(&perch).unwrap(), json);
-    let capstan = PinchCapstan::<f64>::new(27.5, 0.03125, 2.5).unwrap();
+    assert_written_as(&perch, r#"{"diameter":0.05,"axis":[0.0,1.0,0.0]}"#);
     let json = r#"{"stall_force":27.5,"coil_diameter":0.03125,"beta":2.5}"#;
-    assert_eq!(serde_json::to_string(&capstan).unwrap(), json);
-    let capstan32 = PinchCapstan::<f32>::new(27.5, 0.03125, 2.5).unwrap();
-    assert_eq!(serde_json::to_string(&capstan32).unwrap(), json);
+    assert_written_as(&PinchCapstan::<f64>::new(27.5, 0.03125, 2.5).unwrap(), json);
+    assert_written_as(&PinchCapstan::<f32>::new(27.5, 0.03125, 2.5).unwrap(), json);
     let shape = SplitLogNormal::<f64>::new(40.0, 0.046875, 0.25, 0.5).unwrap();
-    assert_eq!(
-        serde_json::to_string(&shape).unwrap(),
-        r#"{"peak_force":40.0,"peak_diameter":0.046875,"sigma_left":0.25,"sigma_right":0.5}"#
-    );
+    let json =
+        r#"{"peak_force":40.0,"peak_diameter":0.046875,"sigma_left":0.25,"sigma_right":0.5}"#;
+    assert_written_as(&shape, json);
 }
 
 /// The error serialises (for a log or a report), with the field it names or the refused
 /// command and the state that refused it.
 #[test]
 fn errors_serialise_with_what_they_name() {
-    let json = serde_json::to_string(&perch_model::Error::OutOfRange("diameter")).unwrap();
-    assert_eq!(json, r#"{"OutOfRange":"diameter"}"#);
+    let out_of_range = perch_model::Error::OutOfRange("diameter");
+    assert_serialises_as(&out_of_range, r#"{"OutOfRange":"diameter"}"#);
     let illegal = perch_model::Error::IllegalCommand {
         command: perch_model::MechanismCommand::Trigger,
         state: State::Released,
     };
-    let json = serde_json::to_string(&illegal).unwrap();
-    assert_eq!(
-        json,
-        r#"{"IllegalCommand":{"command":"Trigger","state":"Released"}}"#
-    );
+    let json = r#"{"IllegalCommand":{"command":"Trigger","state":"Released"}}"#;
+    assert_serialises_as(&illegal, json);
 }

@@ -10,7 +10,10 @@ use quad_dynamics::{
     ThrustTorque, TimeGated, Wrench,
 };
 use test_support::edited;
-use test_support::{config_number as number, config_vector as vector, round_trip};
+use test_support::{
+    assert_serialises_as, assert_written_as, config_number as number, config_vector as vector,
+    round_trip,
+};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
@@ -123,30 +126,21 @@ fn invalid_wind_fields_are_refused_on_deserialisation() {
 }
 
 /// The validated fields are written as their constructors' arguments, by name (the fan's axis
-/// as the normalised `direction`), in f64 and in f32.
+/// as the normalised `direction`), in f64 and in f32, and read back from that JSON.
 #[test]
 fn the_wind_fields_are_written_as_their_constructors_arguments() {
-    let window = GustWindow::<f64>::new(1.0, 0.5, 2.0, 0.25).unwrap();
     let json = r#"{"start":1.0,"ramp_up":0.5,"hold":2.0,"ramp_down":0.25}"#;
-    assert_eq!(serde_json::to_string(&window).unwrap(), json);
-    let window32 = GustWindow::<f32>::new(1.0, 0.5, 2.0, 0.25).unwrap();
-    assert_eq!(serde_json::to_string(&window32).unwrap(), json);
-    let jet = FanJet::<f64>::new(
-        Vector3::new(0.0, -3.0, 1.5),
-        Vector3::new(0.0, 2.0, 0.0),
-        10.0,
-        0.5,
-    )
-    .unwrap();
-    assert_eq!(
-        serde_json::to_string(&jet).unwrap(),
-        r#"{"origin":[0.0,-3.0,1.5],"direction":[0.0,1.0,0.0],"u0":10.0,"x_core":0.5}"#
-    );
+    assert_written_as(&GustWindow::<f64>::new(1.0, 0.5, 2.0, 0.25).unwrap(), json);
+    assert_written_as(&GustWindow::<f32>::new(1.0, 0.5, 2.0, 0.25).unwrap(), json);
+    let (origin, direction) = (Vector3::new(0.0, -3.0, 1.5), Vector3::new(0.0, 2.0, 0.0));
+    let jet = FanJet::<f64>::new(origin, direction, 10.0, 0.5).unwrap();
+    let json = r#"{"origin":[0.0,-3.0,1.5],"direction":[0.0,1.0,0.0],"u0":10.0,"x_core":0.5}"#;
+    assert_written_as(&jet, json);
 }
 
 /// The error serialises (for a log or a report), the refused field's name with it.
 #[test]
 fn errors_serialise_with_the_field_they_name() {
-    let json = serde_json::to_string(&quad_dynamics::Error::NonPositive("mass")).unwrap();
-    assert_eq!(json, r#"{"NonPositive":"mass"}"#);
+    let non_positive = quad_dynamics::Error::NonPositive("mass");
+    assert_serialises_as(&non_positive, r#"{"NonPositive":"mass"}"#);
 }
