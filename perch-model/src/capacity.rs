@@ -3,7 +3,7 @@
 use nalgebra::RealField;
 use num_traits::Float;
 
-use crate::checks::{conv, float_limits, positive};
+use crate::checks::{conv, float_limits, normal, positive};
 use crate::error::Error;
 use crate::params::{PAPER_DRONE_MASS, PAPER_GRAVITY};
 
@@ -32,23 +32,6 @@ pub trait GripCapacity<T> {
 /// A capacity model's largest capacity must stay below `T::MAX / CAPACITY_MARGIN`, so that
 /// the capacity and the loads compared with it are finite in `T`.
 pub const CAPACITY_MARGIN: f64 = 1e3;
-
-/// `x` (finite and positive) as a normal number of `T`: refused as [`Error::OutOfRange`]
-/// when it overflows `T` or is zero or subnormal in it.
-fn in_type<T: RealField + Copy>(x: f64, name: &'static str) -> Result<T, Error> {
-    let (_, eps) = float_limits::<T>();
-    let min_normal = if eps > 1e-10 {
-        f64::from(f32::MIN_POSITIVE)
-    } else {
-        f64::MIN_POSITIVE
-    };
-    let t: T = conv(x);
-    if t.is_finite() && x >= min_normal {
-        Ok(t)
-    } else {
-        Err(Error::OutOfRange(name))
-    }
-}
 
 /// The lower edge of the paper's operating range, 35 mm \[paper\].
 pub const PAPER_D_MIN: f64 = 0.035;
@@ -125,9 +108,9 @@ impl<T: RealField + Copy> PinchCapstan<T> {
     /// The model of positive, finite coefficients, refused when `T` cannot hold one of them or
     /// the bound F_s · e^β of its capacity (see [`new`](Self::new)).
     fn checked(stall_force: f64, coil_diameter: f64, beta: f64) -> Result<Self, Error> {
-        in_type::<T>(stall_force, "stall_force")?;
-        in_type::<T>(coil_diameter, "coil_diameter")?;
-        in_type::<T>(beta, "beta")?;
+        normal(conv::<T>(stall_force), "stall_force")?;
+        normal(conv::<T>(coil_diameter), "coil_diameter")?;
+        normal(conv::<T>(beta), "beta")?;
         let (t_max, _) = float_limits::<T>();
         // ln(F_s · e^β) = ln F_s + β, in f64 (e^β alone overflows for β > 709).
         let ln_bound = Float::ln(t_max / CAPACITY_MARGIN);
@@ -301,10 +284,10 @@ impl<T: RealField + Copy> SplitLogNormal<T> {
         positive(sigma_right, "sigma_right")?;
         // The capacity is at most F_p: every argument must be one `T` holds, F_p with the
         // capacity's margin.
-        in_type::<T>(peak_force, "peak_force")?;
-        in_type::<T>(peak_diameter, "peak_diameter")?;
-        in_type::<T>(sigma_left, "sigma_left")?;
-        in_type::<T>(sigma_right, "sigma_right")?;
+        normal(conv::<T>(peak_force), "peak_force")?;
+        normal(conv::<T>(peak_diameter), "peak_diameter")?;
+        normal(conv::<T>(sigma_left), "sigma_left")?;
+        normal(conv::<T>(sigma_right), "sigma_right")?;
         if peak_force > float_limits::<T>().0 / CAPACITY_MARGIN {
             return Err(Error::OutOfRange("peak_force"));
         }

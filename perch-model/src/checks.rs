@@ -15,6 +15,11 @@ use crate::Error;
 /// [`RelativeKinematics::validate`](crate::RelativeKinematics::validate).
 pub const ATTITUDE_NORM_TOLERANCE: f64 = 1e-3;
 
+/// Largest magnitude accepted for a component of a force \[N\] or moment \[N·m\] applied to
+/// the tip ([`PerchBody::derivative`](crate::PerchBody::derivative),
+/// [`PerchBody::pose`](crate::PerchBody::pose), [`TipPose::to_world`](crate::TipPose::to_world)).
+pub const MAX_TIP_LOAD: f64 = 1.0e12;
+
 /// Largest magnitude accepted for a component of a position \[m\], velocity \[m/s\] or angular
 /// velocity \[rad/s\] in [`RelativeKinematics`](crate::RelativeKinematics).
 pub const MAX_KINEMATIC: f64 = 1.0e6;
@@ -117,6 +122,44 @@ pub(crate) fn kinematic_fault<T: RealField + Copy>(v: &Vector3<T>, name: &'stati
         Error::OutOfRange(name)
     } else {
         Error::NonFinite(name)
+    }
+}
+
+/// A force or moment on the tip within the stated range: finite, each component at most
+/// [`MAX_TIP_LOAD`] in magnitude.
+pub(crate) fn load_in_range<T: RealField + Copy>(
+    v: &Vector3<T>,
+    name: &'static str,
+) -> Result<(), Error> {
+    let limit: T = conv(MAX_TIP_LOAD);
+    for x in v.iter() {
+        if !(finite(*x, name)?.abs() <= limit) {
+            return Err(Error::OutOfRange(name));
+        }
+    }
+    Ok(())
+}
+
+/// `x` if it is a normal number of `T`: finite and at least `T`'s smallest positive normal.
+/// Zero, a subnormal (which has lost precision, and whose reciprocal can overflow) or a value
+/// `T` cannot hold (an infinity after conversion) is [`Error::OutOfRange`], since the
+/// parameters reaching this check are already finite and positive in `f64`.
+pub(crate) fn normal<T: RealField + Copy>(x: T, name: &'static str) -> Result<T, Error> {
+    if x.is_finite() && x >= conv(min_normal::<T>()) {
+        Ok(x)
+    } else {
+        Err(Error::OutOfRange(name))
+    }
+}
+
+/// The smallest positive normal number of `T`, in `f64`: 1.18e-38 for `f32`, 2.2e-308 for
+/// `f64` (told apart by their machine epsilons, 1.2e-7 and 2.2e-16).
+pub(crate) fn min_normal<T: RealField + Copy>() -> f64 {
+    let (_, eps) = float_limits::<T>();
+    if eps > 1e-10 {
+        f64::from(f32::MIN_POSITIVE)
+    } else {
+        f64::MIN_POSITIVE
     }
 }
 

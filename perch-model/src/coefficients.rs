@@ -4,7 +4,7 @@
 use nalgebra::{RealField, Unit, Vector3};
 use num_traits::Float;
 
-use crate::checks::{coefficient_in_range, conv, float_limits};
+use crate::checks::{coefficient_in_range, conv, float_limits, normal};
 use crate::error::Error;
 use crate::laws::JointGains;
 use crate::params::{MechanismParams, contact_damping_ratio};
@@ -76,7 +76,7 @@ impl<T: RealField + Copy> Coeffs<T> {
     /// kinematic ranges finite with margin (a stiffness of 1e39 does not fit an `f32`).
     pub(crate) fn check_representable(&self) -> Result<(), Error> {
         let k = self;
-        let (t_max, eps) = float_limits::<T>();
+        let (t_max, _) = float_limits::<T>();
         let margin: T = conv(t_max / 1e3);
         let named = [
             ("contact_stiffness", k.contact_stiffness),
@@ -102,17 +102,8 @@ impl<T: RealField + Copy> Coeffs<T> {
             ("drone_mass", k.weight),
             ("coil_diameter", k.coil_diameter),
         ];
-        // The smallest normal number of T (f32: 1.18e-38): a value below it is zero or a
-        // subnormal, which loses precision, and 1/v could overflow.
-        let min_normal: T = conv(if eps > 1e-10 {
-            f64::from(f32::MIN_POSITIVE)
-        } else {
-            f64::MIN_POSITIVE
-        });
         for (name, v) in positive {
-            if !(v.is_finite() && v >= min_normal) {
-                return Err(Error::OutOfRange(name));
-            }
+            normal(v, name)?;
         }
         let others = [
             ("trigger_latency", k.latency),

@@ -40,14 +40,10 @@
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
 use crate::checks::MAX_KINEMATIC;
-use crate::checks::{bounded, coefficient_in_range, finite, unit_length};
+use crate::checks::{bounded, coefficient_in_range, conv, finite, unit_length};
 use crate::error::Error;
 use crate::geometry::{MechanismWrench, Perch, RelativeKinematics};
 use crate::params::MAX_CLOSURE_FREQUENCY;
-
-fn conv<T: RealField + Copy>(x: f64) -> T {
-    nalgebra::convert::<f64, T>(x)
-}
 
 /// Component of `p` perpendicular to the unit `axis`.
 pub(crate) fn radial<T: RealField + Copy>(p: &Vector3<T>, axis: &Unit<Vector3<T>>) -> Vector3<T> {

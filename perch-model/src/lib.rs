@@ -102,7 +102,7 @@ pub use branch::{Branch, BranchFigures, TIP_MASS_FRACTION, TIP_POLAR_INERTIA_FRA
 pub use capacity::{
     CAPACITY_MARGIN, GripCapacity, PAPER_D_MAX, PAPER_D_MIN, PinchCapstan, SplitLogNormal,
 };
-pub use checks::{ATTITUDE_NORM_TOLERANCE, MAX_KINEMATIC};
+pub use checks::{ATTITUDE_NORM_TOLERANCE, MAX_KINEMATIC, MAX_TIP_LOAD};
 pub use contact::{ContactExponent, HuntCrossley, ImpactFigures};
 pub use error::Error;
 pub use geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
@@ -116,7 +116,7 @@ pub use params::{
 pub use physics::{CaptureRule, ContactLaw, DEFAULT_CAPTURE_REACH, GripJoint, PerchPhysics};
 pub use state::{MechanismCommand, State};
 pub use system::{Coupling, PerchSystem, StepReport, VehicleState};
-pub use tip::{MAX_TIP_LOAD, PerchBody, PerchKind, TipPose, TipState};
+pub use tip::{PerchBody, PerchKind, TipPose, TipState};
 
 // The README's examples are compiled and run with the doc-tests, so they stay true.
 #[cfg(doctest)]

@@ -28,13 +28,9 @@ use nalgebra::{Quaternion, RealField, SVector, Unit, UnitQuaternion, Vector2, Ve
 
 use crate::branch::{Branch, BranchFigures};
 use crate::checks::MAX_KINEMATIC;
-use crate::checks::{conv, finite, positive};
+use crate::checks::{conv, finite, load_in_range, positive};
 use crate::error::Error;
 use crate::geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
-
-/// Largest magnitude accepted for a component of a force \[N\] or moment \[N·m\] applied to
-/// the tip ([`PerchBody::derivative`], [`PerchBody::pose`], [`TipPose::to_world`]).
-pub const MAX_TIP_LOAD: f64 = 1.0e12;
 
 /// What kind of perch the mechanism grips.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,16 +118,6 @@ impl<T: RealField + Copy> TipState<T> {
             Err(Error::NonFinite("tip_state"))
         }
     }
-}
-
-fn check_load<T: RealField + Copy>(v: &Vector3<T>, name: &'static str) -> Result<(), Error> {
-    let limit: T = conv(MAX_TIP_LOAD);
-    for x in v.iter() {
-        if !(finite(*x, name)?.abs() <= limit) {
-            return Err(Error::OutOfRange(name));
-        }
-    }
-    Ok(())
 }
 
 /// The branch's coefficients in `T`.
@@ -278,7 +264,8 @@ impl<T: RealField + Copy> PerchBody<T> {
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming `tip_state` (a component beyond
-    /// ±[`MAX_KINEMATIC`]), `force` or `moment` (beyond ±[`MAX_TIP_LOAD`]).
+    /// ±[`MAX_KINEMATIC`]), `force` or `moment` (a component beyond
+    /// ±[`MAX_TIP_LOAD`](crate::MAX_TIP_LOAD)).
     pub fn derivative(
         &self,
         state: &TipState<T>,
@@ -286,8 +273,8 @@ impl<T: RealField + Copy> PerchBody<T> {
         moment: &Vector3<T>,
     ) -> Result<TipState<T>, Error> {
         state.check()?;
-        check_load(force, "force")?;
-        check_load(moment, "moment")?;
+        load_in_range(force, "force")?;
+        load_in_range(moment, "moment")?;
         let Some(k) = self.tip else {
             return Ok(TipState::rest());
         };
@@ -321,7 +308,7 @@ impl<T: RealField + Copy> PerchBody<T> {
     /// As [`PerchBody::derivative`] for `state` and `moment`.
     pub fn pose(&self, state: &TipState<T>, moment: &Vector3<T>) -> Result<TipPose<T>, Error> {
         state.check()?;
-        check_load(moment, "moment")?;
+        load_in_range(moment, "moment")?;
         let Some(k) = self.tip else {
             return Ok(TipPose::fixed());
         };
@@ -425,10 +412,10 @@ impl<T: RealField + Copy> TipPose<T> {
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming `force` or `moment` beyond
-    /// ±[`MAX_TIP_LOAD`].
+    /// ±[`MAX_TIP_LOAD`](crate::MAX_TIP_LOAD).
     pub fn to_world(&self, wrench: &MechanismWrench<T>) -> Result<MechanismWrench<T>, Error> {
-        check_load(&wrench.force, "force")?;
-        check_load(&wrench.torque, "moment")?;
+        load_in_range(&wrench.force, "force")?;
+        load_in_range(&wrench.torque, "moment")?;
         Ok(MechanismWrench {
             force: self.attitude * wrench.force,
             torque: self.attitude * wrench.torque,
@@ -448,8 +435,8 @@ impl<T: RealField + Copy> TipPose<T> {
         wrench: &MechanismWrench<T>,
         mount_position: &Vector3<T>,
     ) -> Result<(Vector3<T>, Vector3<T>), Error> {
-        check_load(&wrench.force, "force")?;
-        check_load(&wrench.torque, "moment")?;
+        load_in_range(&wrench.force, "force")?;
+        load_in_range(&wrench.torque, "moment")?;
         crate::checks::bounded(mount_position, "position")?;
         let arm = mount_position - self.position;
         Ok((-wrench.force, -wrench.torque - arm.cross(&wrench.force)))
