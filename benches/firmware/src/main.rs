@@ -359,7 +359,7 @@ fn main() -> ! {
     );
     m.row("mechanism step f32", MECHANISM, c::mechanism_step_f32);
 
-    // The aims, reported (the budgets above are the gate).
+    // The hot paths' aims, reported (the budgets above are the gate).
     let aim = |what: &str, got: u64, limit: u64| {
         hprintln!(
             "aim {}: {}.{:02} <= {}: {}",

@@ -247,7 +247,7 @@ impl<T: RealField + Copy, const N: usize> Pid<T, N> {
     /// The stated range is [`applied_range`](Self::applied_range), three times the output
     /// range around it: a failed-high actuator may deliver more than the limits, but a report
     /// of `1e300` is garbage (it would pin the back-calculated integral at a limit for as long
-    /// as the integral takes to unwind, ≈ 23 s in the reproducer).
+    /// as the integral takes to unwind, seconds of full authority on the wrong side).
     ///
     /// # Errors
     /// [`Error::NonFiniteInput`], or [`Error::InputOutOfRange`]`("applied")` outside
