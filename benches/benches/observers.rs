@@ -22,8 +22,9 @@ fn stage(c: &mut Criterion) {
     g.finish();
 }
 
-/// One observer update (observe + propagate): cascaded and standard EHGO; `ladrc-no-std`'s
-/// `update` (its ESO, plus its PD law and clamp: it has no observer-only update), f32 only.
+/// One observer update (observe + propagate): cascaded, standard, filtered and low-power EHGO;
+/// `ladrc-no-std`'s `update` (its ESO, plus its PD law and clamp: it has no observer-only
+/// update), f32 only.
 fn observer_update(c: &mut Criterion) {
     let mut g = c.benchmark_group("observer_update");
     bench(
@@ -147,42 +148,6 @@ fn observer_loop(c: &mut Criterion) {
     bench(&mut g, "cascaded_f32", 3, CascadedLoop::<f32, 3>::new(SEED));
     bench(&mut g, "cascaded_f64", 1, CascadedLoop::<f64, 1>::new(SEED));
     bench(&mut g, "cascaded_f64", 3, CascadedLoop::<f64, 3>::new(SEED));
-    bench(
-        &mut g,
-        "filtered_f32",
-        1,
-        FilteredUpdate::<f32, 1>::new(SEED),
-    );
-    bench(
-        &mut g,
-        "filtered_f32",
-        3,
-        FilteredUpdate::<f32, 3>::new(SEED),
-    );
-    bench(
-        &mut g,
-        "filtered_f64",
-        3,
-        FilteredUpdate::<f64, 3>::new(SEED),
-    );
-    bench(
-        &mut g,
-        "low_power_f32",
-        1,
-        LowPowerUpdate::<f32, 1>::new(SEED),
-    );
-    bench(
-        &mut g,
-        "low_power_f32",
-        3,
-        LowPowerUpdate::<f32, 3>::new(SEED),
-    );
-    bench(
-        &mut g,
-        "low_power_f64",
-        3,
-        LowPowerUpdate::<f64, 3>::new(SEED),
-    );
     bench(&mut g, "ladrc_f32", 1, LadrcUpdate::<1>::new(SEED));
     bench(&mut g, "ladrc_f32", 3, LadrcUpdate::<3>::new(SEED));
     g.finish();

@@ -7,6 +7,8 @@ use benches::observers::{
 use benches::plant::{MechanismStep, RigidBodyStep};
 use benches::tick::Tick6;
 use benches::{SAMPLES, SplitMix64, Workload, table};
+use ehgo::Estimate;
+use nalgebra::RealField;
 use perch_model::State;
 
 const SEED: u64 = 0x5EED_2024;
@@ -16,6 +18,37 @@ fn run<W: Workload>(mut w: W, finite: impl Fn(&W::Output) -> bool) {
         let out = w.step();
         assert!(finite(&out), "non-finite output at step {k}");
     }
+}
+
+/// Whether every component of an observer's estimate is finite.
+fn estimate_finite<T: RealField + Copy, const N: usize>(e: &Estimate<T, N>) -> bool {
+    e.rate
+        .iter()
+        .chain(e.disturbance.iter())
+        .all(|v| v.is_finite())
+}
+
+/// The tests `f32_1`, `f32_3`, `f64_1` and `f64_3` of a check generic over the scalar and the
+/// channel count, `$check::<T, N>()`.
+macro_rules! for_scalars_and_channels {
+    ($check:ident) => {
+        #[test]
+        fn f32_1() {
+            $check::<f32, 1>();
+        }
+        #[test]
+        fn f32_3() {
+            $check::<f32, 3>();
+        }
+        #[test]
+        fn f64_1() {
+            $check::<f64, 1>();
+        }
+        #[test]
+        fn f64_3() {
+            $check::<f64, 3>();
+        }
+    };
 }
 
 macro_rules! for_f32_f64 {
@@ -40,30 +73,10 @@ for_f32_f64!(observers, T, {
     run(StageUpdate::<T, 3>::new(SEED), |o| {
         o.iter().all(|v| v.is_finite())
     });
-    run(CascadedUpdate::<T, 3>::new(SEED), |e| {
-        e.rate
-            .iter()
-            .chain(e.disturbance.iter())
-            .all(|v| v.is_finite())
-    });
-    run(StandardUpdate::<T, 1>::new(SEED), |e| {
-        e.rate
-            .iter()
-            .chain(e.disturbance.iter())
-            .all(|v| v.is_finite())
-    });
-    run(FilteredUpdate::<T, 3>::new(SEED), |e| {
-        e.rate
-            .iter()
-            .chain(e.disturbance.iter())
-            .all(|v| v.is_finite())
-    });
-    run(LowPowerUpdate::<T, 3>::new(SEED), |e| {
-        e.rate
-            .iter()
-            .chain(e.disturbance.iter())
-            .all(|v| v.is_finite())
-    });
+    run(CascadedUpdate::<T, 3>::new(SEED), estimate_finite);
+    run(StandardUpdate::<T, 1>::new(SEED), estimate_finite);
+    run(FilteredUpdate::<T, 3>::new(SEED), estimate_finite);
+    run(LowPowerUpdate::<T, 3>::new(SEED), estimate_finite);
 });
 
 for_f32_f64!(control, T, {
@@ -242,22 +255,7 @@ mod checked_reference {
         );
     }
 
-    #[test]
-    fn f32_1() {
-        agrees::<f32, 1>();
-    }
-    #[test]
-    fn f32_3() {
-        agrees::<f32, 3>();
-    }
-    #[test]
-    fn f64_1() {
-        agrees::<f64, 1>();
-    }
-    #[test]
-    fn f64_3() {
-        agrees::<f64, 3>();
-    }
+    for_scalars_and_channels!(agrees);
 
     /// The flush keeps a constant measurement's residuals out of the subnormal range, as the
     /// crate's does (`ehgo/src/range.rs::constant_measurement`).
@@ -321,20 +319,5 @@ mod checked_loop {
         assert!(saturated > 0, "the saturation was never reached");
     }
 
-    #[test]
-    fn f32_1() {
-        agrees::<f32, 1>();
-    }
-    #[test]
-    fn f32_3() {
-        agrees::<f32, 3>();
-    }
-    #[test]
-    fn f64_1() {
-        agrees::<f64, 1>();
-    }
-    #[test]
-    fn f64_3() {
-        agrees::<f64, 3>();
-    }
+    for_scalars_and_channels!(agrees);
 }

@@ -206,7 +206,9 @@ impl Record {
     }
 }
 
-fn drawn(s: &Scenario) -> [f64; 9] {
+/// The drawn parameters of `s` as a record holds them: in [`PARAMETERS`]' order, the perch
+/// diameter in mm.
+pub fn drawn(s: &Scenario) -> [f64; 9] {
     [
         s.fan_speed,
         s.turbulence,

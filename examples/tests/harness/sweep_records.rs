@@ -25,17 +25,7 @@ fn record(seed: u64, family: Family, success: bool) -> Record {
         capture_gap_mm: if success { 1.5 } else { f64::NAN },
         touch_speed: 0.25,
         cause: if success { "perched" } else { "missed" }.to_string(),
-        drawn: [
-            s.fan_speed,
-            s.turbulence,
-            s.perch_diameter * 1e3,
-            s.approach_offset,
-            s.mass_error,
-            s.inertia_error,
-            s.nominal_mass_ratio,
-            s.nominal_inertia_ratio,
-            s.noise_scale,
-        ],
+        drawn: sweep::drawn(&s),
     }
 }
 
@@ -274,6 +264,8 @@ fn a_sweep_record_is_the_mission_of_its_drawn_scenario() {
     assert_eq!(r.cause, flown.outcome.cause());
     assert_eq!(r.energy_j.to_bits(), flown.metrics.energy_j.to_bits());
     let s = sweep::scenario_for(41);
+    assert_eq!(r.drawn, sweep::drawn(&s));
     assert_eq!(r.drawn[0], s.fan_speed);
     assert_eq!(r.drawn[2], s.perch_diameter * 1e3);
+    assert_eq!(r.drawn[8], s.noise_scale);
 }

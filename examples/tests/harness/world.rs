@@ -21,6 +21,17 @@ fn idle(k: u64) -> Commands {
     }
 }
 
+/// Rotors off and the trigger pulled (the mechanism's requests of a position tick).
+fn fire() -> Commands {
+    Commands {
+        rotor_command: SVector::zeros(),
+        mechanism: Some(MechanismRequests {
+            trigger: true,
+            ..MechanismRequests::default()
+        }),
+    }
+}
+
 fn hover(world: &World, k: u64, factor: f64) -> Commands {
     Commands {
         rotor_command: SVector::repeat(factor * world.vehicle().hover_rotor_speed()),
@@ -170,14 +181,7 @@ fn a_trigger_fires_at_once_without_a_delay() {
         w.sense(k);
         w.step(k, &idle(k)).expect("a step");
     }
-    let fire = Commands {
-        rotor_command: SVector::zeros(),
-        mechanism: Some(MechanismRequests {
-            trigger: true,
-            ..MechanismRequests::default()
-        }),
-    };
-    w.step(100, &fire).expect("a step");
+    w.step(100, &fire()).expect("a step");
     assert_ne!(w.mechanism().state(), Grip::Armed);
 }
 
@@ -186,14 +190,7 @@ fn a_delayed_trigger_fires_when_due_and_not_before() {
     let mut s = Scenario::nominal(1);
     s.faults.trigger_delay = 0.1;
     let mut w = world(&s);
-    let fire = Commands {
-        rotor_command: SVector::zeros(),
-        mechanism: Some(MechanismRequests {
-            trigger: true,
-            ..MechanismRequests::default()
-        }),
-    };
-    w.step(100, &fire).expect("a step");
+    w.step(100, &fire()).expect("a step");
     for k in 101..200 {
         w.step(k, &idle(k)).expect("a step");
         assert_eq!(w.mechanism().state(), Grip::Armed, "fired early at k = {k}");
@@ -336,19 +333,11 @@ fn a_world_can_be_built_for_every_turbulence_model_and_position_sensor() {
 /// asks"; the pending trigger is only looked at when mechanism requests arrive (position
 /// ticks, 100 Hz), so a delay that is not a multiple of 10 ms fires up to 10 ms late.
 #[test]
-
 fn a_delayed_trigger_fires_at_its_own_step() {
     let mut s = Scenario::nominal(1);
     s.faults.trigger_delay = 0.105;
     let mut w = world(&s);
-    let fire = Commands {
-        rotor_command: SVector::zeros(),
-        mechanism: Some(MechanismRequests {
-            trigger: true,
-            ..MechanismRequests::default()
-        }),
-    };
-    w.step(100, &fire).expect("a step");
+    w.step(100, &fire()).expect("a step");
     for k in 101..=205 {
         w.step(k, &idle(k)).expect("a step");
     }
