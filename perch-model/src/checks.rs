@@ -7,7 +7,7 @@
 //! that `T` cannot carry) [`Error::OutOfRange`]. The checks are generic over the scalar, so
 //! the parameters (in `f64`) and the laws' inputs (in `T`) go through the same code.
 
-use nalgebra::{RealField, Vector3};
+use nalgebra::{RealField, SVector, Vector3};
 
 use crate::Error;
 
@@ -94,10 +94,10 @@ pub(crate) fn open_range<T: RealField + Copy>(
     }
 }
 
-/// A kinematic vector within the stated range: finite, each component at most
-/// [`MAX_KINEMATIC`] in magnitude.
-pub(crate) fn bounded<T: RealField + Copy>(
-    v: &Vector3<T>,
+/// A kinematic vector (or the tip's state) within the stated range: finite, each component
+/// at most [`MAX_KINEMATIC`] in magnitude.
+pub(crate) fn bounded<T: RealField + Copy, const D: usize>(
+    v: &SVector<T, D>,
     name: &'static str,
 ) -> Result<(), Error> {
     if within_kinematic_range(v) {
@@ -110,14 +110,19 @@ pub(crate) fn bounded<T: RealField + Copy>(
 /// Whether [`bounded`] accepts `v`, in one fold and no branch (`|x| ≤ limit` is false for
 /// NaN and ±∞ as well), for the checks that test several vectors at once.
 #[inline]
-pub(crate) fn within_kinematic_range<T: RealField + Copy>(v: &Vector3<T>) -> bool {
+pub(crate) fn within_kinematic_range<T: RealField + Copy, const D: usize>(
+    v: &SVector<T, D>,
+) -> bool {
     let limit = conv::<T>(MAX_KINEMATIC);
     v.iter().fold(true, |ok, x| ok & (x.abs() <= limit))
 }
 
 /// What [`bounded`] refuses `v` with, for a `v` it does not accept: a non-finite component
 /// first, else a component beyond the range.
-pub(crate) fn kinematic_fault<T: RealField + Copy>(v: &Vector3<T>, name: &'static str) -> Error {
+pub(crate) fn kinematic_fault<T: RealField + Copy, const D: usize>(
+    v: &SVector<T, D>,
+    name: &'static str,
+) -> Error {
     if v.iter().all(|x| x.is_finite()) {
         Error::OutOfRange(name)
     } else {

@@ -27,8 +27,7 @@
 use nalgebra::{Quaternion, RealField, SVector, Unit, UnitQuaternion, Vector2, Vector3};
 
 use crate::branch::{Branch, BranchFigures};
-use crate::checks::MAX_KINEMATIC;
-use crate::checks::{conv, finite, load_in_range, positive};
+use crate::checks::{bounded, conv, finite, load_in_range, positive};
 use crate::error::Error;
 use crate::geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
 
@@ -109,14 +108,7 @@ impl<T: RealField + Copy> TipState<T> {
     }
 
     fn check(&self) -> Result<(), Error> {
-        let limit: T = conv(MAX_KINEMATIC);
-        if self.to_vector().iter().all(|x| x.abs() <= limit) {
-            Ok(())
-        } else if self.to_vector().iter().all(|x| x.is_finite()) {
-            Err(Error::OutOfRange("tip_state"))
-        } else {
-            Err(Error::NonFinite("tip_state"))
-        }
+        bounded(&self.to_vector(), "tip_state")
     }
 }
 
@@ -264,7 +256,7 @@ impl<T: RealField + Copy> PerchBody<T> {
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming `tip_state` (a component beyond
-    /// ±[`MAX_KINEMATIC`]), `force` or `moment` (a component beyond
+    /// ±[`MAX_KINEMATIC`](crate::MAX_KINEMATIC)), `force` or `moment` (a component beyond
     /// ±[`MAX_TIP_LOAD`](crate::MAX_TIP_LOAD)).
     pub fn derivative(
         &self,
@@ -429,7 +421,8 @@ impl<T: RealField + Copy> TipPose<T> {
     ///
     /// # Errors
     /// As [`to_world`](Self::to_world) for the wrench; [`Error::NonFinite`] or
-    /// [`Error::OutOfRange`]`("position")` for a `mount_position` beyond ±[`MAX_KINEMATIC`].
+    /// [`Error::OutOfRange`]`("position")` for a `mount_position` beyond
+    /// ±[`MAX_KINEMATIC`](crate::MAX_KINEMATIC).
     pub fn reaction(
         &self,
         wrench: &MechanismWrench<T>,
@@ -437,7 +430,7 @@ impl<T: RealField + Copy> TipPose<T> {
     ) -> Result<(Vector3<T>, Vector3<T>), Error> {
         load_in_range(&wrench.force, "force")?;
         load_in_range(&wrench.torque, "moment")?;
-        crate::checks::bounded(mount_position, "position")?;
+        bounded(mount_position, "position")?;
         let arm = mount_position - self.position;
         Ok((-wrench.force, -wrench.torque - arm.cross(&wrench.force)))
     }

@@ -372,8 +372,8 @@ impl Recorder {
     }
 
     /// The attitude set-point frozen at `tf`: the mean set-point over the [`FREEZE_AVERAGE`]
-    /// before it, yaw's the circular mean (a single sample of a noisy set-point would put its noise into every error
-    /// measured against it) \[rad\]; `None` without a sample there.
+    /// before it, yaw's the circular mean (a single sample of a noisy set-point would put its
+    /// noise into every error measured against it) \[rad\]; `None` without a sample there.
     fn frozen_setpoint(&self, tf: f64) -> Option<[f64; 3]> {
         let window: Vec<[f64; 3]> = self
             .attitude_samples
