@@ -15,7 +15,7 @@ pub enum Error {
     /// The value is outside its admissible range.
     OutOfRange(&'static str),
     /// A lower limit is not below its upper limit (names the lower one).
-    WrongOrder(&'static str),
+    EmptyRange(&'static str),
     /// A matrix could not be inverted (e.g. M(η) at θ = ±90°).
     Singular(&'static str),
 }
@@ -27,7 +27,7 @@ impl core::fmt::Display for Error {
             Self::Negative(n) => write!(f, "`{n}` must not be negative"),
             Self::NonFinite(n) => write!(f, "`{n}` must be finite"),
             Self::OutOfRange(n) => write!(f, "`{n}` is out of range"),
-            Self::WrongOrder(n) => write!(f, "`{n}` must be below its upper limit"),
+            Self::EmptyRange(n) => write!(f, "`{n}` must be below its upper limit"),
             Self::Singular(n) => write!(f, "`{n}` is singular"),
         }
     }

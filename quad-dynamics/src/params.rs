@@ -146,7 +146,7 @@ impl QuadParams {
     /// positive, [`Error::Negative`] for a drag, idle power or minimum speed below zero,
     /// [`Error::OutOfRange`] for an efficiency above 1, a sub-step that is not well below the motor
     /// time constants (max_step ≥ τ/2) or an inertia violating the triangle inequality, and
-    /// [`Error::WrongOrder`] when `rotor_speed_min >= rotor_speed_max`. A refusal that involves
+    /// [`Error::EmptyRange`] when `rotor_speed_min >= rotor_speed_max`. A refusal that involves
     /// two fields (the sub-step against the motor time constants) names the one at fault: the
     /// field which, alone restored to the paper drone's value, makes the parameters valid.
     pub fn validate(&self) -> Result<(), Error> {
@@ -192,7 +192,7 @@ impl QuadParams {
             _ => Ok(()),
         })?;
         if self.rotor_speed_min >= self.rotor_speed_max {
-            return Err(Error::WrongOrder("rotor_speed_min"));
+            return Err(Error::EmptyRange("rotor_speed_min"));
         }
         if self.motor_efficiency > 1.0 {
             return Err(Error::OutOfRange("motor_efficiency"));

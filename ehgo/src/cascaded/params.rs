@@ -1,4 +1,4 @@
-//! The parameters of a [`CascadedEhgo`](super::CascadedEhgo)(super::CascadedEhgo), in `f64`.
+//! The parameters of a [`CascadedEhgo`](super::CascadedEhgo), in `f64`.
 
 use crate::{Discretization, InputGain};
 

@@ -373,14 +373,14 @@ fn named(e: Error) -> &'static str {
         | Error::Negative(n)
         | Error::NonFinite(n)
         | Error::OutOfRange(n)
-        | Error::WrongOrder(n)
+        | Error::EmptyRange(n)
         | Error::Singular(n) => n,
         _ => "?",
     }
 }
 
 /// The paper drone with one field hostile is built, and steps hover finitely, or refused
-/// naming that field (a speed range in the wrong order names its lower end, as `WrongOrder`
+/// naming that field (a speed range in the wrong order names its lower end, as `EmptyRange`
 /// does): a thrust coefficient of 1e-46 in f32 names `thrust_coefficient`, not the
 /// `torque_coefficient` its ratio k_Q/k_T overflows, and a maximum rotor speed of 1e39 names
 /// `rotor_speed_max`, not `arm_length`.
@@ -439,13 +439,13 @@ fn each_refusal_names_the_field_at_fault<T: RealField + Copy>() {
                 assert!(next.is_finite(), "{field} = {v:e}");
             }
             Err(e) => {
-                let speeds = matches!(e, Error::WrongOrder("rotor_speed_min"))
+                let speeds = matches!(e, Error::EmptyRange("rotor_speed_min"))
                     && (field == "rotor_speed_min" || field == "rotor_speed_max");
                 assert!(named(e) == field || speeds, "{field} = {v:e}: {e:?}");
             }
         }
         if let Err(e) = Mixer::<T>::new(&q) {
-            let speeds = matches!(e, Error::WrongOrder("rotor_speed_min"))
+            let speeds = matches!(e, Error::EmptyRange("rotor_speed_min"))
                 && (field == "rotor_speed_min" || field == "rotor_speed_max");
             assert!(named(e) == field || speeds, "mixer, {field} = {v:e}: {e:?}");
         }

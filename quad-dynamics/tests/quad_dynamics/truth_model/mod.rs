@@ -69,7 +69,7 @@ fn parameter_validation_names_the_field() {
     );
     assert_eq!(
         e(edited(ok, |p| p.rotor_speed_min = 1400.0)),
-        Some(Error::WrongOrder("rotor_speed_min"))
+        Some(Error::EmptyRange("rotor_speed_min"))
     );
     assert_eq!(
         e(edited(ok, |p| p.rotor_speed_min = -1.0)),
