@@ -163,13 +163,14 @@ pub(crate) fn to_scalar<T: nalgebra::RealField + Copy>(
 
 /// `e^A − I` for a `D×D` matrix (the matched-pole designs' `e^(hΛ/ε) − I`) by scaling and
 /// squaring, without the cancellation of `e^A − I` at small `‖A‖`:
-/// `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`. `A` is halved until `‖X‖∞ ≤ 1/4` (at most 64
+/// `e^(2X) − 1 = (e^X − 1)(e^X − 1 + 2)`. `A` is halved until `‖X‖₁ ≤ 1/4` (at most 64
 /// times), where the Taylor series `X + X²/2! + … + X^order/order!` is below `f64` rounding
 /// for `order ≥ 14`.
 pub(crate) fn expm1<const D: usize>(
     a: &nalgebra::SMatrix<f64, D, D>,
     order: u32,
 ) -> nalgebra::SMatrix<f64, D, D> {
+    // The largest column sum, `‖A‖₁` (any norm bounds the series' terms).
     let norm = a.abs().row_sum().max();
     let mut squarings = 0u32;
     let mut scale = 1.0;

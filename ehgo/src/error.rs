@@ -28,8 +28,8 @@ pub enum Error {
     /// low-pass filter): `h·l/ε ≥ 2` for the gain `gain` on channel `channel` (counted from 0;
     /// the first such channel is named).
     UnstableStage {
-        /// The gain or time constant whose stage is refused (`"l1"`, `"l2"`,
-        /// `"filter_time_constant"`).
+        /// The gain or time constant whose stage is refused (`"l"` for a bare
+        /// [`HighGainStage`](crate::HighGainStage), `"l1"`, `"l2"`, `"filter_time_constant"`).
         gain: &'static str,
         /// The first channel whose stage is refused.
         channel: usize,
@@ -54,11 +54,13 @@ pub enum Error {
     /// An applied input (or known acceleration) contained NaN or ±∞; it was ignored.
     NonFiniteInput,
     /// The update would have overflowed the state; the input was ignored. Only
-    /// [`Stage::propagate`](crate::Stage::propagate) on a bare stage or cascade, for a finite
-    /// known input so large that even a stage at rest cannot absorb it, and coasting
-    /// (propagating without observing) for an absurd number of samples, still return it: the
-    /// observers refuse such values first with [`MeasurementOutOfRange`](Self::MeasurementOutOfRange)
-    /// or [`InputOutOfRange`](Self::InputOutOfRange).
+    /// [`Stage::propagate`](crate::Stage::propagate) and
+    /// [`Stage::reset_to`](crate::Stage::reset_to) on a bare stage or cascade, for a finite
+    /// known input or reset value so large that even a stage at rest cannot absorb it, and
+    /// coasting (propagating without observing) for an absurd number of samples, still return
+    /// it: the observers refuse such values first with
+    /// [`MeasurementOutOfRange`](Self::MeasurementOutOfRange) or
+    /// [`InputOutOfRange`](Self::InputOutOfRange).
     Overflow,
     /// A finite measurement beyond the observer's stated range
     /// ([`InputRange::measurement`](crate::InputRange::measurement)); the sample was ignored
@@ -87,7 +89,7 @@ pub enum Error {
         max: usize,
     },
     /// A search interval `[min, max]` that is empty (`max ≤ min`).
-    EmptyInterval {
+    EmptyRange {
         /// What the interval is of (`"epsilon"`).
         name: &'static str,
         /// Its lower end.
@@ -167,7 +169,7 @@ impl fmt::Display for Error {
                 f,
                 "the analysed model would need {states} states; the analysis holds at most {max}"
             ),
-            Error::EmptyInterval { name, min, max } => write!(
+            Error::EmptyRange { name, min, max } => write!(
                 f,
                 "the interval of `{name}` is empty: max {max} is not above min {min}"
             ),

@@ -75,7 +75,8 @@ pub(crate) fn well_conditioned_inverse<const N: usize>(
     name: &'static str,
 ) -> Result<SMatrix<f64, N, N>, Error> {
     let inverse = m.try_inverse().ok_or(Error::Singular(name))?;
-    let condition = m.abs().row_sum().max() * inverse.abs().row_sum().max();
+    // `column_sum` adds the columns: its entries are the row sums, whose largest is `‖·‖∞`.
+    let condition = m.abs().column_sum().max() * inverse.abs().column_sum().max();
     if condition.is_finite() && condition < MAX_CONDITION {
         Ok(inverse)
     } else {

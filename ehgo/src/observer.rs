@@ -256,7 +256,8 @@ fn full_map<T: RealField + Copy, const N: usize>(
     if converted.try_inverse().is_none() {
         return Err(Error::Singular(name));
     }
-    let norm = m.abs().row_sum().max();
+    // `column_sum` adds the columns: its entries are the row sums, so this is `‖m‖∞`.
+    let norm = m.abs().column_sum().max();
     if !norm.is_finite() {
         return Err(Error::NonFinite(name));
     }

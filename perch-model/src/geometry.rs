@@ -19,8 +19,8 @@ pub struct Perch<T: RealField + Copy> {
 }
 
 impl<T: RealField + Copy> Perch<T> {
-    /// A perch of `diameter` \[m\] whose axis points along `axis` (world frame, any length; it is
-    /// normalised, its sign does not matter).
+    /// A perch of `diameter` \[m\] whose axis points along `axis` (world frame, any finite
+    /// length above `1e-6`; it is normalised, its sign does not matter).
     ///
     /// # Errors
     /// [`Error::NonFinite`]`("diameter")`/`("perch_axis")`, [`Error::NonPositive`]`("diameter")`,
@@ -32,11 +32,19 @@ impl<T: RealField + Copy> Perch<T> {
         if !axis.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite("perch_axis"));
         }
-        let tiny = nalgebra::convert::<f64, T>(1e-6);
-        let axis = Unit::try_new(axis, tiny).ok_or(Error::ZeroVector("perch_axis"))?;
-        if !axis.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite("perch_axis"));
+        // Scaled by its largest component before the norm is taken, whose squares would
+        // overflow for a finite axis of 1e200 (its norm ∞, the axis divided by it zero).
+        let largest = axis.amax();
+        if largest == T::zero() {
+            return Err(Error::ZeroVector("perch_axis"));
         }
+        let scaled = axis / largest;
+        // In [1, √3]: the quotient below is a unit vector with finite components.
+        let norm = scaled.norm();
+        if largest * norm <= nalgebra::convert::<f64, T>(1e-6) {
+            return Err(Error::ZeroVector("perch_axis"));
+        }
+        let axis = Unit::new_unchecked(scaled / norm);
         Ok(Self { diameter, axis })
     }
 
@@ -116,7 +124,7 @@ impl<T: RealField + Copy> RelativeKinematics<T> {
         if let Err(e) = bounded(&self.velocity, "velocity") {
             return e;
         }
-        // A finite non-unit quaternion ((1, 1e200, 0, 0) used to pass and gave a NaN torque).
+        // A finite non-unit quaternion ((1, 1e200, 0, 0) would give a NaN torque).
         if let Err(e) = unit_length(self.attitude.coords.iter(), "attitude") {
             return e;
         }

@@ -9,8 +9,9 @@
 //! the perch axis by the excess, so that the spring sits at the slip limit, and the work of the
 //! Coulomb torque on the slid angle is dissipated (a Jenkins element: spring in series with a
 //! Coulomb slider). About the two axes normal to the perch the two thin strips bend
-//! (`−(k_b θₙ + c_b θ̇ₙ)`, ≈ 2–5 N·m/rad \[est\]) instead of the old 30 N·m/rad clamp. The
-//! translational part is the joint's of [`laws::joint_wrench`](crate::laws::joint_wrench).
+//! (`−(k_b θₙ + c_b θ̇ₙ)`, ≈ 2–5 N·m/rad \[est\]; the `Clamp` joint's default clamp is
+//! 30 N·m/rad). The translational part is the joint's of
+//! [`laws::joint_wrench`](crate::laws::joint_wrench).
 
 use nalgebra::{Quaternion, RealField, Unit, UnitQuaternion};
 

@@ -34,8 +34,8 @@
 //! - the closure step: `ω_n ∈ (0, MAX_CLOSURE_FREQUENCY]`, `h > 0` with `ω_n·h ≤ 1` (the
 //!   mechanism sub-steps at `ω_n·h = 0.05`), `ζ ∈ [0, 10]`, `|s| ≤ MAX_KINEMATIC` and
 //!   `|ṡ| ≤ MAX_KINEMATIC·ω_n`;
-//! - fractions (`u` of the release pulse, the joint's `build_up`): finite, clamped to `[0, 1]`
-//!   (outside its window the pulse is zero; a build-up is never negative nor above one).
+//! - fractions: finite. The release pulse's `u` is clamped to `[0, 1]` (outside its window
+//!   the pulse is zero); the joint's `build_up` must lie in `[0, 1]` and is refused outside.
 
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 

@@ -55,7 +55,7 @@
 //! closed forms and hand-derived vectors; [`Mechanism`] only sequences them.
 //!
 //! **The physical model (opt-in).** [`Mechanism::new`] and [`Mechanism::paper`] build
-//! the model above, unchanged bit for bit. [`Mechanism::physical`] (or [`Mechanism::with_physics`]
+//! the model above. [`Mechanism::physical`] (or [`Mechanism::with_physics`]
 //! with a [`PerchPhysics`]) replaces the Kelvin–Voigt contact by Hunt–Crossley with regularised
 //! Coulomb friction ([`contact`]: no force step at touch), captures only within a 5 mm reach with
 //! the anchor on the surface (otherwise a reported miss: [`CaptureOutcome`], [`MissReason`]), and

@@ -9,8 +9,8 @@
 //!
 //! | material | μ | range | provenance |
 //! |---|---|---|---|
-//! | wood, bark (a branch) | 0.60 | 0.5–0.8 | \[est\] rubber on dry wood \[1\]; the spec's "μ ≈ 0.6 silicone on wood" |
-//! | planed wood (the pull-test specimens) | 0.50 | 0.4–0.8 | \[est\] the reference μ_ref \[1\] |
+//! | wood, bark (a branch) | 0.60 | 0.5–0.8 | \[est\] rubber on dry wood \[1, 2\]; the spec's "μ ≈ 0.6 silicone on wood" |
+//! | planed wood (the pull-test specimens) | 0.50 | 0.4–0.8 | \[est\] the reference μ_ref \[2\] |
 //! | construction steel pipe (galvanised) | 0.45 | 0.4–0.6 | \[est\] rubber on dry steel \[1, 2\] |
 //! | steel wire rope (lubricated strands) | 0.35 | 0.25–0.45 | \[est\] rubber on oiled steel \[2\]; grooves not modelled |
 //! | PVC pipe | 0.40 | 0.3–0.5 | \[est\] rubber on smooth polymer \[2\] |
@@ -23,9 +23,8 @@
 //! the Engineering ToolBox table "Friction and Friction Coefficients"); none is specific to
 //! silicone rubber on these surfaces, so every value is marked \[est\]: silicone's dry friction
 //! depends strongly on its hardness, the contact pressure and cleanliness (≈ 0.3 to above 1),
-//! and bench data should replace the table. The values are those of the mission's objects study
-//! (`examples/src/mechanism_lab/objects.rs`), so that moving it onto this table changes no
-//! published figure by itself.
+//! and bench data should replace the table. The mission's objects study
+//! (`examples/src/mechanism_lab/objects.rs`) uses the same values.
 
 use nalgebra::RealField;
 

@@ -80,7 +80,7 @@ impl<T: RealField + Copy> Mechanism<T, PinchCapstan<T>> {
     ///
     /// # Errors
     /// What [`PerchPhysics::validate`] refuses (a [`Material::Custom`](crate::Material::Custom)
-    /// friction outside \[0, 2\]).
+    /// friction outside (0, 2\]).
     pub fn physical(material: crate::Material) -> Result<Self, Error> {
         Self::with_physics(
             &MechanismParams::paper_mechanism(),
@@ -120,7 +120,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     }
 
     /// A mechanism as [`Mechanism::new`] with the given contact, capture and grip physics
-    /// ([`PerchPhysics`]; [`PerchPhysics::today`] gives exactly [`Mechanism::new`]).
+    /// ([`PerchPhysics`]; [`PerchPhysics::idealised`] gives exactly [`Mechanism::new`]).
     ///
     /// With [`CaptureRule::OnSurface`](crate::CaptureRule::OnSurface) its reach replaces
     /// `params.capture_reach`. The capacity model is used as given: for the material's
@@ -157,7 +157,7 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
             closure_time: None,
             grip: None,
             load: T::zero(),
-            physics: PerchPhysics::today().coefficients(),
+            physics: PerchPhysics::idealised().coefficients(),
             capture_gap: None,
             slip_angle: T::zero(),
             outcome: None,
@@ -251,8 +251,9 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     ///
     /// # Errors
     /// [`Error::NonFinite`]`("dt")`, [`Error::NonPositive`]`("dt")`,
-    /// [`Error::OutOfRange`]`("dt")` above [`MAX_STEP`], or [`Error::NonFinite`] naming a field of
-    /// `kin`. On error nothing changes.
+    /// [`Error::OutOfRange`]`("dt")` above [`MAX_STEP`], or what
+    /// [`RelativeKinematics::validate`] refuses of `kin` ([`Error::NonFinite`] or
+    /// [`Error::OutOfRange`] naming its field). On error nothing changes.
     pub fn step(
         &mut self,
         dt: T,
@@ -509,7 +510,8 @@ impl<T: RealField + Copy, C: GripCapacity<T>> Mechanism<T, C> {
     /// (for the stages of a multi-stage integrator).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] naming a field of `kin`.
+    /// What [`RelativeKinematics::validate`] refuses of `kin` ([`Error::NonFinite`] or
+    /// [`Error::OutOfRange`] naming its field).
     pub fn wrench(&self, kin: &RelativeKinematics<T>) -> Result<MechanismWrench<T>, Error> {
         kin.validate()?;
         Ok(self.wrench_unchecked(kin))

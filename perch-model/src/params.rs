@@ -197,7 +197,8 @@ impl Default for MechanismParams {
 
 /// The largest accepted closure natural frequency ω_n \[rad/s\]: the closure is sub-stepped at
 /// 0.05/ω_n, and one [`crate::Mechanism::step`] of [`crate::MAX_STEP`] must fit in its chunk
-/// budget (ω_n = 1e300 used to drop the step time silently). The spec's range is 60–120.
+/// budget (beyond it, ω_n = 1e300 say, the step time would be dropped silently). The spec's
+/// range is 60–120.
 pub const MAX_CLOSURE_FREQUENCY: f64 = 2.5e3;
 
 /// The smallest coefficient of restitution (exclusive) the contact model delivers: e⁻² ≈ 0.13534

@@ -1,6 +1,7 @@
-//! The choice of physics for the contact, the capture and the grip: today's model (the
-//! default, bit for bit) or the physical one, opted into with
-//! [`Mechanism::with_physics`](crate::Mechanism::with_physics).
+//! The choice of physics for the contact, the capture and the grip: the idealised model (the
+//! default, what [`Mechanism::new`](crate::Mechanism::new) builds) or the physical one,
+//! chosen with [`Mechanism::with_physics`](crate::Mechanism::with_physics) or
+//! [`Mechanism::physical`](crate::Mechanism::physical).
 
 use nalgebra::RealField;
 
@@ -14,7 +15,7 @@ use crate::materials::Material;
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactLaw {
-    /// Today's Kelvin–Voigt spring–damper (`contact_stiffness` and the damping solved from
+    /// A Kelvin–Voigt spring–damper (`contact_stiffness` and the damping solved from
     /// `restitution` in [`MechanismParams`](crate::MechanismParams)), without friction; its force
     /// jumps to c·v at touch.
     KelvinVoigt,
@@ -27,7 +28,7 @@ pub enum ContactLaw {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CaptureRule {
-    /// Today's rule: capture with the surface gap up to
+    /// Capture with the surface gap up to
     /// [`MechanismParams::capture_reach`](crate::MechanismParams::capture_reach) (3 cm), the grip
     /// anchored at `max(r, d/2)` from the axis (where the mount point is when it is outside the
     /// surface: in mid-air).
@@ -46,7 +47,7 @@ pub enum CaptureRule {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum GripJoint {
-    /// Today's joint: torsion spring–damper about the perch axis and the clamp about the normal
+    /// A torsion spring–damper about the perch axis and the clamp about the normal
     /// axes ([`MechanismParams`](crate::MechanismParams)' `joint_torsion_*`, `joint_clamp_*`).
     Clamp,
     /// The grip that slips about the perch beyond μ·F(d)·d/2 ([`crate::grip`]).
@@ -56,10 +57,10 @@ pub enum GripJoint {
 /// The physics of the contact, the capture and the grip (plain data; validated by
 /// [`PerchPhysics::validate`] and by [`Mechanism::with_physics`](crate::Mechanism::with_physics)).
 ///
-/// [`PerchPhysics::today`] is the model [`Mechanism::new`](crate::Mechanism::new) and
-/// [`Mechanism::paper`](crate::Mechanism::paper) build, unchanged; [`PerchPhysics::physical`] is
-/// the revised model of `vehicle-perch-mission.md` ("The perch as a body, the contact and the
-/// grip"), which the mission will switch to.
+/// [`PerchPhysics::idealised`] is the model [`Mechanism::new`](crate::Mechanism::new) and
+/// [`Mechanism::paper`](crate::Mechanism::paper) build; [`PerchPhysics::physical`] is the
+/// model of `vehicle-perch-mission.md` ("The perch as a body, the contact and the grip"),
+/// which the perching mission flies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PerchPhysics {
@@ -77,9 +78,9 @@ pub struct PerchPhysics {
 pub const DEFAULT_CAPTURE_REACH: f64 = 0.005;
 
 impl PerchPhysics {
-    /// Today's model: Kelvin–Voigt contact, capture at the mount within
+    /// The idealised model: Kelvin–Voigt contact without friction, capture at the mount within
     /// `MechanismParams::capture_reach`, clamp joint (the material is not used).
-    pub fn today() -> Self {
+    pub fn idealised() -> Self {
         Self {
             contact: ContactLaw::KelvinVoigt,
             capture: CaptureRule::AtMount,
@@ -145,11 +146,11 @@ impl PerchPhysics {
 
 impl Default for PerchPhysics {
     fn default() -> Self {
-        Self::today()
+        Self::idealised()
     }
 }
 
-/// [`PerchPhysics`] in `T`: `None` is today's law.
+/// [`PerchPhysics`] in `T`: `None` is the idealised model's law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct PhysicsCoeffs<T: RealField + Copy> {
     pub(crate) contact: Option<ContactGains<T>>,

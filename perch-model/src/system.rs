@@ -160,7 +160,7 @@ impl<T: RealField + Copy> PerchSystem<T, PinchCapstan<T>> {
 }
 
 impl<T: RealField + Copy, C: GripCapacity<T>> PerchSystem<T, C> {
-    /// The system of `mechanism` (any physics: [`Mechanism::paper`] is today's model) and
+    /// The system of `mechanism` (any physics: [`Mechanism::paper`] is the idealised model) and
     /// `body`, tip at rest.
     pub fn new(mechanism: Mechanism<T, C>, body: PerchBody<T>) -> Self {
         Self {

@@ -36,7 +36,7 @@ use crate::geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PerchKind {
     /// A fixed rigid bar (the paper's construction steel pipe) of the given diameter \[m\]:
-    /// today's behaviour.
+    /// the tip does not move.
     Rigid {
         /// Diameter \[m\], in (0, [`MAX_DIAMETER`]].
         diameter: f64,

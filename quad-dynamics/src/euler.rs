@@ -223,8 +223,9 @@ impl<T: RealField + Copy> EulerModel<T> {
     /// η̈ = M⁻¹ (τ − C η̇).
     ///
     /// # Errors
-    /// [`Error::Singular`] when M(η) is not positive definite (θ at or numerically near ±90°) or
-    /// a value is non-finite.
+    /// [`Error::OutOfRange`]`("rates")` when `τ − C η̇` is not finite (a non-finite or absurd
+    /// torque or rate), [`Error::Singular`] when M(η) is not positive definite (θ at or
+    /// numerically near ±90°) or the solution is not finite.
     pub fn acceleration(
         &self,
         state: &EulerState<T>,

@@ -179,7 +179,7 @@ impl<T: RealField + Copy> Mixer<T> {
         let authority = 4.0 * thrust_max * a.max(c).max(1.0);
         let demand_limit = DEMAND_LIMIT_FACTOR * authority;
         // Every coefficient must be representable in T, and inverse·demand must stay finite
-        // with margin (arm_length 1e300 used to give NaN thrusts): checked in f64 and in T.
+        // with margin (arm_length 1e300 would give NaN thrusts): checked in f64 and in T.
         let (t_max, _) = crate::checks::float_limits::<T>();
         // Each coefficient itself first, so that a derived quantity's refusal is not blamed on
         // another field (a thrust coefficient of 1e-46 is zero in f32, its ratio k_Q/k_T

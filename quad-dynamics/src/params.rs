@@ -12,11 +12,11 @@ use crate::Error;
 pub enum ParasiticDragLaw {
     /// F = −‖v_a‖ · diag(c) · v_a (default). The drag of a bluff body scales with the dynamic
     /// pressure of the whole airspeed; RotorPy's `Multirotor` (and PX4 SIH's body drag) use this
-    /// form. For a (3, 4, 0) m/s airspeed it is 5/4 times the x and 5/3 times the y component of
+    /// form. For a (3, 4, 0) m/s airspeed it is 5/3 times the x and 5/4 times the y component of
     /// the per-axis law.
     #[default]
     SpeedScaled,
-    /// F = −c ∘ |v_a| ∘ v_a, each axis on its own component (the crate's earlier law):
+    /// F = −c ∘ |v_a| ∘ v_a, each axis on its own component:
     /// up to √2–√3 smaller than [`SpeedScaled`](Self::SpeedScaled) for oblique airspeed and tilted
     /// toward the dominant axis.
     PerAxis,

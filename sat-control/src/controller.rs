@@ -105,8 +105,8 @@ pub enum Status {
 
 impl Status {
     /// `true` for a freshly computed command ([`Ok`](Self::Ok),
-    /// [`Saturated`](Self::Saturated) or [`ObserverRejectedInput`](Self::ObserverRejectedInput)),
-    /// `false` when a previous command is held.
+    /// [`Saturated`](Self::Saturated), [`ObserverRejectedInput`](Self::ObserverRejectedInput)
+    /// or [`ObserverReset`](Self::ObserverReset)), `false` when a previous command is held.
     #[must_use]
     pub fn is_fresh(self) -> bool {
         matches!(
@@ -152,13 +152,15 @@ pub trait Controller<T: RealField + Copy, const N: usize> {
     /// propagation, anti-windup) instead of the command.
     ///
     /// # Errors
-    /// [`Error::NonFiniteInput`]; the command is kept as the applied input.
+    /// [`Error::NonFiniteInput`], or [`Error::InputOutOfRange`]`("applied")` beyond the
+    /// controller's stated range; the command is kept as the applied input.
     fn report_applied(&mut self, applied: &SVector<T, N>) -> Result<(), Error>;
 
     /// Restarts at rest on `measurement`: zero rates, zero integral, zero disturbance
     /// estimate, no kick on the next tick.
     ///
     /// # Errors
-    /// [`Error::NonFiniteInput`]; the state is unchanged.
+    /// [`Error::NonFiniteInput`], or [`Error::InputOutOfRange`]`("measurement")` beyond the
+    /// controller's stated range; the state is unchanged.
     fn reset(&mut self, measurement: &SVector<T, N>) -> Result<(), Error>;
 }

@@ -262,7 +262,8 @@ impl<T: RealField + Copy, const N: usize, S: Saturation<T, N>> SaturatedLaw<T, N
     /// (position, velocity, acceleration) and of the estimate satisfies `|x| ≤ input_limit`,
     /// `input_limit = T::MAX/64 / (8·max(kp, kd, 1)·max(S, 1))`, `S` the largest row sum of
     /// `M0/B`. The [`OutputFeedbackLoop`](crate::OutputFeedbackLoop) refuses measurements and
-    /// references beyond it. About `1e304` in `f64` and `1e34` in `f32` for unit gains.
+    /// references beyond it. `T::MAX/512` for unit gains: about 3.5·10³⁰⁵ in `f64` and
+    /// 6.6·10³⁵ in `f32`.
     #[must_use]
     pub fn input_limit(&self) -> T {
         self.input_limit

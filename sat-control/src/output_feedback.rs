@@ -81,14 +81,17 @@ where
     /// `g/kp` for a forgotten gravity.) Setting another `κ` later through
     /// [`observer_mut`](Self::observer_mut) re-creates that mismatch.
     ///
-    /// The observers of [`ehgo`] refuse only a non-finite `κ`, which the law has already
-    /// excluded (it is checked finite in `T`), so for them this cannot fail; for an observer
-    /// that may refuse, use [`try_new`](Self::try_new).
+    /// The observers of [`ehgo`] refuse a `κ` beyond their acceleration range
+    /// ([`ChannelObserver::input_range`]`().acceleration`, at most `T::MAX·2⁻³²`: about
+    /// 7.9·10²⁸ in `f32`), while the law accepts one up to `T::MAX/(512·S)`. For a `κ` between
+    /// the two the observer keeps its own, which is the mismatch above. For a `κ` any vehicle
+    /// has, `new` cannot fail. [`try_new`](Self::try_new) reports the refusal instead, and it
+    /// is the constructor for a `κ` that comes from outside (a parameter file, say).
     #[must_use]
     pub fn new(observer: O, law: SaturatedLaw<T, N, S>) -> Self {
         let mut observer = observer;
-        // Cannot fail for a finite κ (see above). An observer that refuses anyway keeps its
-        // own κ; `try_new` is the checked form for such observers.
+        // Refused only beyond the observer's acceleration range (see above); the observer
+        // then keeps its own κ, and `try_new` is the form that reports it.
         let _ = observer.set_known_acceleration(&law.known_acceleration());
         Self::assemble(observer, law)
     }

@@ -20,8 +20,8 @@ use num_traits::Float;
 use crate::checks::positive;
 use crate::error::Error;
 
-/// A derived result, refused when it overflowed (`pd_from_bandwidth(1e300, 1)` used to return
-/// `Ok(∞)`) or underflowed to zero where it must be positive.
+/// A derived result, refused when it overflowed (`pd_from_bandwidth(1e300, 1)` would be `∞`)
+/// or underflowed to zero where it must be positive.
 fn derived(value: f64, name: &'static str) -> Result<f64, Error> {
     if value.is_finite() {
         Ok(value)
@@ -300,7 +300,8 @@ pub fn epsilon_star_disturbance(
 ///
 /// # Errors
 /// [`Error::NonPositive`]/[`Error::NonFinite`] for `m0`, `kp`, `kd`; [`Error::NonFinite`]
-/// or [`Error::Negative`] for the ranges.
+/// for a range (their signs are ignored); [`Error::NonFinite`]`("bound")` when the bound
+/// overflows.
 pub fn min_bound(
     m0: f64,
     gains: PdGains,

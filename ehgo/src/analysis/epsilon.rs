@@ -51,8 +51,9 @@ pub struct EpsilonChoice {
 /// A logarithmic scan of 97 points, then a golden-section refinement around the best.
 ///
 /// # Errors
-/// [`Error::NonPositive`] / [`Error::NonFinite`] for the range, the noise or the rate,
-/// [`Error::EmptyInterval`] for `max ≤ min`; the
+/// [`Error::NonPositive`] / [`Error::NonFinite`] for the range, [`Error::NonFinite`] for the
+/// noise or the rate (their signs are ignored),
+/// [`Error::EmptyRange`] for `max ≤ min`; the
 /// first error `design` returns for every `ε` of the scan.
 pub fn optimal_epsilon<F>(
     design: F,
@@ -67,7 +68,7 @@ where
     let lo = crate::discretization::positive(min, "min epsilon")?;
     let hi = crate::discretization::positive(max, "max epsilon")?;
     if hi <= lo {
-        return Err(Error::EmptyInterval {
+        return Err(Error::EmptyRange {
             name: "epsilon",
             min: lo,
             max: hi,

@@ -158,7 +158,7 @@ fn analysis_errors_name_the_channel_and_the_interval() {
     };
     assert_eq!(
         optimal_epsilon(design, Noise::Rms(1e-3), 1.0, 0.5, 0.1).err(),
-        Some(Error::EmptyInterval {
+        Some(Error::EmptyRange {
             name: "epsilon",
             min: 0.5,
             max: 0.1

@@ -257,7 +257,7 @@ fn perch_physics_refuses_each_part_by_name() {
     };
     let good = PerchPhysics::physical(Material::Wood);
     assert_eq!(good.validate(), Ok(()));
-    assert_eq!(PerchPhysics::today().validate(), Ok(()));
+    assert_eq!(PerchPhysics::idealised().validate(), Ok(()));
     for reach in [0.002, 0.010] {
         let edge = edited(good, |p| p.capture = CaptureRule::OnSurface { reach });
         assert_eq!(edge.validate(), Ok(()), "reach {reach}");

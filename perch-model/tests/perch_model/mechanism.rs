@@ -401,6 +401,15 @@ for_f32_f64! {
         );
         let p = Perch::<T>::new(c(0.05), Vector3::new(T::zero(), c(3.0), T::zero())).unwrap();
         assert!((f(p.axis().norm()) - 1.0).abs() < 1e-6);
+        // An axis whose squares overflow `T` is a direction too, and its unit vector is right.
+        let huge = T::max_value().unwrap() / c(4.0);
+        let p = Perch::<T>::new(c(0.05), Vector3::new(huge, -huge, T::zero())).unwrap();
+        let half = core::f64::consts::FRAC_1_SQRT_2;
+        assert!((f(p.axis().x) - half).abs() < 1e-6 && (f(p.axis().y) + half).abs() < 1e-6);
+        assert_eq!(
+            Perch::<T>::new(c(0.05), Vector3::new(c(1e-7), T::zero(), T::zero())),
+            Err(Error::ZeroVector("perch_axis"))
+        );
     }
 
     #[test]

@@ -35,7 +35,7 @@ proptest! {
         prop_assert_eq!(round_trip(&grip), grip);
         for material in Material::TABLE.into_iter().chain([Material::Custom(mu)]) {
             prop_assert_eq!(round_trip(&material), material);
-            for physics in [PerchPhysics::today(), PerchPhysics::physical(material)] {
+            for physics in [PerchPhysics::idealised(), PerchPhysics::physical(material)] {
                 prop_assert_eq!(round_trip(&physics), physics);
             }
         }

@@ -196,7 +196,7 @@ fn hovering_within_reach_captures_and_beyond_misses() {
 }
 
 /// The touch at the spec's 0.3 m/s on the rigid perch, stepped at 0.1 ms: no force step at
-/// touch (the Kelvin–Voigt law of today jumps by c·v), and the calibrated peak and restitution.
+/// touch (the idealised Kelvin–Voigt law jumps by c·v), and the calibrated peak and restitution.
 #[test]
 fn the_touch_has_no_force_step_and_the_calibrated_peak() {
     let run = |sys: PerchSystem<f64>| {
@@ -219,12 +219,12 @@ fn the_touch_has_no_force_step_and_the_calibrated_peak() {
     assert!(jump < 0.03 * peak, "step {jump} N of a {peak} N peak");
     assert!((50.0..85.0).contains(&peak));
     assert!((e - 0.25).abs() < 0.02, "restitution {e}");
-    let today = PerchSystem::new(
+    let idealised = PerchSystem::new(
         Mechanism::<f64>::paper(),
         PerchBody::new(PerchKind::Rigid { diameter: 0.05 }, [0.0, 1.0, 0.0]).unwrap(),
     );
-    let (kv_jump, kv_peak, _) = run(today);
-    eprintln!("Kelvin–Voigt (today): peak {kv_peak:.1} N, largest 0.1 ms step {kv_jump:.2} N");
+    let (kv_jump, kv_peak, _) = run(idealised);
+    eprintln!("Kelvin–Voigt (idealised): peak {kv_peak:.1} N, largest 0.1 ms step {kv_jump:.2} N");
     assert!(kv_jump > 0.5 * kv_peak);
 }
 
@@ -293,14 +293,14 @@ for_f32_f64! {
     use num_traits::{One, Zero};
     use perch_model::{MechanismParams, PerchPhysics, PinchCapstan};
 
-    /// With today's physics a rigid-perch system is the bare mechanism bit for bit, and so is
-    /// `with_physics(today)`.
+    /// With the idealised physics a rigid-perch system is the bare mechanism bit for bit, and so is
+    /// `with_physics(idealised)`.
     #[test]
     fn the_default_model_is_unchanged_bit_for_bit() {
         let body = PerchBody::<T>::new(PerchKind::Rigid { diameter: 0.05 }, [0.0, 1.0, 0.0]).unwrap();
         let mut sys = PerchSystem::new(Mechanism::<T>::paper(), body);
         let mut bare = Mechanism::<T>::paper();
-        let mut via = Mechanism::<T>::with_physics(&MechanismParams::paper_mechanism(), PinchCapstan::paper(), &PerchPhysics::today()).unwrap();
+        let mut via = Mechanism::<T>::with_physics(&MechanismParams::paper_mechanism(), PinchCapstan::paper(), &PerchPhysics::idealised()).unwrap();
         let mut rng = SplitMix64::new(7);
         sys.mechanism_mut().trigger().unwrap();
         bare.trigger().unwrap();

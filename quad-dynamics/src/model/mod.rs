@@ -91,9 +91,9 @@ impl<T: RealField + Copy> Quadrotor<T> {
         let [ix, iy, iz] = params.inertia;
         let [dx, dy, dz] = params.parasitic_drag;
         // The stated ranges: the RK4 sub-step stays well inside its stability region for the
-        // stiffest term. Drag relaxes the airspeed at rate 2·c_max·|v_a|/m (+ 4·k_d·ω_max/m
-        // from the rotors): |v_a| ≤ 2·velocity_limit keeps h·rate ≤ 1/4; rotation needs
-        // h·|ω| ≤ 1/2 for the quaternion.
+        // stiffest term. Drag relaxes the airspeed at rate 2·c_max·|v_a|/m
+        // (+ 4·max(k_d, k_z)·ω_max/m from the rotors): |v_a| ≤ 2·velocity_limit keeps
+        // h·rate ≤ 1/4; rotation needs h·|ω| ≤ 1/2 for the quaternion.
         let h = params.max_step;
         let c_max = dx.max(dy).max(dz);
         let rotor_rate =
@@ -187,8 +187,9 @@ impl<T: RealField + Copy> Quadrotor<T> {
     /// The stated velocity range: a state given to [`step`](Self::step) must have every
     /// velocity component within `±velocity_limit` \[m/s\], and every wind component is
     /// accepted within the same bound (beyond it the wind is refused like NaN: zero wind,
-    /// [`StepReport::wind_rejected`]). `velocity_limit = min(2000, m·(1/(4h) − 4k_d ω_max/m)/(4 c_max))`
-    /// keeps the drag term inside the RK4 stability region (`h = max_step`); 2000 m/s for the
+    /// [`StepReport::wind_rejected`]).
+    /// `velocity_limit = min(2000, m·(1/(4h) − 4·max(k_d, k_z)·ω_max/m)/(4 c_max))` keeps the
+    /// drag term inside the RK4 stability region (`h = max_step`); 2000 m/s for the
     /// paper drone. Positions are accepted within `±1e6` m, body rates within
     /// [`rate_limit`](Self::rate_limit), rotor speeds within the speed limits, attitudes with a
     /// quaternion norm in `[0.5, 2]`; any other state is refused

@@ -193,10 +193,13 @@ impl<T: RealField + Copy> FanJet<T> {
         finite(direction.as_slice(), "direction")?;
         finite(&[u0], "u0")?;
         finite(&[x_core], "x_core")?;
-        let n = direction.norm();
-        if n <= T::zero() || !n.is_finite() {
+        // Scaled by its largest component before the norm is taken, whose squares would
+        // overflow for a finite direction of 1e200 (refusing a valid direction).
+        let largest = direction.amax();
+        if largest == T::zero() {
             return Err(Error::NonPositive("direction"));
         }
+        let scaled = direction / largest;
         if u0 < T::zero() {
             return Err(Error::Negative("u0"));
         }
@@ -205,7 +208,9 @@ impl<T: RealField + Copy> FanJet<T> {
         }
         Ok(Self {
             origin,
-            axis: direction / n,
+            // `scaled` has a component of magnitude 1 and none above it: its norm is in
+            // [1, √3], the quotient a finite unit vector.
+            axis: scaled / scaled.norm(),
             u0,
             x_core,
         })
@@ -224,9 +229,9 @@ impl<T: RealField + Copy> FanJet<T> {
         } else {
             T::one()
         };
-        // On the axis (r = 0) the Gaussian is 1 whatever x_a (0/0 for x_a = 5e-324 used to
-        // give NaN); far off it (w² ≥ 1e4) it is 0. (A NaN `r` used to skip the first branch
-        // and get the on-axis speed; it is refused above.)
+        // On the axis (r = 0) the Gaussian is 1 whatever x_a (r/x_a would be 0/0 for
+        // x_a = 5e-324); far off it (w² ≥ 1e4) it is 0. A NaN `r`, which would skip the first
+        // branch and get the on-axis speed, is refused above.
         let w2 = if r > T::zero() {
             let w = r / (convert::<f64, T>(0.1) * x_a);
             w * w

@@ -110,6 +110,25 @@ fn wind_constructors_validate() {
         FanJet::new(Vector3::zeros(), Vector3::x(), 10.0, 0.0).err(),
         Some(Error::NonPositive("x_core"))
     );
+    // A direction whose squares overflow is a direction too, normalised to the right axis.
+    for jet in [
+        FanJet::new(
+            Vector3::zeros(),
+            Vector3::new(0.0, 1e200, -1e200),
+            10.0,
+            3.0,
+        )
+        .unwrap(),
+        FanJet::new(Vector3::zeros(), Vector3::new(0.0, 1.0, -1.0), 10.0, 3.0).unwrap(),
+    ] {
+        let on_axis = Vector3::new(0.0, 1.0, -1.0);
+        let expected = on_axis.normalize() * jet.speed(on_axis.norm(), 0.0);
+        assert!(expected.norm() > 1.0);
+        assert!((jet.velocity(&on_axis, 0.0) - expected).norm() < 1e-12);
+    }
+    let huge = f32::MAX / 4.0;
+    let jet = FanJet::<f32>::new(Vector3::zeros(), Vector3::new(huge, huge, 0.0), 10.0, 3.0);
+    assert!(jet.is_ok());
     assert_eq!(
         Turbulence::<f64>::new(Vector3::zeros(), Vector3::repeat(1.0), 0.0, 0.01, 1).err(),
         Some(Error::NonPositive("tau"))

@@ -34,7 +34,8 @@ pub(super) fn ranges<T: RealField + Copy, const N: usize>(
     let dt_min = sample_period * eps;
     let dt_max = sample_period / eps;
     // |e| ≤ 2L, |Δy/dt| ≤ 2L/dt_min, |ṙ − ẏ_f| ≤ 3L/dt_min (dt_min ≪ 1): each term of the
-    // request at most M/8 with M = T::MAX/HEADROOM, i.e. L·D ≤ M/16 for
+    // request at most M/8 with M = T::MAX/HEADROOM, i.e. L·D ≤ M/16 for D the largest of
+    // kp, ki·dt_max, 1.5·kd/dt_min, |ff|/2 and 1/dt_min.
     let mut worst = 1.0 / dt_min;
     for i in 0..N {
         let terms = [
@@ -104,8 +105,6 @@ pub(super) fn gains<T: RealField + Copy, const N: usize>(
     })
 }
 
-/// What [`Pid::new`](crate::Pid::new) derives from the parameters (and [`Pid::set_gains`](crate::Pid::set_gains) replaces): every
-/// coefficient, limit and range, never touched by an update or a reset.
 /// The coefficients of one update over a span `Δ` of time: the derivative filter
 /// `rate ← retain·rate + rate_gain·Δy` (`retain = T_f/(T_f + Δ)`, `rate_gain = 1/(T_f + Δ)`,
 /// the same filter as `a·rate + (1 − a)·Δy/Δ` without the division by `Δ`) and the
@@ -160,6 +159,9 @@ impl<T: RealField + Copy> StepCoefficients<T> {
     }
 }
 
+/// What [`Pid::new`](crate::Pid::new) derives from the parameters (and
+/// [`Pid::set_gains`](crate::Pid::set_gains) replaces): every coefficient, limit and range,
+/// never touched by an update or a reset.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct PidConfig<T: RealField + Copy, const N: usize> {
     pub(super) gains: Gains<T, N>,

@@ -31,8 +31,9 @@ fn all_finite<T: RealField + Copy, const N: usize>(v: &SVector<T, N>) -> bool {
 ///   `dt`). The first update after construction or reset has no derivative.
 /// - The integral is stored in output units (`I = ∫ki·e`), so changing `ki` never bumps the
 ///   output, and [`set_gains`](Self::set_gains) rescales it so that changing `kp` or `kd`
-///   does not either. Under every anti-windup scheme it is clamped to
-///   `[output_min − bias, output_max − bias]` (see [`AntiWindup`]).
+///   does not either. Under every anti-windup scheme but
+///   [`AntiWindup::None`] it is clamped to `[output_min − bias, output_max − bias]` (see
+///   [`AntiWindup`]); without one it is only kept finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid<T: RealField + Copy, const N: usize> {
     config: PidConfig<T, N>,

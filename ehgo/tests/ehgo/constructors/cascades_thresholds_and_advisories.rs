@@ -358,7 +358,7 @@ fn errors_display_what_went_wrong() {
             "would need 9 states; the analysis holds at most 8",
         ),
         (
-            Error::EmptyInterval {
+            Error::EmptyRange {
                 name: "epsilon",
                 min: 0.5,
                 max: 0.1,
@@ -405,10 +405,10 @@ fn the_nominal_inertia_tolerances_hold_at_their_exact_edges() {
     );
 }
 
-/// The first measurement of a new observer starts it at rest there: forgetting
-/// `reset_at_rest` used to spike by `(β1/h)·y0` (≈ 3 900 m/s at |y| = 80). Until the first
-/// propagation a second measurement replaces the first the same way; an explicit reset is
-/// kept as the rest point.
+/// The first measurement of a new observer starts it at rest there, so that forgetting
+/// `reset_at_rest` does not spike the rate by `(β1/h)·y0` (≈ 3 900 m/s at |y| = 80). Until
+/// the first propagation a second measurement replaces the first the same way; an explicit
+/// reset is kept as the rest point.
 fn first_measurement_starts_at_rest<O>(fresh: O)
 where
     O: ChannelObserver<f64, 1> + Copy + PartialEq + core::fmt::Debug,
