@@ -58,7 +58,7 @@ fn zero_channels_are_refused_whatever_the_parameters() {
     );
 }
 
-/// `InputGain::Matrix(0)` was accepted while `PerChannel(0)` was refused.
+/// A singular input gain is refused in every form in which it can be given, as `PerChannel(0)` is.
 #[test]
 fn singular_input_gains_are_refused_in_every_form() {
     let base = CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3);
@@ -175,6 +175,15 @@ fn errors_name_their_input() {
     )
     .unwrap();
     assert!((light.input_range().input / r.input - 0.5).abs() < 1e-12);
+    // A full input gain's range uses ‖G‖∞, the largest row sum of |G| (5 here, where the
+    // largest column sum is 6), since |(G·u)_i| ≤ ‖G‖∞·max_j |u_j|.
+    let skew = CascadedEhgo::<f64, 2>::new(
+        &CascadedEhgoParams::<2>::uniform(4.0, 1.0, 0.02, 1e-3)
+            .with_input_gain(InputGain::Matrix([[1.0, 1.0], [0.0, 5.0]])),
+    )
+    .unwrap();
+    let skewed = skew.input_range();
+    assert!((skewed.input * 5.0 / skewed.acceleration - 1.0).abs() < 1e-12);
     // The other limits' formulas, H = f64::MAX·2⁻³², a2 = 1 + β2/h: the rate H/(a2(1 + h)),
     // κ and ν H/(1 + h)², the input H/((1 + h)²·max(‖B‖∞, 1)) with B = 1 here.
     let (h, big) = (1e-3, f64::MAX * 2f64.powi(-32));
