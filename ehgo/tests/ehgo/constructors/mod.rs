@@ -18,7 +18,8 @@ use nalgebra::{Matrix3, Vector1, Vector2};
 
 mod cascades_thresholds_and_advisories;
 
-/// `CascadedEhgo::<f64, 0>` with h = −1 was accepted.
+/// An observer of no channels is refused, whatever else is wrong with its parameters
+/// (`CascadedEhgo::<f64, 0>` with h = −1 is `NoChannels`).
 #[test]
 fn zero_channels_are_refused_whatever_the_parameters() {
     for h in [-1.0, 1e-3, f64::NAN] {

@@ -219,8 +219,8 @@ for_f32_f64! {
     fn unequal_rotors_in_a_crosswind_feel_a_hub_moment() {
         // A 5 m/s airspeed along body +x with only rotor 2 (front left, r = (a, a, 0)) spinning:
         // its drag F = (−k_d ω 5, 0, 0) at the hub has the moment r × F = (0, 0, a k_d ω 5), a
-        // positive yaw moment on top of the rotor's +k_Q ω² reaction. At the centre of mass
-        // (the old lumped model) it had none.
+        // positive yaw moment on top of the rotor's +k_Q ω² reaction. Applied at the centre of
+        // mass instead, the drag would have none.
         let p = QuadParams::paper_drone();
         let q = quad(p);
         let mut s = q.hover_state(Vector3::zeros(), c(0.0));

@@ -487,7 +487,7 @@ fn invalid_tuning_inputs_are_typed_errors() {
     assert!(NormBall::<f64, 3>::new(0.0).is_err());
 }
 
-/// One finite outlier (a measurement of ±1e30, then a reference of 1e30) no longer winds the
+/// One finite outlier (a measurement of ±1e30, then a reference of 1e30) does not wind the
 /// PID's integral up for good: the integrator clamping holds it within
 /// `[output_min − bias, output_max − bias]`, and once good samples return the output leaves
 /// its limit and the loop converges.
