@@ -410,6 +410,8 @@ for_f32_f64! {
             Perch::<T>::new(c(0.05), Vector3::new(c(1e-7), T::zero(), T::zero())),
             Err(Error::ZeroVector("perch_axis"))
         );
+        // The length compared with 1e-6 is the axis's norm, not its largest component.
+        assert!(Perch::<T>::new(c(0.05), Vector3::new(c(8e-7), c(8e-7), T::zero())).is_ok());
     }
 
     #[test]
