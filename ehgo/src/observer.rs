@@ -36,13 +36,19 @@ pub trait Observer {
     /// from the earlier samples and uses this measurement in the next propagation.
     ///
     /// # Errors
-    /// A non-finite (or overflowing) measurement is refused and the state is unchanged.
+    /// A non-finite measurement, or one beyond the observer's stated range, is refused and the
+    /// state is unchanged (this crate's observers:
+    /// [`Error::NonFiniteMeasurement`](crate::Error::NonFiniteMeasurement),
+    /// [`Error::MeasurementOutOfRange`](crate::Error::MeasurementOutOfRange) beyond
+    /// [`ChannelObserver::input_range`]).
     fn observe(&mut self, measurement: &Self::Measurement) -> Result<Self::Estimate, Self::Error>;
 
     /// Advances one sampling period with the input that was applied over it.
     ///
     /// # Errors
-    /// A non-finite (or overflowing) input is refused and the state is unchanged.
+    /// A non-finite input, or one beyond the observer's stated range, is refused and the state is
+    /// unchanged (this crate's observers: [`Error::NonFiniteInput`](crate::Error::NonFiniteInput),
+    /// [`Error::InputOutOfRange`](crate::Error::InputOutOfRange)).
     fn propagate(&mut self, applied: &Self::Input) -> Result<(), Self::Error>;
 
     /// The estimate of the last observed (or coasted) sample, without changing anything.
@@ -51,7 +57,8 @@ pub trait Observer {
     /// Restarts at rest on `measurement`: zero rates, zero disturbance, no peaking.
     ///
     /// # Errors
-    /// A non-finite measurement is refused and the state is unchanged.
+    /// A non-finite or out-of-range measurement is refused and the state is unchanged, as in
+    /// [`observe`](Observer::observe).
     fn reset_at_rest(&mut self, measurement: &Self::Measurement) -> Result<(), Self::Error>;
 
     /// Advances one sample with the known acceleration `ν` given directly, bypassing the
@@ -83,13 +90,18 @@ pub trait Observer {
     /// excludes it.
     ///
     /// # Errors
-    /// A non-finite `kappa` is refused and the previous value kept.
+    /// A non-finite `kappa`, or one beyond the observer's stated range, is refused and the previous
+    /// value kept (this crate's observers: [`Error::NonFiniteInput`](crate::Error::NonFiniteInput),
+    /// [`Error::InputOutOfRange`](crate::Error::InputOutOfRange) beyond
+    /// `input_range().acceleration`).
     fn set_known_acceleration(&mut self, kappa: &Self::Input) -> Result<(), Self::Error>;
 
     /// Restarts so that observing `measurement` returns `estimate`.
     ///
     /// # Errors
-    /// Non-finite values are refused and the state is unchanged.
+    /// Non-finite or out-of-range values are refused and the state is unchanged (this crate's
+    /// observers: also [`Error::EstimateOutOfRange`](crate::Error::EstimateOutOfRange) for the
+    /// estimate).
     fn reset_to(
         &mut self,
         measurement: &Self::Measurement,
