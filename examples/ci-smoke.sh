@@ -41,7 +41,7 @@ echo "--- sweep: 4 missions whole, then as shards 0/2 and 1/2, merged"
   --out "$tmp/shards"
 cmp "$tmp/whole/report.txt" "$tmp/shards/report.txt"
 cmp "$tmp/whole/records-0-of-1.csv" "$tmp/shards/records-merged.csv"
-echo "--- pareto (3 families x 3 ratios x 1 seed) and robustness (3 x 2 x 2 x 1)"
+echo "--- pareto (5 families x 3 ratios x 1 seed) and robustness (5 x 2 x 2 x 1)"
 "${mission[@]}" pareto --points 3 --seeds 1 --out "$tmp/pareto" | tail -3
 for f in pareto.csv pareto.txt pareto.png; do
   [ -s "$tmp/pareto/$f" ] || { echo "smoke: $tmp/pareto/$f is missing or empty" >&2; exit 1; }

@@ -95,53 +95,53 @@ macro_rules! steps {
 
 steps! {
     stage:
-        f32_1 = StageUpdate<f32, 1> => [60, 60], // measured 47; downstream 47
-        f32_3 = StageUpdate<f32, 3> => [120, 120], // measured 93; downstream 93
+        f32_1 = StageUpdate<f32, 1> => [60, 60], // measured 47; downstream 49
+        f32_3 = StageUpdate<f32, 3> => [120, 120], // measured 95; downstream 95
         f64_1 = StageUpdate<f64, 1> => [60, 60], // measured 49; downstream 49
-        f64_3 = StageUpdate<f64, 3> => [110, 120]; // measured 91; downstream 92
+        f64_3 = StageUpdate<f64, 3> => [110, 120]; // measured 93; downstream 94
     cascaded_update:
-        f32_1 = CascadedUpdate<f32, 1> => [120, 120], // measured 93; downstream 93
-        f32_3 = CascadedUpdate<f32, 3> => [250, 250], // measured 203; downstream 201
-        f64_1 = CascadedUpdate<f64, 1> => [110, 110], // measured 89; downstream 91
-        f64_3 = CascadedUpdate<f64, 3> => [250, 250]; // measured 202; downstream 201
+        f32_1 = CascadedUpdate<f32, 1> => [120, 120], // measured 94; downstream 94
+        f32_3 = CascadedUpdate<f32, 3> => [250, 250], // measured 194; downstream 192
+        f64_1 = CascadedUpdate<f64, 1> => [110, 110], // measured 91; downstream 93
+        f64_3 = CascadedUpdate<f64, 3> => [250, 250]; // measured 197; downstream 203
     hand_written_cascaded:
         f32_1 = HandWrittenCascaded<f32, 1> => [50, 50], // measured 37; downstream 37
-        f32_3 = HandWrittenCascaded<f32, 3> => [90, 90], // measured 69; downstream 69
-        f64_1 = HandWrittenCascaded<f64, 1> => [50, 50], // measured 35; downstream 36
-        f64_3 = HandWrittenCascaded<f64, 3> => [80, 80]; // measured 64; downstream 65
+        f32_3 = HandWrittenCascaded<f32, 3> => [90, 90], // measured 69; downstream 70
+        f64_1 = HandWrittenCascaded<f64, 1> => [50, 50], // measured 35; downstream 37
+        f64_3 = HandWrittenCascaded<f64, 3> => [80, 80]; // measured 64; downstream 66
     checked_hand_written_cascaded:
         f32_1 = CheckedHandWrittenCascaded<f32, 1> => [90, 90], // measured 70; downstream 70
         f32_3 = CheckedHandWrittenCascaded<f32, 3> => [170, 170], // measured 137; downstream 136
         f64_1 = CheckedHandWrittenCascaded<f64, 1> => [90, 90], // measured 67; downstream 69
         f64_3 = CheckedHandWrittenCascaded<f64, 3> => [170, 170]; // measured 139; downstream 138
     standard_update:
-        f32_1 = StandardUpdate<f32, 1> => [140, 150], // measured 110; downstream 118
-        f32_3 = StandardUpdate<f32, 3> => [270, 290], // measured 222; downstream 240
-        f64_1 = StandardUpdate<f64, 1> => [130, 150], // measured 104; downstream 119
-        f64_3 = StandardUpdate<f64, 3> => [270, 300]; // measured 225; downstream 242
+        f32_1 = StandardUpdate<f32, 1> => [140, 150], // measured 111; downstream 119
+        f32_3 = StandardUpdate<f32, 3> => [270, 290], // measured 223; downstream 231
+        f64_1 = StandardUpdate<f64, 1> => [130, 150], // measured 106; downstream 120
+        f64_3 = StandardUpdate<f64, 3> => [270, 300]; // measured 232; downstream 240
     hand_written_standard:
         f32_1 = HandWrittenStandard<f32, 1> => [60, 60], // measured 43; downstream 43
-        f32_3 = HandWrittenStandard<f32, 3> => [120, 120], // measured 93; downstream 94
-        f64_1 = HandWrittenStandard<f64, 1> => [60, 60], // measured 42; downstream 44
-        f64_3 = HandWrittenStandard<f64, 3> => [110, 110]; // measured 86; downstream 88
+        f32_3 = HandWrittenStandard<f32, 3> => [120, 120], // measured 93; downstream 93
+        f64_1 = HandWrittenStandard<f64, 1> => [60, 60], // measured 42; downstream 43
+        f64_3 = HandWrittenStandard<f64, 3> => [110, 110]; // measured 86; downstream 87
     filtered_update:
         f32_1 = FilteredUpdate<f32, 1> => [150, 150], // measured 118; downstream 118
         f32_3 = FilteredUpdate<f32, 3> => [300, 300], // measured 248; downstream 249
-        f64_1 = FilteredUpdate<f64, 1> => [140, 140], // measured 110; downstream 113
+        f64_1 = FilteredUpdate<f64, 1> => [140, 140], // measured 111; downstream 113
         f64_3 = FilteredUpdate<f64, 3> => [300, 300]; // measured 246; downstream 248
     low_power_update:
-        f32_1 = LowPowerUpdate<f32, 1> => [130, 130], // measured 107; downstream 104
-        f32_3 = LowPowerUpdate<f32, 3> => [300, 300], // measured 246; downstream 245
-        f64_1 = LowPowerUpdate<f64, 1> => [140, 140], // measured 109; downstream 110
-        f64_3 = LowPowerUpdate<f64, 3> => [320, 320]; // measured 259; downstream 259
+        f32_1 = LowPowerUpdate<f32, 1> => [130, 130], // measured 104; downstream 104
+        f32_3 = LowPowerUpdate<f32, 3> => [300, 300], // measured 243; downstream 237
+        f64_1 = LowPowerUpdate<f64, 1> => [140, 140], // measured 108; downstream 109
+        f64_3 = LowPowerUpdate<f64, 3> => [320, 320]; // measured 263; downstream 261
     ladrc_update:
         f32_1 = LadrcUpdate<1> => [120, 130], // measured 96; downstream 105
         f32_3 = LadrcUpdate<3> => [330, 370]; // measured 274; downstream 306
     cascaded_loop:
-        f32_1 = CascadedLoop<f32, 1> => [190, 270], // measured 152; downstream 223
-        f32_3 = CascadedLoop<f32, 3> => [540, 570], // measured 445; downstream 468
-        f64_1 = CascadedLoop<f64, 1> => [220, 270], // measured 177; downstream 224
-        f64_3 = CascadedLoop<f64, 3> => [520, 560]; // measured 426; downstream 460
+        f32_1 = CascadedLoop<f32, 1> => [190, 270], // measured 172; downstream 179
+        f32_3 = CascadedLoop<f32, 3> => [540, 570], // measured 377; downstream 378
+        f64_1 = CascadedLoop<f64, 1> => [220, 270], // measured 167; downstream 179
+        f64_3 = CascadedLoop<f64, 3> => [520, 560]; // measured 383; downstream 379
     checked_hand_written_loop:
         f32_1 = CheckedHandWrittenLoop<f32, 1> => [150, 150], // measured 123; downstream 124
         f32_3 = CheckedHandWrittenLoop<f32, 3> => [340, 350], // measured 281; downstream 284
@@ -158,9 +158,9 @@ steps! {
         f64_1 = LawStep<f64, 1> => [50, 50], // measured 39; downstream 41
         f64_3 = LawStep<f64, 3> => [120, 120]; // measured 93; downstream 92
     sat_control_pid:
-        f32_1 = SatPidStep<f32, 1> => [160, 170], // measured 131; downstream 137
+        f32_1 = SatPidStep<f32, 1> => [160, 170], // measured 130; downstream 137
         f32_3 = SatPidStep<f32, 3> => [370, 420], // measured 306; downstream 342
-        f64_1 = SatPidStep<f64, 1> => [170, 180], // measured 134; downstream 148
+        f64_1 = SatPidStep<f64, 1> => [170, 180], // measured 133; downstream 148
         f64_3 = SatPidStep<f64, 3> => [380, 420]; // measured 310; downstream 344
     pid_crate:
         f32_1 = PidCrateStep<f32, 1> => [120, 120], // measured 99; downstream 99
@@ -168,14 +168,14 @@ steps! {
         f64_1 = PidCrateStep<f64, 1> => [120, 120], // measured 95; downstream 95
         f64_3 = PidCrateStep<f64, 3> => [270, 270]; // measured 223; downstream 225
     tick6:
-        f32 = Tick6<f32> => [1090, 1150], // measured 907; downstream 952
-        f64 = Tick6<f64> => [1050, 1130]; // measured 875; downstream 941
+        f32 = Tick6<f32> => [1090, 1150], // measured 779; downstream 765
+        f64 = Tick6<f64> => [1050, 1130]; // measured 784; downstream 769
     rigid_body_step:
-        f32 = RigidBodyStep<f32> => [3940, 4850], // measured 3276 (3677 before the truth model's pass); downstream 4037
-        f64 = RigidBodyStep<f64> => [4150, 4680]; // measured 3452 (3820 before the truth model's pass); downstream 3893
+        f32 = RigidBodyStep<f32> => [3940, 4850], // measured 3285; downstream 4137
+        f64 = RigidBodyStep<f64> => [4150, 4680]; // measured 3451; downstream 4027
     mechanism_step:
-        f32 = MechanismStep<f32> => [900, 950], // measured 746 (1065 before the truth model's pass); downstream 790
-        f64 = MechanismStep<f64> => [860, 1010]; // measured 712 (1044 before the truth model's pass); downstream 841
+        f32 = MechanismStep<f32> => [900, 950], // measured 865; downstream 850
+        f64 = MechanismStep<f64> => [860, 1010]; // measured 811; downstream 790
 }
 
 library_benchmark_group!(

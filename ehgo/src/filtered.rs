@@ -21,7 +21,21 @@ use crate::{
 /// gain. Its known input is `()`: a filter cannot be the last stage that receives `ν`.
 ///
 /// Stored as the previous input and the lag `w_prev − w_f`, which is small, so that `f32`
-/// keeps its digits at large `|w|` like [`HighGainStage`].
+/// keeps its digits at large `|w|` like [`HighGainStage`]. The filter steps once per
+/// instant, as the high-gain stages do: observing the same instant twice replaces the first
+/// observation (the lag of the filter before the instant is kept until the propagation).
+///
+/// ```
+/// use ehgo::{Discretization, LowPassStage, Stage};
+/// use nalgebra::Vector1;
+///
+/// let mut f = LowPassStage::<f64, 1>::new([0.01], 1e-3, Discretization::MatchedPole)?;
+/// let mut once = f;
+/// f.observe(&Vector1::new(5.0))?;
+/// let twice = f.observe(&Vector1::new(1.0))?;
+/// assert_eq!(once.observe(&Vector1::new(1.0))?, twice);
+/// # Ok::<(), ehgo::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPassStage<T: RealField + Copy, const N: usize> {
     config: FilterConfig<T, N>,
@@ -43,7 +57,7 @@ struct FilterConfig<T: RealField + Copy, const N: usize> {
 #[cfg(test)]
 impl<T: RealField + Copy, const N: usize> crate::range::StateWords<T> for FilterState<T, N> {
     fn state_words(&self, visit: &mut dyn FnMut(T)) {
-        for v in [&self.previous_signal, &self.lag] {
+        for v in [&self.previous_signal, &self.lag, &self.prior_lag] {
             v.iter().for_each(|&x| visit(x));
         }
     }
@@ -55,6 +69,10 @@ pub struct FilterState<T: RealField + Copy, const N: usize> {
     previous_signal: SVector<T, N>,
     /// `w_prev − w_f`.
     lag: SVector<T, N>,
+    /// `w_prev − w_f` with the filter as it was before this instant's observation: what a
+    /// second observation of the same instant corrects instead (so that it replaces the
+    /// first). Equal to `lag` after a propagation.
+    prior_lag: SVector<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> Default for FilterState<T, N> {
@@ -62,6 +80,7 @@ impl<T: RealField + Copy, const N: usize> Default for FilterState<T, N> {
         FilterState {
             previous_signal: SVector::zeros(),
             lag: SVector::zeros(),
+            prior_lag: SVector::zeros(),
         }
     }
 }
@@ -70,6 +89,8 @@ impl<T: RealField + Copy, const N: usize> Default for FilterState<T, N> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPassCorrection<T: RealField + Copy, const N: usize> {
     signal: SVector<T, N>,
+    /// `w − w_f` before the correction.
+    prior_lag: SVector<T, N>,
     lag: SVector<T, N>,
     filtered: SVector<T, N>,
 }
@@ -163,7 +184,8 @@ impl<T: RealField + Copy, const N: usize> Stage for LowPassStage<T, N> {
     }
 
     fn is_finite(&self) -> bool {
-        self.state.previous_signal.all_finite() && self.state.lag.all_finite()
+        let s = &self.state;
+        s.previous_signal.all_finite() && s.lag.all_finite() && s.prior_lag.all_finite()
     }
 }
 
@@ -175,16 +197,18 @@ impl<T: RealField + Copy, const N: usize> Chain<SVector<T, N>, SVector<T, N>, ()
 
     #[inline]
     fn correct(&self, signal: &SVector<T, N>) -> LowPassCorrection<T, N> {
-        // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + lag.
-        // A lag decayed to nothing becomes zero, not a subnormal (`range::flush_constant`).
+        // w − w_f,new = (1 − γ)(w − w_f,old), with w − w_f,old = (w − w_prev) + prior lag
+        // (w_f,old the filter before this instant's observation, so that observing the same
+        // instant again replaces the first observation). A lag decayed to nothing becomes
+        // zero, not a subnormal (`range::flush_constant`).
+        let prior_lag = (signal - self.state.previous_signal) + self.state.prior_lag;
         let lag = crate::range::flushed(
-            self.config
-                .retain
-                .component_mul(&((signal - self.state.previous_signal) + self.state.lag)),
+            self.config.retain.component_mul(&prior_lag),
             self.config.flush,
         );
         LowPassCorrection {
             signal: *signal,
+            prior_lag,
             lag,
             filtered: signal - lag,
         }
@@ -205,28 +229,37 @@ impl<T: RealField + Copy, const N: usize> Chain<SVector<T, N>, SVector<T, N>, ()
         self.state = FilterState {
             previous_signal: correction.signal,
             lag: correction.lag,
+            prior_lag: correction.prior_lag,
         };
     }
 
+    /// Closes the instant: the filter's output becomes the one the next observation starts
+    /// from.
     #[inline]
     fn advance(&mut self, _known: &()) -> Result<(), Error> {
+        self.coast();
         Ok(())
     }
 
     #[inline]
-    fn coast(&mut self) {}
+    fn coast(&mut self) {
+        self.state.prior_lag = self.state.lag;
+    }
 
     fn set_at_rest(&mut self, signal: &SVector<T, N>) {
         self.state = FilterState {
             previous_signal: *signal,
             lag: SVector::zeros(),
+            prior_lag: SVector::zeros(),
         };
     }
 
     fn set_to(&mut self, signal: &SVector<T, N>, filtered: &SVector<T, N>) {
+        let lag = signal - filtered;
         self.state = FilterState {
             previous_signal: *signal,
-            lag: signal - filtered,
+            lag,
+            prior_lag: lag,
         };
     }
 

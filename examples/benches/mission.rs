@@ -1,5 +1,6 @@
-//! Throughput of the mission: one full nominal mission per controller family (1 kHz physics,
-//! about 37–42 s simulated), and a 20-mission sweep over all three families in parallel.
+//! Throughput of the mission: one full nominal mission per paper family (PID, standard and
+//! cascaded EHGO; 1 kHz physics, about 41–48 s simulated), and a 20-mission sweep over those
+//! three families in parallel.
 //!
 //! `cargo bench -p perching-mission --bench mission -- --warm-up-time 1 --measurement-time 3`
 //! Real-time factor = simulated duration (printed once per family below) / time per mission.

@@ -219,7 +219,8 @@ impl Default for FaultsOptions {
 pub struct ImpactOptions {
     /// The seeds every cell flies (sensor noise and turbulence).
     pub seeds: Seeds,
-    /// Contact offsets off the bar's axis \[m\], each within the mechanism's reach.
+    /// Contact offsets off the bar's axis \[m\], each within ±0.05 (a cell beyond the perch's
+    /// reach is skipped, and the study says so).
     pub offsets: Vec<f64>,
     /// Approach speeds \[m/s\], each 0.05–1.
     pub speeds: Vec<f64>,

@@ -28,14 +28,14 @@ pub enum Family {
     #[serde(alias = "filtered")]
     FilteredCascadedEhgo,
     /// The Astolfi–Marconi limited-gain-power observer (`ehgo::LowPowerEhgo`, binomial gains,
-    /// `ε = 1/(ρω)`), with the saturated law.
+    /// `ε = l2/(ρω)`), with the saturated law.
     #[value(alias = "low-power", alias = "lowpower")]
     #[serde(alias = "low-power")]
     LowPowerEhgo,
 }
 
 impl Family {
-    /// The paper's three, in its column order (Table I, the mission's default).
+    /// The paper's three, in its column order (Table I).
     pub const ALL: [Family; 3] = [Family::Pid, Family::StandardEhgo, Family::CascadedEhgo];
     /// Every family the harness can fly: the paper's three and `ehgo`'s noise-robust
     /// observers (the studies' default).

@@ -188,72 +188,73 @@ impl Meter {
 
 /// Committed budgets \[instructions per step\]: the measured count plus about 20 % headroom
 /// (measured × 1.2, rounded up to 10; rustc 1.95, QEMU 7.2), with the measured count in each
-/// comment (earlier counts: the root `CHANGELOG.md`).
+/// comment (earlier counts: the root `CHANGELOG.md`). The mechanism step is the exception: its
+/// count has risen to 1/1.07 of its budget (the physical perch's contact and grip).
 #[cfg(not(cortex_m0))]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M4F (QEMU mps2-an386), f32 on the FPU, f64 soft";
     pub(crate) const STAGE_1: u64 = 30; // measured 24.02
-    pub(crate) const STAGE_3: u64 = 110; // measured 90.00
-    pub(crate) const CASCADED_1: u64 = 90; // measured 72.00
+    pub(crate) const STAGE_3: u64 = 110; // measured 91.02
+    pub(crate) const CASCADED_1: u64 = 90; // measured 79.02
     pub(crate) const CASCADED_3: u64 = 260; // measured 215.02
-    pub(crate) const CASCADED_HOVER_1: u64 = 80; // measured 66.02
-    pub(crate) const HAND_1: u64 = 30; // measured 20.00
+    pub(crate) const CASCADED_HOVER_1: u64 = 80; // measured 73.02
+    pub(crate) const HAND_1: u64 = 30; // measured 20.02
     pub(crate) const HAND_3: u64 = 70; // measured 58.02
-    pub(crate) const CASCADED_F64_3: u64 = 7_810; // measured 6500.88
-    pub(crate) const STANDARD_1: u64 = 130; // measured 102.02
-    pub(crate) const STANDARD_3: u64 = 330; // measured 271.02
+    pub(crate) const CASCADED_F64_3: u64 = 7_810; // measured 6508.88
+    pub(crate) const STANDARD_1: u64 = 130; // measured 102.00
+    pub(crate) const STANDARD_3: u64 = 330; // measured 272.00
     pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.02
-    pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.00
-    pub(crate) const FILTERED_1: u64 = 120; // measured 99.02
-    pub(crate) const FILTERED_3: u64 = 340; // measured 279.02
-    pub(crate) const LOW_POWER_1: u64 = 140; // measured 113.02
-    pub(crate) const LOW_POWER_3: u64 = 360; // measured 295.00
+    pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.02
+    pub(crate) const FILTERED_1: u64 = 120; // measured 100.02
+    pub(crate) const FILTERED_3: u64 = 340; // measured 285.02
+    pub(crate) const LOW_POWER_1: u64 = 140; // measured 111.02
+    pub(crate) const LOW_POWER_3: u64 = 360; // measured 309.02
     pub(crate) const LADRC_1: u64 = 120; // measured 95.62
     pub(crate) const LADRC_3: u64 = 380; // measured 312.04
-    pub(crate) const LOOP_1: u64 = 220; // measured 176.54
-    pub(crate) const LOOP_3: u64 = 600; // measured 492.78
+    pub(crate) const LOOP_1: u64 = 220; // measured 169.52
+    pub(crate) const LOOP_3: u64 = 600; // measured 458.08
     pub(crate) const SATURATION_3: u64 = 50; // measured 38.82
     pub(crate) const LAW_3: u64 = 140; // measured 110.02
-    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.12
-    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00
-    pub(crate) const TICK6: u64 = 1_250; // measured 1041.44
-    pub(crate) const TICK6_F64: u64 = 28_610; // measured 23838.40
-    pub(crate) const RIGID_BODY: u64 = 5_240; // measured 4366.58; 4357.58 before the truth model's pass
-    pub(crate) const MECHANISM: u64 = 980; // measured 813.10; 990.08 before the truth model's pass
+    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.14
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02
+    pub(crate) const TICK6: u64 = 1_250; // measured 966.44
+    pub(crate) const TICK6_F64: u64 = 28_610; // measured 23789.40
+    pub(crate) const RIGID_BODY: u64 = 5_240; // measured 4350.58
+    pub(crate) const MECHANISM: u64 = 980; // measured 918.68
 }
 
 /// Committed budgets for the Cortex-M0 (every float operation a soft-float call).
 #[cfg(cortex_m0)]
 mod budget {
     pub(crate) const CORE: &str = "Cortex-M0 (QEMU microbit), soft float";
-    pub(crate) const STAGE_1: u64 = 1_340; // measured 1116.15
-    pub(crate) const STAGE_3: u64 = 4_040; // measured 3365.68
+    pub(crate) const STAGE_1: u64 = 1_340; // measured 1124.15
+    pub(crate) const STAGE_3: u64 = 4_040; // measured 3360.68
     pub(crate) const CASCADED_1: u64 = 2_720; // measured 2260.25
-    pub(crate) const CASCADED_3: u64 = 8_150; // measured 6785.31
-    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1992.96
-    pub(crate) const HAND_1: u64 = 1_410; // measured 1173.37
-    pub(crate) const HAND_3: u64 = 4_220; // measured 3511.56
-    pub(crate) const CASCADED_F64_3: u64 = 16_630; // measured 13857.06
-    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2967.53
-    pub(crate) const STANDARD_3: u64 = 10_780; // measured 8975.31
+    pub(crate) const CASCADED_3: u64 = 8_150; // measured 6781.96
+    pub(crate) const CASCADED_HOVER_1: u64 = 2_400; // measured 1999.96
+    pub(crate) const HAND_1: u64 = 1_410; // measured 1173.40
+    pub(crate) const HAND_3: u64 = 4_220; // measured 3511.53
+    pub(crate) const CASCADED_F64_3: u64 = 16_630; // measured 13864.31
+    pub(crate) const STANDARD_1: u64 = 3_570; // measured 2968.53
+    pub(crate) const STANDARD_3: u64 = 10_780; // measured 8987.31
     pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03
-    pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.53
-    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3477.46
-    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10429.09
-    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3730.25
-    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11204.25
+    pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.56
+    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3481.43
+    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10439.09
+    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3731.25
+    pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11226.15
     pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68
     pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.81
-    pub(crate) const LOOP_1: u64 = 5_120; // measured 4261.46
-    pub(crate) const LOOP_3: u64 = 13_550; // measured 11285.81
+    pub(crate) const LOOP_1: u64 = 5_120; // measured 4254.59
+    pub(crate) const LOOP_3: u64 = 13_550; // measured 11251.43
     pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00
     pub(crate) const LAW_3: u64 = 4_150; // measured 3454.37
-    pub(crate) const SAT_PID_3: u64 = 7_450; // measured 6205.90
-    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.25
-    pub(crate) const TICK6: u64 = 29_950; // measured 24956.50
-    pub(crate) const TICK6_F64: u64 = 62_610; // measured 52166.68
-    pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180621.50; 183610.87 before the truth model's pass
-    pub(crate) const MECHANISM: u64 = 24_990; // measured 20822.71; 22738.50 before the truth model's pass
+    pub(crate) const SAT_PID_3: u64 = 7_450; // measured 6219.03
+    pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21
+    pub(crate) const TICK6: u64 = 29_950; // measured 24934.15
+    pub(crate) const TICK6_F64: u64 = 62_610; // measured 52106.00
+    pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180631.53
+    pub(crate) const MECHANISM: u64 = 24_990; // measured 20976.31
 }
 
 #[entry]

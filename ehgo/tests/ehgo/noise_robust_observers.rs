@@ -122,6 +122,7 @@ test_support::for_f32_f64! {
                 let tol3 = tolerance::<T>(b3, max_y, gain * 4.0 / (h * h) * h, b3, 0.0) + 1e-12;
                 prop_assert!(with_input[k].0.abs() <= b2 + tol2, "k={} |e2| {} > {}", k, with_input[k].0.abs(), b2);
                 prop_assert!(with_input[k].1.abs() <= b3 + tol3, "k={} |e3| {} > {}", k, with_input[k].1.abs(), b3);
+                prop_assert!((with_input[k].0 - without[k].0).abs() <= 2.0 * tol2, "k={} the known input leaked into e2", k);
                 prop_assert!((with_input[k].1 - without[k].1).abs() <= 2.0 * tol3, "k={} the known input leaked into e3", k);
             }
         }

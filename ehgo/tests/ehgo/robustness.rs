@@ -168,11 +168,19 @@ test_support::for_f32_f64! {
             let mut next = lcg(seed);
             let mut cascaded = CascadedEhgo::<T, 3>::new(&CascadedEhgoParams::uniform(4.0, 1.0, 0.01, h)).unwrap();
             let mut standard = StandardEhgo::<T, 3>::new(&StandardEhgoParams::binomial(0.01, h)).unwrap();
+            // Twins that see the same sequence without the garbage.
+            let (mut cascaded_clean, mut standard_clean) = (cascaded, standard);
             let mut plant = [ExactPlant { x1: 0.1, x2: 0.0 }; 3];
             let signal = |k: usize| 0.5 * (k as f64 * h * 3.0).sin();
             for k in 0..3000 {
                 let mut y: [f64; 3] = core::array::from_fn(|i| plant[i].x1);
                 let mut u: [f64; 3] = core::array::from_fn(|i| signal(k + i));
+                let y_clean = Vector3::new(to::<T>(y[0]), to::<T>(y[1]), to::<T>(y[2]));
+                let u_clean = Vector3::new(to::<T>(u[0]), to::<T>(u[1]), to::<T>(u[2]));
+                cascaded_clean.observe(&y_clean).unwrap();
+                cascaded_clean.propagate(&u_clean).unwrap();
+                standard_clean.observe(&y_clean).unwrap();
+                standard_clean.propagate(&u_clean).unwrap();
                 if k < 1500 {
                     for i in 0..3 {
                         if (next() + 1.0) / 2.0 < garbage_rate { y[i] = bad[((next() + 1.0) * 2.5) as usize % bad.len()]; }
@@ -188,12 +196,21 @@ test_support::for_f32_f64! {
                 prop_assert!(cascaded.is_finite() && standard.is_finite(), "state went non-finite at k {}", k);
                 for i in 0..3 { plant[i].step(signal(k + i), h); }
             }
-            // The true velocity and zero disturbance, up to the O(ε) error of a moving plant.
-            for (est, name) in [(cascaded.estimate(), "cascaded"), (standard.estimate(), "standard")] {
+            // The estimates of the twins that never saw the garbage (1.5 s = 150 ε after it),
+            // which are the true velocity and zero disturbance up to the O(ε) error of a
+            // moving plant.
+            let pairs = [
+                (cascaded.estimate(), cascaded_clean.estimate(), "cascaded"),
+                (standard.estimate(), standard_clean.estimate(), "standard"),
+            ];
+            for (est, clean, name) in pairs {
                 for i in 0..3 {
-                    let e2 = (plant[i].x2 - Into::<f64>::into(est.rate[i])).abs();
-                    let e3 = Into::<f64>::into(est.disturbance[i]).abs();
-                    prop_assert!(e2 < 0.05 && e3 < 0.5, "{} channel {}: e2 {} e3 {} after recovery", name, i, e2, e3);
+                    let d2 = Into::<f64>::into(est.rate[i] - clean.rate[i]).abs();
+                    let d3 = Into::<f64>::into(est.disturbance[i] - clean.disturbance[i]).abs();
+                    prop_assert!(d2 <= T::tol(1e-6, 1e-3) && d3 <= T::tol(1e-4, 5e-2), "{} channel {}: twin differences {} {}", name, i, d2, d3);
+                    let e2 = (plant[i].x2 - Into::<f64>::into(clean.rate[i])).abs();
+                    let e3 = Into::<f64>::into(clean.disturbance[i]).abs();
+                    prop_assert!(e2 < 0.05 && e3 < 0.5, "{} channel {}: e2 {} e3 {}", name, i, e2, e3);
                 }
             }
         }

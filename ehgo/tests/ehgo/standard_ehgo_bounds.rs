@@ -176,7 +176,8 @@ test_support::for_f32_f64! {
         }
     }
 
-    /// The discrete gains approach the continuous constants 3ε², 3ε (`observer-math` §6.2 P8).
+    /// The discrete error gains at h/ε = 0.1 (pinned), and their approach to the continuous
+    /// constants 3ε², 3ε as h/ε → 0 (`observer-math` §6.2 P8).
     #[test]
     fn error_gains_approach_the_continuous_ones() {
         let (h, eps) = (1e-3, 0.01);
@@ -184,6 +185,16 @@ test_support::for_f32_f64! {
         let (g2, g3) = error_gains(l, h);
         assert!((g2 * h / 3.158e-4 - 1.0).abs() < 2e-3, "G2·h = {}", g2 * h);
         assert!((g3 * h / 3.10e-2 - 1.0).abs() < 2e-3, "G3·h = {}", g3 * h);
+        // The relative gaps to 3ε² and 3ε shrink with h (first order: tenfold per decade).
+        let mut last = (f64::INFINITY, f64::INFINITY);
+        for h in [1e-3, 1e-4, 1e-5] {
+            let l = discrete_gains([3.0, 3.0, 1.0], eps, h, Discretization::MatchedPole).unwrap();
+            let (g2, g3) = error_gains(l, h);
+            let gaps = ((g2 * h / (3.0 * eps * eps) - 1.0).abs(), (g3 * h / (3.0 * eps) - 1.0).abs());
+            assert!(gaps.0 < last.0 / 5.0 && gaps.1 < last.1 / 5.0, "h = {h}: gaps {gaps:?} after {last:?}");
+            last = gaps;
+        }
+        assert!(last.0 < 1e-2 && last.1 < 1e-2, "{last:?}");
         // And the observer itself is built from them.
         let obs = StandardEhgo::<T, 1>::new(&StandardEhgoParams::binomial(eps, h)).unwrap();
         let g = obs.gains();

@@ -1,4 +1,4 @@
-//! Flight-control glue shared by the three controller families: from the position loop's
+//! Flight-control glue shared by the five controller families: from the position loop's
 //! force to a collective thrust and an attitude set-point (with a tilt limit), and from the
 //! attitude loop's generalised torque through the mixer to rotor commands, with what was
 //! actually achieved reported back.

@@ -4,8 +4,8 @@
 //!
 //! Each sample is a [`RigBody`] (the drone's mass at the mount point, the rotors' thrust
 //! cancelling its weight) rising toward a bar at the approach speed; the mechanism is triggered
-//! when the mount point is the trigger gap below the bar's surface (the mission triggers at a
-//! camera gap of 3 cm). The body coasts on, hits the bar through the mechanism's Kelvin–Voigt
+//! when the mount point is the trigger gap below the bar's surface (the mission triggers 40 ms
+//! of travel before contact: 10 mm at 0.25 m/s, seen through the camera). The body coasts on, hits the bar through the mechanism's Kelvin–Voigt
 //! contact and is held by the joint once the strips grip. **Contact** is the mechanism's
 //! [`perch_model::Mechanism::closure_time`] (the strips reach d₀/d with the bar in reach);
 //! **locked** is the first rig step at which the pinch has built enough capacity to hold the
@@ -33,7 +33,8 @@ pub struct ClosureRanges {
     /// Approach speed toward the bar \[m/s\]: 0–0.5 (the mission rises at 0.25).
     pub approach_speed: (f64, f64),
     /// Gap from the mount point to the bar's surface at the trigger \[m\]: 5–30 mm (the mission
-    /// triggers at a camera gap of 3 cm; the camera's 5 mm noise and 40 ms latency make it less).
+    /// triggers at a camera gap of 10 mm, 40 ms of travel at 0.25 m/s; the camera's 5 mm noise
+    /// and 40 ms latency move it).
     pub trigger_gap: (f64, f64),
     /// Also sample the mechanism's own ranges: ω_n 60–120 rad/s, ζ 0.4–0.7, pinch time
     /// 5–30 ms (the spec's plausible ranges); otherwise the defaults 80 rad/s, 0.5, 15 ms.

@@ -1,7 +1,7 @@
 //! The comparison as an instrument: one tuning protocol for every family ([`tune`](mod@tune)), the
 //! trade-off each family spans ([`pareto`](mod@pareto)), where each breaks as the nominal model drifts
-//! from the truth ([`robustness`](mod@robustness)), the fault matrix ([`faults`](mod@faults)) and the Monte Carlo
-//! [`sweep`]. Every study flies the same [`crate::mission::Mission`] in parallel; this module
+//! from the truth ([`robustness`](mod@robustness)), the fault matrix ([`faults`](mod@faults)), the perch
+//! impact as a controlled experiment ([`impact`](mod@impact)) and the Monte Carlo [`sweep`]. Every study flies the same [`crate::mission::Mission`] in parallel; this module
 //! holds what they share: a mission's [`Sample`], a set's [`Summary`], the [`Job`]s and [`fly`].
 //!
 //! **The protocol** ([`tune`](mod@tune)). Every family searches its own free parameters (an

@@ -216,22 +216,14 @@ fn with_coil_diameter_carries_the_weight_at_d_lo() {
 #[test]
 fn a_calibration_that_overflows_is_refused() {
     for beta in [800.0, 1e4, 1e300] {
-        match PinchCapstan::<f64>::calibrated(beta, 0.035, 0.085, 26.5) {
-            Ok(m) => {
-                let f = m.stall_force();
-                assert!(f.is_finite() && f > 0.0, "β = {beta}: stall {f}");
-            }
-            Err(e) => assert!(
-                matches!(
-                    e,
-                    Error::NonPositive(_)
-                        | Error::NonFinite(_)
-                        | Error::NoSolution(_)
-                        | Error::OutOfRange("beta")
-                ),
-                "{e:?}"
+        let result = PinchCapstan::<f64>::calibrated(beta, 0.035, 0.085, 26.5);
+        assert!(
+            matches!(
+                result,
+                Err(Error::NoSolution("pinch_capstan") | Error::OutOfRange("beta"))
             ),
-        }
+            "β = {beta}: {result:?}"
+        );
     }
 }
 

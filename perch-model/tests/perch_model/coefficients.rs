@@ -89,7 +89,7 @@ fn a_time_constant_below_the_smallest_normal_float_is_refused() {
 }
 
 #[test]
-fn a_reach_or_torque_beyond_the_margin_is_refused() {
+fn a_capture_reach_beyond_the_margin_is_refused() {
     // |v| ≤ T::MAX/1e3: 1e36 is finite in f32 but beyond 3.4e35.
     f32_margin_edge("capture_reach", |p, v| p.capture_reach = v, 1e36, 1e35);
 }

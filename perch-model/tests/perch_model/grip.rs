@@ -6,7 +6,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use perch_model::grip::{GripSlip, SlipGains, slide, slip_excess, slipping_joint_wrench};
 use perch_model::laws::{GripPoint, JointGains};
 use perch_model::{
-    Error, GripCapacity, Material, Mechanism, Perch, RelativeKinematics, SlippingGrip, State,
+    Error, GripCapacity, Material, Mechanism, RelativeKinematics, SlippingGrip, State,
 };
 
 const D: f64 = 0.05;
@@ -215,7 +215,8 @@ for_f32_f64! {
 }
 
 /// The capacity scales with the material through β = 0.8π·μ/μ_ref; planed wood is the paper's
-/// model itself, and the slip torques on it span the spec's ≈ 0.3–0.7 N·m.
+/// model itself, and its slip torques at 35 and 85 mm (0.23 and 0.56 N·m) lie about the
+/// spec's ≈ 0.3–0.7 N·m.
 #[test]
 fn the_material_capacity_and_the_spec_slip_torques() {
     let paper = perch_model::PinchCapstan::<f64>::paper();
@@ -254,7 +255,6 @@ fn the_material_capacity_and_the_spec_slip_torques() {
         Err(Error::NonFinite("friction"))
     );
     assert!(Mechanism::<f64>::physical(Material::Custom(2.5)).is_err());
-    let _ = Perch::<f64>::horizontal_y(D).unwrap();
 }
 
 /// Each material's μ, its range and its provenance are the module table's, and a custom μ is

@@ -1,13 +1,15 @@
-//! Hostile kinematics: finite absurd values (the cases that once produced non-finite forces)
-//! and the seeded campaign of `Mechanism::step` / `wrench`. `cargo test --release -p
+//! Hostile kinematics: finite absurd values (a non-unit attitude, an absurd perch) and the
+//! seeded campaign of `Mechanism::step` / `wrench`. `cargo test --release -p
 //! perch-model --test perch_model hostile_kinematics` runs 1e5 hostile kinematics per scalar; `-- --ignored` runs 1e6.
 
 use nalgebra::{Quaternion, RealField, UnitQuaternion, Vector3, convert};
 use test_support::SplitMix64;
 use test_support::edited;
 
-use crate::common::MixedVector;
-use perch_model::{Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics};
+use crate::common::{MixedVector, below, close_on};
+use perch_model::{
+    Error, Mechanism, MechanismParams, Perch, PinchCapstan, RelativeKinematics, State,
+};
 
 /// A perch of 1e305 m and a finite non-unit attitude are refused.
 #[test]
@@ -47,10 +49,11 @@ fn mechanism_constructors_refuse_what_the_float_type_cannot_hold() {
     assert!(Mechanism::<f32>::new(&p, PinchCapstan::paper()).is_ok());
 }
 
-/// Hostile kinematics and time steps through a full trigger–grip–escape cycle: every `Ok`
-/// wrench is finite, `load()` is finite, and the mechanism still grips afterwards.
+/// Hostile kinematics and time steps through trigger–grip–escape cycles: every `Ok` wrench
+/// is finite, `load()` is finite, the cycles grip, and the mechanism still grips afterwards.
 fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
     let mut rng = SplitMix64::new(seed);
+    let (mut stepped, mut gripped) = (0, 0);
     let mut mech = Mechanism::<T>::paper();
     let perch = Perch::horizontal_y(convert::<f64, T>(0.05)).unwrap();
     let at = Vector3::new(T::zero(), T::zero(), convert::<f64, T>(-0.035));
@@ -85,9 +88,32 @@ fn campaign<T: RealField + Copy>(inputs: usize, seed: u64) {
         });
         if let Ok(w) = mech.step(dt, &kin) {
             assert!(w.is_finite(), "{w:?} for {kin:?}");
+            stepped += 1;
         }
+        gripped += usize::from(mech.state() == State::Gripped);
         assert!(mech.load().is_finite() && mech.capacity_now().is_finite());
     }
+    // Most hostile kinematics are refused (each field is hostile with its own odds): a few
+    // per cent of the steps are taken, and the cycles reach `Gripped`.
+    assert!(
+        stepped > inputs / 100 && gripped > 0,
+        "{stepped} steps, {gripped} gripped"
+    );
+    // Back to `Armed` through the legal commands on clean kinematics, then a clean grip.
+    let clean = below::<T>(0.05, 0.01);
+    for _ in 0..20_000 {
+        match mech.state() {
+            State::Armed => break,
+            State::Gripped => mech.escape().unwrap(),
+            State::FreeClosed | State::Slipped => mech.tension().unwrap(),
+            State::Released => mech.arm().unwrap(),
+            _ => {}
+        }
+        mech.step(convert(1e-3), &clean).unwrap();
+    }
+    assert_eq!(mech.state(), State::Armed);
+    close_on(&mut mech, &clean, 1e-3);
+    assert_eq!(mech.state(), State::Gripped);
 }
 
 test_support::hostile_campaign!(campaign_mechanism, campaign, quick: 100_000,

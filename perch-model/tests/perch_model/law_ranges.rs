@@ -235,9 +235,21 @@ for_f32_f64! {
     }
 }
 
+/// Whether a refusal names the input it refuses (every law's refusals do).
+fn names_an_input(e: Error) -> bool {
+    match e {
+        Error::NonFinite(n)
+        | Error::NonPositive(n)
+        | Error::Negative(n)
+        | Error::OutOfRange(n)
+        | Error::ZeroVector(n) => !n.is_empty(),
+        _ => false,
+    }
+}
+
 /// `n` hostile calls of every law: NaN, ±∞, ±f64::MAX … subnormals mixed with good values,
 /// in positions, velocities, coefficients, directions, fractions and steps. Every `Ok` value
-/// is finite; every refusal names an input.
+/// is finite; every refusal names an input; every law accepts some of the calls.
 fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
     let mut rng = SplitMix64::new(seed);
     let perch = Perch::<T>::horizontal_y(c(0.05)).unwrap();
@@ -250,6 +262,22 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
         }
     };
     let finite = |v: &[T]| v.iter().all(|x| x.is_finite());
+    // Accepted calls per law: closure, contact, normal, wraps, pulse, joint.
+    let mut accepted = [0usize; 6];
+    // What the joint refused most, for the message when it accepts nothing.
+    let mut joint_refusals = std::collections::BTreeMap::<String, usize>::new();
+    let mut judge = |law: usize, result: Result<bool, Error>| match result {
+        Ok(is_finite) => {
+            assert!(is_finite, "law {law}: a non-finite Ok");
+            accepted[law] += 1;
+        }
+        Err(e) => {
+            assert!(names_an_input(e), "law {law}: {e:?}");
+            if law == 5 {
+                *joint_refusals.entry(format!("{e:?}")).or_default() += 1;
+            }
+        }
+    };
     for _ in 0..n {
         let kin = RelativeKinematics {
             perch,
@@ -264,36 +292,35 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
             angular_velocity: rng.v3(5.0),
         };
         let coefficient = |rng: &mut SplitMix64| c::<T>(rng.mixed(1e4).abs());
-        if let Ok((s, rate)) = closure_step::<T>(
+        let step = closure_step::<T>(
             c(rng.mixed(1.0)),
             c(rng.mixed(100.0)),
             c(rng.mixed(1e-4)),
             c(rng.mixed(2e3)),
             c(rng.mixed(2.0)),
-        ) {
-            assert!(finite(&[s, rate]));
-        }
-        if let Ok(f) = contact_force(
+        );
+        judge(0, step.map(|(s, rate)| finite(&[s, rate])));
+        let force = contact_force(
             &perch,
             &kin.position,
             &kin.velocity,
             coefficient(&mut rng),
             coefficient(&mut rng),
-        ) {
-            assert!(finite(f.as_slice()), "{f:?}");
-        }
-        if let Ok(n) = surface_normal(&direction(&mut rng), &kin.position) {
-            assert!(finite(n.as_slice()));
-        }
-        let _ = wraps(
+        );
+        judge(1, force.map(|f| finite(f.as_slice())));
+        let normal = surface_normal(&direction(&mut rng), &kin.position);
+        judge(2, normal.map(|n| finite(n.as_slice())));
+        let wrapped = wraps(
             &kin,
             &direction(&mut rng),
             c(rng.mixed(0.01)),
             c(rng.mixed(1.0)),
         );
-        if let Ok(p) = release_pulse::<T>(c(rng.mixed(1.0))) {
-            assert!(p.is_finite());
-        }
+        judge(3, wrapped.map(|_| true));
+        judge(
+            4,
+            release_pulse::<T>(c(rng.mixed(1.0))).map(|p| p.is_finite()),
+        );
         let grip = GripPoint {
             anchor: rng.v3(0.1),
             normal: direction(&mut rng),
@@ -308,10 +335,36 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
             clamp_stiffness: coefficient(&mut rng),
             clamp_damping: coefficient(&mut rng),
         };
-        if let Ok(w) = joint_wrench(&kin, &grip, &gains, c(rng.mixed(1.0))) {
-            assert!(w.is_finite(), "{w:?}");
+        // The joint takes the most inputs: with every kinematic field hostile at once it would
+        // almost never see valid ones (in f32 not once in 1e5). One hostile kinematic field
+        // per call instead, the others good.
+        let good = |rng: &mut SplitMix64, scale: f64| {
+            Vector3::new(
+                c::<T>(scale * (2.0 * rng.unit() - 1.0)),
+                c(scale * (2.0 * rng.unit() - 1.0)),
+                c(scale * (2.0 * rng.unit() - 1.0)),
+            )
+        };
+        let mut joint_kin = RelativeKinematics {
+            perch,
+            position: good(&mut rng, 0.05),
+            velocity: good(&mut rng, 1.0),
+            attitude: UnitQuaternion::identity(),
+            angular_velocity: good(&mut rng, 2.0),
+        };
+        match rng.next_u64() % 4 {
+            0 => joint_kin.position = kin.position,
+            1 => joint_kin.velocity = kin.velocity,
+            2 => joint_kin.attitude = kin.attitude,
+            _ => joint_kin.angular_velocity = kin.angular_velocity,
         }
+        let wrench = joint_wrench(&joint_kin, &grip, &gains, c(rng.mixed(1.0)));
+        judge(5, wrench.map(|w| w.is_finite()));
     }
+    assert!(
+        accepted.iter().all(|&a| a > 0),
+        "accepted per law: {accepted:?}; the joint's refusals: {joint_refusals:?}"
+    );
 }
 
 test_support::hostile_campaign!(hostile_inputs_never_give_a_non_finite_value, campaign,

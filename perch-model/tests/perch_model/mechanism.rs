@@ -105,7 +105,7 @@ for_f32_f64! {
         ) {
             let p = edited(MechanismParams::paper_mechanism(), |p| { p.trigger_latency = latency; p.closure_natural_frequency = wn; p.closure_damping = zeta; p.coil_diameter = d0; });
             // The paper's calibration has its own d₀: refused for another coil diameter.
-            if (d0 / p.coil_diameter - 1.0).abs() > 1e-6 {
+            if (d0 / PinchCapstan::<f64>::paper().coil_diameter() - 1.0).abs() > 1e-6 {
                 prop_assert_eq!(
                     Mechanism::<T>::new(&p, PinchCapstan::paper()).err(),
                     Some(Error::Mismatch("coil_diameter"))
@@ -446,7 +446,7 @@ for_f32_f64! {
         );
         let model = PinchCapstan::with_coil_diameter(BETA, 0.029, PAPER_D_MIN, W).unwrap();
         let mut m = Mechanism::<T>::new(&narrow, model).unwrap();
-        // The 30 mm perch of the review finding: gripped, and held.
+        // A 30 mm perch, 1 mm above this d₀: gripped, and held.
         close_on(&mut m, &below::<T>(0.030, 0.005), 1e-3);
         assert_eq!(m.state(), State::Gripped);
         assert!(f(m.capacity(c(0.030))) > 0.0);

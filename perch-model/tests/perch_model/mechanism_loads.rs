@@ -17,7 +17,8 @@ for_f32_f64! {
         #![proptest_config(ProptestConfig::with_cases(12))]
 
         /// A free 2.7 kg mass rising into the bar at v0: the contact impulse is m (1 + e) v0 and
-        /// the rebound e v0 (restitution 0.25), the contact lasts the closed-form time.
+        /// the rebound e v0 (for a restitution e in 0.15–0.6), the contact lasts the
+        /// closed-form time.
         #[test]
         fn impact_impulse_matches_the_restitution_model(v0 in 0.1f64..1.0, e in 0.15f64..0.6) {
             let p = MechanismParams { restitution: e, ..MechanismParams::paper_mechanism() };
@@ -141,7 +142,7 @@ for_f32_f64! {
         assert!((f(m.wrench(&yawing).unwrap().torque.z) + 1.0).abs() < 1e-5);
     }
 
-    /// Hanging under its own weight (rotors spun down over 0.5 s): held on 37-83 mm perches,
+    /// Hanging under its own weight (rotors spun down over 1 s): held on 37-83 mm perches,
     /// never held outside 35-85 mm; for both capacity models.
     fn hang<C: GripCapacity<T>>(mut m: Mechanism<T, C>, d: f64) -> State {
         let mut body = PointMass { kin: below::<T>(d, 0.005), mass: c(MASS) };

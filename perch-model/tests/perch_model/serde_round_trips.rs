@@ -80,7 +80,12 @@ proptest! {
             };
             let again = round_trip(&kin);
             prop_assert_eq!(again.position, kin.position);
+            prop_assert_eq!(again.velocity, kin.velocity);
             prop_assert_eq!(again.attitude, kin.attitude);
+            prop_assert_eq!(again.angular_velocity, kin.angular_velocity);
+            // The perch's axis is normalised once more on the way back: equal to rounding.
+            prop_assert_eq!(again.perch.diameter(), kin.perch.diameter());
+            prop_assert!((again.perch.axis().into_inner() - kin.perch.axis().into_inner()).amax() < 1e-15);
         }
         let vehicle = VehicleState {
             position: Vector3::from(p),

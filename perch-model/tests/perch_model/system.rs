@@ -344,25 +344,34 @@ for_f32_f64! {
                     let mut tip = *sim.sys.tip();
                     let mut dt = 1e-4;
                     let bad = poison[(rng.next_u64() % 6) as usize];
-                    match rng.next_u64() % 8 {
+                    // The names a refusal may give: the vehicle's are checked on the mount
+                    // point's kinematics, which every vehicle field enters.
+                    let vehicle: &[&str] = &["position", "velocity", "attitude", "angular_velocity"];
+                    let names: &[&str] = match rng.next_u64() % 8 {
                         7 => {
-                            v.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c(bad), T::zero(), T::zero(), T::zero()))
+                            v.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c(bad), T::zero(), T::zero(), T::zero()));
+                            vehicle
                         }
-                        0 => v.position.x = c(bad),
-                        1 => v.velocity.z = c(bad),
-                        2 => v.angular_velocity.y = c(bad),
-                        3 => tip.deflection.x = c(bad),
-                        4 => tip.twist_rate = c(bad),
-                        5 => dt = bad,
-                        _ => tip.deflection_rate.y = c(bad),
-                    }
+                        0 => { v.position.x = c(bad); vehicle }
+                        1 => { v.velocity.z = c(bad); vehicle }
+                        2 => { v.angular_velocity.y = c(bad); vehicle }
+                        3 => { tip.deflection.x = c(bad); &["tip_state"] }
+                        4 => { tip.twist_rate = c(bad); &["tip_state"] }
+                        5 => { dt = bad; &["dt"] }
+                        _ => { tip.deflection_rate.y = c(bad); &["tip_state"] }
+                    };
                     let r = sim.sys.step(c(dt), &tip, &v);
                     let c2 = sim.sys.coupling(&tip, &v);
                     // A huge but finite dt or value may be inside the ranges; anything accepted
                     // must be finite.
                     match r {
                         Err(e) => {
-                            assert!(matches!(e, perch_model::Error::NonFinite(_) | perch_model::Error::OutOfRange(_) | perch_model::Error::NonPositive(_)), "{e:?}");
+                            use perch_model::Error::{NonFinite, NonPositive, OutOfRange};
+                            let named = match e {
+                                NonFinite(n) | OutOfRange(n) | NonPositive(n) => names.contains(&n),
+                                _ => false,
+                            };
+                            assert!(named, "{e:?} for a poisoned {names:?}");
                             assert_eq!(sim.sys, before);
                         }
                         Ok(r) => {

@@ -88,7 +88,8 @@ for_f32_f64! {
         DrydenAxis { scale_length: 20.0, sigma: 1.2 },
         DrydenAxis { scale_length: 5.0, sigma: 0.8 },
     ];
-    /// Welch segment (40.96 s: resolution 0.024 Hz) and run length (400 segments, 8192 s).
+    /// Welch segment (40.96 s: resolution 0.024 Hz) and run length (400 segments, 16 384 s;
+    /// Welch averages the 799 half-overlapping ones).
     const SEGMENT: usize = 4096;
     const SAMPLES: usize = 200 * SEGMENT * 2;
     /// Discarded start (the process starts at zero deviation): 100 s = 50 T_u.
@@ -114,8 +115,8 @@ for_f32_f64! {
     fn welch_spectra_match_the_dryden_forms() {
         // Band 0.098–5 Hz: from the 4th Welch bin (Hann leakage of the low-frequency power is
         // below 1 % there) to a tenth of Nyquist (aliasing of the sampled process < 1 %). Bins
-        // are averaged in 6 log-spaced bands (factor 1.93), each holding ≥ 4 bins of ≈ 400
-        // averaged segments (relative standard error ≤ 2.5 %); each band must be within 10 %.
+        // are averaged in 6 log-spaced bands (factor 1.93), each holding ≥ 4 bins of 799
+        // half-overlapping segments (≈ 400 independent: relative standard error ≤ 2.5 %); each band must be within 10 %.
         let (gust, series) = run();
         let df = 1.0 / (SEGMENT as f64 * DT);
         let (f_lo, f_hi) = (4.0 * df, 5.0_f64);

@@ -1,4 +1,4 @@
-//! Hostile inputs at every hot-path entry point: the cases that once broke the plant, then the
+//! Hostile inputs at every hot-path entry point: absurd finite cases, one test each, then the
 //! seeded campaigns. Optimised (`--profile ci-test`, `--release`) a campaign runs 1e5 hostile
 //! inputs per entry point and scalar, unoptimised (debug assertions on) 2e3; `-- --ignored`
 //! runs 1e6.
@@ -124,8 +124,8 @@ fn fan_jet_axis<T: RealField + Copy>() {
 }
 for_f32_f64!(fan_jet_axis);
 
-/// A 1e6 m/s wind is refused and reported (not |v| ≈ 1e150 with a clean report); a body rate
-/// of 1e200 is refused and the state kept (not a zero quaternion).
+/// A 1e6 m/s wind is refused and reported (zero wind, `wind_rejected`); a body rate of 1e200
+/// is refused and the state kept.
 fn quadrotor_ranges<T: RealField + Copy>() {
     let quad = Quadrotor::<T>::new(QuadParams::paper_drone()).unwrap();
     let hover = quad.hover_state(Vector3::zeros(), T::zero());
@@ -149,11 +149,13 @@ fn quadrotor_ranges<T: RealField + Copy>() {
         convert(1e-3),
     );
     assert!(report.state_rejected && next == spinning);
-    // Hostile states, inputs, winds: the result is always finite and a good state is never
-    // frozen for good (the hover state steps cleanly after any garbage).
+    // Hostile states, inputs, winds, one after another on the state they leave: a finite
+    // state always steps to a finite one, and the chain's last state flies on finitely.
     let mut rng = Rng::new(8);
+    let mut carried = hover;
+    let mut stepped = 0;
     for _ in 0..quick() / 10 {
-        let mut s = hover;
+        let mut s = carried;
         match rng.next_u64() % 4 {
             0 => s.velocity = v3(&mut rng, 10.0),
             1 => s.body_rate = v3(&mut rng, 10.0),
@@ -170,10 +172,25 @@ fn quadrotor_ranges<T: RealField + Copy>() {
         }
         let cmd = SVector::<T, 4>::from_fn(|_, _| convert(rng.mixed(1200.0)));
         let wind = v3::<T>(&mut rng, 5.0);
-        let (next, _) = quad.step(&s, &Inputs::rotors(cmd), &wind, T::zero(), convert(2e-3));
+        let (next, report) = quad.step(&s, &Inputs::rotors(cmd), &wind, T::zero(), convert(2e-3));
         if s.is_finite() {
             assert!(next.is_finite());
         }
+        // A refused state is left as it was; the chain goes on from hover then.
+        carried = if report.state_rejected { hover } else { next };
+        stepped += usize::from(!report.state_rejected);
+    }
+    assert!(stepped > quick() / 100, "{stepped} steps taken");
+    for _ in 0..100 {
+        let (next, _) = quad.step(
+            &carried,
+            &quad.hover_inputs(),
+            &Calm,
+            T::zero(),
+            convert(1e-3),
+        );
+        assert!(next.is_finite());
+        carried = next;
     }
     let (_, report) = quad.step(
         &hover,

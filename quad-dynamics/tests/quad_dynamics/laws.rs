@@ -329,9 +329,10 @@ for_f32_f64! {
         }
     }
 
-    /// Found by the property above in CI: the exact inverse of this demand is within the rotor
-    /// limits, but without its yaw rotor 0 would need 10.68 N of its 10.45 N. The yaw demand is met
-    /// exactly, and so is the thrust that the yaw-free demand could not get.
+    /// A case of the property above, kept as a fixed vector: the exact inverse of this demand
+    /// is within the rotor limits, but without its yaw rotor 0 would need 10.68 N of its
+    /// 10.45 N. The yaw demand is met exactly, and so is the thrust that the yaw-free demand
+    /// could not get.
     #[test]
     fn a_yaw_demand_can_relieve_a_saturated_rotor() {
         let m = mixer();

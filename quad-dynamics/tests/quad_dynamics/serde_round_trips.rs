@@ -51,6 +51,8 @@ proptest! {
             let gated = TimeGated { inner: jet, window };
             let back = round_trip(&gated);
             prop_assert_eq!(back.window, window);
+            let (a, b) = (gated.inner.velocity(&probe, 0.0), back.inner.velocity(&probe, 0.0));
+            prop_assert!((a - b).norm() <= 1e-12 * (1.0 + a.norm()), "{a} {b}");
         }
     }
 

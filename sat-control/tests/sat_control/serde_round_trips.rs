@@ -65,6 +65,7 @@ proptest! {
         let out = ControlOutput::<f64, 3> { u: SVector::from(a), status: Status::Saturated };
         let text = serde_json::to_string(&out).unwrap();
         assert!(text.contains("Saturated"), "{text}");
+        assert_round_trip(&out);
     }
 }
 

@@ -401,7 +401,7 @@ fn cascade_transfer_functions_have_the_closed_form() {
         // Steady errors: C2 per unit acceleration, C3x + C2 per unit disturbance slope.
         let e2 = model.ramp_error(Quantity::Rate).unwrap();
         let e3 = model.ramp_error(Quantity::Disturbance).unwrap();
-        // (Solved on the state space: to rounding, 1e-9 from the polynomials before.)
+        // (Solved on the state space: to rounding; the polynomials would be 1e-9 off.)
         assert!((e2 - c.c2()).abs() < 1e-12 * c.c2(), "{e2} vs {}", c.c2());
         assert!(
             (e3 - (c.c3x() + c.c2())).abs() < 1e-12 * e3,

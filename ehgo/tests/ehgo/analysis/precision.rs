@@ -53,8 +53,8 @@ fn closed_ramp(quantity: Quantity, q: f64, h: f64) -> f64 {
     }
 }
 
-/// The polynomials' own DC gain `Σn_k/Σd_k`: what `dc_gain` was before it solved the state
-/// space.
+/// The polynomials' own DC gain `Σn_k/Σd_k`, the form `dc_gain` does not use (it solves the
+/// state space), to show what the polynomials lose near `z = 1`.
 fn polynomial_dc_gain(tf: &TransferFunction) -> f64 {
     tf.numerator().iter().sum::<f64>() / tf.denominator().iter().sum::<f64>()
 }
@@ -100,8 +100,9 @@ fn dc_gains_and_ramp_errors_near_a_quadruple_pole_at_one_are_exact() {
 
 /// `response` and `magnitude` of the tracking transfers against the factored closed forms,
 /// from `10⁻⁶` of the Nyquist frequency (where the polynomials cancel most) to near Nyquist.
-/// Measured: the largest relative error of `x̂3` is 7.5e-13 (h/ε = 2e-4, θ = 3e-3), against
-/// 2.7e-2 from the polynomials at θ = 3e-6 before; `x̂2`'s largest absolute error is 2.3e-13.
+/// Measured: the largest relative error of `x̂3` is 7.5e-13 (h/ε = 2e-4, θ = 3e-3), where the
+/// polynomials evaluated directly lose 2.7e-2 at θ = 3e-6; `x̂2`'s largest absolute error is
+/// 2.3e-13.
 #[test]
 fn tracking_responses_near_a_quadruple_pole_at_one_are_exact() {
     for &h_over_eps in &[0.1, 0.02, 5e-3, 1e-3, 2e-4] {
@@ -129,9 +130,9 @@ fn tracking_responses_near_a_quadruple_pole_at_one_are_exact() {
     }
 }
 
-/// The step summary on a grid of every kind of observer over `h/ε` from 0.4 to 2e-4 (where
-/// the 1e-12 band of the polynomial run was below the response's own rounding, so the run
-/// went to 10⁷ samples and reported a rounding-noise peak above 1 for monotone responses):
+/// The step summary on a grid of every kind of observer over `h/ε` from 0.4 to 2e-4 (where a
+/// run of the polynomials would never settle into a 1e-12 band, the band being below the
+/// response's own rounding, and would report a rounding-noise peak above 1):
 /// the final value is 1 to 1e-12, a response whose tracking impulse response is non-negative
 /// (monotone) peaks at exactly its final value, which it reaches within 200ε, and one that
 /// overshoots reports the sequence's peak.
@@ -201,8 +202,11 @@ fn the_step_summary_settles_on_its_own_rounding() {
                 let peak = step.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
                 (g.iter().all(|&v| v >= -1e-9 * largest), peak)
             });
+            // Where the polynomial responses are accurate, a cascade's is monotone too.
+            if let Some((reference_monotone, _)) = reference {
+                assert!(reference_monotone || !provably_monotone, "{design:?}");
+            }
             let monotone = reference.map_or(provably_monotone, |(monotone, _)| monotone);
-            assert!(monotone || !provably_monotone, "{design:?}");
             if monotone {
                 assert_eq!(
                     summary.peak, summary.final_value,

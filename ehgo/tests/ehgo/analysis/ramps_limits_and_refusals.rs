@@ -1,6 +1,7 @@
 //! Ramp errors against simulation, the continuous-time limits as `h/ε → 0`, and the refusal of garbage.
 
 use super::*;
+use ehgo::Error;
 
 /// Ramp errors against the simulated observers on the exact plant.
 #[test]
@@ -91,9 +92,11 @@ fn continuous_limits() {
     }
 }
 
-/// An unstable model is refused, not given a finite noise gain.
+/// Invalid designs and searches are refused: a NaN gain, a channel beyond the model, a
+/// negative ε, and `optimal_epsilon` with a NaN noise, an empty range of ε or an infinite
+/// disturbance rate.
 #[test]
-fn garbage_is_refused() {
+fn invalid_designs_and_searches_are_refused() {
     assert!(
         ChannelModel::cascaded(
             &CascadedEhgoParams::<1>::uniform(f64::NAN, 1.0, 0.02, 1e-3),
@@ -109,7 +112,13 @@ fn garbage_is_refused() {
         ChannelModel::cascaded(&CascadedEhgoParams::<1>::uniform(2.0, 1.0, eps, 1e-3), 0)
     };
     assert!(optimal_epsilon(design, Noise::Rms(f64::NAN), 1.0, 1e-3, 1.0).is_err());
-    assert!(optimal_epsilon(design, Noise::Rms(0.01), 1.0, 1.0, 1e-3).is_err());
+    assert!(matches!(
+        optimal_epsilon(design, Noise::Rms(0.01), 1.0, 1.0, 1e-3),
+        Err(Error::EmptyRange {
+            name: "epsilon",
+            ..
+        })
+    ));
     assert!(optimal_epsilon(design, Noise::Rms(0.01), f64::INFINITY, 1e-3, 1.0).is_err());
 }
 

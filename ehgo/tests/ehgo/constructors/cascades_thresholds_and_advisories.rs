@@ -430,12 +430,31 @@ where
         let y = Vector1::new(80.3 + 1e-3 * f64::from(k));
         assert_eq!(o.observe(&y), twin.observe(&y));
     }
-    // After a propagation, a second observation replaces the sample (no priming).
-    let before = o;
+    // After a propagation, a second observation replaces the first (no priming): observing
+    // 85 then 90 gives what observing 90 alone gives, to rounding (the state is stored
+    // relative to the last measurement), and so does the next sample.
+    let close = |a: Estimate<f64, 1>, b: Estimate<f64, 1>| {
+        let near = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1.0);
+        near(a.rate[0], b.rate[0]) && near(a.disturbance[0], b.disturbance[0])
+    };
+    o.propagate(&Vector1::new(0.5)).unwrap();
+    let mut alone = o;
+    o.observe(&Vector1::new(85.0)).unwrap();
     let e1 = o.observe(&Vector1::new(90.0)).unwrap();
     assert_ne!(e1, Estimate::zero());
-    let mut again = before;
-    assert_eq!(again.observe(&Vector1::new(90.0)), Ok(e1));
+    let e_alone = alone.observe(&Vector1::new(90.0)).unwrap();
+    assert!(
+        close(e1, e_alone),
+        "{}: {e1:?} against {e_alone:?}",
+        core::any::type_name::<O>()
+    );
+    o.propagate(&Vector1::new(0.5)).unwrap();
+    alone.propagate(&Vector1::new(0.5)).unwrap();
+    let (next, next_alone) = (
+        o.observe(&Vector1::new(91.0)).unwrap(),
+        alone.observe(&Vector1::new(91.0)).unwrap(),
+    );
+    assert!(close(next, next_alone), "{next:?} against {next_alone:?}");
     // An explicit reset is the rest point: the first measurement after it is a step.
     let mut reset = fresh;
     reset.reset_at_rest(&Vector1::new(5.0)).unwrap();

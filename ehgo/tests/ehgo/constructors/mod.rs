@@ -347,12 +347,14 @@ fn propagate_acceleration_is_propagate_with_nu() {
     assert_eq!(s1.estimate(), s2.estimate());
     assert_eq!(l1.estimate(), l2.estimate());
     assert_eq!(f1.estimate(), f2.estimate());
-    // And it moves the estimate (a no-op `Ok(())` would not).
-    let before = c2.estimate();
-    c2.observe(&Vector2::new(2.0, -4.0)).unwrap();
+    // And it moves the estimate: the same measurement observed after it gives another
+    // estimate (after a no-op `Ok(())` the second observation would replace the first and
+    // give the same one).
+    let y = Vector2::new(2.0, -4.0);
+    let first = c2.observe(&y).unwrap();
     c2.propagate_acceleration(&Vector2::new(100.0, 100.0))
         .unwrap();
-    assert_ne!(c2.observe(&Vector2::new(2.0, -4.0)).unwrap(), before);
+    assert_ne!(c2.observe(&y).unwrap(), first);
 }
 
 /// κ on the standard EHGO: a plant accelerating at exactly κ is explained by κ, so x̂3 → 0;

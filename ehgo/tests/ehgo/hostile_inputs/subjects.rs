@@ -79,22 +79,29 @@ test_support::for_f32_f64! {
         subjects_campaign::<T>(1_000_000, 0x1616);
     }
 
-    /// The filtered standard EHGO never returns `Ok` with a non-finite estimate, near
-    /// `observe(&[1e307])` (f32: `1e37`) included.
+    /// The filtered standard EHGO never returns `Ok` with a non-finite estimate: not for
+    /// measurements up to twice its stated range (most of them accepted), nor near
+    /// `observe(&[1e307])` (f32: `1e37`, all refused).
     #[test]
     fn filtered_standard_never_returns_a_non_finite_ok() {
         let mut s = StandardEhgo::<T, 1>::new(&StandardEhgoParams::binomial(0.02, 1e-3).with_filtered_estimate()).unwrap();
         let huge = if T::UNIT > 1e-10 { 1e37 } else { 1e307 };
+        let limit = Into::<f64>::into(s.input_range().measurement);
         let mut rng = SplitMix64::new(1);
-        let mut non_finite_ok = 0;
-        for _ in 0..100_000 {
-            let v = to::<T>(huge * (2.0 * rng.unit() - 1.0) * 10f64.powf(-3.0 * rng.unit()));
+        let (mut accepted, mut non_finite_ok) = (0, 0);
+        for k in 0..100_000 {
+            // Alternately about the stated range and about `huge`, over three decades.
+            let scale = if k % 2 == 0 { 2.0 * limit } else { huge };
+            let v = to::<T>(scale * (2.0 * rng.unit() - 1.0) * 10f64.powf(-3.0 * rng.unit()));
             if let Ok(e) = s.observe(&Vector1::new(v)) {
+                accepted += 1;
                 non_finite_ok += usize::from(!e.all_finite_test());
             }
             let _ = s.propagate(&Vector1::new(to::<T>(0.0)));
         }
         assert_eq!(non_finite_ok, 0);
+        // Half the draws are about the range, and most of those within it: the check ran.
+        assert!(accepted > 30_000, "{accepted} accepted");
         assert_eq!(s.observe(&Vector1::new(to::<T>(huge))), Err(Error::MeasurementOutOfRange));
     }
 
@@ -185,7 +192,7 @@ test_support::for_f32_f64! {
         run(Cascade::new(stage(), Cascade::new(stage(), Cascade::new(stage(), stage()))), huge, "depth 4");
         run(Cascade::new(Cascade::new(stage(), stage()), Cascade::new(stage(), stage())), huge, "depth 4, balanced");
         let filter = LowPassStage::<T, 1>::new([0.005], 1e-3, Discretization::MatchedPole).unwrap();
-        let _ = Cascade::new(filter, Cascade::new(stage(), stage()));
+        run(Cascade::new(filter, Cascade::new(stage(), stage())), huge, "filtered, depth 3");
     }
 
     /// A propagation that overflows a bare stage: an absurd known input is refused

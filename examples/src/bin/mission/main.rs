@@ -1,10 +1,10 @@
 //! The perching mission from the command line.
 //!
 //! `mission` flies the paper's experiment with the controllers side by side, prints the gains,
-//! Table I next to the paper's numbers, closure, saturation and energy, and writes CSV traces
-//! and the three figures. `mission sweep` runs a Monte Carlo sweep (optionally one shard of
-//! it); `mission merge` combines shard files into one report; `tune`, `pareto`, `robustness`
-//! and `faults` are the studies; `pull-test`, `objects` and `closure` the paper's mechanism
+//! Table I next to the paper's numbers, closure, the perch impact, saturation and energy, and
+//! writes CSV traces and the three figures. `mission sweep` runs a Monte Carlo sweep
+//! (optionally one shard of it); `mission merge` combines shard files into one report; `tune`,
+//! `pareto`, `robustness`, `faults` and `impact` are the studies; `pull-test`, `objects` and `closure` the paper's mechanism
 //! experiments (Fig. 4); `replay` runs the observers on a PX4 flight log.
 //!
 //! Every setting lives in one [`Config`]: `--config FILE.toml` reads one (any command),

@@ -1,4 +1,4 @@
-//! The studies: `tune`, `pareto`, `robustness`, `faults`. Each flies the configuration's
+//! The studies: `tune`, `pareto`, `robustness`, `faults`, `impact`. Each flies the configuration's
 //! scenario with its own seeds (the tuning seeds, or the held-out seeds and further ones).
 
 use std::ops::Range;
@@ -320,10 +320,10 @@ pub(crate) struct RobustnessArgs {
     /// Which cells add seeds until their family comparisons are settled (default axes).
     #[arg(long)]
     pub(crate) settle: Option<Settle>,
-    /// Nominal/true mass ratios m0/m, comma separated (default 0.2 … 10).
+    /// Nominal/true mass ratios m0/m, comma separated, each 0.05–20 (default 0.2 … 10).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) mass_ratios: Option<Vec<f64>>,
-    /// Nominal/true inertia ratios M0/M, comma separated (default 0.2 … 10).
+    /// Nominal/true inertia ratios M0/M, comma separated, each 0.05–20 (default 0.2 … 10).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) inertia_ratios: Option<Vec<f64>>,
     #[command(flatten)]
@@ -481,10 +481,11 @@ pub(crate) fn exec_faults(args: &FaultsArgs, config: &Config) -> Result<()> {
 pub(crate) struct ImpactArgs {
     #[command(flatten)]
     pub(crate) study: StudyArgs,
-    /// Contact offsets off the bar's axis (mm), comma separated (default 0,10,20).
+    /// Contact offsets off the bar's axis (mm), comma separated, each within ±50 (default
+    /// 0,10,20).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) offsets: Option<Vec<f64>>,
-    /// Approach speeds (m/s), comma separated (default 0.1,0.25,0.5).
+    /// Approach speeds (m/s), comma separated, each 0.05–1 (default 0.1,0.25,0.5).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub(crate) speeds: Option<Vec<f64>>,
     /// The seeds every cell flies, e.g. 9001-9005 (default 201-203).

@@ -90,7 +90,7 @@ impl core::fmt::Display for AbortReason {
 /// The geometry of one mission's perch approach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plan {
-    /// Centre-of-mass height at which the mount point touches the bar's top \[m\].
+    /// Centre-of-mass height at which the mount point touches the bar's underside \[m\].
     pub contact_height: f64,
     /// The pre-planned x of the approach (the bar's, plus the planning error) \[m\].
     pub planned_x: f64,
@@ -416,7 +416,7 @@ impl Sequencer {
                 // Trigger when the strips, fired now, arrive as the mount meets the bar: they
                 // reach a perch [`TRIGGER_LEAD`] after the command (servo latency plus their
                 // travel), and they grip only within a few millimetres of the surface, so the
-                // lead is that time at the climb speed (11 mm at 0.25 m/s).
+                // lead is that time at the climb speed (10 mm at 0.25 m/s).
                 let lead = TRIGGER_LEAD * self.plan.approach_speed;
                 let gap = obs.bar.filter(|_| measured_ok).map(|b| {
                     b.z - self.plan.perch_radius - (obs.measured.z + self.plan.mount_height)

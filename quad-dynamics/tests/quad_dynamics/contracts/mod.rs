@@ -356,9 +356,17 @@ fn the_mixer_flags_exactly_what_it_gives_up() {
     for yaw in [0.02, -0.02] {
         let a = m.allocate(&ThrustTorque::new(4.2 * hi, Vector3::new(0.3, 0.3, yaw)));
         assert!(a.clipped.thrust, "{yaw}: {:?}", a.clipped);
+        // Roll/pitch comes first: it is met and never flagged.
+        assert!(
+            !a.clipped.roll_pitch,
+            "{yaw}: {:?} {:?}",
+            a.clipped, a.achieved
+        );
         if (a.achieved.torque.z - yaw).abs() < 1e-9 {
             achieved_in_full += 1;
             assert!(!a.clipped.yaw, "{yaw}: {:?} {:?}", a.clipped, a.achieved);
+        } else {
+            assert!(a.clipped.yaw, "{yaw}: {:?} {:?}", a.clipped, a.achieved);
         }
     }
     assert_eq!(achieved_in_full, 1);

@@ -167,9 +167,10 @@ for_f32_f64! {
         assert!(dv.dot(&v) < c(0.0));
         // At rest in a wind: pushed downwind.
         let rest = q.hover_state(Vector3::zeros(), c(0.0));
-        let (_, _) = q.step(&rest, &q.hover_inputs(), &v, c(0.0), c(1e-3));
         let (acc, _) = q.accelerations(&rest, &Wrench::zero(), &v);
         assert!(acc.dot(&v) > c(0.0));
+        let (pushed, _) = q.step(&rest, &q.hover_inputs(), &v, c(0.0), c(1e-3));
+        assert!(pushed.velocity.dot(&v) > c(0.0));
     }
 
     #[test]

@@ -1,7 +1,7 @@
-//! Hostile inputs at every public hot-path entry point: the cases that once broke a
-//! controller, then the seeded campaigns. Optimised (`--profile ci-test`, `--release`) a
-//! campaign runs 1e5 hostile inputs per entry point and scalar, unoptimised (debug
-//! assertions on) 2e3; `-- --ignored` runs 1e6 (the `_full` tests).
+//! Hostile inputs at every public hot-path entry point: absurd finite cases, one test each,
+//! then the seeded campaigns. Optimised (`--profile ci-test`, `--release`) a campaign makes
+//! 1e5 hostile calls per scalar, spread over its entry points, unoptimised (debug assertions
+//! on) 2e3; `-- --ignored` runs 1e6 (the `_full` tests).
 
 use crate::common;
 
@@ -23,14 +23,14 @@ fn finite<T: Scalar, const N: usize>(v: &SVector<T, N>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Hostile inputs per entry point in the default campaigns: 1e5 optimised (and in the
+/// Hostile calls in the default campaigns (spread over their entry points): 1e5 optimised (and in the
 /// `mutants` profile, which has no debug assertions), 2e3 with debug assertions (unoptimised);
 /// the ignored `full` tests run `test_support::FULL_CAMPAIGN`.
 fn quick() -> usize {
     test_support::by_profile(100_000, 2_000)
 }
 
-// ------------------------------------------------------- inputs that once broke a controller
+// ------------------------------------------------------------ absurd finite inputs, one each
 
 const M: f64 = 1.3;
 const H: f64 = 2e-3;
@@ -433,7 +433,12 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
                 }
                 6 => {
                     let y = rng.mixed(1.0);
-                    let _ = pid.reset(&Vector1::new(to(y)));
+                    let res = pid.reset(&Vector1::new(to(y)));
+                    let yt: f64 = to::<T>(y).into();
+                    assert_eq!(res.is_ok(), yt.abs() <= limit, "{y}: {res:?}");
+                    if !yt.is_finite() {
+                        assert_eq!(res, Err(Error::NonFiniteInput));
+                    }
                 }
                 _ => {
                     let k = rng.mixed(100.0);
@@ -467,7 +472,7 @@ fn pid_campaign<T: Scalar>(inputs: usize, seed: u64) {
 }
 
 test_support::hostile_campaign!(campaign_pid, pid_campaign, quick: quick(),
-    seeds: [16, 16, 1616, 1617], run: "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
+    seeds: [16, 16, 1616, 1617], run: "1e6 hostile calls: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
 
 /// `OutputFeedbackLoop::tick`, `report_applied`, `reset` with both observers: no panic, every
 /// command finite and within `B(1 + h_s)`; after each episode, recovery within 10 s.
@@ -492,12 +497,17 @@ fn loop_campaign<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
                     assert!(cmd.u.iter().all(|u| u.is_finite() && u.abs() <= to(22.5)));
                 }
                 4 => {
-                    let a = rng.mixed_array::<3>(200.0);
-                    let _ = control.report_applied(&v3(a));
+                    let a = v3::<T>(rng.mixed_array::<3>(200.0));
+                    let res = control.report_applied(&a);
+                    let limit = control.applied_limit();
+                    let within = a.iter().zip(limit.iter()).all(|(x, l)| x.abs() <= *l);
+                    assert_eq!(res.is_ok(), within, "{a:?}: {res:?}");
                 }
                 _ => {
-                    let y = rng.mixed_array::<3>(1.0);
-                    let _ = control.reset(&v3(y));
+                    let y = v3::<T>(rng.mixed_array::<3>(1.0));
+                    let res = control.reset(&y);
+                    let within = y.iter().all(|x| x.abs() <= control.input_limit());
+                    assert_eq!(res.is_ok(), within, "{y:?}: {res:?}");
                 }
             }
         }
@@ -514,7 +524,7 @@ fn both_loops_campaign<T: Scalar>(inputs: usize, seed: u64) {
     loop_campaign(standard_loop::<T>(), inputs, seed + 1);
 }
 test_support::hostile_campaign!(campaign_loop, both_loops_campaign, quick: quick(),
-    seeds: [26, 26, 2626, 2628], run: "1e6 hostile inputs per entry point: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
+    seeds: [26, 26, 2626, 2628], run: "1e6 hostile calls: cargo test --profile ci-test -p sat-control --test sat_control -- --ignored hostile_inputs::campaigns");
 
 /// The saturations and the law's `command` on hostile vectors and estimates: always finite
 /// and bounded.

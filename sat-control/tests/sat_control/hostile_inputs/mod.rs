@@ -2,8 +2,8 @@
 //!
 //! - [`values`]: NaN, ±∞ and absurd magnitudes in measurements, references, applied inputs,
 //!   time steps, estimates and parameters (property tests and typed errors);
-//! - [`campaigns`]: the inputs that once broke a controller, then the seeded campaigns
-//!   (1e5 hostile inputs per entry point optimised, 2e3 unoptimised, 1e6 with `--ignored`).
+//! - [`campaigns`]: absurd finite inputs, one test each, then the seeded campaigns (1e5
+//!   hostile calls each optimised, 2e3 unoptimised, 1e6 with `--ignored`).
 
 mod campaigns;
 mod values;

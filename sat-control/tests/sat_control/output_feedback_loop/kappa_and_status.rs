@@ -46,8 +46,9 @@ fn hover<T: Scalar, O: ehgo::ChannelObserver<T, 3>>(
 }
 
 /// An observer built **without** κ inside a loop whose law has κ = −g on z hovers with zero
-/// steady error: `new` hands the law's κ to the observer. (Before, the observer's `x̂3`
-/// absorbed −g as well and the law cancelled gravity twice: a steady offset g/kp ≈ 1.1 m.)
+/// steady error: `new` hands the law's κ to the observer. (Otherwise the observer's `x̂3`
+/// would absorb −g as well and the law would cancel gravity twice: a steady offset g/kp ≈
+/// 1.1 m.)
 fn loop_has_one_known_acceleration<T: Scalar>() {
     let gain = InputGain::NominalMass([M; 3]);
     let cascaded = CascadedEhgo::<T, 3>::new(
