@@ -184,8 +184,9 @@ impl<T: RealField + Copy, const N: usize> Stage for LowPassStage<T, N> {
     }
 
     fn is_finite(&self) -> bool {
-        let s = &self.state;
-        s.previous_signal.all_finite() && s.lag.all_finite() && s.prior_lag.all_finite()
+        // `prior_lag` needs no check of its own: `lag = (1 − γ)·prior_lag` (flushed), so a
+        // non-finite `prior_lag` makes `lag` non-finite too.
+        self.state.previous_signal.all_finite() && self.state.lag.all_finite()
     }
 }
 

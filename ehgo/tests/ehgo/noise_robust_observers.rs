@@ -324,6 +324,31 @@ fn ramp_errors_are_the_stated_constants() {
     }
 }
 
+/// A lone low-pass stage steps once per instant: a second observation replaces the first,
+/// and each propagation closes the instant, so the output is the first-order recursion of
+/// the last observation of each instant.
+#[test]
+fn a_lone_low_pass_steps_once_per_instant() {
+    let h = 1e-3;
+    let d = Discretization::MatchedPole;
+    let mut filter = LowPassStage::<f64, 1>::new([0.005], h, d).unwrap();
+    filter.reset_at_rest(&Vector1::new(0.0)).unwrap();
+    let gamma = d.beta(h / 0.005);
+    let mut expected = 0.0;
+    for k in 0..50 {
+        let y = if k % 2 == 0 { 1.0 } else { -0.5 };
+        filter.observe(&Vector1::new(7.0 * y)).unwrap();
+        let filtered = filter.observe(&Vector1::new(y)).unwrap();
+        expected += gamma * (y - expected);
+        assert!(
+            (filtered[0] - expected).abs() < 1e-12,
+            "k {k}: {} against {expected}",
+            filtered[0]
+        );
+        filter.propagate(&()).unwrap();
+    }
+}
+
 /// The filter composes with any cascade: a low-pass in front of a depth-3 cascade on a
 /// triple integrator still returns every rate, and the filter's estimate is `y` filtered.
 #[test]
