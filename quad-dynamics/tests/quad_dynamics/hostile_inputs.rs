@@ -86,8 +86,9 @@ fn euler_model_refuses_what_it_cannot_step() {
         model.step(&fast, &EulerTorque::Body(Vector3::zeros()), 1e-3),
         Err(Error::OutOfRange("rates"))
     );
-    // Every Ok is finite, for hostile inputs.
+    // Every Ok is finite, for hostile inputs (and some are Ok: the check ran).
     let mut rng = Rng::new(5);
+    let mut accepted = 0;
     for _ in 0..quick() {
         let s = EulerState {
             angles: v3(&mut rng, 1.0),
@@ -100,6 +101,7 @@ fn euler_model_refuses_what_it_cannot_step() {
             1e-3
         };
         if let Ok(next) = model.step(&s, &EulerTorque::Body(tau), dt) {
+            accepted += 1;
             assert!(
                 next.angles
                     .iter()
@@ -108,6 +110,7 @@ fn euler_model_refuses_what_it_cannot_step() {
             );
         }
     }
+    assert!(accepted > quick() / 100, "{accepted} accepted");
 }
 
 /// A finite point on the jet axis (and any hostile point) gives a finite velocity.
@@ -292,14 +295,17 @@ fn euler_state_of_any_quaternion_is_finite<T: RealField + Copy>() {
         Err(Error::NonFinite("attitude"))
     );
     let mut rng = Rng::new(30);
+    let mut accepted = 0;
     for _ in 0..quick() {
         let q = Vector4::from_fn(|_, _| convert::<f64, T>(hostile_for::<T>(&mut rng, 1.0)));
         let w = Vector3::from_fn(|_, _| convert::<f64, T>(hostile_for::<T>(&mut rng, 10.0)));
         let q = UnitQuaternion::new_unchecked(Quaternion::from(q));
         if let Ok(e) = EulerModel::<T>::state_from_body(&q, &w) {
+            accepted += 1;
             assert!(finite(&e.angles) && finite(&e.rates), "{q:?} {w:?}: {e:?}");
         }
     }
+    assert!(accepted > quick() / 100, "{accepted} accepted");
 }
 for_f32_f64!(euler_state_of_any_quaternion_is_finite);
 
