@@ -126,13 +126,13 @@ steps! {
         f64_3 = HandWrittenStandard<f64, 3> => [110, 110]; // measured 86; downstream 87
     filtered_update:
         f32_1 = FilteredUpdate<f32, 1> => [150, 150], // measured 118; downstream 118
-        f32_3 = FilteredUpdate<f32, 3> => [300, 300], // measured 248; downstream 249
-        f64_1 = FilteredUpdate<f64, 1> => [140, 140], // measured 111; downstream 113
-        f64_3 = FilteredUpdate<f64, 3> => [300, 300]; // measured 246; downstream 248
+        f32_3 = FilteredUpdate<f32, 3> => [300, 300], // measured 256; downstream 257
+        f64_1 = FilteredUpdate<f64, 1> => [140, 140], // measured 115; downstream 117
+        f64_3 = FilteredUpdate<f64, 3> => [300, 300]; // measured 254; downstream 256
     low_power_update:
         f32_1 = LowPowerUpdate<f32, 1> => [130, 130], // measured 104; downstream 104
         f32_3 = LowPowerUpdate<f32, 3> => [300, 300], // measured 243; downstream 237
-        f64_1 = LowPowerUpdate<f64, 1> => [140, 140], // measured 108; downstream 109
+        f64_1 = LowPowerUpdate<f64, 1> => [140, 140], // measured 108; downstream 110
         f64_3 = LowPowerUpdate<f64, 3> => [320, 320]; // measured 263; downstream 261
     ladrc_update:
         f32_1 = LadrcUpdate<1> => [120, 130], // measured 96; downstream 105
@@ -149,9 +149,9 @@ steps! {
         f64_3 = CheckedHandWrittenLoop<f64, 3> => [350, 350]; // measured 287; downstream 289
     saturation:
         f32_1 = Saturate<f32, 1> => [40, 40], // measured 33; downstream 33
-        f32_3 = Saturate<f32, 3> => [70, 60], // measured 52; downstream 50
+        f32_3 = Saturate<f32, 3> => [70, 60], // measured 52; downstream 49
         f64_1 = Saturate<f64, 1> => [40, 40], // measured 33; downstream 33
-        f64_3 = Saturate<f64, 3> => [70, 60]; // measured 51; downstream 50
+        f64_3 = Saturate<f64, 3> => [70, 60]; // measured 51; downstream 49
     saturated_law:
         f32_1 = LawStep<f32, 1> => [50, 50], // measured 41; downstream 41
         f32_3 = LawStep<f32, 3> => [120, 120], // measured 93; downstream 94
@@ -175,7 +175,7 @@ steps! {
         f64 = RigidBodyStep<f64> => [4150, 4680]; // measured 3451; downstream 4027
     mechanism_step:
         f32 = MechanismStep<f32> => [900, 950], // measured 865; downstream 850
-        f64 = MechanismStep<f64> => [860, 1010]; // measured 811; downstream 790
+        f64 = MechanismStep<f64> => [860, 1010]; // measured 811; downstream 801
 }
 
 library_benchmark_group!(

@@ -205,8 +205,8 @@ mod budget {
     pub(crate) const STANDARD_3: u64 = 330; // measured 272.00
     pub(crate) const HAND_STANDARD_1: u64 = 40; // measured 27.02
     pub(crate) const HAND_STANDARD_3: u64 = 100; // measured 83.02
-    pub(crate) const FILTERED_1: u64 = 120; // measured 100.02
-    pub(crate) const FILTERED_3: u64 = 340; // measured 285.02
+    pub(crate) const FILTERED_1: u64 = 120; // measured 103.02
+    pub(crate) const FILTERED_3: u64 = 340; // measured 292.00
     pub(crate) const LOW_POWER_1: u64 = 140; // measured 111.02
     pub(crate) const LOW_POWER_3: u64 = 360; // measured 309.02
     pub(crate) const LADRC_1: u64 = 120; // measured 95.62
@@ -214,9 +214,9 @@ mod budget {
     pub(crate) const LOOP_1: u64 = 220; // measured 169.52
     pub(crate) const LOOP_3: u64 = 600; // measured 458.08
     pub(crate) const SATURATION_3: u64 = 50; // measured 38.82
-    pub(crate) const LAW_3: u64 = 140; // measured 110.02
-    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.14
-    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.02
+    pub(crate) const LAW_3: u64 = 140; // measured 110.00
+    pub(crate) const SAT_PID_3: u64 = 440; // measured 359.12
+    pub(crate) const PID_CRATE_3: u64 = 470; // measured 385.00
     pub(crate) const TICK6: u64 = 1_250; // measured 966.44
     pub(crate) const TICK6_F64: u64 = 28_610; // measured 23789.40
     pub(crate) const RIGID_BODY: u64 = 5_240; // measured 4350.58
@@ -239,22 +239,22 @@ mod budget {
     pub(crate) const STANDARD_3: u64 = 10_780; // measured 8987.31
     pub(crate) const HAND_STANDARD_1: u64 = 2_090; // measured 1738.03
     pub(crate) const HAND_STANDARD_3: u64 = 6_250; // measured 5204.56
-    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3481.43
-    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10439.09
-    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3731.25
+    pub(crate) const FILTERED_1: u64 = 4_180; // measured 3491.43
+    pub(crate) const FILTERED_3: u64 = 12_520; // measured 10448.09
+    pub(crate) const LOW_POWER_1: u64 = 4_480; // measured 3731.28
     pub(crate) const LOW_POWER_3: u64 = 13_450; // measured 11226.15
-    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.68
+    pub(crate) const LADRC_1: u64 = 3_320; // measured 2762.65
     pub(crate) const LADRC_3: u64 = 10_040; // measured 8359.81
-    pub(crate) const LOOP_1: u64 = 5_120; // measured 4254.59
+    pub(crate) const LOOP_1: u64 = 5_120; // measured 4254.62
     pub(crate) const LOOP_3: u64 = 13_550; // measured 11251.43
     pub(crate) const SATURATION_3: u64 = 1_150; // measured 954.00
-    pub(crate) const LAW_3: u64 = 4_150; // measured 3454.37
+    pub(crate) const LAW_3: u64 = 4_150; // measured 3454.34
     pub(crate) const SAT_PID_3: u64 = 7_450; // measured 6219.03
     pub(crate) const PID_CRATE_3: u64 = 6_520; // measured 5427.21
-    pub(crate) const TICK6: u64 = 29_950; // measured 24934.15
+    pub(crate) const TICK6: u64 = 29_950; // measured 24934.18
     pub(crate) const TICK6_F64: u64 = 62_610; // measured 52106.00
-    pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180631.53
-    pub(crate) const MECHANISM: u64 = 24_990; // measured 20976.31
+    pub(crate) const RIGID_BODY: u64 = 216_750; // measured 180631.50
+    pub(crate) const MECHANISM: u64 = 24_990; // measured 20976.34
 }
 
 #[entry]
