@@ -205,6 +205,16 @@ pub(crate) fn coefficient_in_range<T: RealField + Copy>(
     Ok(())
 }
 
+/// `v/|v|` and `|v|` of a finite, non-zero `v`, the norm taken after scaling by the largest
+/// component: unscaled, a finite vector whose squares overflow (1e300) would have the norm ∞
+/// and the direction (0, 0, 0). The callers have refused NaN, ±∞ and the zero vector.
+pub(crate) fn direction_and_length<T: RealField + Copy>(v: &Vector3<T>) -> (Vector3<T>, T) {
+    let largest = v.amax();
+    let scaled = v / largest;
+    let norm = scaled.norm();
+    (scaled / norm, largest * norm)
+}
+
 /// The largest finite value of `T` and its machine epsilon, in `f64`.
 pub(crate) fn float_limits<T: RealField + Copy>() -> (f64, f64) {
     let max = T::max_value()

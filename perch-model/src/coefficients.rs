@@ -4,7 +4,7 @@
 use nalgebra::{RealField, Unit, Vector3};
 use num_traits::Float;
 
-use crate::checks::{coefficient_in_range, conv, float_limits, normal};
+use crate::checks::{coefficient_in_range, conv, direction_and_length, float_limits, normal};
 use crate::error::Error;
 use crate::laws::JointGains;
 use crate::params::{MechanismParams, contact_damping_ratio};
@@ -35,14 +35,9 @@ impl<T: RealField + Copy> Coeffs<T> {
     pub(crate) fn from_params(p: &MechanismParams) -> Self {
         let zeta_c = contact_damping_ratio(p.restitution);
         let contact_damping = 2.0 * zeta_c * Float::sqrt(p.contact_stiffness * p.drone_mass);
-        // Normalised after scaling by its largest component, so that a finite axis whose
-        // squared norm overflows (1e300) is still a unit vector, not (0, 0, 0). `validate`
-        // refused the zero axis, so `largest > 0`.
-        let [hx, hy, hz] = p.strip_hinge_axis;
-        let largest = hx.abs().max(hy.abs()).max(hz.abs());
-        let (sx, sy, sz) = (hx / largest, hy / largest, hz / largest);
-        let sn = Float::sqrt(sx * sx + sy * sy + sz * sz);
-        let hinge = Vector3::new(conv(sx / sn), conv(sy / sn), conv(sz / sn));
+        // `validate` refused a non-finite and the zero axis.
+        let (h, _) = direction_and_length(&Vector3::from(p.strip_hinge_axis));
+        let hinge = Vector3::new(conv(h.x), conv(h.y), conv(h.z));
         let [mx, my, mz] = p.mount_point;
         Coeffs {
             weight: conv(p.weight()),

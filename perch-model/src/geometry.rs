@@ -3,7 +3,8 @@
 use nalgebra::{RealField, Unit, UnitQuaternion, Vector3};
 
 use crate::checks::{
-    bounded, kinematic_fault, positive_at_most, unit_length, within_kinematic_range,
+    bounded, direction_and_length, kinematic_fault, positive_at_most, unit_length,
+    within_kinematic_range,
 };
 use crate::error::Error;
 
@@ -32,20 +33,17 @@ impl<T: RealField + Copy> Perch<T> {
         if !axis.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite("perch_axis"));
         }
-        // Scaled by its largest component before the norm is taken, whose squares would
-        // overflow for a finite axis of 1e200 (its norm ∞, the axis divided by it zero).
-        let largest = axis.amax();
-        if largest == T::zero() {
+        if axis.amax() == T::zero() {
             return Err(Error::ZeroVector("perch_axis"));
         }
-        let scaled = axis / largest;
-        // In [1, √3]: the quotient below is a unit vector with finite components.
-        let norm = scaled.norm();
-        if largest * norm <= nalgebra::convert::<f64, T>(1e-6) {
+        let (direction, length) = direction_and_length(&axis);
+        if length <= nalgebra::convert::<f64, T>(1e-6) {
             return Err(Error::ZeroVector("perch_axis"));
         }
-        let axis = Unit::new_unchecked(scaled / norm);
-        Ok(Self { diameter, axis })
+        Ok(Self {
+            diameter,
+            axis: Unit::new_unchecked(direction),
+        })
     }
 
     /// A horizontal bar along the world y axis (the mission's perch crossing a path along x).

@@ -27,7 +27,7 @@
 use nalgebra::{Quaternion, RealField, SVector, Unit, UnitQuaternion, Vector2, Vector3};
 
 use crate::branch::{Branch, BranchFigures};
-use crate::checks::{bounded, conv, finite, load_in_range, positive};
+use crate::checks::{bounded, conv, direction_and_length, finite, load_in_range, positive};
 use crate::error::Error;
 use crate::geometry::{MAX_DIAMETER, MechanismWrench, Perch, RelativeKinematics};
 
@@ -179,12 +179,11 @@ impl<T: RealField + Copy> PerchBody<T> {
         for x in axis {
             finite(x, "perch_axis")?;
         }
-        // Scaled by its largest component first, so that 1e300 is a direction too.
-        let largest = axis.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        if !(largest > 0.0) {
+        let axis = nalgebra::Vector3::from(axis);
+        if axis.amax() == 0.0 {
             return Err(Error::ZeroVector("perch_axis"));
         }
-        let a = nalgebra::Vector3::from(axis.map(|x| x / largest)).normalize();
+        let (a, _) = direction_and_length(&axis);
         let up = nalgebra::Vector3::z();
         let vertical = up - a * a.dot(&up);
         // Within 1e-6 of vertical, the first bending direction is the world x axis instead.
