@@ -340,9 +340,9 @@ fn campaign<T: RealField + Copy>(n: usize, seed: u64) {
         // per call instead, the others good.
         let good = |rng: &mut SplitMix64, scale: f64| {
             Vector3::new(
-                c::<T>(scale * (2.0 * rng.unit() - 1.0)),
-                c(scale * (2.0 * rng.unit() - 1.0)),
-                c(scale * (2.0 * rng.unit() - 1.0)),
+                c::<T>(scale * rng.symmetric()),
+                c(scale * rng.symmetric()),
+                c(scale * rng.symmetric()),
             )
         };
         let mut joint_kin = RelativeKinematics {

@@ -92,7 +92,7 @@ test_support::for_f32_f64! {
         for k in 0..100_000 {
             // Alternately about the stated range and about `huge`, over three decades.
             let scale = if k % 2 == 0 { 2.0 * limit } else { huge };
-            let v = to::<T>(scale * (2.0 * rng.unit() - 1.0) * 10f64.powf(-3.0 * rng.unit()));
+            let v = to::<T>(scale * rng.symmetric() * 10f64.powf(-3.0 * rng.unit()));
             if let Ok(e) = s.observe(&Vector1::new(v)) {
                 accepted += 1;
                 non_finite_ok += usize::from(!e.all_finite_test());
